@@ -1,0 +1,129 @@
+"""Fields derived from a slope representation: opening, stresses, strains, faces.
+
+A *representation* is what a discretisation returns: an object with
+``slope(x)`` (``phi = u2,1``), ``curvature(x)`` (``phi'``), ``shear(x)``
+(``phi''``) and, where the model has shear face tractions, ``hilbert_shear(x)``
+(``H[phi'']``, on and off the faces).  Everything here is scaled (2.7):
+lengths by ``a``, stresses by ``E``.
+
+Notation: ``H[f](x) = (1/pi) PV int_{-1}^{1} f(r)/(r - x) dr`` (3.28).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
+
+
+def _graded_theta_rule(panels: int = 400, order: int = 6) -> tuple[np.ndarray, np.ndarray]:
+    """Composite Gauss rule on ``[0, pi]``, panels graded quadratically towards ``theta = 0``."""
+    gx, gw = np.polynomial.legendre.leggauss(order)
+    edges = np.pi * np.linspace(0.0, 1.0, panels + 1) ** 2
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    half = 0.5 * np.diff(edges)
+    return (mid[:, None] + half[:, None] * gx).ravel(), (half[:, None] * gw).ravel()
+
+
+_OUT_NODES, _OUT_WEIGHTS = _graded_theta_rule()
+
+
+def opening(rep, x) -> np.ndarray:
+    """``u2(x, 0) = -int_x^1 phi(r) dr`` (so ``u2(+-1) = 0``; ``phi`` odd gives ``u2`` even).
+
+    Gauss-Legendre in ``theta = arccos r`` on ``[0, arccos |x|]``: smooth in
+    ``theta`` for every representation here.
+    """
+    if hasattr(rep, "opening"):
+        return rep.opening(x)
+    x = np.asarray(x, dtype=float)
+    th_x = np.arccos(np.clip(np.abs(x), -1.0, 1.0))
+    th = 0.5 * th_x[..., None] * (_GL_X + 1.0)
+    w = 0.5 * th_x[..., None] * _GL_W
+    return -(rep.slope(np.cos(th)) * np.sin(th) * w).sum(axis=-1)
+
+
+def hilbert_outside(rep, x) -> np.ndarray:
+    """``H[phi](x)`` for ``|x| > 1``, by parts: ``(phi(1) ln(x^2-1) - int phi'(r) ln|r-x| dr)/pi``.
+
+    The remaining integral is taken in ``theta`` (``phi'(cos t) sin t`` is bounded);
+    ``H[phi]`` is even in ``x`` for odd ``phi``.
+    """
+    x = np.abs(np.asarray(x, dtype=float))
+    dphi = rep.curvature(np.cos(_OUT_NODES)) * np.sin(_OUT_NODES) * _OUT_WEIGHTS
+    logs = np.log(np.abs(x[..., None] - np.cos(_OUT_NODES)))
+    tip = float(rep.slope(np.array(1.0)))
+    return (tip * np.log(x**2 - 1.0) - logs @ dphi) / np.pi
+
+
+def face_traction(model: str, params, sign: float, rep, x) -> tuple[np.ndarray, np.ndarray]:
+    """Total tractions ``(sigma12, sigma22)`` on the upper face, units of ``E``.
+
+    ``lefm``: traction free.  ``constant``: (3.35), ``sigma22 = -gamma u2,11``.
+    ``curvature``: (3.60) with the shear sign ``s``: ``sigma12 = s gamma1 u2,111``,
+    ``sigma22 = -gamma0 u2,11``.
+    """
+    x = np.asarray(x, dtype=float)
+    if model == "lefm":
+        return np.zeros_like(x), np.zeros_like(x)
+    s22 = -params.gamma0 * rep.curvature(x)
+    if model == "constant":
+        return np.zeros_like(x), s22
+    return sign * params.gamma1 * rep.shear(x), s22
+
+
+def shear_hilbert(model: str, params, sign: float, rep, x) -> np.ndarray:
+    """``H[sigma12](x)``; zero for models without shear face tractions."""
+    x = np.asarray(x, dtype=float)
+    if model != "curvature":
+        return np.zeros_like(x)
+    return sign * params.gamma1 * rep.hilbert_shear(x)
+
+
+def stress_ahead(model: str, params, sign: float, rep, x) -> np.ndarray:
+    """``sigma22(x, 0)`` for ``|x| > 1`` with the far field added back, (3.34) + (3.36).
+
+    ``sigma22 = sigma + zeta1 H[phi](x) + zeta2 H[sigma12](x)``.
+    """
+    x = np.asarray(x, dtype=float)
+    if np.any(np.abs(x) <= 1.0):
+        raise ValueError("stress_ahead is defined on the line ahead of the tips, |x| > 1")
+    if hasattr(rep, "stress_ahead"):
+        return rep.stress_ahead(x)
+    return (params.sigma + params.zeta1 * hilbert_outside(rep, x)
+            + params.zeta2 * shear_hilbert(model, params, sign, rep, x))
+
+
+def face_strain(model: str, params, sign: float, rep, x) -> np.ndarray:
+    """``u1,1`` on the faces with the far field, (3.33) + (3.37), ``E = 1``.
+
+    ``u1,1 = -(1/zeta1) H[sigma12] + (1+nu)(1-2nu)(sigma22 - sigma) - nu(1+nu) sigma``,
+    using ``(lambda+2mu)/(2mu(lambda+mu)) = 1/zeta1``, ``1/(2(lambda+mu)) = (1+nu)(1-2nu)``
+    and ``lambda/(4mu(lambda+mu)) = nu(1+nu)`` in plane strain.
+    """
+    x = np.asarray(x, dtype=float)
+    nu, sig = params.nu, params.sigma
+    _, s22 = face_traction(model, params, sign, rep, x)
+    return (-shear_hilbert(model, params, sign, rep, x) / params.zeta1
+            + (1.0 + nu) * (1.0 - 2.0 * nu) * (s22 - sig) - nu * (1.0 + nu) * sig)
+
+
+def reference_grid(n: int) -> np.ndarray:
+    """``n`` points on ``[-1, 1]`` clustered at the tips (Chebyshev-Lobatto)."""
+    return -np.cos(np.linspace(0.0, np.pi, n))
+
+
+def faces(model: str, params, sign: float, rep, n: int):
+    """Current-configuration faces ``x1 = X1 + u1``, ``x2 = +-u2`` on ``n`` reference points.
+
+    ``u1`` is odd (``u1(0) = 0``) and obtained by integrating ``u1,1`` from the centre.
+    Returns ``(X1, x1, x2_upper, x2_lower)``, scaled by ``a``.
+    """
+    big = reference_grid(n)
+    xi = np.clip(big, -1.0 + 1e-12, 1.0 - 1e-12)
+    u2 = opening(rep, xi)
+    # u1(X) = int_0^X u1,1 : Gauss-Legendre on [0, X] for each X
+    xq = 0.5 * xi[:, None] * (_GL_X + 1.0)
+    wq = 0.5 * xi[:, None] * _GL_W
+    u1 = (face_strain(model, params, sign, rep, xq) * wq).sum(axis=1)
+    return big, big + u1, u2, -u2

@@ -1,0 +1,51 @@
+"""Classical LEFM Griffith crack: closed form.
+
+``(zeta1/pi) PV int phi(r)/(r - x) dr = -sigma`` has the bounded-opening solution
+``u2 = (sigma/zeta1) sqrt(1 - x^2)``, so ``phi = -(sigma/zeta1) x / sqrt(1 - x^2)``;
+ahead of the tip ``sigma22(x, 0) = sigma |x| / sqrt(x^2 - 1)`` and
+``K_I = sigma sqrt(pi a)`` (6.2).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class LefmClosedForm:
+    """The LEFM slope and opening in closed form (scaled, ``E = 1``)."""
+
+    method = "closed-form"
+    resolution = 0
+
+    def __init__(self, sigma: float, zeta1: float):
+        self.sigma = sigma
+        self.zeta1 = zeta1
+
+    def slope(self, x) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return -(self.sigma / self.zeta1) * x / np.sqrt(1.0 - x**2)
+
+    def curvature(self, x) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return -(self.sigma / self.zeta1) / (1.0 - x**2) ** 1.5
+
+    def shear(self, x) -> np.ndarray:
+        return np.zeros_like(np.asarray(x, dtype=float))
+
+    def opening(self, x) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        return (self.sigma / self.zeta1) * np.sqrt(np.clip(1.0 - x**2, 0.0, None))
+
+    def stress_ahead(self, x) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        return self.sigma * np.abs(x) / np.sqrt(x**2 - 1.0)
+
+    @property
+    def tip_slope(self) -> float:
+        return -np.inf if self.sigma > 0 else (np.inf if self.sigma < 0 else 0.0)
+
+    @property
+    def tip_curvature(self) -> float:
+        return self.tip_slope

@@ -1,0 +1,37 @@
+"""Dense linear systems with their condition numbers.
+
+Every discretisation ends in one small dense solve.  :class:`FactoredSystem`
+keeps the LU factors so that the condition number (LAPACK ``gecon``, 1-norm
+estimate) and further right-hand sides cost no new factorisation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.linalg import lapack
+
+
+class FactoredSystem:
+    """LU factorisation of a square matrix with a 1-norm condition estimate.
+
+    Parameters
+    ----------
+    matrix : ndarray, shape (n, n)
+    """
+
+    def __init__(self, matrix: np.ndarray):
+        self.matrix = np.asarray(matrix, dtype=float)
+        self.norm1 = float(np.abs(self.matrix).sum(axis=0).max())
+        self.lu, self.piv = sla.lu_factor(self.matrix, check_finite=False)
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        return sla.lu_solve((self.lu, self.piv), rhs, check_finite=False)
+
+    @property
+    def condition_number(self) -> float:
+        """1-norm condition number estimate ``||A||_1 ||A^-1||_1`` (``inf`` if singular)."""
+        if not np.all(np.isfinite(self.lu)) or np.any(np.diag(self.lu) == 0.0):
+            return float("inf")
+        rcond, info = lapack.dgecon(self.lu, self.norm1, norm="1")
+        return float("inf") if rcond == 0.0 else float(1.0 / rcond)

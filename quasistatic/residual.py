@@ -1,0 +1,51 @@
+"""Residual of the integro-differential equation by an independent quadrature.
+
+The solvers integrate in closed form (Chebyshev, weighted Chebyshev) or by
+product integration (spline).  Here the principal value is taken by QUADPACK
+instead (``scipy.integrate.quad``: the Cauchy weight on a window around ``x``,
+adaptive Gauss-Kronrod with endpoint extrapolation elsewhere), so an error in
+a closed form or in an assembly shows up as a residual.
+
+For ``curvature`` (3.61)::   R(x) = gamma0 phi' + H[zeta1 phi + s zeta2 gamma1 phi''] + sigma
+For ``constant`` (3.41)::    R(x) = gamma phi' + zeta H[phi] + sigma
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+from scipy import integrate
+
+
+def _principal_value(f, x: float, points=()) -> float:
+    """``PV int_{-1}^{1} f(r)/(r - x) dr`` by QUADPACK."""
+    delta = 0.5 * min(1.0 - abs(x), 0.05)
+    lo, hi = x - delta, x + delta
+    opts = dict(limit=400, epsabs=1e-14, epsrel=1e-12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", integrate.IntegrationWarning)
+        mid = integrate.quad(f, lo, hi, weight="cauchy", wvar=x, **opts)[0]
+        left_pts = [p for p in points if -1.0 < p < lo]
+        right_pts = [p for p in points if hi < p < 1.0]
+        left = integrate.quad(lambda r: f(r) / (r - x), -1.0, lo,
+                              points=left_pts or None, **opts)[0]
+        right = integrate.quad(lambda r: f(r) / (r - x), hi, 1.0,
+                               points=right_pts or None, **opts)[0]
+    return left + mid + right
+
+
+def residual_at(model: str, params, sign: float, rep, x: float, points=()) -> float:
+    """The residual ``R(x)`` of the model's equation at one point ``|x| < 1``."""
+    if model == "constant":
+        density = lambda r: params.zeta1 * float(rep.slope(r))      # noqa: E731
+    else:
+        density = lambda r: float(params.zeta1 * rep.slope(r)        # noqa: E731
+                                  + sign * params.zeta2 * params.gamma1 * rep.shear(r))
+    hilbert = _principal_value(density, x, points) / np.pi
+    return float(params.gamma0 * rep.curvature(x) + hilbert + params.sigma)
+
+
+def max_residual(model: str, params, sign: float, rep, xs, points=()) -> float:
+    """``max |R(x)|`` over the points ``xs``."""
+    return float(max(abs(residual_at(model, params, sign, rep, float(x), points)) for x in xs))

@@ -1,0 +1,244 @@
+"""The result of a static solve: named fields, tip quantities and their accuracy."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from . import fields
+from .parameters import Parameters
+from .residual import max_residual
+
+SQRT_2PI = float(np.sqrt(2.0 * np.pi))
+
+
+@dataclass
+class Solution:
+    """A solution of the static problem at a fixed crack, like scipy's ``OdeResult``.
+
+    All values are scaled (2.7): lengths by the half-length ``a``, stresses by
+    ``E``.  Callables take reference abscissae ``x`` (``|x| <= 1`` on the faces).
+
+    Attributes
+    ----------
+    model, formulation, method : str
+        What was solved and how (``method`` is the one ``auto`` picked).
+    resolution : int
+        Unknowns of the discretisation (``terms`` or ``nodes``; 0 for closed forms).
+    params : Parameters
+        ``nu, sigma, gamma0, gamma1``.
+    error_estimate : float
+        A-posteriori estimate of the absolute error of the primary tip quantity
+        (``tip_curvature`` for ``curvature``, ``tip_slope`` for ``constant``) from a
+        resolution pair; ``error_estimates`` holds one per tip quantity.
+    condition_number : float
+        1-norm condition number of the discrete system.
+    warnings : list of str
+        Everything a user must know before trusting the numbers: the solver's
+        notes plus, computed on first access, the admissibility verdict.
+    """
+
+    model: str
+    formulation: str
+    method: str
+    params: Parameters
+    representation: object
+    condition_number: float = 1.0
+    error_estimates: dict = field(default_factory=dict)
+    notes: list = field(default_factory=list)
+    near_singular: bool = False
+    elapsed_s: float = 0.0
+    residual_points: tuple = ()
+
+    # ----------------------------------------------------------------- basics
+    @property
+    def warnings(self) -> list:
+        reason = self.admissibility_reason
+        return list(self.notes) + ([reason] if reason and reason not in self.notes else [])
+
+    @property
+    def sign(self) -> float:
+        return 1.0 if self.formulation == "printed" else -1.0
+
+    @property
+    def resolution(self) -> int:
+        return int(self.representation.resolution)
+
+    @property
+    def error_estimate(self) -> float:
+        key = {"curvature": "tip_curvature", "constant": "tip_slope"}.get(self.model)
+        return float(self.error_estimates.get(key, 0.0)) if key else 0.0
+
+    # ----------------------------------------------------------------- fields
+    def slope(self, x) -> np.ndarray:
+        """``phi(x) = u2,1(x, 0)``."""
+        return self.representation.slope(x)
+
+    def curvature(self, x) -> np.ndarray:
+        """``u2,11(x, 0) = phi'(x)``."""
+        return self.representation.curvature(x)
+
+    def opening(self, x) -> np.ndarray:
+        """``u2(x, 0)`` on the upper face (``u2(+-1) = 0``)."""
+        return fields.opening(self.representation, x)
+
+    def face_traction(self, x) -> tuple[np.ndarray, np.ndarray]:
+        """``(sigma12, sigma22)`` on the upper face, (3.35)/(3.60)."""
+        return fields.face_traction(self.model, self.params, self.sign, self.representation, x)
+
+    def stress_ahead(self, x) -> np.ndarray:
+        """``sigma22(x, 0)`` for ``|x| > 1`` with the far field added back (3.34), (3.36)."""
+        return fields.stress_ahead(self.model, self.params, self.sign, self.representation, x)
+
+    def face_strain(self, x) -> np.ndarray:
+        """``u1,1`` on the faces including the far field (3.33), (3.37)."""
+        return fields.face_strain(self.model, self.params, self.sign, self.representation, x)
+
+    def faces(self, n: int = 201):
+        """Current faces ``(X1, x1, x2_upper, x2_lower)`` on ``n`` reference points (3.3)."""
+        return fields.faces(self.model, self.params, self.sign, self.representation, n)
+
+    # ---------------------------------------------------------- tip quantities
+    @property
+    def tip_slope(self) -> float:
+        """``phi(1)``: 0 for ``curvature`` by (3.63), finite for ``constant``, infinite for LEFM."""
+        return float(self.representation.tip_slope)
+
+    @property
+    def tip_curvature(self) -> float:
+        """``phi'(1) = u2,11(1, 0)``; infinite for ``constant`` (log singularity) and LEFM."""
+        return float(self.representation.tip_curvature)
+
+    @property
+    def tip_stress(self) -> float:
+        """``sigma22(1, 0)`` from the face side, (6.5), units of ``E``; ``inf`` where singular."""
+        if self.model == "curvature":
+            return float(-self.params.gamma0 * self.tip_curvature)
+        if self.params.sigma == 0.0:
+            return 0.0
+        return float(np.copysign(np.inf, self.params.sigma))
+
+    @property
+    def tip_stress_reason(self) -> str:
+        return {
+            "lefm": "LEFM: the stress is square-root singular at the tip (6.1)",
+            "constant": "constant surface tension: u2,11 and sigma22 are log-singular at the tip (3.35)",
+        }.get(self.model, "")
+
+    @property
+    def b0(self) -> float:
+        """Coefficient of ``phi'' ~ b0 (1 - x)^(-1/2)`` at ``x = 1`` (``curvature`` only)."""
+        return float(getattr(self.representation, "b0", 0.0))
+
+    @property
+    def shear_intensity(self) -> float:
+        """``lim sqrt(2 pi r) sigma12`` behind the tip: ``sqrt(2 pi) s gamma1 b0`` (units ``E sqrt(a)``)."""
+        if self.model != "curvature":
+            return 0.0
+        return SQRT_2PI * self.sign * self.params.gamma1 * self.b0
+
+    @property
+    def stress_intensity(self) -> float:
+        """Mode-I intensity of the normal stress ahead of the tip, units ``E sqrt(a)``.
+
+        ``K = lim sqrt(2 pi (x - 1)) sigma22(x, 0)``.  LEFM: ``sigma sqrt(pi)`` (6.2).
+        ``curvature``: from (3.34) only ``zeta2 H[sigma12]`` is square-root singular and
+        ``H[(1-r)^(-1/2)](x) ~ -1/sqrt(x - 1)``, so ``K = -zeta2 * shear_intensity``.
+        ``constant``: 0 (the stress ahead is only log-singular).
+        """
+        if self.model == "lefm":
+            return float(self.params.sigma * np.sqrt(np.pi))
+        if self.model == "constant":
+            return 0.0
+        return float(-self.params.zeta2 * self.shear_intensity)
+
+    @property
+    def tip_energy_flux(self) -> float:
+        """``G = (1 - nu^2) K^2 / E`` (6.4) from :attr:`stress_intensity`, units ``E a``."""
+        return float((1.0 - self.params.nu**2) * self.stress_intensity**2)
+
+    # ------------------------------------------------------------- diagnostics
+    @cached_property
+    def _profile(self) -> tuple[np.ndarray, np.ndarray]:
+        x = fields.reference_grid(401)[1:-1]
+        return x, self.opening(x)
+
+    @property
+    def opening_center(self) -> float:
+        return float(self.opening(np.array(0.0)))
+
+    @property
+    def min_opening(self) -> float:
+        """Smallest ``u2`` on the faces (interior grid of 399 tip-clustered points)."""
+        return float(self._profile[1].min())
+
+    @property
+    def admissible(self) -> bool:
+        return not self.admissibility_reason
+
+    @property
+    def admissibility_reason(self) -> str:
+        """Why the solution is not physical, or ``""``."""
+        x, u2 = self._profile
+        scale = max(float(np.abs(u2).max()), 1e-300)
+        if self.params.sigma > 0 and u2.min() < -1e-9 * scale:
+            where = float(x[np.argmin(u2)])
+            return (f"faces interpenetrate: u2 = {u2.min():.3e} < 0 at x = {where:+.4f} "
+                    f"(min_opening; linearised contact is violated)")
+        if self.params.sigma > 0 and self.model == "curvature" and self.tip_curvature < 0:
+            return ("faces interpenetrate at the tips: u2 ~ phi'(1) (1-x)^2 / 2 with "
+                    f"phi'(1) = {self.tip_curvature:.3e} < 0")
+        if self.params.sigma < 0:
+            return "closing load (sigma < 0): the faces of the linear solution interpenetrate"
+        if self.near_singular:
+            return "operator near-singular (Theorem 2): tip quantities are not reliable"
+        return ""
+
+    @cached_property
+    def residual(self) -> float:
+        """Max residual of the integro-differential equation at non-collocation points,
+        by an independent quadrature (QUADPACK, :mod:`quasistatic.residual`)."""
+        if self.model == "lefm":
+            return 0.0
+        return max_residual(self.model, self.params, self.sign, self.representation,
+                            self.residual_points, getattr(self, "_knots", ()))
+
+    @cached_property
+    def centre_load(self) -> float:
+        """For ``spline``: ``P = int_{-h}^{h} R dx``, the concentrated centre load that the
+        spline limit solves for (``h * R`` tends to a constant); 0 for other methods."""
+        rep = self.representation
+        if getattr(rep, "method", "") != "spline":
+            return 0.0
+        from .residual import residual_at
+        gx, gw = np.polynomial.legendre.leggauss(4)
+        pts = 0.5 * rep.h * (gx + 1.0)
+        vals = [residual_at(self.model, self.params, self.sign, rep, float(p), self._knots)
+                for p in pts]
+        return float(2.0 * 0.5 * rep.h * np.dot(gw, vals))
+
+    @property
+    def _knots(self) -> tuple:
+        rep = self.representation
+        if getattr(rep, "method", "") != "spline":
+            return ()
+        k = np.arange(1, rep.nodes) * rep.h
+        return tuple(np.concatenate([-k[::-1], [0.0], k]))
+
+    def summary(self) -> dict:
+        """The tip quantities and diagnostics as a plain dict (``propagate solve --json``)."""
+        p = self.params
+        return {
+            "model": self.model, "formulation": self.formulation, "method": self.method,
+            "resolution": self.resolution, "nu": p.nu, "sigma": p.sigma,
+            "gamma0": p.gamma0, "gamma1": p.gamma1,
+            "tip_slope": self.tip_slope, "tip_curvature": self.tip_curvature,
+            "tip_stress": self.tip_stress, "opening_center": self.opening_center,
+            "min_opening": self.min_opening, "error_estimate": self.error_estimate,
+            "condition_number": self.condition_number, "residual": self.residual,
+            "elapsed_s": self.elapsed_s, "warnings": list(self.warnings),
+            "admissible": self.admissible, "b0": self.b0,
+            "stress_intensity": self.stress_intensity, "tip_energy_flux": self.tip_energy_flux,
+        }

@@ -1,0 +1,222 @@
+"""``solve``: choose a method and a resolution, solve, and attach the accuracy.
+
+Resolution and error estimate.  Every discretisation here converges
+algebraically in its resolution ``R`` (measured orders in the README), so the
+difference of the tip quantities between ``R`` and ``R/2`` over-estimates the
+error at ``R``; that difference is the ``error_estimate``.  With ``tol`` the
+resolution is doubled until the estimate of the primary tip quantity is at most
+``tol * max(|q|, 1e-300)`` (``tol`` is relative), up to a cap; if the cap is
+reached the solution says so in ``warnings``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from .chebyshev import solve_chebyshev
+from .lefm import LefmClosedForm
+from .parameters import FORMULATIONS, check_choice, shear_sign, validate
+from .solution import Solution
+from .spectral import solve_weighted
+from .spline import solve_spline
+
+METHODS = {
+    "lefm": ("auto", "closed-form"),
+    "constant": ("auto", "chebyshev"),
+    "curvature": ("auto", "spectral", "galerkin", "spline"),
+}
+#: (first resolution in tol mode, cap, default fixed resolution or None -> tol mode)
+RESOLUTION = {
+    "chebyshev": (64, 4096, 400),
+    "spectral": (16, 1024, None),
+    "galerkin": (16, 512, None),
+    "spline": (16, 1024, 30),
+}
+MIN_RESOLUTION = {"chebyshev": 1, "spectral": 2, "galerkin": 2, "spline": 4}
+DEFAULT_TOL = 1e-10
+#: the condition number grows like resolution**p for a healthy operator; beyond
+#: NEAR_SINGULAR_FACTOR times that, the operator is treated as near-singular.
+CONDITION_GROWTH = {"chebyshev": 1, "spectral": 1, "galerkin": 1, "spline": 3}
+NEAR_SINGULAR_FACTOR = 1e4
+
+
+def _check_resolution(name: str, value, minimum: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
+        else:
+            raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    if value < minimum:
+        raise ValueError(f"{name} must be >= {minimum}, got {value}")
+    return int(value)
+
+
+def _discretise(model, method, params, sign, resolution):
+    """One solve at one resolution: ``(representation, factored system or None)``."""
+    if method == "closed-form":
+        return LefmClosedForm(params.sigma, params.zeta1), None
+    if method == "chebyshev":
+        return solve_chebyshev(resolution, params.gamma0, params.zeta1, params.sigma)
+    if method == "spline":
+        return solve_spline(resolution, params.zeta1, params.zeta2, params.gamma0,
+                            params.gamma1, params.sigma, sign)
+    return solve_weighted(resolution, params.zeta1, params.zeta2, params.gamma0,
+                          params.gamma1, params.sigma, sign, method)
+
+
+def _tip_values(rep) -> dict:
+    out = {"tip_slope": float(rep.tip_slope), "tip_curvature": float(rep.tip_curvature)}
+    if hasattr(rep, "b0"):
+        out["b0"] = float(rep.b0)
+    return out
+
+
+def _estimates(fine: dict, coarse: dict) -> dict:
+    est = {}
+    for k, v in fine.items():
+        c = coarse[k]
+        est[k] = 0.0 if (math.isinf(v) and v == c) else abs(v - c)
+    return est
+
+
+def _primary(model: str) -> str:
+    return "tip_curvature" if model == "curvature" else "tip_slope"
+
+
+def _residual_points(method: str, resolution: int) -> tuple:
+    """Points that are not collocation points, where the residual is checked."""
+    if method == "spline":
+        h = 1.0 / resolution
+        j = np.unique(np.linspace(1, resolution - 1, 8).astype(int))
+        return tuple(np.concatenate([(j + 0.25) * h, [1.0 - 0.25 * h]]))
+    if method in ("spectral", "galerkin"):
+        # midpoints (in theta) between collocation points, kept 1e-3 from the tip where
+        # QUADPACK's endpoint extrapolation is still reliable
+        j = np.unique(np.linspace(1, resolution - 1, 8).astype(int))
+        x = np.cos(j * np.pi / (2 * resolution))
+        return tuple(x[x <= 0.999]) + (0.0, 0.999)
+    if method == "chebyshev":
+        return (0.0, 0.3, 0.6, 0.9, 0.99)
+    return ()
+
+
+def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: float = 0.0,
+          formulation: str = "consistent", method: str = "auto", nodes: int | None = None,
+          terms: int | None = None, tol: float | None = None) -> Solution:
+    """Solve the static crack problem at a fixed (scaled) crack length.
+
+    Parameters
+    ----------
+    model : {"lefm", "constant", "curvature"}
+        No surface properties; constant tension (3.41); curvature-dependent tension (3.61).
+    nu : float
+        Poisson's ratio, ``-1 < nu < 0.5``.
+    sigma : float
+        Far-field tension / ``E``.
+    gamma0, gamma1 : float
+        Scaled surface-tension parameters (3.59): ``gamma0 / (E a)``, ``gamma1 / (E a^2)``.
+    formulation : {"consistent", "printed"}
+        Shear face condition for ``curvature`` (see :func:`quasistatic.parameters.shear_sign`).
+    method : str
+        ``auto`` (default), or per model: ``closed-form``; ``chebyshev``;
+        ``spectral``, ``galerkin``, ``spline``.
+    nodes : int, optional
+        Spline intervals ``N`` on ``[0, 1]`` (``spline`` only, ``>= 4``).
+    terms : int, optional
+        Unknown coefficients (``chebyshev``, ``spectral``, ``galerkin``, ``>= 1``).
+    tol : float, optional
+        Relative tolerance on the primary tip quantity; the resolution is chosen to meet it.
+
+    Returns
+    -------
+    Solution
+    """
+    start = time.perf_counter()
+    params = validate(model, nu, sigma, gamma0, gamma1)
+    check_choice("method", method, METHODS[model])
+    check_choice("formulation", formulation, FORMULATIONS)
+    if model != "curvature" and formulation != "consistent":
+        raise ValueError(f"formulation is a choice of model 'curvature' only, not of {model!r}")
+    if nodes is not None and terms is not None:
+        raise ValueError("give nodes (spline) or terms (series), not both")
+    if tol is not None:
+        tol = float(tol)
+        if not (math.isfinite(tol) and 0.0 < tol < 1.0):
+            raise ValueError(f"tol must satisfy 0 < tol < 1, got {tol!r}")
+        if nodes is not None or terms is not None:
+            raise ValueError("give tol or a fixed resolution (nodes/terms), not both")
+
+    notes = []
+    if method == "auto":
+        method = {"lefm": "closed-form", "constant": "chebyshev", "curvature": "spectral"}[model]
+        notes.append(f"auto picked method {method!r}"
+                     + {"closed-form": " (exact)",
+                        "chebyshev": " (the only method for constant tension)",
+                        "spectral": " (weighted Chebyshev: fastest to a given tol)"}[method])
+    if nodes is not None and method != "spline":
+        raise ValueError(f"nodes is the resolution of method 'spline'; method {method!r} takes terms")
+    if terms is not None and method not in ("chebyshev", "spectral", "galerkin"):
+        raise ValueError(f"terms is not a parameter of method {method!r}"
+                         + (" (use nodes)" if method == "spline" else ""))
+    sign = shear_sign(formulation) if model == "curvature" else -1.0
+    if model != "curvature":
+        formulation = "n/a"
+
+    if method == "closed-form":
+        rep, _ = _discretise(model, method, params, sign, 0)
+        sol = Solution(model, formulation, method, params, rep, notes=notes)
+        sol.elapsed_s = time.perf_counter() - start
+        return sol
+
+    first, cap, default = RESOLUTION[method]
+    fixed = nodes if nodes is not None else terms
+    if fixed is not None:
+        fixed = _check_resolution("nodes" if method == "spline" else "terms", fixed,
+                                  MIN_RESOLUTION[method])
+    elif tol is None and default is not None:
+        fixed = default
+    elif tol is None:
+        tol = DEFAULT_TOL
+
+    warnings = list(notes)
+    key = _primary(model)
+    if fixed is not None:
+        pair = fixed // 2 if fixed // 2 >= MIN_RESOLUTION[method] else 2 * fixed
+        rep, system = _discretise(model, method, params, sign, fixed)
+        other, _ = _discretise(model, method, params, sign, pair)
+        est = _estimates(_tip_values(rep), _tip_values(other))
+    else:
+        res = first
+        prev, _ = _discretise(model, method, params, sign, max(first // 2, MIN_RESOLUTION[method]))
+        while True:
+            rep, system = _discretise(model, method, params, sign, res)
+            est = _estimates(_tip_values(rep), _tip_values(prev))
+            q = abs(_tip_values(rep)[key])
+            if est[key] <= tol * max(q, 1e-300):
+                break
+            if 2 * res > cap:
+                warnings.append(f"tol={tol:g} not met at the largest resolution {res} "
+                                f"(error estimate {est[key]:.2e}); returned that resolution")
+                break
+            prev, res = rep, 2 * res
+
+    cond = system.condition_number
+    near = cond > NEAR_SINGULAR_FACTOR * rep.resolution ** CONDITION_GROWTH[method]
+    if near:
+        warnings.append(f"operator near-singular: condition number {cond:.2e} at resolution "
+                        f"{rep.resolution} (Theorem 2); tip quantities are not reliable")
+    if method == "spline":
+        warnings.append("spline collocation (3.72) imposes phi''(1) = 0 and skips [0, h]: it converges "
+                        "to (3.61) plus a concentrated centre load (see centre_load), not to (3.61); "
+                        "error_estimate measures convergence to that limit")
+    if method == "chebyshev":
+        warnings.append("constant tension: u2,11 and the face stress are log-singular at the tip; "
+                        "tip_slope converges like terms^-2")
+    sol = Solution(model, formulation, method, params, rep, condition_number=cond,
+                   error_estimates=est, notes=warnings, near_singular=near,
+                   residual_points=_residual_points(method, rep.resolution))
+    sol.elapsed_s = time.perf_counter() - start
+    return sol

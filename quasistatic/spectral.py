@@ -1,0 +1,176 @@
+"""Weighted Chebyshev method for the curvature-dependent model: exact Hilbert transforms.
+
+Equation (3.61) with the shear sign ``s`` (``+1`` printed, ``-1`` consistent)::
+
+    gamma0 phi'(x) + (1/pi) PV int_{-1}^{1} (zeta1 phi(r) + s zeta2 gamma1 phi''(r))/(r - x) dr = -sigma,
+
+with ``phi(+-1) = 0`` (3.63) and ``phi`` odd (3.64).
+
+Representation.  The exact solution has ``phi'' ~ b0 (1 - x)^(-1/2)`` at the
+tips (reference README), so we expand, with ``x = cos(theta)`` and odd ``n``::
+
+    psi = phi'' = sum_n c_n T_n(x) / sqrt(1 - x^2)                        (S1)
+    phi'  = C - sum_n (c_n / n) sin(n theta)                              (S2)
+    phi   = C x - sum_n (c_n / n) G_n(x),   G_n(x) = int_0^x sin(n theta(t)) dt,
+
+``G_1 = (x sqrt(1-x^2) + arcsin x)/2`` and, for ``n >= 3``,
+``G_n = -(sin((n-1) theta)/(n-1) - sin((n+1) theta)/(n+1))/2``.  ``G_n(1) = 0`` for
+``n >= 3`` and ``G_1(1) = pi/4``, so (3.63) fixes ``C = pi c_1 / 4``: the tip
+curvature is ``phi'(1) = pi c_1 / 4`` and the tip stress (6.5) is ``-gamma0 pi c_1 / 4``.
+
+Hilbert transforms ``H[f] = (1/pi) PV int f(r)/(r - x) dr`` in closed form, from
+(3.46), (3.47) and, for the ``n = 1`` term, integration by parts with
+``int ln|r - x| / sqrt(1-r^2) dr = -pi ln 2``::
+
+    H[psi] = sum_n c_n U_{n-1}(x)
+    H[phi] = c_1 (H[g](x) + T_2(x)/4) + sum_{n>=3} (c_n / 2n) (T_{n+1}/(n+1) - T_{n-1}/(n-1)),
+    H[g]   = -((1-x) ln(1-x) + (1+x) ln(1+x) - 2)/4 - (ln 2)/2,   g = pi x/4 - arcsin(x)/2.
+
+Tip asymptotics: ``sqrt(1 - x^2) psi -> sum c_n`` at ``x = 1``, so
+``b0 = sum_n c_n / sqrt(2)``.
+
+Discretisations.  ``collocation`` (method ``spectral``): the residual, which is
+even, is collocated at the ``K`` Chebyshev points ``theta_j = (2j - 1) pi / (4K)``
+in ``(0, 1)``.  ``galerkin`` (the independent second method): the residual is
+projected on ``U_{2i}(x)`` with the weight ``sqrt(1 - x^2)``, the projections
+taken by a Gauss-Chebyshev rule of the second kind with ``4K`` points on ``[-1, 1]``.
+Both use ``K`` unknowns ``c_1, c_3, ..., c_{2K-1}``.
+
+Convergence (measured, ``tests/quasistatic/test_spectral.py``): the solution is
+not analytic at the tips (terms like ``(1-x)^(1/2) ln(1-x)`` in ``psi`` from the
+coupling of ``gamma0 phi'`` with the square-root term), so the coefficients
+decay like ``n^-3``: ``phi'(1)`` converges like ``K^-4`` and ``b0`` like ``K^-2``.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from .linalg import FactoredSystem
+
+LN2 = float(np.log(2.0))
+
+
+def _basis_columns(theta: np.ndarray, n: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Columns ``H[phi_n]``, ``phi_n'`` and ``H[psi_n]`` at ``x = cos(theta)``."""
+    x = np.cos(theta)
+    nt = np.multiply.outer(theta, n)
+    h_psi = np.sin(nt) / np.sin(theta)[:, None]
+    d_phi = -np.sin(nt) / n
+    d_phi[:, 0] += np.pi / 4.0
+    nm1 = np.where(n > 1, n - 1, 1)
+    h_phi = (np.cos(np.multiply.outer(theta, n + 1)) / (n + 1)
+             - np.cos(np.multiply.outer(theta, n - 1)) / nm1) / (2.0 * n)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xl = np.where(x < 1.0, (1.0 - x) * np.log1p(-x), 0.0)
+        xr = np.where(x > -1.0, (1.0 + x) * np.log1p(x), 0.0)
+    h_phi[:, 0] = -(xl + xr - 2.0) / 4.0 - LN2 / 2.0 + np.cos(2.0 * theta) / 4.0
+    return h_phi, d_phi, h_psi
+
+
+@lru_cache(maxsize=32)
+def collocation_parts(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Parameter-free parts ``(A0, A1, A2)``: ``A = zeta1 A0 + gamma0 A1 + s zeta2 gamma1 A2``."""
+    n = 2 * np.arange(terms) + 1
+    theta = (2 * np.arange(1, terms + 1) - 1) * np.pi / (4 * terms)
+    parts = _basis_columns(theta, n)
+    for a in parts:
+        a.flags.writeable = False
+    return parts
+
+
+@lru_cache(maxsize=32)
+def galerkin_parts(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Petrov-Galerkin parts: rows ``<U_{2i} sqrt(1-x^2), .>`` by Gauss-Chebyshev (2nd kind)."""
+    n = 2 * np.arange(terms) + 1
+    q = 4 * terms
+    k = np.arange(1, q + 1)
+    theta = k * np.pi / (q + 1)
+    w = np.pi / (q + 1) * np.sin(theta) ** 2          # int f sqrt(1-x^2) = sum w f
+    test = np.sin(np.multiply.outer(theta, n)) / np.sin(theta)[:, None]   # U_{n-1}, even
+    proj = (test * w[:, None]).T
+    parts = tuple(proj @ a for a in _basis_columns(theta, n))
+    for a in parts:
+        a.flags.writeable = False
+    return parts
+
+
+class WeightedChebyshev:
+    """``phi'' = sum c_n T_n / sqrt(1 - x^2)`` (odd ``n``) and what follows from it."""
+
+    def __init__(self, coefficients: np.ndarray, method: str = "spectral"):
+        self.c = np.asarray(coefficients, dtype=float)
+        self.n = 2 * np.arange(self.c.size) + 1
+        self.resolution = int(self.c.size)
+        self.method = method
+
+    def _theta(self, x):
+        x = np.asarray(x, dtype=float)
+        return x, np.arccos(np.clip(x, -1.0, 1.0))
+
+    def slope(self, x) -> np.ndarray:
+        """``phi(x)`` (S2)."""
+        x, th = self._theta(x)
+        n = self.n
+        nm1 = np.where(n > 1, n - 1, 1)
+        g = -(np.sin(np.multiply.outer(th, n - 1)) / nm1 - np.sin(np.multiply.outer(th, n + 1)) / (n + 1)) / 2.0
+        g[..., 0] = (x * np.sin(th) + np.pi / 2.0 - th) / 2.0
+        return (np.pi / 4.0) * self.c[0] * x - g @ (self.c / n)
+
+    def curvature(self, x) -> np.ndarray:
+        """``phi'(x) = u2,11`` (S2)."""
+        x, th = self._theta(x)
+        return (np.pi / 4.0) * self.c[0] - np.sin(np.multiply.outer(th, self.n)) @ (self.c / self.n)
+
+    def shear(self, x) -> np.ndarray:
+        """``phi''(x)`` (S1); square-root singular at the tips."""
+        x, th = self._theta(x)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.cos(np.multiply.outer(th, self.n)) @ self.c / np.sin(th)
+
+    def shear_weighted(self, x) -> np.ndarray:
+        """``sqrt(1 - x^2) phi''(x)``, bounded."""
+        x, th = self._theta(x)
+        return np.cos(np.multiply.outer(th, self.n)) @ self.c
+
+    def hilbert_shear(self, x) -> np.ndarray:
+        """``H[phi''](x)``: ``sum c_n U_{n-1}(x)`` on the faces (3.46); for ``|x| > 1``
+        ``-sum c_n (|x| - sqrt(x^2 - 1))^n / sqrt(x^2 - 1)`` (even in ``x``)."""
+        x, th = self._theta(x)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = np.sin(np.multiply.outer(th, self.n)) / np.sin(th)[..., None]
+            u = np.where(np.isfinite(u), u, self.n.astype(float))   # U_{n-1}(+-1) = n
+            ax = np.abs(x)
+            root = np.sqrt(np.maximum(ax**2 - 1.0, 0.0))
+            out = -np.power.outer(ax - root, self.n) / root[..., None]
+        return np.where(ax <= 1.0, u @ self.c, out @ self.c)
+
+    @property
+    def tip_slope(self) -> float:
+        return 0.0
+
+    @property
+    def tip_curvature(self) -> float:
+        """``phi'(1) = pi c_1 / 4``."""
+        return float(np.pi * self.c[0] / 4.0)
+
+    @property
+    def b0(self) -> float:
+        """Coefficient of ``phi'' ~ b0 (1 - x)^(-1/2)`` at ``x = 1``: ``sum c_n / sqrt 2``."""
+        return float(self.c.sum() / np.sqrt(2.0))
+
+
+def solve_weighted(terms: int, zeta1: float, zeta2: float, gamma0: float, gamma1: float,
+                   sigma: float, sign: float, method: str = "spectral"):
+    """Solve by collocation (``spectral``) or Petrov-Galerkin (``galerkin``)."""
+    if method == "spectral":
+        a0, a1, a2 = collocation_parts(terms)
+        rhs = np.full(terms, -sigma)
+    else:
+        a0, a1, a2 = galerkin_parts(terms)
+        rhs = np.zeros(terms)
+        rhs[0] = -sigma * np.pi / 2.0          # <U_0 sqrt(1-x^2), -sigma>
+    system = FactoredSystem(zeta1 * a0 + gamma0 * a1 + sign * zeta2 * gamma1 * a2)
+    return WeightedChebyshev(system.solve(rhs), method), system
