@@ -22,7 +22,7 @@ def _principal_value(f, x: float, points=()) -> float:
     """``PV int_{-1}^{1} f(r)/(r - x) dr`` by QUADPACK."""
     delta = 0.5 * min(1.0 - abs(x), 0.05)
     lo, hi = x - delta, x + delta
-    opts = dict(limit=400, epsabs=1e-14, epsrel=1e-12)
+    opts = dict(limit=max(400, 2 * len(points) + 50), epsabs=1e-14, epsrel=1e-12)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", integrate.IntegrationWarning)
         mid = integrate.quad(f, lo, hi, weight="cauchy", wvar=x, **opts)[0]

@@ -1,0 +1,71 @@
+"""``propagate solve``: JSON contract and bad input (exit code 2, no traceback)."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from quasistatic import solve
+
+JSON_KEYS = {"model", "formulation", "method", "resolution", "nu", "sigma", "gamma0", "gamma1",
+             "tip_slope", "tip_curvature", "tip_stress", "opening_center", "min_opening",
+             "error_estimate", "condition_number", "residual", "elapsed_s", "warnings"}
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "propagate.cli", *args],
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_solve_json_has_exactly_the_contract_keys_and_matches_api():
+    p = run("solve", "--model", "curvature", "--nu", "0.33", "--sigma", "0.02",
+            "--gamma0", "0.1", "--gamma1", "1", "--terms", "64", "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert set(out) == JSON_KEYS
+    ref = solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, terms=64)
+    assert out["tip_curvature"] == ref.tip_curvature and out["resolution"] == 64
+    assert out["method"] == "spectral" and out["formulation"] == "consistent"
+
+
+def test_solve_table_output_is_readable():
+    p = run("solve", "--model", "lefm", "--nu", "0.3", "--sigma", "0.01")
+    assert p.returncode == 0 and "tip_stress" in p.stdout and "closed-form" in p.stdout
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["--model", "curvature", "--nu", "0.6", "--sigma", "0.01", "--gamma1", "1"], "nu"),
+    (["--model", "curvature", "--nu", "0.3", "--sigma", "nan", "--gamma1", "1"], "sigma"),
+    (["--model", "curvature", "--nu", "0.3", "--sigma", "0.01", "--gamma0", "-1", "--gamma1", "1"], "gamma0"),
+    (["--model", "curvature", "--nu", "0.3", "--sigma", "0.01", "--gamma1", "inf"], "gamma1"),
+    (["--model", "constant", "--nu", "0.3", "--sigma", "0.01", "--gamma0", "0.1", "--gamma1", "1"], "gamma1"),
+    (["--model", "curvature", "--nu", "0.3", "--sigma", "0.01", "--gamma1", "1", "--method", "spline",
+      "--nodes", "3"], "nodes"),
+    (["--model", "constant", "--nu", "0.3", "--sigma", "0.01", "--gamma0", "0.1", "--terms", "0"], "terms"),
+    (["--model", "curvature", "--nu", "0.3", "--sigma", "0.01", "--gamma1", "1", "--method", "magic"], "method"),
+    (["--model", "potato", "--nu", "0.3", "--sigma", "0.01"], "model"),
+    (["--model", "curvature", "--nu", "0.3", "--sigma", "0.01", "--gamma1", "1",
+      "--formulation", "other"], "formulation"),
+])
+def test_bad_input_exit_2_one_line_naming_the_parameter(args, needle):
+    p = run("solve", *args)
+    assert p.returncode == 2
+    assert "Traceback" not in p.stderr and needle in p.stderr
+    assert p.stdout == ""
+
+
+@pytest.mark.parametrize("kwargs,needle", [
+    (dict(model="curvature", nu=-1.0, sigma=0.01, gamma1=1.0), "nu"),
+    (dict(model="curvature", nu=0.5, sigma=0.01, gamma1=1.0), "nu"),
+    (dict(model="curvature", nu=0.3, sigma=float("inf"), gamma1=1.0), "sigma"),
+    (dict(model="curvature", nu=0.3, sigma=0.01, gamma1=1.0, method="spline", nodes=2), "nodes"),
+    (dict(model="curvature", nu=0.3, sigma=0.01, gamma1=1.0, terms=16, method="spline"), "terms"),
+    (dict(model="constant", nu=0.3, sigma=0.01, gamma0=0.1, formulation="printed"), "formulation"),
+    (dict(model="curvature", nu=0.3, sigma=0.01, gamma1=1.0, tol=2.0), "tol"),
+    (dict(model="lefm", nu=0.3, sigma=0.01, gamma0=0.1), "gamma0"),
+])
+def test_api_value_error_names_parameter(kwargs, needle):
+    model = kwargs.pop("model")
+    with pytest.raises(ValueError, match=needle):
+        solve(model, **kwargs)
