@@ -7,7 +7,8 @@
 
 from .parameters import FORMULATIONS, MODELS, Parameters
 from .solution import Solution
+from .singular import singular_points
 from .solve import METHODS, solve
 
-__all__ = ["solve", "Solution", "Parameters", "MODELS", "FORMULATIONS", "METHODS"]
+__all__ = ["solve", "singular_points", "Solution", "Parameters", "MODELS", "FORMULATIONS", "METHODS"]
 __version__ = "0.1.0"

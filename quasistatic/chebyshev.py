@@ -88,6 +88,15 @@ class ChebyshevSeries:
         th = np.arccos(np.clip(np.asarray(x, float), -1.0, 1.0))
         return np.cos(np.multiply.outer(th, self.m)) @ self.a
 
+    def opening(self, x) -> np.ndarray:
+        """``u2(x) = -sum a_m int_x^1 T_m`` with ``int_x^1 T_m = int_0^theta cos(m t) sin t dt``."""
+        th = np.arccos(np.clip(np.abs(np.asarray(x, float)), -1.0, 1.0))
+        m = self.m[1:]
+        mt = np.multiply.outer(th, m)
+        tail = 0.5 * ((1.0 - np.cos(mt + th[..., None])) / (m + 1)
+                      + (1.0 - np.cos(mt - th[..., None])) / (1 - m))
+        return -(self.a[0] * np.sin(th) ** 2 / 2.0 + tail @ self.a[1:])
+
     def curvature(self, x) -> np.ndarray:
         """``phi'(x) = sum m a_m U_{m-1}(x)``; log-singular at the tips (infinite there)."""
         x = np.asarray(x, float)

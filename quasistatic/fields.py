@@ -72,11 +72,23 @@ def face_traction(model: str, params, sign: float, rep, x) -> tuple[np.ndarray, 
     return sign * params.gamma1 * rep.shear(x), s22
 
 
-def shear_hilbert(model: str, params, sign: float, rep, x) -> np.ndarray:
-    """``H[sigma12](x)``; zero for models without shear face tractions."""
+def shear_hilbert(model: str, params, sign: float, rep, x, faces: bool = False) -> np.ndarray:
+    """``H[sigma12](x)``; zero for models without shear face tractions.
+
+    On the faces (``faces=True``) and for representations that solve (3.61) to
+    high order (``hilbert_slope`` available), the equation itself is used:
+    ``H[sigma12] = s gamma1 H[phi''] = -(sigma + gamma0 phi' + zeta1 H[phi]) / zeta2``.
+    ``sum c_n U_{n-1}`` converges only like ``1/K`` at the tip (``c_n ~ n^-3``) while
+    ``phi'`` and ``H[phi]`` converge at high order, so this is the accurate form of
+    the face strain (3.33) up to the tip.  Not used for the spline, whose limit does
+    not satisfy (3.61) near the centre, nor for ``zeta2 < 1e-3`` (``nu -> 1/2``).
+    """
     x = np.asarray(x, dtype=float)
     if model != "curvature":
         return np.zeros_like(x)
+    if faces and hasattr(rep, "hilbert_slope") and params.zeta2 >= 1e-3:
+        return -(params.sigma + params.gamma0 * rep.curvature(x)
+                 + params.zeta1 * rep.hilbert_slope(x)) / params.zeta2
     return sign * params.gamma1 * rep.hilbert_shear(x)
 
 
@@ -104,7 +116,7 @@ def face_strain(model: str, params, sign: float, rep, x) -> np.ndarray:
     x = np.asarray(x, dtype=float)
     nu, sig = params.nu, params.sigma
     _, s22 = face_traction(model, params, sign, rep, x)
-    return (-shear_hilbert(model, params, sign, rep, x) / params.zeta1
+    return (-shear_hilbert(model, params, sign, rep, x, faces=True) / params.zeta1
             + (1.0 + nu) * (1.0 - 2.0 * nu) * (s22 - sig) - nu * (1.0 + nu) * sig)
 
 
@@ -113,17 +125,35 @@ def reference_grid(n: int) -> np.ndarray:
     return -np.cos(np.linspace(0.0, np.pi, n))
 
 
-def faces(model: str, params, sign: float, rep, n: int):
-    """Current-configuration faces ``x1 = X1 + u1``, ``x2 = +-u2`` on ``n`` reference points.
+def face_displacement(model: str, params, sign: float, rep, x) -> np.ndarray:
+    """``u1(x)`` on the faces, the integral of :func:`face_strain` from the centre (``u1`` odd)::
 
-    ``u1`` is odd (``u1(0) = 0``) and obtained by integrating ``u1,1`` from the centre.
+        u1 = -(s gamma1 / zeta1) int_0^x H[phi''] - (1+nu)(1-2nu) gamma0 phi(x) - (1-nu^2) sigma x
+
+    using ``int_0^x u2,11 = phi(x)`` (``phi(0) = 0``) and ``(1+nu)(1-2nu) + nu(1+nu) = 1 - nu^2``.
+    ``int_0^x H[phi'']`` is closed form where the representation has it, else Gauss-Legendre.
+    """
+    x = np.asarray(x, dtype=float)
+    nu = params.nu
+    out = -(1.0 - nu**2) * params.sigma * x
+    if model != "lefm":
+        out = out - (1.0 + nu) * (1.0 - 2.0 * nu) * params.gamma0 * rep.slope(x)
+    if model == "curvature":
+        if hasattr(rep, "integral_hilbert_shear"):
+            ih = rep.integral_hilbert_shear(x)
+        else:
+            xq = 0.5 * x[..., None] * (_GL_X + 1.0)
+            ih = (rep.hilbert_shear(xq) * (0.5 * x[..., None] * _GL_W)).sum(axis=-1)
+        out = out - sign * params.gamma1 * ih / params.zeta1
+    return out
+
+
+def faces(model: str, params, sign: float, rep, n: int):
+    """Current-configuration faces ``x1 = X1 + u1``, ``x2 = +-u2`` on ``n`` reference points (3.3).
+
     Returns ``(X1, x1, x2_upper, x2_lower)``, scaled by ``a``.
     """
     big = reference_grid(n)
-    xi = np.clip(big, -1.0 + 1e-12, 1.0 - 1e-12)
-    u2 = opening(rep, xi)
-    # u1(X) = int_0^X u1,1 : Gauss-Legendre on [0, X] for each X
-    xq = 0.5 * xi[:, None] * (_GL_X + 1.0)
-    wq = 0.5 * xi[:, None] * _GL_W
-    u1 = (face_strain(model, params, sign, rep, xq) * wq).sum(axis=1)
+    u2 = opening(rep, big)
+    u1 = face_displacement(model, params, sign, rep, big)
     return big, big + u1, u2, -u2

@@ -35,3 +35,9 @@ class FactoredSystem:
             return float("inf")
         rcond, info = lapack.dgecon(self.lu, self.norm1, norm="1")
         return float("inf") if rcond == 0.0 else float(1.0 / rcond)
+
+    @property
+    def det_sign(self) -> float:
+        """Sign of ``det(A)`` from the LU factors (0 if singular)."""
+        swaps = int(np.count_nonzero(self.piv != np.arange(self.piv.size)))
+        return float(np.prod(np.sign(np.diag(self.lu))) * (-1.0) ** swaps)

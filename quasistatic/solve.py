@@ -17,6 +17,7 @@ import time
 import numpy as np
 
 from .chebyshev import solve_chebyshev
+from .fields import face_strain
 from .lefm import LefmClosedForm
 from .parameters import FORMULATIONS, check_choice, shear_sign, validate
 from .solution import Solution
@@ -67,10 +68,13 @@ def _discretise(model, method, params, sign, resolution):
                           params.gamma1, params.sigma, sign, method)
 
 
-def _tip_values(rep) -> dict:
+def _tip_values(model, params, sign, rep) -> dict:
+    """The tip quantities whose accuracy is estimated (and, for curvature, ``u1,1`` at the tip)."""
     out = {"tip_slope": float(rep.tip_slope), "tip_curvature": float(rep.tip_curvature)}
     if hasattr(rep, "b0"):
         out["b0"] = float(rep.b0)
+    if model == "curvature":
+        out["tip_face_strain"] = float(face_strain(model, params, sign, rep, np.array(1.0)))
     return out
 
 
@@ -187,21 +191,23 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         pair = fixed // 2 if fixed // 2 >= MIN_RESOLUTION[method] else 2 * fixed
         rep, system = _discretise(model, method, params, sign, fixed)
         other, _ = _discretise(model, method, params, sign, pair)
-        est = _estimates(_tip_values(rep), _tip_values(other))
+        est = _estimates(_tip_values(model, params, sign, rep), _tip_values(model, params, sign, other))
     else:
         res = first
         prev, _ = _discretise(model, method, params, sign, max(first // 2, MIN_RESOLUTION[method]))
+        prev_vals = _tip_values(model, params, sign, prev)
         while True:
             rep, system = _discretise(model, method, params, sign, res)
-            est = _estimates(_tip_values(rep), _tip_values(prev))
-            q = abs(_tip_values(rep)[key])
+            now = _tip_values(model, params, sign, rep)
+            est = _estimates(now, prev_vals)
+            q = abs(now[key])
             if est[key] <= tol * max(q, 1e-300):
                 break
             if 2 * res > cap:
                 warnings.append(f"tol={tol:g} not met at the largest resolution {res} "
                                 f"(error estimate {est[key]:.2e}); returned that resolution")
                 break
-            prev, res = rep, 2 * res
+            prev_vals, res = now, 2 * res
 
     cond = system.condition_number
     near = cond > NEAR_SINGULAR_FACTOR * rep.resolution ** CONDITION_GROWTH[method]

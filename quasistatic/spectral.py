@@ -119,6 +119,35 @@ class WeightedChebyshev:
         g[..., 0] = (x * np.sin(th) + np.pi / 2.0 - th) / 2.0
         return (np.pi / 4.0) * self.c[0] * x - g @ (self.c / n)
 
+    def opening(self, x) -> np.ndarray:
+        """``u2(x) = -int_x^1 phi`` in closed form, from ``int_0^theta sin(m t) sin t dt``
+        ``= (sin((m-1) theta)/(m-1) - sin((m+1) theta)/(m+1))/2`` (``m >= 2``)."""
+        x, th = self._theta(np.abs(np.asarray(x, dtype=float)))
+        n = self.n
+
+        def ssin(m):
+            mt = np.multiply.outer(th, m)
+            return 0.5 * (np.sin(mt - th[..., None]) / (m - 1) - np.sin(mt + th[..., None]) / (m + 1))
+
+        nn = n[1:]
+        ig = -0.5 * (ssin(nn - 1) / (nn - 1) - ssin(nn + 1) / (nn + 1))
+        st, ct = np.sin(th), np.cos(th)
+        ig1 = 0.5 * (st**3 / 3.0 + 0.5 * np.pi * (1.0 - ct) - st + th * ct)
+        integral = (np.pi / 4.0) * self.c[0] * (1.0 - x**2) / 2.0 - ig1 * self.c[0] - ig @ (self.c[1:] / nn)
+        return -integral
+
+    def hilbert_slope(self, x) -> np.ndarray:
+        """``H[phi](x)`` on the faces in closed form (module docstring)."""
+        x, th = self._theta(x)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            h_phi, _, _ = _basis_columns(np.atleast_1d(th).ravel(), self.n)
+        return (h_phi @ self.c).reshape(np.shape(x))
+
+    def integral_hilbert_shear(self, x) -> np.ndarray:
+        """``int_0^x H[phi''] = sum c_n T_n(x) / n`` (``T_n' = n U_{n-1}``, ``T_n(0) = 0``)."""
+        x, th = self._theta(x)
+        return np.cos(np.multiply.outer(th, self.n)) @ (self.c / self.n)
+
     def curvature(self, x) -> np.ndarray:
         """``phi'(x) = u2,11`` (S2)."""
         x, th = self._theta(x)

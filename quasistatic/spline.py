@@ -48,6 +48,9 @@ def moments(h: float, d: np.ndarray) -> np.ndarray:
     out = np.empty(d.shape + (4,))
     near = np.abs(d) <= 4.0 * h
     dn = d[near]
+    # a point within rounding of a knot is on the knot: drop both logs consistently
+    dn = np.where(np.abs(dn) < 1e-11 * h, 0.0, dn)
+    dn = np.where(np.abs(h - dn) < 1e-11 * h, h, dn)
     with np.errstate(divide="ignore"):
         la = np.log(np.abs(h - dn))
         lb = np.log(np.abs(dn))

@@ -81,3 +81,19 @@ def test_error_estimate_bounds_true_error_in_tol_mode():
             ref = solve("curvature", terms=1024, **kw)
             err = abs(sol.tip_curvature - ref.tip_curvature)
             assert err <= sol.error_estimate <= 1e-8 * abs(sol.tip_curvature)
+
+
+def test_face_strain_from_equation_agrees_with_direct_hilbert_sum_inside():
+    from quasistatic import fields
+    sol = solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, terms=512)
+    x = np.linspace(-0.9, 0.9, 7)
+    args = (sol.model, sol.params, sol.sign, sol.representation, x)
+    assert np.allclose(fields.shear_hilbert(*args, faces=True), fields.shear_hilbert(*args), atol=1e-7)
+
+
+def test_face_displacement_derivative_is_face_strain():
+    from quasistatic import fields
+    sol = solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, terms=64)
+    x, e = np.linspace(-0.95, 0.95, 7), 1e-6
+    u = lambda t: fields.face_displacement(sol.model, sol.params, sol.sign, sol.representation, t)  # noqa: E731
+    assert np.allclose((u(x + e) - u(x - e)) / (2 * e), sol.face_strain(x), atol=1e-8)

@@ -1,0 +1,268 @@
+"""The growth loop over an evolving reference configuration (Chapter V, Section 5.2).
+
+At half-length ``a`` the reference crack is the slit ``|X1| <= a``; scaled by
+``a`` it is the unit slit with ``gamma0* = gamma0/(E a)``, ``gamma1* = gamma1/(E a^2)``,
+``sigma* = sigma/E``.  Points are not transferred between bulk and surface: a
+growth increment lengthens the slit by ``da`` at each tip and the next static
+solve is on the new slit.
+
+Loop, per load level of the ramp: solve (once per half-length, at unit load:
+the problem is linear in ``sigma``), evaluate the criterion, and while it holds
+advance both tips by ``da`` and re-evaluate at the same load.  Each evaluation
+is a *step*.  Events: ``initiation`` (at the exact critical load, located
+between two ramp levels), ``unstable_growth`` (at fixed load the criterion
+still holds after an advance and the critical load falls with ``a``),
+``stable_growth`` and ``arrest``, ``entropy_violation`` (growth with negative
+dissipation, (5.11)), and the admissibility events ``interpenetration``,
+``inaccurate``, ``near_singular`` and ``singular_crossing`` (the path of the
+scaled parameters crosses the singular set of Theorem 2: detected by a change
+of sign of the determinant of the collocated operator, located by bisection).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from functools import lru_cache
+
+import numpy as np
+
+from quasistatic import solve
+from quasistatic.fields import reference_grid
+from quasistatic.linalg import FactoredSystem
+from quasistatic.spectral import collocation_parts
+
+from .criteria import TipState, make_criterion
+from .history import Event, History, MemoryWriter
+
+TRACK_TERMS = 128          # resolution of the determinant-sign tracking (printed formulation)
+AHEAD_R = np.geomspace(1e-4, 1.0, 40)    # distances ahead of the tip, in units of a
+
+
+@dataclass
+class LoopState:
+    """Everything the next step depends on (a history's last step determines it)."""
+
+    step: int = 0
+    k: int = 0                  # load level index
+    advances: int = 0           # increments so far: a = a0 + advances * da
+    grown_here: int = 0         # advances at the current load level
+    initiated: bool = False
+    unstable_here: bool = False
+    total: float = 0.0
+    done: bool = False
+
+
+class Simulation:
+    """One scene's growth run; observers receive each step and event as it happens."""
+
+    def __init__(self, scene, writer=None):
+        self.scene = scene
+        self.criterion = make_criterion(scene)
+        self.writer = writer if writer is not None else MemoryWriter()
+        self.x = reference_grid(scene.profile_points)
+        self.stopped_by_admissibility = False
+        self._checked: set[int] = set()
+        self._tip = lru_cache(maxsize=4)(self._tip_uncached)
+
+    # ------------------------------------------------------------------ static
+    def half_length(self, advances: int) -> float:
+        return self.scene.a0 + advances * self.scene.da
+
+    def scaled(self, a: float) -> dict:
+        sc = self.scene
+        return dict(nu=sc.nu, gamma0=sc.gamma0 / (sc.E * a), gamma1=sc.gamma1 / (sc.E * a * a))
+
+    def _solve_unit(self, a: float):
+        sc = self.scene
+        p = self.scaled(a)
+        kw = dict(nu=p["nu"], sigma=1.0, method=sc.method)
+        if sc.model in ("constant", "curvature"):
+            kw["gamma0"] = p["gamma0"]
+        if sc.model == "curvature":
+            kw.update(gamma1=p["gamma1"], formulation=sc.formulation)
+        if sc.model != "lefm":
+            kw.update(tol=sc.tol, terms=sc.terms, nodes=sc.nodes)
+        return solve(sc.model, **kw)
+
+    def _tip_uncached(self, advances: int):
+        a = self.half_length(advances)
+        sol = self._solve_unit(a)
+        strain = float(sol.face_strain(np.array(1.0))) if sol.model == "curvature" else 0.0
+        ts = TipState(a=a, t1=sol.tip_stress, kappa1=sol.tip_curvature if sol.model == "curvature" else 0.0,
+                      strain1=strain, slope1=sol.tip_slope if sol.model == "constant" else 0.0,
+                      k1=sol.stress_intensity,
+                      kappa_error=sol.error_estimates.get("tip_curvature", 0.0),
+                      strain_error=sol.error_estimates.get("tip_face_strain", 0.0),
+                      condition_number=sol.condition_number, resolution=sol.resolution,
+                      method=sol.method, admissible=sol.admissible, reason=sol.admissibility_reason,
+                      near_singular=sol.near_singular)
+        _, x1, u2, _ = sol.faces(self.scene.profile_points)
+        ahead = sol.stress_ahead(1.0 + AHEAD_R)
+        return ts, {"u2": u2, "u1": x1 - self.x, "ahead": ahead}
+
+    def det_sign(self, a: float) -> float:
+        """Sign of det of the collocated printed operator at ``a`` (fixed resolution)."""
+        p = self.scaled(a)
+        a0, a1, a2 = collocation_parts(TRACK_TERMS)
+        z1 = 1.0 / (2.0 * (1.0 - p["nu"] ** 2))
+        z2 = (1.0 - 2.0 * p["nu"]) / (2.0 * (1.0 - p["nu"]))
+        return FactoredSystem(z1 * a0 + p["gamma0"] * a1 + z2 * p["gamma1"] * a2).det_sign
+
+    def locate_singular(self, a_lo: float, a_hi: float) -> float:
+        """Bisect the determinant sign between two half-lengths."""
+        s_lo = self.det_sign(a_lo)
+        for _ in range(60):
+            mid = 0.5 * (a_lo + a_hi)
+            if self.det_sign(mid) == s_lo:
+                a_lo = mid
+            else:
+                a_hi = mid
+            if a_hi - a_lo <= 1e-13 * a_hi:
+                break
+        return 0.5 * (a_lo + a_hi)
+
+    # -------------------------------------------------------------------- loop
+    def _event(self, st: LoopState, kind: str, a: float, load: float, message: str) -> None:
+        self.writer.event(Event(st.step, kind, float(a), float(load), message))
+
+    def _admissibility(self, st: LoopState, ts: TipState, load: float) -> bool:
+        """Record admissibility events for a newly reached half-length; True if the run goes on."""
+        if st.advances in self._checked:
+            return True
+        self._checked.add(st.advances)
+        sc = self.scene
+        problems = []
+        if not ts.admissible and not ts.near_singular:
+            problems.append(("interpenetration", ts.reason))
+        if ts.near_singular:
+            problems.append(("near_singular", f"condition number {ts.condition_number:.3e}: "
+                                              "the operator is near-singular (Theorem 2)"))
+        rel = self.criterion.relative_error(ts, load)
+        if sc.tol is not None and rel > sc.tol:
+            problems.append(("inaccurate", f"relative error estimate {rel:.2e} of the criterion's "
+                                           f"quantity is above tol {sc.tol:g}"))
+        if sc.formulation == "printed" and st.advances > 0:
+            prev = self.half_length(st.advances - 1)
+            if self.det_sign(prev) != self.det_sign(ts.a):
+                a_s = self.locate_singular(prev, ts.a)
+                p = self.scaled(a_s)
+                problems.append(("singular_crossing",
+                                 f"the scaled parameters crossed the singular set of Theorem 2 at "
+                                 f"a = {a_s:.12g} (gamma0* = {p['gamma0']:.10g}, gamma1* = "
+                                 f"{p['gamma1']:.10g}): tip quantities blow up and change sign there"))
+        for kind, msg in problems:
+            a_ev = ts.a
+            if kind == "singular_crossing":
+                a_ev = float(msg.split("a = ")[1].split(" ")[0])
+            self._event(st, kind, a_ev, load, msg)
+        if problems and sc.on_inadmissible == "stop":
+            self.stopped_by_admissibility = True
+            return False
+        return True
+
+    def step(self, st: LoopState) -> LoopState:
+        """Evaluate one step and return the next state."""
+        sc, crit = self.scene, self.criterion
+        ts, prof = self._tip(st.advances)
+        a = ts.a
+        load = float(sc.loads[st.k])
+        s = load / sc.E
+        go_on = self._admissibility(st, ts, load)
+        holds = go_on and crit.holds(ts, load)
+        sigma_c = crit.critical_load(ts)
+        room = a + sc.da <= sc.max_half_length * (1.0 + 1e-12)
+        grow = holds and room
+        diss = crit.dissipation(ts, load) if grow else 0.0
+        total = st.total + diss
+        row = {
+            "step": st.step, "load_index": st.k, "load": load, "half_length": a,
+            "advances": st.advances, "tip_stress": crit.tip_stress(ts, load),
+            "critical_load": sigma_c, "driving_force": crit.driving_force(ts, load),
+            "dissipation": diss, "dissipation_total": total,
+            "tip_energy_flux": crit.energy_flux(ts, load),
+            "tip_curvature": s * ts.kappa1 / a, "grew": int(grow), "admissible": int(ts.admissible),
+            "error_estimate": crit.relative_error(ts, load), "condition_number": ts.condition_number,
+            "resolution": ts.resolution,
+        }
+        profile = {"opening": a * s * prof["u2"], "face_x1": a * (self.x + s * prof["u1"]),
+                   "stress_ahead": s * sc.E * prof["ahead"]}
+        if grow and not st.initiated:
+            prev = float(sc.loads[st.k - 1]) if st.k > 0 else -math.inf
+            at = sigma_c if prev < sigma_c <= load else load
+            self._event(st, "initiation", a, at, f"criterion {sc.criterion!r} met at a = {a:.6g}, "
+                        f"critical load {sigma_c:.10g}")
+        if grow and diss < 0.0:
+            self._event(st, "entropy_violation", a, load,
+                        f"growth with negative dissipation {diss:.3e} violates (5.11)")
+        nxt = replace(st, step=st.step + 1, total=total, initiated=st.initiated or grow)
+        if grow and st.grown_here >= 1 and not st.unstable_here:
+            prev_ts, _ = self._tip(st.advances - 1)
+            if sigma_c <= crit.critical_load(prev_ts):
+                self._event(st, "unstable_growth", a, load,
+                            f"at fixed load the criterion keeps holding as the crack grows "
+                            f"(critical load falls to {sigma_c:.6g})")
+                nxt.unstable_here = True
+                if sc.on_unstable == "stop":
+                    nxt.done = True
+        if holds and not room:
+            self._event(st, "max_half_length", a, load, f"next increment would pass "
+                        f"max_half_length = {sc.max_half_length:g}")
+            nxt.done = True
+        if grow:
+            nxt.advances, nxt.grown_here = st.advances + 1, st.grown_here + 1
+        else:
+            if st.grown_here > 0 and go_on and not nxt.done:
+                kind = "arrest"
+                if not st.unstable_here:
+                    self._event(st, "stable_growth", a, load, f"grew {st.grown_here} increment(s) "
+                                f"at load {load:.6g}, then the criterion failed")
+                self._event(st, kind, a, load, f"growth arrested at a = {a:.6g}")
+            nxt.k, nxt.grown_here, nxt.unstable_here = st.k + 1, 0, False
+        if not go_on:
+            nxt.done = True
+        if nxt.k >= len(sc.loads):
+            nxt.done = True
+        if not nxt.done and nxt.step >= sc.max_steps:
+            self._event(st, "max_steps", a, load, f"stopped after max_steps = {sc.max_steps}")
+            nxt.done = True
+        self.writer.step(row, profile)
+        return nxt
+
+    def run(self, state: LoopState | None = None, progress: bool = False) -> LoopState:
+        st = state or LoopState()
+        bar = None
+        if progress:
+            from tqdm import tqdm
+            bar = tqdm(total=len(self.scene.loads), initial=st.k, unit="level", leave=False,
+                       dynamic_ncols=True)
+        try:
+            while not st.done:
+                k = st.k
+                st = self.step(st)
+                if bar is not None:
+                    bar.update(st.k - k)
+                    last = getattr(self.writer, "events", [])
+                    bar.set_postfix_str(f"load={self.scene.loads[min(k, len(self.scene.loads) - 1)]:.4g} "
+                                        f"a={self.half_length(st.advances):.5g}"
+                                        + (f" {last[-1].kind}" if last else ""))
+        finally:
+            if bar is not None:
+                bar.close()
+        return st
+
+    def axes(self) -> dict:
+        return {"x": self.x, "ahead_r": AHEAD_R}
+
+
+def simulate(scene, *, progress: bool = False) -> History:
+    """Run ``scene`` (a :class:`propagate.scene.Scene`) in memory; return its :class:`History`."""
+    writer = MemoryWriter()
+    sim = Simulation(scene, writer)
+    writer.start(scene, sim.axes())
+    st = sim.run(progress=progress)
+    hist = writer.history(scene.text)
+    hist.notes = list(scene.notes)
+    hist.stopped_by_admissibility = sim.stopped_by_admissibility
+    hist.final_half_length = sim.half_length(st.advances)
+    return hist

@@ -1,0 +1,77 @@
+"""Scene texts for the growth tests (small, fast)."""
+
+CCTS = """
+name = "t_ccts"
+[material]
+E = 1.0
+nu = 0.33
+[surface]
+model = "curvature"
+gamma0 = 0.1
+gamma1 = 1.0
+[crack]
+a0 = 1.0
+da = 0.01
+[load]
+start = 0.0
+stop = 0.02
+steps = 21
+[criterion]
+kind = "ccts"
+sigma_crit = 0.003
+rho_Gc = 0.09
+gamma_s = 0.01
+[stop]
+max_half_length = 1.1
+[numerics]
+tol = 1e-8
+[output]
+profile_points = 21
+"""
+
+ENERGY = CCTS.replace('kind = "ccts"\nsigma_crit = 0.003\nrho_Gc = 0.09\ngamma_s = 0.01',
+                      'kind = "energy"\nrho_Gc = 0.15\ngamma_s = 0.025')
+
+GRIFFITH = """
+[material]
+E = 2.0
+nu = 0.25
+[crack]
+a0 = 1.0
+da = 0.02
+[load]
+start = 0.0
+stop = 0.2
+steps = 41
+[criterion]
+kind = "griffith"
+gamma_s = 0.01
+[stop]
+max_half_length = 1.2
+"""
+
+SINGULAR = """
+[material]
+E = 1.0
+nu = 0.33
+[surface]
+model = "curvature"
+formulation = "printed"
+gamma0 = 1.0
+gamma1 = 1.0
+[crack]
+a0 = 1.0
+da = 0.01
+[load]
+values = [0.02]
+[criterion]
+kind = "ccts"
+sigma_crit = 1e-9
+[stop]
+max_half_length = 1.6
+on_inadmissible = "continue"
+[numerics]
+terms = 64
+[output]
+profile_points = 11
+"""
