@@ -13,7 +13,9 @@ import sys
 
 EXAMPLES = {
     "solve": "example:\n  propagate solve --model curvature --nu 0.33 --sigma 0.02 --gamma0 0.1 --gamma1 1 --json",
-    "run": "example:\n  propagate run runs/nano_ccts.toml",
+    "run": "examples:\n  propagate run runs/nano_ccts.toml --out runs/nano_ccts.h5\n"
+           "  propagate run --resume runs/nano_ccts.h5",
+    "info": "example:\n  propagate info runs/nano_ccts.h5 --json",
 }
 
 
@@ -63,24 +65,83 @@ def cmd_solve(args) -> int:
     return 0
 
 
+def _print_history(summary: dict, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps({k: _json_value(v) for k, v in summary.items()}, default=_json_value))
+        return
+    _print_table({k: v for k, v in summary.items() if k != "events"})
+    print("events:" if summary["events"] else "events: none")
+    for ev in summary["events"]:
+        print(f"  step {ev['step']:>5}  {ev['kind']:<18} a = {ev['half_length']:.8g}  "
+              f"load = {ev['load']:.8g}  {ev['message']}")
+
+
 def cmd_run(args) -> int:
+    import os
+
+    from .history import HistoryError
     from .scene import SceneError, load_scene
-    from .simulate import simulate
+    from .simulate import resume, simulate
+
+    progress = not (args.quiet or args.json)
+    try:
+        if args.resume:
+            if args.scene or args.out:
+                raise InputError("--resume FILE continues the run stored in FILE: give no SCENE and no --out")
+            hist = resume(args.resume, progress=progress)
+            out = args.resume
+        else:
+            if not args.scene:
+                raise InputError("give a SCENE file (or --resume FILE)")
+            scene = load_scene(args.scene)
+            out = args.out
+            if out:
+                if os.path.isdir(out):
+                    raise InputError(f"--out {out} is a directory; give a file name ending in .h5")
+                if os.path.exists(out) and not args.force:
+                    raise InputError(f"--out {out} exists; nothing was overwritten (use --force to "
+                                     "replace it, or --resume to continue it)")
+                parent = os.path.dirname(os.path.abspath(out))
+                if not os.path.isdir(parent):
+                    raise InputError(f"--out {out}: directory {parent} does not exist")
+                if not os.access(parent, os.W_OK):
+                    raise InputError(f"--out {out}: directory {parent} is not writable")
+            hist = simulate(scene, progress=progress, out=out, force=args.force)
+    except (SceneError, HistoryError) as exc:
+        raise InputError(str(exc)) from None
+    except KeyboardInterrupt:
+        where = args.resume or args.out
+        if where:
+            print(f"propagate run: interrupted; {where} holds every completed step "
+                  f"(continue with: propagate run --resume {where})", file=sys.stderr)
+        raise
+    summary = hist.summary()
+    if out:
+        summary["history"] = out
+    _print_history(summary, args.json)
+    if hist.stopped_by_admissibility:
+        last = hist.events[-1] if hist.events else None
+        print(f"propagate run: stopped by an admissibility event"
+              + (f" ({last.kind} at a = {last.half_length:.8g}: {last.message})" if last else ""),
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+def cmd_info(args) -> int:
+    from .history import HistoryError, load
 
     try:
-        scene = load_scene(args.scene)
-    except SceneError as exc:
+        hist = load(args.history)
+    except HistoryError as exc:
         raise InputError(str(exc)) from None
-    history = simulate(scene, progress=not args.quiet and not args.json)
-    summary = history.summary()
-    if args.json:
-        print(json.dumps(summary, default=_json_value))
-    else:
-        _print_table({k: v for k, v in summary.items() if k != "events"})
-        for ev in summary["events"]:
-            print(f"  step {ev['step']:>5}  {ev['kind']:<20} a = {ev['half_length']:.6g}  "
-                  f"load = {ev['load']:.6g}  {ev['message']}")
-    return 1 if history.stopped_by_admissibility else 0
+    summary = hist.summary()
+    summary["complete"] = hist.complete
+    for k in ("format_version", "software_version", "created"):
+        summary[k] = hist.meta.get(k)
+    summary["format_version"] = int(summary["format_version"])
+    _print_history(summary, args.json)
+    return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -110,12 +171,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_solve)
 
     p = sub.add_parser("run", help="run a growth simulation described by a scene file",
-                       description="Run a load-ramp growth simulation described by a TOML scene.",
+                       description="Run a load-ramp growth simulation described by a TOML scene; "
+                                   "with --out the history is written to HDF5 as it goes.",
                        epilog=EXAMPLES["run"], formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("scene", help="scene file (TOML), see runs/")
+    p.add_argument("scene", nargs="?", help="scene file (TOML), see runs/")
+    p.add_argument("--out", help="history file to write (HDF5); never overwritten without --force")
+    p.add_argument("--force", action="store_true", help="replace an existing --out file")
+    p.add_argument("--resume", metavar="H5", help="continue the run stored in this history file")
+    p.add_argument("--rerun", metavar="OUT.rrd", help="also write a rerun recording while running")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("info", help="summarise a history file",
+                       description="Print the summary of a history file written by propagate run.",
+                       epilog=EXAMPLES["info"], formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("history", help="history file (HDF5)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=cmd_info)
     return parser
 
 

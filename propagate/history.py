@@ -45,7 +45,8 @@ STEP_FIELDS: dict[str, tuple[str, str]] = {
     "error_estimate": ("f8", "relative error estimate of the tip quantity"),
     "condition_number": ("f8", "1"),
     "resolution": ("i8", "unknowns of the static solve"),
-    "step": ("i8", "1"),
+    "ended": ("i1", "bool: the run ended after this step"),
+    "step": ("i8", "1 (written last: a step is complete once /steps/step holds it)"),
 }
 
 
@@ -74,6 +75,7 @@ class History:
     stopped_by_admissibility: bool = False
     complete: bool = True
     final_half_length: float | None = None
+    meta: dict = field(default_factory=dict)
 
     def __len__(self) -> int:
         return int(len(self.steps.get("step", ())))
@@ -119,15 +121,240 @@ class MemoryWriter:
     def event(self, ev: Event) -> None:
         self.events.append(ev)
 
-    def close(self, complete: bool) -> None:
+    def close(self) -> None:
         pass
 
     def history(self, scene_text: str) -> History:
         steps = {k: np.array([r[k] for r in self.rows], dtype=dt) for k, (dt, _) in STEP_FIELDS.items()}
         prof = dict(self.profile_axes)
-        for k in ("opening", "face_x1", "stress_ahead"):
-            prof[k] = np.array([p[k] for p in self.profile_rows]) if self.profile_rows else np.zeros((0, 0))
+        widths = {"opening": "x", "face_x1": "x", "stress_ahead": "ahead_r"}
+        for k, axis in widths.items():
+            prof[k] = np.array([p[k] for p in self.profile_rows]).reshape(-1, self.profile_axes[axis].size)
         return History(scene_text, steps, prof, list(self.events))
+
+
+class HistoryError(ValueError):
+    """A file that is not a readable history; the message says why."""
+
+
+_EVENT_DTYPE = None
+
+
+def _event_dtype():
+    import h5py
+    global _EVENT_DTYPE
+    if _EVENT_DTYPE is None:
+        text = h5py.string_dtype("utf-8")
+        _EVENT_DTYPE = np.dtype([("step", "i8"), ("kind", text), ("half_length", "f8"),
+                                 ("load", "f8"), ("message", text)])
+    return _EVENT_DTYPE
+
+
+class HDF5Writer:
+    """Writes a history as the run goes, so that a kill at any moment loses no completed step.
+
+    The history is two closed HDF5 files that hold the same steps: ``NAME.h5``
+    and its shadow ``NAME.h5.shadow``.  A step is appended to the shadow (open,
+    append, close), the shadow atomically replaces ``NAME.h5`` (the old file is
+    kept under a second name by a hard link), and the same step is appended to
+    the old file, which becomes the next shadow.  ``NAME.h5`` is therefore always
+    a closed, complete file with every step up to the last or last-but-one, and
+    opens with plain ``h5py.File(path)``.  The rows of ``/steps`` are in addition
+    written in an order that makes a partially appended step detectable
+    (``/steps/step`` last), which the reader and ``--resume`` rely on only for
+    files written by other means.
+    """
+
+    def __init__(self, path: str, force: bool = False, resume: bool = False):
+        self.path, self.force, self.resume = path, force, resume
+        self.shadow = path + ".shadow"
+        self.prev = path + ".prev"
+        self.n = 0
+        self.events: list[Event] = []
+        self._pending: list[Event] = []
+
+    # -- creation ----------------------------------------------------------
+    def start(self, scene, axes: dict) -> None:
+        import datetime
+        import shutil
+
+        import h5py
+
+        from . import __version__
+        for stale in (self.shadow, self.prev):
+            if os.path.exists(stale):
+                os.remove(stale)
+        if self.resume:
+            hist = load(self.path)
+            self.n, self.events = len(hist), list(hist.events)
+            with h5py.File(self.path, "r+") as f:     # drop anything beyond the last complete step
+                _truncate(f, self.n)
+            shutil.copyfile(self.path, self.shadow)
+            return
+        if os.path.exists(self.path) and not self.force:
+            raise FileExistsError(self.path)
+        _ensure_parent(self.path)
+        with h5py.File(self.shadow, "w") as f:
+            f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, software_version=__version__,
+                           created=datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+                           scene=scene.text)
+            g = f.create_group("steps")
+            for name, (dt, units) in STEP_FIELDS.items():
+                d = g.create_dataset(name, shape=(0,), maxshape=(None,), dtype=dt, chunks=(256,),
+                                     fillvalue=-1 if name == "step" else 0)
+                d.attrs["units"] = units
+            p = f.create_group("profiles")
+            for name, units in (("x", "1 (X1 / a, reference configuration)"),
+                                ("ahead_r", "1 ((x1 - a) / a ahead of the right tip)")):
+                p.create_dataset(name, data=axes[name]).attrs["units"] = units
+            for name, width, units in (
+                    ("opening", axes["x"].size, "length: u2 on the upper face"),
+                    ("face_x1", axes["x"].size, "length: x1 = X1 + u1, current configuration"),
+                    ("stress_ahead", axes["ahead_r"].size, "stress: sigma22 ahead of the tip")):
+                d = p.create_dataset(name, shape=(0, width), maxshape=(None, width), dtype="f8",
+                                     chunks=(16, width), compression="gzip", compression_opts=4,
+                                     shuffle=True)
+                d.attrs["units"] = units
+            f.create_dataset("events", shape=(0,), maxshape=(None,), dtype=_event_dtype(), chunks=(64,))
+        shutil.copyfile(self.shadow, self.path + ".new")
+        os.replace(self.path + ".new", self.path)
+
+    # -- appending -----------------------------------------------------------
+    def event(self, ev: Event) -> None:
+        self._pending.append(ev)
+
+    def step(self, row: dict, profile: dict) -> None:
+        events, self._pending = self._pending, []
+        _append(self.shadow, self.n, row, profile, events)
+        os.link(self.path, self.prev)
+        os.replace(self.shadow, self.path)
+        _append(self.prev, self.n, row, profile, events)
+        os.replace(self.prev, self.shadow)
+        self.n += 1
+        self.events.extend(events)
+
+    def close(self) -> None:
+        if os.path.exists(self.shadow):
+            os.remove(self.shadow)
+
+
+def _append(path: str, n: int, row: dict, profile: dict, events: list) -> None:
+    """Append step ``n`` (and its events) to a closed history file; ``/steps/step`` last."""
+    import h5py
+    with h5py.File(path, "r+") as f:
+        if events:
+            d = f["events"]
+            m = d.shape[0]
+            d.resize((m + len(events),))
+            d[m:] = np.array([(e.step, e.kind, e.half_length, e.load, e.message) for e in events],
+                             dtype=_event_dtype())
+        g = f["steps"]
+        for name in STEP_FIELDS:
+            if name != "step":
+                g[name].resize((n + 1,))
+                g[name][n] = row[name]
+        for name in ("opening", "face_x1", "stress_ahead"):
+            d = f["profiles"][name]
+            d.resize((n + 1, d.shape[1]))
+            d[n] = profile[name]
+        g["step"].resize((n + 1,))
+        g["step"][n] = row["step"]
+
+
+def _truncate(f, n: int) -> None:
+    for d in f["steps"].values():
+        d.resize((n,))
+    for name in ("opening", "face_x1", "stress_ahead"):
+        d = f["profiles"][name]
+        d.resize((n, d.shape[1]))
+    ev = f["events"][...]
+    f["events"].resize((int(np.count_nonzero(ev["step"] < n)) if ev.size else 0,))
+
+
+def _complete_steps(f) -> int:
+    """Steps whose ``/steps/step`` entry is written (``step[i] == i``) and present in every dataset."""
+    step = f["steps/step"][...]
+    ok = step == np.arange(step.size)
+    n = int(np.argmin(ok)) if not ok.all() else int(step.size)
+    sizes = [d.shape[0] for d in f["steps"].values()]
+    sizes += [f["profiles"][k].shape[0] for k in ("opening", "face_x1", "stress_ahead")]
+    return min([n] + sizes)
+
+
+def _event_from_row(r) -> Event:
+    def text(v):
+        return v.decode() if isinstance(v, bytes) else str(v)
+    return Event(int(r["step"]), text(r["kind"]), float(r["half_length"]), float(r["load"]), text(r["message"]))
+
+
+def load(path: str) -> History:
+    """Read a history file back; :class:`HistoryError` if it is not a readable history."""
+    import h5py
+    if not os.path.exists(path):
+        raise HistoryError(f"history file not found: {path}")
+    if os.path.isdir(path):
+        raise HistoryError(f"history path is a directory: {path}")
+    try:
+        f = h5py.File(path, "r")
+    except OSError as exc:
+        with open(path, "rb") as fh:
+            head = fh.read(8)
+        if head != b"\x89HDF\r\n\x1a\n":
+            raise HistoryError(f"{path}: not an HDF5 file") from None
+        raise HistoryError(f"{path}: corrupt or truncated HDF5 file ({exc})") from None
+    try:
+        with f:
+            fmt = f.attrs.get("format")
+            if isinstance(fmt, bytes):
+                fmt = fmt.decode()
+            if fmt != FORMAT:
+                raise HistoryError(f"{path}: HDF5 file but not a propagate history "
+                                   f"(root attribute format = {fmt!r}, expected {FORMAT!r})")
+            version = int(f.attrs.get("format_version", -1))
+            if version > FORMAT_VERSION:
+                raise HistoryError(f"{path}: history format_version {version} is newer than this "
+                                   f"program reads ({FORMAT_VERSION}); upgrade nanofracture")
+            if version < 1:
+                raise HistoryError(f"{path}: missing or invalid format_version attribute")
+            n = _complete_steps(f)
+            steps = {k: f["steps"][k][:n] for k in STEP_FIELDS}
+            prof = {k: f["profiles"][k][...] for k in ("x", "ahead_r")}
+            for k in ("opening", "face_x1", "stress_ahead"):
+                prof[k] = f["profiles"][k][:n]
+            ev = f["events"][...]
+            events = [_event_from_row(r) for r in ev if int(r["step"]) < n]
+            scene_text = f.attrs["scene"]
+            if isinstance(scene_text, bytes):
+                scene_text = scene_text.decode()
+            meta = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
+    except HistoryError:
+        raise
+    except (KeyError, OSError, ValueError, TypeError) as exc:
+        raise HistoryError(f"{path}: corrupt or incomplete history ({exc})") from None
+    hist = History(scene_text, steps, prof, events)
+    hist.meta = meta
+    ended = bool(n and steps["ended"][-1])
+    hist.complete = ended
+    if n:
+        adv = int(steps["advances"][-1]) + int(steps["grew"][-1])
+        hist.final_half_length = None if not n else _final_length(scene_text, adv, steps)
+    hist.stopped_by_admissibility = any(e.kind in ADMISSIBILITY_KINDS for e in events) and ended \
+        and _stops_on_inadmissible(scene_text)
+    return hist
+
+
+ADMISSIBILITY_KINDS = ("interpenetration", "inaccurate", "near_singular", "singular_crossing")
+
+
+def _final_length(scene_text: str, advances: int, steps: dict) -> float:
+    from .scene import parse_scene
+    sc = parse_scene(scene_text)
+    return sc.a0 + advances * sc.da
+
+
+def _stops_on_inadmissible(scene_text: str) -> bool:
+    from .scene import parse_scene
+    return parse_scene(scene_text).on_inadmissible == "stop"
 
 
 def _ensure_parent(path: str) -> None:

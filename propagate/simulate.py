@@ -33,7 +33,7 @@ from quasistatic.linalg import FactoredSystem
 from quasistatic.spectral import collocation_parts
 
 from .criteria import TipState, make_criterion
-from .history import Event, History, MemoryWriter
+from .history import Event, HDF5Writer, History, MemoryWriter, load
 
 TRACK_TERMS = 128          # resolution of the determinant-sign tracking (printed formulation)
 AHEAD_R = np.geomspace(1e-4, 1.0, 40)    # distances ahead of the tip, in units of a
@@ -226,6 +226,7 @@ class Simulation:
         if not nxt.done and nxt.step >= sc.max_steps:
             self._event(st, "max_steps", a, load, f"stopped after max_steps = {sc.max_steps}")
             nxt.done = True
+        row["ended"] = int(nxt.done)
         self.writer.step(row, profile)
         return nxt
 
@@ -255,14 +256,71 @@ class Simulation:
         return {"x": self.x, "ahead_r": AHEAD_R}
 
 
-def simulate(scene, *, progress: bool = False) -> History:
-    """Run ``scene`` (a :class:`propagate.scene.Scene`) in memory; return its :class:`History`."""
-    writer = MemoryWriter()
+def simulate(scene, *, progress: bool = False, out: str | None = None, force: bool = False) -> History:
+    """Run ``scene`` (a :class:`propagate.scene.Scene`); return its :class:`History`.
+
+    With ``out`` the history is written to that HDF5 file as the run goes
+    (:class:`propagate.history.HDF5Writer`; ``force`` to replace an existing file)
+    and read back from it at the end.
+    """
+    writer = HDF5Writer(out, force=force) if out else MemoryWriter()
     sim = Simulation(scene, writer)
     writer.start(scene, sim.axes())
-    st = sim.run(progress=progress)
-    hist = writer.history(scene.text)
+    try:
+        st = sim.run(progress=progress)
+    finally:
+        writer.close()
+    return _finish(sim, writer, scene, st, out)
+
+
+def _finish(sim, writer, scene, st, out) -> History:
+    hist = load(out) if out else writer.history(scene.text)
     hist.notes = list(scene.notes)
     hist.stopped_by_admissibility = sim.stopped_by_admissibility
     hist.final_half_length = sim.half_length(st.advances)
     return hist
+
+
+def state_from_history(hist: History, scene) -> LoopState:
+    """The loop state after the last complete step of ``hist`` (the run resumes from it)."""
+    s = hist.steps
+    n = len(hist)
+    if n == 0:
+        return LoopState()
+    k, adv, grew = int(s["load_index"][-1]), int(s["advances"][-1]), bool(s["grew"][-1])
+    st = LoopState(step=n, total=float(s["dissipation_total"][-1]), initiated=bool(s["grew"].any()),
+                   done=bool(s["ended"][-1]))
+    if grew:
+        same = (s["load_index"] == k) & (s["grew"] == 1)
+        run = 0
+        for i in range(n - 1, -1, -1):
+            if not same[i]:
+                break
+            run += 1
+        st.k, st.advances, st.grown_here = k, adv + 1, run
+        st.unstable_here = any(e.kind == "unstable_growth" and s["load_index"][e.step] == k
+                               for e in hist.events)
+    else:
+        st.k, st.advances = k + 1, adv
+    if st.k >= len(scene.loads):
+        st.done = True
+    return st
+
+
+def resume(path: str, *, progress: bool = False) -> History:
+    """Continue the run stored in ``path`` from its last complete step."""
+    from .scene import parse_scene
+    hist = load(path)
+    scene = parse_scene(hist.scene_text, source=path)
+    st = state_from_history(hist, scene)
+    writer = HDF5Writer(path, resume=True)
+    sim = Simulation(scene, writer)
+    writer.start(scene, sim.axes())
+    sim._checked.update(int(a) for a in hist.steps["advances"])
+    sim.stopped_by_admissibility = hist.stopped_by_admissibility
+    try:
+        if not st.done:
+            st = sim.run(st, progress=progress)
+    finally:
+        writer.close()
+    return _finish(sim, writer, scene, st, path)

@@ -1,0 +1,134 @@
+"""HDF5 histories: SIGKILL at random moments, resume bit for bit, bad files, --force."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from propagate.history import STEP_FIELDS, HistoryError, load
+from propagate.scene import parse_scene
+from propagate.simulate import simulate
+
+from .scenes import CCTS, LONG
+
+
+def cli(*args, timeout=300):
+    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True,
+                          text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    d = tmp_path_factory.mktemp("ref")
+    scene = d / "long.toml"
+    scene.write_text(LONG)
+    out = d / "ref.h5"
+    hist = simulate(parse_scene(LONG), out=str(out))
+    return scene, hist
+
+
+def _assert_same(a, b):
+    assert len(a) == len(b)
+    for k in STEP_FIELDS:
+        assert np.array_equal(a.steps[k], b.steps[k]), k
+    for k in ("opening", "face_x1", "stress_ahead"):
+        assert np.array_equal(a.profiles[k], b.profiles[k]), k
+    assert [e.as_dict() for e in a.events] == [e.as_dict() for e in b.events]
+
+
+def test_history_layout_has_units_and_format(reference):
+    _, hist = reference
+    assert hist.complete and hist.meta["format"] == "propagate-history"
+    assert "[material]" in hist.meta["scene"] and hist.meta["created"].endswith("+00:00")
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_sigkill_leaves_plain_h5py_file_with_complete_steps_and_resume_is_bit_for_bit(
+        reference, tmp_path, seed):
+    scene, ref = reference
+    out = tmp_path / "run.h5"
+    rng = np.random.default_rng(seed)
+    proc = subprocess.Popen([sys.executable, "-m", "propagate.cli", "run", str(scene), "--out", str(out),
+                             "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 60
+    while not out.exists() and time.time() < deadline:
+        time.sleep(0.01)
+    time.sleep(float(rng.uniform(0.05, 2.5)))
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    with h5py.File(out, "r") as f:                      # plain h5py, no special flags
+        n = f["steps/step"].shape[0]
+        assert np.array_equal(f["steps/step"][...], np.arange(n))
+        for k in STEP_FIELDS:
+            assert f["steps"][k].shape == (n,)
+        assert f["profiles/opening"].shape[0] == n
+        assert np.all(f["events"]["step"][...] < n)
+        for k in STEP_FIELDS:                           # what is there equals the uninterrupted run
+            assert np.array_equal(f["steps"][k][...], ref.steps[k][:n]), k
+    assert 0 < n < len(ref), "kill landed outside the run; widen the scene"
+    p = cli("run", "--resume", str(out), "--quiet")
+    assert p.returncode == 0, p.stderr
+    _assert_same(load(str(out)), ref)
+    assert not os.path.exists(str(out) + ".shadow")
+
+
+def test_existing_file_is_not_overwritten_without_force(tmp_path):
+    scene = tmp_path / "s.toml"
+    scene.write_text(CCTS)
+    out = tmp_path / "h.h5"
+    out.write_bytes(b"precious")
+    p = cli("run", str(scene), "--out", str(out), "--quiet")
+    assert p.returncode == 2 and "--force" in p.stderr and "Traceback" not in p.stderr
+    assert out.read_bytes() == b"precious"
+    p = cli("run", str(scene), "--out", str(out), "--quiet", "--force")
+    assert p.returncode == 0 and load(str(out)).complete
+
+
+def _bad_files(tmp_path):
+    good = tmp_path / "good.h5"
+    simulate(parse_scene(CCTS), out=str(good))
+    trunc = tmp_path / "trunc.h5"
+    data = good.read_bytes()
+    trunc.write_bytes(data[: len(data) // 2])
+    text = tmp_path / "text.h5"
+    text.write_text("not hdf5 at all")
+    other = tmp_path / "other.h5"
+    with h5py.File(other, "w") as f:
+        f["x"] = np.arange(3)
+    wrong = tmp_path / "wrong.h5"
+    with h5py.File(wrong, "w") as f:
+        f.attrs["format"] = "something-else"
+    newer = tmp_path / "newer.h5"
+    newer.write_bytes(data)
+    with h5py.File(newer, "r+") as f:
+        f.attrs["format_version"] = 99
+    return {"truncated": (trunc, "corrupt or truncated"), "not hdf5": (text, "not an HDF5 file"),
+            "other": (other, "not a propagate history"), "wrong format": (wrong, "not a propagate history"),
+            "newer": (newer, "newer"), "missing": (tmp_path / "nope.h5", "not found")}
+
+
+def test_bad_history_files_give_clear_errors(tmp_path):
+    for name, (path, needle) in _bad_files(tmp_path).items():
+        with pytest.raises(HistoryError, match=needle):
+            load(str(path))
+        before = path.read_bytes() if path.exists() else None
+        for args in (("info", str(path)), ("run", "--resume", str(path), "--quiet")):
+            p = cli(*args)
+            assert p.returncode == 2, (name, args, p.stderr)
+            assert needle in p.stderr and "Traceback" not in p.stderr, (name, p.stderr)
+        assert (path.read_bytes() if path.exists() else None) == before
+
+
+def test_info_json_summary(tmp_path):
+    out = tmp_path / "h.h5"
+    simulate(parse_scene(CCTS), out=str(out))
+    import json
+    p = cli("info", str(out), "--json")
+    assert p.returncode == 0
+    s = json.loads(p.stdout)
+    assert s["complete"] is True and s["format_version"] == 1 and s["steps"] == len(load(str(out)))
