@@ -16,6 +16,8 @@ EXAMPLES = {
     "run": "examples:\n  propagate run runs/nano_ccts.toml --out runs/nano_ccts.h5\n"
            "  propagate run --resume runs/nano_ccts.h5",
     "info": "example:\n  propagate info runs/nano_ccts.h5 --json",
+    "replay": "example:\n  propagate replay runs/nano_ccts.h5 --rrd runs/nano_ccts.rrd --spawn",
+    "plot": "example:\n  propagate plot runs/nano_ccts.h5 --out runs/nano_ccts_plots",
 }
 
 
@@ -76,6 +78,80 @@ def _print_history(summary: dict, as_json: bool) -> None:
               f"load = {ev['load']:.8g}  {ev['message']}")
 
 
+def _check_output(flag: str, path: str, suffix: str) -> None:
+    import os
+    if not path.endswith(suffix):
+        raise InputError(f"{flag} {path}: the file name must end in {suffix}")
+    parent = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(parent):
+        raise InputError(f"{flag} {path}: directory {parent} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise InputError(f"{flag} {path}: directory {parent} is not writable")
+
+
+def _rerun_observers(args, scene):
+    if not args.rerun:
+        return ()
+    from .replay import RerunLogger, scene_exaggeration
+    _check_output("--rerun", args.rerun, ".rrd")
+    if args.exaggeration is not None and not (math.isfinite(args.exaggeration) and args.exaggeration > 0):
+        raise InputError(f"--exaggeration must be a positive number, got {args.exaggeration}")
+    factor = args.exaggeration or (scene_exaggeration(scene) if scene is not None else 1.0)
+    return (RerunLogger(args.rerun, factor),)
+
+
+def cmd_replay(args) -> int:
+    import os
+
+    from .history import HistoryError, load
+    from .replay import default_exaggeration, replay
+
+    try:
+        hist = load(args.history)
+    except HistoryError as exc:
+        raise InputError(str(exc)) from None
+    rrd = args.rrd or os.path.splitext(args.history)[0] + ".rrd"
+    _check_output("--rrd", rrd, ".rrd")
+    if args.exaggeration is not None and not (math.isfinite(args.exaggeration) and args.exaggeration > 0):
+        raise InputError(f"--exaggeration must be a positive number, got {args.exaggeration}")
+    factor = args.exaggeration or default_exaggeration(hist)
+    replay(hist, rrd, factor)
+    print(f"wrote {rrd} ({len(hist)} steps, vertical exaggeration x{factor:g})")
+    if args.spawn:
+        import shutil
+        import subprocess
+        viewer = shutil.which("rerun")
+        if viewer and (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+            subprocess.Popen([viewer, rrd], start_new_session=True)
+            print("opened the rerun viewer")
+        else:
+            print(f"no viewer can start here (no display); open the recording with: rerun {rrd}")
+    return 0
+
+
+def cmd_plot(args) -> int:
+    import os
+
+    from .history import HistoryError, load
+    from .plots import plot_history
+    from .scene import parse_scene
+
+    try:
+        hist = load(args.history)
+    except HistoryError as exc:
+        raise InputError(str(exc)) from None
+    out = args.out or os.path.splitext(args.history)[0] + "_plots"
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise InputError(f"--out {out} exists and is not a directory")
+    parent = os.path.dirname(os.path.abspath(out))
+    if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
+        raise InputError(f"--out {out}: directory {parent} is missing or not writable")
+    scene = parse_scene(hist.scene_text)
+    for path in plot_history(hist, out, gamma1=scene.gamma1, title=scene.name):
+        print(path)
+    return 0
+
+
 def cmd_run(args) -> int:
     import os
 
@@ -88,7 +164,7 @@ def cmd_run(args) -> int:
         if args.resume:
             if args.scene or args.out:
                 raise InputError("--resume FILE continues the run stored in FILE: give no SCENE and no --out")
-            hist = resume(args.resume, progress=progress)
+            hist = resume(args.resume, progress=progress, observers=_rerun_observers(args, None))
             out = args.resume
         else:
             if not args.scene:
@@ -106,7 +182,8 @@ def cmd_run(args) -> int:
                     raise InputError(f"--out {out}: directory {parent} does not exist")
                 if not os.access(parent, os.W_OK):
                     raise InputError(f"--out {out}: directory {parent} is not writable")
-            hist = simulate(scene, progress=progress, out=out, force=args.force)
+            hist = simulate(scene, progress=progress, out=out, force=args.force,
+                            observers=_rerun_observers(args, scene))
     except (SceneError, HistoryError) as exc:
         raise InputError(str(exc)) from None
     except KeyboardInterrupt:
@@ -179,9 +256,31 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="replace an existing --out file")
     p.add_argument("--resume", metavar="H5", help="continue the run stored in this history file")
     p.add_argument("--rerun", metavar="OUT.rrd", help="also write a rerun recording while running")
+    p.add_argument("--exaggeration", type=float,
+                   help="vertical exaggeration of the faces in the recording (default: a power of ten "
+                        "from the LEFM opening)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("replay", help="build a rerun recording from a history",
+                       description="Build a rerun recording (.rrd) of the crack faces, tips, stress ahead "
+                                   "of the tip, scalar histories and events from a history file.",
+                       epilog=EXAMPLES["replay"], formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("history", help="history file (HDF5)")
+    p.add_argument("--rrd", help="recording to write (default: the history's name with .rrd)")
+    p.add_argument("--spawn", action="store_true", help="open the rerun viewer on the recording")
+    p.add_argument("--exaggeration", type=float,
+                   help="vertical exaggeration of the faces (default: a power of ten from the data)")
+    p.set_defaults(func=cmd_replay)
+
+    p = sub.add_parser("plot", help="write PNG figures of a history",
+                       description="Write PNG figures: opening and gamma1 u2,11 profiles at selected steps, "
+                                   "half-length and tip stress against load, dissipation against half-length.",
+                       epilog=EXAMPLES["plot"], formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("history", help="history file (HDF5)")
+    p.add_argument("--out", help="directory for the PNGs (default: NAME_plots beside the history)")
+    p.set_defaults(func=cmd_plot)
 
     p = sub.add_parser("info", help="summarise a history file",
                        description="Print the summary of a history file written by propagate run.",

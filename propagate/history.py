@@ -6,10 +6,11 @@ The HDF5 layout (``format = "propagate-history"``):
   ``created`` (ISO 8601), ``scene`` (the full scene text), ``complete`` (bool);
 * ``/steps/<quantity>``: one extendable 1-D dataset per per-step quantity
   (:data:`STEP_FIELDS`), each with a ``units`` attribute;
-* ``/profiles/x`` (fixed scaled abscissa ``X1/a``), ``/profiles/opening`` and
-  ``/profiles/face_x1`` (steps x points, current configuration, dimensional),
-  ``/profiles/ahead_r`` and ``/profiles/stress_ahead`` (distance ahead of the
-  tip / a, and ``sigma22`` there), chunked and compressed;
+* ``/profiles/x`` (fixed scaled abscissa ``X1/a``), ``/profiles/opening``,
+  ``/profiles/face_x1`` and ``/profiles/curvature`` (steps x points, current
+  configuration, dimensional), ``/profiles/ahead_r`` and ``/profiles/stress_ahead``
+  (distance ahead of the tip / a, and ``sigma22`` there), chunked and compressed
+  (:data:`PROFILE_FIELDS`);
 * ``/events``: a compound table of step, kind, half_length, load, message.
 
 ``/steps/step`` is written last in each step, and a step counts only once all
@@ -47,6 +48,15 @@ STEP_FIELDS: dict[str, tuple[str, str]] = {
     "resolution": ("i8", "unknowns of the static solve"),
     "ended": ("i1", "bool: the run ended after this step"),
     "step": ("i8", "1 (written last: a step is complete once /steps/step holds it)"),
+}
+
+
+#: per-step profile -> (axis dataset, units)
+PROFILE_FIELDS: dict[str, tuple[str, str]] = {
+    "opening": ("x", "length: u2 on the upper face"),
+    "face_x1": ("x", "length: x1 = X1 + u1, current configuration"),
+    "curvature": ("x", "1/length: u2,11 on the faces"),
+    "stress_ahead": ("ahead_r", "stress: sigma22 ahead of the tip, far field included"),
 }
 
 
@@ -127,8 +137,7 @@ class MemoryWriter:
     def history(self, scene_text: str) -> History:
         steps = {k: np.array([r[k] for r in self.rows], dtype=dt) for k, (dt, _) in STEP_FIELDS.items()}
         prof = dict(self.profile_axes)
-        widths = {"opening": "x", "face_x1": "x", "stress_ahead": "ahead_r"}
-        for k, axis in widths.items():
+        for k, (axis, _) in PROFILE_FIELDS.items():
             prof[k] = np.array([p[k] for p in self.profile_rows]).reshape(-1, self.profile_axes[axis].size)
         return History(scene_text, steps, prof, list(self.events))
 
@@ -207,10 +216,8 @@ class HDF5Writer:
             for name, units in (("x", "1 (X1 / a, reference configuration)"),
                                 ("ahead_r", "1 ((x1 - a) / a ahead of the right tip)")):
                 p.create_dataset(name, data=axes[name]).attrs["units"] = units
-            for name, width, units in (
-                    ("opening", axes["x"].size, "length: u2 on the upper face"),
-                    ("face_x1", axes["x"].size, "length: x1 = X1 + u1, current configuration"),
-                    ("stress_ahead", axes["ahead_r"].size, "stress: sigma22 ahead of the tip")):
+            for name, (axis, units) in PROFILE_FIELDS.items():
+                width = axes[axis].size
                 d = p.create_dataset(name, shape=(0, width), maxshape=(None, width), dtype="f8",
                                      chunks=(16, width), compression="gzip", compression_opts=4,
                                      shuffle=True)
@@ -253,7 +260,7 @@ def _append(path: str, n: int, row: dict, profile: dict, events: list) -> None:
             if name != "step":
                 g[name].resize((n + 1,))
                 g[name][n] = row[name]
-        for name in ("opening", "face_x1", "stress_ahead"):
+        for name in PROFILE_FIELDS:
             d = f["profiles"][name]
             d.resize((n + 1, d.shape[1]))
             d[n] = profile[name]
@@ -264,7 +271,7 @@ def _append(path: str, n: int, row: dict, profile: dict, events: list) -> None:
 def _truncate(f, n: int) -> None:
     for d in f["steps"].values():
         d.resize((n,))
-    for name in ("opening", "face_x1", "stress_ahead"):
+    for name in PROFILE_FIELDS:
         d = f["profiles"][name]
         d.resize((n, d.shape[1]))
     ev = f["events"][...]
@@ -277,7 +284,7 @@ def _complete_steps(f) -> int:
     ok = step == np.arange(step.size)
     n = int(np.argmin(ok)) if not ok.all() else int(step.size)
     sizes = [d.shape[0] for d in f["steps"].values()]
-    sizes += [f["profiles"][k].shape[0] for k in ("opening", "face_x1", "stress_ahead")]
+    sizes += [f["profiles"][k].shape[0] for k in PROFILE_FIELDS]
     return min([n] + sizes)
 
 
@@ -319,7 +326,7 @@ def load(path: str) -> History:
             n = _complete_steps(f)
             steps = {k: f["steps"][k][:n] for k in STEP_FIELDS}
             prof = {k: f["profiles"][k][...] for k in ("x", "ahead_r")}
-            for k in ("opening", "face_x1", "stress_ahead"):
+            for k in PROFILE_FIELDS:
                 prof[k] = f["profiles"][k][:n]
             ev = f["events"][...]
             events = [_event_from_row(r) for r in ev if int(r["step"]) < n]

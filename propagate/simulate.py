@@ -34,6 +34,7 @@ from quasistatic.spectral import collocation_parts
 
 from .criteria import TipState, make_criterion
 from .history import Event, HDF5Writer, History, MemoryWriter, load
+from .replay import TeeWriter
 
 TRACK_TERMS = 128          # resolution of the determinant-sign tracking (printed formulation)
 AHEAD_R = np.geomspace(1e-4, 1.0, 40)    # distances ahead of the tip, in units of a
@@ -99,7 +100,8 @@ class Simulation:
                       near_singular=sol.near_singular)
         _, x1, u2, _ = sol.faces(self.scene.profile_points)
         ahead = sol.stress_ahead(1.0 + AHEAD_R)
-        return ts, {"u2": u2, "u1": x1 - self.x, "ahead": ahead}
+        curv = sol.curvature(self.x) if sol.model != "lefm" else np.full(self.x.shape, np.nan)
+        return ts, {"u2": u2, "u1": x1 - self.x, "ahead": ahead, "curv": curv}
 
     def det_sign(self, a: float) -> float:
         """Sign of det of the collocated printed operator at ``a`` (fixed resolution)."""
@@ -186,7 +188,7 @@ class Simulation:
             "resolution": ts.resolution,
         }
         profile = {"opening": a * s * prof["u2"], "face_x1": a * (self.x + s * prof["u1"]),
-                   "stress_ahead": s * sc.E * prof["ahead"]}
+                   "stress_ahead": s * sc.E * prof["ahead"], "curvature": s * prof["curv"] / a}
         if grow and not st.initiated:
             prev = float(sc.loads[st.k - 1]) if st.k > 0 else -math.inf
             at = sigma_c if prev < sigma_c <= load else load
@@ -256,21 +258,24 @@ class Simulation:
         return {"x": self.x, "ahead_r": AHEAD_R}
 
 
-def simulate(scene, *, progress: bool = False, out: str | None = None, force: bool = False) -> History:
+def simulate(scene, *, progress: bool = False, out: str | None = None, force: bool = False,
+             observers=()) -> History:
     """Run ``scene`` (a :class:`propagate.scene.Scene`); return its :class:`History`.
 
     With ``out`` the history is written to that HDF5 file as the run goes
     (:class:`propagate.history.HDF5Writer`; ``force`` to replace an existing file)
-    and read back from it at the end.
+    and read back from it at the end.  ``observers`` (e.g. a
+    :class:`propagate.replay.RerunLogger`) receive every step and event too.
     """
-    writer = HDF5Writer(out, force=force) if out else MemoryWriter()
+    base = HDF5Writer(out, force=force) if out else MemoryWriter()
+    writer = TeeWriter(base, *observers) if observers else base
     sim = Simulation(scene, writer)
     writer.start(scene, sim.axes())
     try:
         st = sim.run(progress=progress)
     finally:
         writer.close()
-    return _finish(sim, writer, scene, st, out)
+    return _finish(sim, base, scene, st, out)
 
 
 def _finish(sim, writer, scene, st, out) -> History:
@@ -307,13 +312,14 @@ def state_from_history(hist: History, scene) -> LoopState:
     return st
 
 
-def resume(path: str, *, progress: bool = False) -> History:
+def resume(path: str, *, progress: bool = False, observers=()) -> History:
     """Continue the run stored in ``path`` from its last complete step."""
     from .scene import parse_scene
     hist = load(path)
     scene = parse_scene(hist.scene_text, source=path)
     st = state_from_history(hist, scene)
-    writer = HDF5Writer(path, resume=True)
+    base = HDF5Writer(path, resume=True)
+    writer = TeeWriter(base, *observers) if observers else base
     sim = Simulation(scene, writer)
     writer.start(scene, sim.axes())
     sim._checked.update(int(a) for a in hist.steps["advances"])
@@ -323,4 +329,4 @@ def resume(path: str, *, progress: bool = False) -> History:
             st = sim.run(st, progress=progress)
     finally:
         writer.close()
-    return _finish(sim, writer, scene, st, path)
+    return _finish(sim, base, scene, st, path)

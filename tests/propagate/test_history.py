@@ -10,7 +10,7 @@ import h5py
 import numpy as np
 import pytest
 
-from propagate.history import STEP_FIELDS, HistoryError, load
+from propagate.history import PROFILE_FIELDS, STEP_FIELDS, HistoryError, load
 from propagate.scene import parse_scene
 from propagate.simulate import simulate
 
@@ -36,8 +36,8 @@ def _assert_same(a, b):
     assert len(a) == len(b)
     for k in STEP_FIELDS:
         assert np.array_equal(a.steps[k], b.steps[k]), k
-    for k in ("opening", "face_x1", "stress_ahead"):
-        assert np.array_equal(a.profiles[k], b.profiles[k]), k
+    for k in PROFILE_FIELDS:
+        assert np.array_equal(a.profiles[k], b.profiles[k], equal_nan=True), k
     assert [e.as_dict() for e in a.events] == [e.as_dict() for e in b.events]
 
 

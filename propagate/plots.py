@@ -1,0 +1,75 @@
+"""Figures of a history for papers (matplotlib, Agg backend; PNG).
+
+* ``profiles.png`` — opening ``u2`` and ``gamma1 u2,11`` along the face at selected
+  steps, in the manner of Figures 3.4-3.6 (abscissa ``X1 / a``);
+* ``half_length.png`` — half-length against load;
+* ``tip_stress.png`` — tip stress (6.5) against load;
+* ``dissipation.png`` — running dissipation against half-length.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def selected_steps(history, count: int = 6) -> np.ndarray:
+    """``count`` steps spread over the run (first and last included)."""
+    n = len(history)
+    return np.unique(np.linspace(0, n - 1, min(count, n)).astype(int)) if n else np.zeros(0, int)
+
+
+def plot_history(history, out_dir: str, gamma1: float = 0.0, title: str = "") -> list[str]:
+    """Write the four PNGs to ``out_dir``; return their paths."""
+    plt = _pyplot()
+    os.makedirs(out_dir, exist_ok=True)
+    s, p = history.steps, history.profiles
+    paths = []
+
+    fig, (ax0, ax1) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    for i in selected_steps(history):
+        label = f"step {int(s['step'][i])}: load {s['load'][i]:.4g}, a {s['half_length'][i]:.4g}"
+        ax0.plot(p["x"], p["opening"][i], label=label)
+        ax1.plot(p["x"], gamma1 * p["curvature"][i])
+    ax0.set_ylabel("opening u2")
+    ax1.set_ylabel("gamma1 u2,11 (face stress scale)")
+    ax1.set_xlabel("X1 / a (reference configuration)")
+    ax0.legend(fontsize=7)
+    ax0.set_title(title or "crack opening profiles")
+    paths.append(_save(fig, out_dir, "profiles.png"))
+
+    for name, (x, y, xl, yl) in {
+        "half_length.png": (s["load"], s["half_length"], "far-field load", "half-length a"),
+        "tip_stress.png": (s["load"], s["tip_stress"], "far-field load", "tip stress sigma22(tip) (6.5)"),
+        "dissipation.png": (s["half_length"], s["dissipation_total"], "half-length a",
+                            "dissipation, running total per tip"),
+    }.items():
+        fig, ax = plt.subplots(figsize=(6, 4))
+        ax.plot(x, y, ".-", ms=3)
+        for ev in history.events:
+            if ev.kind in ("initiation", "unstable_growth", "arrest"):
+                xv = ev.load if "load" in xl else ev.half_length
+                ax.axvline(xv, color="0.6", lw=0.8, ls="--")
+                ax.annotate(ev.kind, (xv, ax.get_ylim()[1]), fontsize=7, rotation=90, va="top")
+        ax.set_xlabel(xl)
+        ax.set_ylabel(yl)
+        ax.set_title(title)
+        paths.append(_save(fig, out_dir, name))
+    return paths
+
+
+def _save(fig, out_dir: str, name: str) -> str:
+    path = os.path.join(out_dir, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+    return path

@@ -1,0 +1,151 @@
+"""rerun recordings of a growth run: crack faces, tips, stress ahead, scalar histories, events.
+
+Entities (rerun-sdk 0.41):
+
+* ``crack/upper``, ``crack/lower`` — ``LineStrips2D`` of the current faces
+  ``(x1, +-u2 * exaggeration)``, dimensional;
+* ``crack/tips`` — ``Points2D`` at the current tips;
+* ``stress/ahead`` — ``LineStrips2D`` of ``sigma22`` against the distance ahead of
+  the right tip (dimensional);
+* ``history/half_length``, ``history/load``, ``history/tip_stress``,
+  ``history/dissipation_total``, ``history/tip_energy_flux`` — ``Scalars``;
+* ``events`` — ``TextLog``;
+* ``crack/exaggeration`` — static ``TextDocument`` stating the vertical factor.
+
+Timelines: ``step`` (sequence) and ``load`` (the far-field stress, stored as a
+duration timeline whose "seconds" are the scene's stress units, since rerun
+timelines are integer sequences or times).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+SCALARS = ("half_length", "load", "tip_stress", "dissipation_total", "tip_energy_flux")
+
+
+def blueprint(exaggeration: float):
+    """The crack view beside the scalar plots, events below."""
+    import rerun.blueprint as rrb
+    return rrb.Blueprint(
+        rrb.Vertical(
+            rrb.Horizontal(
+                rrb.Spatial2DView(origin="crack", name=f"crack faces (vertical x{exaggeration:g})"),
+                rrb.Vertical(*[rrb.TimeSeriesView(origin=f"history/{k}", name=k) for k in SCALARS]),
+                column_shares=[3, 2]),
+            rrb.Horizontal(rrb.Spatial2DView(origin="stress", name="sigma22 ahead of the tip"),
+                           rrb.TextLogView(origin="events", name="events")),
+            row_shares=[3, 1]),
+        collapse_panels=True)
+
+
+class RerunLogger:
+    """Logs steps and events to a rerun recording saved at ``path`` (an observer of the loop)."""
+
+    def __init__(self, path: str, exaggeration: float = 1.0, application_id: str = "nanofracture"):
+        import rerun as rr
+        self.rr = rr
+        self.path = path
+        self.exaggeration = float(exaggeration)
+        self.rec = rr.RecordingStream(application_id)
+        self.rec.save(path, default_blueprint=blueprint(self.exaggeration))
+        self.axes = None
+
+    def start(self, scene, axes: dict) -> None:
+        rr = self.rr
+        self.axes = axes
+        self.rec.log("crack/exaggeration", rr.TextDocument(
+            f"Vertical exaggeration of the crack faces: x{self.exaggeration:g} "
+            "(openings are tiny next to the crack length)."), static=True)
+
+    def _time(self, row: dict) -> None:
+        self.rec.set_time("step", sequence=int(row["step"]))
+        self.rec.set_time("load", duration=float(row["load"]))
+
+    def step(self, row: dict, profile: dict) -> None:
+        rr = self.rr
+        self._time(row)
+        x1 = np.asarray(profile["face_x1"])
+        u2 = np.asarray(profile["opening"]) * self.exaggeration
+        self.rec.log("crack/upper", rr.LineStrips2D([np.c_[x1, u2]], colors=[[66, 135, 245]]))
+        self.rec.log("crack/lower", rr.LineStrips2D([np.c_[x1, -u2]], colors=[[245, 100, 66]]))
+        self.rec.log("crack/tips", rr.Points2D([[x1[0], 0.0], [x1[-1], 0.0]], radii=[0.004 * x1[-1]]))
+        r = np.asarray(self.axes["ahead_r"]) * float(row["half_length"])
+        self.rec.log("stress/ahead", rr.LineStrips2D([np.c_[r, np.asarray(profile["stress_ahead"])]]))
+        for k in SCALARS:
+            self.rec.log(f"history/{k}", rr.Scalars(float(row[k])))
+
+    def event(self, ev) -> None:
+        self.rec.set_time("step", sequence=int(ev.step))
+        self.rec.set_time("load", duration=float(ev.load))
+        self.rec.log("events", self.rr.TextLog(f"{ev.kind}: a = {ev.half_length:.6g}, load = {ev.load:.6g}; "
+                                               f"{ev.message}"))
+
+    def close(self) -> None:
+        self.rec.flush()
+        self.rec.disconnect()
+
+
+class TeeWriter:
+    """Sends the loop's steps and events to several observers."""
+
+    def __init__(self, *writers):
+        self.writers = writers
+
+    @property
+    def events(self):
+        return self.writers[0].events
+
+    def start(self, scene, axes):
+        for w in self.writers:
+            w.start(scene, axes)
+
+    def step(self, row, profile):
+        for w in self.writers:
+            w.step(row, profile)
+
+    def event(self, ev):
+        for w in self.writers:
+            w.event(ev)
+
+    def close(self):
+        for w in self.writers:
+            w.close()
+
+
+def replay(history, path: str, exaggeration: float = 1.0) -> str:
+    """Write the recording of a stored ``history`` to ``path``; events go in at their steps."""
+    log = RerunLogger(path, exaggeration)
+    log.start(None, history.profiles)
+    by_step: dict[int, list] = {}
+    for ev in history.events:
+        by_step.setdefault(ev.step, []).append(ev)
+    names = list(history.steps)
+    for i in range(len(history)):
+        row = {k: history.steps[k][i] for k in names}
+        for ev in by_step.get(i, ()):
+            log.event(ev)
+        log.step(row, {k: history.profiles[k][i] for k in ("opening", "face_x1", "stress_ahead")})
+    log.close()
+    return path
+
+
+def _decade_factor(a: float, u: float) -> float:
+    """A power of ten that makes an opening ``u`` about a tenth of the length ``a``."""
+    if not (np.isfinite(u) and u > 0 and 0.1 * a / u > 1):
+        return 1.0
+    return float(10 ** np.floor(np.log10(0.1 * a / u)))
+
+
+def scene_exaggeration(scene) -> float:
+    """From the LEFM opening at the largest load, ``2 (1 - nu^2) sigma a / E`` (for live runs)."""
+    u = 2.0 * (1.0 - scene.nu**2) * float(np.max(scene.loads)) * scene.max_half_length / scene.E
+    return _decade_factor(scene.max_half_length, u)
+
+
+def default_exaggeration(history) -> float:
+    """A factor that makes the largest opening a tenth of the largest half-length."""
+    if not len(history):
+        return 1.0
+    u = float(np.nanmax(np.abs(history.profiles["opening"])))
+    return _decade_factor(float(np.max(history.steps["half_length"])), u)

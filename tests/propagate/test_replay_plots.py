@@ -1,0 +1,126 @@
+"""rerun recordings read back with rerun's own reader; PNG figures."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from propagate.history import load
+from propagate.scene import parse_scene
+from propagate.simulate import simulate
+
+from .scenes import CCTS, GRIFFITH
+
+PER_STEP = ["/crack/upper", "/crack/lower", "/crack/tips", "/stress/ahead", "/history/half_length",
+            "/history/load", "/history/tip_stress", "/history/dissipation_total", "/history/tip_energy_flux"]
+
+
+def cli(*args):
+    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, text=True,
+                          timeout=300)
+
+
+def read_rrd(path):
+    """entity path -> (steps, list of component columns) by rerun.chunk.RrdReader(...).store()."""
+    import rerun.chunk as rc
+    out = {}
+    for chunk in rc.RrdReader(str(path)).store().stream():
+        rb = chunk.to_record_batch()
+        names = rb.schema.names
+        cols = {n: rb.column(n).to_pylist() for n in names if ":" in n}
+        steps = rb.column("step").to_pylist() if "step" in names else [None] * chunk.num_rows
+        entry = out.setdefault(chunk.entity_path, {"step": [], **{n: [] for n in cols}})
+        entry["step"] += steps
+        for n, v in cols.items():
+            entry.setdefault(n, []).extend(v)
+    return out
+
+
+@pytest.fixture(scope="module")
+def history(tmp_path_factory):
+    d = tmp_path_factory.mktemp("rp")
+    out = d / "h.h5"
+    simulate(parse_scene(CCTS), out=str(out))
+    return out, load(str(out))
+
+
+def test_replay_recording_has_entities_one_row_per_step_and_history_values(history, tmp_path):
+    h5, hist = history
+    rrd = tmp_path / "r.rrd"
+    p = cli("replay", str(h5), "--rrd", str(rrd), "--exaggeration", "100")
+    assert p.returncode == 0, p.stderr
+    data = read_rrd(rrd)
+    n = len(hist)
+    for path in PER_STEP:
+        assert path in data, sorted(data)
+        assert sorted(data[path]["step"]) == list(range(n)), path
+    for k in ("half_length", "load", "tip_stress", "dissipation_total", "tip_energy_flux"):
+        e = data[f"/history/{k}"]
+        vals = np.array([v[0] for v in e["Scalars:scalars"]])[np.argsort(e["step"])]
+        assert np.allclose(vals, hist.steps[k], rtol=1e-15, atol=0), k
+    up = data["/crack/upper"]
+    last = up["LineStrips2D:strips"][int(np.argmax(up["step"]))][0]
+    pts = np.array(last)
+    assert np.allclose(pts[:, 0], hist.profiles["face_x1"][-1], rtol=1e-6)
+    assert np.allclose(pts[:, 1], 100 * hist.profiles["opening"][-1], rtol=1e-6, atol=1e-12)
+    kinds = [t[0].split(":")[0] for t in data["/events"]["TextLog:text"]]
+    assert kinds == [e.kind for e in hist.events]
+    assert "x100" in data["/crack/exaggeration"]["TextDocument:text"][0][0]
+
+
+def test_live_rerun_recording_matches_replay(tmp_path):
+    scene = tmp_path / "s.toml"
+    scene.write_text(CCTS)
+    live = tmp_path / "live.rrd"
+    p = cli("run", str(scene), "--out", str(tmp_path / "h.h5"), "--rerun", str(live), "--quiet",
+            "--exaggeration", "10")
+    assert p.returncode == 0, p.stderr
+    rep = tmp_path / "rep.rrd"
+    assert cli("replay", str(tmp_path / "h.h5"), "--rrd", str(rep), "--exaggeration", "10").returncode == 0
+    a, b = read_rrd(live), read_rrd(rep)
+    for path in PER_STEP:
+        assert sorted(a[path]["step"]) == sorted(b[path]["step"])
+    assert a["/history/tip_stress"]["Scalars:scalars"] == b["/history/tip_stress"]["Scalars:scalars"]
+
+
+def test_spawn_without_display_says_how_to_open(history, tmp_path, monkeypatch):
+    h5, _ = history
+    p = subprocess.run([sys.executable, "-m", "propagate.cli", "replay", str(h5), "--rrd",
+                        str(tmp_path / "x.rrd"), "--spawn"], capture_output=True, text=True,
+                       env={k: v for k, v in __import__("os").environ.items()
+                            if k not in ("DISPLAY", "WAYLAND_DISPLAY")})
+    assert p.returncode == 0 and "rerun " in p.stdout and (tmp_path / "x.rrd").exists()
+
+
+def _pixels(path):
+    import matplotlib.image as mpimg
+    return mpimg.imread(str(path))
+
+
+def test_plots_exist_are_nontrivial_and_differ_between_runs(history, tmp_path):
+    h5, _ = history
+    other = tmp_path / "g.h5"
+    simulate(parse_scene(GRIFFITH), out=str(other))
+    outs = []
+    for src, d in ((h5, tmp_path / "a"), (other, tmp_path / "b")):
+        p = cli("plot", str(src), "--out", str(d))
+        assert p.returncode == 0, p.stderr
+        outs.append(d)
+    for name in ("profiles.png", "half_length.png", "tip_stress.png", "dissipation.png"):
+        a, b = _pixels(outs[0] / name), _pixels(outs[1] / name)
+        assert a.std() > 0.01 and b.std() > 0.01, name          # not blank
+        assert a.shape != b.shape or not np.array_equal(a, b), name
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["replay", "missing.h5"], "not found"),
+    (["replay", "H5", "--rrd", "/nonexistent/dir/x.rrd"], "does not exist"),
+    (["replay", "H5", "--rrd", "x.txt"], ".rrd"),
+    (["replay", "H5", "--exaggeration", "-1"], "exaggeration"),
+    (["plot", "missing.h5"], "not found"),
+])
+def test_replay_plot_bad_input_exit_2(history, args, needle):
+    h5, _ = history
+    p = cli(*[str(h5) if a == "H5" else a for a in args])
+    assert p.returncode == 2 and needle in p.stderr and "Traceback" not in p.stderr
