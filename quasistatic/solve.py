@@ -17,6 +17,7 @@ import time
 import numpy as np
 
 from .chebyshev import solve_chebyshev
+from .enriched import solve_enriched
 from .fields import face_strain
 from .lefm import LefmClosedForm
 from .parameters import FORMULATIONS, check_choice, shear_sign, validate
@@ -26,7 +27,7 @@ from .spline import solve_spline
 
 METHODS = {
     "lefm": ("auto", "closed-form"),
-    "constant": ("auto", "chebyshev"),
+    "constant": ("auto", "spectral", "chebyshev"),
     "curvature": ("auto", "spectral", "galerkin", "spline"),
 }
 #: (first resolution in tol mode, cap, default fixed resolution or None -> tol mode)
@@ -40,7 +41,7 @@ MIN_RESOLUTION = {"chebyshev": 1, "spectral": 2, "galerkin": 2, "spline": 4}
 DEFAULT_TOL = 1e-10
 #: the condition number grows like resolution**p for a healthy operator; beyond
 #: NEAR_SINGULAR_FACTOR times that, the operator is treated as near-singular.
-CONDITION_GROWTH = {"chebyshev": 1, "spectral": 1, "galerkin": 1, "spline": 3}
+CONDITION_GROWTH = {"chebyshev": 1, "spectral": 1, "galerkin": 1, "spline": 3, "enriched": 3}
 NEAR_SINGULAR_FACTOR = 1e4
 
 
@@ -61,6 +62,8 @@ def _discretise(model, method, params, sign, resolution):
         return LefmClosedForm(params.sigma, params.zeta1), None
     if method == "chebyshev":
         return solve_chebyshev(resolution, params.gamma0, params.zeta1, params.sigma)
+    if model == "constant":
+        return solve_enriched(resolution, params.gamma0, params.zeta1, params.sigma)
     if method == "spline":
         return solve_spline(resolution, params.zeta1, params.zeta2, params.gamma0,
                             params.gamma1, params.sigma, sign)
@@ -90,20 +93,20 @@ def _primary(model: str) -> str:
     return "tip_curvature" if model == "curvature" else "tip_slope"
 
 
-def _residual_points(method: str, resolution: int) -> tuple:
+def _residual_points(model: str, method: str, resolution: int) -> tuple:
     """Points that are not collocation points, where the residual is checked."""
     if method == "spline":
         h = 1.0 / resolution
         j = np.unique(np.linspace(1, resolution - 1, 8).astype(int))
         return tuple(np.concatenate([(j + 0.25) * h, [1.0 - 0.25 * h]]))
+    if method == "chebyshev" or model == "constant":
+        return (0.0, 0.3, 0.6, 0.9, 0.99)
     if method in ("spectral", "galerkin"):
         # midpoints (in theta) between collocation points, kept 1e-3 from the tip where
         # QUADPACK's endpoint extrapolation is still reliable
         j = np.unique(np.linspace(1, resolution - 1, 8).astype(int))
         x = np.cos(j * np.pi / (2 * resolution))
         return tuple(x[x <= 0.999]) + (0.0, 0.999)
-    if method == "chebyshev":
-        return (0.0, 0.3, 0.6, 0.9, 0.99)
     return ()
 
 
@@ -155,11 +158,13 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
 
     notes = []
     if method == "auto":
-        method = {"lefm": "closed-form", "constant": "chebyshev", "curvature": "spectral"}[model]
-        notes.append(f"auto picked method {method!r}"
-                     + {"closed-form": " (exact)",
-                        "chebyshev": " (the only method for constant tension)",
-                        "spectral": " (weighted Chebyshev: fastest to a given tol)"}[method])
+        method = "closed-form" if model == "lefm" else "spectral"
+        notes.append(f"auto picked method {method!r}" + {
+            "lefm": " (exact)",
+            "constant": " (Chebyshev series enriched with the tip singularities: the cheapest to a "
+                        "given tol; see `propagate bench`)",
+            "curvature": " (weighted Chebyshev with exact Hilbert transforms: the cheapest to a "
+                         "given tol; see `propagate bench`)"}[model])
     if nodes is not None and method != "spline":
         raise ValueError(f"nodes is the resolution of method 'spline'; method {method!r} takes terms")
     if terms is not None and method not in ("chebyshev", "spectral", "galerkin"):
@@ -210,7 +215,8 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
             prev_vals, res = now, 2 * res
 
     cond = system.condition_number
-    near = cond > NEAR_SINGULAR_FACTOR * rep.resolution ** CONDITION_GROWTH[method]
+    growth = CONDITION_GROWTH["enriched" if model == "constant" and method == "spectral" else method]
+    near = cond > NEAR_SINGULAR_FACTOR * rep.resolution ** growth
     if near:
         warnings.append(f"operator near-singular: condition number {cond:.2e} at resolution "
                         f"{rep.resolution} (Theorem 2); tip quantities are not reliable")
@@ -223,6 +229,6 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                         "tip_slope converges like terms^-2")
     sol = Solution(model, formulation, method, params, rep, condition_number=cond,
                    error_estimates=est, notes=warnings, near_singular=near,
-                   residual_points=_residual_points(method, rep.resolution))
+                   residual_points=_residual_points(model, method, rep.resolution))
     sol.elapsed_s = time.perf_counter() - start
     return sol
