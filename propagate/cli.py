@@ -17,6 +17,7 @@ EXAMPLES = {
            "  propagate run --resume runs/nano_ccts.h5",
     "info": "example:\n  propagate info runs/nano_ccts.h5 --json",
     "replay": "example:\n  propagate replay runs/nano_ccts.h5 --rrd runs/nano_ccts.rrd --spawn",
+    "bench": "example:\n  propagate bench --out bench-out",
     "plot": "example:\n  propagate plot runs/nano_ccts.h5 --out runs/nano_ccts_plots",
 }
 
@@ -152,6 +153,23 @@ def cmd_plot(args) -> int:
     return 0
 
 
+def cmd_bench(args) -> int:
+    import os
+
+    from .bench import markdown, run_bench, write
+
+    out = args.out
+    parent = os.path.dirname(os.path.abspath(out))
+    if (os.path.exists(out) and not os.path.isdir(out)) or not os.path.isdir(parent) \
+            or not os.access(parent, os.W_OK):
+        raise InputError(f"--out {out}: must be a directory (or a new one) in a writable place")
+    result = run_bench(progress=not args.quiet)
+    print(markdown(result))
+    for p in write(result, out):
+        print(p)
+    return 0
+
+
 def cmd_run(args) -> int:
     import os
 
@@ -281,6 +299,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("history", help="history file (HDF5)")
     p.add_argument("--out", help="directory for the PNGs (default: NAME_plots beside the history)")
     p.set_defaults(func=cmd_plot)
+
+    p = sub.add_parser("bench", help="measure speed and accuracy of every static method",
+                       description="Benchmark every model, formulation and method: resolution, error of "
+                                   "the tip quantity against the best converged value, error estimate, "
+                                   "median warm time per solve; and Table 3.2 against the exact solution.",
+                       epilog=EXAMPLES["bench"], formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", default="bench-out", help="directory for bench.md, bench.json, bench.png")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_bench)
 
     p = sub.add_parser("info", help="summarise a history file",
                        description="Print the summary of a history file written by propagate run.",

@@ -129,8 +129,15 @@ class Solution:
 
     @property
     def b0(self) -> float:
-        """Coefficient of ``phi'' ~ b0 (1 - x)^(-1/2)`` at ``x = 1`` (``curvature`` only)."""
-        return float(getattr(self.representation, "b0", 0.0))
+        """Coefficient of ``phi'' ~ b0 (1 - x)^(-1/2)`` at ``x = 1`` (``curvature`` only).
+
+        From the equation ((B0) in :mod:`quasistatic.spectral`) where the representation
+        has it and ``zeta2 >= 1e-3``; otherwise ``sum c_n / sqrt 2`` (second order).
+        """
+        rep, p = self.representation, self.params
+        if hasattr(rep, "b0_from_equation") and p.zeta2 >= 1e-3:
+            return rep.b0_from_equation(p.sigma, p.gamma0, p.zeta2, p.gamma1, self.sign)
+        return float(getattr(rep, "b0", 0.0))
 
     @property
     def shear_intensity(self) -> float:

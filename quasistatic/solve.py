@@ -74,7 +74,9 @@ def _discretise(model, method, params, sign, resolution):
 def _tip_values(model, params, sign, rep) -> dict:
     """The tip quantities whose accuracy is estimated (and, for curvature, ``u1,1`` at the tip)."""
     out = {"tip_slope": float(rep.tip_slope), "tip_curvature": float(rep.tip_curvature)}
-    if hasattr(rep, "b0"):
+    if hasattr(rep, "b0_from_equation") and params.zeta2 >= 1e-3:
+        out["b0"] = rep.b0_from_equation(params.sigma, params.gamma0, params.zeta2, params.gamma1, sign)
+    elif hasattr(rep, "b0"):
         out["b0"] = float(rep.b0)
     if model == "curvature":
         out["tip_face_strain"] = float(face_strain(model, params, sign, rep, np.array(1.0)))
@@ -158,13 +160,13 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
 
     notes = []
     if method == "auto":
-        method = "closed-form" if model == "lefm" else "spectral"
+        method = {"lefm": "closed-form", "constant": "spectral", "curvature": "galerkin"}[model]
         notes.append(f"auto picked method {method!r}" + {
             "lefm": " (exact)",
             "constant": " (Chebyshev series enriched with the tip singularities: the cheapest to a "
                         "given tol; see `propagate bench`)",
-            "curvature": " (weighted Chebyshev with exact Hilbert transforms: the cheapest to a "
-                         "given tol; see `propagate bench`)"}[model])
+            "curvature": " (weighted Chebyshev basis, Petrov-Galerkin: the cheapest to a given tol; "
+                         "see `propagate bench`)"}[model])
     if nodes is not None and method != "spline":
         raise ValueError(f"nodes is the resolution of method 'spline'; method {method!r} takes terms")
     if terms is not None and method not in ("chebyshev", "spectral", "galerkin"):

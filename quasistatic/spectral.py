@@ -27,7 +27,16 @@ Hilbert transforms ``H[f] = (1/pi) PV int f(r)/(r - x) dr`` in closed form, from
     H[g]   = -((1-x) ln(1-x) + (1+x) ln(1+x) - 2)/4 - (ln 2)/2,   g = pi x/4 - arcsin(x)/2.
 
 Tip asymptotics: ``sqrt(1 - x^2) psi -> sum c_n`` at ``x = 1``, so
-``b0 = sum_n c_n / sqrt(2)``.
+``b0 = sum_n c_n / sqrt(2)``; that sum converges only like ``K^-2``.  The
+equation gives a better form: with ``F = -sigma - gamma0 phi' - zeta1 H[phi]``,
+(3.61) is ``s zeta2 gamma1 H[psi] = F`` and the inversion (3.49) (``C = 0``, ``psi``
+odd) gives ``b0 = lim sqrt(1-x) psi = (1/(pi sqrt2 s zeta2 gamma1)) int F(r) sqrt((1+r)/(1-r)) dr``
+``= (1/(pi sqrt2 s zeta2 gamma1)) int_0^pi F(cos t) dt`` (``F`` is even).  Term by term,
+``int_0^pi phi' dt = pi C - 2 sum c_n / n^2`` and ``int_0^pi H[phi] dt = 0``, so::
+
+    b0 = (-pi sigma - gamma0 pi^2 c_1 / 4 + 2 gamma0 sum c_n / n^2) / (pi sqrt2 s zeta2 gamma1),   (B0)
+
+which converges like ``phi'(1)`` (``K^-4``).
 
 Discretisations.  ``collocation`` (method ``spectral``): the residual, which is
 even, is collocated at the ``K`` Chebyshev points ``theta_j = (2j - 1) pi / (4K)``
@@ -189,6 +198,13 @@ class WeightedChebyshev:
     def b0(self) -> float:
         """Coefficient of ``phi'' ~ b0 (1 - x)^(-1/2)`` at ``x = 1``: ``sum c_n / sqrt 2``."""
         return float(self.c.sum() / np.sqrt(2.0))
+
+    def b0_from_equation(self, sigma: float, gamma0: float, zeta2: float, gamma1: float,
+                         sign: float) -> float:
+        """``b0`` by (B0) of the module docstring (fourth order)."""
+        c, n = self.c, self.n
+        top = -np.pi * sigma - gamma0 * np.pi**2 * c[0] / 4.0 + 2.0 * gamma0 * float((c / n**2).sum())
+        return float(top / (np.pi * np.sqrt(2.0) * sign * zeta2 * gamma1))
 
 
 def solve_weighted(terms: int, zeta1: float, zeta2: float, gamma0: float, gamma1: float,

@@ -26,7 +26,7 @@ def test_solve_json_has_exactly_the_contract_keys_and_matches_api():
     assert set(out) == JSON_KEYS
     ref = solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, terms=64)
     assert out["tip_curvature"] == ref.tip_curvature and out["resolution"] == 64
-    assert out["method"] == "spectral" and out["formulation"] == "consistent"
+    assert out["method"] == "galerkin" and out["formulation"] == "consistent"
 
 
 def test_solve_table_output_is_readable():

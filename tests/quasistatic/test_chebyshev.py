@@ -6,12 +6,7 @@ import pytest
 from quasistatic import solve
 from quasistatic.chebyshev import galerkin_system
 
-# Table 3.1 (nu = 0.33): u2,1(1, 0) for (gamma, sigma)
-TABLE_3_1 = {
-    (0.05, 0.01): -0.0694, (0.05, 0.02): -0.1388, (0.05, 0.04): -0.2776,
-    (0.1, 0.01): -0.0463, (0.1, 0.02): -0.0927, (0.1, 0.04): -0.1853,
-    (0.2, 0.01): -0.0297, (0.2, 0.02): -0.0595, (0.2, 0.04): -0.1190,
-}
+from quasistatic.tables import TABLE_3_1
 
 
 @pytest.mark.parametrize("gamma,sigma", sorted(TABLE_3_1))

@@ -5,15 +5,8 @@ import pytest
 
 from quasistatic import solve
 
-# Table 3.2 (nu = 0.33): phi'(1) for (gamma0, gamma1) and sigma = 0.01, 0.02, 0.04
-TABLE_3_2 = {
-    (0.05, 0.9): (0.0600, 0.1199, 0.2398), (0.05, 1.0): (0.0503, 0.1006, 0.2012),
-    (0.05, 1.1): (0.0433, 0.0866, 0.1732), (0.1, 0.9): (0.0789, 0.1577, 0.3154),
-    (0.1, 1.0): (0.0631, 0.1262, 0.2525), (0.1, 1.1): (0.0526, 0.1051, 0.2102),
-    (0.2, 0.9): (0.2021, 0.4042, 0.8084), (0.2, 1.0): (0.1251, 0.2501, 0.5003),
-    (0.2, 1.1): (0.0902, 0.1803, 0.3607),
-}
-TABLE_N = 30
+from quasistatic.tables import TABLE_3_2
+from quasistatic.tables import TABLE_3_2_NODES as TABLE_N
 
 
 def _spline(g0, g1, sigma, n, formulation="printed"):

@@ -1,0 +1,211 @@
+"""``propagate bench``: the measured speed/accuracy trade of every static method.
+
+For each model, formulation and method: resolution, error of the tip quantity
+against the best converged value, the solver's own error estimate, and the
+median warm time of one ``quasistatic.solve`` call (which includes the
+coarser companion solve behind the error estimate).  Timings are medians of
+repeated warm calls on this machine; ratios are taken within one run.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import statistics
+import time
+
+import numpy as np
+
+from quasistatic import solve
+
+NU, SIGMA, GAMMA0, GAMMA1 = 0.33, 0.02, 0.1, 1.0
+
+CASES = [
+    # (model, formulation, method, resolutions)
+    ("curvature", "consistent", "spectral", (8, 16, 32, 64, 128)),
+    ("curvature", "consistent", "galerkin", (8, 16, 32, 64, 128)),
+    ("curvature", "consistent", "spline", (30, 60, 120, 240)),
+    ("curvature", "printed", "spectral", (8, 16, 32, 64, 128)),
+    ("curvature", "printed", "galerkin", (8, 16, 32, 64, 128)),
+    ("curvature", "printed", "spline", (30, 60, 120, 240)),
+    ("constant", "n/a", "spectral", (4, 8, 16, 32, 64)),
+    ("constant", "n/a", "chebyshev", (25, 50, 100, 200, 400, 800)),
+    ("lefm", "n/a", "closed-form", (0,)),
+]
+
+
+def _kwargs(model, formulation, method, res):
+    kw = dict(nu=NU, sigma=SIGMA, method=method)
+    if model != "lefm":
+        kw["gamma0"] = GAMMA0
+    if model == "curvature":
+        kw.update(gamma1=GAMMA1, formulation=formulation)
+    if method == "spline":
+        kw["nodes"] = res
+    elif method != "closed-form":
+        kw["terms"] = res
+    return kw
+
+
+def _quantity(sol) -> float:
+    return sol.tip_curvature if sol.model == "curvature" else sol.tip_slope
+
+
+def warm_median(fn, repeats: int = 7, min_time: float = 0.05) -> float:
+    """Median seconds per call over ``repeats`` batches, after a warm-up call."""
+    fn()
+    n, t = 1, 0.0
+    while True:
+        start = time.perf_counter()
+        for _ in range(n):
+            fn()
+        t = time.perf_counter() - start
+        if t >= min_time or n >= 4096:
+            break
+        n *= 2
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(n):
+            fn()
+        samples.append((time.perf_counter() - start) / n)
+    return statistics.median(samples)
+
+
+def reference_values() -> dict:
+    """Best converged tip quantities: spectral at high resolution."""
+    ref = {}
+    for formulation in ("consistent", "printed"):
+        ref["curvature", formulation] = _quantity(
+            solve("curvature", **_kwargs("curvature", formulation, "spectral", 1024)))
+    ref["constant", "n/a"] = _quantity(solve("constant", **_kwargs("constant", "n/a", "spectral", 256)))
+    ref["lefm", "n/a"] = float("inf")
+    return ref
+
+
+def spline_limit(formulation: str, g0=GAMMA0, g1=GAMMA1, sigma=SIGMA) -> float:
+    """The spline method's own limit ``N -> inf`` by first-order Richardson (N = 480, 960)."""
+    q = [solve("curvature", nu=NU, sigma=sigma, gamma0=g0, gamma1=g1, formulation=formulation,
+               method="spline", nodes=n).tip_curvature for n in (480, 960)]
+    return 2 * q[1] - q[0]
+
+
+def run_bench(progress: bool = True) -> dict:
+    ref = reference_values()
+    rows = []
+    total = sum(len(c[3]) for c in CASES)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=total, unit="case", leave=False)
+    for model, formulation, method, resolutions in CASES:
+        for res in resolutions:
+            kw = _kwargs(model, formulation, method, res)
+            sol = solve(model, **kw)
+            q = _quantity(sol)
+            r = ref[model, formulation]
+            err = 0.0 if method == "closed-form" else abs(q - r)
+            t = warm_median(lambda: solve(model, **kw))
+            rows.append({"model": model, "formulation": formulation, "method": method,
+                         "resolution": sol.resolution, "quantity": "tip_curvature" if model == "curvature"
+                         else "tip_slope", "value": q, "error": err, "relative_error": err / abs(r)
+                         if np.isfinite(r) and r else 0.0, "error_estimate": sol.error_estimate,
+                         "time_ms": 1e3 * t, "condition_number": sol.condition_number})
+            if bar is not None:
+                bar.update()
+    if bar is not None:
+        bar.close()
+    return {"parameters": {"nu": NU, "sigma": SIGMA, "gamma0": GAMMA0, "gamma1": GAMMA1},
+            "reference": {f"{m}/{f}": v for (m, f), v in ref.items()}, "rows": rows,
+            "table_3_2": table_3_2_distances(), "equal_time": equal_time_ratios(rows)}
+
+
+def table_3_2_distances() -> dict:
+    """Distance of Table 3.2 from the printed equation's solution and from the spline limit."""
+    from quasistatic.tables import TABLE_3_2
+    out = []
+    for (g0, g1), values in TABLE_3_2.items():
+        for sigma, v in zip((0.01, 0.02, 0.04), values):
+            exact = solve("curvature", nu=NU, sigma=sigma, gamma0=g0, gamma1=g1, formulation="printed",
+                          terms=512).tip_curvature
+            spline30 = solve("curvature", nu=NU, sigma=sigma, gamma0=g0, gamma1=g1,
+                             formulation="printed", method="spline", nodes=30).tip_curvature
+            out.append({"gamma0": g0, "gamma1": g1, "sigma": sigma, "table": v, "exact_printed": exact,
+                        "spline_N30": spline30, "spline_limit": spline_limit("printed", g0, g1, sigma)})
+    d_exact = [abs(r["table"] - r["exact_printed"]) / abs(r["table"]) for r in out]
+    d_limit = [abs(r["table"] - r["spline_limit"]) / abs(r["table"]) for r in out]
+    return {"entries": out, "max_relative_distance_from_exact": max(d_exact),
+            "min_relative_distance_from_exact": min(d_exact),
+            "max_relative_distance_from_spline_limit": max(d_limit),
+            "min_relative_distance_from_spline_limit": min(d_limit)}
+
+
+def equal_time_ratios(rows: list) -> dict:
+    """Error of spectral at the time per solve of the spline at Table 3.2's N = 30."""
+    out = {}
+    for formulation in ("consistent", "printed"):
+        sp = next(r for r in rows if r["formulation"] == formulation and r["method"] == "spline"
+                  and r["resolution"] == 30)
+        spec = [r for r in rows if r["formulation"] == formulation and r["method"] == "spectral"]
+        within = [r for r in spec if r["time_ms"] <= sp["time_ms"]] or spec[:1]
+        best = min(within, key=lambda r: r["error"])
+        out[formulation] = {"spline_N30_error": sp["error"], "spline_N30_time_ms": sp["time_ms"],
+                            "spectral_resolution": best["resolution"], "spectral_error": best["error"],
+                            "spectral_time_ms": best["time_ms"],
+                            "error_ratio": sp["error"] / max(best["error"], 1e-300)}
+    return out
+
+
+def markdown(result: dict) -> str:
+    lines = ["| model | formulation | method | resolution | error | error estimate | time/solve (ms) |",
+             "|---|---|---|---|---|---|---|"]
+    for r in result["rows"]:
+        lines.append(f"| {r['model']} | {r['formulation']} | {r['method']} | {r['resolution']} | "
+                     f"{r['relative_error']:.1e} | {r['error_estimate'] / max(abs(r['value']), 1e-300):.1e} | "
+                     f"{r['time_ms']:.3f} |")
+    t = result["table_3_2"]
+    lines += ["", "Errors and estimates are relative to |tip quantity| (tip_curvature for curvature, "
+              "tip_slope for constant); the spline error is against the exact solution of (3.61).", "",
+              f"Table 3.2 vs the exact solution of the printed (3.61): relative distance "
+              f"{t['min_relative_distance_from_exact']:.2f} to {t['max_relative_distance_from_exact']:.2f}; "
+              f"vs the spline method's own limit (N -> inf): {t['min_relative_distance_from_spline_limit']:.3f} "
+              f"to {t['max_relative_distance_from_spline_limit']:.3f}."]
+    for f, e in result["equal_time"].items():
+        lines.append(f"At the time of the spline at N = 30 ({e['spline_N30_time_ms']:.3f} ms, {f}): spectral "
+                     f"K = {e['spectral_resolution']} ({e['spectral_time_ms']:.3f} ms) has an error "
+                     f"{e['error_ratio']:.1e} times smaller.")
+    return "\n".join(lines) + "\n"
+
+
+def plot(result: dict, path: str) -> str:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 5))
+    groups = {}
+    for r in result["rows"]:
+        if r["method"] != "closed-form":
+            groups.setdefault((r["model"], r["formulation"], r["method"]), []).append(r)
+    for (m, f, meth), rs in groups.items():
+        ax.loglog([r["time_ms"] for r in rs], [max(r["relative_error"], 1e-17) for r in rs], "o-",
+                  label=f"{m} {f if f != 'n/a' else ''} {meth}", ms=4)
+    ax.set_xlabel("median warm time per solve (ms)")
+    ax.set_ylabel("relative error of the tip quantity")
+    ax.set_title("speed/accuracy front (nu = 0.33, gamma0 = 0.1, gamma1 = 1, sigma = 0.02)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def write(result: dict, out_dir: str) -> list[str]:
+    os.makedirs(out_dir, exist_ok=True)
+    paths = [os.path.join(out_dir, n) for n in ("bench.json", "bench.md", "bench.png")]
+    with open(paths[0], "w") as fh:
+        json.dump(result, fh, indent=1, default=float)
+    with open(paths[1], "w") as fh:
+        fh.write(markdown(result))
+    plot(result, paths[2])
+    return paths
