@@ -160,112 +160,87 @@ def _event_dtype():
 
 
 class HDF5Writer:
-    """Writes a history as the run goes, so that a kill at any moment loses no completed step.
-
-    The history is two closed HDF5 files that hold the same steps: ``NAME.h5``
-    and its shadow ``NAME.h5.shadow``.  A step is appended to the shadow (open,
-    append, close), the shadow atomically replaces ``NAME.h5`` (the old file is
-    kept under a second name by a hard link), and the same step is appended to
-    the old file, which becomes the next shadow.  ``NAME.h5`` is therefore always
-    a closed, complete file with every step up to the last or last-but-one, and
-    opens with plain ``h5py.File(path)``.  The rows of ``/steps`` are in addition
-    written in an order that makes a partially appended step detectable
-    (``/steps/step`` last), which the reader and ``--resume`` rely on only for
-    files written by other means.
-    """
+    """Writes a history as the run goes: one :class:`~propagate.shadowfile.ShadowedFile`
+    transaction per step (its events and its row; ``/steps/step`` written last), so a
+    kill at any moment loses no completed step and leaves no partial one."""
 
     def __init__(self, path: str, force: bool = False, resume: bool = False):
+        from .shadowfile import ShadowedFile
         self.path, self.force, self.resume = path, force, resume
-        self.shadow = path + ".shadow"
-        self.prev = path + ".prev"
+        self.file = ShadowedFile(path)
         self.n = 0
         self.events: list[Event] = []
         self._pending: list[Event] = []
 
-    # -- creation ----------------------------------------------------------
     def start(self, scene, axes: dict) -> None:
-        import datetime
-        import shutil
-
-        import h5py
-
-        from . import __version__
-        for stale in (self.shadow, self.prev):
-            if os.path.exists(stale):
-                os.remove(stale)
         if self.resume:
             hist = load(self.path)
             self.n, self.events = len(hist), list(hist.events)
-            with h5py.File(self.path, "r+") as f:     # drop anything beyond the last complete step
-                _truncate(f, self.n)
-            shutil.copyfile(self.path, self.shadow)
+            self.file.reopen(lambda f: _truncate(f, self.n))
             return
         if os.path.exists(self.path) and not self.force:
             raise FileExistsError(self.path)
         _ensure_parent(self.path)
-        with h5py.File(self.shadow, "w") as f:
-            f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, software_version=__version__,
-                           created=datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-                           scene=scene.text)
-            g = f.create_group("steps")
-            for name, (dt, units) in STEP_FIELDS.items():
-                d = g.create_dataset(name, shape=(0,), maxshape=(None,), dtype=dt, chunks=(256,),
-                                     fillvalue=-1 if name == "step" else 0)
-                d.attrs["units"] = units
-            p = f.create_group("profiles")
-            for name, units in (("x", "1 (X1 / a, reference configuration)"),
-                                ("ahead_r", "1 ((x1 - a) / a ahead of the right tip)")):
-                p.create_dataset(name, data=axes[name]).attrs["units"] = units
-            for name, (axis, units) in PROFILE_FIELDS.items():
-                width = axes[axis].size
-                d = p.create_dataset(name, shape=(0, width), maxshape=(None, width), dtype="f8",
-                                     chunks=(16, width), compression="gzip", compression_opts=4,
-                                     shuffle=True)
-                d.attrs["units"] = units
-            f.create_dataset("events", shape=(0,), maxshape=(None,), dtype=_event_dtype(), chunks=(64,))
-        shutil.copyfile(self.shadow, self.path + ".new")
-        os.replace(self.path + ".new", self.path)
+        self.file.create(lambda f: _build(f, scene.text, axes))
 
-    # -- appending -----------------------------------------------------------
     def event(self, ev: Event) -> None:
         self._pending.append(ev)
 
     def step(self, row: dict, profile: dict) -> None:
         events, self._pending = self._pending, []
-        _append(self.shadow, self.n, row, profile, events)
-        os.link(self.path, self.prev)
-        os.replace(self.shadow, self.path)
-        _append(self.prev, self.n, row, profile, events)
-        os.replace(self.prev, self.shadow)
+        n = self.n
+        self.file.transaction(lambda f: _append(f, n, row, profile, events))
         self.n += 1
         self.events.extend(events)
 
     def close(self) -> None:
-        if os.path.exists(self.shadow):
-            os.remove(self.shadow)
+        self.file.close()
 
 
-def _append(path: str, n: int, row: dict, profile: dict, events: list) -> None:
-    """Append step ``n`` (and its events) to a closed history file; ``/steps/step`` last."""
-    import h5py
-    with h5py.File(path, "r+") as f:
-        if events:
-            d = f["events"]
-            m = d.shape[0]
-            d.resize((m + len(events),))
-            d[m:] = np.array([(e.step, e.kind, e.half_length, e.load, e.message) for e in events],
-                             dtype=_event_dtype())
-        g = f["steps"]
-        for name in STEP_FIELDS:
-            if name != "step":
-                g[name].resize((n + 1,))
-                g[name][n] = row[name]
-        for name in PROFILE_FIELDS:
-            d = f["profiles"][name]
-            d.resize((n + 1, d.shape[1]))
-            d[n] = profile[name]
-        g["step"].resize((n + 1,))
-        g["step"][n] = row["step"]
+def _build(f, scene_text: str, axes: dict) -> None:
+    """The empty history layout (module docstring)."""
+    import datetime
+
+    from . import __version__
+    f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, software_version=__version__,
+                   created=datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+                   scene=scene_text)
+    g = f.create_group("steps")
+    for name, (dt, units) in STEP_FIELDS.items():
+        d = g.create_dataset(name, shape=(0,), maxshape=(None,), dtype=dt, chunks=(256,),
+                             fillvalue=-1 if name == "step" else 0)
+        d.attrs["units"] = units
+    p = f.create_group("profiles")
+    for name, units in (("x", "1 (X1 / a, reference configuration)"),
+                        ("ahead_r", "1 ((x1 - a) / a ahead of the right tip)")):
+        p.create_dataset(name, data=axes[name]).attrs["units"] = units
+    for name, (axis, units) in PROFILE_FIELDS.items():
+        width = axes[axis].size
+        d = p.create_dataset(name, shape=(0, width), maxshape=(None, width), dtype="f8",
+                             chunks=(16, width), compression="gzip", compression_opts=4, shuffle=True)
+        d.attrs["units"] = units
+    f.create_dataset("events", shape=(0,), maxshape=(None,), dtype=_event_dtype(), chunks=(64,))
+
+
+def _append(f, n: int, row: dict, profile: dict, events: list) -> None:
+    """Append step ``n`` (and its events) to an open history file; ``/steps/step`` last."""
+    if events:
+        d = f["events"]
+        m = d.shape[0]
+        d.resize((m + len(events),))
+        d[m:] = np.array([(e.step, e.kind, e.half_length, e.load, e.message) for e in events],
+                         dtype=_event_dtype())
+    g = f["steps"]
+    for name in STEP_FIELDS:
+        if name != "step":
+            g[name].resize((n + 1,))
+            g[name][n] = row[name]
+    for name in PROFILE_FIELDS:
+        d = f["profiles"][name]
+        d.resize((n + 1, d.shape[1]))
+        d[n] = profile[name]
+    g["step"].resize((n + 1,))
+    g["step"][n] = row["step"]
 
 
 def _truncate(f, n: int) -> None:
