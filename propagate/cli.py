@@ -17,8 +17,10 @@ EXAMPLES = {
            "  propagate run --resume runs/nano_ccts.h5",
     "info": "example:\n  propagate info runs/nano_ccts.h5 --json",
     "replay": "example:\n  propagate replay runs/nano_ccts.h5 --rrd runs/nano_ccts.rrd --spawn",
+    "sweep": "example:\n  propagate sweep runs/admissibility.toml --out runs/admissibility.h5",
     "bench": "example:\n  propagate bench --out bench-out",
-    "plot": "example:\n  propagate plot runs/nano_ccts.h5 --out runs/nano_ccts_plots",
+    "plot": "examples:\n  propagate plot runs/nano_ccts.h5 --out runs/nano_ccts_plots\n"
+            "  propagate plot runs/admissibility.h5 --output min_opening --x gamma0 --y gamma1",
 }
 
 
@@ -133,23 +135,78 @@ def cmd_replay(args) -> int:
 def cmd_plot(args) -> int:
     import os
 
-    from .history import HistoryError, load
-    from .plots import plot_history
-    from .scene import parse_scene
+    import h5py
 
-    try:
-        hist = load(args.history)
-    except HistoryError as exc:
-        raise InputError(str(exc)) from None
-    out = args.out or os.path.splitext(args.history)[0] + "_plots"
+    from .history import HistoryError, load
+    from .plots import plot_history, plot_sweep
+    from .scene import parse_scene
+    from .sweep import SweepError, load_results
+
+    src = args.history
+    fmt = None
+    if os.path.isfile(src):
+        try:
+            with h5py.File(src, "r") as f:
+                fmt = f.attrs.get("format")
+        except OSError:
+            fmt = None
+    out = args.out or os.path.splitext(src)[0] + "_plots"
     if os.path.exists(out) and not os.path.isdir(out):
         raise InputError(f"--out {out} exists and is not a directory")
     parent = os.path.dirname(os.path.abspath(out))
     if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
         raise InputError(f"--out {out}: directory {parent} is missing or not writable")
-    scene = parse_scene(hist.scene_text)
-    for path in plot_history(hist, out, gamma1=scene.gamma1, title=scene.name):
+    if fmt == "propagate-sweep":
+        try:
+            res = load_results(src)
+        except SweepError as exc:
+            raise InputError(str(exc)) from None
+        names = list(res["inputs"])
+        x = args.x or names[0]
+        y = args.y or (names[1] if len(names) > 1 else None)
+        output = args.output or "admissible"
+        if y is None or x not in names or y not in names or x == y:
+            raise InputError(f"--x/--y must name two different swept parameters ({', '.join(names)})")
+        if output not in res["outputs"]:
+            raise InputError(f"--output must be one of {', '.join(res['outputs'])}; got {output!r}")
+        paths = plot_sweep(res, out, output, x, y)
+    else:
+        try:
+            hist = load(src)
+        except HistoryError as exc:
+            raise InputError(str(exc)) from None
+        scene = parse_scene(hist.scene_text)
+        paths = plot_history(hist, out, gamma1=scene.gamma1, title=scene.name)
+    for path in paths:
         print(path)
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from .sweep import SweepError, load_sweep, run_sweep
+
+    if args.workers is not None and not 1 <= args.workers <= 256:
+        raise InputError(f"--workers must be in 1..256, got {args.workers}")
+    if args.workers is not None and args.scheduler:
+        raise InputError("--workers sizes the local cluster; with --scheduler the cluster is given")
+    try:
+        sweep = load_sweep(args.sweep)
+        if not args.resume:
+            import os
+            if os.path.exists(args.out) and not args.force:
+                raise InputError(f"--out {args.out} exists; nothing was overwritten (use --force to "
+                                 "replace it, or --resume to continue it)")
+            _check_output("--out", args.out, ".h5")
+        res = run_sweep(sweep, args.out, scheduler=args.scheduler, workers=args.workers,
+                        resume=args.resume, force=args.force, progress=not args.quiet)
+    except SweepError as exc:
+        raise InputError(str(exc)) from None
+    except OSError as exc:
+        if args.scheduler:
+            raise InputError(f"--scheduler {args.scheduler}: cannot connect ({exc})") from None
+        raise
+    failed = sum(1 for e in res["error"] if e)
+    print(f"{args.out}: {int(res['done'].sum())} of {res['done'].size} points done, {failed} failed")
     return 0
 
 
@@ -292,12 +349,28 @@ def build_parser() -> argparse.ArgumentParser:
                    help="vertical exaggeration of the faces (default: a power of ten from the data)")
     p.set_defaults(func=cmd_replay)
 
-    p = sub.add_parser("plot", help="write PNG figures of a history",
+    p = sub.add_parser("sweep", help="run a parameter sweep on Dask",
+                       description="Run every point of a sweep file (static solves or growth runs) on "
+                                   "Dask and store inputs and outputs in one HDF5 file.",
+                       epilog=EXAMPLES["sweep"], formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("sweep", help="sweep file (TOML), see runs/")
+    p.add_argument("--out", required=True, help="results file (HDF5)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="existing Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--workers", type=int, help="workers of the local cluster (default: 2)")
+    p.add_argument("--resume", action="store_true", help="continue --out, skipping stored points")
+    p.add_argument("--force", action="store_true", help="replace an existing --out file")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cmd_sweep)
+
+    p = sub.add_parser("plot", help="write PNG figures of a history or heat maps of a sweep",
                        description="Write PNG figures: opening and gamma1 u2,11 profiles at selected steps, "
                                    "half-length and tip stress against load, dissipation against half-length.",
                        epilog=EXAMPLES["plot"], formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("history", help="history file (HDF5)")
-    p.add_argument("--out", help="directory for the PNGs (default: NAME_plots beside the history)")
+    p.add_argument("history", help="history or sweep results file (HDF5)")
+    p.add_argument("--out", help="directory for the PNGs (default: NAME_plots beside the file)")
+    p.add_argument("--output", help="sweep: the output to map (default admissible)")
+    p.add_argument("--x", help="sweep: swept parameter on the horizontal axis (default: the first)")
+    p.add_argument("--y", help="sweep: swept parameter on the vertical axis (default: the second)")
     p.set_defaults(func=cmd_plot)
 
     p = sub.add_parser("bench", help="measure speed and accuracy of every static method",

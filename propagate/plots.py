@@ -73,3 +73,43 @@ def _save(fig, out_dir: str, name: str) -> str:
     import matplotlib.pyplot as plt
     plt.close(fig)
     return path
+
+
+def plot_sweep(results: dict, out_dir: str, output: str, x: str, y: str) -> list[str]:
+    """Heat maps of ``output`` over the swept parameters ``x`` and ``y`` (log axes for log ranges);
+    one PNG per value combination of the other swept parameters."""
+    plt = _pyplot()
+    from matplotlib.colors import Normalize
+    os.makedirs(out_dir, exist_ok=True)
+    inputs, outputs = results["inputs"], results["outputs"]
+    val = np.asarray(outputs[output], dtype=float)
+    if output == "condition_number":
+        val = np.log10(val)
+    others = [k for k in inputs if k not in (x, y)]
+    combos = sorted({tuple(inputs[k][i] for k in others) for i in range(val.size)}, key=str)
+    paths = []
+    for combo in combos:
+        mask = np.ones(val.size, bool)
+        for k, v in zip(others, combo):
+            mask &= inputs[k] == v
+        xs, ys = np.unique(inputs[x][mask]), np.unique(inputs[y][mask])
+        grid = np.full((ys.size, xs.size), np.nan)
+        ix = np.searchsorted(xs, inputs[x][mask])
+        iy = np.searchsorted(ys, inputs[y][mask])
+        grid[iy, ix] = val[mask]
+        fig, ax = plt.subplots(figsize=(6, 5))
+        finite = grid[np.isfinite(grid)]
+        norm = Normalize(*(np.percentile(finite, [1, 99]) if finite.size else (0, 1)))
+        m = ax.pcolormesh(xs, ys, grid, shading="nearest", norm=norm, cmap="viridis")
+        label = ("log10 " if output == "condition_number" else "") + output
+        fig.colorbar(m, ax=ax, label=label)
+        for axis, vals, setter in ((x, xs, ax.set_xscale), (y, ys, ax.set_yscale)):
+            if vals.size > 2 and np.all(vals > 0) and np.allclose(np.diff(np.log(vals)), np.log(vals[1] / vals[0])):
+                setter("log")
+        ax.set_xlabel(x)
+        ax.set_ylabel(y)
+        tag = ", ".join(f"{k} = {v}" for k, v in zip(others, combo))
+        ax.set_title(f"{label}" + (f" ({tag})" if tag else ""))
+        name = "_".join([output] + [f"{k}-{v}" for k, v in zip(others, combo)]) + ".png"
+        paths.append(_save(fig, out_dir, name.replace("/", "-")))
+    return paths

@@ -1,0 +1,346 @@
+"""Parameter sweeps on Dask: many static solves or growth runs, one HDF5 result file.
+
+A sweep file (TOML) names what each point is and what varies::
+
+    kind = "solve"                 # "solve": a static problem; "growth": a scene
+    combine = "product"            # "product" (grid) or "zip" (equal-length lists)
+    batch = 50                     # points per Dask task (optional)
+    [base]                         # solve: the keyword arguments of quasistatic.solve
+    model = "curvature"            # growth: scene = "nano_ccts.toml" (relative to the sweep file)
+    nu = 0.33
+    sigma = 0.02
+    tol = 1e-6
+    [vary]                         # solve: solve() keywords; growth: dotted scene keys "surface.gamma0"
+    gamma0 = { log = [0.001, 10.0, 50] }       # log range: start, stop, count
+    gamma1 = { linear = [0.1, 2.0, 20] }       # linear range: start, stop, count
+    formulation = ["consistent", "printed"]    # explicit list
+
+Each point is solved on Dask (``dask.distributed``): a ``LocalCluster`` on this
+machine's cores by default, or an existing scheduler (``--scheduler
+tcp://host:port``), unchanged.  Results are written by this process only, one
+task (``batch`` points) at a time, as :class:`~propagate.shadowfile.ShadowedFile`
+transactions:
+
+* root attributes ``format = "propagate-sweep"``, ``format_version``, ``sweep`` (text), ``kind``;
+* ``/inputs/<name>``: the varied values per point;
+* ``/outputs/<name>``: one value per point (NaN until done), ``/outputs/done``,
+  ``/outputs/error`` (the message of a failed point, empty otherwise);
+* ``/runs/<index>`` (growth): each point's history (``steps/*`` and ``events``).
+
+A failed point records its error and the sweep goes on; an interrupted sweep
+resumes (``--resume``) and skips the points already stored.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import os
+import tomllib
+
+import numpy as np
+
+FORMAT = "propagate-sweep"
+FORMAT_VERSION = 1
+
+SOLVE_OUTPUTS = ("tip_slope", "tip_curvature", "tip_stress", "b0", "stress_intensity", "tip_energy_flux",
+                 "min_opening", "admissible", "near_singular", "condition_number", "error_estimate",
+                 "resolution")
+GROWTH_OUTPUTS = ("initiation_load", "instability_load", "final_half_length", "dissipation_total",
+                  "max_tip_energy_flux", "stopped_by_admissibility", "steps")
+SOLVE_KEYS = ("model", "nu", "sigma", "gamma0", "gamma1", "formulation", "method", "nodes", "terms", "tol")
+
+
+class SweepError(ValueError):
+    """A sweep file that cannot run; the message names the key."""
+
+
+def _values(name: str, spec) -> list:
+    if isinstance(spec, list):
+        if not spec:
+            raise SweepError(f"vary.{name} must not be empty")
+        return spec
+    if isinstance(spec, dict) and len(spec) == 1:
+        (kind, args), = spec.items()
+        if kind not in ("log", "linear"):
+            raise SweepError(f"vary.{name}: use a list, {{ linear = [start, stop, count] }} or "
+                             f"{{ log = [start, stop, count] }}; got {kind!r}")
+        if (not isinstance(args, list) or len(args) != 3
+                or not all(isinstance(a, (int, float)) and not isinstance(a, bool) for a in args)
+                or not isinstance(args[2], int) or not all(math.isfinite(a) for a in args)):
+            raise SweepError(f"vary.{name}.{kind} must be [start, stop, count] with a whole count")
+        start, stop, count = args
+        if not 1 <= count <= 100000:
+            raise SweepError(f"vary.{name}.{kind}: count must be in 1..100000, got {count}")
+        if kind == "log":
+            if start <= 0 or stop <= 0:
+                raise SweepError(f"vary.{name}.log needs start, stop > 0")
+            return list(np.geomspace(start, stop, count))
+        return list(np.linspace(start, stop, count))
+    raise SweepError(f"vary.{name}: use a list, {{ linear = [start, stop, count] }} or "
+                     "{ log = [start, stop, count] }")
+
+
+class Sweep:
+    """A validated sweep: its points and how to evaluate one."""
+
+    def __init__(self, text: str, source: str = "sweep", base_dir: str = "."):
+        try:
+            raw = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise SweepError(f"{source}: not valid TOML: {exc}") from None
+        unknown = set(raw) - {"kind", "combine", "batch", "base", "vary", "name"}
+        if unknown:
+            raise SweepError(f"unknown key {sorted(unknown)[0]!r} (allowed: kind, combine, batch, name, "
+                             "base, vary)")
+        self.text, self.kind = text, raw.get("kind")
+        if self.kind not in ("solve", "growth"):
+            raise SweepError(f"kind must be 'solve' or 'growth', got {self.kind!r}")
+        self.combine = raw.get("combine", "product")
+        if self.combine not in ("product", "zip"):
+            raise SweepError(f"combine must be 'product' or 'zip', got {self.combine!r}")
+        self.batch = raw.get("batch", 25)
+        if isinstance(self.batch, bool) or not isinstance(self.batch, int) or not 1 <= self.batch <= 10000:
+            raise SweepError(f"batch must be an integer in 1..10000, got {self.batch!r}")
+        base, vary = raw.get("base"), raw.get("vary")
+        if not isinstance(base, dict):
+            raise SweepError("missing table [base]")
+        if not isinstance(vary, dict) or not vary:
+            raise SweepError("missing table [vary] (what the sweep varies)")
+        self.base = dict(base)
+        self.names = list(vary)
+        lists = [_values(k, v) for k, v in vary.items()]
+        if self.combine == "zip":
+            if len({len(v) for v in lists}) != 1:
+                raise SweepError("combine = 'zip' needs every vary list to have the same length")
+            self.points = [dict(zip(self.names, vals)) for vals in zip(*lists)]
+        else:
+            self.points = [dict(zip(self.names, vals)) for vals in itertools.product(*lists)]
+        if len(self.points) > 1_000_000:
+            raise SweepError(f"the sweep has {len(self.points)} points; at most 1000000")
+        if self.kind == "solve":
+            for k in list(self.base) + self.names:
+                if k not in SOLVE_KEYS:
+                    raise SweepError(f"{k!r} is not a parameter of quasistatic.solve "
+                                     f"(allowed: {', '.join(SOLVE_KEYS)})")
+            if "model" not in self.base and "model" not in self.names:
+                raise SweepError("missing key base.model")
+            self.outputs = SOLVE_OUTPUTS
+        else:
+            scene = self.base.get("scene")
+            if not isinstance(scene, str) or set(self.base) - {"scene"}:
+                raise SweepError("a growth sweep's [base] holds only scene = \"FILE.toml\"")
+            path = scene if os.path.isabs(scene) else os.path.join(base_dir, scene)
+            from .scene import SceneError, load_scene
+            try:
+                load_scene(path)
+            except SceneError as exc:
+                raise SweepError(f"base.scene: {exc}") from None
+            with open(path) as fh:
+                self.scene_text = fh.read()
+            for k in self.names:
+                if k.count(".") != 1:
+                    raise SweepError(f"vary.{k}: growth sweeps vary dotted scene keys like 'surface.gamma0'")
+            self.outputs = GROWTH_OUTPUTS
+            # every point must be a valid scene before anything runs
+            for p in self.points:
+                try:
+                    point_scene(self.scene_text, p)
+                except SweepError:
+                    raise
+                except Exception as exc:                       # noqa: BLE001 - reported with the key
+                    raise SweepError(f"point {p}: {exc}") from None
+
+
+def point_scene(text: str, point: dict):
+    """The scene of one growth point: the base scene with the dotted keys replaced."""
+    from .scene import SceneError, parse_scene
+    raw = tomllib.loads(text)
+    for key, value in point.items():
+        section, name = key.split(".")
+        raw.setdefault(section, {})[name] = value.item() if isinstance(value, np.generic) else value
+    try:
+        return parse_scene(_dump_toml(raw), source="sweep point")
+    except SceneError as exc:
+        raise SweepError(f"point {point}: {exc}") from None
+
+
+def _dump_toml(raw: dict) -> str:
+    def lit(v):
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, str):
+            return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        if isinstance(v, list):
+            return "[" + ", ".join(lit(x) for x in v) + "]"
+        return repr(float(v)) if isinstance(v, float) else repr(v)
+    lines = [f"{k} = {lit(v)}" for k, v in raw.items() if not isinstance(v, dict)]
+    for sec, body in raw.items():
+        if isinstance(body, dict):
+            lines.append(f"[{sec}]")
+            lines += [f"{k} = {lit(v)}" for k, v in body.items()]
+    return "\n".join(lines) + "\n"
+
+
+def evaluate_solve(base: dict, point: dict) -> dict:
+    from quasistatic import solve
+    kw = {**base, **{k: (v.item() if isinstance(v, np.generic) else v) for k, v in point.items()}}
+    model = kw.pop("model")
+    sol = solve(model, **kw)
+    out = {k: getattr(sol, k) for k in SOLVE_OUTPUTS if k not in ("min_opening", "admissible")}
+    out["min_opening"] = sol.min_opening
+    out["admissible"] = sol.admissible
+    return {k: float(v) for k, v in out.items()}
+
+
+def evaluate_growth(scene_text: str, point: dict) -> dict:
+    from .simulate import simulate
+    hist = simulate(point_scene(scene_text, point))
+    s = hist.summary()
+    out = {k: (float("nan") if s.get(k) is None else float(s[k])) for k in GROWTH_OUTPUTS}
+    return {"outputs": out, "steps": hist.steps, "events": [e.as_dict() for e in hist.events]}
+
+
+def evaluate_batch(sweep_kind: str, payload, batch: list) -> list:
+    """Evaluate ``[(index, point), ...]``; a failing point returns its error, the rest go on."""
+    results = []
+    for index, point in batch:
+        try:
+            if sweep_kind == "solve":
+                results.append((index, {"outputs": evaluate_solve(payload, point)}, ""))
+            else:
+                results.append((index, evaluate_growth(payload, point), ""))
+        except Exception as exc:                               # noqa: BLE001 - recorded per point
+            results.append((index, None, f"{type(exc).__name__}: {exc}"))
+    return results
+
+
+# ------------------------------------------------------------------- results file
+def _build(f, sweep: Sweep) -> None:
+    import h5py
+    f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, sweep=sweep.text, kind=sweep.kind,
+                   varied=json.dumps(sweep.names))
+    g = f.create_group("inputs")
+    for name in sweep.names:
+        vals = [p[name] for p in sweep.points]
+        if all(isinstance(v, str) for v in vals):
+            g.create_dataset(name, data=np.array(vals, dtype=object), dtype=h5py.string_dtype())
+        else:
+            g.create_dataset(name, data=np.array(vals, dtype=float))
+    o = f.create_group("outputs")
+    n = len(sweep.points)
+    for name in sweep.outputs:
+        o.create_dataset(name, data=np.full(n, np.nan))
+    o.create_dataset("done", data=np.zeros(n, dtype="i1"))
+    o.create_dataset("error", data=np.array([""] * n, dtype=object), dtype=h5py.string_dtype())
+    f.create_group("runs")
+
+
+def _store(f, sweep: Sweep, index: int, result, error: str) -> None:
+    import h5py
+    o = f["outputs"]
+    if result is not None:
+        for name in sweep.outputs:
+            o[name][index] = result["outputs"][name]
+        if sweep.kind == "growth":
+            g = f["runs"].create_group(str(index))
+            for k, v in result["steps"].items():
+                g.create_dataset(f"steps/{k}", data=v)
+            ev = result["events"]
+            dt = np.dtype([("step", "i8"), ("kind", h5py.string_dtype()), ("half_length", "f8"),
+                           ("load", "f8"), ("message", h5py.string_dtype())])
+            g.create_dataset("events", data=np.array(
+                [(e["step"], e["kind"], e["half_length"], e["load"], e["message"]) for e in ev], dtype=dt))
+    o["error"][index] = error
+    o["done"][index] = 1
+
+
+def load_results(path: str) -> dict:
+    """Read a sweep file: ``{"inputs": {...}, "outputs": {...}, "done", "error", "kind", "sweep"}``."""
+    import h5py
+    if not os.path.exists(path):
+        raise SweepError(f"sweep results not found: {path}")
+    try:
+        with h5py.File(path, "r") as f:
+            fmt = f.attrs.get("format")
+            if fmt != FORMAT:
+                raise SweepError(f"{path}: not a propagate sweep (format = {fmt!r})")
+            if int(f.attrs.get("format_version", -1)) > FORMAT_VERSION:
+                raise SweepError(f"{path}: sweep format_version is newer than this program reads")
+            inputs = {}
+            order = json.loads(f.attrs.get("varied", "[]")) or sorted(f["inputs"])
+            for k in order:
+                v = f["inputs"][k][...]
+                inputs[k] = np.array([x.decode() if isinstance(x, bytes) else x for x in v]) \
+                    if v.dtype == object else v
+            outputs = {k: f["outputs"][k][...] for k in f["outputs"] if k not in ("done", "error")}
+            done = f["outputs/done"][...].astype(bool)
+            error = [e.decode() if isinstance(e, bytes) else e for e in f["outputs/error"][...]]
+            runs = sorted(int(k) for k in f["runs"])
+            return {"inputs": inputs, "outputs": outputs, "done": done, "error": error,
+                    "kind": f.attrs["kind"], "sweep": f.attrs["sweep"], "runs": runs}
+    except SweepError:
+        raise
+    except (OSError, KeyError) as exc:
+        raise SweepError(f"{path}: not a readable sweep results file ({exc})") from None
+
+
+def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: int | None = None,
+              resume: bool = False, force: bool = False, progress: bool = True) -> dict:
+    """Evaluate every point not yet stored in ``out`` on Dask; return :func:`load_results`."""
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    from .shadowfile import ShadowedFile
+    file = ShadowedFile(out)
+    if resume:
+        stored = load_results(out)
+        if stored["sweep"] != sweep.text:
+            raise SweepError(f"{out} was written by a different sweep file; nothing was changed")
+        file.reopen()
+        todo = [i for i in range(len(sweep.points)) if not stored["done"][i]]
+    else:
+        if os.path.exists(out) and not force:
+            raise FileExistsError(out)
+        file.create(lambda f: _build(f, sweep))
+        todo = list(range(len(sweep.points)))
+    payload = sweep.base if sweep.kind == "solve" else sweep.scene_text
+    batches = [[(i, sweep.points[i]) for i in todo[j:j + sweep.batch]]
+               for j in range(0, len(todo), sweep.batch)]
+    cluster = None
+    bar = None
+    try:
+        if scheduler:
+            client = Client(scheduler, timeout="20s")
+        else:
+            cluster = LocalCluster(n_workers=workers or min(2, os.cpu_count() or 1), threads_per_worker=1,
+                                   processes=True, dashboard_address=None)
+            client = Client(cluster)
+        if progress:
+            from tqdm import tqdm
+            bar = tqdm(total=len(sweep.points), initial=len(sweep.points) - len(todo), unit="point")
+        with client:
+            futures = [client.submit(evaluate_batch, sweep.kind, payload, b, pure=False) for b in batches]
+            for fut in as_completed(futures):
+                done = fut.result()
+                file.transaction(lambda f: [_store(f, sweep, i, r, e) for i, r, e in done])
+                if bar is not None:
+                    bar.update(len(done))
+    finally:
+        if bar is not None:
+            bar.close()
+        if cluster is not None:
+            cluster.close()
+        file.close()
+    return load_results(out)
+
+
+def load_sweep(path: str) -> Sweep:
+    try:
+        with open(path, encoding="utf-8") as fh:
+            text = fh.read()
+    except FileNotFoundError:
+        raise SweepError(f"sweep file not found: {path}") from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
+        raise SweepError(f"sweep file not readable: {path} ({type(exc).__name__})") from None
+    return Sweep(text, source=path, base_dir=os.path.dirname(os.path.abspath(path)))

@@ -1,0 +1,185 @@
+"""Sweeps on Dask: results equal one-by-one solves, kill and resume, a real scheduler, failures."""
+
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from propagate.sweep import SOLVE_OUTPUTS, Sweep, load_results, run_sweep
+from quasistatic import solve
+
+from .scenes import CCTS
+
+SMALL = """
+kind = "solve"
+batch = 4
+[base]
+model = "curvature"
+nu = 0.33
+sigma = 0.02
+tol = 1e-6
+[vary]
+gamma0 = { log = [0.01, 1.0, 4] }
+gamma1 = { linear = [0.5, 2.0, 3] }
+formulation = ["consistent", "printed"]
+"""
+
+
+def cli(*args, timeout=600):
+    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def _same_file(a, b):
+    ra, rb = load_results(str(a)), load_results(str(b))
+    for k in ra["inputs"]:
+        assert np.array_equal(ra["inputs"][k], rb["inputs"][k])
+    for k in ra["outputs"]:
+        assert np.array_equal(ra["outputs"][k], rb["outputs"][k], equal_nan=True), k
+    assert ra["error"] == rb["error"] and np.array_equal(ra["done"], rb["done"])
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        assert sorted(fa["runs"]) == sorted(fb["runs"])
+        for run in fa["runs"]:
+            for k in fa[f"runs/{run}/steps"]:
+                assert np.array_equal(fa[f"runs/{run}/steps/{k}"][...], fb[f"runs/{run}/steps/{k}"][...])
+
+
+def test_sweep_results_equal_points_solved_one_by_one(tmp_path):
+    sweep = Sweep(SMALL)
+    res = run_sweep(sweep, str(tmp_path / "s.h5"), workers=2, progress=False)
+    assert res["done"].all() and not any(res["error"])
+    for i, p in enumerate(sweep.points):
+        sol = solve("curvature", nu=0.33, sigma=0.02, tol=1e-6, **p)
+        for k in SOLVE_OUTPUTS:
+            assert res["outputs"][k][i] == float(getattr(sol, k)), (k, p)
+
+
+def test_failed_point_records_error_and_sweep_goes_on(tmp_path):
+    text = SMALL.replace("[vary]", "[vary]\nnu = [0.3, 0.7]").replace("nu = 0.33\n", "")
+    res = run_sweep(Sweep(text), str(tmp_path / "f.h5"), workers=1, progress=False)
+    bad = res["inputs"]["nu"] == 0.7
+    assert res["done"].all()
+    assert all("nu must satisfy" in res["error"][i] for i in np.nonzero(bad)[0])
+    assert not any(res["error"][i] for i in np.nonzero(~bad)[0])
+    assert np.all(np.isnan(res["outputs"]["tip_curvature"][bad]))
+
+
+def test_growth_sweep_stores_each_history_in_its_group(tmp_path):
+    (tmp_path / "scene.toml").write_text(CCTS)
+    text = """
+kind = "growth"
+[base]
+scene = "scene.toml"
+[vary]
+"criterion.sigma_crit" = [0.002, 0.003]
+"""
+    (tmp_path / "g.toml").write_text(text)
+    p = cli("sweep", str(tmp_path / "g.toml"), "--out", str(tmp_path / "g.h5"), "--workers", "1", "--quiet")
+    assert p.returncode == 0, p.stderr
+    res = load_results(str(tmp_path / "g.h5"))
+    assert res["runs"] == [0, 1]
+    from propagate.scene import parse_scene
+    from propagate.simulate import simulate
+    for i, sc in enumerate((0.002, 0.003)):
+        h = simulate(parse_scene(CCTS.replace("sigma_crit = 0.003", f"sigma_crit = {sc}")))
+        assert res["outputs"]["initiation_load"][i] == h.first_event("initiation").load
+        with h5py.File(tmp_path / "g.h5", "r") as f:
+            assert np.array_equal(f[f"runs/{i}/steps/half_length"][...], h.steps["half_length"])
+
+
+def test_killed_sweep_resumes_to_same_file_contents(tmp_path):
+    big = SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.01, 1.0, 40] }").replace(
+        "{ linear = [0.5, 2.0, 3] }", "{ linear = [0.5, 2.0, 30] }").replace("batch = 4", "batch = 20")
+    (tmp_path / "big.toml").write_text(big)
+    ref = tmp_path / "ref.h5"
+    assert cli("sweep", str(tmp_path / "big.toml"), "--out", str(ref), "--quiet").returncode == 0
+    out = tmp_path / "run.h5"
+    proc = subprocess.Popen([sys.executable, "-m", "propagate.cli", "sweep", str(tmp_path / "big.toml"),
+                             "--out", str(out), "--quiet"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 120
+    while time.time() < deadline:                       # kill once some, not all, points are stored
+        time.sleep(0.2)
+        if out.exists():
+            try:
+                done = load_results(str(out))["done"]
+            except Exception:                            # noqa: BLE001 - file being replaced
+                continue
+            if 0 < done.sum() < done.size // 2:
+                break
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    partial = load_results(str(out))["done"].sum()
+    assert 0 < partial < 2400
+    p = cli("sweep", str(tmp_path / "big.toml"), "--out", str(out), "--resume", "--quiet")
+    assert p.returncode == 0, p.stderr
+    _same_file(ref, out)
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_sweep_on_a_real_scheduler_started_on_localhost(tmp_path):
+    port = _free_port()
+    dask = shutil.which("dask") or pytest.skip("dask command not installed")
+    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+    sched = subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                              "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                             env=env)
+    worker = subprocess.Popen([dask, "worker", f"tcp://127.0.0.1:{port}", "--nworkers", "1",
+                               "--nthreads", "1", "--no-dashboard"], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, env=env)
+    try:
+        (tmp_path / "s.toml").write_text(SMALL)
+        p = cli("sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / "remote.h5"),
+                "--scheduler", f"tcp://127.0.0.1:{port}", "--quiet")
+        assert p.returncode == 0, p.stderr
+        local = tmp_path / "local.h5"
+        run_sweep(Sweep(SMALL), str(local), workers=1, progress=False)
+        _same_file(local, tmp_path / "remote.h5")
+    finally:
+        worker.terminate()
+        sched.terminate()
+        worker.wait(30)
+        sched.wait(30)
+
+
+@pytest.mark.parametrize("text,needle", [
+    ("kind = 'x'\n[base]\nmodel='lefm'\n[vary]\nsigma=[1]", "kind"),
+    ("kind = 'solve'\n[base]\nmodel='lefm'\n", "vary"),
+    ("kind = 'solve'\n[base]\nmodel='lefm'\n[vary]\npotato=[1]", "potato"),
+    ("kind = 'solve'\n[base]\nmodel='lefm'\n[vary]\nsigma={ log = [0, 1, 3] }", "log"),
+    ("kind = 'solve'\n[base]\nmodel='lefm'\n[vary]\nsigma=[]", "empty"),
+    ("kind = 'solve'\ncombine='zip'\n[base]\nmodel='curvature'\n[vary]\ngamma0=[1,2]\ngamma1=[1]", "zip"),
+    ("kind = 'growth'\n[base]\nscene='missing.toml'\n[vary]\n'crack.a0'=[1]", "scene"),
+    ("not toml [", "TOML"),
+])
+def test_bad_sweep_files_exit_2_naming_the_key(tmp_path, text, needle):
+    f = tmp_path / "bad.toml"
+    f.write_text(text)
+    out = tmp_path / "o.h5"
+    p = cli("sweep", str(f), "--out", str(out), "--quiet")
+    assert p.returncode == 2 and needle in p.stderr and "Traceback" not in p.stderr
+    assert not out.exists()
+
+
+def test_sweep_heat_map_png(tmp_path):
+    out = tmp_path / "s.h5"
+    run_sweep(Sweep(SMALL), str(out), workers=1, progress=False)
+    p = cli("plot", str(out), "--output", "min_opening", "--x", "gamma0", "--y", "gamma1", "--out",
+            str(tmp_path / "maps"))
+    assert p.returncode == 0, p.stderr
+    pngs = sorted(os.listdir(tmp_path / "maps"))
+    assert pngs == ["min_opening_formulation-consistent.png", "min_opening_formulation-printed.png"]
+    p = cli("plot", str(out), "--output", "nonsense")
+    assert p.returncode == 2 and "--output" in p.stderr
