@@ -41,6 +41,8 @@ MIN_RESOLUTION = {"chebyshev": 1, "spectral": 2, "galerkin": 2, "spline": 4}
 DEFAULT_TOL = 1e-10
 #: the condition number grows like resolution**p for a healthy operator; beyond
 #: NEAR_SINGULAR_FACTOR times that, the operator is treated as near-singular.
+#: algebraic order of the tip quantities (measured, README); used by the error estimate
+ORDER = {"chebyshev": 2, "spectral": 4, "galerkin": 4, "spline": 1}
 CONDITION_GROWTH = {"chebyshev": 1, "spectral": 1, "galerkin": 1, "spline": 3, "enriched": 3}
 NEAR_SINGULAR_FACTOR = 1e4
 
@@ -83,11 +85,31 @@ def _tip_values(model, params, sign, rep) -> dict:
     return out
 
 
-def _estimates(fine: dict, coarse: dict) -> dict:
+def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int) -> dict:
+    """Error estimates of the tip quantities at the finest of ``R/4, R/2, R``.
+
+    With ``d = q(R) - q(R/2)`` and the observed ratio ``rho = |d| / |q(R/2) - q(R/4)|``,
+    the error of ``q(R)`` is about ``|d| rho / (1 - rho)`` (geometric tail) and, for a
+    method of order ``p``, asymptotically ``|d| / (2^p - 1)``.  The estimate is twice the
+    larger of the two; with only a pair, or when ``rho >= 1/2`` (no convergence yet), it
+    is ``|d| max(1, 2 rho / (1 - rho))``.
+    """
     est = {}
     for k, v in fine.items():
         c = coarse[k]
-        est[k] = 0.0 if (math.isinf(v) and v == c) else abs(v - c)
+        if math.isinf(v) and v == c:
+            est[k] = 0.0
+            continue
+        d = abs(v - c)
+        prev = abs(c - coarser[k]) if coarser is not None and math.isfinite(coarser[k]) else None
+        if prev is None or prev == 0.0:
+            est[k] = d
+            continue
+        rho = d / prev
+        if rho >= 0.5:
+            est[k] = d * max(1.0, 2.0 * rho / (1.0 - rho))
+        else:
+            est[k] = d * max(2.0 * rho / (1.0 - rho), 2.0 / (2.0**order - 1.0))
     return est
 
 
@@ -194,19 +216,28 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
 
     warnings = list(notes)
     key = _primary(model)
+    order = ORDER[method]
+    minimum = MIN_RESOLUTION[method]
+
+    def values(r):
+        rep_r, system_r = _discretise(model, method, params, sign, r)
+        return rep_r, system_r, _tip_values(model, params, sign, rep_r)
+
     if fixed is not None:
-        pair = fixed // 2 if fixed // 2 >= MIN_RESOLUTION[method] else 2 * fixed
-        rep, system = _discretise(model, method, params, sign, fixed)
-        other, _ = _discretise(model, method, params, sign, pair)
-        est = _estimates(_tip_values(model, params, sign, rep), _tip_values(model, params, sign, other))
+        rep, system, now = values(fixed)
+        if fixed // 2 >= minimum:
+            half = values(fixed // 2)[2]
+            quarter = values(fixed // 4)[2] if fixed // 4 >= minimum else None
+            est = _estimates(now, half, quarter, order)
+        else:
+            est = _estimates(now, values(2 * fixed)[2], None, order)
     else:
         res = first
-        prev, _ = _discretise(model, method, params, sign, max(first // 2, MIN_RESOLUTION[method]))
-        prev_vals = _tip_values(model, params, sign, prev)
+        older = values(max(first // 4, minimum))[2] if first // 4 >= minimum else None
+        prev_vals = values(max(first // 2, minimum))[2]
         while True:
-            rep, system = _discretise(model, method, params, sign, res)
-            now = _tip_values(model, params, sign, rep)
-            est = _estimates(now, prev_vals)
+            rep, system, now = values(res)
+            est = _estimates(now, prev_vals, older, order)
             q = abs(now[key])
             if est[key] <= tol * max(q, 1e-300):
                 break
@@ -214,7 +245,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                 warnings.append(f"tol={tol:g} not met at the largest resolution {res} "
                                 f"(error estimate {est[key]:.2e}); returned that resolution")
                 break
-            prev_vals, res = now, 2 * res
+            older, prev_vals, res = prev_vals, now, 2 * res
 
     cond = system.condition_number
     growth = CONDITION_GROWTH["enriched" if model == "constant" and method == "spectral" else method]
