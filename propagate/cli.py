@@ -92,11 +92,24 @@ def _check_output(flag: str, path: str, suffix: str) -> None:
         raise InputError(f"{flag} {path}: directory {parent} is not writable")
 
 
+def _probe_writable(flag: str, path: str) -> None:
+    """Fail early, with exit code 2, if ``path``'s directory does not take new files."""
+    import os
+    import tempfile
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".propagate-probe-", dir=os.path.dirname(os.path.abspath(path)))
+    except OSError as exc:
+        raise InputError(f"{flag} {path}: cannot create files there ({exc.strerror})") from None
+    os.close(fd)
+    os.remove(probe)
+
+
 def _rerun_observers(args, scene):
     if not args.rerun:
         return ()
     from .replay import RerunLogger, scene_exaggeration
     _check_output("--rerun", args.rerun, ".rrd")
+    _probe_writable("--rerun", args.rerun)
     if args.exaggeration is not None and not (math.isfinite(args.exaggeration) and args.exaggeration > 0):
         raise InputError(f"--exaggeration must be a positive number, got {args.exaggeration}")
     factor = args.exaggeration or (scene_exaggeration(scene) if scene is not None else 1.0)
@@ -257,8 +270,10 @@ def cmd_run(args) -> int:
                     raise InputError(f"--out {out}: directory {parent} does not exist")
                 if not os.access(parent, os.W_OK):
                     raise InputError(f"--out {out}: directory {parent} is not writable")
-            hist = simulate(scene, progress=progress, out=out, force=args.force,
-                            observers=_rerun_observers(args, scene))
+            observers = _rerun_observers(args, scene)
+            if out:
+                _probe_writable("--out", out)
+            hist = simulate(scene, progress=progress, out=out, force=args.force, observers=observers)
     except (SceneError, HistoryError) as exc:
         raise InputError(str(exc)) from None
     except KeyboardInterrupt:

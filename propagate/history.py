@@ -311,32 +311,26 @@ def load(path: str) -> History:
             meta = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
     except HistoryError:
         raise
-    except (KeyError, OSError, ValueError, TypeError) as exc:
+    except (KeyError, OSError, ValueError, TypeError, RuntimeError, IndexError, AttributeError) as exc:
+        # h5py reports damaged structures as any of these
         raise HistoryError(f"{path}: corrupt or incomplete history ({exc})") from None
     hist = History(scene_text, steps, prof, events)
     hist.meta = meta
     ended = bool(n and steps["ended"][-1])
     hist.complete = ended
+    from .scene import SceneError, parse_scene
+    try:
+        scene = parse_scene(scene_text, source=f"{path}: scene attribute")
+    except SceneError as exc:
+        raise HistoryError(f"{path}: corrupt history, its scene does not parse ({exc})") from None
     if n:
-        adv = int(steps["advances"][-1]) + int(steps["grew"][-1])
-        hist.final_half_length = None if not n else _final_length(scene_text, adv, steps)
-    hist.stopped_by_admissibility = any(e.kind in ADMISSIBILITY_KINDS for e in events) and ended \
-        and _stops_on_inadmissible(scene_text)
+        hist.final_half_length = scene.a0 + (int(steps["advances"][-1]) + int(steps["grew"][-1])) * scene.da
+    hist.stopped_by_admissibility = (ended and scene.on_inadmissible == "stop"
+                                     and any(e.kind in ADMISSIBILITY_KINDS for e in events))
     return hist
 
 
 ADMISSIBILITY_KINDS = ("interpenetration", "inaccurate", "near_singular", "singular_crossing")
-
-
-def _final_length(scene_text: str, advances: int, steps: dict) -> float:
-    from .scene import parse_scene
-    sc = parse_scene(scene_text)
-    return sc.a0 + advances * sc.da
-
-
-def _stops_on_inadmissible(scene_text: str) -> bool:
-    from .scene import parse_scene
-    return parse_scene(scene_text).on_inadmissible == "stop"
 
 
 def _ensure_parent(path: str) -> None:
