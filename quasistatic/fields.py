@@ -115,7 +115,7 @@ def face_strain(model: str, params, sign: float, rep, x) -> np.ndarray:
     """
     x = np.asarray(x, dtype=float)
     nu, sig = params.nu, params.sigma
-    _, s22 = face_traction(model, params, sign, rep, x)
+    s22 = 0.0 if model == "lefm" else -params.gamma0 * rep.curvature(x)
     return (-shear_hilbert(model, params, sign, rep, x, faces=True) / params.zeta1
             + (1.0 + nu) * (1.0 - 2.0 * nu) * (s22 - sig) - nu * (1.0 + nu) * sig)
 

@@ -42,7 +42,8 @@ DEFAULT_TOL = 1e-10
 #: the condition number grows like resolution**p for a healthy operator; beyond
 #: NEAR_SINGULAR_FACTOR times that, the operator is treated as near-singular.
 #: algebraic order of the tip quantities (measured, README); used by the error estimate
-ORDER = {"chebyshev": 2, "spectral": 4, "galerkin": 4, "spline": 1}
+#: ("enriched": the constant model's spectral method, whose convergence is fast but irregular)
+ORDER = {"chebyshev": 2, "spectral": 4, "galerkin": 4, "spline": 1, "enriched": 2}
 CONDITION_GROWTH = {"chebyshev": 1, "spectral": 1, "galerkin": 1, "spline": 3, "enriched": 3}
 NEAR_SINGULAR_FACTOR = 1e4
 
@@ -90,9 +91,9 @@ def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int) -> di
 
     With ``d = q(R) - q(R/2)`` and the observed ratio ``rho = |d| / |q(R/2) - q(R/4)|``,
     the error of ``q(R)`` is about ``|d| rho / (1 - rho)`` (geometric tail) and, for a
-    method of order ``p``, asymptotically ``|d| / (2^p - 1)``.  The estimate is twice the
-    larger of the two; with only a pair, or when ``rho >= 1/2`` (no convergence yet), it
-    is ``|d| max(1, 2 rho / (1 - rho))``.
+    method of order ``p``, asymptotically ``|d| / (2^p - 1)`` and ``|d_prev| / ((2^p-1) 2^p)``.
+    The estimate is twice the largest of the three; with only a pair it is ``|d|``, and
+    when ``rho >= 1/2`` (no convergence yet) ``|d| max(1, 2 rho / (1 - rho))``.
     """
     est = {}
     for k, v in fine.items():
@@ -109,8 +110,26 @@ def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int) -> di
         if rho >= 0.5:
             est[k] = d * max(1.0, 2.0 * rho / (1.0 - rho))
         else:
-            est[k] = d * max(2.0 * rho / (1.0 - rho), 2.0 / (2.0**order - 1.0))
+            # the last floor guards against an error that changes sign between R/2 and R
+            # (then d is accidentally small): error(R) ~ error(R/2) / 2^p ~ |d_prev| / ((2^p-1) 2^p)
+            est[k] = max(d * max(2.0 * rho / (1.0 - rho), 2.0 / (2.0**order - 1.0)),
+                         2.0 * prev / ((2.0**order - 1.0) * 2.0**order))
     return est
+
+
+def oscillation_wavenumber(params, sign: float) -> float:
+    """Where the printed operator's symbol ``zeta1 + gamma0 |k| - zeta2 gamma1 k^2`` changes sign.
+
+    Solutions of the printed formulation oscillate with about this wavenumber;
+    a Chebyshev-type basis with fewer than ``k*`` terms cannot represent them, and
+    all its resolutions may agree on a wrong answer.  0 for the consistent sign.
+    """
+    if sign < 0:
+        return 0.0
+    a = params.zeta2 * params.gamma1
+    if a <= 0:
+        return math.inf
+    return (params.gamma0 + math.sqrt(params.gamma0**2 + 4.0 * a * params.zeta1)) / (2.0 * a)
 
 
 def _primary(model: str) -> str:
@@ -216,8 +235,12 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
 
     warnings = list(notes)
     key = _primary(model)
-    order = ORDER[method]
+    order = ORDER["enriched" if model == "constant" and method == "spectral" else method]
     minimum = MIN_RESOLUTION[method]
+    k_star = oscillation_wavenumber(params, sign) if model == "curvature" and method in (
+        "spectral", "galerkin") else 0.0
+    if fixed is None and k_star > first:
+        first = min(cap, 2 ** math.ceil(math.log2(k_star)))
 
     def values(r):
         rep_r, system_r = _discretise(model, method, params, sign, r)
@@ -247,6 +270,11 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                 break
             older, prev_vals, res = prev_vals, now, 2 * res
 
+    if rep.resolution < k_star:
+        est = {k: math.inf for k in est}
+        warnings.append(f"under-resolved: the printed operator's symbol changes sign at k* = {k_star:.4g}, "
+                        f"more than the {rep.resolution} terms used; the solution oscillates on that scale "
+                        "and no error estimate is possible (use terms >= k* or tol)")
     cond = system.condition_number
     growth = CONDITION_GROWTH["enriched" if model == "constant" and method == "spectral" else method]
     near = cond > NEAR_SINGULAR_FACTOR * rep.resolution ** growth

@@ -106,6 +106,15 @@ def galerkin_parts(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return parts
 
 
+@lru_cache(maxsize=32)
+def _tip_hilbert_row(terms: int) -> np.ndarray:
+    """``H[phi_n](1)`` for the basis functions (``H[phi]`` is even, so also at ``x = -1``)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        row = _basis_columns(np.array([0.0]), 2 * np.arange(terms) + 1)[0][0]
+    row.flags.writeable = False
+    return row
+
+
 class WeightedChebyshev:
     """``phi'' = sum c_n T_n / sqrt(1 - x^2)`` (odd ``n``) and what follows from it."""
 
@@ -147,6 +156,8 @@ class WeightedChebyshev:
 
     def hilbert_slope(self, x) -> np.ndarray:
         """``H[phi](x)`` on the faces in closed form (module docstring)."""
+        if np.ndim(x) == 0 and abs(float(x)) == 1.0:          # the tip: a cached row
+            return np.asarray(_tip_hilbert_row(self.resolution) @ self.c)
         x, th = self._theta(x)
         with np.errstate(divide="ignore", invalid="ignore"):
             h_phi, _, _ = _basis_columns(np.atleast_1d(th).ravel(), self.n)

@@ -79,7 +79,7 @@ def test_admissibility_flag_agrees_with_profile(nu, g0, g1, s, f):
         assert sol.admissible == (not negative)
 
 
-@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(nu=nus, g0=st.floats(0.05, 5.0), g1=st.floats(0.1, 5.0), s=sigmas, f=formulations,
        method=st.sampled_from(["spectral", "galerkin"]))
 def test_error_estimate_bounds_error_against_finer_solve(nu, g0, g1, s, f, method):
@@ -90,7 +90,7 @@ def test_error_estimate_bounds_error_against_finer_solve(nu, g0, g1, s, f, metho
         assert abs(sol.tip_curvature - fine.tip_curvature) <= sol.error_estimate
 
 
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=60, deadline=None)
 @given(g=st.floats(0.01, 10.0), s=sigmas, nu=nus)
 def test_constant_model_estimate_bounds_error(g, s, nu):
     sol = solve("constant", nu=nu, sigma=s, gamma0=g, terms=32)

@@ -1,0 +1,92 @@
+"""Extremes: every number either honest or refused (README, "Limits of the model and of the numerics")."""
+
+import numpy as np
+import pytest
+
+from quasistatic import solve
+
+
+def _met(sol):
+    return not any("not met" in w for w in sol.warnings)
+
+
+def test_thin_surface_layer_default_tol_threshold():
+    assert _met(solve("curvature", nu=0.33, sigma=0.02, gamma0=5e-5, gamma1=5e-5))
+    low = solve("curvature", nu=0.33, sigma=0.02, gamma0=1e-5, gamma1=1e-5)
+    assert not _met(low) and low.resolution == 512
+    # the estimate stays honest where tol is missed
+    ref = solve("curvature", nu=0.33, sigma=0.02, gamma0=1e-5, gamma1=1e-5, method="spectral", terms=2048)
+    assert abs(low.tip_curvature - ref.tip_curvature) <= low.error_estimate
+
+
+def test_constant_enriched_meets_1e10_from_gamma_005():
+    assert _met(solve("constant", nu=0.33, sigma=0.02, gamma0=0.05))
+    assert not _met(solve("constant", nu=0.33, sigma=0.02, gamma0=1e-3))
+
+
+def test_growth_path_tolerance_limit_in_scaled_parameters():
+    # a = 400 nm and 600 nm of the decades run (gamma0 = 0.1, gamma1 = 1 in E nm units)
+    ok = solve("curvature", nu=0.33, sigma=1.0, gamma0=0.1 / 400, gamma1=1.0 / 400**2, tol=1e-8)
+    bad = solve("curvature", nu=0.33, sigma=1.0, gamma0=0.1 / 600, gamma1=1.0 / 600**2, tol=1e-8)
+    assert _met(ok) and not _met(bad)
+
+
+def test_surface_dominated_curvature_falls_like_inverse_gamma():
+    k = [solve("curvature", nu=0.33, sigma=0.02, gamma0=g, gamma1=g).tip_curvature for g in (10, 100, 1000)]
+    assert 9.9 < k[0] / k[1] < 10.1 and 9.99 < k[1] / k[2] < 10.01
+    assert solve("curvature", nu=0.33, sigma=0.02, gamma0=1000, gamma1=1000).opening_center < 1e-4
+
+
+@pytest.mark.parametrize("model,kw", [("lefm", {}), ("constant", {"gamma0": 0.1}),
+                                      ("curvature", {"gamma0": 0.1, "gamma1": 1.0})])
+def test_zero_load_gives_exactly_zero_solution(model, kw):
+    sol = solve(model, nu=0.33, sigma=0.0, **kw)
+    x = np.linspace(-0.99, 0.99, 11)
+    assert np.all(sol.slope(x) == 0) and np.all(sol.opening(x) == 0) and sol.tip_stress == 0
+    assert sol.admissible and sol.error_estimate == 0
+
+
+@pytest.mark.parametrize("model,kw", [("constant", {"gamma0": 0.1}), ("curvature", {"gamma0": 0.1, "gamma1": 1.0})])
+def test_tiny_and_huge_loads_scale_to_rounding(model, kw):
+    unit = solve(model, nu=0.33, sigma=1.0, terms=32, **kw)
+    for s in (1e-200, 1e-12, 1e12, 1e100):
+        sol = solve(model, nu=0.33, sigma=s, terms=32, **kw)
+        assert abs(sol.tip_slope - s * unit.tip_slope) <= 1e-14 * abs(s * unit.tip_slope) + 0.0
+        if model == "curvature":
+            assert abs(sol.tip_curvature - s * unit.tip_curvature) <= 1e-14 * abs(s * unit.tip_curvature)
+        # the estimate is a difference of nearly equal numbers: it is exact to eps * |q|
+        q = abs(unit.tip_curvature if model == "curvature" else unit.tip_slope)
+        assert abs(sol.error_estimate - s * unit.error_estimate) <= 1e-14 * s * q
+
+
+def test_closing_load_is_flagged():
+    sol = solve("curvature", nu=0.33, sigma=-0.02, gamma0=0.1, gamma1=1.0)
+    assert not sol.admissible and "closing load" in sol.admissibility_reason
+    assert any("closing load" in w for w in sol.warnings)
+
+
+def test_incompressible_limit_tends_to_constant_tension():
+    """nu -> 1/2: zeta2 -> 0, the curvature term leaves (3.61)."""
+    x = np.linspace(-0.8, 0.8, 9)
+    const = solve("constant", nu=0.4999, sigma=0.02, gamma0=0.1)
+    d = []
+    for nu in (0.49, 0.499, 0.4999):
+        sol = solve("curvature", nu=nu, sigma=0.02, gamma0=0.1, gamma1=1.0)
+        d.append(np.abs(sol.opening(x) - const.opening(x)).max())
+    assert d[0] > d[1] > d[2]
+    k = [solve("curvature", nu=nu, sigma=0.02, gamma0=0.1, gamma1=1.0).tip_curvature for nu in (0.49, 0.499, 0.4999)]
+    assert k[0] < k[1] < k[2]
+
+
+def test_auxetic_limit_is_benign():
+    sol = solve("curvature", nu=-0.999, sigma=0.02, gamma0=0.1, gamma1=1.0)
+    assert _met(sol) and sol.admissible and sol.condition_number < 1e3
+
+
+def test_condition_number_growth_with_resolution():
+    conds = [solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, method="spectral", terms=k)
+             .condition_number for k in (64, 256, 1024)]
+    assert conds[2] < 1e4 and conds[1] / conds[0] < 8 and conds[2] / conds[1] < 8
+    s = [solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, method="spline", nodes=n)
+         .condition_number for n in (32, 64, 128)]
+    assert 4 < s[1] / s[0] < 16 and 4 < s[2] / s[1] < 16
