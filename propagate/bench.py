@@ -35,7 +35,7 @@ CASES = [
 
 
 def _kwargs(model, formulation, method, res):
-    kw = dict(nu=NU, sigma=SIGMA, method=method)
+    kw = {"nu": NU, "sigma": SIGMA, "method": method}
     if model != "lefm":
         kw["gamma0"] = GAMMA0
     if model == "curvature":
@@ -105,7 +105,7 @@ def run_bench(progress: bool = True) -> dict:
             q = _quantity(sol)
             r = ref[model, formulation]
             err = 0.0 if method == "closed-form" else abs(q - r)
-            t = warm_median(lambda: solve(model, **kw))
+            t = warm_median(lambda m=model, k=kw: solve(m, **k))
             rows.append({"model": model, "formulation": formulation, "method": method,
                          "resolution": sol.resolution, "quantity": "tip_curvature" if model == "curvature"
                          else "tip_slope", "value": q, "error": err, "relative_error": err / abs(r)
@@ -164,12 +164,13 @@ def markdown(result: dict) -> str:
                      f"{r['relative_error']:.1e} | {r['error_estimate'] / max(abs(r['value']), 1e-300):.1e} | "
                      f"{r['time_ms']:.3f} |")
     t = result["table_3_2"]
-    lines += ["", "Errors and estimates are relative to |tip quantity| (tip_curvature for curvature, "
-              "tip_slope for constant); the spline error is against the exact solution of (3.61).", "",
-              f"Table 3.2 vs the exact solution of the printed (3.61): relative distance "
-              f"{t['min_relative_distance_from_exact']:.2f} to {t['max_relative_distance_from_exact']:.2f}; "
-              f"vs the spline method's own limit (N -> inf): {t['min_relative_distance_from_spline_limit']:.3f} "
-              f"to {t['max_relative_distance_from_spline_limit']:.3f}."]
+    lines += ["", ("Errors and estimates are relative to |tip quantity| (tip_curvature for curvature, "
+                   "tip_slope for constant); the spline error is against the exact solution of (3.61)."), "",
+              (f"Table 3.2 vs the exact solution of the printed (3.61): relative distance "
+               f"{t['min_relative_distance_from_exact']:.2f} to {t['max_relative_distance_from_exact']:.2f}; "
+               f"vs the spline method's own limit (N -> inf): "
+               f"{t['min_relative_distance_from_spline_limit']:.3f} to "
+               f"{t['max_relative_distance_from_spline_limit']:.3f}.")]
     for f, e in result["equal_time"].items():
         lines.append(f"At the time of the spline at N = 30 ({e['spline_N30_time_ms']:.3f} ms, {f}): spectral "
                      f"K = {e['spectral_resolution']} ({e['spectral_time_ms']:.3f} ms) has an error "

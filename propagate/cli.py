@@ -288,7 +288,7 @@ def cmd_run(args) -> int:
     _print_history(summary, args.json)
     if hist.stopped_by_admissibility:
         last = hist.events[-1] if hist.events else None
-        print(f"propagate run: stopped by an admissibility event"
+        print("propagate run: stopped by an admissibility event"
               + (f" ({last.kind} at a = {last.half_length:.8g}: {last.message})" if last else ""),
               file=sys.stderr)
         return 1

@@ -88,7 +88,7 @@ class History:
     meta: dict = field(default_factory=dict)
 
     def __len__(self) -> int:
-        return int(len(self.steps.get("step", ())))
+        return len(self.steps.get("step", ()))
 
     def first_event(self, kind: str):
         return next((e for e in self.events if e.kind == kind), None)
@@ -203,7 +203,7 @@ def _build(f, scene_text: str, axes: dict) -> None:
 
     from . import __version__
     f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, software_version=__version__,
-                   created=datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+                   created=datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
                    scene=scene_text)
     g = f.create_group("steps")
     for name, (dt, units) in STEP_FIELDS.items():

@@ -72,12 +72,12 @@ class Simulation:
 
     def scaled(self, a: float) -> dict:
         sc = self.scene
-        return dict(nu=sc.nu, gamma0=sc.gamma0 / (sc.E * a), gamma1=sc.gamma1 / (sc.E * a * a))
+        return {"nu": sc.nu, "gamma0": sc.gamma0 / (sc.E * a), "gamma1": sc.gamma1 / (sc.E * a * a)}
 
     def _solve_unit(self, a: float):
         sc = self.scene
         p = self.scaled(a)
-        kw = dict(nu=p["nu"], sigma=1.0, method=sc.method)
+        kw = {"nu": p["nu"], "sigma": 1.0, "method": sc.method}
         if sc.model in ("constant", "curvature"):
             kw["gamma0"] = p["gamma0"]
         if sc.model == "curvature":
@@ -134,29 +134,26 @@ class Simulation:
             return True
         self._checked.add(st.advances)
         sc = self.scene
-        problems = []
+        problems = []          # (kind, half-length of the event, message)
         if not ts.admissible and not ts.near_singular:
-            problems.append(("interpenetration", ts.reason))
+            problems.append(("interpenetration", ts.a, ts.reason))
         if ts.near_singular:
-            problems.append(("near_singular", f"condition number {ts.condition_number:.3e}: "
-                                              "the operator is near-singular (Theorem 2)"))
+            problems.append(("near_singular", ts.a, (f"condition number {ts.condition_number:.3e}: "
+                                                     "the operator is near-singular (Theorem 2)")))
         rel = self.criterion.relative_error(ts, load)
         if sc.tol is not None and rel > sc.tol:
-            problems.append(("inaccurate", f"relative error estimate {rel:.2e} of the criterion's "
-                                           f"quantity is above tol {sc.tol:g}"))
+            problems.append(("inaccurate", ts.a, (f"relative error estimate {rel:.2e} of the criterion's "
+                                                  f"quantity is above tol {sc.tol:g}")))
         if sc.formulation == "printed" and st.advances > 0:
             prev = self.half_length(st.advances - 1)
             if self.det_sign(prev) != self.det_sign(ts.a):
                 a_s = self.locate_singular(prev, ts.a)
                 p = self.scaled(a_s)
-                problems.append(("singular_crossing",
-                                 f"the scaled parameters crossed the singular set of Theorem 2 at "
-                                 f"a = {a_s:.12g} (gamma0* = {p['gamma0']:.10g}, gamma1* = "
-                                 f"{p['gamma1']:.10g}): tip quantities blow up and change sign there"))
-        for kind, msg in problems:
-            a_ev = ts.a
-            if kind == "singular_crossing":
-                a_ev = float(msg.split("a = ")[1].split(" ")[0])
+                problems.append(("singular_crossing", a_s, (
+                    f"the scaled parameters crossed the singular set of Theorem 2 at a = {a_s:.12g} "
+                    f"(gamma0* = {p['gamma0']:.10g}, gamma1* = {p['gamma1']:.10g}): tip quantities "
+                    "blow up and change sign there")))
+        for kind, a_ev, msg in problems:
             self._event(st, kind, a_ev, load, msg)
         if problems and sc.on_inadmissible == "stop":
             self.stopped_by_admissibility = True

@@ -92,7 +92,7 @@ class Sweep:
             raise SweepError(f"{source}: not valid TOML: {exc}") from None
         unknown = set(raw) - {"kind", "combine", "batch", "base", "vary", "name"}
         if unknown:
-            raise SweepError(f"unknown key {sorted(unknown)[0]!r} (allowed: kind, combine, batch, name, "
+            raise SweepError(f"unknown key {min(unknown)!r} (allowed: kind, combine, batch, name, "
                              "base, vary)")
         self.text, self.kind = text, raw.get("kind")
         if self.kind not in ("solve", "growth"):
@@ -323,7 +323,7 @@ def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: 
             futures = [client.submit(evaluate_batch, sweep.kind, payload, b, pure=False) for b in batches]
             for fut in as_completed(futures):
                 done = fut.result()
-                file.transaction(lambda f: [_store(f, sweep, i, r, e) for i, r, e in done])
+                file.transaction(lambda f, rows=done: [_store(f, sweep, i, r, e) for i, r, e in rows])
                 if bar is not None:
                     bar.update(len(done))
     finally:

@@ -33,7 +33,7 @@ class FactoredSystem:
         """1-norm condition number estimate ``||A||_1 ||A^-1||_1`` (``inf`` if singular)."""
         if not np.all(np.isfinite(self.lu)) or np.any(np.diag(self.lu) == 0.0):
             return float("inf")
-        rcond, info = lapack.dgecon(self.lu, self.norm1, norm="1")
+        rcond, _ = lapack.dgecon(self.lu, self.norm1, norm="1")
         return float("inf") if rcond == 0.0 else float(1.0 / rcond)
 
     @property

@@ -22,7 +22,7 @@ def _principal_value(f, x: float, points=()) -> float:
     """``PV int_{-1}^{1} f(r)/(r - x) dr`` by QUADPACK."""
     delta = 0.5 * min(1.0 - abs(x), 0.05)
     lo, hi = x - delta, x + delta
-    opts = dict(limit=max(400, 2 * len(points) + 50), epsabs=1e-14, epsrel=1e-12)
+    opts = {"limit": max(400, 2 * len(points) + 50), "epsabs": 1e-14, "epsrel": 1e-12}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", integrate.IntegrationWarning)
         mid = integrate.quad(f, lo, hi, weight="cauchy", wvar=x, **opts)[0]
@@ -38,9 +38,9 @@ def _principal_value(f, x: float, points=()) -> float:
 def residual_at(model: str, params, sign: float, rep, x: float, points=()) -> float:
     """The residual ``R(x)`` of the model's equation at one point ``|x| < 1``."""
     if model == "constant":
-        density = lambda r: params.zeta1 * float(rep.slope(r))      # noqa: E731
+        density = lambda r: params.zeta1 * float(rep.slope(r))
     else:
-        density = lambda r: float(params.zeta1 * rep.slope(r)        # noqa: E731
+        density = lambda r: float(params.zeta1 * rep.slope(r)
                                   + sign * params.zeta2 * params.gamma1 * rep.shear(r))
     hilbert = _principal_value(density, x, points) / np.pi
     return float(params.gamma0 * rep.curvature(x) + hilbert + params.sigma)

@@ -160,7 +160,7 @@ class SplineSlope:
         return sg * (c[..., 0] + s * (c[..., 1] + s * (c[..., 2] + s * c[..., 3])))
 
     def curvature(self, x) -> np.ndarray:
-        x, sg, j, s = self._locate(x)
+        x, _, j, s = self._locate(x)
         c = self.coef[j]
         return c[..., 1] + s * (2.0 * c[..., 2] + 3.0 * s * c[..., 3])
 

@@ -15,7 +15,7 @@ JSON_KEYS = {"model", "formulation", "method", "resolution", "nu", "sigma", "gam
 
 def run(*args):
     return subprocess.run([sys.executable, "-m", "propagate.cli", *args],
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, check=False, text=True, timeout=120)
 
 
 def test_solve_json_has_exactly_the_contract_keys_and_matches_api():
@@ -56,14 +56,14 @@ def test_bad_input_exit_2_one_line_naming_the_parameter(args, needle):
 
 
 @pytest.mark.parametrize("kwargs,needle", [
-    (dict(model="curvature", nu=-1.0, sigma=0.01, gamma1=1.0), "nu"),
-    (dict(model="curvature", nu=0.5, sigma=0.01, gamma1=1.0), "nu"),
-    (dict(model="curvature", nu=0.3, sigma=float("inf"), gamma1=1.0), "sigma"),
-    (dict(model="curvature", nu=0.3, sigma=0.01, gamma1=1.0, method="spline", nodes=2), "nodes"),
-    (dict(model="curvature", nu=0.3, sigma=0.01, gamma1=1.0, terms=16, method="spline"), "terms"),
-    (dict(model="constant", nu=0.3, sigma=0.01, gamma0=0.1, formulation="printed"), "formulation"),
-    (dict(model="curvature", nu=0.3, sigma=0.01, gamma1=1.0, tol=2.0), "tol"),
-    (dict(model="lefm", nu=0.3, sigma=0.01, gamma0=0.1), "gamma0"),
+    ({"model": "curvature", "nu": -1.0, "sigma": 0.01, "gamma1": 1.0}, "nu"),
+    ({"model": "curvature", "nu": 0.5, "sigma": 0.01, "gamma1": 1.0}, "nu"),
+    ({"model": "curvature", "nu": 0.3, "sigma": float("inf"), "gamma1": 1.0}, "sigma"),
+    ({"model": "curvature", "nu": 0.3, "sigma": 0.01, "gamma1": 1.0, "method": "spline", "nodes": 2}, "nodes"),
+    ({"model": "curvature", "nu": 0.3, "sigma": 0.01, "gamma1": 1.0, "terms": 16, "method": "spline"}, "terms"),
+    ({"model": "constant", "nu": 0.3, "sigma": 0.01, "gamma0": 0.1, "formulation": "printed"}, "formulation"),
+    ({"model": "curvature", "nu": 0.3, "sigma": 0.01, "gamma1": 1.0, "tol": 2.0}, "tol"),
+    ({"model": "lefm", "nu": 0.3, "sigma": 0.01, "gamma0": 0.1}, "gamma0"),
 ])
 def test_api_value_error_names_parameter(kwargs, needle):
     model = kwargs.pop("model")

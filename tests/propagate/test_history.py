@@ -18,7 +18,7 @@ from .scenes import CCTS, LONG
 
 
 def cli(*args, timeout=300):
-    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, check=False,
                           text=True, timeout=timeout)
 
 

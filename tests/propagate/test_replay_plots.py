@@ -17,7 +17,7 @@ PER_STEP = ["/crack/upper", "/crack/lower", "/crack/tips", "/stress/ahead", "/hi
 
 
 def cli(*args):
-    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, check=False, text=True,
                           timeout=300)
 
 
@@ -87,7 +87,7 @@ def test_live_rerun_recording_matches_replay(tmp_path):
 def test_spawn_without_display_says_how_to_open(history, tmp_path, monkeypatch):
     h5, _ = history
     p = subprocess.run([sys.executable, "-m", "propagate.cli", "replay", str(h5), "--rrd",
-                        str(tmp_path / "x.rrd"), "--spawn"], capture_output=True, text=True,
+                        str(tmp_path / "x.rrd"), "--spawn"], capture_output=True, check=False, text=True,
                        env={k: v for k, v in __import__("os").environ.items()
                             if k not in ("DISPLAY", "WAYLAND_DISPLAY")})
     assert p.returncode == 0 and "rerun " in p.stdout and (tmp_path / "x.rrd").exists()

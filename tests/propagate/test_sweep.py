@@ -33,7 +33,7 @@ formulation = ["consistent", "printed"]
 
 
 def cli(*args, timeout=600):
-    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, check=False,
                           text=True, timeout=timeout)
 
 
@@ -110,7 +110,7 @@ def test_killed_sweep_resumes_to_same_file_contents(tmp_path):
         if out.exists():
             try:
                 done = load_results(str(out))["done"]
-            except Exception:                            # noqa: BLE001 - file being replaced
+            except Exception:                            # noqa: BLE001, S112 - file being replaced
                 continue
             if 0 < done.sum() < done.size // 2:
                 break

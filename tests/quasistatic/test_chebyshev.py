@@ -5,7 +5,6 @@ import pytest
 
 from quasistatic import solve
 from quasistatic.chebyshev import galerkin_system
-
 from quasistatic.tables import TABLE_3_1
 
 

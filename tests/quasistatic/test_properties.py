@@ -83,7 +83,7 @@ def test_admissibility_flag_agrees_with_profile(nu, g0, g1, s, f):
 @given(nu=nus, g0=st.floats(0.05, 5.0), g1=st.floats(0.1, 5.0), s=sigmas, f=formulations,
        method=st.sampled_from(["spectral", "galerkin"]))
 def test_error_estimate_bounds_error_against_finer_solve(nu, g0, g1, s, f, method):
-    kw = dict(nu=nu, sigma=s, gamma0=g0, gamma1=g1, formulation=f)
+    kw = {"nu": nu, "sigma": s, "gamma0": g0, "gamma1": g1, "formulation": f}
     sol = solve("curvature", method=method, terms=32, **kw)
     fine = solve("curvature", method="spectral", terms=1024, **kw)
     if not (sol.near_singular or fine.near_singular):

@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from quasistatic import solve
-from quasistatic.residual import residual_at
 
 PARAMS = [(0.05, 0.9, 0.01), (0.1, 1.0, 0.02), (0.2, 1.1, 0.04)]
 
@@ -12,7 +11,7 @@ PARAMS = [(0.05, 0.9, 0.01), (0.1, 1.0, 0.02), (0.2, 1.1, 0.04)]
 @pytest.mark.parametrize("formulation", ["printed", "consistent"])
 @pytest.mark.parametrize("g0,g1,sigma", PARAMS)
 def test_collocation_and_galerkin_agree_on_tip_curvature(formulation, g0, g1, sigma):
-    kw = dict(nu=0.33, sigma=sigma, gamma0=g0, gamma1=g1, formulation=formulation)
+    kw = {"nu": 0.33, "sigma": sigma, "gamma0": g0, "gamma1": g1, "formulation": formulation}
     a = solve("curvature", method="spectral", terms=256, **kw)
     b = solve("curvature", method="galerkin", terms=256, **kw)
     assert abs(a.tip_curvature - b.tip_curvature) < 1e-10 * abs(a.tip_curvature)
@@ -48,7 +47,7 @@ def test_boundary_conditions_and_symmetry_built_in():
 
 @pytest.mark.parametrize("method", ["spectral", "galerkin"])
 def test_tip_curvature_and_b0_converge_at_fourth_order_coefficient_sum_at_second(method):
-    kw = dict(nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, formulation="printed", method=method)
+    kw = {"nu": 0.33, "sigma": 0.02, "gamma0": 0.1, "gamma1": 1.0, "formulation": "printed", "method": method}
     q = {k: solve("curvature", terms=k, **kw) for k in (16, 32, 64, 1024)}
     e = {k: abs(q[k].tip_curvature - q[1024].tip_curvature) for k in (16, 32, 64)}
     assert 12 < e[16] / e[32] < 20 and 12 < e[32] / e[64] < 20
@@ -82,7 +81,7 @@ def test_consistent_solution_opens_at_table_3_2_parameters():
 def test_error_estimate_bounds_true_error_in_tol_mode(method):
     for formulation in ("printed", "consistent"):
         for g0, g1, sigma in PARAMS:
-            kw = dict(nu=0.33, sigma=sigma, gamma0=g0, gamma1=g1, formulation=formulation)
+            kw = {"nu": 0.33, "sigma": sigma, "gamma0": g0, "gamma1": g1, "formulation": formulation}
             sol = solve("curvature", tol=1e-8, method=method, **kw)
             ref = solve("curvature", terms=1024, method="spectral", **kw)
             err = abs(sol.tip_curvature - ref.tip_curvature)
@@ -101,7 +100,7 @@ def test_face_displacement_derivative_is_face_strain():
     from quasistatic import fields
     sol = solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, terms=64, method="spectral")
     x, e = np.linspace(-0.95, 0.95, 7), 1e-6
-    u = lambda t: fields.face_displacement(sol.model, sol.params, sol.sign, sol.representation, t)  # noqa: E731
+    u = lambda t: fields.face_displacement(sol.model, sol.params, sol.sign, sol.representation, t)
     assert np.allclose((u(x + e) - u(x - e)) / (2 * e), sol.face_strain(x), atol=1e-8)
 
 
@@ -116,7 +115,7 @@ TABLE_SETS = [(0.33, g0, g1) for g0 in (0.05, 0.1, 0.2) for g1 in (0.9, 1.0, 1.1
 @pytest.mark.parametrize("formulation", ["consistent", "printed"])
 @pytest.mark.parametrize("nu,g0,g1", TABLE_SETS + EXTRA_SETS)
 def test_two_independent_methods_agree_to_1e10_on_tip_quantities(formulation, nu, g0, g1):
-    kw = dict(nu=nu, sigma=0.02, gamma0=g0, gamma1=g1, formulation=formulation)
+    kw = {"nu": nu, "sigma": 0.02, "gamma0": g0, "gamma1": g1, "formulation": formulation}
     a = solve("curvature", method="spectral", terms=1024, **kw)
     b = solve("curvature", method="galerkin", terms=512, **kw)
     assert not a.near_singular and not b.near_singular

@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from quasistatic import solve
-
 from quasistatic.tables import TABLE_3_2
 from quasistatic.tables import TABLE_3_2_NODES as TABLE_N
 
