@@ -104,14 +104,26 @@ def _probe_writable(flag: str, path: str) -> None:
     os.remove(probe)
 
 
+def _check_exaggeration(value) -> None:
+    if value is not None and not (math.isfinite(value) and value > 0):
+        raise InputError(f"--exaggeration must be a positive number, got {value}")
+
+
+def _load_history(path: str):
+    from .history import HistoryError, load
+    try:
+        return load(path)
+    except HistoryError as exc:
+        raise InputError(str(exc)) from None
+
+
 def _rerun_observers(args, scene):
     if not args.rerun:
         return ()
     from .replay import RerunLogger, scene_exaggeration
     _check_output("--rerun", args.rerun, ".rrd")
     _probe_writable("--rerun", args.rerun)
-    if args.exaggeration is not None and not (math.isfinite(args.exaggeration) and args.exaggeration > 0):
-        raise InputError(f"--exaggeration must be a positive number, got {args.exaggeration}")
+    _check_exaggeration(args.exaggeration)
     factor = args.exaggeration or (scene_exaggeration(scene) if scene is not None else 1.0)
     return (RerunLogger(args.rerun, factor),)
 
@@ -119,17 +131,12 @@ def _rerun_observers(args, scene):
 def cmd_replay(args) -> int:
     import os
 
-    from .history import HistoryError, load
     from .replay import default_exaggeration, replay
 
-    try:
-        hist = load(args.history)
-    except HistoryError as exc:
-        raise InputError(str(exc)) from None
+    hist = _load_history(args.history)
     rrd = args.rrd or os.path.splitext(args.history)[0] + ".rrd"
     _check_output("--rrd", rrd, ".rrd")
-    if args.exaggeration is not None and not (math.isfinite(args.exaggeration) and args.exaggeration > 0):
-        raise InputError(f"--exaggeration must be a positive number, got {args.exaggeration}")
+    _check_exaggeration(args.exaggeration)
     factor = args.exaggeration or default_exaggeration(hist)
     replay(hist, rrd, factor)
     print(f"wrote {rrd} ({len(hist)} steps, vertical exaggeration x{factor:g})")
@@ -150,7 +157,6 @@ def cmd_plot(args) -> int:
 
     import h5py
 
-    from .history import HistoryError, load
     from .plots import plot_history, plot_sweep
     from .scene import parse_scene
     from .sweep import SweepError, load_results
@@ -184,10 +190,7 @@ def cmd_plot(args) -> int:
             raise InputError(f"--output must be one of {', '.join(res['outputs'])}; got {output!r}")
         paths = plot_sweep(res, out, output, x, y)
     else:
-        try:
-            hist = load(src)
-        except HistoryError as exc:
-            raise InputError(str(exc)) from None
+        hist = _load_history(src)
         scene = parse_scene(hist.scene_text)
         paths = plot_history(hist, out, gamma1=scene.gamma1, title=scene.name)
     for path in paths:
@@ -296,12 +299,7 @@ def cmd_run(args) -> int:
 
 
 def cmd_info(args) -> int:
-    from .history import HistoryError, load
-
-    try:
-        hist = load(args.history)
-    except HistoryError as exc:
-        raise InputError(str(exc)) from None
+    hist = _load_history(args.history)
     summary = hist.summary()
     summary["complete"] = hist.complete
     for k in ("format_version", "software_version", "created"):
@@ -311,16 +309,21 @@ def cmd_info(args) -> int:
     return 0
 
 
+def _command(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
+    """A subcommand with its example as the epilog."""
+    return sub.add_parser(name, help=help, description=description, epilog=EXAMPLES[name],
+                          formatter_class=argparse.RawDescriptionHelpFormatter)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="propagate",
         description="Mode-I crack growth with nanoscale surface tension (Sendova 2008).")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("solve", help="solve the static problem at a fixed crack (scaled units)",
+    p = _command(sub, "solve", help="solve the static problem at a fixed crack (scaled units)",
                        description="Solve the static problem at a fixed crack length in scaled "
-                                   "units (E = 1, half-length 1).",
-                       epilog=EXAMPLES["solve"], formatter_class=argparse.RawDescriptionHelpFormatter)
+                                   "units (E = 1, half-length 1).")
     p.add_argument("--model", required=True, choices=("lefm", "constant", "curvature"))
     p.add_argument("--nu", required=True, type=float, help="Poisson's ratio, -1 < nu < 0.5")
     p.add_argument("--sigma", required=True, type=float, help="far-field tension / E")
@@ -337,10 +340,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_solve)
 
-    p = sub.add_parser("run", help="run a growth simulation described by a scene file",
+    p = _command(sub, "run", help="run a growth simulation described by a scene file",
                        description="Run a load-ramp growth simulation described by a TOML scene; "
-                                   "with --out the history is written to HDF5 as it goes.",
-                       epilog=EXAMPLES["run"], formatter_class=argparse.RawDescriptionHelpFormatter)
+                                   "with --out the history is written to HDF5 as it goes.")
     p.add_argument("scene", nargs="?", help="scene file (TOML), see runs/")
     p.add_argument("--out", help="history file to write (HDF5); never overwritten without --force")
     p.add_argument("--force", action="store_true", help="replace an existing --out file")
@@ -353,10 +355,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p.set_defaults(func=cmd_run)
 
-    p = sub.add_parser("replay", help="build a rerun recording from a history",
+    p = _command(sub, "replay", help="build a rerun recording from a history",
                        description="Build a rerun recording (.rrd) of the crack faces, tips, stress ahead "
-                                   "of the tip, scalar histories and events from a history file.",
-                       epilog=EXAMPLES["replay"], formatter_class=argparse.RawDescriptionHelpFormatter)
+                                   "of the tip, scalar histories and events from a history file.")
     p.add_argument("history", help="history file (HDF5)")
     p.add_argument("--rrd", help="recording to write (default: the history's name with .rrd)")
     p.add_argument("--spawn", action="store_true", help="open the rerun viewer on the recording")
@@ -364,10 +365,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="vertical exaggeration of the faces (default: a power of ten from the data)")
     p.set_defaults(func=cmd_replay)
 
-    p = sub.add_parser("sweep", help="run a parameter sweep on Dask",
+    p = _command(sub, "sweep", help="run a parameter sweep on Dask",
                        description="Run every point of a sweep file (static solves or growth runs) on "
-                                   "Dask and store inputs and outputs in one HDF5 file.",
-                       epilog=EXAMPLES["sweep"], formatter_class=argparse.RawDescriptionHelpFormatter)
+                                   "Dask and store inputs and outputs in one HDF5 file.")
     p.add_argument("sweep", help="sweep file (TOML), see runs/")
     p.add_argument("--out", required=True, help="results file (HDF5)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="existing Dask scheduler, e.g. tcp://host:8786")
@@ -377,10 +377,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_sweep)
 
-    p = sub.add_parser("plot", help="write PNG figures of a history or heat maps of a sweep",
+    p = _command(sub, "plot", help="write PNG figures of a history or heat maps of a sweep",
                        description="Write PNG figures: opening and gamma1 u2,11 profiles at selected steps, "
-                                   "half-length and tip stress against load, dissipation against half-length.",
-                       epilog=EXAMPLES["plot"], formatter_class=argparse.RawDescriptionHelpFormatter)
+                                   "half-length and tip stress against load, dissipation against half-length.")
     p.add_argument("history", help="history or sweep results file (HDF5)")
     p.add_argument("--out", help="directory for the PNGs (default: NAME_plots beside the file)")
     p.add_argument("--output", help="sweep: the output to map (default admissible)")
@@ -388,18 +387,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--y", help="sweep: swept parameter on the vertical axis (default: the second)")
     p.set_defaults(func=cmd_plot)
 
-    p = sub.add_parser("bench", help="measure speed and accuracy of every static method",
+    p = _command(sub, "bench", help="measure speed and accuracy of every static method",
                        description="Benchmark every model, formulation and method: resolution, error of "
                                    "the tip quantity against the best converged value, error estimate, "
-                                   "median warm time per solve; and Table 3.2 against the exact solution.",
-                       epilog=EXAMPLES["bench"], formatter_class=argparse.RawDescriptionHelpFormatter)
+                                   "median warm time per solve; and Table 3.2 against the exact solution.")
     p.add_argument("--out", default="bench-out", help="directory for bench.md, bench.json, bench.png")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_bench)
 
-    p = sub.add_parser("info", help="summarise a history file",
-                       description="Print the summary of a history file written by propagate run.",
-                       epilog=EXAMPLES["info"], formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = _command(sub, "info", help="summarise a history file",
+                       description="Print the summary of a history file written by propagate run.")
     p.add_argument("history", help="history file (HDF5)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_info)
