@@ -90,3 +90,17 @@ def test_condition_number_growth_with_resolution():
     s = [solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, method="spline", nodes=n)
          .condition_number for n in (32, 64, 128)]
     assert 4 < s[1] / s[0] < 16 and 4 < s[2] / s[1] < 16
+
+
+@pytest.mark.parametrize("g1", [0.1, 0.5, 2.0])
+def test_solver_reports_near_singularity_next_to_every_singular_curve(g1):
+    from quasistatic import singular_points
+    pts = singular_points(g1, 0.33, (0.0, 2.0))
+    assert pts.size >= 1
+    for s in pts:
+        sol = solve("curvature", nu=0.33, sigma=0.02, gamma0=float(s) * (1 + 1e-10), gamma1=g1,
+                    formulation="printed", terms=256)
+        assert sol.near_singular and not sol.admissible, (g1, s)
+        mid = solve("curvature", nu=0.33, sigma=0.02, gamma0=float(s) * (1 + 1e-3), gamma1=g1,
+                    formulation="printed", terms=256)
+        assert not mid.near_singular
