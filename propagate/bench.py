@@ -192,7 +192,7 @@ def plot(result: dict, path: str) -> str:
                   label=f"{m} {f if f != 'n/a' else ''} {meth}", ms=4)
     ax.set_xlabel("median warm time per solve (ms)")
     ax.set_ylabel("relative error of the tip quantity")
-    ax.set_title("speed/accuracy front (nu = 0.33, gamma0 = 0.1, gamma1 = 1, sigma = 0.02)")
+    ax.set_title("speed/accuracy front\n(nu = 0.33, gamma0 = 0.1, gamma1 = 1, sigma = 0.02)", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()

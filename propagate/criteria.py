@@ -67,11 +67,12 @@ class Criterion:
     def __init__(self, scene):
         self.scene = scene
 
-    def driving_force(self, ts: TipState, sigma: float) -> float:
-        """(5.25) right-hand side ``gamma^ ||F e1||`` (energy per area)."""
-        sc, s = self.scene, sigma / self.scene.E
+    def driving_force(self, ts: TipState, sigma):
+        """(5.25) right-hand side ``gamma^ ||F e1||`` (energy per area); ``sigma`` may be an array."""
+        sc, s = self.scene, np.asarray(sigma, dtype=float) / self.scene.E
         gamma_hat = sc.gamma0 + sc.gamma1 * ts.kappa1 * s / ts.a
-        return float(gamma_hat * math.hypot(1.0 + s * ts.strain1, s * ts.slope1))
+        f = gamma_hat * np.hypot(1.0 + s * ts.strain1, s * ts.slope1)
+        return float(f) if f.ndim == 0 else f
 
     def excess(self, ts: TipState, sigma: float) -> float:
         """Driving force minus resistance, per unit extension per face."""
@@ -130,8 +131,7 @@ class EnergyInequality(Criterion):
             return 0.0
         top = 10.0 * (sigma_max or float(np.max(self.scene.loads)) or self.scene.E)
         grid = np.linspace(0.0, top, 2001)
-        vals = np.array([self.excess(ts, s) for s in grid])
-        hit = np.nonzero(vals >= 0.0)[0]
+        hit = np.nonzero(self.excess(ts, grid) >= 0.0)[0]
         if hit.size == 0:
             return math.inf
         i = int(hit[0])
