@@ -24,7 +24,8 @@ transactions:
 * root attributes ``format = "propagate-sweep"``, ``format_version``, ``sweep`` (text), ``kind``;
 * ``/inputs/<name>``: the varied values per point;
 * ``/outputs/<name>``: one value per point (NaN until done), ``/outputs/done``,
-  ``/outputs/error`` (the message of a failed point, empty otherwise);
+  ``/outputs/error`` (the message of a failed point, empty otherwise), and for growth
+  sweeps ``/outputs/events`` (the events of each run, as text);
 * ``/runs/<index>`` (growth): each point's history (``steps/*`` and ``events``).
 
 A failed point records its error and the sweep goes on; an interrupted sweep
@@ -232,6 +233,8 @@ def _build(f, sweep: Sweep) -> None:
     n = len(sweep.points)
     for name in sweep.outputs:
         o.create_dataset(name, data=np.full(n, np.nan))
+    if sweep.kind == "growth":
+        o.create_dataset("events", data=np.array([""] * n, dtype=object), dtype=h5py.string_dtype())
     o.create_dataset("done", data=np.zeros(n, dtype="i1"))
     o.create_dataset("error", data=np.array([""] * n, dtype=object), dtype=h5py.string_dtype())
     f.create_group("runs")
@@ -252,6 +255,8 @@ def _store(f, sweep: Sweep, index: int, result, error: str) -> None:
                            ("load", "f8"), ("message", h5py.string_dtype())])
             g.create_dataset("events", data=np.array(
                 [(e["step"], e["kind"], e["half_length"], e["load"], e["message"]) for e in ev], dtype=dt))
+            o["events"][index] = "; ".join(f"{e['kind']} (a = {e['half_length']:.6g}, load = {e['load']:.6g})"
+                                           for e in ev)
     o["error"][index] = error
     o["done"][index] = 1
 
@@ -274,7 +279,9 @@ def load_results(path: str) -> dict:
                 v = f["inputs"][k][...]
                 inputs[k] = np.array([x.decode() if isinstance(x, bytes) else x for x in v]) \
                     if v.dtype == object else v
-            outputs = {k: f["outputs"][k][...] for k in f["outputs"] if k not in ("done", "error")}
+            outputs = {k: f["outputs"][k][...] for k in f["outputs"] if k not in ("done", "error", "events")}
+            if "events" in f["outputs"]:
+                outputs["events"] = [e.decode() if isinstance(e, bytes) else e for e in f["outputs/events"][...]]
             done = f["outputs/done"][...].astype(bool)
             error = [e.decode() if isinstance(e, bytes) else e for e in f["outputs/error"][...]]
             runs = sorted(int(k) for k in f["runs"])

@@ -42,7 +42,10 @@ def _same_file(a, b):
     for k in ra["inputs"]:
         assert np.array_equal(ra["inputs"][k], rb["inputs"][k])
     for k in ra["outputs"]:
-        assert np.array_equal(ra["outputs"][k], rb["outputs"][k], equal_nan=True), k
+        if k == "events":
+            assert ra["outputs"][k] == rb["outputs"][k]
+        else:
+            assert np.array_equal(ra["outputs"][k], rb["outputs"][k], equal_nan=True), k
     assert ra["error"] == rb["error"] and np.array_equal(ra["done"], rb["done"])
     with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
         assert sorted(fa["runs"]) == sorted(fb["runs"])
@@ -90,6 +93,7 @@ scene = "scene.toml"
     for i, sc in enumerate((0.002, 0.003)):
         h = simulate(parse_scene(CCTS.replace("sigma_crit = 0.003", f"sigma_crit = {sc}")))
         assert res["outputs"]["initiation_load"][i] == h.first_event("initiation").load
+        assert res["outputs"]["events"][i].split(" (")[0] == h.events[0].kind
         with h5py.File(tmp_path / "g.h5", "r") as f:
             assert np.array_equal(f[f"runs/{i}/steps/half_length"][...], h.steps["half_length"])
 
