@@ -1,3 +1,17 @@
-"""Crack growth over an evolving reference configuration (Sendova 2008, Chapters V-VI)."""
+"""Crack growth over an evolving reference configuration (Sendova 2008, Chapters V-VI).
+
+>>> from propagate import simulate
+>>> history = simulate("runs/nano_ccts.toml")          # doctest: +SKIP
+>>> history.summary()["initiation_load"]               # doctest: +SKIP
+"""
 
 __version__ = "0.1.0"
+
+
+def simulate(scene, **kwargs):
+    """Run a scene (a :class:`propagate.scene.Scene` or a scene file); see :func:`propagate.growth.simulate`."""
+    from .growth import simulate as _simulate
+    return _simulate(scene, **kwargs)
+
+
+__all__ = ["__version__", "simulate"]

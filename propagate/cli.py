@@ -247,9 +247,9 @@ def cmd_bench(args) -> int:
 def cmd_run(args) -> int:
     import os
 
+    from .growth import resume, simulate
     from .history import HistoryError
     from .scene import SceneError, load_scene
-    from .simulate import resume, simulate
 
     progress = not (args.quiet or args.json)
     try:

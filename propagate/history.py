@@ -269,51 +269,51 @@ def _event_from_row(r) -> Event:
     return Event(int(r["step"]), text(r["kind"]), float(r["half_length"]), float(r["load"]), text(r["message"]))
 
 
+def _read(f, path: str) -> tuple:
+    """Everything :func:`load` needs from an open history file."""
+    fmt = f.attrs.get("format")
+    if isinstance(fmt, bytes):
+        fmt = fmt.decode()
+    if fmt != FORMAT:
+        raise HistoryError(f"{path}: HDF5 file but not a propagate history "
+                           f"(root attribute format = {fmt!r}, expected {FORMAT!r})")
+    version = int(f.attrs.get("format_version", -1))
+    if version > FORMAT_VERSION:
+        raise HistoryError(f"{path}: history format_version {version} is newer than this "
+                           f"program reads ({FORMAT_VERSION}); upgrade nanofracture")
+    if version < 1:
+        raise HistoryError(f"{path}: missing or invalid format_version attribute")
+    n = _complete_steps(f)
+    steps = {k: f["steps"][k][:n] for k in STEP_FIELDS}
+    prof = {k: f["profiles"][k][...] for k in ("x", "ahead_r")}
+    for k in PROFILE_FIELDS:
+        prof[k] = f["profiles"][k][:n]
+    events = [_event_from_row(r) for r in f["events"][...] if int(r["step"]) < n]
+    meta = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
+    return n, steps, prof, events, meta
+
+
 def load(path: str) -> History:
-    """Read a history file back; :class:`HistoryError` if it is not a readable history."""
-    import h5py
+    """Read a history file back; :class:`HistoryError` if it is not a readable history.
+
+    Safe while a run is writing the file (:func:`propagate.shadowfile.read_consistent`).
+    """
+    from .shadowfile import read_consistent
     if not os.path.exists(path):
         raise HistoryError(f"history file not found: {path}")
     if os.path.isdir(path):
         raise HistoryError(f"history path is a directory: {path}")
+    with open(path, "rb") as fh:
+        if fh.read(8) != b"\x89HDF\r\n\x1a\n":
+            raise HistoryError(f"{path}: not an HDF5 file")
     try:
-        f = h5py.File(path, "r")
-    except OSError as exc:
-        with open(path, "rb") as fh:
-            head = fh.read(8)
-        if head != b"\x89HDF\r\n\x1a\n":
-            raise HistoryError(f"{path}: not an HDF5 file") from None
-        raise HistoryError(f"{path}: corrupt or truncated HDF5 file ({exc})") from None
-    try:
-        with f:
-            fmt = f.attrs.get("format")
-            if isinstance(fmt, bytes):
-                fmt = fmt.decode()
-            if fmt != FORMAT:
-                raise HistoryError(f"{path}: HDF5 file but not a propagate history "
-                                   f"(root attribute format = {fmt!r}, expected {FORMAT!r})")
-            version = int(f.attrs.get("format_version", -1))
-            if version > FORMAT_VERSION:
-                raise HistoryError(f"{path}: history format_version {version} is newer than this "
-                                   f"program reads ({FORMAT_VERSION}); upgrade nanofracture")
-            if version < 1:
-                raise HistoryError(f"{path}: missing or invalid format_version attribute")
-            n = _complete_steps(f)
-            steps = {k: f["steps"][k][:n] for k in STEP_FIELDS}
-            prof = {k: f["profiles"][k][...] for k in ("x", "ahead_r")}
-            for k in PROFILE_FIELDS:
-                prof[k] = f["profiles"][k][:n]
-            ev = f["events"][...]
-            events = [_event_from_row(r) for r in ev if int(r["step"]) < n]
-            scene_text = f.attrs["scene"]
-            if isinstance(scene_text, bytes):
-                scene_text = scene_text.decode()
-            meta = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
+        n, steps, prof, events, meta = read_consistent(path, lambda f: _read(f, path))
     except HistoryError:
         raise
     except (KeyError, OSError, ValueError, TypeError, RuntimeError, IndexError, AttributeError) as exc:
-        # h5py reports damaged structures as any of these
-        raise HistoryError(f"{path}: corrupt or incomplete history ({exc})") from None
+        # h5py reports damaged or truncated structures as any of these
+        raise HistoryError(f"{path}: corrupt or truncated history ({exc})") from None
+    scene_text = meta["scene"]
     hist = History(scene_text, steps, prof, events)
     hist.meta = meta
     ended = bool(n and steps["ended"][-1])

@@ -8,15 +8,38 @@ file, which becomes the next shadow.  ``NAME.h5`` is therefore always a closed,
 consistent file holding every transaction up to the last or the last-but-one,
 and opens with plain ``h5py.File(path)`` (HDF5's SWMR mode would leave
 consistency flags that a plain open refuses after a kill).
+
+The writer opens its files without HDF5 file locks: a reader that has ``NAME.h5``
+open while the run goes on must not make the next transaction fail.  The inode a
+reader opened is modified only after ``NAME.h5`` points elsewhere, so a reader that
+copies the file and finds the same inode, size and modification time afterwards
+holds a consistent copy (:func:`read_consistent`).
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
+import signal
+import threading
 from collections.abc import Callable
 
 import h5py
+
+
+@contextlib.contextmanager
+def _interrupts_deferred():
+    """Hold SIGINT and SIGTERM back (main thread) so that an interrupt leaves no stray file."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    held = {signal.SIGINT, signal.SIGTERM}
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 class ShadowedFile:
@@ -35,7 +58,7 @@ class ShadowedFile:
     def create(self, build: Callable[[h5py.File], None]) -> None:
         """Write a new file with ``build(f)`` (replacing ``path`` only once it is complete)."""
         self._clean()
-        with h5py.File(self.shadow, "w") as f:
+        with h5py.File(self.shadow, "w", locking=False) as f:
             build(f)
         shutil.copyfile(self.shadow, self.path + ".new")
         os.replace(self.path + ".new", self.path)
@@ -44,20 +67,50 @@ class ShadowedFile:
         """Continue an existing file; ``repair(f)`` may first drop incomplete records."""
         self._clean()
         if repair is not None:
-            with h5py.File(self.path, "r+") as f:
+            with h5py.File(self.path, "r+", locking=False) as f:
                 repair(f)
         shutil.copyfile(self.path, self.shadow)
 
     def transaction(self, change: Callable[[h5py.File], None]) -> None:
-        """Apply ``change(f)`` to the file, atomically."""
-        with h5py.File(self.shadow, "r+") as f:
-            change(f)
-        os.link(self.path, self.prev)
-        os.replace(self.shadow, self.path)
-        with h5py.File(self.prev, "r+") as f:
-            change(f)
-        os.replace(self.prev, self.shadow)
+        """Apply ``change(f)`` to the file, atomically; Ctrl-C waits until it is done."""
+        with _interrupts_deferred():
+            with h5py.File(self.shadow, "r+", locking=False) as f:
+                change(f)
+            os.link(self.path, self.prev)
+            os.replace(self.shadow, self.path)
+            with h5py.File(self.prev, "r+", locking=False) as f:
+                change(f)
+            os.replace(self.prev, self.shadow)
 
     def close(self) -> None:
         if os.path.exists(self.shadow):
             os.remove(self.shadow)
+
+
+def _signature(path: str) -> tuple:
+    st = os.stat(path)
+    return st.st_ino, st.st_mtime_ns, st.st_size
+
+
+def read_consistent(path: str, read: Callable[[h5py.File], object], tries: int = 50):
+    """``read(f)`` on a private copy of ``path`` taken while no writer touched it.
+
+    The copy is taken in one pass and kept only if the file's inode, size and
+    modification time are the same before and after it (a writer replaces
+    ``path`` before it modifies the inode a reader may have open); h5py then parses
+    the copy at leisure.  Raises whatever ``read`` or h5py raise.
+    """
+    import tempfile
+    import time
+    with tempfile.TemporaryDirectory(prefix="propagate-read-") as tmp:
+        copy = os.path.join(tmp, "copy.h5")
+        for _ in range(tries):
+            before = _signature(path)
+            shutil.copyfile(path, copy)
+            if _signature(path) == before:
+                break
+            time.sleep(0.002)
+        else:
+            raise OSError(f"{path} kept changing while it was read")
+        with h5py.File(copy, "r", locking=False) as f:
+            return read(f)

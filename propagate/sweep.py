@@ -196,7 +196,7 @@ def evaluate_solve(base: dict, point: dict) -> dict:
 
 
 def evaluate_growth(scene_text: str, point: dict) -> dict:
-    from .simulate import simulate
+    from .growth import simulate
     hist = simulate(point_scene(scene_text, point))
     s = hist.summary()
     out = {k: (float("nan") if s.get(k) is None else float(s[k])) for k in GROWTH_OUTPUTS}
@@ -263,33 +263,36 @@ def _store(f, sweep: Sweep, index: int, result, error: str) -> None:
 
 def load_results(path: str) -> dict:
     """Read a sweep file: ``{"inputs": {...}, "outputs": {...}, "done", "error", "kind", "sweep"}``."""
-    import h5py
     if not os.path.exists(path):
         raise SweepError(f"sweep results not found: {path}")
+
+    def read(f):
+        fmt = f.attrs.get("format")
+        if fmt != FORMAT:
+            raise SweepError(f"{path}: not a propagate sweep (format = {fmt!r})")
+        if int(f.attrs.get("format_version", -1)) > FORMAT_VERSION:
+            raise SweepError(f"{path}: sweep format_version is newer than this program reads")
+        inputs = {}
+        order = json.loads(f.attrs.get("varied", "[]")) or sorted(f["inputs"])
+        for k in order:
+            v = f["inputs"][k][...]
+            inputs[k] = np.array([x.decode() if isinstance(x, bytes) else x for x in v]) \
+                if v.dtype == object else v
+        outputs = {k: f["outputs"][k][...] for k in f["outputs"] if k not in ("done", "error", "events")}
+        if "events" in f["outputs"]:
+            outputs["events"] = [e.decode() if isinstance(e, bytes) else e for e in f["outputs/events"][...]]
+        done = f["outputs/done"][...].astype(bool)
+        error = [e.decode() if isinstance(e, bytes) else e for e in f["outputs/error"][...]]
+        runs = sorted(int(k) for k in f["runs"])
+        return {"inputs": inputs, "outputs": outputs, "done": done, "error": error,
+                "kind": f.attrs["kind"], "sweep": f.attrs["sweep"], "runs": runs}
+
+    from .shadowfile import read_consistent
     try:
-        with h5py.File(path, "r") as f:
-            fmt = f.attrs.get("format")
-            if fmt != FORMAT:
-                raise SweepError(f"{path}: not a propagate sweep (format = {fmt!r})")
-            if int(f.attrs.get("format_version", -1)) > FORMAT_VERSION:
-                raise SweepError(f"{path}: sweep format_version is newer than this program reads")
-            inputs = {}
-            order = json.loads(f.attrs.get("varied", "[]")) or sorted(f["inputs"])
-            for k in order:
-                v = f["inputs"][k][...]
-                inputs[k] = np.array([x.decode() if isinstance(x, bytes) else x for x in v]) \
-                    if v.dtype == object else v
-            outputs = {k: f["outputs"][k][...] for k in f["outputs"] if k not in ("done", "error", "events")}
-            if "events" in f["outputs"]:
-                outputs["events"] = [e.decode() if isinstance(e, bytes) else e for e in f["outputs/events"][...]]
-            done = f["outputs/done"][...].astype(bool)
-            error = [e.decode() if isinstance(e, bytes) else e for e in f["outputs/error"][...]]
-            runs = sorted(int(k) for k in f["runs"])
-            return {"inputs": inputs, "outputs": outputs, "done": done, "error": error,
-                    "kind": f.attrs["kind"], "sweep": f.attrs["sweep"], "runs": runs}
+        return read_consistent(path, read)
     except SweepError:
         raise
-    except (OSError, KeyError) as exc:
+    except (OSError, KeyError, ValueError, TypeError, RuntimeError) as exc:
         raise SweepError(f"{path}: not a readable sweep results file ({exc})") from None
 
 

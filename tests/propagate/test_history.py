@@ -10,9 +10,9 @@ import h5py
 import numpy as np
 import pytest
 
+from propagate.growth import simulate
 from propagate.history import PROFILE_FIELDS, STEP_FIELDS, HistoryError, load
 from propagate.scene import parse_scene
-from propagate.simulate import simulate
 
 from .scenes import CCTS, LONG
 
@@ -30,6 +30,14 @@ def reference(tmp_path_factory):
     out = d / "ref.h5"
     hist = simulate(parse_scene(LONG), out=str(out))
     return scene, hist
+
+
+def _stored_steps(path) -> int:
+    try:
+        with h5py.File(path, "r") as f:
+            return int(f["steps/step"].shape[0])
+    except (OSError, KeyError):
+        return 0
 
 
 def _assert_same(a, b):
@@ -55,10 +63,15 @@ def test_sigkill_leaves_plain_h5py_file_with_complete_steps_and_resume_is_bit_fo
     rng = np.random.default_rng(seed)
     proc = subprocess.Popen([sys.executable, "-m", "propagate.cli", "run", str(scene), "--out", str(out),
                              "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 60
-    while not out.exists() and time.time() < deadline:
-        time.sleep(0.01)
-    time.sleep(float(rng.uniform(0.05, 2.5)))
+    # a random point inside the run: once a random number of steps is stored, plus a random
+    # fraction of a step's time (so the kill lands anywhere in a step's compute or write)
+    target = int(rng.integers(1, len(ref) - 1))
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        if out.exists() and _stored_steps(out) >= target:
+            break
+        time.sleep(0.002)
+    time.sleep(float(rng.uniform(0.0, 0.02)))
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     with h5py.File(out, "r") as f:                      # plain h5py, no special flags

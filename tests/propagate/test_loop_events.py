@@ -11,9 +11,9 @@ import pytest
 
 from propagate.cli import main
 from propagate.criteria import CriticalTipStress
+from propagate.growth import MemoryWriter, Simulation
 from propagate.history import load
 from propagate.scene import parse_scene
-from propagate.simulate import MemoryWriter, Simulation
 
 from .scenes import CCTS, LONG, SINGULAR
 
@@ -51,7 +51,7 @@ def test_stable_growth_and_arrest_at_closed_form_lengths():
 
 def test_growth_with_negative_excess_under_ccts_is_an_entropy_violation():
     text = CCTS.replace("rho_Gc = 0.09", "rho_Gc = 5.0")
-    from propagate.simulate import simulate
+    from propagate.growth import simulate
     h = simulate(parse_scene(text))
     viol = [e for e in h.events if e.kind == "entropy_violation"]
     assert viol and all(h.steps["dissipation"][e.step] < 0 for e in viol)
@@ -74,10 +74,12 @@ def test_sigint_exits_130_and_history_is_resumable(tmp_path):
     out = tmp_path / "h.h5"
     proc = subprocess.Popen([sys.executable, "-m", "propagate.cli", "run", str(scene), "--out", str(out),
                              "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 60
-    while not out.exists() and time.time() < deadline:
-        time.sleep(0.05)
-    time.sleep(1.0)
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:     # interrupt a run in progress
+        if out.exists() and len(load(str(out))) >= 20:
+            break
+        time.sleep(0.005)
+    assert proc.poll() is None, "the run ended before it could be interrupted"
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
@@ -102,7 +104,7 @@ def test_growth_over_decades_records_inaccurate_steps_where_tol_is_missed():
     text = SINGULAR.replace('formulation = "printed"\n', "").replace("gamma0 = 1.0", "gamma0 = 0.1") \
         .replace("da = 0.01", "da = 60.0").replace("max_half_length = 1.6", "max_half_length = 1000.0") \
         .replace("terms = 64", "tol = 1e-8")
-    from propagate.simulate import simulate
+    from propagate.growth import simulate
     h = simulate(parse_scene(text))
     a = h.steps["half_length"]
     assert a[-1] > 900

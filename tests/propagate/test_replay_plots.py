@@ -6,9 +6,9 @@ import sys
 import numpy as np
 import pytest
 
+from propagate.growth import simulate
 from propagate.history import load
 from propagate.scene import parse_scene
-from propagate.simulate import simulate
 
 from .scenes import CCTS, GRIFFITH
 

@@ -102,8 +102,8 @@ def test_existing_history_survives_a_bad_rerun_path(tmp_path, capsys):
 
 @pytest.mark.parametrize("seed", range(20))
 def test_corrupted_history_bytes_give_clean_answer(tmp_path, capsys, seed):
+    from propagate.growth import simulate
     from propagate.scene import parse_scene
-    from propagate.simulate import simulate
     good = tmp_path / "h.h5"
     simulate(parse_scene(CCTS), out=str(good))
     data = bytearray(good.read_bytes())

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+from propagate.growth import simulate
 from propagate.scene import parse_scene
-from propagate.simulate import simulate
 from quasistatic import singular_points, solve
 
 from .scenes import CCTS, ENERGY, GRIFFITH, SINGULAR

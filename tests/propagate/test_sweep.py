@@ -88,8 +88,8 @@ scene = "scene.toml"
     assert p.returncode == 0, p.stderr
     res = load_results(str(tmp_path / "g.h5"))
     assert res["runs"] == [0, 1]
+    from propagate.growth import simulate
     from propagate.scene import parse_scene
-    from propagate.simulate import simulate
     for i, sc in enumerate((0.002, 0.003)):
         h = simulate(parse_scene(CCTS.replace("sigma_crit = 0.003", f"sigma_crit = {sc}")))
         assert res["outputs"]["initiation_load"][i] == h.first_event("initiation").load

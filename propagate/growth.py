@@ -21,7 +21,11 @@ of sign of the determinant of the collocated operator, located by bisection).
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
+import signal
+import threading
 from dataclasses import dataclass, replace
 from functools import lru_cache
 
@@ -38,6 +42,23 @@ from .replay import TeeWriter
 
 TRACK_TERMS = 128          # resolution of the determinant-sign tracking (printed formulation)
 AHEAD_R = np.geomspace(1e-4, 1.0, 40)    # distances ahead of the tip, in units of a
+
+
+@contextlib.contextmanager
+def _stop_requests():
+    """A list that becomes non-empty when SIGINT or SIGTERM arrives (main thread only)."""
+    requests: list[int] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield requests
+        return
+    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+    for sig in previous:
+        signal.signal(sig, lambda signum, frame: requests.append(signum))
+    try:
+        yield requests
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 @dataclass
@@ -230,25 +251,30 @@ class Simulation:
         return nxt
 
     def run(self, state: LoopState | None = None, progress: bool = False) -> LoopState:
+        """Step until done.  Ctrl-C (SIGINT) or SIGTERM stop the run after the step in hand:
+        ``KeyboardInterrupt`` is raised between steps, never inside a write."""
         st = state or LoopState()
         bar = None
         if progress:
             from tqdm import tqdm
             bar = tqdm(total=len(self.scene.loads), initial=st.k, unit="level", leave=False,
                        dynamic_ncols=True)
-        try:
-            while not st.done:
-                k = st.k
-                st = self.step(st)
+        with _stop_requests() as stop:
+            try:
+                while not st.done:
+                    k = st.k
+                    st = self.step(st)
+                    if bar is not None:
+                        bar.update(st.k - k)
+                        last = getattr(self.writer, "events", [])
+                        load = self.scene.loads[min(k, len(self.scene.loads) - 1)]
+                        bar.set_postfix_str(f"load={load:.4g} a={self.half_length(st.advances):.5g}"
+                                            + (f" {last[-1].kind}" if last else ""))
+                    if stop and not st.done:
+                        raise KeyboardInterrupt
+            finally:
                 if bar is not None:
-                    bar.update(st.k - k)
-                    last = getattr(self.writer, "events", [])
-                    bar.set_postfix_str(f"load={self.scene.loads[min(k, len(self.scene.loads) - 1)]:.4g} "
-                                        f"a={self.half_length(st.advances):.5g}"
-                                        + (f" {last[-1].kind}" if last else ""))
-        finally:
-            if bar is not None:
-                bar.close()
+                    bar.close()
         return st
 
     def axes(self) -> dict:
@@ -257,13 +283,17 @@ class Simulation:
 
 def simulate(scene, *, progress: bool = False, out: str | None = None, force: bool = False,
              observers=()) -> History:
-    """Run ``scene`` (a :class:`propagate.scene.Scene`); return its :class:`History`.
+    """Run ``scene`` (a :class:`propagate.scene.Scene`, or the path of a scene file); return
+    its :class:`History`.
 
     With ``out`` the history is written to that HDF5 file as the run goes
     (:class:`propagate.history.HDF5Writer`; ``force`` to replace an existing file)
     and read back from it at the end.  ``observers`` (e.g. a
     :class:`propagate.replay.RerunLogger`) receive every step and event too.
     """
+    if isinstance(scene, (str, os.PathLike)):
+        from .scene import load_scene
+        scene = load_scene(os.fspath(scene))
     base = HDF5Writer(out, force=force) if out else MemoryWriter()
     writer = TeeWriter(base, *observers) if observers else base
     sim = Simulation(scene, writer)
