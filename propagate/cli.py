@@ -310,6 +310,13 @@ def cmd_info(args) -> int:
     return 0
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (exit code 2) instead of a usage block."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def _command(sub, name: str, help: str, description: str) -> argparse.ArgumentParser:
     """A subcommand with its example as the epilog."""
     return sub.add_parser(name, help=help, description=description, epilog=EXAMPLES[name],
@@ -317,10 +324,10 @@ def _command(sub, name: str, help: str, description: str) -> argparse.ArgumentPa
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="propagate",
         description="Mode-I crack growth with nanoscale surface tension (Sendova 2008).")
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
 
     p = _command(sub, "solve", help="solve the static problem at a fixed crack (scaled units)",
                        description="Solve the static problem at a fixed crack length in scaled "

@@ -52,7 +52,7 @@ def test_bad_input_exit_2_one_line_naming_the_parameter(args, needle):
     p = run("solve", *args)
     assert p.returncode == 2
     assert "Traceback" not in p.stderr and needle in p.stderr
-    assert p.stdout == ""
+    assert len(p.stderr.strip().splitlines()) == 1 and p.stdout == ""
 
 
 @pytest.mark.parametrize("kwargs,needle", [
