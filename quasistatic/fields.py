@@ -131,7 +131,7 @@ def face_displacement(model: str, params, sign: float, rep, x) -> np.ndarray:
         u1 = -(s gamma1 / zeta1) int_0^x H[phi''] - (1+nu)(1-2nu) gamma0 phi(x) - (1-nu^2) sigma x
 
     using ``int_0^x u2,11 = phi(x)`` (``phi(0) = 0``) and ``(1+nu)(1-2nu) + nu(1+nu) = 1 - nu^2``.
-    ``int_0^x H[phi'']`` is closed form where the representation has it, else Gauss-Legendre.
+    ``int_0^x H[phi'']`` is closed form (series) or exact log moments (spline).
     """
     x = np.asarray(x, dtype=float)
     nu = params.nu
@@ -139,12 +139,7 @@ def face_displacement(model: str, params, sign: float, rep, x) -> np.ndarray:
     if model != "lefm":
         out = out - (1.0 + nu) * (1.0 - 2.0 * nu) * params.gamma0 * rep.slope(x)
     if model == "curvature":
-        if hasattr(rep, "integral_hilbert_shear"):
-            ih = rep.integral_hilbert_shear(x)
-        else:
-            xq = 0.5 * x[..., None] * (_GL_X + 1.0)
-            ih = (rep.hilbert_shear(xq) * (0.5 * x[..., None] * _GL_W)).sum(axis=-1)
-        out = out - sign * params.gamma1 * ih / params.zeta1
+        out = out - sign * params.gamma1 * rep.integral_hilbert_shear(x) / params.zeta1
     return out
 
 

@@ -68,6 +68,28 @@ def moments(h: float, d: np.ndarray) -> np.ndarray:
     return out
 
 
+def log_moments(h: float, d: np.ndarray) -> np.ndarray:
+    """``L_p(d) = int_0^h s^p ln|s - d| ds`` for ``p = 0, 1``; shape ``d.shape + (2,)``.
+
+    With ``u = s - d``: ``int ln|u| = u ln|u| - u`` and ``int (u + d) ln|u| =
+    u^2 ln|u| / 2 - u^2 / 4 + d (u ln|u| - u)``; ``u ln|u|`` is 0 at ``u = 0``.
+    """
+    d = np.asarray(d, dtype=float)
+
+    def ulog(u):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(u == 0.0, 0.0, u * np.log(np.abs(u)))
+
+    def f0(u):
+        return ulog(u) - u
+
+    def f1(u):
+        return 0.5 * u * ulog(u) - 0.25 * u * u + d * (ulog(u) - u)
+
+    lo, hi = -d, h - d
+    return np.stack([f0(hi) - f0(lo), f1(hi) - f1(lo)], axis=-1)
+
+
 @lru_cache(maxsize=16)
 def _spline_maps(nodes: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Polynomial coefficients of ``S_j`` and ``S_j''`` in ``s = r - x_j`` as linear maps of ``y``.
@@ -176,6 +198,18 @@ class SplineSlope:
         t = np.abs(np.atleast_1d(x)).ravel()
         m = _kernel_moments(self.nodes, t)
         val = (2.0 / np.pi) * np.einsum("ijp,jp->i", m, self.coef2)
+        return val.reshape(x.shape)
+
+    def integral_hilbert_shear(self, x) -> np.ndarray:
+        """``int_0^x H[S''](t) dt = -(1/pi) int_0^1 S''(r) ln|(r - x)/(r + x)| dr`` (``S''`` odd),
+        by exact log moments of the piecewise-linear ``S''`` on each interval."""
+        x = np.asarray(x, dtype=float)
+        t = np.atleast_1d(x).ravel()
+        h = self.h
+        xj = np.arange(self.nodes) * h
+        m1 = log_moments(h, t[:, None] - xj[None, :])
+        m2 = log_moments(h, -t[:, None] - xj[None, :])
+        val = -(1.0 / np.pi) * np.einsum("ijp,jp->i", m1 - m2, self.coef2[:, :2])
         return val.reshape(x.shape)
 
     @property

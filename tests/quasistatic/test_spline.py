@@ -69,3 +69,17 @@ def test_spline_limit_is_not_the_solution_of_3_61():
     exact = solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, formulation="printed")
     # different sign even: Table 3.2 is far from the printed equation's solution
     assert spline.tip_curvature > 0 > exact.tip_curvature
+
+
+def test_spline_face_displacement_is_the_integral_of_the_face_strain():
+    from scipy.integrate import quad
+
+    from quasistatic import fields
+    sol = _spline(0.1, 1.0, 0.02, 40, formulation="consistent")
+    rep = sol.representation
+    x, e = np.linspace(-0.95, 0.95, 7) + 0.003, 1e-6
+    u = lambda t: fields.face_displacement(sol.model, sol.params, sol.sign, rep, t)
+    assert np.allclose((u(x + e) - u(x - e)) / (2 * e), sol.face_strain(x), atol=1e-7)
+    knots = list(np.arange(1, 26) / 40)
+    ref = quad(lambda t: float(rep.hilbert_shear(np.array(t))), 0, 0.6333, limit=500, points=knots)[0]
+    assert abs(rep.integral_hilbert_shear(np.array(0.6333)) - ref) < 1e-9
