@@ -76,30 +76,6 @@ terms = 64
 profile_points = 11
 """
 
-LONG = """
-[material]
-E = 1.0
-nu = 0.33
-[surface]
-model = "curvature"
-gamma0 = 0.1
-gamma1 = 1.0
-[crack]
-a0 = 1.0
-da = 0.004
-[load]
-start = 0.0
-stop = 0.02
-steps = 101
-[criterion]
-kind = "ccts"
-sigma_crit = 0.003
-rho_Gc = 0.09
-gamma_s = 0.01
-[stop]
-max_half_length = 1.6
-[numerics]
-tol = 1e-8
-[output]
-profile_points = 41
-"""
+LONG = (CCTS.replace('name = "t_ccts"\n', "").replace("da = 0.01", "da = 0.004")
+        .replace("steps = 21", "steps = 101").replace("max_half_length = 1.1", "max_half_length = 1.6")
+        .replace("profile_points = 21", "profile_points = 41"))
