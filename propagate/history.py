@@ -105,6 +105,8 @@ class History:
             "initial_half_length": float(s["half_length"][0]) if n else None,
             "final_half_length": self.final_half_length,
             "dissipation_total": float(s["dissipation_total"][-1]) if n else 0.0,
+            "max_error_estimate": float(np.max(s["error_estimate"])) if n else 0.0,
+            "resolution": f"{int(np.min(s['resolution']))}-{int(np.max(s['resolution']))}" if n else "",
             "max_tip_energy_flux": float(np.max(s["tip_energy_flux"])) if n else 0.0,
             "stopped_by_admissibility": self.stopped_by_admissibility,
             "notes": list(self.notes),

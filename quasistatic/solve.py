@@ -235,7 +235,8 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
 
     warnings = list(notes)
     key = _primary(model)
-    order = ORDER["enriched" if model == "constant" and method == "spectral" else method]
+    kind = "enriched" if model == "constant" and method == "spectral" else method
+    order = ORDER[kind]
     minimum = MIN_RESOLUTION[method]
     k_star = oscillation_wavenumber(params, sign) if model == "curvature" and method in (
         "spectral", "galerkin") else 0.0
@@ -276,8 +277,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                         f"more than the {rep.resolution} terms used; the solution oscillates on that scale "
                         "and no error estimate is possible (use terms >= k* or tol)")
     cond = system.condition_number
-    growth = CONDITION_GROWTH["enriched" if model == "constant" and method == "spectral" else method]
-    near = cond > NEAR_SINGULAR_FACTOR * rep.resolution ** growth
+    near = cond > NEAR_SINGULAR_FACTOR * rep.resolution ** CONDITION_GROWTH[kind]
     if near:
         warnings.append(f"operator near-singular: condition number {cond:.2e} at resolution "
                         f"{rep.resolution} (Theorem 2); tip quantities are not reliable")
