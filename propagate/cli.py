@@ -186,9 +186,9 @@ def cmd_plot(args) -> int:
         output = args.output or "admissible"
         if y is None or x not in names or y not in names or x == y:
             raise InputError(f"--x/--y must name two different swept parameters ({', '.join(names)})")
-        if output not in res["outputs"] or output == "events":
-            names = ", ".join(k for k in res["outputs"] if k != "events")
-            raise InputError(f"--output must be one of {names}; got {output!r}")
+        numeric = [k for k, v in res["outputs"].items() if not isinstance(v, list)]
+        if output not in numeric:
+            raise InputError(f"--output must be one of {', '.join(numeric)}; got {output!r}")
         paths = plot_sweep(res, out, output, x, y)
     else:
         hist = _load_history(src)

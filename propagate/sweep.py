@@ -24,8 +24,8 @@ transactions:
 * root attributes ``format = "propagate-sweep"``, ``format_version``, ``sweep`` (text), ``kind``;
 * ``/inputs/<name>``: the varied values per point;
 * ``/outputs/<name>``: one value per point (NaN until done), ``/outputs/done``,
-  ``/outputs/error`` (the message of a failed point, empty otherwise), and for growth
-  sweeps ``/outputs/events`` (the events of each run, as text);
+  ``/outputs/error`` (the message of a failed point, empty otherwise), and a text
+  column: ``/outputs/warnings`` (solves) or ``/outputs/events`` (growth runs);
 * ``/runs/<index>`` (growth): each point's history (``steps/*`` and ``events``).
 
 A failed point records its error and the sweep goes on; an interrupted sweep
@@ -50,6 +50,8 @@ SOLVE_OUTPUTS = ("tip_slope", "tip_curvature", "tip_stress", "b0", "stress_inten
                  "resolution")
 GROWTH_OUTPUTS = ("initiation_load", "instability_load", "final_half_length", "dissipation_total",
                   "max_tip_energy_flux", "stopped_by_admissibility", "steps")
+#: the per-point text column of each kind of sweep
+TEXT_OUTPUT = {"solve": "warnings", "growth": "events"}
 SOLVE_KEYS = ("model", "nu", "sigma", "gamma0", "gamma1", "formulation", "method", "nodes", "terms", "tol")
 
 
@@ -192,7 +194,8 @@ def evaluate_solve(base: dict, point: dict) -> dict:
     out = {k: getattr(sol, k) for k in SOLVE_OUTPUTS if k not in ("min_opening", "admissible")}
     out["min_opening"] = sol.min_opening
     out["admissible"] = sol.admissible
-    return {k: float(v) for k, v in out.items()}
+    text = "; ".join(w for w in sol.warnings if not w.startswith("auto picked"))
+    return {"outputs": {k: float(v) for k, v in out.items()}, "text": text}
 
 
 def evaluate_growth(scene_text: str, point: dict) -> dict:
@@ -200,7 +203,9 @@ def evaluate_growth(scene_text: str, point: dict) -> dict:
     hist = simulate(point_scene(scene_text, point))
     s = hist.summary()
     out = {k: (float("nan") if s.get(k) is None else float(s[k])) for k in GROWTH_OUTPUTS}
-    return {"outputs": out, "steps": hist.steps, "events": [e.as_dict() for e in hist.events]}
+    events = [e.as_dict() for e in hist.events]
+    text = "; ".join(f"{e['kind']} (a = {e['half_length']:.6g}, load = {e['load']:.6g})" for e in events)
+    return {"outputs": out, "steps": hist.steps, "events": events, "text": text}
 
 
 def evaluate_batch(sweep_kind: str, payload, batch: list) -> list:
@@ -209,7 +214,7 @@ def evaluate_batch(sweep_kind: str, payload, batch: list) -> list:
     for index, point in batch:
         try:
             if sweep_kind == "solve":
-                results.append((index, {"outputs": evaluate_solve(payload, point)}, ""))
+                results.append((index, evaluate_solve(payload, point), ""))
             else:
                 results.append((index, evaluate_growth(payload, point), ""))
         except Exception as exc:                               # noqa: BLE001 - recorded per point
@@ -233,8 +238,8 @@ def _build(f, sweep: Sweep) -> None:
     n = len(sweep.points)
     for name in sweep.outputs:
         o.create_dataset(name, data=np.full(n, np.nan))
-    if sweep.kind == "growth":
-        o.create_dataset("events", data=np.array([""] * n, dtype=object), dtype=h5py.string_dtype())
+    o.create_dataset(TEXT_OUTPUT[sweep.kind], data=np.array([""] * n, dtype=object),
+                     dtype=h5py.string_dtype())
     o.create_dataset("done", data=np.zeros(n, dtype="i1"))
     o.create_dataset("error", data=np.array([""] * n, dtype=object), dtype=h5py.string_dtype())
     f.create_group("runs")
@@ -246,6 +251,7 @@ def _store(f, sweep: Sweep, index: int, result, error: str) -> None:
     if result is not None:
         for name in sweep.outputs:
             o[name][index] = result["outputs"][name]
+        o[TEXT_OUTPUT[sweep.kind]][index] = result["text"]
         if sweep.kind == "growth":
             g = f["runs"].create_group(str(index))
             for k, v in result["steps"].items():
@@ -255,8 +261,6 @@ def _store(f, sweep: Sweep, index: int, result, error: str) -> None:
                            ("load", "f8"), ("message", h5py.string_dtype())])
             g.create_dataset("events", data=np.array(
                 [(e["step"], e["kind"], e["half_length"], e["load"], e["message"]) for e in ev], dtype=dt))
-            o["events"][index] = "; ".join(f"{e['kind']} (a = {e['half_length']:.6g}, load = {e['load']:.6g})"
-                                           for e in ev)
     o["error"][index] = error
     o["done"][index] = 1
 
@@ -278,9 +282,12 @@ def load_results(path: str) -> dict:
             v = f["inputs"][k][...]
             inputs[k] = np.array([x.decode() if isinstance(x, bytes) else x for x in v]) \
                 if v.dtype == object else v
-        outputs = {k: f["outputs"][k][...] for k in f["outputs"] if k not in ("done", "error", "events")}
-        if "events" in f["outputs"]:
-            outputs["events"] = [e.decode() if isinstance(e, bytes) else e for e in f["outputs/events"][...]]
+        outputs = {}
+        for k, d in f["outputs"].items():
+            if k in ("done", "error"):
+                continue
+            v = d[...]
+            outputs[k] = [e.decode() if isinstance(e, bytes) else e for e in v] if v.dtype == object else v
         done = f["outputs/done"][...].astype(bool)
         error = [e.decode() if isinstance(e, bytes) else e for e in f["outputs/error"][...]]
         runs = sorted(int(k) for k in f["runs"])

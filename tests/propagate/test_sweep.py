@@ -42,7 +42,7 @@ def _same_file(a, b):
     for k in ra["inputs"]:
         assert np.array_equal(ra["inputs"][k], rb["inputs"][k])
     for k in ra["outputs"]:
-        if k == "events":
+        if isinstance(ra["outputs"][k], list):
             assert ra["outputs"][k] == rb["outputs"][k]
         else:
             assert np.array_equal(ra["outputs"][k], rb["outputs"][k], equal_nan=True), k
@@ -62,6 +62,8 @@ def test_sweep_results_equal_points_solved_one_by_one(tmp_path):
         sol = solve("curvature", nu=0.33, sigma=0.02, tol=1e-6, **p)
         for k in SOLVE_OUTPUTS:
             assert res["outputs"][k][i] == float(getattr(sol, k)), (k, p)
+        assert res["outputs"]["warnings"][i] == "; ".join(w for w in sol.warnings
+                                                           if not w.startswith("auto picked"))
 
 
 def test_failed_point_records_error_and_sweep_goes_on(tmp_path):
