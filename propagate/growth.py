@@ -124,6 +124,15 @@ class Simulation:
         curv = sol.curvature(self.x) if sol.model != "lefm" else np.full(self.x.shape, np.nan)
         return ts, {"u2": u2, "u1": x1 - self.x, "ahead": ahead, "curv": curv}
 
+    def check(self) -> None:
+        """Solve at ``a0`` before anything is written: a scene whose static problem the solver
+        refuses is a bad scene (:class:`~propagate.scene.SceneError`), not a crash mid-run."""
+        from .scene import SceneError
+        try:
+            self._tip(0)
+        except ValueError as exc:
+            raise SceneError(f"the scene's static problem at a0 is refused by the solver: {exc}") from None
+
     def det_sign(self, a: float) -> float:
         """Sign of det of the collocated printed operator at ``a`` (fixed resolution)."""
         p = self.scaled(a)
@@ -297,6 +306,7 @@ def simulate(scene, *, progress: bool = False, out: str | None = None, force: bo
     base = HDF5Writer(out, force=force) if out else MemoryWriter()
     writer = TeeWriter(base, *observers) if observers else base
     sim = Simulation(scene, writer)
+    sim.check()
     writer.start(scene, sim.axes())
     try:
         st = sim.run(progress=progress)

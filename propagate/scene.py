@@ -246,6 +246,20 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
     if model != "curvature" and "formulation" in raw.get("surface", {}):
         raise SceneError("surface.formulation is a choice of model 'curvature' only")
 
+    from quasistatic.solve import METHODS
+    method = num["method"]
+    if method not in METHODS[model]:
+        raise SceneError(f"numerics.method {method!r} is not a method of model {model!r} "
+                         f"(allowed: {', '.join(METHODS[model])})")
+    if num["nodes"] is not None and method != "spline":
+        raise SceneError("numerics.nodes is the resolution of method 'spline'; set numerics.method = "
+                         "\"spline\" or use numerics.terms")
+    if num["terms"] is not None and method not in ("auto", "chebyshev", "spectral", "galerkin"):
+        raise SceneError(f"numerics.terms is not a parameter of method {method!r}")
+    if num["terms"] is not None and model == "lefm":
+        raise SceneError("numerics.terms: model 'lefm' is solved in closed form")
+    if method == "spline" and num["nodes"] is not None and num["nodes"] < 4:
+        raise SceneError(f"numerics.nodes must be >= 4, got {num['nodes']}")
     if v["stop"]["max_half_length"] < v["crack"]["a0"]:
         raise SceneError("stop.max_half_length must be >= crack.a0")
     fixed = [k for k in ("terms", "nodes") if num[k] is not None]
