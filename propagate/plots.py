@@ -113,3 +113,41 @@ def plot_sweep(results: dict, out_dir: str, output: str, x: str, y: str) -> list
         name = "_".join([output] + [f"{k}-{v}" for k, v in zip(others, combo)]) + ".png"
         paths.append(_save(fig, out_dir, name.replace("/", "-")))
     return paths
+
+
+def plot_singular_set(path: str, nu: float = 0.33, gamma1_range=(0.05, 10.0), gamma0_max: float = 10.0,
+                      count: int = 80, terms: int = 256) -> dict:
+    """The singular curves of Theorem 2 (printed formulation) in the ``(gamma0, gamma1)`` plane.
+
+    For ``count`` log-spaced ``gamma1`` the singular ``gamma0`` of
+    :func:`quasistatic.singular_points` below ``gamma0_max`` are drawn as points; the
+    first five branches are joined.  Returns ``{gamma1: singular gamma0 array}``.
+    """
+    import warnings
+
+    from quasistatic import singular_points
+    plt = _pyplot()
+    g1s = np.geomspace(*gamma1_range, count)
+    found, incomplete = {}, []
+    for g1 in g1s:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", RuntimeWarning)
+            found[float(g1)] = singular_points(float(g1), nu, (0.0, gamma0_max), terms=terms)
+        if caught:
+            incomplete.append(float(g1))
+    fig, ax = plt.subplots(figsize=(6, 5))
+    allx = [x for v in found.values() for x in v]
+    ally = [g1 for g1, v in found.items() for _ in v]
+    ax.plot(allx, ally, ".", ms=3, color="C3", label="singular (gamma0, gamma1)")
+    if incomplete:
+        right = [float(found[g][-1]) if found[g].size else gamma0_max for g in incomplete]
+        ax.plot(right, incomplete, "|", ms=6, color="0.5",
+                label=f"search incomplete beyond (terms = {terms})")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("gamma0 / (E a)")
+    ax.set_ylabel("gamma1 / (E a^2)")
+    ax.set_title(f"singular set of Theorem 2, printed formulation, nu = {nu:g}")
+    ax.legend(fontsize=7)
+    _save(fig, os.path.dirname(path) or ".", os.path.basename(path))
+    return found

@@ -124,3 +124,14 @@ def test_replay_plot_bad_input_exit_2(history, args, needle):
     h5, _ = history
     p = cli(*[str(h5) if a == "H5" else a for a in args])
     assert p.returncode == 2 and needle in p.stderr and "Traceback" not in p.stderr
+
+
+def test_singular_set_map_png_marks_the_points_of_singular_points(tmp_path):
+    from propagate.plots import plot_singular_set
+    from quasistatic import singular_points
+    path = tmp_path / "s.png"
+    found = plot_singular_set(str(path), gamma1_range=(0.5, 2.0), gamma0_max=3.0, count=4, terms=128)
+    assert _pixels(path).std() > 0.01
+    g1 = min(found)
+    assert np.array_equal(found[g1], singular_points(g1, 0.33, (0.0, 3.0), terms=128))
+    assert found[1.0 if 1.0 in found else g1].size >= 1
