@@ -67,7 +67,7 @@ class Criterion:
     def __init__(self, scene):
         self.scene = scene
 
-    def driving_force(self, ts: TipState, sigma):
+    def driving_force(self, ts: TipState, sigma) -> float | np.ndarray:
         """(5.25) right-hand side ``gamma^ ||F e1||`` (energy per area); ``sigma`` may be an array."""
         sc, s = self.scene, np.asarray(sigma, dtype=float) / self.scene.E
         gamma_hat = sc.gamma0 + sc.gamma1 * ts.kappa1 * s / ts.a
@@ -105,15 +105,15 @@ class Criterion:
 class CriticalTipStress(Criterion):
     kind = "ccts"
 
-    def relative_error(self, ts, sigma):
+    def relative_error(self, ts: TipState, sigma: float) -> float:
         return float(ts.kappa_error / abs(ts.kappa1)) if ts.kappa1 else 0.0
 
-    def holds(self, ts, sigma):
+    def holds(self, ts: TipState, sigma: float) -> bool:
         t = self.tip_stress(ts, sigma)
         value = t if self.scene.reading == "tensile" else abs(t)
         return value >= self.scene.sigma_crit
 
-    def critical_load(self, ts):
+    def critical_load(self, ts: TipState) -> float:
         t1 = ts.t1 if self.scene.reading == "tensile" else abs(ts.t1)
         return self.scene.sigma_crit / t1 if t1 > 0 else math.inf
 
@@ -121,10 +121,10 @@ class CriticalTipStress(Criterion):
 class EnergyInequality(Criterion):
     kind = "energy"
 
-    def holds(self, ts, sigma):
+    def holds(self, ts: TipState, sigma: float) -> bool:
         return self.excess(ts, sigma) >= 0.0
 
-    def critical_load(self, ts, sigma_max: float | None = None):
+    def critical_load(self, ts: TipState, sigma_max: float | None = None) -> float:
         """Smallest ``sigma >= 0`` with ``f(sigma) = R`` (``f`` is a product of an affine
         function and the root of a quadratic: found by a scan and ``brentq``)."""
         if self.excess(ts, 0.0) >= 0.0:
@@ -141,23 +141,23 @@ class EnergyInequality(Criterion):
 class Griffith(Criterion):
     kind = "griffith"
 
-    def relative_error(self, ts, sigma):
+    def relative_error(self, ts: TipState, sigma: float) -> float:
         return 0.0          # closed form
 
-    def driving_force(self, ts, sigma):
+    def driving_force(self, ts: TipState, sigma: float) -> float:
         """The LEFM energy release rate ``G`` (6.4)."""
         return self.energy_flux(ts, sigma)
 
-    def excess(self, ts, sigma):
+    def excess(self, ts: TipState, sigma: float) -> float:
         return self.driving_force(ts, sigma) - 2.0 * self.scene.gamma_s
 
-    def dissipation(self, ts, sigma):
+    def dissipation(self, ts: TipState, sigma: float) -> float:
         return self.excess(ts, sigma) * self.scene.da
 
-    def holds(self, ts, sigma):
+    def holds(self, ts: TipState, sigma: float) -> bool:
         return self.excess(ts, sigma) >= 0.0
 
-    def critical_load(self, ts):
+    def critical_load(self, ts: TipState) -> float:
         sc = self.scene
         return float(math.sqrt(2.0 * sc.gamma_s * sc.E / ((1.0 - sc.nu**2) * ts.k1**2 * ts.a)))
 

@@ -90,7 +90,7 @@ class History:
     def __len__(self) -> int:
         return len(self.steps.get("step", ()))
 
-    def first_event(self, kind: str):
+    def first_event(self, kind: str) -> Event | None:
         return next((e for e in self.events if e.kind == kind), None)
 
     def summary(self) -> dict:

@@ -19,12 +19,17 @@ timelines are integer sequences or times).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    import rerun.blueprint as rrb
 
 SCALARS = ("half_length", "load", "tip_stress", "dissipation_total", "tip_energy_flux")
 
 
-def blueprint(exaggeration: float):
+def blueprint(exaggeration: float) -> rrb.Blueprint:
     """The crack view beside the scalar plots, events below."""
     import rerun.blueprint as rrb
     return rrb.Blueprint(

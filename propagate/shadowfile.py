@@ -92,7 +92,7 @@ def _signature(path: str) -> tuple:
     return st.st_ino, st.st_mtime_ns, st.st_size
 
 
-def read_consistent(path: str, read: Callable[[h5py.File], object], tries: int = 50):
+def read_consistent(path: str, read: Callable[[h5py.File], object], tries: int = 50) -> object:
     """``read(f)`` on a private copy of ``path`` taken while no writer touched it.
 
     The copy is taken in one pass and kept only if the file's inode, size and

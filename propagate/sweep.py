@@ -39,8 +39,12 @@ import json
 import math
 import os
 import tomllib
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from .scene import Scene
 
 FORMAT = "propagate-sweep"
 FORMAT_VERSION = 1
@@ -156,7 +160,7 @@ class Sweep:
                     raise SweepError(f"point {p}: {exc}") from None
 
 
-def point_scene(text: str, point: dict):
+def point_scene(text: str, point: dict) -> Scene:
     """The scene of one growth point: the base scene with the dotted keys replaced."""
     from .scene import SceneError, parse_scene
     raw = tomllib.loads(text)

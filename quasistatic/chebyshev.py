@@ -121,7 +121,8 @@ class ChebyshevSeries:
         return -np.inf if self.tip_slope < 0 else np.inf
 
 
-def solve_chebyshev(terms: int, gamma: float, zeta: float, sigma: float):
+def solve_chebyshev(terms: int, gamma: float, zeta: float,
+                    sigma: float) -> tuple[ChebyshevSeries, FactoredSystem]:
     """Solve the corrected Galerkin system; return ``(series, factored system)``."""
     matrix, rhs = galerkin_system(terms, gamma, zeta, sigma)
     system = FactoredSystem(matrix)

@@ -165,7 +165,8 @@ class EnrichedSeries(ChebyshevSeries):
         return float(self.a.sum() - sum(e * _f(2.0, k, j) for e, (k, j) in zip(self.e, ENRICHMENT)))
 
 
-def solve_enriched(terms: int, gamma: float, zeta: float, sigma: float):
+def solve_enriched(terms: int, gamma: float, zeta: float,
+                   sigma: float) -> tuple[EnrichedSeries, FactoredSystem]:
     """Assemble and solve the enriched Petrov-Galerkin system; return ``(series, system)``."""
     p1, p0, beta, scale = enriched_parts(terms)
     system = FactoredSystem(gamma * p1 + zeta * p0)

@@ -143,7 +143,7 @@ def face_displacement(model: str, params, sign: float, rep, x) -> np.ndarray:
     return out
 
 
-def faces(model: str, params, sign: float, rep, n: int):
+def faces(model: str, params, sign: float, rep, n: int) -> tuple[np.ndarray, ...]:
     """Current-configuration faces ``x1 = X1 + u1``, ``x2 = +-u2`` on ``n`` reference points (3.3).
 
     Returns ``(X1, x1, x2_upper, x2_lower)``, scaled by ``a``.

@@ -96,7 +96,7 @@ class Solution:
         """``u1,1`` on the faces including the far field (3.33), (3.37)."""
         return fields.face_strain(self.model, self.params, self.sign, self.representation, x)
 
-    def faces(self, n: int = 201):
+    def faces(self, n: int = 201) -> tuple[np.ndarray, ...]:
         """Current faces ``(X1, x1, x2_upper, x2_lower)`` on ``n`` reference points (3.3)."""
         return fields.faces(self.model, self.params, self.sign, self.representation, n)
 
