@@ -66,7 +66,8 @@ def test_stress_ahead_has_the_reported_intensity():
 
 
 def test_printed_exact_solution_interpenetrates_at_table_3_2_parameters():
-    for g0, g1 in [(0.05, 0.9), (0.1, 1.0), (0.2, 1.1)]:
+    # every (gamma0, gamma1) of Table 3.2; the problem is linear in sigma, so one sigma suffices
+    for g0, g1 in [(g0, g1) for g0 in (0.05, 0.1, 0.2) for g1 in (0.9, 1.0, 1.1)]:
         sol = solve("curvature", nu=0.33, sigma=0.02, gamma0=g0, gamma1=g1, formulation="printed")
         assert not sol.admissible and sol.min_opening < 0 and "interpenetrate" in sol.admissibility_reason
 
