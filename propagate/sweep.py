@@ -335,7 +335,7 @@ def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: 
             client = Client(scheduler, timeout="20s")
         else:
             cluster = LocalCluster(n_workers=workers or min(2, os.cpu_count() or 1), threads_per_worker=1,
-                                   processes=True, dashboard_address=None)
+                                   processes=True, dashboard_address=":0")
             client = Client(cluster)
         if progress:
             from tqdm import tqdm
