@@ -31,8 +31,9 @@ class Solution:
         ``nu, sigma, gamma0, gamma1``.
     error_estimate : float
         A-posteriori estimate of the absolute error of the primary tip quantity
-        (``tip_curvature`` for ``curvature``, ``tip_slope`` for ``constant``) from a
-        resolution pair; ``error_estimates`` holds one per tip quantity.
+        (``tip_curvature`` for ``curvature``, ``tip_slope`` for ``constant``) from the
+        resolutions ``R/4, R/2, R`` (:func:`quasistatic.solve._estimates`);
+        ``error_estimates`` holds one per tip quantity.
     condition_number : float
         1-norm condition number of the discrete system.
     warnings : list of str

@@ -1,12 +1,13 @@
 """``solve``: choose a method and a resolution, solve, and attach the accuracy.
 
 Resolution and error estimate.  Every discretisation here converges
-algebraically in its resolution ``R`` (measured orders in the README), so the
-difference of the tip quantities between ``R`` and ``R/2`` over-estimates the
-error at ``R``; that difference is the ``error_estimate``.  With ``tol`` the
-resolution is doubled until the estimate of the primary tip quantity is at most
-``tol * max(|q|, 1e-300)`` (``tol`` is relative), up to a cap; if the cap is
-reached the solution says so in ``warnings``.
+algebraically in its resolution ``R`` (measured orders in the README, :data:`ORDER`);
+the tip quantities at ``R/4, R/2, R`` give the ``error_estimate`` of the value at ``R``
+(:func:`_estimates`).  With ``tol`` the resolution is doubled until the estimate of the
+primary tip quantity is at most ``tol * max(|q|, 1e-300)`` (``tol`` is relative), up to
+a cap; if the cap is reached the solution says so in ``warnings``.  For the printed
+formulation fewer terms than the wavenumber ``k*`` of :func:`oscillation_wavenumber`
+cannot resolve the solution: the estimate is then ``inf``.
 """
 
 from __future__ import annotations
