@@ -110,7 +110,7 @@ class Simulation:
     def _tip_uncached(self, advances: int):
         a = self.half_length(advances)
         sol = self._solve_unit(a)
-        strain = float(sol.face_strain(np.array(1.0))) if sol.model == "curvature" else 0.0
+        strain = sol.tip_face_strain if sol.model == "curvature" else 0.0
         ts = TipState(a=a, t1=sol.tip_stress, kappa1=sol.tip_curvature if sol.model == "curvature" else 0.0,
                       strain1=strain, slope1=sol.tip_slope if sol.model == "constant" else 0.0,
                       k1=sol.stress_intensity,

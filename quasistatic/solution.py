@@ -48,6 +48,7 @@ class Solution:
     representation: object
     condition_number: float = 1.0
     error_estimates: dict = field(default_factory=dict)
+    tip_values: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
     near_singular: bool = False
     elapsed_s: float = 0.0
@@ -103,6 +104,14 @@ class Solution:
 
     # ---------------------------------------------------------- tip quantities
     @property
+    def tip_face_strain(self) -> float:
+        """``u1,1`` at the tip from the face side, (3.33) + (3.37); the value whose error
+        is ``error_estimates["tip_face_strain"]`` for ``curvature``."""
+        if "tip_face_strain" in self.tip_values:
+            return self.tip_values["tip_face_strain"]
+        return float(self.face_strain(np.array(1.0)))
+
+    @property
     def tip_slope(self) -> float:
         """``phi(1)``: 0 for ``curvature`` by (3.63), finite for ``constant``, infinite for LEFM."""
         return float(self.representation.tip_slope)
@@ -135,6 +144,8 @@ class Solution:
         From the equation ((B0) in :mod:`quasistatic.spectral`) where the representation
         has it and ``zeta2 >= 1e-3``; otherwise ``sum c_n / sqrt 2`` (second order).
         """
+        if "b0" in self.tip_values:
+            return self.tip_values["b0"]
         rep, p = self.representation, self.params
         if hasattr(rep, "b0_from_equation") and p.zeta2 >= 1e-3:
             return rep.b0_from_equation(p.sigma, p.gamma0, p.zeta2, p.gamma1, self.sign)

@@ -290,7 +290,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         warnings.append("constant tension: u2,11 and the face stress are log-singular at the tip; "
                         "tip_slope converges like terms^-2")
     sol = Solution(model, formulation, method, params, rep, condition_number=cond,
-                   error_estimates=est, notes=warnings, near_singular=near,
+                   error_estimates=est, tip_values=now, notes=warnings, near_singular=near,
                    residual_points=_residual_points(model, method, rep.resolution))
     sol.elapsed_s = time.perf_counter() - start
     return sol

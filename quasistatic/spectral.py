@@ -179,11 +179,6 @@ class WeightedChebyshev:
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.cos(np.multiply.outer(th, self.n)) @ self.c / np.sin(th)
 
-    def shear_weighted(self, x) -> np.ndarray:
-        """``sqrt(1 - x^2) phi''(x)``, bounded."""
-        x, th = self._theta(x)
-        return np.cos(np.multiply.outer(th, self.n)) @ self.c
-
     def hilbert_shear(self, x) -> np.ndarray:
         """``H[phi''](x)``: ``sum c_n U_{n-1}(x)`` on the faces (3.46); for ``|x| > 1``
         ``-sum c_n (|x| - sqrt(x^2 - 1))^n / sqrt(x^2 - 1)`` (even in ``x``)."""
