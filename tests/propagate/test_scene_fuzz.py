@@ -120,3 +120,25 @@ def test_corrupted_history_bytes_give_clean_answer(tmp_path, capsys, seed):
     captured = capsys.readouterr()
     assert code in (0, 2)
     assert "Traceback" not in captured.err
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["bench", "--out", "/nonexistent-dir/deeper/out"], "--out"),
+    (["sweep", "SWEEP", "--out", "OUT", "--workers", "0"], "--workers"),
+    (["sweep", "SWEEP", "--out", "OUT", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "--workers"),
+    (["sweep", "SWEEP", "--out", "EXISTING"], "--force"),
+    (["sweep", "SWEEP", "--out", "OUT.txt"], ".h5"),
+    (["sweep", "missing.toml", "--out", "OUT"], "not found"),
+])
+def test_bench_and_sweep_bad_flags_exit_2_and_write_nothing(tmp_path, capsys, args, needle):
+    sweep = tmp_path / "s.toml"
+    sweep.write_text("kind = 'solve'\n[base]\nmodel = 'lefm'\nnu = 0.3\n[vary]\nsigma = [0.01]\n")
+    existing = tmp_path / "old.h5"
+    existing.write_bytes(b"keep")
+    subst = {"SWEEP": str(sweep), "OUT": str(tmp_path / "o.h5"), "OUT.txt": str(tmp_path / "o.txt"),
+             "EXISTING": str(existing)}
+    code = main([subst.get(a, a) for a in args])
+    err = capsys.readouterr().err
+    assert code == 2 and needle in err and len(err.strip().splitlines()) == 1
+    assert existing.read_bytes() == b"keep"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["old.h5", "s.toml"]
