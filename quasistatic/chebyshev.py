@@ -127,3 +127,11 @@ def solve_chebyshev(terms: int, gamma: float, zeta: float,
     matrix, rhs = galerkin_system(terms, gamma, zeta, sigma)
     system = FactoredSystem(matrix)
     return ChebyshevSeries(system.solve(rhs)), system
+
+
+def scaling_tangent(rep: ChebyshevSeries, system: FactoredSystem, gamma: float,
+                    zeta: float) -> ChebyshevSeries:
+    """``d phi / dt`` along the growth path ``gamma e^-t`` (2.7): ``A a_t = (gamma/zeta) D a``
+    for ``A = G + (gamma/zeta) D``."""
+    _, diag = galerkin_parts(rep.resolution)
+    return ChebyshevSeries(system.solve((gamma / zeta) * (diag @ rep.a)))

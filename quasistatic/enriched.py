@@ -165,14 +165,42 @@ class EnrichedSeries(ChebyshevSeries):
         return float(self.a.sum() - sum(e * _f(2.0, k, j) for e, (k, j) in zip(self.e, ENRICHMENT)))
 
 
-def solve_enriched(terms: int, gamma: float, zeta: float,
-                   sigma: float) -> tuple[EnrichedSeries, FactoredSystem]:
-    """Assemble and solve the enriched Petrov-Galerkin system; return ``(series, system)``."""
-    p1, p0, beta, scale = enriched_parts(terms)
+def _series(raw: np.ndarray, terms: int) -> EnrichedSeries:
+    """The series from the solution vector of the orthogonalised, scaled system."""
+    _, _, beta, scale = enriched_parts(terms)
+    b = raw[terms:] / scale
+    return EnrichedSeries(raw[:terms] - b @ beta, b, terms)
+
+
+def pressure_rhs(size: int, pressure) -> np.ndarray:
+    """``-<U_{n-1} sqrt(1-x^2), p>`` for odd ``n``, ``size`` rows, by Gauss-Chebyshev (2nd kind)."""
+    q = 4 * size + 64
+    theta = np.arange(1, q + 1) * np.pi / (q + 1)
+    w = np.pi / (q + 1) * np.sin(theta) ** 2
+    n = 2 * np.arange(size) + 1
+    test = np.sin(np.multiply.outer(theta, n)) / np.sin(theta)[:, None]
+    return -(test * w[:, None]).T @ np.asarray(pressure(np.cos(theta)), dtype=float)
+
+
+def solve_enriched(terms: int, gamma: float, zeta: float, sigma: float,
+                   pressure=None) -> tuple[EnrichedSeries, FactoredSystem]:
+    """Assemble and solve the enriched Petrov-Galerkin system; return ``(series, system)``.
+
+    ``pressure``: an even face pressure ``p(x)`` in place of the far field ``sigma``.
+    """
+    p1, p0, _, _ = enriched_parts(terms)
     system = FactoredSystem(gamma * p1 + zeta * p0)
-    rhs = np.zeros(p0.shape[0])
-    rhs[0] = -sigma * np.pi / 2.0
-    c = system.solve(rhs)
-    b = c[terms:] / scale
-    poly = c[:terms] - b @ beta
-    return EnrichedSeries(poly, b, terms), system
+    if pressure is not None:
+        rhs = pressure_rhs(p0.shape[0], pressure)
+    else:
+        rhs = np.zeros(p0.shape[0])
+        rhs[0] = -sigma * np.pi / 2.0
+    return _series(system.solve(rhs), terms), system
+
+
+def scaling_tangent(rep: EnrichedSeries, system: FactoredSystem, gamma: float) -> EnrichedSeries:
+    """``d phi / dt`` along the growth path ``gamma e^-t`` (2.7): ``A c_t = gamma P1 c``."""
+    terms = rep.resolution
+    p1, _, beta, scale = enriched_parts(terms)
+    raw = np.concatenate([rep.a + rep.e @ beta, rep.e * scale])
+    return _series(system.solve(gamma * (p1 @ raw)), terms)

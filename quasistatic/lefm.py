@@ -49,3 +49,28 @@ class LefmClosedForm:
     @property
     def tip_curvature(self) -> float:
         return self.tip_slope
+
+
+class LefmPressureSeries:
+    """LEFM under an even face pressure ``p = sum_n p_n U_{n-1}`` (odd ``n``): the inversion of
+    ``zeta1 H[phi] = -p`` with (3.46) is ``phi = -(1/zeta1) sum_n p_n T_n / sqrt(1 - x^2)``, and
+    ``u2 = -int_x^1 phi = -(1/zeta1) sum_n p_n sin(n theta) / n``, ``x = cos theta``.
+
+    ``p_n = (2/pi) int p U_{n-1} sqrt(1-x^2) dx`` by Gauss-Chebyshev (2nd kind), ``n < 2 terms``.
+    """
+
+    method = "closed-form"
+
+    def __init__(self, terms: int, zeta1: float, pressure):
+        q = 4 * terms + 64
+        theta = np.arange(1, q + 1) * np.pi / (q + 1)
+        w = np.pi / (q + 1) * np.sin(theta) ** 2
+        self.n = 2 * np.arange(terms) + 1
+        test = np.sin(np.multiply.outer(theta, self.n)) / np.sin(theta)[:, None]
+        self.p = (2.0 / np.pi) * (test * w[:, None]).T @ np.asarray(pressure(np.cos(theta)), dtype=float)
+        self.zeta1 = zeta1
+        self.resolution = int(terms)
+
+    def opening(self, x) -> np.ndarray:
+        th = np.arccos(np.clip(np.abs(np.asarray(x, dtype=float)), -1.0, 1.0))
+        return (np.sin(np.multiply.outer(th, self.n)) / self.n) @ self.p / self.zeta1

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -9,6 +10,7 @@ import numpy as np
 
 from . import fields
 from .parameters import Parameters
+from .energy import irwin_flux
 from .residual import max_residual
 
 SQRT_2PI = float(np.sqrt(2.0 * np.pi))
@@ -175,8 +177,52 @@ class Solution:
 
     @property
     def tip_energy_flux(self) -> float:
-        """``G = (1 - nu^2) K^2 / E`` (6.4) from :attr:`stress_intensity`, units ``E a``."""
-        return float((1.0 - self.params.nu**2) * self.stress_intensity**2)
+        """Energy flux into one tip, units ``E a`` (:mod:`quasistatic.energy`, docs/energy.md).
+
+        LEFM: Irwin ``(1 - nu^2) K^2`` (6.4).  ``constant``: ``gamma0 phi(1)^2`` (E3), carried by
+        the face strings (the bulk part vanishes).  ``curvature``: (E8),
+        ``-pi (1+nu)(3-4nu) tau^2 / (2(1-nu))`` with ``tau = s gamma1 b0``: negative.
+        Error estimate: ``error_estimates["tip_energy_flux"]``.
+        """
+        if self.model == "lefm":
+            return irwin_flux(self.params.nu, self.stress_intensity)
+        return float(self.tip_values["tip_energy_flux"])
+
+    @property
+    def energy_release_rate(self) -> float:
+        """Compliance energy release rate per tip at fixed load, ``(sigma/4) d Delta V / da`` (E1),
+        units ``E a``.  The released energy only where the model stores energy (LEFM,
+        ``constant``; see :func:`quasistatic.reciprocity.reciprocity`); for ``constant`` it equals
+        ``gamma0 phi(1)^2`` (E3).  Error estimate: ``error_estimates["energy_release_rate"]``."""
+        if self.model == "lefm":
+            return irwin_flux(self.params.nu, self.stress_intensity)
+        return float(self.tip_values["energy_release_rate"])
+
+    def mean_stress_ahead(self, distance: float, points: int = 24) -> tuple[float, float]:
+        """Mean of ``sigma22`` over ``1 < x < 1 + distance`` ahead of the tip (far field included),
+        and an estimate of its absolute error; ``distance`` in units of ``a``.
+
+        The square-root singularity is removed by ``x = 1 + distance u^2`` and the integral
+        taken by Gauss-Legendre in ``u`` with ``points`` and ``2 points`` nodes; the error
+        estimate adds their difference to the discretisation's, ``|mean| rel(b0)`` (the
+        singular part of the stress ahead is ``-zeta2 s gamma1 b0 / sqrt(x - 1)``).
+        LEFM: ``sigma sqrt(2 d + d^2) / d`` exactly.
+        """
+        d = float(distance)
+        if not (math.isfinite(d) and d > 0.0):
+            raise ValueError(f"distance must be a finite number > 0, got {distance!r}")
+        if self.model == "lefm":
+            return float(self.params.sigma * math.sqrt(2.0 * d + d * d) / d), 0.0
+
+        def mean(n):
+            gx, gw = np.polynomial.legendre.leggauss(n)
+            u = 0.5 * (gx + 1.0)
+            return float(np.dot(0.5 * gw, self.stress_ahead(1.0 + d * u * u) * 2.0 * u))
+
+        coarse, fine = mean(points), mean(2 * points)
+        b0 = self.tip_values.get("b0", 0.0)
+        rel = self.error_estimates.get("b0", 0.0) / abs(b0) if b0 else 0.0
+        return fine, abs(fine - coarse) + abs(fine) * rel
 
     # ------------------------------------------------------------- diagnostics
     @cached_property
@@ -260,4 +306,7 @@ class Solution:
             "elapsed_s": self.elapsed_s, "warnings": list(self.warnings),
             "admissible": self.admissible, "b0": self.b0,
             "stress_intensity": self.stress_intensity, "tip_energy_flux": self.tip_energy_flux,
+            "energy_release_rate": self.energy_release_rate,
+            "tip_energy_flux_error": float(self.error_estimates.get("tip_energy_flux", 0.0)),
+            "energy_release_rate_error": float(self.error_estimates.get("energy_release_rate", 0.0)),
         }

@@ -17,9 +17,11 @@ import time
 
 import numpy as np
 
+from . import chebyshev, enriched, spectral, spline
 from .chebyshev import solve_chebyshev
+from .energy import compliance_release_rate, constant_tip_flux, curvature_tip_flux
 from .enriched import solve_enriched
-from .fields import face_strain
+from .fields import crack_volume, face_strain
 from .lefm import LefmClosedForm
 from .parameters import FORMULATIONS, check_choice, shear_sign, validate
 from .solution import Solution
@@ -75,8 +77,20 @@ def _discretise(model, method, params, sign, resolution):
                           params.gamma1, params.sigma, sign, method)
 
 
-def _tip_values(model, params, sign, rep) -> dict:
-    """The tip quantities whose accuracy is estimated (and, for curvature, ``u1,1`` at the tip)."""
+def scaling_tangent(model, method, params, sign, rep, system):
+    """The representation of ``d phi / dt`` along the growth path ``(gamma0 e^-t, gamma1 e^-2t)``
+    at fixed load: exact for the discrete system (each discretisation's ``scaling_tangent``)."""
+    if method == "chebyshev":
+        return chebyshev.scaling_tangent(rep, system, params.gamma0, params.zeta1)
+    if model == "constant":
+        return enriched.scaling_tangent(rep, system, params.gamma0)
+    module = spline if method == "spline" else spectral
+    return module.scaling_tangent(rep, system, params.zeta2, params.gamma0, params.gamma1, sign)
+
+
+def _tip_values(model, params, sign, rep, system) -> dict:
+    """The tip quantities whose accuracy is estimated: tip slope and curvature, ``b0``, ``u1,1``
+    at the tip (curvature), the compliance energy release rate and the tip energy flux."""
     out = {"tip_slope": float(rep.tip_slope), "tip_curvature": float(rep.tip_curvature)}
     if hasattr(rep, "b0_from_equation") and params.zeta2 >= 1e-3:
         out["b0"] = rep.b0_from_equation(params.sigma, params.gamma0, params.zeta2, params.gamma1, sign)
@@ -84,6 +98,14 @@ def _tip_values(model, params, sign, rep) -> dict:
         out["b0"] = float(rep.b0)
     if model == "curvature":
         out["tip_face_strain"] = float(face_strain(model, params, sign, rep, np.array(1.0)))
+    tangent = scaling_tangent(model, rep.method, params, sign, rep, system)
+    out["energy_release_rate"] = compliance_release_rate(params.sigma, crack_volume(rep),
+                                                         crack_volume(tangent))
+    if model == "curvature":
+        # the spline imposes phi''(1) = 0, so its b0 (and hence its flux) is 0
+        out["tip_energy_flux"] = curvature_tip_flux(params.nu, sign * params.gamma1 * out.get("b0", 0.0))
+    else:
+        out["tip_energy_flux"] = constant_tip_flux(params.gamma0, out["tip_slope"])
     return out
 
 
@@ -109,7 +131,8 @@ def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int) -> di
             continue
         rho = d / prev
         if rho >= 0.5:
-            est[k] = d * max(1.0, 2.0 * rho / (1.0 - rho))
+            # no convergence yet (rho >= 1, e.g. two changes at rounding level): |d|
+            est[k] = d * max(1.0, 2.0 * rho / (1.0 - rho)) if rho < 1.0 else d
         else:
             # the last floor guards against an error that changes sign between R/2 and R
             # (then d is accidentally small): error(R) ~ error(R/2) / 2^p ~ |d_prev| / ((2^p-1) 2^p)
@@ -246,7 +269,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
 
     def values(r):
         rep_r, system_r = _discretise(model, method, params, sign, r)
-        return rep_r, system_r, _tip_values(model, params, sign, rep_r)
+        return rep_r, system_r, _tip_values(model, params, sign, rep_r, system_r)
 
     if fixed is not None:
         rep, system, now = values(fixed)

@@ -91,16 +91,25 @@ def collocation_parts(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 @lru_cache(maxsize=32)
-def galerkin_parts(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Petrov-Galerkin parts: rows ``<U_{2i} sqrt(1-x^2), .>`` by Gauss-Chebyshev (2nd kind)."""
+def _galerkin_rule(terms: int) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes ``theta_k`` and the projection ``proj[i, k]``: ``<U_{2i} sqrt(1-x^2), f> = proj @ f(cos theta)``
+    by Gauss-Chebyshev of the second kind with ``4 K`` points."""
     n = 2 * np.arange(terms) + 1
     q = 4 * terms
-    k = np.arange(1, q + 1)
-    theta = k * np.pi / (q + 1)
+    theta = np.arange(1, q + 1) * np.pi / (q + 1)
     w = np.pi / (q + 1) * np.sin(theta) ** 2          # int f sqrt(1-x^2) = sum w f
     test = np.sin(np.multiply.outer(theta, n)) / np.sin(theta)[:, None]   # U_{n-1}, even
     proj = (test * w[:, None]).T
-    parts = tuple(proj @ a for a in _basis_columns(theta, n))
+    for a in (theta, proj):
+        a.flags.writeable = False
+    return theta, proj
+
+
+@lru_cache(maxsize=32)
+def galerkin_parts(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Petrov-Galerkin parts: rows ``<U_{2i} sqrt(1-x^2), .>`` by Gauss-Chebyshev (2nd kind)."""
+    theta, proj = _galerkin_rule(terms)
+    parts = tuple(proj @ a for a in _basis_columns(theta, 2 * np.arange(terms) + 1))
     for a in parts:
         a.flags.writeable = False
     return parts
@@ -213,15 +222,51 @@ class WeightedChebyshev:
         return float(top / (np.pi * np.sqrt(2.0) * sign * zeta2 * gamma1))
 
 
-def solve_weighted(terms: int, zeta1: float, zeta2: float, gamma0: float, gamma1: float,
-                   sigma: float, sign: float, method: str = "spectral"):
-    """Solve by collocation (``spectral``) or Petrov-Galerkin (``galerkin``)."""
+def pressure_rhs(terms: int, method: str, pressure) -> np.ndarray:
+    """Right-hand side for a face pressure ``p(x)`` (even) in place of ``sigma``: ``-p`` at the
+    collocation points, or its projections ``-<U_{2i} sqrt(1-x^2), p>``."""
     if method == "spectral":
-        a0, a1, a2 = collocation_parts(terms)
+        theta = (2 * np.arange(1, terms + 1) - 1) * np.pi / (4 * terms)
+        return -np.asarray(pressure(np.cos(theta)), dtype=float)
+    theta, proj = _galerkin_rule(terms)
+    return -proj @ np.asarray(pressure(np.cos(theta)), dtype=float)
+
+
+def solve_weighted(terms: int, zeta1: float, zeta2: float, gamma0: float, gamma1: float,
+                   sigma: float, sign: float, method: str = "spectral", pressure=None):
+    """Solve by collocation (``spectral``) or Petrov-Galerkin (``galerkin``).
+
+    ``pressure``: an even face pressure ``p(x)`` (units of ``E``) loading the faces instead of
+    the far field ``sigma`` (the two are the same problem for ``p = sigma``, (3.36)).
+    """
+    a0, a1, a2 = collocation_parts(terms) if method == "spectral" else galerkin_parts(terms)
+    if pressure is not None:
+        rhs = pressure_rhs(terms, method, pressure)
+    elif method == "spectral":
         rhs = np.full(terms, -sigma)
     else:
-        a0, a1, a2 = galerkin_parts(terms)
         rhs = np.zeros(terms)
         rhs[0] = -sigma * np.pi / 2.0          # <U_0 sqrt(1-x^2), -sigma>
     system = FactoredSystem(zeta1 * a0 + gamma0 * a1 + sign * zeta2 * gamma1 * a2)
     return WeightedChebyshev(system.solve(rhs), method), system
+
+
+def curvature_scaling_tangent(parts, system: FactoredSystem, raw: np.ndarray, zeta2: float,
+                              gamma0: float, gamma1: float, sign: float) -> np.ndarray:
+    """``d raw / dt`` along ``(gamma0 e^-t, gamma1 e^-2t)`` for ``A = zeta1 A0 + gamma0 A1 + s zeta2 gamma1 A2``.
+
+    This is the path of the scaled parameters of a crack whose half-length grows like
+    ``a e^t`` at fixed dimensional ``gamma0, gamma1`` (2.7); ``A c_t = -(dA/dt) c``
+    exactly for the discrete system (one more back-substitution, no new factorisation).
+    Shared by the weighted basis and the spline, which have parts of the same form.
+    """
+    _, a1, a2 = parts
+    return system.solve(gamma0 * (a1 @ raw) + 2.0 * sign * zeta2 * gamma1 * (a2 @ raw))
+
+
+def scaling_tangent(rep: "WeightedChebyshev", system: FactoredSystem, zeta2: float, gamma0: float,
+                    gamma1: float, sign: float) -> "WeightedChebyshev":
+    """The representation of ``d phi / dt`` along the growth path (:func:`curvature_scaling_tangent`)."""
+    parts = collocation_parts(rep.resolution) if rep.method == "spectral" else galerkin_parts(rep.resolution)
+    ct = curvature_scaling_tangent(parts, system, rep.c, zeta2, gamma0, gamma1, sign)
+    return WeightedChebyshev(ct, rep.method)

@@ -34,6 +34,7 @@ from functools import lru_cache
 import numpy as np
 
 from .linalg import FactoredSystem
+from .spectral import curvature_scaling_tangent
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
 
@@ -229,3 +230,12 @@ def solve_spline(nodes: int, zeta1: float, zeta2: float, gamma0: float, gamma1: 
     system = FactoredSystem(zeta1 * a0 + gamma0 * a1 + sign * zeta2 * gamma1 * a2)
     y = system.solve(np.full(nodes - 1, -sigma))
     return SplineSlope(y), system
+
+
+def scaling_tangent(rep: SplineSlope, system: FactoredSystem, zeta2: float, gamma0: float,
+                    gamma1: float, sign: float) -> SplineSlope:
+    """``d S / dt`` along the growth path ``(gamma0 e^-t, gamma1 e^-2t)`` (see
+    :func:`quasistatic.spectral.curvature_scaling_tangent`; (3.72) has parts of the same form)."""
+    yt = curvature_scaling_tangent(collocation_parts(rep.nodes), system, rep.y[1:rep.nodes],
+                                   zeta2, gamma0, gamma1, sign)
+    return SplineSlope(yt)

@@ -123,8 +123,10 @@ def test_two_independent_methods_agree_to_1e10_on_tip_quantities(formulation, nu
     for q in ("tip_curvature", "tip_stress", "b0", "stress_intensity"):
         va, vb = getattr(a, q), getattr(b, q)
         assert abs(va - vb) <= 1e-10 * abs(va), q
-    # G is quadratic in K: its relative difference is twice that of K
-    assert abs(a.tip_energy_flux - b.tip_energy_flux) <= 2e-10 * a.tip_energy_flux
+    # the flux (E8) and G are quadratic in the solution: relative difference twice that of b0
+    for q in ("tip_energy_flux", "energy_release_rate"):
+        va, vb = getattr(a, q), getattr(b, q)
+        assert abs(va - vb) <= 2e-10 * abs(va), q
     sa, sb = (float(s.face_strain(np.array(1.0))) for s in (a, b))
     assert abs(sa - sb) <= 1e-10 * max(abs(sa), 1.0)
 

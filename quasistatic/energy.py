@@ -1,0 +1,155 @@
+"""Energy of the static crack: tip energy flux, compliance energy release rate, global balance.
+
+Derivations in ``docs/energy.md``; everything here is scaled (2.7), ``E = 1``:
+energies per unit thickness in ``E a^2``, rates per unit extension of one tip in ``E a``.
+
+Tip energy flux ``F`` (per tip): the energy that flows into the tip through a vanishing
+contour, ``F = lim J_Gamma`` (bulk) plus the configurational flux of the face
+surfaces at the tip.
+
+* LEFM: Irwin, ``F = (1 - nu^2) K^2`` with ``K = sigma sqrt(pi)`` (6.2)-(6.4).
+* constant tension (3.41): the bulk fields are only log-singular, so the bulk part
+  vanishes; the faces are strings of tension ``gamma0`` meeting the tip at the angle
+  ``phi(1)``, whose configurational flux is ``gamma0 phi(1)^2 / 2`` per face:
+  ``F = gamma0 phi(1)^2``.
+* curvature-dependent tension (3.61): near the tip the faces carry the shear traction
+  ``sigma12 = tau r^(-1/2)``, ``tau = s gamma1 b0``, and the opening is smooth
+  (``u2 ~ (1-x)^2``).  The Williams-type field with these data (``docs/energy.md``,
+  (E4)-(E7)) gives, on a vanishing circle,
+  ``F = -pi (1 + nu)(3 - 4 nu) tau^2 / (2 (1 - nu))``  (E8): negative, and
+  ``-(3 - 4 nu)/(1 - 2 nu)^2`` times Irwin's value ``(1 - nu^2) K^2`` of the same ``K``.
+
+Energy release rate by compliance (per tip, at fixed far-field load): the
+work-conjugate of ``sigma`` is the crack's volume change ``Delta V`` (both faces),
+and ``G = (sigma / 4) d Delta V / da``.  With ``Delta V = a^2 V*(gamma0/(E a), gamma1/(E a^2))``,
+``G* = (sigma / 4) (2 V* + dV*/dt)`` where ``t`` runs along ``(gamma0 e^-t, gamma1 e^-2t)``
+(:func:`compliance_release_rate`); ``dV*/dt`` comes from the exact tangent of the
+discrete system.  Only for a model with a stored energy (reciprocal,
+:func:`quasistatic.reciprocity.reciprocity`) is ``G`` the released energy; for
+constant tension ``G = gamma0 phi(1)^2 = F`` exactly (docs/energy.md, (E3)).
+
+:func:`energy_balance` evaluates the energy balance of the bulk alone, loaded by the
+far field and by the face tractions, from the solution's fields at neighbouring
+crack lengths: an independent second method for ``F`` (it uses no near-tip analysis).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .fields import face_displacement
+
+
+def flux_coefficient(nu: float) -> float:
+    """``c(nu) = pi (1 + nu)(3 - 4 nu) / (2 (1 - nu))`` of (E8): ``F = -c(nu) tau^2 / E``."""
+    return math.pi * (1.0 + nu) * (3.0 - 4.0 * nu) / (2.0 * (1.0 - nu))
+
+
+def curvature_tip_flux(nu: float, tau: float) -> float:
+    """(E8): energy flux into one tip of the field with face shear ``sigma12 = tau r^(-1/2)``
+    and a smooth opening; units ``E a`` for ``tau`` in ``E sqrt(a)``."""
+    return -flux_coefficient(nu) * tau * tau
+
+
+def constant_tip_flux(gamma0: float, tip_slope: float) -> float:
+    """(E3): ``gamma0 phi(1)^2``, the strings' configurational flux (two faces); bulk part zero."""
+    return gamma0 * tip_slope * tip_slope
+
+
+def irwin_flux(nu: float, k: float) -> float:
+    """(6.4) in plane strain: ``(1 - nu^2) K^2 / E``."""
+    return (1.0 - nu * nu) * k * k
+
+
+def compliance_release_rate(sigma: float, volume: float, volume_rate: float) -> float:
+    """``G* = (sigma / 4)(2 V* + dV*/dt)`` (E1): per tip, units ``E a``; ``volume`` is ``Delta V*``
+    at load ``sigma`` and ``volume_rate`` its derivative along the growth path."""
+    return 0.25 * sigma * (2.0 * volume + volume_rate)
+
+
+# ------------------------------------------------------------------ global balance
+_GX, _GW = np.polynomial.legendre.leggauss(240)
+_THETA = 0.5 * np.pi * (_GX + 1.0)
+_X = np.cos(_THETA)
+_JW = 0.5 * np.pi * _GW * np.sin(_THETA)        # int_{-1}^{1} f dx = sum _JW f(_X)
+
+
+def _face_fields(sol) -> dict:
+    p = sol.params
+    u1 = face_displacement(sol.model, p, sol.sign, sol.representation, _X)
+    s12, s22 = sol.face_traction(_X)
+    return {"u1": u1, "u2": sol.opening(_X), "s12": s12, "s22": s22,
+            "phi": sol.slope(_X), "e11": sol.face_strain(_X)}
+
+
+def _work_terms(sol, f) -> np.ndarray:
+    """``(Delta V, U_w)``: volume change and the energy of the perturbation field (E10)."""
+    nu, sig = sol.params.nu, sol.params.sigma
+    w1 = f["u1"] + nu * (1.0 + nu) * sig * _X           # u1 minus the uncracked field's
+    volume = 2.0 * np.dot(_JW, f["u2"])
+    u_w = np.dot(_JW, -f["s12"] * w1 + (sig - f["s22"]) * f["u2"])
+    return np.array([volume, u_w])
+
+
+def energy_balance(sol, step: float = 2.5e-4) -> dict:
+    """The energy balance of the bulk at fixed far-field load, (E9)-(E11) of ``docs/energy.md``.
+
+    The bulk alone is a linear elastic body loaded by the far field and by the face
+    tractions ``t`` of its surfaces.  As the crack grows (``d/da`` at fixed reference
+    point, fixed load and fixed dimensional surface parameters)::
+
+        2 F = sigma dDeltaV/da - dU_w/da + P,    P = int_faces t . du/da,
+
+    ``U_w = int_faces t_w . w / 2`` the energy of the field minus the uncracked one.
+    The ``a``-derivatives are taken by re-solving (:func:`quasistatic.solve`, same method and
+    resolution) at ``t = +-step, +-2 step`` along the growth path and Richardson-extrapolated
+    central differences; the face integrals by 240-point Gauss-Legendre in ``theta``.
+    This uses only the solutions' face fields, no near-tip analysis.
+
+    Returns
+    -------
+    dict
+        ``tip_flux`` (``F`` per tip), ``volume_term`` (``sigma dDeltaV/da / 2``, which is ``2 G``),
+        ``perturbation_energy_rate`` (``dU_w/da / 2``), ``face_power`` (``P / 2``), all per tip in
+        ``E a``, and ``error_estimate`` (the Richardson correction of ``F`` plus ``1e-7`` of the
+        cancelling terms for rounding and quadrature; measured accuracy about ``1e-6`` relative).
+    """
+    from .solve import solve
+    if sol.model == "lefm":
+        raise ValueError("energy_balance needs face tractions; for LEFM F = G = (1-nu^2) K^2 exactly")
+    p = sol.params
+    kw = {"nu": p.nu, "sigma": p.sigma, "method": sol.method,
+          ("nodes" if sol.method == "spline" else "terms"): sol.resolution}
+    if sol.model == "curvature":
+        kw["formulation"] = sol.formulation
+
+    def at(t):
+        extra = {"gamma1": p.gamma1 * math.exp(-2.0 * t)} if sol.model == "curvature" else {}
+        s = solve(sol.model, gamma0=p.gamma0 * math.exp(-t), **extra, **kw)
+        f = _face_fields(s)
+        return np.concatenate([_work_terms(s, f), f["u1"], f["u2"]])
+
+    h = float(step)
+    d1 = (at(h) - at(-h)) / (2.0 * h)
+    d2 = (at(2.0 * h) - at(-2.0 * h)) / (4.0 * h)
+    deriv = (4.0 * d1 - d2) / 3.0
+    f = _face_fields(sol)
+    base = _work_terms(sol, f)
+    n = _X.size
+
+    def terms(d):
+        dvol, du_w = 2.0 * base + d[:2]              # d(a^2 X*)/da at a = 1
+        du1 = f["u1"] - _X * f["e11"] + d[2:2 + n]   # d/da at fixed X of a u*(X/a)
+        du2 = f["u2"] - _X * f["phi"] + d[2 + n:]
+        power = 2.0 * np.dot(_JW, -f["s12"] * du1 - f["s22"] * du2)
+        return p.sigma * dvol / 2.0, du_w / 2.0, power / 2.0
+
+    vol, uw, pw = terms(deriv)
+    rough = terms(d1)
+    flux = vol - uw + pw
+    # truncation: the Richardson correction; floor: rounding and quadrature of the cancelling terms
+    err = abs(flux - (rough[0] - rough[1] + rough[2])) + 1e-7 * (abs(vol) + abs(uw) + abs(pw))
+    return {"tip_flux": float(flux), "volume_term": float(vol), "perturbation_energy_rate": float(uw),
+            "face_power": float(pw), "error_estimate": float(err)}

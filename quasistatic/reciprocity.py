@@ -1,0 +1,141 @@
+"""Betti reciprocity of the static models: does a model have a stored energy?
+
+A linear model with a potential energy is reciprocal: for two face pressure
+distributions ``p_A``, ``p_B`` (even in ``x``, on both faces) with openings ``u_A``,
+``u_B``, Betti's theorem gives ``W_AB = int p_A u_B = int p_B u_A = W_BA``.  LEFM and
+constant tension (3.41) are (the operator ``zeta1 H d/dx - gamma0 d^2/dx^2`` acting on
+``u2`` is symmetric); the curvature-dependent tension (3.59)-(3.61) is not, in either
+shear sign: its shear face traction ``s gamma1 u2,111`` enters (3.61) through
+``zeta2 H[.]``, a term with no symmetric counterpart.  Then no total potential energy,
+and no energy release rate, exists for it (``docs/energy.md``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .chebyshev import ChebyshevSeries, galerkin_system
+from .enriched import pressure_rhs, solve_enriched
+from .fields import opening
+from .lefm import LefmPressureSeries
+from .linalg import FactoredSystem
+from .parameters import check_choice, shear_sign, validate
+from .spectral import solve_weighted
+
+#: default resolution per method
+TERMS = {"closed-form": 64, "spectral": 128, "galerkin": 128, "chebyshev": 400, "enriched": 64}
+_GX, _GW = np.polynomial.legendre.leggauss(256)
+_THETA = 0.5 * np.pi * (_GX + 1.0)
+_DX = 0.5 * np.pi * _GW * np.sin(_THETA)         # int_{-1}^{1} f dx = sum _DX f(cos theta)
+
+
+@dataclass(frozen=True)
+class Reciprocity:
+    """Works of two face pressures on each other's openings (per face, units ``E a^2``).
+
+    ``asymmetry = |W_AB - W_BA| / max(|W_AB|, |W_BA|)``; ``error_estimate`` bounds its error
+    (difference from the half resolution, plus the rounding floor).
+    """
+
+    work_ab: float
+    work_ba: float
+    asymmetry: float
+    error_estimate: float
+    method: str
+    resolution: int
+
+
+def _as_pressure(name: str, value):
+    if callable(value):
+        fn = value
+    else:
+        try:
+            c = float(value)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name} must be a number or a callable p(x), got {value!r}") from None
+        if not math.isfinite(c):
+            raise ValueError(f"{name} must be finite, got {value!r}")
+        def fn(x, c=c):
+            return np.full(np.shape(x), c)
+    probe = np.linspace(-0.95, 0.95, 11)
+    try:
+        vals = np.asarray(fn(probe), dtype=float)
+        mirror = np.asarray(fn(-probe), dtype=float)
+    except Exception as exc:
+        raise ValueError(f"{name}: calling it on an array of x failed ({exc})") from None
+    if vals.shape != probe.shape:
+        raise ValueError(f"{name} must return an array of the shape of x, got shape {vals.shape}")
+    if not np.all(np.isfinite(vals)):
+        raise ValueError(f"{name} must be finite on the faces")
+    if not np.allclose(vals, mirror, rtol=1e-12, atol=1e-14 * max(1.0, np.abs(vals).max())):
+        raise ValueError(f"{name} must be even in x (a mode-I load)")
+    return fn
+
+
+def _opening(model, method, params, sign, terms, pressure):
+    if method == "closed-form":
+        return LefmPressureSeries(terms, params.zeta1, pressure)
+    if method == "enriched":
+        return solve_enriched(terms, params.gamma0, params.zeta1, 0.0, pressure=pressure)[0]
+    if method == "chebyshev":
+        # the corrected (3.52) with -(1/zeta) <U_{n-1} sqrt(1-x^2), p> in place of -pi sigma/(2 zeta)
+        matrix, _ = galerkin_system(terms, params.gamma0, params.zeta1, 0.0)
+        rhs = pressure_rhs(terms, pressure) / params.zeta1
+        return ChebyshevSeries(FactoredSystem(matrix).solve(rhs))
+    return solve_weighted(terms, params.zeta1, params.zeta2, params.gamma0, params.gamma1, 0.0,
+                          sign, method, pressure=pressure)[0]
+
+
+def reciprocity(model: str, *, nu: float, gamma0: float = 0.0, gamma1: float = 0.0,
+                formulation: str = "consistent", loads=(1.0, lambda x: x * x),
+                method: str = "auto", terms: int | None = None) -> Reciprocity:
+    """Betti asymmetry of ``model`` for the face pressures ``loads = (p_A, p_B)``.
+
+    Parameters
+    ----------
+    model, nu, gamma0, gamma1, formulation
+        As in :func:`quasistatic.solve` (scaled, ``E = 1``).
+    loads : pair
+        Two even face pressures: numbers (uniform) or callables ``p(x)`` on arrays.
+    method : str
+        ``auto`` (closed-form series, enriched series, Petrov-Galerkin), or ``chebyshev``
+        (constant), ``spectral``/``galerkin`` (curvature).
+    terms : int, optional
+        Series resolution (default per method, :data:`TERMS`).
+
+    Returns
+    -------
+    Reciprocity
+    """
+    params = validate(model, nu, 1.0, gamma0, gamma1)
+    sign = shear_sign(formulation) if model == "curvature" else -1.0
+    allowed = {"lefm": ("auto", "closed-form"), "constant": ("auto", "spectral", "chebyshev"),
+               "curvature": ("auto", "spectral", "galerkin")}[model]
+    check_choice("method", method, allowed)
+    if method == "auto":
+        method = {"lefm": "closed-form", "constant": "spectral", "curvature": "galerkin"}[model]
+    kind = "enriched" if model == "constant" and method == "spectral" else method
+    if isinstance(loads, (str, bytes)) or not hasattr(loads, "__len__") or len(loads) != 2:
+        raise ValueError(f"loads must be a pair (p_A, p_B) of face pressures, got {loads!r}")
+    p_a, p_b = _as_pressure("loads[0]", loads[0]), _as_pressure("loads[1]", loads[1])
+    if terms is None:
+        terms = TERMS[kind]
+    if isinstance(terms, bool) or not isinstance(terms, (int, np.integer)) or not 4 <= terms <= 2048:
+        raise ValueError(f"terms must be an integer in 4..2048, got {terms!r}")
+    x = np.cos(_THETA)
+
+    def works(k):
+        u_a = opening(_opening(model, kind, params, sign, k, p_a), x)
+        u_b = opening(_opening(model, kind, params, sign, k, p_b), x)
+        return float(np.dot(_DX, p_a(x) * u_b)), float(np.dot(_DX, p_b(x) * u_a))
+
+    def asym(w):
+        scale = max(abs(w[0]), abs(w[1]), 1e-300)
+        return abs(w[0] - w[1]) / scale
+
+    fine, coarse = works(int(terms)), works(int(terms) // 2)
+    err = abs(asym(fine) - asym(coarse)) + 1e-13
+    return Reciprocity(fine[0], fine[1], asym(fine), err, method, int(terms))
