@@ -72,6 +72,7 @@ class LoopState:
     initiated: bool = False
     unstable_here: bool = False
     total: float = 0.0
+    strained: bool = False      # a large_strain event was recorded
     done: bool = False
 
 
@@ -95,7 +96,7 @@ class Simulation:
         sc = self.scene
         return {"nu": sc.nu, "gamma0": sc.gamma0 / (sc.E * a), "gamma1": sc.gamma1 / (sc.E * a * a)}
 
-    def _solve_unit(self, a: float):
+    def _solve_unit(self, a: float, resolution: int | None = None):
         sc = self.scene
         p = self.scaled(a)
         kw = {"nu": p["nu"], "sigma": 1.0, "method": sc.method}
@@ -103,22 +104,56 @@ class Simulation:
             kw["gamma0"] = p["gamma0"]
         if sc.model == "curvature":
             kw.update(gamma1=p["gamma1"], formulation=sc.formulation)
-        if sc.model != "lefm":
+        if sc.model != "lefm" and resolution is not None:
+            kw[("nodes" if sc.method == "spline" else "terms")] = resolution
+            kw["method"] = sc.method if sc.method != "auto" else {"constant": "spectral",
+                                                                   "curvature": "galerkin"}[sc.model]
+        elif sc.model != "lefm":
             kw.update(tol=sc.tol, terms=sc.terms, nodes=sc.nodes)
         return solve(sc.model, **kw)
 
+    def _mean_ahead(self, a: float, sol):
+        """Mean of ``sigma22`` over ``distance`` ahead at unit load, with its error estimate.
+
+        The stress ahead converges more slowly in the resolution than the tip quantities
+        (the series of ``H[sigma12]`` ahead of the tip like ``K^-2``), so in ``tol`` mode the
+        resolution is doubled until two resolutions agree to ``tol``; the estimate is their
+        difference plus the quadrature's.  Returns the solution used too.
+        """
+        sc = self.scene
+        d = sc.distance / a
+        mean, err = sol.mean_stress_ahead(d)
+        if sc.model == "lefm":
+            return sol, mean, err
+        cap = 512 if sol.method in ("galerkin",) else 1024
+        while True:
+            half = self._solve_unit(a, max(sol.resolution // 2, 4)).mean_stress_ahead(d)[0]
+            err = abs(mean - half) + sol.mean_stress_ahead(d)[1]
+            if sc.tol is None or err <= sc.tol * abs(mean) or 2 * sol.resolution > cap:
+                return sol, mean, err
+            sol = self._solve_unit(a, 2 * sol.resolution)
+            mean = sol.mean_stress_ahead(d)[0]
+
     def _tip_uncached(self, advances: int):
+        sc = self.scene
         a = self.half_length(advances)
         sol = self._solve_unit(a)
+        est = sol.error_estimates
         strain = sol.tip_face_strain if sol.model == "curvature" else 0.0
+        mean, mean_err = 0.0, 0.0
+        if sc.stress == "averaged":
+            sol, mean, mean_err = self._mean_ahead(a, sol)
         ts = TipState(a=a, t1=sol.tip_stress, kappa1=sol.tip_curvature if sol.model == "curvature" else 0.0,
                       strain1=strain, slope1=sol.tip_slope if sol.model == "constant" else 0.0,
                       k1=sol.stress_intensity,
-                      kappa_error=sol.error_estimates.get("tip_curvature", 0.0),
-                      strain_error=sol.error_estimates.get("tip_face_strain", 0.0),
+                      kappa_error=est.get("tip_curvature", 0.0),
+                      strain_error=est.get("tip_face_strain", 0.0),
                       condition_number=sol.condition_number, resolution=sol.resolution,
                       method=sol.method, admissible=sol.admissible, reason=sol.admissibility_reason,
-                      near_singular=sol.near_singular)
+                      near_singular=sol.near_singular,
+                      g1=sol.energy_release_rate, g_error=est.get("energy_release_rate", 0.0),
+                      f1=sol.tip_energy_flux, f_error=est.get("tip_energy_flux", 0.0),
+                      mean1=mean, mean_error=mean_err)
         _, x1, u2, _ = sol.faces(self.scene.profile_points)
         ahead = sol.stress_ahead(1.0 + AHEAD_R)
         curv = sol.curvature(self.x) if sol.model != "lefm" else np.full(self.x.shape, np.nan)
@@ -202,20 +237,26 @@ class Simulation:
         sigma_c = crit.critical_load(ts)
         room = a + sc.da <= sc.max_half_length * (1.0 + 1e-12)
         grow = holds and room
-        diss = crit.dissipation(ts, load) if grow else 0.0
+        diss = crit.dissipation(ts, self._tip(st.advances + 1)[0], load) if grow else 0.0
         total = st.total + diss
         row = {
             "step": st.step, "load_index": st.k, "load": load, "half_length": a,
             "advances": st.advances, "tip_stress": crit.tip_stress(ts, load),
             "critical_load": sigma_c, "driving_force": crit.driving_force(ts, load),
-            "dissipation": diss, "dissipation_total": total,
+            "dissipation": diss, "dissipation_total": total, "dissipation_body_total": 2.0 * total,
             "tip_energy_flux": crit.energy_flux(ts, load),
+            "energy_release_rate": crit.release_rate(ts, load),
+            "tip_strain": crit.tip_strain(ts, load),
             "tip_curvature": s * ts.kappa1 / a, "grew": int(grow), "admissible": int(ts.admissible),
             "error_estimate": crit.relative_error(ts, load), "condition_number": ts.condition_number,
             "resolution": ts.resolution,
         }
         profile = {"opening": a * s * prof["u2"], "face_x1": a * (self.x + s * prof["u1"]),
                    "stress_ahead": s * sc.E * prof["ahead"], "curvature": s * prof["curv"] / a}
+        if not st.strained and row["tip_strain"] > sc.large_strain:
+            self._event(st, "large_strain", a, load, (
+                f"tip strain {row['tip_strain']:.3g} exceeds stop.large_strain = {sc.large_strain:g}: "
+                "outside the small-strain theory the static solution rests on"))
         if grow and not st.initiated:
             prev = float(sc.loads[st.k - 1]) if st.k > 0 else -math.inf
             at = sigma_c if prev < sigma_c <= load else load
@@ -224,13 +265,16 @@ class Simulation:
         if grow and diss < 0.0:
             self._event(st, "entropy_violation", a, load,
                         f"growth with negative dissipation {diss:.3e} violates (5.11)")
-        nxt = replace(st, step=st.step + 1, total=total, initiated=st.initiated or grow)
+        nxt = replace(st, step=st.step + 1, total=total, initiated=st.initiated or grow,
+                      strained=st.strained or row["tip_strain"] > sc.large_strain)
         if grow and st.grown_here >= 1 and not st.unstable_here:
             prev_ts, _ = self._tip(st.advances - 1)
-            if sigma_c <= crit.critical_load(prev_ts):
-                self._event(st, "unstable_growth", a, load,
+            prev_c = crit.critical_load(prev_ts)
+            if sigma_c <= prev_c:
+                # recorded at the first unstable length, with the exact critical load there
+                self._event(st, "unstable_growth", prev_ts.a, prev_c,
                             f"at fixed load the criterion keeps holding as the crack grows "
-                            f"(critical load falls to {sigma_c:.6g})")
+                            f"(critical load {prev_c:.10g} at a = {prev_ts.a:.6g} falls to {sigma_c:.6g})")
                 nxt.unstable_here = True
                 if sc.on_unstable == "stop":
                     nxt.done = True
@@ -331,7 +375,7 @@ def state_from_history(hist: History, scene) -> LoopState:
         return LoopState()
     k, adv, grew = int(s["load_index"][-1]), int(s["advances"][-1]), bool(s["grew"][-1])
     st = LoopState(step=n, total=float(s["dissipation_total"][-1]), initiated=bool(s["grew"].any()),
-                   done=bool(s["ended"][-1]))
+                   strained=any(e.kind == "large_strain" for e in hist.events), done=bool(s["ended"][-1]))
     if grew:
         same = (s["load_index"] == k) & (s["grew"] == 1)
         run = 0

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 FORMAT = "propagate-history"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 
 #: per-step quantity -> (dtype, units)
 STEP_FIELDS: dict[str, tuple[str, str]] = {
@@ -36,10 +36,13 @@ STEP_FIELDS: dict[str, tuple[str, str]] = {
     "advances": ("i8", "1 (increments da so far)"),
     "tip_stress": ("f8", "stress: sigma22(tip) from the face side (6.5)"),
     "critical_load": ("f8", "stress: far-field load at which the criterion holds at this length"),
-    "driving_force": ("f8", "energy/area: gamma^ ||P_k F^T nu|| (5.25), or G for griffith"),
-    "dissipation": ("f8", "energy/thickness: per tip, of this step's increment"),
+    "driving_force": ("f8", "energy/area: per tip, G (lefm, constant) or 2 gamma^ ||P_k F^T nu|| (5.25)"),
+    "dissipation": ("f8", "energy/thickness: per tip, of this step's increment (trapezoidal)"),
     "dissipation_total": ("f8", "energy/thickness: per tip, running total"),
-    "tip_energy_flux": ("f8", "energy/area: (1-nu^2) K^2 / E of the square-root singular part"),
+    "dissipation_body_total": ("f8", "energy/thickness: whole body (both tips), running total"),
+    "tip_energy_flux": ("f8", "energy/area: energy flux into one tip of the model's near-tip field"),
+    "energy_release_rate": ("f8", "energy/area: per tip, compliance (sigma/4) dDeltaV/da at fixed load"),
+    "tip_strain": ("f8", "1: largest finite tip strain max(|u1,1|, |u2,1|)"),
     "tip_curvature": ("f8", "1/length: u2,11 at the tip"),
     "grew": ("i1", "bool: the tips advanced by da after this step"),
     "admissible": ("i1", "bool"),
@@ -285,6 +288,10 @@ def _read(f, path: str) -> tuple:
                            f"program reads ({FORMAT_VERSION}); upgrade nanofracture")
     if version < 1:
         raise HistoryError(f"{path}: missing or invalid format_version attribute")
+    if version < FORMAT_VERSION:
+        raise HistoryError(f"{path}: history format_version {version} predates the energy fields of "
+                           f"version {FORMAT_VERSION} (its tip_energy_flux is Irwin's value, wrong for the "
+                           "surface models, and its dissipation a left-point sum): run the scene again")
     n = _complete_steps(f)
     steps = {k: f["steps"][k][:n] for k in STEP_FIELDS}
     prof = {k: f["profiles"][k][...] for k in ("x", "ahead_r")}

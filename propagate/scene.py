@@ -58,6 +58,11 @@ SCHEMA: dict[str, dict[str, tuple]] = {
         "sigma_crit": ((int, float), None, "positive", "ccts: critical crack-tip stress"),
         "reading": ((str,), "absolute", ("absolute", "tensile"),
                     "ccts: compare |sigma22(tip)| or the tensile sigma22(tip)"),
+        "stress": ((str,), "face", ("face", "averaged"),
+                   "ccts: the face-side tip stress (6.5), or sigma22 averaged over distance ahead"),
+        "distance": ((int, float), None, "positive", "ccts averaged: length ahead of the tip"),
+        "linearisation": ((str,), "first-order", ("first-order", "full"),
+                          "energy, curvature model: (5.25) to first order in the load, or in full"),
         "rho_Gc": ((int, float), None, "nonnegative", "energy (ccts: optional, 0): rho G_c"),
         "gamma_s": ((int, float), None, "nonnegative", "energy, griffith (ccts: optional, 0): surface energy"),
     },
@@ -67,6 +72,8 @@ SCHEMA: dict[str, dict[str, tuple]] = {
         "on_unstable": ((str,), "continue", ("continue", "stop"), "what unstable growth does"),
         "on_inadmissible": ((str,), "stop", ("stop", "continue"),
                             "what an admissibility event does (stop: exit code 1)"),
+        "large_strain": ((int, float), 0.05, "positive",
+                         "a large_strain event when a finite tip strain exceeds this"),
     },
     "numerics": {
         "method": ((str,), "auto", ("auto", "closed-form", "chebyshev", "spectral", "galerkin", "spline"),
@@ -125,12 +132,16 @@ class Scene:
     criterion: str
     sigma_crit: float
     reading: str
+    stress: str
+    distance: float
+    linearisation: str
     rho_Gc: float
     gamma_s: float
     max_half_length: float
     max_steps: int
     on_unstable: str
     on_inadmissible: str
+    large_strain: float
     method: str
     tol: float | None
     terms: int | None
@@ -140,8 +151,13 @@ class Scene:
 
     @property
     def resistance(self) -> float:
-        """``rho G_c + gamma_s`` of (5.25), energy per area."""
+        """``rho G_c + gamma_s`` of (5.25), energy per area of one face."""
         return self.rho_Gc + self.gamma_s
+
+    @property
+    def uses_release_rate(self) -> bool:
+        """``energy`` on a model with a stored energy (LEFM, constant): ``G >= 2 (rho G_c + gamma_s)``."""
+        return self.criterion == "energy" and self.model in ("lefm", "constant")
 
 
 def parse_scene(text: str, source: str = "scene") -> Scene:
@@ -211,27 +227,45 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
     for k in need:
         if crit[k] is None:
             raise SceneError(f"missing key criterion.{k} (criterion {kind!r} needs it)")
-    for k in ("sigma_crit", "reading"):
+    for k in ("sigma_crit", "reading", "stress", "distance"):
         if kind != "ccts" and k in raw.get("criterion", {}):
             raise SceneError(f"criterion.{k} is a key of criterion 'ccts', not {kind!r}")
+    if kind != "energy" and "linearisation" in raw.get("criterion", {}):
+        raise SceneError(f"criterion.linearisation is a key of criterion 'energy', not {kind!r}")
+    if kind == "ccts" and crit["stress"] == "averaged" and crit["distance"] is None:
+        raise SceneError("missing key criterion.distance (criterion 'ccts' with stress = "
+                         "\"averaged\" averages sigma22 over this length ahead of the tip; > 0)")
+    if kind == "ccts" and crit["stress"] == "face" and crit["distance"] is not None:
+        raise SceneError("criterion.distance goes with criterion.stress = \"averaged\"")
+    if kind == "ccts" and crit["stress"] == "averaged" and "reading" in raw.get("criterion", {}):
+        raise SceneError("criterion.reading is a choice of the face-side stress (stress = \"face\"); "
+                         "the averaged stress ahead is compared signed")
     if kind == "griffith" and crit["rho_Gc"] is not None:
         raise SceneError("criterion.rho_Gc is not a key of criterion 'griffith' (G against 2 gamma_s)")
 
     model = surf["model"]
     if model == "auto":
-        model = {"ccts": "curvature", "energy": "curvature", "griffith": "lefm"}[kind]
-        notes.append(f"model auto: picked {model!r} (the cheapest model whose "
-                     + {"ccts": "face-side tip stress (6.5) is finite",
-                        "energy": "tip driving force (5.25) is finite",
-                        "griffith": "energy release rate is the LEFM one"}[kind] + ")")
-    if kind == "ccts" and model in ("lefm", "constant"):
-        raise SceneError(f"criterion 'ccts' needs a finite face-side tip stress (6.5); model {model!r} "
-                         "makes it singular (use model 'curvature')")
-    if kind == "energy" and model in ("lefm", "constant"):
-        raise SceneError(f"criterion 'energy' needs a finite driving force (5.25) at the tip; model "
-                         f"{model!r} has " + ("no surface tension" if model == "lefm" else
-                                               "a log-singular face strain u1,1 there (3.33), so "
-                                               "||P_k F^T nu|| is unbounded") + " (use model 'curvature')")
+        by_params = "curvature" if surf["gamma1"] > 0 else ("constant" if surf["gamma0"] > 0 else "lefm")
+        if kind == "griffith":
+            model, why = "lefm", "energy release rate is the LEFM one"
+        elif kind == "ccts" and crit["stress"] == "face":
+            model, why = "curvature", "face-side tip stress (6.5) is finite"
+        else:
+            model, why = by_params, ("surface parameters are those given: "
+                                     + {"curvature": "gamma1 > 0", "constant": "gamma1 = 0, gamma0 > 0",
+                                        "lefm": "gamma0 = gamma1 = 0"}[by_params])
+        notes.append(f"model auto: picked {model!r} (the cheapest model whose {why})")
+    if kind == "ccts" and crit["stress"] == "face" and model in ("lefm", "constant"):
+        raise SceneError(f"criterion 'ccts' with the face-side tip stress (6.5) needs model 'curvature'; "
+                         f"model {model!r} makes it singular (use criterion.stress = \"averaged\" with a "
+                         "distance, finite for every model)")
+    if kind == "energy" and model == "curvature" and surf["gamma1"] > 0:
+        notes.append("criterion 'energy' on the curvature model is (5.25) as the dissertation states it: "
+                     "the model stores no energy (not reciprocal), so its driving force is not backed "
+                     "by released elastic energy (docs/energy.md)")
+    if kind == "energy" and model in ("lefm", "constant") and "linearisation" in raw.get("criterion", {}):
+        raise SceneError(f"criterion.linearisation is a choice of (5.25) on model 'curvature'; on "
+                         f"{model!r} the criterion is G >= 2 (rho_Gc + gamma_s), exact")
     if kind == "griffith" and model != "lefm":
         raise SceneError(f"criterion 'griffith' is the LEFM baseline: surface.model must be 'lefm' or "
                          f"'auto', got {model!r}")
@@ -273,10 +307,12 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
         model=model, formulation=surf["formulation"] if model == "curvature" else "n/a",
         gamma0=float(surf["gamma0"]), gamma1=float(surf["gamma1"]),
         a0=float(v["crack"]["a0"]), da=float(v["crack"]["da"]), loads=loads, criterion=kind,
-        sigma_crit=float(crit["sigma_crit"] or 0.0), reading=crit["reading"],
+        sigma_crit=float(crit["sigma_crit"] or 0.0), reading=crit["reading"], stress=crit["stress"],
+        distance=float(crit["distance"] or 0.0), linearisation=crit["linearisation"],
         rho_Gc=float(crit["rho_Gc"] or 0.0), gamma_s=float(crit["gamma_s"] or 0.0),
         max_half_length=float(v["stop"]["max_half_length"]), max_steps=int(v["stop"]["max_steps"]),
         on_unstable=v["stop"]["on_unstable"], on_inadmissible=v["stop"]["on_inadmissible"],
+        large_strain=float(v["stop"]["large_strain"]),
         method=num["method"], tol=tol, terms=num["terms"], nodes=num["nodes"],
         profile_points=int(v["output"]["profile_points"]), notes=tuple(notes))
 

@@ -202,7 +202,8 @@ class Solution:
         """Mean of ``sigma22`` over ``1 < x < 1 + distance`` ahead of the tip (far field included),
         and an estimate of its absolute error; ``distance`` in units of ``a``.
 
-        The square-root singularity is removed by ``x = 1 + distance u^2`` and the integral
+        The square-root (curvature) and log (constant) singularities are tamed by
+        ``x = 1 + distance u^4`` and the integral
         taken by Gauss-Legendre in ``u`` with ``points`` and ``2 points`` nodes; the error
         estimate adds their difference to the discretisation's, ``|mean| rel(b0)`` (the
         singular part of the stress ahead is ``-zeta2 s gamma1 b0 / sqrt(x - 1)``).
@@ -211,13 +212,15 @@ class Solution:
         d = float(distance)
         if not (math.isfinite(d) and d > 0.0):
             raise ValueError(f"distance must be a finite number > 0, got {distance!r}")
+        if not 4 <= int(points) <= 32:
+            raise ValueError(f"points must be in 4..32 (the nodes u^4 stay above rounding), got {points!r}")
         if self.model == "lefm":
             return float(self.params.sigma * math.sqrt(2.0 * d + d * d) / d), 0.0
 
         def mean(n):
             gx, gw = np.polynomial.legendre.leggauss(n)
             u = 0.5 * (gx + 1.0)
-            return float(np.dot(0.5 * gw, self.stress_ahead(1.0 + d * u * u) * 2.0 * u))
+            return float(np.dot(0.5 * gw, self.stress_ahead(1.0 + d * u**4) * 4.0 * u**3))
 
         coarse, fine = mean(points), mean(2 * points)
         b0 = self.tip_values.get("b0", 0.0)

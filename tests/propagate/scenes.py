@@ -30,7 +30,9 @@ profile_points = 21
 """
 
 ENERGY = CCTS.replace('kind = "ccts"\nsigma_crit = 0.003\nrho_Gc = 0.09\ngamma_s = 0.01',
-                      'kind = "energy"\nrho_Gc = 0.15\ngamma_s = 0.025')
+                      'kind = "energy"\nrho_Gc = 0.15\ngamma_s = 0.025').replace(
+                      "stop = 0.02\nsteps = 21", "stop = 0.03\nsteps = 31")
+ENERGY_FULL = ENERGY.replace('gamma_s = 0.025', 'gamma_s = 0.025\nlinearisation = "full"')
 
 GRIFFITH = """
 [material]

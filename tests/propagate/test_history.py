@@ -144,4 +144,4 @@ def test_info_json_summary(tmp_path):
     p = cli("info", str(out), "--json")
     assert p.returncode == 0
     s = json.loads(p.stdout)
-    assert s["complete"] is True and s["format_version"] == 1 and s["steps"] == len(load(str(out)))
+    assert s["complete"] is True and s["format_version"] == 2 and s["steps"] == len(load(str(out)))
