@@ -252,7 +252,9 @@ class Simulation:
             "resolution": ts.resolution,
         }
         profile = {"opening": a * s * prof["u2"], "face_x1": a * (self.x + s * prof["u1"]),
-                   "stress_ahead": s * sc.E * prof["ahead"], "curvature": s * prof["curv"] / a}
+                   "stress_ahead": s * sc.E * prof["ahead"],
+                   # 0 at zero load, also where u2,11 is infinite (the tips of the constant model)
+                   "curvature": s * prof["curv"] / a if s else np.zeros_like(prof["curv"])}
         if not st.strained and row["tip_strain"] > sc.large_strain:
             self._event(st, "large_strain", a, load, (
                 f"tip strain {row['tip_strain']:.3g} exceeds stop.large_strain = {sc.large_strain:g}: "

@@ -110,7 +110,9 @@ class History:
             "dissipation_total": float(s["dissipation_total"][-1]) if n else 0.0,
             "max_error_estimate": float(np.max(s["error_estimate"])) if n else 0.0,
             "resolution": f"{int(np.min(s['resolution']))}-{int(np.max(s['resolution']))}" if n else "",
-            "max_tip_energy_flux": float(np.max(s["tip_energy_flux"])) if n else 0.0,
+            # the flux can be negative (curvature model): the value of largest magnitude, signed
+            "max_tip_energy_flux": float(s["tip_energy_flux"][np.argmax(np.abs(s["tip_energy_flux"]))])
+            if n else 0.0,
             "stopped_by_admissibility": self.stopped_by_admissibility,
             "notes": list(self.notes),
             "events": [e.as_dict() for e in self.events],

@@ -56,6 +56,23 @@ CASES = [
     ("not toml", "this is [not toml", "TOML"),
     ("section as value", "material = 3\n" + CCTS.replace("[material]\nE = 1.0\nnu = 0.33\n", ""), "material"),
     ("profile points", mutate("profile_points = 21", "profile_points = 2"), "output.profile_points"),
+    ("averaged without distance", mutate("sigma_crit = 0.003", 'sigma_crit = 0.003\nstress = "averaged"'),
+     "criterion.distance"),
+    ("zero distance", mutate("sigma_crit = 0.003", 'sigma_crit = 0.003\nstress = "averaged"\ndistance = 0'),
+     "criterion.distance"),
+    ("negative distance", mutate("sigma_crit = 0.003", 'sigma_crit = 0.003\nstress = "averaged"\ndistance = -1'),
+     "criterion.distance"),
+    ("distance without averaged", mutate("sigma_crit = 0.003", "sigma_crit = 0.003\ndistance = 0.1"),
+     "criterion.distance"),
+    ("unknown stress", mutate("sigma_crit = 0.003", 'sigma_crit = 0.003\nstress = "peak"'), "criterion.stress"),
+    ("linearisation under ccts", mutate("sigma_crit = 0.003", 'sigma_crit = 0.003\nlinearisation = "full"'),
+     "criterion.linearisation"),
+    ("bad linearisation", mutate('kind = "ccts"\nsigma_crit = 0.003', 'kind = "energy"\nlinearisation = "second"'),
+     "criterion.linearisation"),
+    ("zero strain threshold", mutate("max_half_length = 1.1", "max_half_length = 1.1\nlarge_strain = 0"),
+     "stop.large_strain"),
+    ("negative strain threshold", mutate("max_half_length = 1.1", "max_half_length = 1.1\nlarge_strain = -0.1"),
+     "stop.large_strain"),
 ]
 
 
