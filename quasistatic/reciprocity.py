@@ -12,7 +12,6 @@ and no energy release rate, exists for it (``docs/energy.md``).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,7 +21,7 @@ from .enriched import pressure_rhs, solve_enriched
 from .fields import opening
 from .lefm import LefmPressureSeries
 from .linalg import FactoredSystem
-from .parameters import check_choice, shear_sign, validate
+from .parameters import check_choice, check_finite, shear_sign, validate
 from .spectral import solve_weighted
 
 #: default resolution per method
@@ -51,14 +50,10 @@ class Reciprocity:
 def _as_pressure(name: str, value):
     if callable(value):
         fn = value
+    elif isinstance(value, (bool, str, bytes)) or not isinstance(value, (int, float, np.number)):
+        raise ValueError(f"{name} must be a number or a callable p(x), got {value!r}")
     else:
-        try:
-            c = float(value)
-        except (TypeError, ValueError):
-            raise ValueError(f"{name} must be a number or a callable p(x), got {value!r}") from None
-        if not math.isfinite(c):
-            raise ValueError(f"{name} must be finite, got {value!r}")
-        def fn(x, c=c):
+        def fn(x, c=check_finite(name, value)):
             return np.full(np.shape(x), c)
     probe = np.linspace(-0.95, 0.95, 11)
     try:
