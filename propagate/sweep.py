@@ -47,10 +47,10 @@ if TYPE_CHECKING:
     from .scene import Scene
 
 FORMAT = "propagate-sweep"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2   # 2: tip_energy_flux of the model's own near-tip field, energy_release_rate
 
 SOLVE_OUTPUTS = ("tip_slope", "tip_curvature", "tip_stress", "b0", "stress_intensity", "tip_energy_flux",
-                 "min_opening", "admissible", "near_singular", "condition_number", "error_estimate",
+                 "energy_release_rate", "min_opening", "admissible", "near_singular", "condition_number", "error_estimate",
                  "resolution")
 GROWTH_OUTPUTS = ("initiation_load", "instability_load", "final_half_length", "dissipation_total",
                   "max_tip_energy_flux", "stopped_by_admissibility", "steps")
@@ -296,7 +296,8 @@ def load_results(path: str) -> dict:
         error = [e.decode() if isinstance(e, bytes) else e for e in f["outputs/error"][...]]
         runs = sorted(int(k) for k in f["runs"])
         return {"inputs": inputs, "outputs": outputs, "done": done, "error": error,
-                "kind": f.attrs["kind"], "sweep": f.attrs["sweep"], "runs": runs}
+                "kind": f.attrs["kind"], "sweep": f.attrs["sweep"], "runs": runs,
+                "format_version": int(f.attrs.get("format_version", -1))}
 
     from .shadowfile import read_consistent
     try:
@@ -318,6 +319,10 @@ def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: 
         stored = load_results(out)
         if stored["sweep"] != sweep.text:
             raise SweepError(f"{out} was written by a different sweep file; nothing was changed")
+        if stored["format_version"] < FORMAT_VERSION:
+            raise SweepError(f"{out}: sweep format_version {stored['format_version']} predates version "
+                             f"{FORMAT_VERSION} (its tip_energy_flux is Irwin's value); nothing was changed: "
+                             "run the sweep again with --force")
         file.reopen()
         todo = [i for i in range(len(sweep.points)) if not stored["done"][i]]
     else:

@@ -120,7 +120,11 @@ def _bad_files(tmp_path):
     newer.write_bytes(data)
     with h5py.File(newer, "r+") as f:
         f.attrs["format_version"] = 99
-    return {"truncated": (trunc, "corrupt or truncated"), "not hdf5": (text, "not an HDF5 file"),
+    older = tmp_path / "older.h5"            # version 1 logged Irwin's flux for every model
+    older.write_bytes(data)
+    with h5py.File(older, "r+") as f:
+        f.attrs["format_version"] = 1
+    return {"older": (older, "predates the energy fields"), "truncated": (trunc, "corrupt or truncated"), "not hdf5": (text, "not an HDF5 file"),
             "other": (other, "not a propagate history"), "wrong format": (wrong, "not a propagate history"),
             "newer": (newer, "newer"), "missing": (tmp_path / "nope.h5", "not found")}
 

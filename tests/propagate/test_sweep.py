@@ -66,6 +66,19 @@ def test_sweep_results_equal_points_solved_one_by_one(tmp_path):
                                                            if not w.startswith("auto picked"))
 
 
+def test_resume_refuses_a_sweep_file_of_an_older_format_and_changes_nothing(tmp_path):
+    sweep_file = tmp_path / "s.toml"
+    sweep_file.write_text(SMALL)
+    out = tmp_path / "s.h5"
+    run_sweep(Sweep(SMALL), str(out), workers=1, progress=False)
+    with h5py.File(out, "r+") as f:
+        f.attrs["format_version"] = 1
+    before = out.read_bytes()
+    p = cli("sweep", str(sweep_file), "--out", str(out), "--resume", "--quiet")
+    assert p.returncode == 2 and "predates version 2" in p.stderr and "Traceback" not in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1 and out.read_bytes() == before
+
+
 def test_failed_point_records_error_and_sweep_goes_on(tmp_path):
     text = SMALL.replace("[vary]", "[vary]\nnu = [0.3, 0.7]").replace("nu = 0.33\n", "")
     res = run_sweep(Sweep(text), str(tmp_path / "f.h5"), workers=1, progress=False)
