@@ -117,7 +117,38 @@ def run_bench(progress: bool = True) -> dict:
         bar.close()
     return {"parameters": {"nu": NU, "sigma": SIGMA, "gamma0": GAMMA0, "gamma1": GAMMA1},
             "reference": {f"{m}/{f}": v for (m, f), v in ref.items()}, "rows": rows,
-            "table_3_2": table_3_2_distances(), "equal_time": equal_time_ratios(rows)}
+            "table_3_2": table_3_2_distances(), "equal_time": equal_time_ratios(rows),
+            "energy_share": energy_share()}
+
+
+ENERGY_CASES = [("curvature", "consistent", "galerkin", 128), ("curvature", "consistent", "spline", 30),
+                ("constant", "n/a", "spectral", 32)]
+
+
+def energy_share() -> list[dict]:
+    """What the energy quantities (exact tangent, two crack volumes, flux) add to one solve:
+    their median warm time at one resolution, times the three resolutions a solve evaluates,
+    over the median warm time of the whole solve, in one run."""
+    from quasistatic.energy import compliance_release_rate
+    from quasistatic.fields import crack_volume
+    from quasistatic.parameters import shear_sign, validate
+    from quasistatic.solve import _discretise, scaling_tangent
+    out = []
+    for model, formulation, method, res in ENERGY_CASES:
+        kw = _kwargs(model, formulation, method, res)
+        params = validate(model, NU, SIGMA, kw.get("gamma0", 0.0), kw.get("gamma1", 0.0))
+        sign = shear_sign(formulation) if model == "curvature" else -1.0
+        rep, system = _discretise(model, method, params, sign, res)
+
+        def energy(rep=rep, system=system, model=model, method=method, params=params, sign=sign):
+            tangent = scaling_tangent(model, method, params, sign, rep, system)
+            return compliance_release_rate(params.sigma, crack_volume(rep), crack_volume(tangent))
+
+        t_energy = warm_median(energy)
+        t_solve = warm_median(lambda m=model, k=kw: solve(m, **k))
+        out.append({"model": model, "method": method, "resolution": res, "energy_ms": 1e3 * t_energy,
+                    "solve_ms": 1e3 * t_solve, "share": 3.0 * t_energy / t_solve})
+    return out
 
 
 def table_3_2_distances() -> dict:
@@ -171,6 +202,11 @@ def markdown(result: dict) -> str:
                f"vs the spline method's own limit (N -> inf): "
                f"{t['min_relative_distance_from_spline_limit']:.3f} to "
                f"{t['max_relative_distance_from_spline_limit']:.3f}.")]
+    shares = ", ".join(f"{e['model']} {e['method']} {e['resolution']}: {100 * e['share']:.0f} %"
+                       for e in result.get("energy_share", []))
+    if shares:
+        lines.append(f"Share of a solve's time taken by G and the tip flux (tangent and crack volumes at "
+                     f"its three resolutions): {shares}.")
     for f, e in result["equal_time"].items():
         lines.append(f"At the time of the spline at N = 30 ({e['spline_N30_time_ms']:.3f} ms, {f}): spectral "
                      f"K = {e['spectral_resolution']} ({e['spectral_time_ms']:.3f} ms) has an error "

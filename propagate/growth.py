@@ -32,6 +32,7 @@ from functools import lru_cache
 import numpy as np
 
 from quasistatic import solve
+from quasistatic.solve import RESOLUTION
 from quasistatic.fields import reference_grid
 from quasistatic.linalg import FactoredSystem
 from quasistatic.spectral import collocation_parts
@@ -96,7 +97,7 @@ class Simulation:
         sc = self.scene
         return {"nu": sc.nu, "gamma0": sc.gamma0 / (sc.E * a), "gamma1": sc.gamma1 / (sc.E * a * a)}
 
-    def _solve_unit(self, a: float, resolution: int | None = None):
+    def _solve_unit(self, a: float):
         sc = self.scene
         p = self.scaled(a)
         kw = {"nu": p["nu"], "sigma": 1.0, "method": sc.method}
@@ -104,45 +105,32 @@ class Simulation:
             kw["gamma0"] = p["gamma0"]
         if sc.model == "curvature":
             kw.update(gamma1=p["gamma1"], formulation=sc.formulation)
-        if sc.model != "lefm" and resolution is not None:
-            kw[("nodes" if sc.method == "spline" else "terms")] = resolution
-            kw["method"] = sc.method if sc.method != "auto" else {"constant": "spectral",
-                                                                   "curvature": "galerkin"}[sc.model]
-        elif sc.model != "lefm":
+        if sc.model != "lefm":
             kw.update(tol=sc.tol, terms=sc.terms, nodes=sc.nodes)
         return solve(sc.model, **kw)
 
     def _mean_ahead(self, a: float, sol):
-        """Mean of ``sigma22`` over ``distance`` ahead at unit load, with its error estimate.
-
-        The stress ahead converges more slowly in the resolution than the tip quantities
-        (the series of ``H[sigma12]`` ahead of the tip like ``K^-2``), so in ``tol`` mode the
-        resolution is doubled until two resolutions agree to ``tol``; the estimate is their
-        difference plus the quadrature's.  Returns the solution used too.
-        """
+        """Mean of ``sigma22`` over ``distance`` ahead at unit load, its error estimate, and the
+        solution it came from: in ``tol`` mode the resolution is doubled until the estimate
+        (:meth:`quasistatic.Solution.mean_stress_ahead`) meets ``tol`` or the method's cap."""
         sc = self.scene
         d = sc.distance / a
         mean, err = sol.mean_stress_ahead(d)
-        if sc.model == "lefm":
-            return sol, mean, err
-        cap = 512 if sol.method in ("galerkin",) else 1024
-        while True:
-            half = self._solve_unit(a, max(sol.resolution // 2, 4)).mean_stress_ahead(d)[0]
-            err = abs(mean - half) + sol.mean_stress_ahead(d)[1]
-            if sc.tol is None or err <= sc.tol * abs(mean) or 2 * sol.resolution > cap:
-                return sol, mean, err
-            sol = self._solve_unit(a, 2 * sol.resolution)
-            mean = sol.mean_stress_ahead(d)[0]
+        cap = RESOLUTION.get(sol.method, (0, 0))[1]
+        while sc.tol is not None and err > sc.tol * abs(mean) and 2 * sol.resolution <= cap:
+            sol, coarser = sol.resolve(2 * sol.resolution), sol
+            mean, err = sol.mean_stress_ahead(d, coarser=coarser)
+        return sol, mean, err
 
     def _tip_uncached(self, advances: int):
         sc = self.scene
         a = self.half_length(advances)
         sol = self._solve_unit(a)
-        est = sol.error_estimates
-        strain = sol.tip_face_strain if sol.model == "curvature" else 0.0
         mean, mean_err = 0.0, 0.0
         if sc.stress == "averaged":
             sol, mean, mean_err = self._mean_ahead(a, sol)
+        est = sol.error_estimates
+        strain = sol.tip_face_strain if sol.model == "curvature" else 0.0
         ts = TipState(a=a, t1=sol.tip_stress, kappa1=sol.tip_curvature if sol.model == "curvature" else 0.0,
                       strain1=strain, slope1=sol.tip_slope if sol.model == "constant" else 0.0,
                       k1=sol.stress_intensity,

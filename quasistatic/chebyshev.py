@@ -97,6 +97,13 @@ class ChebyshevSeries:
                       + (1.0 - np.cos(mt - th[..., None])) / (1 - m))
         return -(self.a[0] * np.sin(th) ** 2 / 2.0 + tail @ self.a[1:])
 
+    @property
+    def crack_volume(self) -> float:
+        """``Delta V = -2 int x phi dx = -2 sum a_m (1/(1-(m+1)^2) + 1/(1-(m-1)^2))`` (``x T_m =
+        (T_{m+1} + T_{m-1})/2``, ``int T_k = 2/(1-k^2)`` for even ``k``)."""
+        m = self.m
+        return float(-2.0 * self.a @ (1.0 / (1.0 - (m + 1.0) ** 2) + 1.0 / (1.0 - (m - 1.0) ** 2)))
+
     def curvature(self, x) -> np.ndarray:
         """``phi'(x) = sum m a_m U_{m-1}(x)``; log-singular at the tips (infinite there)."""
         x = np.asarray(x, float)

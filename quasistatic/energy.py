@@ -70,27 +70,55 @@ def compliance_release_rate(sigma: float, volume: float, volume_rate: float) -> 
 
 
 # ------------------------------------------------------------------ global balance
-_GX, _GW = np.polynomial.legendre.leggauss(240)
-_THETA = 0.5 * np.pi * (_GX + 1.0)
-_X = np.cos(_THETA)
-_JW = 0.5 * np.pi * _GW * np.sin(_THETA)        # int_{-1}^{1} f dx = sum _JW f(_X)
+def _theta_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``x = cos theta`` and weights: ``int_{-1}^{1} f dx = sum w f(x)`` by ``n``-point Gauss-Legendre in theta."""
+    gx, gw = np.polynomial.legendre.leggauss(n)
+    theta = 0.5 * np.pi * (gx + 1.0)
+    return np.cos(theta), 0.5 * np.pi * gw * np.sin(theta)
 
 
-def _face_fields(sol) -> dict:
+#: the balance's face quadrature, and the coarser one whose difference estimates its error
+RULES = (_theta_rule(240), _theta_rule(120))
+
+
+def _face_fields(sol, x) -> dict:
     p = sol.params
-    u1 = face_displacement(sol.model, p, sol.sign, sol.representation, _X)
-    s12, s22 = sol.face_traction(_X)
-    return {"u1": u1, "u2": sol.opening(_X), "s12": s12, "s22": s22,
-            "phi": sol.slope(_X), "e11": sol.face_strain(_X)}
+    s12, s22 = sol.face_traction(x)
+    return {"u1": face_displacement(sol.model, p, sol.sign, sol.representation, x),
+            "u2": sol.opening(x), "s12": s12, "s22": s22, "phi": sol.slope(x), "e11": sol.face_strain(x)}
 
 
-def _work_terms(sol, f) -> np.ndarray:
-    """``(Delta V, U_w)``: volume change and the energy of the perturbation field (E10)."""
+def _balance_terms(sol, path: dict, h: float, rule) -> tuple[np.ndarray, float]:
+    """``(sigma dDeltaV/da, dU_w/da, P) / 2`` of (E9)-(E11) on one quadrature rule, and the error
+    of their Richardson derivatives (``h, 2h`` against ``2h, 4h``: difference / 15)."""
+    x, w = rule
     nu, sig = sol.params.nu, sol.params.sigma
-    w1 = f["u1"] + nu * (1.0 + nu) * sig * _X           # u1 minus the uncracked field's
-    volume = 2.0 * np.dot(_JW, f["u2"])
-    u_w = np.dot(_JW, -f["s12"] * w1 + (sig - f["s22"]) * f["u2"])
-    return np.array([volume, u_w])
+
+    def state(s):
+        f = _face_fields(s, x)
+        w1 = f["u1"] + nu * (1.0 + nu) * sig * x           # u1 minus the uncracked field's
+        work = [2.0 * np.dot(w, f["u2"]), np.dot(w, -f["s12"] * w1 + (sig - f["s22"]) * f["u2"])]
+        return np.concatenate([work, f["u1"], f["u2"]]), f
+
+    base, f = state(sol)
+    values = {t: state(s)[0] for t, s in path.items()}
+    central = [(values[k * h] - values[-k * h]) / (2.0 * k * h) for k in (1, 2, 4)]
+    n = x.size
+
+    def terms(d):
+        dvol, du_w = 2.0 * base[:2] + d[:2]               # d(a^2 X*)/da at a = 1
+        du1 = f["u1"] - x * f["e11"] + d[2:2 + n]        # d/da at fixed X of a u*(X/a)
+        du2 = f["u2"] - x * f["phi"] + d[2 + n:]
+        power = 2.0 * np.dot(w, -f["s12"] * du1 - f["s22"] * du2)
+        return np.array([sig * dvol / 2.0, du_w / 2.0, power / 2.0])
+
+    fine = terms((4.0 * central[0] - central[1]) / 3.0)
+    coarse = terms((4.0 * central[1] - central[2]) / 3.0)
+    return fine, abs(_flux(fine) - _flux(coarse)) / 15.0
+
+
+def _flux(t: np.ndarray) -> float:
+    return float(t[0] - t[1] + t[2])
 
 
 def energy_balance(sol, step: float = 2.5e-4) -> dict:
@@ -103,53 +131,37 @@ def energy_balance(sol, step: float = 2.5e-4) -> dict:
         2 F = sigma dDeltaV/da - dU_w/da + P,    P = int_faces t . du/da,
 
     ``U_w = int_faces t_w . w / 2`` the energy of the field minus the uncracked one.
-    The ``a``-derivatives are taken by re-solving (:func:`quasistatic.solve`, same method and
-    resolution) at ``t = +-step, +-2 step`` along the growth path and Richardson-extrapolated
-    central differences; the face integrals by 240-point Gauss-Legendre in ``theta``.
-    This uses only the solutions' face fields, no near-tip analysis.
+    The ``a``-derivatives are taken by re-solving (:meth:`quasistatic.Solution.resolve`, same
+    method and resolution) at ``t = +-step, +-2 step, +-4 step`` along the growth path and
+    Richardson-extrapolated central differences; the face integrals by 240-point
+    Gauss-Legendre in ``theta``.  This uses only the solutions' face fields, no near-tip
+    analysis.
 
     Returns
     -------
     dict
         ``tip_flux`` (``F`` per tip), ``volume_term`` (``sigma dDeltaV/da / 2``, which is ``2 G``),
         ``perturbation_energy_rate`` (``dU_w/da / 2``), ``face_power`` (``P / 2``), all per tip in
-        ``E a``, and ``error_estimate`` (the Richardson correction of ``F`` plus ``1e-7`` of the
-        cancelling terms for rounding and quadrature; measured accuracy about ``1e-6`` relative).
+        ``E a``, and ``error_estimate``: the Richardson error plus the change of ``F`` with a
+        120-point rule and with half the resolution (the face fields, ``u1`` through the series
+        of ``H[phi'']``, converge more slowly than the tip quantities).
     """
-    from .solve import solve
     if sol.model == "lefm":
         raise ValueError("energy_balance needs face tractions; for LEFM F = G = (1-nu^2) K^2 exactly")
-    p = sol.params
-    kw = {"nu": p.nu, "sigma": p.sigma, "method": sol.method,
-          ("nodes" if sol.method == "spline" else "terms"): sol.resolution}
-    if sol.model == "curvature":
-        kw["formulation"] = sol.formulation
+    p, h = sol.params, float(step)
 
-    def at(t):
-        extra = {"gamma1": p.gamma1 * math.exp(-2.0 * t)} if sol.model == "curvature" else {}
-        s = solve(sol.model, gamma0=p.gamma0 * math.exp(-t), **extra, **kw)
-        f = _face_fields(s)
-        return np.concatenate([_work_terms(s, f), f["u1"], f["u2"]])
+    def path(base):
+        def at(t):
+            extra = {"gamma1": p.gamma1 * math.exp(-2.0 * t)} if base.model == "curvature" else {}
+            return base.resolve(gamma0=p.gamma0 * math.exp(-t), **extra)
+        return {s * k * h: at(s * k * h) for k in (1, 2, 4) for s in (1, -1)}
 
-    h = float(step)
-    d1 = (at(h) - at(-h)) / (2.0 * h)
-    d2 = (at(2.0 * h) - at(-2.0 * h)) / (4.0 * h)
-    deriv = (4.0 * d1 - d2) / 3.0
-    f = _face_fields(sol)
-    base = _work_terms(sol, f)
-    n = _X.size
-
-    def terms(d):
-        dvol, du_w = 2.0 * base + d[:2]              # d(a^2 X*)/da at a = 1
-        du1 = f["u1"] - _X * f["e11"] + d[2:2 + n]   # d/da at fixed X of a u*(X/a)
-        du2 = f["u2"] - _X * f["phi"] + d[2 + n:]
-        power = 2.0 * np.dot(_JW, -f["s12"] * du1 - f["s22"] * du2)
-        return p.sigma * dvol / 2.0, du_w / 2.0, power / 2.0
-
-    vol, uw, pw = terms(deriv)
-    rough = terms(d1)
-    flux = vol - uw + pw
-    # truncation: the Richardson correction; floor: rounding and quadrature of the cancelling terms
-    err = abs(flux - (rough[0] - rough[1] + rough[2])) + 1e-7 * (abs(vol) + abs(uw) + abs(pw))
-    return {"tip_flux": float(flux), "volume_term": float(vol), "perturbation_energy_rate": float(uw),
-            "face_power": float(pw), "error_estimate": float(err)}
+    here = path(sol)
+    terms, richardson = _balance_terms(sol, here, h, RULES[0])
+    coarse_rule, _ = _balance_terms(sol, here, h, RULES[1])
+    half = sol.resolve(max(sol.resolution // 2, 4))
+    coarse_res, _ = _balance_terms(half, path(half), h, RULES[0])
+    flux = _flux(terms)
+    err = richardson + abs(flux - _flux(coarse_rule)) + abs(flux - _flux(coarse_res))
+    return {"tip_flux": flux, "volume_term": float(terms[0]), "perturbation_energy_rate": float(terms[1]),
+            "face_power": float(terms[2]), "error_estimate": float(err)}

@@ -123,6 +123,13 @@ def enriched_parts(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.n
     return p1, p0, beta, scale
 
 
+@lru_cache(maxsize=1)
+def _first_moments() -> np.ndarray:
+    """``int_{-1}^{1} x s_kj dx = 2 (F_kj(2) - F_{k+1,j}(2))`` for the enrichment functions."""
+    return np.array([2.0 * (_antiderivative(2.0, k, j) - _antiderivative(2.0, k + 1, j))
+                     for k, j in ENRICHMENT])
+
+
 class EnrichedSeries(ChebyshevSeries):
     """``phi = sum_m A_m T_m + sum_kj e_kj s_kj`` (odd ``m``)."""
 
@@ -158,6 +165,12 @@ class EnrichedSeries(ChebyshevSeries):
             out = out - e * (_antiderivative(1.0 - ax, k, j) - _antiderivative(2.0, k, j)
                              + _antiderivative(1.0 + ax, k, j))
         return out
+
+    @property
+    def crack_volume(self) -> float:
+        """``Delta V = -2 int x phi dx``: the polynomial part as for :class:`ChebyshevSeries`, and
+        ``int x s_kj dx = 2 int_0^2 (1 - t) t^k ln^j t dt = 2 (F_kj(2) - F_{k+1,j}(2))``."""
+        return float(super().crack_volume - 2.0 * float(self.e @ _first_moments()))
 
     @property
     def tip_slope(self) -> float:

@@ -49,16 +49,31 @@ _VOL_X, _VOL_W = np.polynomial.legendre.leggauss(96)
 def crack_volume(rep) -> float:
     """The crack's volume change ``Delta V = int [u2] dx = 2 int_{-1}^{1} u2 dx`` (both faces), units ``a^2``.
 
-    ``4 int_0^{pi/2} u2(cos t) sin t dt`` by 96-point Gauss-Legendre in ``t``; the integrand is
-    smooth in ``t`` for the series and the closed form, and ``t^5 ln t``-like (error far below
-    rounding) for the enriched constant-tension series.  The work-conjugate of the far-field
-    load: at fixed load the energy release rate per tip is ``(sigma/4) d Delta V / da`` (6.3).
+    The work-conjugate of the far-field load: at fixed load the energy release rate per tip
+    is ``(sigma/4) d Delta V / da`` (E1).  Every representation here has it in closed form
+    (``rep.crack_volume``); otherwise ``4 int_0^{pi/2} u2(cos t) sin t dt`` by 96-point
+    Gauss-Legendre (:func:`crack_volume_by_quadrature`, the tests' independent check).
     """
+    closed = getattr(rep, "crack_volume", None)
+    return float(closed) if closed is not None else crack_volume_by_quadrature(rep)
+
+
+def crack_volume_by_quadrature(rep) -> float:
+    """``4 int_0^{pi/2} u2(cos t) sin t dt`` by 96-point Gauss-Legendre in ``t``; the integrand is
+    smooth in ``t`` for the series and the closed form, and ``t^5 ln t``-like for the enriched series."""
     t = 0.25 * np.pi * (_VOL_X + 1.0)
     return float(4.0 * 0.25 * np.pi * np.dot(_VOL_W, opening(rep, np.cos(t)) * np.sin(t)))
 
 
 def hilbert_outside(rep, x) -> np.ndarray:
+    """``H[phi](x)`` for ``|x| > 1``: the representation's closed form where it has one
+    (``hilbert_slope_outside``), else :func:`hilbert_outside_by_quadrature`."""
+    if hasattr(rep, "hilbert_slope_outside"):
+        return rep.hilbert_slope_outside(x)
+    return hilbert_outside_by_quadrature(rep, x)
+
+
+def hilbert_outside_by_quadrature(rep, x) -> np.ndarray:
     """``H[phi](x)`` for ``|x| > 1``, by parts: ``(phi(1) ln(x^2-1) - int phi'(r) ln|r-x| dr)/pi``.
 
     The remaining integral is taken in ``theta`` (``phi'(cos t) sin t`` is bounded);

@@ -38,6 +38,11 @@ class LefmClosedForm:
         x = np.asarray(x, dtype=float)
         return (self.sigma / self.zeta1) * np.sqrt(np.clip(1.0 - x**2, 0.0, None))
 
+    @property
+    def crack_volume(self) -> float:
+        """``Delta V = 2 int (sigma/zeta1) sqrt(1 - x^2) dx = pi sigma / zeta1``."""
+        return float(np.pi * self.sigma / self.zeta1)
+
     def stress_ahead(self, x) -> np.ndarray:
         x = np.asarray(x, dtype=float)
         return self.sigma * np.abs(x) / np.sqrt(x**2 - 1.0)

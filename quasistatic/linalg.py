@@ -26,7 +26,11 @@ class FactoredSystem:
         self.lu, self.piv = sla.lu_factor(self.matrix, check_finite=False)
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
-        return sla.lu_solve((self.lu, self.piv), rhs, check_finite=False)
+        """``A^-1 rhs`` from the stored factors (LAPACK ``getrs``, without scipy's per-call checks)."""
+        x, info = lapack.dgetrs(self.lu, self.piv, np.asarray(rhs, dtype=float))
+        if info != 0:
+            raise ValueError(f"getrs failed with info = {info}")
+        return x
 
     @property
     def condition_number(self) -> float:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -14,6 +14,11 @@ from .energy import irwin_flux
 from .residual import max_residual
 
 SQRT_2PI = float(np.sqrt(2.0 * np.pi))
+
+
+@lru_cache(maxsize=8)
+def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.polynomial.legendre.leggauss(n)
 
 
 @dataclass
@@ -74,6 +79,21 @@ class Solution:
     def error_estimate(self) -> float:
         key = {"curvature": "tip_curvature", "constant": "tip_slope"}.get(self.model)
         return float(self.error_estimates.get(key, 0.0)) if key else 0.0
+
+    def resolve(self, resolution: int | None = None, **changes) -> "Solution":
+        """The same problem (model, formulation, method) solved again at a fixed ``resolution``
+        (default: this one) with parameters ``changes`` (``nu``, ``sigma``, ``gamma0``, ``gamma1``)."""
+        from .solve import solve
+        kw = dict(self.params.as_dict(), **changes)
+        if self.model != "curvature":
+            kw.pop("gamma1")
+        if self.model == "lefm":
+            kw.pop("gamma0")
+            return solve("lefm", **kw)
+        if self.model == "curvature":
+            kw["formulation"] = self.formulation
+        key = "nodes" if self.method == "spline" else "terms"
+        return solve(self.model, method=self.method, **{key: resolution or self.resolution}, **kw)
 
     # ----------------------------------------------------------------- fields
     def slope(self, x) -> np.ndarray:
@@ -198,15 +218,16 @@ class Solution:
             return irwin_flux(self.params.nu, self.stress_intensity)
         return float(self.tip_values["energy_release_rate"])
 
-    def mean_stress_ahead(self, distance: float, points: int = 24) -> tuple[float, float]:
+    def mean_stress_ahead(self, distance: float, points: int = 24,
+                          coarser: "Solution | None" = None) -> tuple[float, float]:
         """Mean of ``sigma22`` over ``1 < x < 1 + distance`` ahead of the tip (far field included),
         and an estimate of its absolute error; ``distance`` in units of ``a``.
 
         The square-root (curvature) and log (constant) singularities are tamed by
-        ``x = 1 + distance u^4`` and the integral
-        taken by Gauss-Legendre in ``u`` with ``points`` and ``2 points`` nodes; the error
-        estimate adds their difference to the discretisation's, ``|mean| rel(b0)`` (the
-        singular part of the stress ahead is ``-zeta2 s gamma1 b0 / sqrt(x - 1)``).
+        ``x = 1 + distance u^4`` and the integral taken by Gauss-Legendre in ``u`` with
+        ``2 points`` nodes.  The error estimate is the change with ``points`` nodes plus the
+        change at half the resolution (``coarser``, or :meth:`resolve`): the stress ahead converges
+        more slowly than the tip quantities (the series of ``H[sigma12]`` there like ``K^-2``).
         LEFM: ``sigma sqrt(2 d + d^2) / d`` exactly.
         """
         d = float(distance)
@@ -217,15 +238,15 @@ class Solution:
         if self.model == "lefm":
             return float(self.params.sigma * math.sqrt(2.0 * d + d * d) / d), 0.0
 
-        def mean(n):
-            gx, gw = np.polynomial.legendre.leggauss(n)
+        def mean(sol, n):
+            gx, gw = _gauss_legendre(n)
             u = 0.5 * (gx + 1.0)
-            return float(np.dot(0.5 * gw, self.stress_ahead(1.0 + d * u**4) * 4.0 * u**3))
+            return float(np.dot(0.5 * gw, sol.stress_ahead(1.0 + d * u**4) * 4.0 * u**3))
 
-        coarse, fine = mean(points), mean(2 * points)
-        b0 = self.tip_values.get("b0", 0.0)
-        rel = self.error_estimates.get("b0", 0.0) / abs(b0) if b0 else 0.0
-        return fine, abs(fine - coarse) + abs(fine) * rel
+        fine = mean(self, 2 * points)
+        r = self.resolution
+        other = coarser if coarser is not None else self.resolve(r // 2 if r // 2 >= 4 else 2 * r)
+        return fine, abs(fine - mean(self, points)) + abs(fine - mean(other, 2 * points))
 
     # ------------------------------------------------------------- diagnostics
     @cached_property

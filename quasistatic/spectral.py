@@ -172,6 +172,33 @@ class WeightedChebyshev:
             h_phi, _, _ = _basis_columns(np.atleast_1d(th).ravel(), self.n)
         return (h_phi @ self.c).reshape(np.shape(x))
 
+    def hilbert_slope_outside(self, x) -> np.ndarray:
+        """``H[phi](x)`` for ``|x| > 1`` in closed form (even in ``x``).
+
+        By parts (``phi(+-1) = 0``), ``H[phi](x) = -(1/pi) int_0^pi phi'(cos t) sin t ln(x - cos t) dt``.
+        With ``rho = x - sqrt(x^2 - 1)``, ``ln(x - cos t) = -ln(2 rho) - 2 sum_m rho^m cos(m t) / m``, so
+        ``I_m = int_0^pi cos(m t) ln(x - cos t) dt = -pi rho^m / m`` (``I_0 = -pi ln(2 rho)``),
+        ``int_0^pi sin t ln(x - cos t) dt = (x+1) ln(x+1) - (x-1) ln(x-1) - 2``, and
+        ``sin(n t) sin t = (cos((n-1) t) - cos((n+1) t)) / 2`` with (S2).
+        """
+        ax = np.abs(np.asarray(x, dtype=float))
+        root = np.sqrt(np.maximum(ax * ax - 1.0, 0.0))
+        rho = ax - root
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xm = np.where(ax > 1.0, (ax - 1.0) * np.log(ax - 1.0), 0.0)
+        const = (ax + 1.0) * np.log(ax + 1.0) - xm - 2.0
+
+        def moment(m):
+            """``I_m`` at every ``x`` (``m`` an array of non-negative integers)."""
+            safe = np.where(m > 0, m, 1)
+            power = np.power.outer(rho, m) / safe
+            return np.where(m > 0, -np.pi * power, -np.pi * np.log(2.0 * rho)[..., None])
+
+        n = self.n
+        series = 0.5 * (moment(n - 1) - moment(n + 1)) @ (self.c / n)
+        integral = (np.pi / 4.0) * self.c[0] * const - series
+        return -integral / np.pi
+
     def integral_hilbert_shear(self, x) -> np.ndarray:
         """``int_0^x H[phi''] = sum c_n T_n(x) / n`` (``T_n' = n U_{n-1}``, ``T_n(0) = 0``)."""
         x, th = self._theta(x)
@@ -199,6 +226,14 @@ class WeightedChebyshev:
             root = np.sqrt(np.maximum(ax**2 - 1.0, 0.0))
             out = -np.power.outer(ax - root, self.n) / root[..., None]
         return np.where(ax <= 1.0, u @ self.c, out @ self.c)
+
+    @property
+    def crack_volume(self) -> float:
+        """``Delta V = 2 int u2 = -2 int x phi dx = (pi/24)(c_1 - c_3)`` in closed form: from (S2),
+        ``int x^2 = 2/3`` and ``int x G_n = G_n(1) - (1/2) int x^2 sin(n theta) dx``, which is
+        ``3 pi/16`` (``n = 1``), ``-pi/16`` (``n = 3``) and 0 otherwise."""
+        c3 = self.c[1] if self.c.size > 1 else 0.0
+        return float(np.pi / 24.0 * (self.c[0] - c3))
 
     @property
     def tip_slope(self) -> float:

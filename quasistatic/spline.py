@@ -171,6 +171,17 @@ class SplineSlope:
         self.coef = c @ self.y          # (N, 4): S_j in powers of s = r - x_j
         self.coef2 = c2 @ self.y
 
+    @property
+    def crack_volume(self) -> float:
+        """``Delta V = -2 int x S dx = -4 int_0^1 x S dx``, exactly per interval:
+        ``int_0^h (x_j + s) sum_p c_p s^p ds``."""
+        h = self.h
+        xj = np.arange(self.nodes) * h
+        p = np.arange(4)
+        left = h ** (p + 1) / (p + 1)
+        right = h ** (p + 2) / (p + 2)
+        return float(-4.0 * np.sum(self.coef * (xj[:, None] * left + right)))
+
     def _locate(self, x):
         x = np.asarray(x, dtype=float)
         ax = np.abs(x)

@@ -59,12 +59,12 @@ CASES = [  # (nu, gamma0*, gamma1*, formulation): several materials and crack le
 
 @pytest.mark.parametrize("nu,g0,g1,fm", CASES)
 def test_curvature_tip_flux_equals_global_energy_balance_of_the_bulk(nu, g0, g1, fm):
-    sol = solve("curvature", nu=nu, sigma=0.02, gamma0=g0, gamma1=g1, formulation=fm, terms=256)
+    # 512 terms: the balance uses the face fields, which converge more slowly than b0
+    sol = solve("curvature", nu=nu, sigma=0.02, gamma0=g0, gamma1=g1, formulation=fm, terms=512)
     bal = energy_balance(sol)
     assert sol.tip_energy_flux < 0.0
     diff = abs(sol.tip_energy_flux - bal["tip_flux"])
-    # the finite differences of the global balance are good to ~1e-6; its estimate bounds them
-    assert diff <= 1e-5 * abs(sol.tip_energy_flux) and diff <= bal["error_estimate"]
+    assert diff <= 1e-6 * abs(sol.tip_energy_flux) and diff <= bal["error_estimate"]
     # ... and it is not Irwin's value of the same K: other sign, >= 3x larger for nu < 1/2
     irwin = (1 - nu**2) * sol.stress_intensity**2
     assert math.isclose(sol.tip_energy_flux / irwin, -(3 - 4 * nu) / (1 - 2 * nu) ** 2, rel_tol=1e-9)
@@ -82,7 +82,8 @@ def test_constant_release_rate_equals_gamma0_tip_slope_squared(nu, g0):
 @pytest.mark.parametrize("g0", [0.05, 0.5])
 def test_constant_bulk_flux_vanishes_in_the_global_balance(g0):
     sol = solve("constant", nu=0.3, sigma=0.01, gamma0=g0, terms=64)
-    assert abs(energy_balance(sol)["tip_flux"]) <= 1e-6 * sol.energy_release_rate
+    bal = energy_balance(sol)
+    assert abs(bal["tip_flux"]) <= 1e-6 * sol.energy_release_rate and abs(bal["tip_flux"]) <= bal["error_estimate"]
 
 
 def test_lefm_release_rate_and_flux_are_irwin():
@@ -163,3 +164,13 @@ def test_curvature_model_is_not_reciprocal_and_the_asymmetry_falls_slowly(fm):
 def test_reciprocity_bad_loads_name_the_argument(loads, match):
     with pytest.raises(ValueError, match=match):
         reciprocity("constant", nu=0.3, gamma0=0.1, loads=loads)
+
+
+@pytest.mark.parametrize("model,kw", [
+    ("lefm", {}), ("constant", {"gamma0": 0.1}), ("constant", {"gamma0": 0.1, "method": "chebyshev"}),
+    ("curvature", {"gamma0": 0.1, "gamma1": 1.0}), ("curvature", {"gamma0": 0.1, "gamma1": 1.0, "method": "spectral"}),
+    ("curvature", {"gamma0": 0.1, "gamma1": 1.0, "method": "spline", "nodes": 30})])
+def test_closed_form_crack_volume_equals_quadrature_of_the_opening(model, kw):
+    from quasistatic.fields import crack_volume_by_quadrature
+    rep = solve(model, nu=0.33, sigma=1.0, **kw).representation
+    assert math.isclose(crack_volume(rep), crack_volume_by_quadrature(rep), rel_tol=1e-8)

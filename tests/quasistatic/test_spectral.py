@@ -155,3 +155,12 @@ def test_singular_points_of_printed_formulation_match_readme_and_solver_warns():
     assert any("near-singular" in w for w in near.warnings)
     away = solve("curvature", nu=0.33, sigma=0.02, gamma0=0.4, gamma1=1.0, formulation="printed", terms=128)
     assert not away.near_singular and near.condition_number > 1e4 * away.condition_number
+
+
+def test_closed_form_hilbert_transform_ahead_equals_graded_quadrature():
+    from quasistatic.fields import hilbert_outside_by_quadrature
+    for fm in ("consistent", "printed"):
+        rep = solve("curvature", nu=0.33, sigma=1.0, gamma0=0.1, gamma1=1.0, formulation=fm).representation
+        x = np.array([1 + 1e-8, 1 + 1e-4, 1.01, 1.5, 3.0, -2.0])
+        exact, quad = rep.hilbert_slope_outside(x), hilbert_outside_by_quadrature(rep, x)
+        assert np.allclose(exact, quad, rtol=1e-12, atol=0)
