@@ -32,9 +32,9 @@ from functools import lru_cache
 import numpy as np
 
 from quasistatic import solve
-from quasistatic.solve import RESOLUTION
 from quasistatic.fields import reference_grid
 from quasistatic.linalg import FactoredSystem
+from quasistatic.solve import RESOLUTION
 from quasistatic.spectral import collocation_parts
 
 from .criteria import TipState, make_criterion

@@ -51,15 +51,18 @@ def _as_pressure(name: str, value):
     if callable(value):
         fn = value
     elif isinstance(value, (bool, str, bytes)) or not isinstance(value, (int, float, np.number)):
-        raise ValueError(f"{name} must be a number or a callable p(x), got {value!r}")
+        # ValueError, as every bad input of the package (the CLI maps it to exit code 2)
+        raise ValueError(f"{name} must be a number or a callable p(x), got {value!r}")  # noqa: TRY004
     else:
-        def fn(x, c=check_finite(name, value)):
+        c = check_finite(name, value)
+
+        def fn(x, c=c):
             return np.full(np.shape(x), c)
     probe = np.linspace(-0.95, 0.95, 11)
     try:
         vals = np.asarray(fn(probe), dtype=float)
         mirror = np.asarray(fn(-probe), dtype=float)
-    except Exception as exc:
+    except (TypeError, ValueError, ArithmeticError, IndexError) as exc:
         raise ValueError(f"{name}: calling it on an array of x failed ({exc})") from None
     if vals.shape != probe.shape:
         raise ValueError(f"{name} must return an array of the shape of x, got shape {vals.shape}")

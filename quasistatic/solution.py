@@ -9,8 +9,8 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from . import fields
-from .parameters import Parameters
 from .energy import irwin_flux
+from .parameters import Parameters
 from .residual import max_residual
 
 SQRT_2PI = float(np.sqrt(2.0 * np.pi))
@@ -80,7 +80,7 @@ class Solution:
         key = {"curvature": "tip_curvature", "constant": "tip_slope"}.get(self.model)
         return float(self.error_estimates.get(key, 0.0)) if key else 0.0
 
-    def resolve(self, resolution: int | None = None, **changes) -> "Solution":
+    def resolve(self, resolution: int | None = None, **changes) -> Solution:
         """The same problem (model, formulation, method) solved again at a fixed ``resolution``
         (default: this one) with parameters ``changes`` (``nu``, ``sigma``, ``gamma0``, ``gamma1``)."""
         from .solve import solve
@@ -219,7 +219,7 @@ class Solution:
         return float(self.tip_values["energy_release_rate"])
 
     def mean_stress_ahead(self, distance: float, points: int = 24,
-                          coarser: "Solution | None" = None) -> tuple[float, float]:
+                          coarser: Solution | None = None) -> tuple[float, float]:
         """Mean of ``sigma22`` over ``1 < x < 1 + distance`` ahead of the tip (far field included),
         and an estimate of its absolute error; ``distance`` in units of ``a``.
 

@@ -299,8 +299,8 @@ def curvature_scaling_tangent(parts, system: FactoredSystem, raw: np.ndarray, ze
     return system.solve(gamma0 * (a1 @ raw) + 2.0 * sign * zeta2 * gamma1 * (a2 @ raw))
 
 
-def scaling_tangent(rep: "WeightedChebyshev", system: FactoredSystem, zeta2: float, gamma0: float,
-                    gamma1: float, sign: float) -> "WeightedChebyshev":
+def scaling_tangent(rep: WeightedChebyshev, system: FactoredSystem, zeta2: float, gamma0: float,
+                    gamma1: float, sign: float) -> WeightedChebyshev:
     """The representation of ``d phi / dt`` along the growth path (:func:`curvature_scaling_tangent`)."""
     parts = collocation_parts(rep.resolution) if rep.method == "spectral" else galerkin_parts(rep.resolution)
     ct = curvature_scaling_tangent(parts, system, rep.c, zeta2, gamma0, gamma1, sign)

@@ -127,7 +127,7 @@ def test_mean_stress_ahead_matches_adaptive_quadrature():
     for d in (1e-3, 0.1, 2.0):
         mean, err = sol.mean_stress_ahead(d)
         singular = -sol.params.zeta2 * sol.sign * sol.params.gamma1 * sol.b0      # coefficient of (x-1)^(-1/2)
-        rest, _ = quad(lambda x: float(sol.stress_ahead(np.array(x))) - singular / math.sqrt(x - 1), 1, 1 + d,
+        rest, _ = quad(lambda x, b=singular: float(sol.stress_ahead(np.array(x))) - b / math.sqrt(x - 1), 1, 1 + d,
                        epsabs=1e-13, epsrel=1e-12, limit=200)
         exact = (rest + 2 * singular * math.sqrt(d)) / d
         assert abs(mean - exact) <= max(err, 1e-12 * abs(exact)) + 1e-9 * abs(exact)
