@@ -31,11 +31,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from quasistatic import solve
+from quasistatic import determinant_sign, solve
 from quasistatic.fields import reference_grid
-from quasistatic.linalg import FactoredSystem
 from quasistatic.solve import RESOLUTION
-from quasistatic.spectral import collocation_parts
 
 from .criteria import TipState, make_criterion
 from .history import Event, HDF5Writer, History, MemoryWriter, load
@@ -159,10 +157,7 @@ class Simulation:
     def det_sign(self, a: float) -> float:
         """Sign of det of the collocated printed operator at ``a`` (fixed resolution)."""
         p = self.scaled(a)
-        a0, a1, a2 = collocation_parts(TRACK_TERMS)
-        z1 = 1.0 / (2.0 * (1.0 - p["nu"] ** 2))
-        z2 = (1.0 - 2.0 * p["nu"]) / (2.0 * (1.0 - p["nu"]))
-        return FactoredSystem(z1 * a0 + p["gamma0"] * a1 + z2 * p["gamma1"] * a2).det_sign
+        return determinant_sign(p["gamma0"], p["gamma1"], p["nu"], "printed", TRACK_TERMS)
 
     def locate_singular(self, a_lo: float, a_hi: float) -> float:
         """Bisect the determinant sign between two half-lengths."""

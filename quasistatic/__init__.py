@@ -6,9 +6,9 @@
 """
 
 from .parameters import FORMULATIONS, MODELS, Parameters
-from .singular import singular_points
+from .singular import determinant_sign, singular_points
 from .solution import Solution
 from .solve import METHODS, solve
 
-__all__ = ["FORMULATIONS", "METHODS", "MODELS", "Parameters", "Solution", "singular_points", "solve"]
+__all__ = ["FORMULATIONS", "METHODS", "MODELS", "Parameters", "Solution", "determinant_sign", "singular_points", "solve"]
 __version__ = "0.1.0"

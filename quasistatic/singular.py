@@ -16,6 +16,7 @@ import warnings
 import numpy as np
 import scipy.linalg as sla
 
+from .linalg import FactoredSystem
 from .parameters import check_finite, shear_sign
 from .spectral import collocation_parts
 
@@ -70,3 +71,24 @@ def singular_points(gamma1: float, nu: float, gamma0_range: tuple[float, float],
                       f"not resolved at terms={terms}; increase terms to search that far",
                       RuntimeWarning, stacklevel=2)
     return np.array(keep)
+
+
+def determinant_sign(gamma0: float, gamma1: float, nu: float, formulation: str = "printed",
+                     terms: int = 128) -> float:
+    """Sign of the determinant of the collocated operator of (3.61) at scaled ``(gamma0, gamma1, nu)``.
+
+    Along a path of parameters (a growing crack: ``gamma0/(E a)``, ``gamma1/(E a^2)``) a change
+    of sign marks a crossing of the singular set of Theorem 2 (the determinant of the affine
+    pencil ``zeta1 A0 + gamma0 A1 + s zeta2 gamma1 A2`` passes through zero); bisecting the sign
+    locates it.  ``terms`` fixes the resolution, so signs at different parameters are comparable.
+
+    Returns
+    -------
+    float
+        ``+1.0`` or ``-1.0`` (``0.0`` only for an exactly singular LU).
+    """
+    sign = shear_sign(formulation)
+    a0, a1, a2 = collocation_parts(terms)
+    zeta1 = 1.0 / (2.0 * (1.0 - nu**2))
+    zeta2 = (1.0 - 2.0 * nu) / (2.0 * (1.0 - nu))
+    return FactoredSystem(zeta1 * a0 + gamma0 * a1 + sign * zeta2 * gamma1 * a2).det_sign

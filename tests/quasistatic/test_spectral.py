@@ -164,3 +164,15 @@ def test_closed_form_hilbert_transform_ahead_equals_graded_quadrature():
         x = np.array([1 + 1e-8, 1 + 1e-4, 1.01, 1.5, 3.0, -2.0])
         exact, quad = rep.hilbert_slope_outside(x), hilbert_outside_by_quadrature(rep, x)
         assert np.allclose(exact, quad, rtol=1e-12, atol=0)
+
+
+def test_determinant_sign_changes_exactly_at_the_eigenvalues_of_the_pencil():
+    """The public sign tracker (used by the growth loops) flips at the singular points that the
+    generalized eigenproblem finds, and nowhere else on the interval."""
+    from quasistatic import determinant_sign, singular_points
+    pts = singular_points(1.0, 0.33, (0.0, 2.0))
+    grid = np.sort(np.concatenate([np.linspace(0.0, 2.0, 41), pts - 1e-7, pts + 1e-7]))
+    signs = np.array([determinant_sign(g, 1.0, 0.33, "printed") for g in grid])
+    flips = grid[:-1][signs[1:] != signs[:-1]]
+    assert flips.size == pts.size
+    assert np.allclose(flips, pts - 1e-7, atol=1e-9)
