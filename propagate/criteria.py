@@ -25,12 +25,14 @@ unless named per face.  Derivations: ``docs/energy.md``.
   ``gamma^ = gamma0 + gamma1 u2,11``; per face ``f = gamma^ ||F e1||`` against
   ``R = rho_Gc + gamma_s``.  ``linearisation = "first-order"`` (default) keeps
   ``f = gamma0 + gamma1 u2,11 + gamma0 u1,1`` (first order in the load, as the linear
-  theory the fields come from); ``"full"`` the product as printed.  The model stores no
-  energy: this driving force is not backed by released elastic energy.
+  theory the fields come from); ``"full"`` the product as printed.  ``bulk_flux = "included"``
+  (default) adds, per tip, the bulk flux (E8) into the singular tip that Lemma 2 assumes away;
+  ``"omitted"`` is (5.25) as the text derives it.  The model stores no energy: this driving
+  force is not backed by released elastic energy.
 * ``griffith``: LEFM ``G = (1 - nu^2) K_I^2 / E``, ``K_I = sigma sqrt(pi a)`` (6.2), (6.4),
   against ``2 gamma_s``.
 
-Driving force (the ``driving_force`` column) is per tip: ``G``, or ``2 f`` for (5.25).
+Driving force (the ``driving_force`` column) is per tip: ``G``, or ``2 f (+ F_bulk)`` for (5.25).
 Dissipation of one increment ``da`` (5.10), (5.23) is ``int_a^{a+da} (driving - resistance) da'``
 per tip, by the trapezoidal rule on the static states at ``a`` and ``a + da`` (exact for
 LEFM, where ``G`` is linear in ``a``).
@@ -53,7 +55,8 @@ class TipState:
     ``strain1`` = ``u1,1`` at the tip, ``slope1`` = ``u2,1(1)``, ``k1`` the mode-I
     intensity / (E sqrt(a)); ``g1`` the compliance energy release rate and ``f1`` the tip
     energy flux per tip / (E a); ``mean1`` the averaged stress ahead / E (``ccts``
-    averaged, else 0); ``*_error`` the solver's absolute error estimates of each.
+    averaged, else 0); ``volume1`` the crack volume change ``Delta V / (a^2 sigma/E)``;
+    ``*_error`` the solver's absolute error estimates of each.
     """
 
     a: float
@@ -76,6 +79,8 @@ class TipState:
     f_error: float = 0.0
     mean1: float = 0.0
     mean_error: float = 0.0
+    volume1: float = 0.0
+    volume_error: float = 0.0
 
 
 class Criterion:
@@ -109,10 +114,16 @@ class Criterion:
         return float(g) if np.ndim(g) == 0 else g
 
     def driving_force(self, ts: TipState, sigma) -> float | np.ndarray:
-        """Per tip: ``G`` where the model stores energy, else ``2 f`` of (5.25)."""
+        """Per tip: ``G`` where the model stores energy; else ``2 f`` of (5.25) plus, with
+        ``bulk_flux = "included"`` (the default), the bulk energy flux into the tip (E8) that
+        Lemma 2 assumes away (docs/dynamics.md, (D3))."""
         if self.scene.model in ("lefm", "constant"):
             return self.release_rate(ts, sigma)
-        return 2.0 * self.surface_working(ts, sigma)
+        f = 2.0 * self.surface_working(ts, sigma)
+        if self.scene.bulk_flux == "included":
+            s = np.asarray(sigma, dtype=float) / self.scene.E
+            f = f + s * s * ts.f1 * self.scene.E * ts.a
+        return float(f) if np.ndim(f) == 0 else f
 
     def excess(self, ts: TipState, sigma) -> float | np.ndarray:
         """Driving force minus resistance, per tip per unit extension."""
@@ -136,6 +147,8 @@ class Criterion:
             gamma_hat = sc.gamma0 + sc.gamma1 * ts.kappa1 * s / ts.a
             df = (sc.gamma1 * s / ts.a * norm * ts.kappa_error
                   + abs(gamma_hat) * s * abs(1.0 + s * ts.strain1) / norm * ts.strain_error)
+        if sc.bulk_flux == "included":
+            f, df = abs(self.driving_force(ts, sigma)), 2.0 * df + s * s * ts.f_error * sc.E * ts.a
         return float(df / f) if f > 0 else 0.0
 
     # ------------------------------------------------------------- logging
@@ -186,14 +199,14 @@ class EnergyInequality(Criterion):
 
     def critical_load(self, ts: TipState, sigma_max: float | None = None) -> float:
         """Smallest ``sigma >= 0`` with driving force = resistance: closed form for ``G`` (quadratic
-        in the load) and for the first-order (5.25) (affine); a scan and ``brentq`` for the full
-        product of an affine function and the root of a quadratic."""
+        in the load) and for the first-order (5.25) without the bulk flux (affine); otherwise a
+        scan and ``brentq``."""
         sc = self.scene
         if self.excess(ts, 0.0) >= 0.0:
             return 0.0
         if sc.model in ("lefm", "constant"):
             return float(sc.E * math.sqrt(self.resistance / (ts.g1 * sc.E * ts.a))) if ts.g1 > 0 else math.inf
-        if sc.linearisation == "first-order":
+        if sc.linearisation == "first-order" and sc.bulk_flux == "omitted":
             slope = sc.gamma1 * ts.kappa1 / ts.a + sc.gamma0 * ts.strain1
             return float(sc.E * (sc.resistance - sc.gamma0) / slope) if slope > 0 else math.inf
         top = 10.0 * (sigma_max or float(np.max(sc.loads)) or sc.E)

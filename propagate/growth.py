@@ -31,16 +31,14 @@ from functools import lru_cache
 
 import numpy as np
 
-from quasistatic import determinant_sign, solve
-from quasistatic.fields import reference_grid
-from quasistatic.solve import RESOLUTION
+from quasistatic import determinant_sign
 
 from .criteria import TipState, make_criterion
 from .history import Event, HDF5Writer, History, MemoryWriter, load
 from .replay import TeeWriter
+from .tipstates import AHEAD_R, StaticTips
 
 TRACK_TERMS = 128          # resolution of the determinant-sign tracking (printed formulation)
-AHEAD_R = np.geomspace(1e-4, 1.0, 40)    # distances ahead of the tip, in units of a
 
 
 @contextlib.contextmanager
@@ -82,7 +80,8 @@ class Simulation:
         self.scene = scene
         self.criterion = make_criterion(scene)
         self.writer = writer if writer is not None else MemoryWriter()
-        self.x = reference_grid(scene.profile_points)
+        self.static = StaticTips(scene)
+        self.x = self.static.x
         self.stopped_by_admissibility = False
         self._checked: set[int] = set()
         self._tip = lru_cache(maxsize=4)(self._tip_uncached)
@@ -92,58 +91,10 @@ class Simulation:
         return self.scene.a0 + advances * self.scene.da
 
     def scaled(self, a: float) -> dict:
-        sc = self.scene
-        return {"nu": sc.nu, "gamma0": sc.gamma0 / (sc.E * a), "gamma1": sc.gamma1 / (sc.E * a * a)}
-
-    def _solve_unit(self, a: float):
-        sc = self.scene
-        p = self.scaled(a)
-        kw = {"nu": p["nu"], "sigma": 1.0, "method": sc.method}
-        if sc.model in ("constant", "curvature"):
-            kw["gamma0"] = p["gamma0"]
-        if sc.model == "curvature":
-            kw.update(gamma1=p["gamma1"], formulation=sc.formulation)
-        if sc.model != "lefm":
-            kw.update(tol=sc.tol, terms=sc.terms, nodes=sc.nodes)
-        return solve(sc.model, **kw)
-
-    def _mean_ahead(self, a: float, sol):
-        """Mean of ``sigma22`` over ``distance`` ahead at unit load, its error estimate, and the
-        solution it came from: in ``tol`` mode the resolution is doubled until the estimate
-        (:meth:`quasistatic.Solution.mean_stress_ahead`) meets ``tol`` or the method's cap."""
-        sc = self.scene
-        d = sc.distance / a
-        mean, err = sol.mean_stress_ahead(d)
-        cap = RESOLUTION.get(sol.method, (0, 0))[1]
-        while sc.tol is not None and err > sc.tol * abs(mean) and 2 * sol.resolution <= cap:
-            sol, coarser = sol.resolve(2 * sol.resolution), sol
-            mean, err = sol.mean_stress_ahead(d, coarser=coarser)
-        return sol, mean, err
+        return self.static.scaled(a)
 
     def _tip_uncached(self, advances: int):
-        sc = self.scene
-        a = self.half_length(advances)
-        sol = self._solve_unit(a)
-        mean, mean_err = 0.0, 0.0
-        if sc.stress == "averaged":
-            sol, mean, mean_err = self._mean_ahead(a, sol)
-        est = sol.error_estimates
-        strain = sol.tip_face_strain if sol.model == "curvature" else 0.0
-        ts = TipState(a=a, t1=sol.tip_stress, kappa1=sol.tip_curvature if sol.model == "curvature" else 0.0,
-                      strain1=strain, slope1=sol.tip_slope if sol.model == "constant" else 0.0,
-                      k1=sol.stress_intensity,
-                      kappa_error=est.get("tip_curvature", 0.0),
-                      strain_error=est.get("tip_face_strain", 0.0),
-                      condition_number=sol.condition_number, resolution=sol.resolution,
-                      method=sol.method, admissible=sol.admissible, reason=sol.admissibility_reason,
-                      near_singular=sol.near_singular,
-                      g1=sol.energy_release_rate, g_error=est.get("energy_release_rate", 0.0),
-                      f1=sol.tip_energy_flux, f_error=est.get("tip_energy_flux", 0.0),
-                      mean1=mean, mean_error=mean_err)
-        _, x1, u2, _ = sol.faces(self.scene.profile_points)
-        ahead = sol.stress_ahead(1.0 + AHEAD_R)
-        curv = sol.curvature(self.x) if sol.model != "lefm" else np.full(self.x.shape, np.nan)
-        return ts, {"u2": u2, "u1": x1 - self.x, "ahead": ahead, "curv": curv}
+        return self.static.state(self.half_length(advances))
 
     def check(self) -> None:
         """Solve at ``a0`` before anything is written: a scene whose static problem the solver

@@ -20,13 +20,15 @@ complete step.
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, field
 
 import numpy as np
 
 FORMAT = "propagate-history"
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3      # 3: events carry their time; dynamic histories (/steps/time, ... DYNAMIC_FIELDS)
+READABLE_VERSIONS = (2, 3)
 
 #: per-step quantity -> (dtype, units)
 STEP_FIELDS: dict[str, tuple[str, str]] = {
@@ -54,6 +56,32 @@ STEP_FIELDS: dict[str, tuple[str, str]] = {
 }
 
 
+#: per-output quantities of a dynamic run (``dynamics.mode = "dynamic"``; docs/dynamics.md).
+#: Energies are of the whole body (both tips) per unit thickness; the first nine columns after
+#: ``time`` are the integrator's state, so ``--resume`` continues bit for bit.
+DYNAMIC_FIELDS: dict[str, tuple[str, str]] = {
+    "time": ("f8", "time (scene time unit)"),
+    "speed": ("f8", "length/time: extension speed v = da/dt of each tip (>= 0)"),
+    "moving": ("i1", "bool: the tips are moving (else arrested, waiting for the criterion)"),
+    "complementary_work": ("f8", "energy/thickness: int Delta V dsigma (integrator state)"),
+    "released": ("f8", "energy/thickness: int 2 F v dt, F the static driving force per tip"),
+    "radiated": ("f8", "energy/thickness: int 2 (1 - g(v)) F v dt, to bulk inertia (Freund's factor)"),
+    "kinetic_surface": ("f8", "energy/thickness: int 2 rho_s v^3 dt, kinetic energy given to new faces"),
+    "dissipated": ("f8", "energy/thickness: int 2 D dt, D = v^2 / M the fracture dissipation (5.10)"),
+    "next_step": ("f8", "time: the integrator's next step size (integrator state)"),
+    "load_rate": ("f8", "stress/time: d sigma / dt"),
+    "speed_ratio": ("f8", "1: v / c_R"),
+    "work": ("f8", "energy/thickness: work of the far field, sigma Delta V - int Delta V dsigma"),
+    "stored": ("f8", "energy/thickness: stored elastic energy sigma Delta V / 2 (NaN: model stores none)"),
+    "surface_energy": ("f8", "energy/thickness: 2 R (a - a0), R = 2 (rho_Gc + gamma_s) per tip"),
+    "kinetic_energy": ("f8", "energy/thickness: tip kinetic energy, 2 (rho_c v^2 / 2)"),
+    "dissipation_rate": ("f8", "energy/(thickness time): 2 D, both tips"),
+    "budget_residual": ("f8", "energy/thickness: (work - stored or released) - surface - kinetic - "
+                              "kinetic_surface - radiated - dissipated"),
+    "budget_error": ("f8", "energy/thickness: error estimate of the budget terms (rtol, interpolants)"),
+}
+
+
 #: per-step profile -> (axis dataset, units)
 PROFILE_FIELDS: dict[str, tuple[str, str]] = {
     "opening": ("x", "length: u2 on the upper face"),
@@ -65,15 +93,21 @@ PROFILE_FIELDS: dict[str, tuple[str, str]] = {
 
 @dataclass
 class Event:
+    """Something that happened at ``step`` (the row it precedes); ``time`` in dynamic runs."""
+
     step: int
     kind: str
     half_length: float
     load: float
     message: str
+    time: float = math.nan
 
     def as_dict(self) -> dict:
-        return {"step": self.step, "kind": self.kind, "half_length": self.half_length,
-                "load": self.load, "message": self.message}
+        out = {"step": self.step, "kind": self.kind, "half_length": self.half_length,
+               "load": self.load, "message": self.message}
+        if not math.isnan(self.time):
+            out["time"] = self.time
+        return out
 
 
 @dataclass
@@ -142,7 +176,9 @@ class MemoryWriter:
         pass
 
     def history(self, scene_text: str) -> History:
-        steps = {k: np.array([r[k] for r in self.rows], dtype=dt) for k, (dt, _) in STEP_FIELDS.items()}
+        known = {**STEP_FIELDS, **DYNAMIC_FIELDS}
+        keys = [k for k in known if k in STEP_FIELDS or (self.rows and k in self.rows[0])]
+        steps = {k: np.array([r[k] for r in self.rows], dtype=known[k][0]) for k in keys}
         prof = dict(self.profile_axes)
         for k, (axis, _) in PROFILE_FIELDS.items():
             prof[k] = np.array([p[k] for p in self.profile_rows]).reshape(-1, self.profile_axes[axis].size)
@@ -162,7 +198,7 @@ def _event_dtype():
     if _EVENT_DTYPE is None:
         text = h5py.string_dtype("utf-8")
         _EVENT_DTYPE = np.dtype([("step", "i8"), ("kind", text), ("half_length", "f8"),
-                                 ("load", "f8"), ("message", text)])
+                                 ("load", "f8"), ("message", text), ("time", "f8")])
     return _EVENT_DTYPE
 
 
@@ -188,7 +224,7 @@ class HDF5Writer:
         if os.path.exists(self.path) and not self.force:
             raise FileExistsError(self.path)
         _ensure_parent(self.path)
-        self.file.create(lambda f: _build(f, scene.text, axes))
+        self.file.create(lambda f: _build(f, scene.text, axes, scene.mode))
 
     def event(self, ev: Event) -> None:
         self._pending.append(ev)
@@ -204,16 +240,17 @@ class HDF5Writer:
         self.file.close()
 
 
-def _build(f, scene_text: str, axes: dict) -> None:
+def _build(f, scene_text: str, axes: dict, mode: str = "quasi-static") -> None:
     """The empty history layout (module docstring)."""
     import datetime
 
     from . import __version__
     f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, software_version=__version__,
                    created=datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
-                   scene=scene_text)
+                   scene=scene_text, mode=mode)
     g = f.create_group("steps")
-    for name, (dt, units) in STEP_FIELDS.items():
+    columns = {**DYNAMIC_FIELDS, **STEP_FIELDS} if mode == "dynamic" else STEP_FIELDS
+    for name, (dt, units) in columns.items():
         d = g.create_dataset(name, shape=(0,), maxshape=(None,), dtype=dt, chunks=(256,),
                              fillvalue=-1 if name == "step" else 0)
         d.attrs["units"] = units
@@ -235,10 +272,10 @@ def _append(f, n: int, row: dict, profile: dict, events: list) -> None:
         d = f["events"]
         m = d.shape[0]
         d.resize((m + len(events),))
-        d[m:] = np.array([(e.step, e.kind, e.half_length, e.load, e.message) for e in events],
+        d[m:] = np.array([(e.step, e.kind, e.half_length, e.load, e.message, e.time) for e in events],
                          dtype=_event_dtype())
     g = f["steps"]
-    for name in STEP_FIELDS:
+    for name in g:
         if name != "step":
             g[name].resize((n + 1,))
             g[name][n] = row[name]
@@ -273,7 +310,9 @@ def _complete_steps(f) -> int:
 def _event_from_row(r) -> Event:
     def text(v):
         return v.decode() if isinstance(v, bytes) else str(v)
-    return Event(int(r["step"]), text(r["kind"]), float(r["half_length"]), float(r["load"]), text(r["message"]))
+    time = float(r["time"]) if "time" in r.dtype.names else math.nan      # format_version 2: none
+    return Event(int(r["step"]), text(r["kind"]), float(r["half_length"]), float(r["load"]), text(r["message"]),
+                 time)
 
 
 def _read(f, path: str) -> tuple:
@@ -290,12 +329,12 @@ def _read(f, path: str) -> tuple:
                            f"program reads ({FORMAT_VERSION}); upgrade nanofracture")
     if version < 1:
         raise HistoryError(f"{path}: missing or invalid format_version attribute")
-    if version < FORMAT_VERSION:
+    if version not in READABLE_VERSIONS:
         raise HistoryError(f"{path}: history format_version {version} predates the energy fields of "
-                           f"version {FORMAT_VERSION} (its tip_energy_flux is Irwin's value, wrong for the "
+                           f"version {READABLE_VERSIONS[0]} (its tip_energy_flux is Irwin's value, wrong for the "
                            "surface models, and its dissipation a left-point sum): run the scene again")
     n = _complete_steps(f)
-    steps = {k: f["steps"][k][:n] for k in STEP_FIELDS}
+    steps = {k: f["steps"][k][:n] for k in {**STEP_FIELDS, **DYNAMIC_FIELDS} if k in f["steps"]}
     prof = {k: f["profiles"][k][...] for k in ("x", "ahead_r")}
     for k in PROFILE_FIELDS:
         prof[k] = f["profiles"][k][:n]
@@ -334,7 +373,9 @@ def load(path: str) -> History:
         scene = parse_scene(scene_text, source=f"{path}: scene attribute")
     except SceneError as exc:
         raise HistoryError(f"{path}: corrupt history, its scene does not parse ({exc})") from None
-    if n:
+    if n and scene.mode == "dynamic":
+        hist.final_half_length = float(steps["half_length"][-1])
+    elif n:
         hist.final_half_length = scene.a0 + (int(steps["advances"][-1]) + int(steps["grew"][-1])) * scene.da
     hist.stopped_by_admissibility = (ended and scene.on_inadmissible == "stop"
                                      and any(e.kind in ADMISSIBILITY_KINDS for e in events))

@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .loading import LoadHistory
+
 
 class SceneError(ValueError):
     """A scene that cannot run; the message names the key."""
@@ -45,13 +47,18 @@ SCHEMA: dict[str, dict[str, tuple]] = {
     },
     "crack": {
         "a0": ((int, float), REQUIRED, "positive", "initial half-length"),
-        "da": ((int, float), REQUIRED, "positive", "tip advance per growth increment (each tip)"),
+        "da": ((int, float), None, "positive",
+               "quasi-static: tip advance per growth increment (each tip); required there"),
     },
     "load": {
         "start": ((int, float), None, "finite", "first far-field stress of a ramp"),
         "stop": ((int, float), None, "finite", "last far-field stress of a ramp"),
         "steps": ((int,), None, "levels", "number of ramp levels including both ends (2..100000)"),
-        "values": ((list,), None, None, "explicit non-decreasing list of far-field stresses"),
+        "values": ((list,), None, None, ("quasi-static: non-decreasing list of far-field stresses; "
+                   "dynamic: the stresses at load.times (piecewise linear in time)")),
+        "times": ((list,), None, None, "dynamic: strictly increasing times of load.values (time unit)"),
+        "rate": ((int, float), None, "finite", "dynamic: sigma = start + rate t for 0 <= t <= duration"),
+        "duration": ((int, float), None, "positive", "dynamic: length of the load.rate history"),
     },
     "criterion": {
         "kind": ((str,), REQUIRED, ("ccts", "energy", "griffith"), "growth criterion"),
@@ -63,6 +70,9 @@ SCHEMA: dict[str, dict[str, tuple]] = {
         "distance": ((int, float), None, "positive", "ccts averaged: length ahead of the tip"),
         "linearisation": ((str,), "first-order", ("first-order", "full"),
                           "energy, curvature model: (5.25) to first order in the load, or in full"),
+        "bulk_flux": ((str,), "included", ("included", "omitted"),
+                      "energy, curvature model: add the bulk flux into the tip (E8) to (5.25), or "
+                      "omit it as Lemma 2 does"),
         "rho_Gc": ((int, float), None, "nonnegative", "energy (ccts: optional, 0): rho G_c"),
         "gamma_s": ((int, float), None, "nonnegative", "energy, griffith (ccts: optional, 0): surface energy"),
     },
@@ -74,6 +84,29 @@ SCHEMA: dict[str, dict[str, tuple]] = {
                             "what an admissibility event does (stop: exit code 1)"),
         "large_strain": ((int, float), 0.05, "positive",
                          "a large_strain event when a finite tip strain exceeds this"),
+    },
+    "dynamics": {
+        "mode": ((str,), "quasi-static", ("quasi-static", "dynamic"),
+                 "growth in load levels (rate-independent) or in time (tip equation of motion)"),
+        "time_unit": ((str,), "s", None, "dynamic: the unit of load.times (recorded, printed)"),
+        "density": ((int, float), None, "positive", "dynamic: bulk mass density (wave speeds, c_R)"),
+        "tip_mass": ((int, float), 0.0, "nonnegative", "dynamic: rho^(c), tip mass per thickness (5.7)"),
+        "surface_density": ((int, float), 0.0, "nonnegative",
+                            "dynamic: rho^(sigma), surface mass density per face (5.7)"),
+        "kinetics": ((str,), "linear", ("linear", "rate-independent"),
+                     "dynamic: D = v^2 / M (linear) or D = 0 beyond the resistance"),
+        "mobility": ((int, float), None, "positive", "dynamic, linear kinetics: M, speed per driving force"),
+        "bulk_inertia": ((str,), "quasi-static", ("quasi-static", "freund"),
+                         "dynamic: static bulk, or Freund's G (1 - v/c_R) (LEFM only)"),
+        "speed_threshold": ((int, float), 0.3, "fraction",
+                            "dynamic: a fast_crack event when v / c_R passes this, in (0, 1]"),
+        "rtol": ((int, float), 1e-8, "tol", "dynamic: solve_ivp relative tolerance"),
+        "atol": ((int, float), 1e-14, "positive", "dynamic: solve_ivp absolute tolerance (length units)"),
+        "integrator": ((str,), "DOP853", ("DOP853", "RK45", "Radau", "BDF", "LSODA"),
+                       "dynamic: scipy.integrate.solve_ivp method"),
+        "outputs": ((int,), 201, "outputs", "dynamic: output times, uniform in time (2..100000)"),
+        "interpolation_tol": ((int, float), 1e-9, "tol",
+                              "dynamic: relative accuracy of the tip-state interpolants in a"),
     },
     "numerics": {
         "method": ((str,), "auto", ("auto", "closed-form", "chebyshev", "spectral", "galerkin", "spline"),
@@ -105,13 +138,35 @@ def _check(where: str, value, types, check):
             "poisson": not -1 < value < 0.5, "levels": not 2 <= value <= 100000,
             "steps": not 1 <= value <= 10**7, "tol": not 0 < value < 1,
             "resolution": not 1 <= value <= 4096, "points": not 3 <= value <= 10001,
+            "fraction": not 0 < value <= 1, "outputs": not 2 <= value <= 100000,
         }.get(check, False)
         if bad:
             allowed = {"positive": "> 0", "nonnegative": ">= 0", "poisson": "in (-1, 0.5)",
                        "levels": "in 2..100000", "steps": "in 1..10^7", "tol": "in (0, 1)",
-                       "resolution": "in 1..4096", "points": "in 3..10001"}[check]
+                       "resolution": "in 1..4096", "points": "in 3..10001", "fraction": "in (0, 1]",
+                       "outputs": "in 2..100000"}[check]
             raise SceneError(f"{where} must be {allowed}, got {value!r}")
     return value
+
+
+@dataclass(frozen=True)
+class Dynamics:
+    """The ``[dynamics]`` section of a dynamic scene (scene units; ``mobility = inf`` for
+    rate-independent kinetics).  Equations: ``docs/dynamics.md``."""
+
+    time_unit: str
+    density: float
+    tip_mass: float
+    surface_density: float
+    kinetics: str
+    mobility: float
+    bulk_inertia: str
+    speed_threshold: float
+    rtol: float
+    atol: float
+    integrator: str
+    outputs: int
+    interpolation_tol: float
 
 
 @dataclass(frozen=True)
@@ -135,6 +190,7 @@ class Scene:
     stress: str
     distance: float
     linearisation: str
+    bulk_flux: str
     rho_Gc: float
     gamma_s: float
     max_half_length: float
@@ -148,6 +204,13 @@ class Scene:
     nodes: int | None
     profile_points: int
     notes: tuple = field(default_factory=tuple)
+    dynamics: Dynamics | None = None
+    load_history: LoadHistory | None = None
+
+    @property
+    def mode(self) -> str:
+        """``quasi-static`` (load levels) or ``dynamic`` (time, :mod:`propagate.dynamics`)."""
+        return "dynamic" if self.dynamics is not None else "quasi-static"
 
     @property
     def resistance(self) -> float:
@@ -195,32 +258,129 @@ def parse_scene(text: str, source: str = "scene") -> Scene:
     return _assemble(text, raw, values)
 
 
-def _assemble(text: str, raw: dict, v: dict) -> Scene:
-    load, crit, surf, num = v["load"], v["criterion"], v["surface"], v["numerics"]
-    notes = []
+def _quasi_static_loads(load: dict) -> np.ndarray:
     ramp = [load[k] is not None for k in ("start", "stop", "steps")]
+    for k in ("times", "rate", "duration"):
+        if load[k] is not None:
+            raise SceneError(f"load.{k} is a key of dynamics.mode = \"dynamic\" (a load history in "
+                             "time); the quasi-static loop takes load.values or start/stop/steps")
     if load["values"] is not None:
         if any(ramp):
             raise SceneError("load: give either values or start/stop/steps, not both")
-        vals = load["values"]
-        if not vals:
-            raise SceneError("load.values must not be empty")
-        for i, s in enumerate(vals):
-            _check(f"load.values[{i}]", s, (int, float), "finite")
-        loads = np.array(vals, dtype=float)
+        loads = _load_values(load["values"], "load.values")
         if np.any(np.diff(loads) < 0):
             raise SceneError("load.values must be non-decreasing (a load ramp)")
-    else:
-        if not all(ramp):
-            missing = [k for k, r in zip(("start", "stop", "steps"), ramp) if not r]
-            raise SceneError(f"missing key load.{missing[0]} (a ramp needs start, stop and steps, "
-                             "or give load.values)")
-        if load["stop"] < load["start"]:
-            raise SceneError("load.stop must be >= load.start (a load ramp)")
-        loads = np.linspace(load["start"], load["stop"], load["steps"])
+        if np.any(loads < 0):
+            raise SceneError("load: far-field stresses must be >= 0 (a closing load makes the faces "
+                             "interpenetrate in the linear model)")
+        return loads
+    if not all(ramp):
+        missing = [k for k, r in zip(("start", "stop", "steps"), ramp) if not r]
+        raise SceneError(f"missing key load.{missing[0]} (a ramp needs start, stop and steps, "
+                         "or give load.values)")
+    if load["stop"] < load["start"]:
+        raise SceneError("load.stop must be >= load.start (a load ramp)")
+    loads = np.linspace(load["start"], load["stop"], load["steps"])
     if np.any(loads < 0):
         raise SceneError("load: far-field stresses must be >= 0 (a closing load makes the faces "
                          "interpenetrate in the linear model)")
+    return loads
+
+
+def _load_values(vals: list, where: str) -> np.ndarray:
+    if not vals:
+        raise SceneError(f"{where} must not be empty")
+    for i, s in enumerate(vals):
+        _check(f"{where}[{i}]", s, (int, float), "finite")
+    return np.array(vals, dtype=float)
+
+
+def _dynamic_load(load: dict) -> LoadHistory:
+    for k in ("stop", "steps"):
+        if load[k] is not None:
+            raise SceneError(f"load.{k} is a key of the quasi-static ramp; dynamics.mode = \"dynamic\" "
+                             "takes load.times with load.values, or load.rate with load.duration")
+    pts, rate = load["times"] is not None or load["values"] is not None, load["rate"] is not None
+    if pts and (rate or load["duration"] is not None or load["start"] is not None):
+        raise SceneError("load: give either times and values, or rate and duration (and start), not both")
+    if pts:
+        if load["times"] is None or load["values"] is None:
+            missing = "times" if load["times"] is None else "values"
+            raise SceneError(f"missing key load.{missing} (a load history gives load.times and "
+                             "load.values of the same length)")
+        times, values = _load_values(load["times"], "load.times"), _load_values(load["values"], "load.values")
+        if times.size != values.size:
+            raise SceneError(f"load.times and load.values must have the same length, got "
+                             f"{times.size} and {values.size}")
+        if times.size < 2:
+            raise SceneError("load.times must hold at least two points (a history from the first to the last)")
+        if np.any(np.diff(times) <= 0):
+            raise SceneError("load.times must be strictly increasing")
+        hist = LoadHistory(times, values)
+    else:
+        if not rate or load["duration"] is None:
+            missing = "rate" if not rate else "duration"
+            raise SceneError(f"missing key load.{missing} (a dynamic load history is load.times with "
+                             "load.values, or load.rate with load.duration)")
+        hist = LoadHistory.ramp(float(load["start"] or 0.0), float(load["rate"]), float(load["duration"]))
+    if np.any(hist.values < 0):
+        raise SceneError("load: far-field stresses must be >= 0 at every time (a closing load makes the "
+                         "faces interpenetrate in the linear model)")
+    return hist
+
+
+def _dynamics(dyn: dict, raw_dyn: dict, model: str, kind: str) -> Dynamics:
+    if dyn["density"] is None:
+        raise SceneError("missing key dynamics.density (the bulk density gives the wave speeds and c_R)")
+    if kind == "ccts":
+        raise SceneError("dynamics.mode = \"dynamic\" needs an energy criterion (criterion.kind = "
+                         "\"energy\" or \"griffith\"): the tip equation of motion balances energies "
+                         "(docs/dynamics.md); criterion 'ccts' is a stress criterion")
+    if dyn["kinetics"] == "linear" and dyn["mobility"] is None:
+        raise SceneError("missing key dynamics.mobility (kinetics \"linear\": D = v^2 / M needs M > 0)")
+    if dyn["kinetics"] == "rate-independent" and dyn["mobility"] is not None:
+        raise SceneError("dynamics.mobility is a parameter of kinetics \"linear\", not \"rate-independent\"")
+    if dyn["bulk_inertia"] == "freund" and model != "lefm":
+        raise SceneError(f"dynamics.bulk_inertia = \"freund\" is Freund's LEFM equation of motion; model "
+                         f"{model!r} has a static bulk here (bulk_inertia = \"quasi-static\")")
+    if (dyn["kinetics"] == "rate-independent" and dyn["bulk_inertia"] != "freund"
+            and dyn["tip_mass"] == 0 and dyn["surface_density"] == 0):
+        raise SceneError("kinetics \"rate-independent\" with no tip mass, no surface mass and a static "
+                         "bulk has no speed limit (the crack jumps): give dynamics.mobility with kinetics "
+                         "\"linear\", a mass, bulk_inertia = \"freund\" (LEFM), or use the quasi-static mode")
+    return Dynamics(
+        time_unit=dyn["time_unit"], density=float(dyn["density"]), tip_mass=float(dyn["tip_mass"]),
+        surface_density=float(dyn["surface_density"]), kinetics=dyn["kinetics"],
+        mobility=float(dyn["mobility"]) if dyn["mobility"] is not None else math.inf,
+        bulk_inertia=dyn["bulk_inertia"], speed_threshold=float(dyn["speed_threshold"]),
+        rtol=float(dyn["rtol"]), atol=float(dyn["atol"]), integrator=dyn["integrator"],
+        outputs=int(dyn["outputs"]), interpolation_tol=float(dyn["interpolation_tol"]))
+
+
+def _assemble(text: str, raw: dict, v: dict) -> Scene:
+    load, crit, surf, num = v["load"], v["criterion"], v["surface"], v["numerics"]
+    notes = []
+    dynamic = v["dynamics"]["mode"] == "dynamic"
+    raw_dyn = raw.get("dynamics", {})
+    if not dynamic:
+        extra = [k for k in raw_dyn if k != "mode"]
+        if extra:
+            raise SceneError(f"dynamics.{extra[0]} is a key of dynamics.mode = \"dynamic\"; this scene "
+                             "runs the quasi-static loop (the default)")
+        if v["crack"]["da"] is None:
+            raise SceneError("missing key crack.da (the quasi-static loop advances the tips by da)")
+        loads = _quasi_static_loads(load)
+        history = None
+    else:
+        if v["crack"]["da"] is not None:
+            raise SceneError("crack.da is the increment of the quasi-static loop; the dynamic mode "
+                             "integrates the tip equation of motion in time")
+        for k in ("max_steps", "on_unstable"):
+            if k in raw.get("stop", {}):
+                raise SceneError(f"stop.{k} is a key of the quasi-static loop (dynamic runs write "
+                                 "dynamics.outputs rows and have no load levels)")
+        history = _dynamic_load(load)
+        loads = history.values
 
     kind = crit["kind"]
     need = {"ccts": ("sigma_crit",), "energy": ("rho_Gc", "gamma_s"), "griffith": ("gamma_s",)}[kind]
@@ -230,8 +390,9 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
     for k in ("sigma_crit", "reading", "stress", "distance"):
         if kind != "ccts" and k in raw.get("criterion", {}):
             raise SceneError(f"criterion.{k} is a key of criterion 'ccts', not {kind!r}")
-    if kind != "energy" and "linearisation" in raw.get("criterion", {}):
-        raise SceneError(f"criterion.linearisation is a key of criterion 'energy', not {kind!r}")
+    for k in ("linearisation", "bulk_flux"):
+        if kind != "energy" and k in raw.get("criterion", {}):
+            raise SceneError(f"criterion.{k} is a key of criterion 'energy', not {kind!r}")
     if kind == "ccts" and crit["stress"] == "averaged" and crit["distance"] is None:
         raise SceneError("missing key criterion.distance (criterion 'ccts' with stress = "
                          "\"averaged\" averages sigma22 over this length ahead of the tip; > 0)")
@@ -263,9 +424,10 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
         notes.append("criterion 'energy' on the curvature model is (5.25) as the dissertation states it: "
                      "the model stores no energy (not reciprocal), so its driving force is not backed "
                      "by released elastic energy (docs/energy.md)")
-    if kind == "energy" and model in ("lefm", "constant") and "linearisation" in raw.get("criterion", {}):
-        raise SceneError(f"criterion.linearisation is a choice of (5.25) on model 'curvature'; on "
-                         f"{model!r} the criterion is G >= 2 (rho_Gc + gamma_s), exact")
+    for k in ("linearisation", "bulk_flux"):
+        if kind == "energy" and model in ("lefm", "constant") and k in raw.get("criterion", {}):
+            raise SceneError(f"criterion.{k} is a choice of (5.25) on model 'curvature'; on "
+                             f"{model!r} the criterion is G >= 2 (rho_Gc + gamma_s), exact")
     if kind == "griffith" and model != "lefm":
         raise SceneError(f"criterion 'griffith' is the LEFM baseline: surface.model must be 'lefm' or "
                          f"'auto', got {model!r}")
@@ -294,6 +456,7 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
         raise SceneError("numerics.terms: model 'lefm' is solved in closed form")
     if method == "spline" and num["nodes"] is not None and num["nodes"] < 4:
         raise SceneError(f"numerics.nodes must be >= 4, got {num['nodes']}")
+    dynamics = _dynamics(v["dynamics"], raw_dyn, model, kind) if dynamic else None
     if v["stop"]["max_half_length"] < v["crack"]["a0"]:
         raise SceneError("stop.max_half_length must be >= crack.a0")
     fixed = [k for k in ("terms", "nodes") if num[k] is not None]
@@ -306,15 +469,18 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
         text=text, name=v[""]["name"], E=float(v["material"]["E"]), nu=float(v["material"]["nu"]),
         model=model, formulation=surf["formulation"] if model == "curvature" else "n/a",
         gamma0=float(surf["gamma0"]), gamma1=float(surf["gamma1"]),
-        a0=float(v["crack"]["a0"]), da=float(v["crack"]["da"]), loads=loads, criterion=kind,
+        a0=float(v["crack"]["a0"]), da=float(v["crack"]["da"]) if not dynamic else math.nan,
+        loads=loads, criterion=kind,
         sigma_crit=float(crit["sigma_crit"] or 0.0), reading=crit["reading"], stress=crit["stress"],
         distance=float(crit["distance"] or 0.0), linearisation=crit["linearisation"],
+        bulk_flux=crit["bulk_flux"],
         rho_Gc=float(crit["rho_Gc"] or 0.0), gamma_s=float(crit["gamma_s"] or 0.0),
         max_half_length=float(v["stop"]["max_half_length"]), max_steps=int(v["stop"]["max_steps"]),
         on_unstable=v["stop"]["on_unstable"], on_inadmissible=v["stop"]["on_inadmissible"],
         large_strain=float(v["stop"]["large_strain"]),
         method=num["method"], tol=tol, terms=num["terms"], nodes=num["nodes"],
-        profile_points=int(v["output"]["profile_points"]), notes=tuple(notes))
+        profile_points=int(v["output"]["profile_points"]), notes=tuple(notes),
+        dynamics=dynamics, load_history=history)
 
 
 def load_scene(path: str) -> Scene:

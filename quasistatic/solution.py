@@ -209,6 +209,15 @@ class Solution:
         return float(self.tip_values["tip_energy_flux"])
 
     @property
+    def crack_volume(self) -> float:
+        """The crack's volume change ``Delta V = int [u2] dx`` (both faces), units ``a^2`` at the
+        scaled load ``sigma`` (:func:`quasistatic.fields.crack_volume`, closed form); LEFM
+        ``pi sigma / zeta1``.  Error estimate: ``error_estimates["crack_volume"]``."""
+        if self.model == "lefm":
+            return fields.crack_volume(self.representation)
+        return float(self.tip_values["crack_volume"])
+
+    @property
     def energy_release_rate(self) -> float:
         """Compliance energy release rate per tip at fixed load, ``(sigma/4) d Delta V / da`` (E1),
         units ``E a``.  The released energy only where the model stores energy (LEFM,

@@ -99,7 +99,8 @@ def _tip_values(model, params, sign, rep, system) -> dict:
     if model == "curvature":
         out["tip_face_strain"] = float(face_strain(model, params, sign, rep, np.array(1.0)))
     tangent = scaling_tangent(model, rep.method, params, sign, rep, system)
-    out["energy_release_rate"] = compliance_release_rate(params.sigma, crack_volume(rep),
+    out["crack_volume"] = crack_volume(rep)
+    out["energy_release_rate"] = compliance_release_rate(params.sigma, out["crack_volume"],
                                                          crack_volume(tangent))
     if model == "curvature":
         # the spline imposes phi''(1) = 0, so its b0 (and hence its flux) is 0

@@ -33,6 +33,8 @@ ENERGY = CCTS.replace('kind = "ccts"\nsigma_crit = 0.003\nrho_Gc = 0.09\ngamma_s
                       'kind = "energy"\nrho_Gc = 0.15\ngamma_s = 0.025').replace(
                       "stop = 0.02\nsteps = 21", "stop = 0.03\nsteps = 31")
 ENERGY_FULL = ENERGY.replace('gamma_s = 0.025', 'gamma_s = 0.025\nlinearisation = "full"')
+ENERGY_TEXT = ENERGY.replace('gamma_s = 0.025', 'gamma_s = 0.025\nbulk_flux = "omitted"')
+ENERGY_FULL_TEXT = ENERGY_FULL.replace('linearisation = "full"', 'linearisation = "full"\nbulk_flux = "omitted"')
 
 GRIFFITH = """
 [material]

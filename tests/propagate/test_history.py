@@ -148,4 +148,21 @@ def test_info_json_summary(tmp_path):
     p = cli("info", str(out), "--json")
     assert p.returncode == 0
     s = json.loads(p.stdout)
-    assert s["complete"] is True and s["format_version"] == 2 and s["steps"] == len(load(str(out)))
+    assert s["complete"] is True and s["format_version"] == 3 and s["steps"] == len(load(str(out)))
+
+
+def test_format_version_2_history_still_reads_with_event_times_nan(tmp_path):
+    """A version-2 file (events without a time column) reads back with the same steps and events."""
+    import h5py
+
+    out = tmp_path / "h.h5"
+    h3 = simulate(parse_scene(CCTS), out=str(out))
+    with h5py.File(out, "r+") as f:
+        ev = f["events"][...]
+        names = [n for n in ev.dtype.names if n != "time"]
+        del f["events"]
+        f.create_dataset("events", data=ev[names], maxshape=(None,), chunks=(64,))
+        f.attrs["format_version"] = 2
+    h2 = load(str(out))
+    assert [(e.kind, e.step, e.load) for e in h2.events] == [(e.kind, e.step, e.load) for e in h3.events]
+    assert all(np.isnan(e.time) for e in h2.events) and len(h2) == len(h3)

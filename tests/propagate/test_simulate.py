@@ -10,7 +10,7 @@ from propagate.growth import simulate
 from propagate.scene import parse_scene
 from quasistatic import singular_points, solve
 
-from .scenes import CCTS, ENERGY, ENERGY_FULL, GRIFFITH, SINGULAR
+from .scenes import CCTS, ENERGY, ENERGY_FULL, ENERGY_FULL_TEXT, ENERGY_TEXT, GRIFFITH, SINGULAR
 
 
 def test_lefm_griffith_initiates_at_closed_form_load_and_is_unstable_at_once():
@@ -78,7 +78,7 @@ def test_instability_load_is_the_exact_critical_load_at_the_first_unstable_lengt
     assert h.summary()["instability_load"] < h.steps["load"][ev.step]        # not the ramp level
 
 
-@pytest.mark.parametrize("text", [ENERGY, ENERGY_FULL])
+@pytest.mark.parametrize("text", [ENERGY, ENERGY_FULL, ENERGY_TEXT, ENERGY_FULL_TEXT])
 def test_energy_initiation_load_solves_driving_force_equation_independently(text):
     sc = parse_scene(text)
     h = simulate(sc)
@@ -87,10 +87,12 @@ def test_energy_initiation_load_solves_driving_force_equation_independently(text
     def excess(sigma):
         sol = solve("curvature", nu=0.33, sigma=sigma, gamma0=0.1, gamma1=1.0, method="galerkin", terms=256)
         strain = float(sol.face_strain(np.array(1.0)))
+        # per face; the bulk flux (E8) per tip is shared by the two faces
+        flux = sol.tip_energy_flux / 2 if sc.bulk_flux == "included" else 0.0
         if sc.linearisation == "first-order":
-            return 0.1 + 1.0 * sol.tip_curvature + 0.1 * strain - sc.resistance
+            return 0.1 + 1.0 * sol.tip_curvature + 0.1 * strain + flux - sc.resistance
         gamma_hat = 0.1 + 1.0 * sol.tip_curvature
-        return gamma_hat * math.hypot(1 + strain, sol.tip_slope) - sc.resistance
+        return gamma_hat * math.hypot(1 + strain, sol.tip_slope) + flux - sc.resistance
 
     assert abs(load - brentq(excess, 1e-4, 0.05, xtol=1e-14)) < 1e-8 * load
 
