@@ -77,7 +77,8 @@ def _print_history(summary: dict, as_json: bool) -> None:
     _print_table({k: v for k, v in summary.items() if k != "events"})
     print("events:" if summary["events"] else "events: none")
     for ev in summary["events"]:
-        print(f"  step {ev['step']:>5}  {ev['kind']:<18} a = {ev['half_length']:.8g}  "
+        when = f"t = {ev['time']:.8g}  " if "time" in ev else ""
+        print(f"  step {ev['step']:>5}  {ev['kind']:<18} {when}a = {ev['half_length']:.8g}  "
               f"load = {ev['load']:.8g}  {ev['message']}")
 
 

@@ -273,7 +273,8 @@ class Simulation:
 def simulate(scene, *, progress: bool = False, out: str | None = None, force: bool = False,
              observers=()) -> History:
     """Run ``scene`` (a :class:`propagate.scene.Scene`, or the path of a scene file); return
-    its :class:`History`.
+    its :class:`History`.  A scene with ``dynamics.mode = "dynamic"`` runs the time-dependent
+    driver (:mod:`propagate.dynamics`), otherwise this module's quasi-static loop.
 
     With ``out`` the history is written to that HDF5 file as the run goes
     (:class:`propagate.history.HDF5Writer`; ``force`` to replace an existing file)
@@ -283,6 +284,9 @@ def simulate(scene, *, progress: bool = False, out: str | None = None, force: bo
     if isinstance(scene, (str, os.PathLike)):
         from .scene import load_scene
         scene = load_scene(os.fspath(scene))
+    if scene.mode == "dynamic":
+        from .dynamics import simulate_dynamic
+        return simulate_dynamic(scene, progress=progress, out=out, force=force, observers=observers)
     base = HDF5Writer(out, force=force) if out else MemoryWriter()
     writer = TeeWriter(base, *observers) if observers else base
     sim = Simulation(scene, writer)
@@ -334,6 +338,9 @@ def resume(path: str, *, progress: bool = False, observers=()) -> History:
     from .scene import parse_scene
     hist = load(path)
     scene = parse_scene(hist.scene_text, source=path)
+    if scene.mode == "dynamic":
+        from .dynamics import resume_dynamic
+        return resume_dynamic(path, hist, scene, progress=progress, observers=observers)
     st = state_from_history(hist, scene)
     base = HDF5Writer(path, resume=True)
     writer = TeeWriter(base, *observers) if observers else base

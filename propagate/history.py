@@ -76,8 +76,8 @@ DYNAMIC_FIELDS: dict[str, tuple[str, str]] = {
     "surface_energy": ("f8", "energy/thickness: 2 R (a - a0), R = 2 (rho_Gc + gamma_s) per tip"),
     "kinetic_energy": ("f8", "energy/thickness: tip kinetic energy, 2 (rho_c v^2 / 2)"),
     "dissipation_rate": ("f8", "energy/(thickness time): 2 D, both tips"),
-    "budget_residual": ("f8", "energy/thickness: (work - stored or released) - surface - kinetic - "
-                              "kinetic_surface - radiated - dissipated"),
+    "budget_residual": ("f8", ("energy/thickness: (work - stored or released) - surface - kinetic - "
+                              "kinetic_surface - radiated - dissipated")),
     "budget_error": ("f8", "energy/thickness: error estimate of the budget terms (rtol, interpolants)"),
 }
 
@@ -148,8 +148,33 @@ class History:
             "max_tip_energy_flux": float(s["tip_energy_flux"][np.argmax(np.abs(s["tip_energy_flux"]))])
             if n else 0.0,
             "stopped_by_admissibility": self.stopped_by_admissibility,
+            **(self._dynamic_summary() if "time" in s else {}),
             "notes": list(self.notes),
             "events": [e.as_dict() for e in self.events],
+        }
+
+    def _dynamic_summary(self) -> dict:
+        """Time, speed and the closed energy budget of a dynamic run (docs/dynamics.md)."""
+        s, n = self.steps, len(self)
+        if not n:
+            return {"mode": "dynamic"}
+        arrest = self.first_event("arrest")
+        from .scene import SceneError, parse_scene
+        try:
+            unit = parse_scene(self.scene_text).dynamics.time_unit
+        except (SceneError, AttributeError):
+            unit = ""
+        return {
+            "mode": "dynamic", "time_unit": unit,
+            "end_time": float(s["time"][-1]),
+            "max_speed_ratio": float(np.max(s["speed_ratio"])),
+            "arrest_time": arrest.time if arrest else None,
+            "work": float(s["work"][-1]), "stored": float(s["stored"][-1]),
+            "surface_energy": float(s["surface_energy"][-1]), "kinetic_energy": float(s["kinetic_energy"][-1]),
+            "kinetic_surface": float(s["kinetic_surface"][-1]), "radiated": float(s["radiated"][-1]),
+            "dissipated": float(s["dissipated"][-1]),
+            "max_budget_residual": float(np.max(np.abs(s["budget_residual"]))),
+            "max_budget_error": float(np.max(s["budget_error"])),
         }
 
 

@@ -71,8 +71,8 @@ SCHEMA: dict[str, dict[str, tuple]] = {
         "linearisation": ((str,), "first-order", ("first-order", "full"),
                           "energy, curvature model: (5.25) to first order in the load, or in full"),
         "bulk_flux": ((str,), "included", ("included", "omitted"),
-                      "energy, curvature model: add the bulk flux into the tip (E8) to (5.25), or "
-                      "omit it as Lemma 2 does"),
+                      ("energy, curvature model: add the bulk flux into the tip (E8) to (5.25), or "
+                      "omit it as Lemma 2 does")),
         "rho_Gc": ((int, float), None, "nonnegative", "energy (ccts: optional, 0): rho G_c"),
         "gamma_s": ((int, float), None, "nonnegative", "energy, griffith (ccts: optional, 0): surface energy"),
     },

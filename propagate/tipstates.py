@@ -176,8 +176,7 @@ class TipStateInterpolant:
             err[fin] = np.max(np.abs(exact[:, fin] - approx[:, fin]), axis=0)
             scale[fin] = np.max(np.abs(both[:, fin]), axis=0)
             self._set(fine)
-            noise = np.array([max((getattr(ts, e) if e else 0.0) for ts in self._states_desc) for e in
-                              (INTERPOLATED[k] for k in INTERPOLATED)])
+            noise = self._solver_errors(self._states_desc, scale)
             ok = np.all(err <= np.maximum(self.tol * scale, 10.0 * noise))
             if ok or 2 * fine - 1 > max_points:
                 self.errors = {k: float(e) for k, e in zip(INTERPOLATED, err)}
@@ -187,6 +186,13 @@ class TipStateInterpolant:
         self._finish()
 
     # ---------------------------------------------------------------- build
+    def _solver_errors(self, states: list, scale: np.ndarray) -> np.ndarray:
+        """Largest solver error estimate per field over ``states``; a field without its own
+        estimate carries the solve's tolerance ``tol * scale`` (what the solver promises)."""
+        tol = self.static.scene.tol or 0.0
+        return np.array([max(getattr(ts, e) for ts in states) if e else tol * sc
+                         for e, sc in zip(INTERPOLATED.values(), scale, strict=True)])
+
     def _s_to_a(self, s: np.ndarray) -> np.ndarray:
         lo, hi = math.log(self.a_lo), math.log(self.a_hi)
         return np.exp(0.5 * (hi + lo) + 0.5 * (hi - lo) * s)
@@ -221,8 +227,10 @@ class TipStateInterpolant:
             self.nodes = self._s_to_a(self._s)[order]
             self.nodes[0], self.nodes[-1] = self.a_lo, self.a_hi
             self.states = [self._states_desc[i] for i in order]
-        self.solver_errors = {k: max((getattr(ts, e) if e else 0.0) for ts in self.states)
-                              for k, e in INTERPOLATED.items()}
+        fin = np.all(np.isfinite(self.values), axis=0)
+        scale = np.where(fin, np.max(np.abs(np.where(fin, self.values, 0.0)), axis=0), 0.0)
+        self.solver_errors = dict(zip(INTERPOLATED, map(float, self._solver_errors(self.states, scale)),
+                                      strict=True))
         self._finite = {k: np.all(np.isfinite(v), axis=0) for k, v in self.profiles.items()}
 
     def _row(self, a: float) -> np.ndarray:
