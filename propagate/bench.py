@@ -118,7 +118,44 @@ def run_bench(progress: bool = True) -> dict:
     return {"parameters": {"nu": NU, "sigma": SIGMA, "gamma0": GAMMA0, "gamma1": GAMMA1},
             "reference": {f"{m}/{f}": v for (m, f), v in ref.items()}, "rows": rows,
             "table_3_2": table_3_2_distances(), "equal_time": equal_time_ratios(rows),
-            "energy_share": energy_share()}
+            "energy_share": energy_share(), "dynamic": dynamic_trade()}
+
+
+def dynamic_trade(rtols=(1e-4, 1e-6, 1e-8), repeats: int = 3) -> list[dict]:
+    """The speed/accuracy trade of a dynamic run (runs/nano_dynamic.toml): for each ``rtol`` the
+    error of ``a(t_end)`` against a run at ``rtol = 1e-12``, the static solves per run (the
+    interpolants), right-hand-side evaluations, and the median wall time of ``repeats`` warm runs."""
+    import os
+    import time
+
+    from .dynamics import DynamicSimulation
+    from .scene import parse_scene
+    path = os.path.join(os.path.dirname(__file__), "..", "runs", "nano_dynamic.toml")
+    with open(path) as fh:
+        text = fh.read()
+
+    def run(rtol):
+        sc = parse_scene(text.replace("outputs = 201", f"outputs = 201\nrtol = {rtol}"))
+        sim = DynamicSimulation(sc)
+        calls = [0]
+        rhs = sim._rhs
+
+        def counted(t, y, rate):
+            calls[0] += 1
+            return rhs(t, y, rate)
+        sim._rhs = counted
+        t0 = time.perf_counter()
+        st = sim.run()
+        return st.a, sim.static.solves, calls[0], time.perf_counter() - t0
+
+    ref = run(1e-12)[0]
+    out = []
+    for rtol in rtols:
+        runs = [run(rtol) for _ in range(repeats)]
+        a, solves, calls, _ = runs[0]
+        out.append({"rtol": rtol, "error_a_end": abs(a - ref) / ref, "static_solves": solves,
+                    "rhs_evaluations": calls, "wall_s": float(np.median([r[3] for r in runs]))})
+    return out
 
 
 ENERGY_CASES = [("curvature", "consistent", "galerkin", 128), ("curvature", "consistent", "spline", 30),
@@ -207,6 +244,14 @@ def markdown(result: dict) -> str:
     if shares:
         lines.append(f"Share of a solve's time taken by G and the tip flux (tangent and crack volumes at "
                      f"its three resolutions): {shares}.")
+    dyn = result.get("dynamic", [])
+    if dyn:
+        lines += ["", "Dynamic run (runs/nano_dynamic.toml; error of a(t_end) against rtol = 1e-12):", "",
+                  "| rtol | relative error of a(t_end) | static solves | RHS evaluations | wall (s, median of 3) |",
+                  "|---|---|---|---|---|"]
+        lines += [f"| {d['rtol']:.0e} | {d['error_a_end']:.1e} | {d['static_solves']} | {d['rhs_evaluations']} | "
+                  f"{d['wall_s']:.3f} |" for d in dyn]
+        lines.append("")
     for f, e in result["equal_time"].items():
         lines.append(f"At the time of the spline at N = 30 ({e['spline_N30_time_ms']:.3f} ms, {f}): spectral "
                      f"K = {e['spectral_resolution']} ({e['spectral_time_ms']:.3f} ms) has an error "

@@ -126,7 +126,7 @@ def _rerun_observers(args, scene):
     _probe_writable("--rerun", args.rerun)
     _check_exaggeration(args.exaggeration)
     factor = args.exaggeration or (scene_exaggeration(scene) if scene is not None else 1.0)
-    return (RerunLogger(args.rerun, factor),)
+    return (RerunLogger(args.rerun, factor, dynamic=scene is not None and scene.mode == "dynamic"),)
 
 
 def cmd_replay(args) -> int:

@@ -4,7 +4,9 @@
   steps, in the manner of Figures 3.4-3.6 (abscissa ``X1 / a``);
 * ``half_length.png`` — half-length against load;
 * ``tip_stress.png`` — tip stress (6.5) against load;
-* ``dissipation.png`` — running dissipation against half-length.
+* ``dissipation.png`` — running dissipation against half-length;
+* dynamic runs also: ``time.png`` — half-length, ``v / c_R`` and load against time, and
+  ``energy.png`` — the energy budget (D13) against time (docs/dynamics.md).
 """
 
 from __future__ import annotations
@@ -63,6 +65,38 @@ def plot_history(history, out_dir: str, gamma1: float = 0.0, title: str = "") ->
         ax.set_ylabel(yl)
         ax.set_title(title)
         paths.append(_save(fig, out_dir, name))
+    if "time" in s:
+        paths += _plot_dynamic(plt, history, out_dir, title)
+    return paths
+
+
+def _plot_dynamic(plt, history, out_dir: str, title: str) -> list[str]:
+    s = history.steps
+    t = s["time"]
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    for ax, (k, label) in zip(axes, (("half_length", "half-length a"), ("speed_ratio", "v / c_R"),
+                                     ("load", "far-field load")), strict=True):
+        ax.plot(t, s[k], ".-", ms=2)
+        ax.set_ylabel(label)
+        for ev in history.events:
+            if ev.kind in ("initiation", "restart", "arrest", "fast_crack", "max_half_length"):
+                ax.axvline(ev.time, color="0.6", lw=0.8, ls="--")
+    for ev in history.events:
+        if ev.kind in ("initiation", "restart", "arrest", "fast_crack", "max_half_length"):
+            axes[0].annotate(ev.kind, (ev.time, axes[0].get_ylim()[1]), fontsize=7, rotation=90, va="top")
+    axes[-1].set_xlabel("time")
+    axes[0].set_title(title or "crack length, speed and load")
+    paths = [_save(fig, out_dir, "time.png")]
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for k in ("work", "stored", "surface_energy", "kinetic_energy", "kinetic_surface", "radiated", "dissipated"):
+        if np.any(np.isfinite(s[k])) and np.any(s[k] != 0):
+            ax.plot(t, s[k], label=k)
+    ax.plot(t, s["budget_residual"], "k:", label="budget residual (D13)")
+    ax.set_xlabel("time")
+    ax.set_ylabel("energy per thickness (body)")
+    ax.legend(fontsize=7)
+    ax.set_title(title or "energy budget")
+    paths.append(_save(fig, out_dir, "energy.png"))
     return paths
 
 

@@ -14,7 +14,9 @@ Entities (rerun-sdk 0.41):
 
 Timelines: ``step`` (sequence) and ``load`` (the far-field stress, stored as a
 duration timeline whose "seconds" are the scene's stress units, since rerun
-timelines are integer sequences or times).
+timelines are integer sequences or times).  Dynamic runs add ``time`` (a real
+duration timeline in the scene's time unit), ``history/speed_ratio`` (``v / c_R``)
+and ``energy/<term>`` (the budget (D13), one series per term).
 """
 
 from __future__ import annotations
@@ -27,16 +29,23 @@ if TYPE_CHECKING:
     import rerun.blueprint as rrb
 
 SCALARS = ("half_length", "load", "tip_stress", "dissipation_total", "tip_energy_flux")
+#: dynamic runs add the speed and the energy budget (docs/dynamics.md)
+DYNAMIC_SCALARS = ("speed_ratio", "work", "stored", "surface_energy", "kinetic_energy", "radiated", "dissipated",
+                   "budget_residual")
 
 
-def blueprint(exaggeration: float) -> rrb.Blueprint:
-    """The crack view beside the scalar plots, events below."""
+def blueprint(exaggeration: float, dynamic: bool = False) -> rrb.Blueprint:
+    """The crack view beside the scalar plots, events below (dynamic runs: speed and energy too)."""
     import rerun.blueprint as rrb
+    views = [rrb.TimeSeriesView(origin=f"history/{k}", name=k) for k in SCALARS]
+    if dynamic:
+        views += [rrb.TimeSeriesView(origin="history/speed_ratio", name="v / c_R"),
+                  rrb.TimeSeriesView(origin="energy", name="energy budget (body)")]
     return rrb.Blueprint(
         rrb.Vertical(
             rrb.Horizontal(
                 rrb.Spatial2DView(origin="crack", name=f"crack faces (vertical x{exaggeration:g})"),
-                rrb.Vertical(*[rrb.TimeSeriesView(origin=f"history/{k}", name=k) for k in SCALARS]),
+                rrb.Vertical(*views),
                 column_shares=[3, 2]),
             rrb.Horizontal(rrb.Spatial2DView(origin="stress", name="sigma22 ahead of the tip"),
                            rrb.TextLogView(origin="events", name="events")),
@@ -47,13 +56,14 @@ def blueprint(exaggeration: float) -> rrb.Blueprint:
 class RerunLogger:
     """Logs steps and events to a rerun recording saved at ``path`` (an observer of the loop)."""
 
-    def __init__(self, path: str, exaggeration: float = 1.0, application_id: str = "nanofracture"):
+    def __init__(self, path: str, exaggeration: float = 1.0, application_id: str = "nanofracture",
+                 dynamic: bool = False):
         import rerun as rr
         self.rr = rr
         self.path = path
         self.exaggeration = float(exaggeration)
         self.rec = rr.RecordingStream(application_id)
-        self.rec.save(path, default_blueprint=blueprint(self.exaggeration))
+        self.rec.save(path, default_blueprint=blueprint(self.exaggeration, dynamic))
         self.axes = None
 
     def start(self, scene, axes: dict) -> None:
@@ -66,6 +76,8 @@ class RerunLogger:
     def _time(self, row: dict) -> None:
         self.rec.set_time("step", sequence=int(row["step"]))
         self.rec.set_time("load", duration=float(row["load"]))
+        if "time" in row:
+            self.rec.set_time("time", duration=float(row["time"]))
 
     def step(self, row: dict, profile: dict) -> None:
         rr = self.rr
@@ -79,10 +91,18 @@ class RerunLogger:
         self.rec.log("stress/ahead", rr.LineStrips2D([np.c_[r, np.asarray(profile["stress_ahead"])]]))
         for k in SCALARS:
             self.rec.log(f"history/{k}", rr.Scalars(float(row[k])))
+        if "time" in row:
+            self.rec.log("history/speed_ratio", rr.Scalars(float(row["speed_ratio"])))
+            for k in DYNAMIC_SCALARS[1:]:
+                value = float(row[k])
+                if np.isfinite(value):
+                    self.rec.log(f"energy/{k}", rr.Scalars(value))
 
     def event(self, ev) -> None:
         self.rec.set_time("step", sequence=int(ev.step))
         self.rec.set_time("load", duration=float(ev.load))
+        if not np.isnan(getattr(ev, "time", np.nan)):
+            self.rec.set_time("time", duration=float(ev.time))
         self.rec.log("events", self.rr.TextLog(f"{ev.kind}: a = {ev.half_length:.6g}, load = {ev.load:.6g}; "
                                                f"{ev.message}"))
 
@@ -120,7 +140,7 @@ class TeeWriter:
 
 def replay(history, path: str, exaggeration: float = 1.0) -> str:
     """Write the recording of a stored ``history`` to ``path``; events go in at their steps."""
-    log = RerunLogger(path, exaggeration)
+    log = RerunLogger(path, exaggeration, dynamic="time" in history.steps)
     log.start(None, history.profiles)
     by_step: dict[int, list] = {}
     for ev in history.events:

@@ -135,3 +135,34 @@ def test_singular_set_map_png_marks_the_points_of_singular_points(tmp_path):
     g1 = min(found)
     assert np.array_equal(found[g1], singular_points(g1, 0.33, (0.0, 3.0), terms=128))
     assert found[1.0 if 1.0 in found else g1].size >= 1
+
+
+def test_dynamic_recording_has_a_time_timeline_speed_and_energy_series(tmp_path):
+    """A dynamic history replays with a real ``time`` timeline whose values are the stored times,
+    ``v / c_R`` per output and every finite budget term; its plots include time.png and energy.png."""
+    import rerun.chunk as rc
+
+    from propagate.growth import simulate as run
+
+    from .test_dynamics import NANO
+    h5 = tmp_path / "d.h5"
+    hist = run(parse_scene(NANO.replace("outputs = 201", "outputs = 21")), out=str(h5))
+    rrd = tmp_path / "d.rrd"
+    assert cli("replay", str(h5), "--rrd", str(rrd)).returncode == 0
+    data = read_rrd(rrd)
+    e = data["/history/speed_ratio"]
+    vals = np.array([v[0] for v in e["Scalars:scalars"]])[np.argsort(e["step"])]
+    assert np.allclose(vals, hist.steps["speed_ratio"], rtol=1e-15, atol=0)
+    for k in ("work", "surface_energy", "dissipated", "budget_residual"):
+        assert f"/energy/{k}" in data, sorted(data)
+    times = []
+    for chunk in rc.RrdReader(str(rrd)).store().stream():
+        if chunk.entity_path == "/history/speed_ratio":
+            rb = chunk.to_record_batch()
+            times += [t.total_seconds() if hasattr(t, "total_seconds") else t / 1e9
+                      for t in rb.column("time").to_pylist()]
+    assert np.allclose(sorted(times), hist.steps["time"], rtol=1e-9, atol=1e-9)
+    p = cli("plot", str(h5), "--out", str(tmp_path / "plots"))
+    assert p.returncode == 0, p.stderr
+    for name in ("time.png", "energy.png"):
+        assert _pixels(tmp_path / "plots" / name).std() > 0.01
