@@ -86,6 +86,7 @@ class DynamicSimulation:
         self.times = np.linspace(self.load.start, self.load.end, self.dyn.outputs)
         self.stores_energy = scene.model in ("lefm", "constant")
         self.stopped_by_admissibility = False
+        self._inaccurate = False
         self._progress = progress
         self.interp: TipStateInterpolant | None = None
 
@@ -102,8 +103,15 @@ class DynamicSimulation:
     def build(self) -> TipStateInterpolant:
         if self.interp is None:
             sc = self.scene
-            self.interp = TipStateInterpolant(self.static, sc.a0, sc.max_half_length, self.dyn.interpolation_tol)
-            self.barrier = self.interp.barrier()
+            # the driving force has a pole where the path crosses the singular set of Theorem 2:
+            # no integration passes it, so the interpolants end there (and so does the run)
+            self.crossing = self.static.first_crossing(sc.a0, sc.max_half_length)
+            a_end = self.crossing if self.crossing is not None else sc.max_half_length
+            self.interp = TipStateInterpolant(self.static, sc.a0, a_end, self.dyn.interpolation_tol)
+            self.barriers = [b for b in self.interp.barriers() if b[1] != "singular_crossing"]
+            if self.crossing is not None:
+                self.barriers.append((self.crossing, "singular_crossing",
+                                      self.static.crossing_message(self.crossing)))
         return self.interp
 
     def axes(self) -> dict:
@@ -225,10 +233,13 @@ class DynamicSimulation:
         longest.terminal, longest.direction = True, 1.0
         events.append(longest)
         kinds.append("max_half_length")
-        if self.barrier is not None and self.barrier[0] > st.a:
+        # a barrier just met lies within rounding of st.a: it is behind (decided from st.a alone,
+        # so a resumed run decides alike)
+        ahead = [b for b in self.barriers if b[0] > st.a * (1.0 + 1e-9)]
+        if ahead:
             def barrier(t, y):
-                return y[0] - self.barrier[0]
-            barrier.terminal, barrier.direction = sc.on_inadmissible == "stop", 1.0
+                return y[0] - ahead[0][0]
+            barrier.terminal, barrier.direction = True, 1.0     # the next barrier needs a new event
             events.append(barrier)
             kinds.append("barrier")
         if not st.fast:
@@ -269,11 +280,8 @@ class DynamicSimulation:
                 st.strained = True
                 self._event(st, kind, te, ye[0], self._strain_message(ts, self.load(te)))
             elif kind == "barrier":
-                bad = self.barrier[1]
-                what = "near_singular" if bad.near_singular else "interpenetration"
-                self._event(st, what, te, ye[0], f"the static state at a = {self.barrier[0]:.8g} is "
-                            f"{'near-singular' if bad.near_singular else 'inadmissible'}: {bad.reason}")
-                if sc.on_inadmissible == "stop":
+                self._event(st, ahead[0][1], te, ye[0], ahead[0][2])
+                if sc.on_inadmissible == "stop" or ahead[0][1] == "singular_crossing":
                     self.stopped_by_admissibility = True
                     st.done = True
             elif kind == "arrest":
@@ -349,10 +357,32 @@ class DynamicSimulation:
                    "curvature": s * prof["curv"] / a if s else np.zeros_like(prof["curv"])}
         return row, profile
 
+    def _admissibility(self, st: DynState, row: dict) -> None:
+        """Admissibility events of a row: an inadmissible start, a static error estimate above
+        ``tol`` (also when the interpolants did not converge), once each."""
+        sc = self.scene
+        problems = []
+        if st.row == 0:
+            problems += [(kind, msg) for a, kind, msg in self.barriers if a <= sc.a0]
+        if st.row == 0 and not self.interp.converged:
+            problems.append(("inaccurate", "the tip-state interpolants did not reach "
+                             f"dynamics.interpolation_tol = {self.dyn.interpolation_tol:g}"))
+        if sc.tol is not None and row["error_estimate"] > sc.tol and not self._inaccurate:
+            self._inaccurate = True
+            problems.append(("inaccurate", f"relative error estimate {row['error_estimate']:.2e} of the "
+                             f"criterion's quantity is above tol {sc.tol:g}"))
+        for kind, msg in problems:
+            self._event(st, kind, st.t, st.a, msg)
+        if problems and sc.on_inadmissible == "stop":
+            self.stopped_by_admissibility = True
+            st.done = True
+            row["ended"] = 1
+
     def _write(self, st: DynState, last: bool) -> None:
         if last:
             st.done = True
         row, profile = self.row(st)
+        self._admissibility(st, row)
         self.writer.step(row, profile)
         st.total = row["dissipation_total"]
         st.row += 1

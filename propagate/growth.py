@@ -31,14 +31,12 @@ from functools import lru_cache
 
 import numpy as np
 
-from quasistatic import determinant_sign
 
 from .criteria import TipState, make_criterion
 from .history import Event, HDF5Writer, History, MemoryWriter, load
 from .replay import TeeWriter
 from .tipstates import AHEAD_R, StaticTips
 
-TRACK_TERMS = 128          # resolution of the determinant-sign tracking (printed formulation)
 
 
 @contextlib.contextmanager
@@ -105,24 +103,6 @@ class Simulation:
         except ValueError as exc:
             raise SceneError(f"the scene's static problem at a0 is refused by the solver: {exc}") from None
 
-    def det_sign(self, a: float) -> float:
-        """Sign of det of the collocated printed operator at ``a`` (fixed resolution)."""
-        p = self.scaled(a)
-        return determinant_sign(p["gamma0"], p["gamma1"], p["nu"], "printed", TRACK_TERMS)
-
-    def locate_singular(self, a_lo: float, a_hi: float) -> float:
-        """Bisect the determinant sign between two half-lengths."""
-        s_lo = self.det_sign(a_lo)
-        for _ in range(60):
-            mid = 0.5 * (a_lo + a_hi)
-            if self.det_sign(mid) == s_lo:
-                a_lo = mid
-            else:
-                a_hi = mid
-            if a_hi - a_lo <= 1e-13 * a_hi:
-                break
-        return 0.5 * (a_lo + a_hi)
-
     # -------------------------------------------------------------------- loop
     def _event(self, st: LoopState, kind: str, a: float, load: float, message: str) -> None:
         self.writer.event(Event(st.step, kind, float(a), float(load), message))
@@ -145,13 +125,9 @@ class Simulation:
                                                   f"quantity is above tol {sc.tol:g}")))
         if sc.formulation == "printed" and st.advances > 0:
             prev = self.half_length(st.advances - 1)
-            if self.det_sign(prev) != self.det_sign(ts.a):
-                a_s = self.locate_singular(prev, ts.a)
-                p = self.scaled(a_s)
-                problems.append(("singular_crossing", a_s, (
-                    f"the scaled parameters crossed the singular set of Theorem 2 at a = {a_s:.12g} "
-                    f"(gamma0* = {p['gamma0']:.10g}, gamma1* = {p['gamma1']:.10g}): tip quantities "
-                    "blow up and change sign there")))
+            a_s = self.static.singular_crossing(prev, ts.a)
+            if a_s is not None:
+                problems.append(("singular_crossing", a_s, self.static.crossing_message(a_s)))
         for kind, a_ev, msg in problems:
             self._event(st, kind, a_ev, load, msg)
         if problems and sc.on_inadmissible == "stop":

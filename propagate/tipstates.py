@@ -23,13 +23,14 @@ from dataclasses import replace
 
 import numpy as np
 
-from quasistatic import solve
+from quasistatic import determinant_sign, solve
 from quasistatic.fields import reference_grid
 from quasistatic.solve import RESOLUTION
 
 from .criteria import TipState
 
 AHEAD_R = np.geomspace(1e-4, 1.0, 40)    # distances ahead of the tip, in units of a
+TRACK_TERMS = 128          # resolution of the determinant-sign tracking (printed formulation)
 
 #: TipState fields interpolated in a, each with the error field it adds to
 INTERPOLATED = {"t1": None, "kappa1": "kappa_error", "strain1": "strain_error", "slope1": None, "k1": None,
@@ -60,6 +61,48 @@ class StaticTips:
             kw.update(tol=sc.tol, terms=sc.terms, nodes=sc.nodes)
         self.solves += 1
         return solve(sc.model, **kw)
+
+    def det_sign(self, a: float) -> float:
+        """Sign of det of the collocated printed operator at ``a`` (fixed resolution)."""
+        p = self.scaled(a)
+        return determinant_sign(p["gamma0"], p["gamma1"], p["nu"], "printed", TRACK_TERMS)
+
+    def singular_crossing(self, a_lo: float, a_hi: float) -> float | None:
+        """Where the path of scaled parameters between two half-lengths crosses the singular set
+        of Theorem 2 (printed formulation only): the determinant sign changes; bisected to
+        ``1e-13`` relative.  None if the signs agree (or for the consistent formulation)."""
+        if self.scene.formulation != "printed":
+            return None
+        s_lo = self.det_sign(a_lo)
+        if s_lo == self.det_sign(a_hi):
+            return None
+        for _ in range(60):
+            mid = 0.5 * (a_lo + a_hi)
+            if self.det_sign(mid) == s_lo:
+                a_lo = mid
+            else:
+                a_hi = mid
+            if a_hi - a_lo <= 1e-13 * a_hi:
+                break
+        return 0.5 * (a_lo + a_hi)
+
+    def first_crossing(self, a_lo: float, a_hi: float, samples: int = 65) -> float | None:
+        """The first crossing of the singular set on ``[a_lo, a_hi]``: determinant signs at
+        ``samples`` points geometric in ``a``, bisected where they change (printed only)."""
+        if self.scene.formulation != "printed" or a_hi <= a_lo:
+            return None
+        grid = np.geomspace(a_lo, a_hi, samples)
+        for lo, hi in zip(grid[:-1], grid[1:], strict=True):
+            a_s = self.singular_crossing(float(lo), float(hi))
+            if a_s is not None:
+                return a_s
+        return None
+
+    def crossing_message(self, a_s: float) -> str:
+        p = self.scaled(a_s)
+        return (f"the scaled parameters crossed the singular set of Theorem 2 at a = {a_s:.12g} "
+                f"(gamma0* = {p['gamma0']:.10g}, gamma1* = {p['gamma1']:.10g}): tip quantities "
+                "blow up and change sign there")
 
     def mean_ahead(self, a: float, sol):
         """Mean of ``sigma22`` over ``distance`` ahead at unit load, its error estimate, and the
@@ -277,10 +320,22 @@ class TipStateInterpolant:
             out[k] = p
         return out
 
-    def barrier(self) -> tuple[float, TipState] | None:
-        """The first sampled half-length whose static state is inadmissible or near-singular."""
-        for a, ts in zip(self.nodes, self.states):
-            if not ts.admissible or ts.near_singular:
-                return float(a), ts
-        return None
-
+    def barriers(self) -> list[tuple[float, str, str]]:
+        """Half-lengths the crack should not pass, ascending, with event kind and message: every
+        crossing of the singular set of Theorem 2 between two sampled points (printed
+        formulation), and the first sampled point whose static state is near-singular, and the
+        first where it is inadmissible."""
+        out, seen = [], set()
+        for i, (a, ts) in enumerate(zip(self.nodes, self.states, strict=True)):
+            if i:
+                a_s = self.static.singular_crossing(float(self.nodes[i - 1]), float(a))
+                if a_s is not None:
+                    out.append((a_s, "singular_crossing", self.static.crossing_message(a_s)))
+            if ts.near_singular and "near_singular" not in seen:
+                seen.add("near_singular")
+                out.append((float(a), "near_singular", f"condition number {ts.condition_number:.3e} at "
+                            f"a = {a:.8g}: the operator is near-singular (Theorem 2)"))
+            if not ts.admissible and not ts.near_singular and "interpenetration" not in seen:
+                seen.add("interpenetration")
+                out.append((float(a), "interpenetration", f"the static state at a = {a:.8g}: {ts.reason}"))
+        return sorted(out)

@@ -260,3 +260,25 @@ def test_bad_dynamic_scene_exit_2_names_the_key_writes_nothing(tmp_path, capsys,
     assert code == 2, err
     assert needle in err and len(err.strip().splitlines()) == 1, err
     assert sorted(os.listdir(tmp_path)) == ["scene.toml"]
+
+
+def test_dynamic_run_ends_at_the_singular_crossing_the_quasi_static_loop_finds():
+    """Printed formulation: the determinant-sign tracking (shared with the quasi-static loop) finds
+    the crossing of Theorem 2's singular set; the interpolants and the run end there (a pole of
+    the driving force), and the inadmissible start is reported at the first row."""
+    from propagate.dynamics import DynamicSimulation
+
+    from .scenes import SINGULAR
+    qs = simulate(parse_scene(SINGULAR))
+    a_s = next(e for e in qs.events if e.kind == "singular_crossing").half_length
+    dyn = (SINGULAR.replace("da = 0.01\n", "").replace("values = [0.02]", "times = [0.0, 1.0]\nvalues = [0.02, 0.02]")
+           .replace('kind = "ccts"\nsigma_crit = 1e-9', 'kind = "energy"\nrho_Gc = 0.0\ngamma_s = 0.1')
+           + '[dynamics]\nmode = "dynamic"\ndensity = 1.0\nmobility = 10.0\noutputs = 11\n')
+    sim = DynamicSimulation(parse_scene(dyn))
+    sim.build()
+    assert math.isclose(sim.crossing, a_s, rel_tol=1e-12) and sim.interp.a_hi == sim.crossing
+    h = simulate(parse_scene(dyn))
+    assert [e.kind for e in h.events][:2] == ["initiation", "interpenetration"]    # printed: already at a0
+    assert h.steps["half_length"][-1] <= a_s * (1 + 1e-12) and h.steps["ended"][-1] == 1
+    stop = simulate(parse_scene(dyn.replace('on_inadmissible = "continue"', 'on_inadmissible = "stop"')))
+    assert stop.stopped_by_admissibility and len(stop) == 1

@@ -167,10 +167,14 @@ def test_sweep_on_a_real_scheduler_started_on_localhost(tmp_path):
         run_sweep(Sweep(SMALL), str(local), workers=1, progress=False)
         _same_file(local, tmp_path / "remote.h5")
     finally:
-        worker.terminate()
-        sched.terminate()
-        worker.wait(30)
-        sched.wait(30)
+        for proc in (worker, sched):
+            proc.terminate()
+        for proc in (worker, sched):
+            try:
+                proc.wait(30)
+            except subprocess.TimeoutExpired:       # a worker still reconnecting to a stopped scheduler
+                proc.kill()
+                proc.wait(30)
 
 
 @pytest.mark.parametrize("text,needle", [
