@@ -14,7 +14,8 @@ import sys
 EXAMPLES = {
     "solve": "example:\n  propagate solve --model curvature --nu 0.33 --sigma 0.02 --gamma0 0.1 --gamma1 1 --json",
     "run": "examples:\n  propagate run runs/nano_ccts.toml --out runs/nano_ccts.h5\n"
-           "  propagate run --resume runs/nano_ccts.h5",
+           "  propagate run --resume runs/nano_ccts.h5\n"
+           "  propagate run runs/glass_freund.toml --out runs/glass_freund.h5   # dynamic",
     "info": "example:\n  propagate info runs/nano_ccts.h5 --json",
     "replay": "example:\n  propagate replay runs/nano_ccts.h5 --rrd runs/nano_ccts.rrd --spawn",
     "sweep": "example:\n  propagate sweep runs/admissibility.toml --out runs/admissibility.h5",
@@ -350,8 +351,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_solve)
 
     p = _command(sub, "run", help="run a growth simulation described by a scene file",
-                       description="Run a load-ramp growth simulation described by a TOML scene; "
-                                   "with --out the history is written to HDF5 as it goes.")
+                       description="Run a growth simulation described by a TOML scene: the quasi-static "
+                                   "loop over load levels (default), or with dynamics.mode = \"dynamic\" "
+                                   "the tip equation of motion in time (docs/dynamics.md); with --out the "
+                                   "history is written to HDF5 as it goes.")
     p.add_argument("scene", nargs="?", help="scene file (TOML), see runs/")
     p.add_argument("--out", help="history file to write (HDF5); never overwritten without --force")
     p.add_argument("--force", action="store_true", help="replace an existing --out file")

@@ -91,22 +91,40 @@ def test_massless_speed_is_the_nonnegative_root_and_dissipation_is_nonnegative(F
 
 
 # ---------------------------------------------------------------- closed forms
-def test_freund_constant_load_matches_closed_form_t_of_a_and_converges_with_rtol():
-    """t(a) = [a - a0 + a_c ln((a - a_c)/(a0 - a_c))] / c_R (Freund 1990) at every output; the
-    error falls as rtol tightens."""
+def test_freund_constant_load_matches_closed_form_t_of_a_at_every_output():
+    """t(a) = [a - a0 + a_c ln((a - a_c)/(a0 - a_c))] / c_R (Freund 1990) at every output."""
     c_R = wave_speeds(E, NU, RHO).c_R
     a_c = 2 * GS / k_lefm(5e6)
+    h = simulate(parse_scene(lefm_scene('kinetics = "rate-independent"\nbulk_inertia = "freund"\noutputs = 41')))
+    a, t = h.steps["half_length"], h.steps["time"]
+    exact = (a - 0.012 + a_c * np.log((a - a_c) / (0.012 - a_c))) / c_R
+    assert np.max(np.abs(exact - t)) < 1e-12 * t[-1]
+    assert h.first_event("max_half_length") is not None
+    assert np.all(h.steps["speed"] < c_R) and np.all(np.diff(a) >= 0)
+    assert np.allclose(h.steps["speed"][1:], c_R * (1 - a_c / a[1:]), rtol=1e-12)        # (D7)
+
+
+@pytest.mark.parametrize("integrator,slope", [("RK45", (0.75, 1.1)), ("DOP853", (0.5, 2.5))])
+def test_freund_a_of_t_converges_with_rtol_at_the_integrators_tolerance_proportionality(integrator, slope):
+    """One output interval (the integrator free to choose its steps): the error of a(t_end) against
+    the closed form falls like rtol^p with the method's tolerance proportionality (RK45 about 0.9)."""
+    from scipy.optimize import brentq
+    c_R = wave_speeds(E, NU, RHO).c_R
+    a_c = 2 * GS / k_lefm(5e6)
+
+    def t_of(a):
+        return (a - 0.012 + a_c * math.log((a - a_c) / (0.012 - a_c))) / c_R
+    a_end = brentq(lambda a: t_of(a) - 1e-5, 0.0121, 0.2, xtol=1e-17, rtol=1e-15)
+    rtols = (1e-3, 1e-5, 1e-7) if integrator == "RK45" else (1e-3, 1e-5)
     errors = []
-    for rtol in (1e-4, 1e-6, 1e-9):
+    for rtol in rtols:
         h = simulate(parse_scene(lefm_scene(f'kinetics = "rate-independent"\nbulk_inertia = "freund"\n'
-                                            f"rtol = {rtol}\noutputs = 41")))
-        a, t = h.steps["half_length"], h.steps["time"]
-        exact = (a - 0.012 + a_c * np.log((a - a_c) / (0.012 - a_c))) / c_R
-        errors.append(np.max(np.abs(exact - t)) / t[-1])
-        assert h.first_event("max_half_length") is not None
-        assert np.all(h.steps["speed"] < c_R) and np.all(np.diff(a) >= 0)
-    assert errors[0] > errors[1] > errors[2] or errors[2] < 1e-12
-    assert errors[2] < 1e-10
+                                            f'rtol = {rtol}\noutputs = 2\nintegrator = "{integrator}"',
+                                            times="[0.0, 1e-5]", a_max=0.2)))
+        errors.append(abs(h.steps["half_length"][-1] - a_end) / a_end)
+        assert errors[-1] < 50 * rtol
+    p = np.diff(np.log10(errors)) / np.diff(np.log10(rtols))
+    assert np.all((p > slope[0]) & (p < slope[1])), p
 
 
 def test_linear_kinetics_lefm_constant_load_is_the_exponential_closed_form():
@@ -143,22 +161,33 @@ def test_arrest_on_unloading_where_g_falls_to_the_resistance_and_the_crack_never
 
 
 def test_zero_mass_large_mobility_recovers_the_quasi_static_loop():
-    """Same initiation load as the quasi-static loop (both exact), and the load at which the crack
-    reaches max_half_length tends to it like O(1/M) (the quasi-static loop jumps there at once)."""
+    """Same initiation load as the quasi-static loop (both exact); at every ramp level a(load)
+    equals the loop's except at levels inside [sigma_i, sigma_i + gap], where the dynamic crack is
+    still running; the gap (load at which it reaches max_half_length, minus sigma_i) falls like
+    O(1/M) (the loop jumps there at once)."""
     qs_text = (RUNS / "nano_energy.toml").read_text()
     qs = simulate(parse_scene(qs_text))
     sigma_i = qs.first_event("initiation").load
+    levels = qs.steps["load_index"]
+    final = qs.summary()["final_half_length"]           # the loop ends at max_half_length
+    a_qs = np.array([qs.steps["half_length"][levels == k][-1] + qs.steps["grew"][levels == k][-1] * 0.01
+                     if np.any(levels == k) else final for k in range(61)])   # a after growth at each level
     dyn_text = (qs_text.replace("da = 0.01                  # nm, each tip\n", "")
-                .replace("start = 0.0\nstop = 0.06\nsteps = 61", "rate = 0.0006\nduration = 100.0")
+                .replace("start = 0.0\nstop = 0.06\nsteps = 61", "rate = 0.001\nduration = 60.0")
                 .replace('max_steps = 2000\non_unstable = "continue"\n', ""))
     gaps = []
     for M in (1e2, 1e3, 1e4):
         h = simulate(parse_scene(dyn_text + f'\n[dynamics]\nmode = "dynamic"\ndensity = 1.0\nmobility = {M}\n'
-                                 "outputs = 11\n"))
+                                 "outputs = 61\n"))
         assert math.isclose(h.first_event("initiation").load, sigma_i, rel_tol=1e-12)
-        gaps.append(h.first_event("max_half_length").load - sigma_i)
-    assert qs.summary()["final_half_length"] == h.summary()["final_half_length"] or \
-        math.isclose(qs.summary()["final_half_length"], h.summary()["final_half_length"], rel_tol=1e-12)
+        gap = h.first_event("max_half_length").load - sigma_i
+        gaps.append(gap)
+        a_dyn = h.steps["half_length"][:-1]     # row k at load 0.001 k = level k; the last row is the event's
+        assert np.allclose(h.steps["load"][:-1], 0.001 * np.arange(len(a_dyn)), rtol=1e-12, atol=1e-15)
+        n = min(len(a_dyn), 61)
+        differ = np.nonzero(~np.isclose(a_dyn[:n], a_qs[:n], rtol=1e-12))[0]
+        assert np.all((0.001 * differ >= sigma_i) & (0.001 * differ <= sigma_i + gap)), (M, differ)
+        assert math.isclose(h.steps["half_length"][-1], final, rel_tol=1e-12)
     assert 0 < gaps[2] < gaps[1] < gaps[0] and gaps[0] / gaps[2] > 20
 
 
@@ -282,3 +311,39 @@ def test_dynamic_run_ends_at_the_singular_crossing_the_quasi_static_loop_finds()
     assert h.steps["half_length"][-1] <= a_s * (1 + 1e-12) and h.steps["ended"][-1] == 1
     stop = simulate(parse_scene(dyn.replace('on_inadmissible = "continue"', 'on_inadmissible = "stop"')))
     assert stop.stopped_by_admissibility and len(stop) == 1
+
+
+def test_sigkill_mid_dynamic_run_then_resume_is_bit_for_bit(tmp_path):
+    """A real SIGKILL of ``propagate run`` while it writes rows; the file holds complete rows equal
+    to an uninterrupted run's, and ``--resume`` ends with the same arrays, profiles and events."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    scene = tmp_path / "nano.toml"
+    scene.write_text(NANO.replace("outputs = 201", "outputs = 601"))
+    ref = simulate(parse_scene(scene.read_text()))
+    out = tmp_path / "run.h5"
+    proc = subprocess.Popen([sys.executable, "-m", "propagate.cli", "run", str(scene), "--out", str(out),
+                             "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        try:
+            with h5py.File(out, "r") as f:
+                if f["steps/step"].shape[0] >= 320:       # past initiation (row 260)
+                    break
+        except (OSError, KeyError):
+            pass
+        time.sleep(0.005)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    n = len(load(str(out)))
+    assert 0 < n < len(ref), "kill landed outside the run"
+    got = resume(str(out))
+    assert len(got) == len(ref)
+    for k, v in ref.steps.items():
+        assert np.array_equal(got.steps[k], v, equal_nan=True), k
+    for k in PROFILE_FIELDS:
+        assert np.array_equal(got.profiles[k], ref.profiles[k]), k
+    assert [e.as_dict() for e in got.events] == [e.as_dict() for e in ref.events]
