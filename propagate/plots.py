@@ -73,6 +73,7 @@ def plot_history(history, out_dir: str, gamma1: float = 0.0, title: str = "") ->
 def _plot_dynamic(plt, history, out_dir: str, title: str) -> list[str]:
     s = history.steps
     t = s["time"]
+    unit = history.summary().get("time_unit") or "scene time unit"
     fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
     for ax, (k, label) in zip(axes, (("half_length", "half-length a"), ("speed_ratio", "v / c_R"),
                                      ("load", "far-field load")), strict=True):
@@ -84,7 +85,7 @@ def _plot_dynamic(plt, history, out_dir: str, title: str) -> list[str]:
     for ev in history.events:
         if ev.kind in ("initiation", "restart", "arrest", "fast_crack", "max_half_length"):
             axes[0].annotate(ev.kind, (ev.time, axes[0].get_ylim()[1]), fontsize=7, rotation=90, va="top")
-    axes[-1].set_xlabel("time")
+    axes[-1].set_xlabel(f"time ({unit})")
     axes[0].set_title(title or "crack length, speed and load")
     paths = [_save(fig, out_dir, "time.png")]
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -92,7 +93,7 @@ def _plot_dynamic(plt, history, out_dir: str, title: str) -> list[str]:
         if np.any(np.isfinite(s[k])) and np.any(s[k] != 0):
             ax.plot(t, s[k], label=k)
     ax.plot(t, s["budget_residual"], "k:", label="budget residual (D13)")
-    ax.set_xlabel("time")
+    ax.set_xlabel(f"time ({unit})")
     ax.set_ylabel("energy per thickness (body)")
     ax.legend(fontsize=7)
     ax.set_title(title or "energy budget")
