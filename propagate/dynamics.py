@@ -34,9 +34,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .criteria import make_criterion
-from .history import Event, HDF5Writer, History, MemoryWriter, load
+from .history import Event, History, MemoryWriter
 from .kinetics import TipMotion
-from .replay import TeeWriter
 from .tipstates import AHEAD_R, StaticTips, TipStateInterpolant
 from .waves import wave_speeds
 
@@ -365,12 +364,12 @@ class DynamicSimulation:
         if st.row == 0:
             problems += [(kind, msg) for a, kind, msg in self.barriers if a <= sc.a0]
         if st.row == 0 and not self.interp.converged:
-            problems.append(("inaccurate", "the tip-state interpolants did not reach "
-                             f"dynamics.interpolation_tol = {self.dyn.interpolation_tol:g}"))
+            problems.append(("inaccurate", ("the tip-state interpolants did not reach "
+                             f"dynamics.interpolation_tol = {self.dyn.interpolation_tol:g}")))
         if sc.tol is not None and row["error_estimate"] > sc.tol and not self._inaccurate:
             self._inaccurate = True
-            problems.append(("inaccurate", f"relative error estimate {row['error_estimate']:.2e} of the "
-                             f"criterion's quantity is above tol {sc.tol:g}"))
+            problems.append(("inaccurate", (f"relative error estimate {row['error_estimate']:.2e} of the "
+                             f"criterion's quantity is above tol {sc.tol:g}")))
         for kind, msg in problems:
             self._event(st, kind, st.t, st.a, msg)
         if problems and sc.on_inadmissible == "stop":
@@ -386,6 +385,18 @@ class DynamicSimulation:
         self.writer.step(row, profile)
         st.total = row["dissipation_total"]
         st.row += 1
+
+    def state_from(self, hist: History) -> DynState:
+        return state_from_history(hist, self)
+
+    def resume_from(self, hist: History) -> None:
+        self.stopped_by_admissibility = hist.stopped_by_admissibility
+        self._inaccurate = any(e.kind == "inaccurate" for e in hist.events)
+
+    def finish(self, hist: History, st: DynState) -> None:
+        hist.notes = list(self.scene.notes) + self.notes()
+        hist.stopped_by_admissibility = self.stopped_by_admissibility
+        hist.final_half_length = st.a
 
     def initial_state(self) -> DynState:
         """At the first load time, as if loaded from zero at ``a0`` (so ``work = stored`` then)."""
@@ -437,45 +448,3 @@ def state_from_history(hist: History, sim: DynamicSimulation) -> DynState:
                                    "dissipated"), strict=True):
         setattr(st, k, float(s[col][-1]))
     return st
-
-
-def simulate_dynamic(scene, *, progress: bool = False, out: str | None = None, force: bool = False,
-                     observers=()) -> History:
-    """Run a dynamic scene; see :func:`propagate.growth.simulate`."""
-    base = HDF5Writer(out, force=force) if out else MemoryWriter()
-    writer = TeeWriter(base, *observers) if observers else base
-    sim = DynamicSimulation(scene, writer)
-    sim.check()
-    writer.start(scene, sim.axes())
-    try:
-        st = sim.run(progress=progress)
-    finally:
-        writer.close()
-    return _finish(sim, base, scene, st, out)
-
-
-def resume_dynamic(path: str, hist: History, scene, *, progress: bool = False, observers=()) -> History:
-    base = HDF5Writer(path, resume=True)
-    writer = TeeWriter(base, *observers) if observers else base
-    sim = DynamicSimulation(scene, writer)
-    sim.check()
-    st = state_from_history(hist, sim)
-    writer.start(scene, sim.axes())
-    sim.stopped_by_admissibility = hist.stopped_by_admissibility
-    try:
-        if not st.done:
-            st = sim.run(st, progress=progress)
-    finally:
-        writer.close()
-    return _finish(sim, base, scene, st, path)
-
-
-def _finish(sim, writer, scene, st, out) -> History:
-    hist = load(out) if out else writer.history(scene.text)
-    hist.notes = list(scene.notes) + sim.notes()
-    hist.stopped_by_admissibility = sim.stopped_by_admissibility
-    hist.final_half_length = st.a
-    return hist
-
-
-__all__ = ["DynState", "DynamicSimulation", "resume_dynamic", "simulate_dynamic", "state_from_history"]

@@ -31,12 +31,10 @@ from functools import lru_cache
 
 import numpy as np
 
-
 from .criteria import TipState, make_criterion
 from .history import Event, HDF5Writer, History, MemoryWriter, load
 from .replay import TeeWriter
 from .tipstates import AHEAD_R, StaticTips
-
 
 
 @contextlib.contextmanager
@@ -245,6 +243,19 @@ class Simulation:
     def axes(self) -> dict:
         return {"x": self.x, "ahead_r": AHEAD_R}
 
+    def state_from(self, hist: History) -> LoopState:
+        return state_from_history(hist, self.scene)
+
+    def resume_from(self, hist: History) -> None:
+        """Continue after ``hist``: its half-lengths are checked, its admissibility stop stands."""
+        self._checked.update(int(a) for a in hist.steps["advances"])
+        self.stopped_by_admissibility = hist.stopped_by_admissibility
+
+    def finish(self, hist: History, st: LoopState) -> None:
+        hist.notes = list(self.scene.notes)
+        hist.stopped_by_admissibility = self.stopped_by_admissibility
+        hist.final_half_length = self.half_length(st.advances)
+
 
 def simulate(scene, *, progress: bool = False, out: str | None = None, force: bool = False,
              observers=()) -> History:
@@ -261,25 +272,33 @@ def simulate(scene, *, progress: bool = False, out: str | None = None, force: bo
         from .scene import load_scene
         scene = load_scene(os.fspath(scene))
     if scene.mode == "dynamic":
-        from .dynamics import simulate_dynamic
-        return simulate_dynamic(scene, progress=progress, out=out, force=force, observers=observers)
-    base = HDF5Writer(out, force=force) if out else MemoryWriter()
+        from .dynamics import DynamicSimulation
+        return drive(DynamicSimulation, scene, out=out, force=force, progress=progress, observers=observers)
+    return drive(Simulation, scene, out=out, force=force, progress=progress, observers=observers)
+
+
+def drive(driver, scene, *, out: str | None = None, force: bool = False, resumed: History | None = None,
+          progress: bool = False, observers=()) -> History:
+    """Run ``driver(scene, writer)`` (:class:`Simulation` or
+    :class:`propagate.dynamics.DynamicSimulation`) to its end, writing to ``out`` (or memory) and
+    to ``observers``; with ``resumed`` (the history stored in ``out``) continue it from its last
+    complete row.  Both drivers offer ``check``, ``axes``, ``state_from``, ``resume_from``,
+    ``run`` and ``finish``."""
+    base = HDF5Writer(out, force=force, resume=resumed is not None) if out else MemoryWriter()
     writer = TeeWriter(base, *observers) if observers else base
-    sim = Simulation(scene, writer)
+    sim = driver(scene, writer)
     sim.check()
+    st = sim.state_from(resumed) if resumed is not None else None
     writer.start(scene, sim.axes())
+    if resumed is not None:
+        sim.resume_from(resumed)
     try:
-        st = sim.run(progress=progress)
+        if st is None or not st.done:
+            st = sim.run(st, progress=progress)
     finally:
         writer.close()
-    return _finish(sim, base, scene, st, out)
-
-
-def _finish(sim, writer, scene, st, out) -> History:
-    hist = load(out) if out else writer.history(scene.text)
-    hist.notes = list(scene.notes)
-    hist.stopped_by_admissibility = sim.stopped_by_admissibility
-    hist.final_half_length = sim.half_length(st.advances)
+    hist = load(out) if out else base.history(scene.text)
+    sim.finish(hist, st)
     return hist
 
 
@@ -315,18 +334,6 @@ def resume(path: str, *, progress: bool = False, observers=()) -> History:
     hist = load(path)
     scene = parse_scene(hist.scene_text, source=path)
     if scene.mode == "dynamic":
-        from .dynamics import resume_dynamic
-        return resume_dynamic(path, hist, scene, progress=progress, observers=observers)
-    st = state_from_history(hist, scene)
-    base = HDF5Writer(path, resume=True)
-    writer = TeeWriter(base, *observers) if observers else base
-    sim = Simulation(scene, writer)
-    writer.start(scene, sim.axes())
-    sim._checked.update(int(a) for a in hist.steps["advances"])
-    sim.stopped_by_admissibility = hist.stopped_by_admissibility
-    try:
-        if not st.done:
-            st = sim.run(st, progress=progress)
-    finally:
-        writer.close()
-    return _finish(sim, base, scene, st, path)
+        from .dynamics import DynamicSimulation
+        return drive(DynamicSimulation, scene, out=path, resumed=hist, progress=progress, observers=observers)
+    return drive(Simulation, scene, out=path, resumed=hist, progress=progress, observers=observers)

@@ -18,6 +18,7 @@ measured interpolation error plus the largest solver estimate over the points.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import replace
 
@@ -92,7 +93,7 @@ class StaticTips:
         if self.scene.formulation != "printed" or a_hi <= a_lo:
             return None
         grid = np.geomspace(a_lo, a_hi, samples)
-        for lo, hi in zip(grid[:-1], grid[1:], strict=True):
+        for lo, hi in itertools.pairwise(grid):
             a_s = self.singular_crossing(float(lo), float(hi))
             if a_s is not None:
                 return a_s
@@ -333,8 +334,8 @@ class TipStateInterpolant:
                     out.append((a_s, "singular_crossing", self.static.crossing_message(a_s)))
             if ts.near_singular and "near_singular" not in seen:
                 seen.add("near_singular")
-                out.append((float(a), "near_singular", f"condition number {ts.condition_number:.3e} at "
-                            f"a = {a:.8g}: the operator is near-singular (Theorem 2)"))
+                out.append((float(a), "near_singular", (f"condition number {ts.condition_number:.3e} at "
+                            f"a = {a:.8g}: the operator is near-singular (Theorem 2)")))
             if not ts.admissible and not ts.near_singular and "interpenetration" not in seen:
                 seen.add("interpenetration")
                 out.append((float(a), "interpenetration", f"the static state at a = {a:.8g}: {ts.reason}"))
