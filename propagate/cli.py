@@ -254,11 +254,16 @@ def cmd_run(args) -> int:
     from .scene import SceneError, load_scene
 
     progress = not (args.quiet or args.json)
+    if args.flush_steps is not None and not 1 <= args.flush_steps <= 100000:
+        raise InputError(f"--flush-steps must be an integer in 1..100000, got {args.flush_steps}")
+    if args.flush_seconds is not None and not (math.isfinite(args.flush_seconds) and args.flush_seconds > 0):
+        raise InputError(f"--flush-seconds must be a number > 0, got {args.flush_seconds}")
+    flush = (args.flush_steps, args.flush_seconds)
     try:
         if args.resume:
             if args.scene or args.out:
                 raise InputError("--resume FILE continues the run stored in FILE: give no SCENE and no --out")
-            hist = resume(args.resume, progress=progress, observers=_rerun_observers(args, None))
+            hist = resume(args.resume, progress=progress, observers=_rerun_observers(args, None), flush=flush)
             out = args.resume
         else:
             if not args.scene:
@@ -279,7 +284,8 @@ def cmd_run(args) -> int:
             observers = _rerun_observers(args, scene)
             if out:
                 _probe_writable("--out", out)
-            hist = simulate(scene, progress=progress, out=out, force=args.force, observers=observers)
+            hist = simulate(scene, progress=progress, out=out, force=args.force, observers=observers,
+                            flush=flush)
     except (SceneError, HistoryError) as exc:
         raise InputError(str(exc)) from None
     except KeyboardInterrupt:
@@ -363,6 +369,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--exaggeration", type=float,
                    help="vertical exaggeration of the faces in the recording (default: a power of ten "
                         "from the LEFM opening)")
+    p.add_argument("--flush-steps", type=int, metavar="N",
+                   help="rows per history write transaction (default: the scene's output.flush_steps, 64)")
+    p.add_argument("--flush-seconds", type=float, metavar="T",
+                   help="longest time between history writes (default: output.flush_seconds, 2 s); a kill "
+                        "loses at most the unwritten batch, which --resume recomputes")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p.set_defaults(func=cmd_run)

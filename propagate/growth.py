@@ -258,7 +258,7 @@ class Simulation:
 
 
 def simulate(scene, *, progress: bool = False, out: str | None = None, force: bool = False,
-             observers=()) -> History:
+             observers=(), flush: tuple | None = None) -> History:
     """Run ``scene`` (a :class:`propagate.scene.Scene`, or the path of a scene file); return
     its :class:`History`.  A scene with ``dynamics.mode = "dynamic"`` runs the time-dependent
     driver (:mod:`propagate.dynamics`), otherwise this module's quasi-static loop.
@@ -273,18 +273,23 @@ def simulate(scene, *, progress: bool = False, out: str | None = None, force: bo
         scene = load_scene(os.fspath(scene))
     if scene.mode == "dynamic":
         from .dynamics import DynamicSimulation
-        return drive(DynamicSimulation, scene, out=out, force=force, progress=progress, observers=observers)
-    return drive(Simulation, scene, out=out, force=force, progress=progress, observers=observers)
+        return drive(DynamicSimulation, scene, out=out, force=force, progress=progress, observers=observers,
+                     flush=flush)
+    return drive(Simulation, scene, out=out, force=force, progress=progress, observers=observers, flush=flush)
 
 
 def drive(driver, scene, *, out: str | None = None, force: bool = False, resumed: History | None = None,
-          progress: bool = False, observers=()) -> History:
+          progress: bool = False, observers=(), flush: tuple | None = None) -> History:
     """Run ``driver(scene, writer)`` (:class:`Simulation` or
     :class:`propagate.dynamics.DynamicSimulation`) to its end, writing to ``out`` (or memory) and
     to ``observers``; with ``resumed`` (the history stored in ``out``) continue it from its last
     complete row.  Both drivers offer ``check``, ``axes``, ``state_from``, ``resume_from``,
-    ``run`` and ``finish``."""
-    base = HDF5Writer(out, force=force, resume=resumed is not None) if out else MemoryWriter()
+    ``run`` and ``finish``.  ``flush = (steps, seconds)`` overrides the scene's write batching
+    (``output.flush_steps``, ``output.flush_seconds``)."""
+    steps, seconds = flush or (None, None)
+    base = HDF5Writer(out, force=force, resume=resumed is not None,
+                      flush_steps=steps or scene.flush_steps,
+                      flush_seconds=seconds or scene.flush_seconds) if out else MemoryWriter()
     writer = TeeWriter(base, *observers) if observers else base
     sim = driver(scene, writer)
     sim.check()
@@ -328,12 +333,13 @@ def state_from_history(hist: History, scene) -> LoopState:
     return st
 
 
-def resume(path: str, *, progress: bool = False, observers=()) -> History:
+def resume(path: str, *, progress: bool = False, observers=(), flush: tuple | None = None) -> History:
     """Continue the run stored in ``path`` from its last complete step."""
     from .scene import parse_scene
     hist = load(path)
     scene = parse_scene(hist.scene_text, source=path)
     if scene.mode == "dynamic":
         from .dynamics import DynamicSimulation
-        return drive(DynamicSimulation, scene, out=path, resumed=hist, progress=progress, observers=observers)
-    return drive(Simulation, scene, out=path, resumed=hist, progress=progress, observers=observers)
+        return drive(DynamicSimulation, scene, out=path, resumed=hist, progress=progress, observers=observers,
+                     flush=flush)
+    return drive(Simulation, scene, out=path, resumed=hist, progress=progress, observers=observers, flush=flush)

@@ -227,20 +227,35 @@ def _event_dtype():
     return _EVENT_DTYPE
 
 
-class HDF5Writer:
-    """Writes a history as the run goes: one :class:`~propagate.shadowfile.ShadowedFile`
-    transaction per step (its events and its row; ``/steps/step`` written last), so a
-    kill at any moment loses no completed step and leaves no partial one."""
+FLUSH_STEPS = 64          #: default rows per transaction (``output.flush_steps``)
+FLUSH_SECONDS = 2.0       #: default longest time between transactions (``output.flush_seconds``)
 
-    def __init__(self, path: str, force: bool = False, resume: bool = False):
+
+class HDF5Writer:
+    """Writes a history as the run goes, in batches: the rows, profiles and events of up to
+    ``flush_steps`` steps (or of ``flush_seconds`` of running, whichever comes first) go into one
+    :class:`~propagate.shadowfile.ShadowedFile` transaction, one slab per dataset
+    (``/steps/step`` last).  A kill at any moment leaves a consistent file holding every flushed
+    step and no partial one: it loses at most the unflushed batch, which ``--resume`` recomputes
+    bit for bit.  ``close`` (also on an interrupt or an error) flushes what is buffered."""
+
+    def __init__(self, path: str, force: bool = False, resume: bool = False,
+                 flush_steps: int = FLUSH_STEPS, flush_seconds: float = FLUSH_SECONDS):
         from .shadowfile import ShadowedFile
         self.path, self.force, self.resume = path, force, resume
+        self.flush_steps, self.flush_seconds = int(flush_steps), float(flush_seconds)
         self.file = ShadowedFile(path)
-        self.n = 0
-        self.events: list[Event] = []
+        self.n = 0                      # steps stored in the file
+        self.events: list[Event] = []   # every event, stored or pending
         self._pending: list[Event] = []
+        self._rows: list[dict] = []
+        self._profiles: list[dict] = []
+        self._last = 0.0
+        self.transactions = 0
 
     def start(self, scene, axes: dict) -> None:
+        import time
+        self._last = time.monotonic()
         if self.resume:
             hist = load(self.path)
             self.n, self.events = len(hist), list(hist.events)
@@ -253,16 +268,36 @@ class HDF5Writer:
 
     def event(self, ev: Event) -> None:
         self._pending.append(ev)
+        self.events.append(ev)
 
     def step(self, row: dict, profile: dict) -> None:
-        events, self._pending = self._pending, []
+        import time
+        self._rows.append(row)
+        self._profiles.append(profile)
+        if len(self._rows) >= self.flush_steps or time.monotonic() - self._last >= self.flush_seconds:
+            self.flush()
+
+    def flush(self) -> None:
+        """Store the buffered steps (and the events before them) in one transaction."""
+        import time
+        if not self._rows:
+            return
+        rows, profiles = self._rows, self._profiles
         n = self.n
-        self.file.transaction(lambda f: _append(f, n, row, profile, events))
-        self.n += 1
-        self.events.extend(events)
+        last = rows[-1]["step"]
+        events = [e for e in self._pending if e.step <= last]
+        self.file.transaction(lambda f: _append(f, n, rows, profiles, events))
+        self.n += len(rows)
+        self._pending = [e for e in self._pending if e.step > last]
+        self._rows, self._profiles = [], []
+        self._last = time.monotonic()
+        self.transactions += 1
 
     def close(self) -> None:
-        self.file.close()
+        try:
+            self.flush()
+        finally:
+            self.file.close()
 
 
 def _build(f, scene_text: str, axes: dict, mode: str = "quasi-static") -> None:
@@ -291,25 +326,29 @@ def _build(f, scene_text: str, axes: dict, mode: str = "quasi-static") -> None:
     f.create_dataset("events", shape=(0,), maxshape=(None,), dtype=_event_dtype(), chunks=(64,))
 
 
-def _append(f, n: int, row: dict, profile: dict, events: list) -> None:
-    """Append step ``n`` (and its events) to an open history file; ``/steps/step`` last."""
+def _append(f, n: int, rows: list, profiles: list, events: list) -> None:
+    """Append steps ``n, n+1, ...`` (and their events) to an open history file: one resize and
+    one slab write per dataset, ``/steps/step`` last."""
+    m = len(rows)
     if events:
         d = f["events"]
-        m = d.shape[0]
-        d.resize((m + len(events),))
-        d[m:] = np.array([(e.step, e.kind, e.half_length, e.load, e.message, e.time) for e in events],
+        k = d.shape[0]
+        d.resize((k + len(events),))
+        d[k:] = np.array([(e.step, e.kind, e.half_length, e.load, e.message, e.time) for e in events],
                          dtype=_event_dtype())
     g = f["steps"]
     for name in g:
         if name != "step":
-            g[name].resize((n + 1,))
-            g[name][n] = row[name]
+            d = g[name]
+            d.resize((n + m,))
+            d[n:] = np.array([r[name] for r in rows], dtype=d.dtype)
     for name in PROFILE_FIELDS:
         d = f["profiles"][name]
-        d.resize((n + 1, d.shape[1]))
-        d[n] = profile[name]
-    g["step"].resize((n + 1,))
-    g["step"][n] = row["step"]
+        d.resize((n + m, d.shape[1]))
+        d[n:] = np.array([p[name] for p in profiles], dtype=float)
+    d = g["step"]
+    d.resize((n + m,))
+    d[n:] = np.array([r["step"] for r in rows], dtype=d.dtype)
 
 
 def _truncate(f, n: int) -> None:

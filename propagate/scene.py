@@ -117,6 +117,8 @@ SCHEMA: dict[str, dict[str, tuple]] = {
     },
     "output": {
         "profile_points": ((int,), 101, "points", "reference points per stored face profile (3..10001)"),
+        "flush_steps": ((int,), 64, "count", "history rows per write transaction (1..100000)"),
+        "flush_seconds": ((int, float), 2.0, "positive", "longest time between write transactions"),
     },
 }
 
@@ -139,12 +141,13 @@ def _check(where: str, value, types, check):
             "steps": not 1 <= value <= 10**7, "tol": not 0 < value < 1,
             "resolution": not 1 <= value <= 4096, "points": not 3 <= value <= 10001,
             "fraction": not 0 < value <= 1, "outputs": not 2 <= value <= 100000,
+            "count": not 1 <= value <= 100000,
         }.get(check, False)
         if bad:
             allowed = {"positive": "> 0", "nonnegative": ">= 0", "poisson": "in (-1, 0.5)",
                        "levels": "in 2..100000", "steps": "in 1..10^7", "tol": "in (0, 1)",
                        "resolution": "in 1..4096", "points": "in 3..10001", "fraction": "in (0, 1]",
-                       "outputs": "in 2..100000"}[check]
+                       "outputs": "in 2..100000", "count": "in 1..100000"}[check]
             raise SceneError(f"{where} must be {allowed}, got {value!r}")
     return value
 
@@ -203,6 +206,8 @@ class Scene:
     terms: int | None
     nodes: int | None
     profile_points: int
+    flush_steps: int = 64
+    flush_seconds: float = 2.0
     notes: tuple = field(default_factory=tuple)
     dynamics: Dynamics | None = None
     load_history: LoadHistory | None = None
@@ -479,7 +484,8 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
         on_unstable=v["stop"]["on_unstable"], on_inadmissible=v["stop"]["on_inadmissible"],
         large_strain=float(v["stop"]["large_strain"]),
         method=num["method"], tol=tol, terms=num["terms"], nodes=num["nodes"],
-        profile_points=int(v["output"]["profile_points"]), notes=tuple(notes),
+        profile_points=int(v["output"]["profile_points"]), flush_steps=int(v["output"]["flush_steps"]),
+        flush_seconds=float(v["output"]["flush_seconds"]), notes=tuple(notes),
         dynamics=dynamics, load_history=history)
 
 

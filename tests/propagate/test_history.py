@@ -55,14 +55,18 @@ def test_history_layout_has_units_and_format(reference):
     assert "[material]" in hist.meta["scene"] and hist.meta["created"].endswith("+00:00")
 
 
-@pytest.mark.parametrize("seed", [1, 2, 3])
+@pytest.mark.parametrize("seed,batch", [(1, 1), (2, 3), (3, 16)])
 def test_sigkill_leaves_plain_h5py_file_with_complete_steps_and_resume_is_bit_for_bit(
-        reference, tmp_path, seed):
+        reference, tmp_path, seed, batch):
+    """Killed anywhere (during a step's compute or inside a transaction); the file holds whole
+    batches of ``--flush-steps`` rows (the time limit set out of reach), equal to the
+    uninterrupted run's, and --resume recomputes the lost batch bit for bit."""
     scene, ref = reference
     out = tmp_path / "run.h5"
     rng = np.random.default_rng(seed)
     proc = subprocess.Popen([sys.executable, "-m", "propagate.cli", "run", str(scene), "--out", str(out),
-                             "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                             "--quiet", "--flush-steps", str(batch), "--flush-seconds", "1e6"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     # a random point inside the run: once a random number of steps is stored, plus a random
     # fraction of a step's time (so the kill lands anywhere in a step's compute or write)
     target = int(rng.integers(1, len(ref) - 1))
@@ -84,6 +88,7 @@ def test_sigkill_leaves_plain_h5py_file_with_complete_steps_and_resume_is_bit_fo
         for k in STEP_FIELDS:                           # what is there equals the uninterrupted run
             assert np.array_equal(f["steps"][k][...], ref.steps[k][:n]), k
     assert 0 < n < len(ref), "kill landed outside the run; widen the scene"
+    assert n % batch == 0, (n, batch)                    # the batch of the kill is lost, whole
     p = cli("run", "--resume", str(out), "--quiet")
     assert p.returncode == 0, p.stderr
     _assert_same(load(str(out)), ref)
