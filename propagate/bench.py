@@ -18,6 +18,9 @@ import numpy as np
 
 from quasistatic import solve
 
+from . import bench_costs
+from .bench_costs import run_costs
+
 NU, SIGMA, GAMMA0, GAMMA1 = 0.33, 0.02, 0.1, 1.0
 
 CASES = [
@@ -118,7 +121,7 @@ def run_bench(progress: bool = True) -> dict:
     return {"parameters": {"nu": NU, "sigma": SIGMA, "gamma0": GAMMA0, "gamma1": GAMMA1},
             "reference": {f"{m}/{f}": v for (m, f), v in ref.items()}, "rows": rows,
             "table_3_2": table_3_2_distances(), "equal_time": equal_time_ratios(rows),
-            "energy_share": energy_share(), "dynamic": dynamic_trade()}
+            "energy_share": energy_share(), "dynamic": dynamic_trade(), "costs": run_costs()}
 
 
 def dynamic_trade(rtols=(1e-4, 1e-6, 1e-8), repeats: int = 3) -> list[dict]:
@@ -252,6 +255,8 @@ def markdown(result: dict) -> str:
         lines += [f"| {d['rtol']:.0e} | {d['error_a_end']:.1e} | {d['static_solves']} | {d['rhs_evaluations']} | "
                   f"{d['wall_s']:.3f} |" for d in dyn]
         lines.append("")
+    if "costs" in result:
+        lines.append(bench_costs.markdown(result["costs"]))
     for f, e in result["equal_time"].items():
         lines.append(f"At the time of the spline at N = 30 ({e['spline_N30_time_ms']:.3f} ms, {f}): spectral "
                      f"K = {e['spectral_resolution']} ({e['spectral_time_ms']:.3f} ms) has an error "

@@ -30,8 +30,9 @@ class InputError(Exception):
 
 
 def _json_value(v):
+    """JSON has no infinity or NaN: they are written as ``null``."""
     if isinstance(v, float) and not math.isfinite(v):
-        return str(v)
+        return None
     return v
 
 
@@ -54,20 +55,13 @@ def cmd_solve(args) -> int:
                     nodes=args.nodes, terms=args.terms, tol=args.tol)
     except ValueError as exc:
         raise InputError(str(exc)) from None
-    keys = ("model", "formulation", "method", "resolution", "nu", "sigma", "gamma0", "gamma1",
-            "tip_slope", "tip_curvature", "tip_stress", "opening_center", "min_opening",
-            "error_estimate", "condition_number", "residual", "elapsed_s", "warnings")
-    summary = sol.summary()
-    out = {k: summary[k] for k in keys}
+    out = sol.summary(residual=args.residual)
+    if sol.method == "spline":
+        out["centre_load"] = sol.centre_load
     if args.json:
         print(json.dumps({k: _json_value(v) for k, v in out.items()}))
     else:
-        extra = {"admissible": summary["admissible"], "b0": summary["b0"],
-                 "stress_intensity": summary["stress_intensity"],
-                 "tip_energy_flux": summary["tip_energy_flux"]}
-        if sol.method == "spline":
-            extra["centre_load"] = sol.centre_load
-        _print_table({**out, **extra})
+        _print_table(out)
     return 0
 
 
@@ -353,6 +347,9 @@ def build_parser() -> argparse.ArgumentParser:
     res.add_argument("--nodes", type=int, help="spline intervals N on [0, 1] (method spline)")
     res.add_argument("--terms", type=int, help="series unknowns (chebyshev, spectral, galerkin)")
     p.add_argument("--tol", type=float, help="relative tolerance on the tip quantity")
+    p.add_argument("--residual", action="store_true",
+                   help="also check the equation's residual by an independent quadrature (QUADPACK, "
+                        "about 0.5 s)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_solve)
 
@@ -427,6 +424,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    from quasistatic.blas import set_environment_default
+    try:
+        set_environment_default()
+    except ValueError as exc:
+        print(f"propagate: error: {exc}", file=sys.stderr)
+        return 2
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

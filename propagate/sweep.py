@@ -213,6 +213,13 @@ def evaluate_growth(scene_text: str, point: dict) -> dict:
 
 
 def evaluate_batch(sweep_kind: str, payload, batch: list) -> list:
+    """Evaluate a batch of points on a worker (BLAS pinned there too, :mod:`quasistatic.blas`)."""
+    from quasistatic.blas import pin_blas_threads
+    pin_blas_threads()
+    return _evaluate(sweep_kind, payload, batch)
+
+
+def _evaluate(sweep_kind: str, payload, batch: list) -> list:
     """Evaluate ``[(index, point), ...]``; a failing point returns its error, the rest go on."""
     results = []
     for index, point in batch:
@@ -249,24 +256,40 @@ def _build(f, sweep: Sweep) -> None:
     f.create_group("runs")
 
 
-def _store(f, sweep: Sweep, index: int, result, error: str) -> None:
+def _store(f, sweep: Sweep, rows: list) -> None:
+    """Store finished points ``(index, result, error)``: for each output dataset one read and one
+    write of the slab spanning their indices (a batch's indices are consecutive unless resumed),
+    and each growth point's history as its own group."""
     import h5py
     o = f["outputs"]
-    if result is not None:
-        for name in sweep.outputs:
-            o[name][index] = result["outputs"][name]
-        o[TEXT_OUTPUT[sweep.kind]][index] = result["text"]
-        if sweep.kind == "growth":
+    rows = sorted(rows, key=lambda r: r[0])
+    idx = np.array([r[0] for r in rows])
+    lo, hi = int(idx[0]), int(idx[-1]) + 1
+    ok = [r for r in rows if r[1] is not None]
+    for name in sweep.outputs:
+        slab = o[name][lo:hi]
+        for i, r, _ in ok:
+            slab[i - lo] = r["outputs"][name]
+        o[name][lo:hi] = slab
+    for name, values in ((TEXT_OUTPUT[sweep.kind], {i: r["text"] for i, r, _ in ok}),
+                         ("error", {i: e for i, _, e in rows})):
+        slab = o[name][lo:hi].astype(object)
+        for i, v in values.items():
+            slab[i - lo] = v
+        o[name][lo:hi] = slab
+    done = o["done"][lo:hi]
+    done[idx - lo] = 1
+    o["done"][lo:hi] = done
+    if sweep.kind == "growth":
+        dt = np.dtype([("step", "i8"), ("kind", h5py.string_dtype()), ("half_length", "f8"),
+                       ("load", "f8"), ("message", h5py.string_dtype())])
+        for index, result, _ in ok:
             g = f["runs"].create_group(str(index))
             for k, v in result["steps"].items():
                 g.create_dataset(f"steps/{k}", data=v)
-            ev = result["events"]
-            dt = np.dtype([("step", "i8"), ("kind", h5py.string_dtype()), ("half_length", "f8"),
-                           ("load", "f8"), ("message", h5py.string_dtype())])
             g.create_dataset("events", data=np.array(
-                [(e["step"], e["kind"], e["half_length"], e["load"], e["message"]) for e in ev], dtype=dt))
-    o["error"][index] = error
-    o["done"][index] = 1
+                [(e["step"], e["kind"], e["half_length"], e["load"], e["message"]) for e in result["events"]],
+                dtype=dt))
 
 
 def load_results(path: str) -> dict:
@@ -349,7 +372,7 @@ def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: 
             futures = [client.submit(evaluate_batch, sweep.kind, payload, b, pure=False) for b in batches]
             for fut in as_completed(futures):
                 done = fut.result()
-                file.transaction(lambda f, rows=done: [_store(f, sweep, i, r, e) for i, r, e in rows])
+                file.transaction(lambda f, rows=done: _store(f, sweep, rows))
                 if bar is not None:
                     bar.update(len(done))
     finally:

@@ -3,12 +3,38 @@
 >>> from quasistatic import solve
 >>> sol = solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0)
 >>> sol.tip_curvature, sol.error_estimate, sol.method, sol.resolution   # doctest: +SKIP
+
+The names below load their modules on first use (PEP 562), so that importing a small part
+(``quasistatic.blas`` before numpy, the command line's start-up) does not import them all.
 """
 
-from .parameters import FORMULATIONS, MODELS, Parameters
-from .singular import determinant_sign, singular_points
-from .solution import Solution
-from .solve import METHODS, solve
+from __future__ import annotations
 
-__all__ = ["FORMULATIONS", "METHODS", "MODELS", "Parameters", "Solution", "determinant_sign", "singular_points", "solve"]
+import importlib
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .parameters import FORMULATIONS, MODELS, Parameters
+    from .singular import determinant_sign, singular_points
+    from .solution import Solution
+    from .solve import METHODS, solve
+
+_WHERE = {"FORMULATIONS": "parameters", "MODELS": "parameters", "Parameters": "parameters",
+          "determinant_sign": "singular", "singular_points": "singular", "Solution": "solution",
+          "METHODS": "solve", "solve": "solve"}
+
+__all__ = ["FORMULATIONS", "METHODS", "MODELS", "Parameters", "Solution", "determinant_sign",
+           "singular_points", "solve"]
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str):
+    if name in _WHERE:
+        value = getattr(importlib.import_module(f".{_WHERE[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(list(globals()) + __all__)

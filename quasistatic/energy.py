@@ -36,6 +36,7 @@ crack lengths: an independent second method for ``F`` (it uses no near-tip analy
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -70,6 +71,7 @@ def compliance_release_rate(sigma: float, volume: float, volume_rate: float) -> 
 
 
 # ------------------------------------------------------------------ global balance
+@lru_cache(maxsize=4)
 def _theta_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
     """``x = cos theta`` and weights: ``int_{-1}^{1} f dx = sum w f(x)`` by ``n``-point Gauss-Legendre in theta."""
     gx, gw = np.polynomial.legendre.leggauss(n)
@@ -77,8 +79,8 @@ def _theta_rule(n: int) -> tuple[np.ndarray, np.ndarray]:
     return np.cos(theta), 0.5 * np.pi * gw * np.sin(theta)
 
 
-#: the balance's face quadrature, and the coarser one whose difference estimates its error
-RULES = (_theta_rule(240), _theta_rule(120))
+#: points of the balance's face quadrature, and of the coarser one whose difference estimates its error
+RULES = (240, 120)
 
 
 def _face_fields(sol, x) -> dict:
@@ -157,10 +159,10 @@ def energy_balance(sol, step: float = 2.5e-4) -> dict:
         return {s * k * h: at(s * k * h) for k in (1, 2, 4) for s in (1, -1)}
 
     here = path(sol)
-    terms, richardson = _balance_terms(sol, here, h, RULES[0])
-    coarse_rule, _ = _balance_terms(sol, here, h, RULES[1])
+    terms, richardson = _balance_terms(sol, here, h, _theta_rule(RULES[0]))
+    coarse_rule, _ = _balance_terms(sol, here, h, _theta_rule(RULES[1]))
     half = sol.resolve(max(sol.resolution // 2, 4))
-    coarse_res, _ = _balance_terms(half, path(half), h, RULES[0])
+    coarse_res, _ = _balance_terms(half, path(half), h, _theta_rule(RULES[0]))
     flux = _flux(terms)
     err = richardson + abs(flux - _flux(coarse_rule)) + abs(flux - _flux(coarse_res))
     return {"tip_flux": flux, "volume_term": float(terms[0]), "perturbation_energy_rate": float(terms[1]),

@@ -11,6 +11,8 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.linalg import lapack
 
+from .blas import pin_blas_threads
+
 
 class FactoredSystem:
     """LU factorisation of a square matrix with a 1-norm condition estimate.
@@ -21,6 +23,7 @@ class FactoredSystem:
     """
 
     def __init__(self, matrix: np.ndarray):
+        pin_blas_threads()
         self.matrix = np.asarray(matrix, dtype=float)
         self.norm1 = float(np.abs(self.matrix).sum(axis=0).max())
         self.lu, self.piv = sla.lu_factor(self.matrix, check_finite=False)

@@ -15,11 +15,11 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
-from scipy import integrate
 
 
 def _principal_value(f, x: float, points=()) -> float:
     """``PV int_{-1}^{1} f(r)/(r - x) dr`` by QUADPACK."""
+    from scipy import integrate
     delta = 0.5 * min(1.0 - abs(x), 0.05)
     lo, hi = x - delta, x + delta
     opts = {"limit": max(400, 2 * len(points) + 50), "epsabs": 1e-14, "epsrel": 1e-12}

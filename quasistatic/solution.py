@@ -11,7 +11,6 @@ import numpy as np
 from . import fields
 from .energy import irwin_flux
 from .parameters import Parameters
-from .residual import max_residual
 
 SQRT_2PI = float(np.sqrt(2.0 * np.pi))
 
@@ -300,8 +299,11 @@ class Solution:
         by an independent quadrature (QUADPACK, :mod:`quasistatic.residual`)."""
         if self.model == "lefm":
             return 0.0
+        from .residual import max_residual
+        from .solve import _residual_points
+        points = self.residual_points or _residual_points(self.model, self.method, self.resolution)
         return max_residual(self.model, self.params, self.sign, self.representation,
-                            self.residual_points, getattr(self, "_knots", ()))
+                            points, getattr(self, "_knots", ()))
 
     @cached_property
     def centre_load(self) -> float:
@@ -325,17 +327,19 @@ class Solution:
         k = np.arange(1, rep.nodes) * rep.h
         return tuple(np.concatenate([-k[::-1], [0.0], k]))
 
-    def summary(self) -> dict:
-        """The tip quantities and diagnostics as a plain dict (``propagate solve --json``)."""
+    def summary(self, residual: bool = False) -> dict:
+        """The tip quantities and diagnostics as a plain dict (``propagate solve --json``); with
+        ``residual`` also the QUADPACK residual (:attr:`residual`, about 0.5 s: computed only when
+        asked for)."""
         p = self.params
-        return {
+        out = {
             "model": self.model, "formulation": self.formulation, "method": self.method,
             "resolution": self.resolution, "nu": p.nu, "sigma": p.sigma,
             "gamma0": p.gamma0, "gamma1": p.gamma1,
             "tip_slope": self.tip_slope, "tip_curvature": self.tip_curvature,
             "tip_stress": self.tip_stress, "opening_center": self.opening_center,
             "min_opening": self.min_opening, "error_estimate": self.error_estimate,
-            "condition_number": self.condition_number, "residual": self.residual,
+            "condition_number": self.condition_number,
             "elapsed_s": self.elapsed_s, "warnings": list(self.warnings),
             "admissible": self.admissible, "b0": self.b0,
             "stress_intensity": self.stress_intensity, "tip_energy_flux": self.tip_energy_flux,
@@ -343,3 +347,6 @@ class Solution:
             "tip_energy_flux_error": float(self.error_estimates.get("tip_energy_flux", 0.0)),
             "energy_release_rate_error": float(self.error_estimates.get("energy_release_rate", 0.0)),
         }
+        if residual:
+            out["residual"] = self.residual
+        return out

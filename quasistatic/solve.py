@@ -157,6 +157,11 @@ def oscillation_wavenumber(params, sign: float) -> float:
     return (params.gamma0 + math.sqrt(params.gamma0**2 + 4.0 * a * params.zeta1)) / (2.0 * a)
 
 
+#: the tol loop stops when the estimate no longer halves and is below this many times
+#: ``condition number * eps * |q|`` (rounding amplified by the conditioning)
+STAGNATION_FACTOR = 1000.0
+
+
 def _primary(model: str) -> str:
     return "tip_curvature" if model == "curvature" else "tip_slope"
 
@@ -284,6 +289,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         res = first
         older = values(max(first // 4, minimum))[2] if first // 4 >= minimum else None
         prev_vals = values(max(first // 2, minimum))[2]
+        last = math.inf
         while True:
             rep, system, now = values(res)
             est = _estimates(now, prev_vals, older, order)
@@ -294,6 +300,16 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                 warnings.append(f"tol={tol:g} not met at the largest resolution {res} "
                                 f"(error estimate {est[key]:.2e}); returned that resolution")
                 break
+            floor = STAGNATION_FACTOR * system.condition_number * np.finfo(float).eps * max(q, 1e-300)
+            if est[key] >= 0.5 * last and est[key] <= floor:
+                # doubling no longer helps: the estimate sits at rounding amplified by the
+                # conditioning; more unknowns would only cost time
+                warnings.append(f"tol={tol:g} not met: the error estimate {est[key]:.2e} stagnates (it no "
+                                f"longer halves as the resolution doubles) within {STAGNATION_FACTOR:g} x "
+                                f"condition number ({system.condition_number:.2e}) x eps at resolution {res}; "
+                                "more unknowns would only cost time: returned that resolution")
+                break
+            last = est[key]
             older, prev_vals, res = prev_vals, now, 2 * res
 
     if rep.resolution < k_star:
@@ -314,7 +330,6 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         warnings.append("constant tension: u2,11 and the face stress are log-singular at the tip; "
                         "tip_slope converges like terms^-2")
     sol = Solution(model, formulation, method, params, rep, condition_number=cond,
-                   error_estimates=est, tip_values=now, notes=warnings, near_singular=near,
-                   residual_points=_residual_points(model, method, rep.resolution))
+                   error_estimates=est, tip_values=now, notes=warnings, near_singular=near)
     sol.elapsed_s = time.perf_counter() - start
     return sol

@@ -10,7 +10,9 @@ from quasistatic import solve
 
 JSON_KEYS = {"model", "formulation", "method", "resolution", "nu", "sigma", "gamma0", "gamma1",
              "tip_slope", "tip_curvature", "tip_stress", "opening_center", "min_opening",
-             "error_estimate", "condition_number", "residual", "elapsed_s", "warnings"}
+             "error_estimate", "condition_number", "elapsed_s", "warnings", "admissible", "b0",
+             "stress_intensity", "tip_energy_flux", "energy_release_rate", "tip_energy_flux_error",
+             "energy_release_rate_error"}
 
 
 def run(*args):
@@ -27,6 +29,20 @@ def test_solve_json_has_exactly_the_contract_keys_and_matches_api():
     ref = solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, terms=64)
     assert out["tip_curvature"] == ref.tip_curvature and out["resolution"] == 64
     assert out["method"] == "galerkin" and out["formulation"] == "consistent"
+    assert out["admissible"] is True and out["b0"] == ref.b0 and out["tip_energy_flux"] == ref.tip_energy_flux
+
+
+def test_solve_residual_only_when_asked_and_infinity_is_json_null():
+    """The QUADPACK residual is opt-in (--residual); the constant model's infinite tip stress is
+    null in JSON, not the string "inf"."""
+    p = run("solve", "--model", "constant", "--nu", "0.33", "--sigma", "0.02", "--gamma0", "0.1", "--json")
+    out = json.loads(p.stdout)
+    assert "residual" not in out and out["tip_stress"] is None
+    p = run("solve", "--model", "constant", "--nu", "0.33", "--sigma", "0.02", "--gamma0", "0.1", "--json",
+            "--residual")
+    out = json.loads(p.stdout)
+    ref = solve("constant", nu=0.33, sigma=0.02, gamma0=0.1)
+    assert out["residual"] == ref.residual and out["residual"] < 1e-8
 
 
 def test_solve_table_output_is_readable():

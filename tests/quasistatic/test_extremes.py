@@ -104,3 +104,13 @@ def test_solver_reports_near_singularity_next_to_every_singular_curve(g1):
         mid = solve("curvature", nu=0.33, sigma=0.02, gamma0=float(s) * (1 + 1e-3), gamma1=g1,
                     formulation="printed", terms=256)
         assert not mid.near_singular
+
+
+def test_tol_loop_stops_where_the_estimate_stagnates_and_the_estimate_still_bounds_the_error():
+    """Constant tension at gamma0 = 0.01 cannot reach tol = 1e-10 (the tip expansion's terms grow
+    like (zeta/gamma)^k): the loop stops doubling once the estimate stagnates, says so, and the
+    estimate covers the change to the largest resolution."""
+    sol = solve("constant", nu=0.33, sigma=0.02, gamma0=0.01, tol=1e-10)
+    assert any("stagnates" in w for w in sol.warnings) and sol.resolution < 1024
+    ref = solve("constant", nu=0.33, sigma=0.02, gamma0=0.01, terms=1024)
+    assert abs(sol.tip_slope - ref.tip_slope) <= sol.error_estimate
