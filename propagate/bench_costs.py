@@ -64,13 +64,13 @@ nu = 0.33
 sigma = 0.02
 tol = 1e-8
 [vary]
-gamma0 = { log = [0.01, 10.0, 20] }
-gamma1 = { log = [0.01, 10.0, 20] }
+gamma0 = { log = [0.01, 10.0, 40] }
+gamma1 = { log = [0.01, 10.0, 40] }
 """
 
 
 def sweep_scaling() -> dict:
-    """400 curvature solves: a bare in-process loop, the sweep on 1 and on 2 local workers."""
+    """1600 curvature solves: a bare in-process loop, the sweep on 1 and on 2 local workers."""
     from .sweep import Sweep, evaluate_solve, run_sweep
     sweep = Sweep(_SWEEP)
     for point in sweep.points[:20]:

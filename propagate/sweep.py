@@ -362,8 +362,15 @@ def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: 
         if scheduler:
             client = Client(scheduler, timeout="20s")
         else:
-            cluster = LocalCluster(n_workers=workers or min(2, os.cpu_count() or 1), threads_per_worker=1,
-                                   processes=True, dashboard_address=":0")
+            import dask
+            # distributed's nannies start workers with MALLOC_TRIM_THRESHOLD_ set; setting it (to any
+            # value) switches off glibc's dynamic mmap threshold, so every array over 128 KiB is
+            # mmapped and unmapped again: the solves here run 1.5x slower (propagate bench). The
+            # workers get the BLAS settings only (one thread each, as quasistatic.blas pins too).
+            environ = {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1}
+            with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+                cluster = LocalCluster(n_workers=workers or min(2, os.cpu_count() or 1), threads_per_worker=1,
+                                       processes=True, dashboard_address=":0")
             client = Client(cluster)
         if progress:
             from tqdm import tqdm

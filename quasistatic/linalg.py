@@ -8,7 +8,6 @@ estimate) and further right-hand sides cost no new factorisation.
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg as sla
 from scipy.linalg import lapack
 
 from .blas import pin_blas_threads
@@ -26,7 +25,12 @@ class FactoredSystem:
         pin_blas_threads()
         self.matrix = np.asarray(matrix, dtype=float)
         self.norm1 = float(np.abs(self.matrix).sum(axis=0).max())
-        self.lu, self.piv = sla.lu_factor(self.matrix, check_finite=False)
+        # LAPACK getrf directly: scipy.linalg.lu_factor's array-API wrapper costs more than the
+        # factorisation at the resolutions a solve uses (K/4..K, K <= 64); info > 0 (an exactly
+        # singular U) is kept and shows as an infinite condition number
+        self.lu, self.piv, info = lapack.dgetrf(self.matrix)
+        if info < 0:
+            raise ValueError(f"getrf: argument {-info} is invalid")
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """``A^-1 rhs`` from the stored factors (LAPACK ``getrs``, without scipy's per-call checks)."""

@@ -205,7 +205,9 @@ class WeightedChebyshev:
         return np.cos(np.multiply.outer(th, self.n)) @ (self.c / self.n)
 
     def curvature(self, x) -> np.ndarray:
-        """``phi'(x) = u2,11`` (S2)."""
+        """``phi'(x) = u2,11`` (S2); at a tip ``pi c_1 / 4`` (every ``sin(n theta)`` vanishes)."""
+        if np.ndim(x) == 0 and abs(float(x)) == 1.0:
+            return np.asarray(np.pi / 4.0 * self.c[0])
         x, th = self._theta(x)
         return (np.pi / 4.0) * self.c[0] - np.sin(np.multiply.outer(th, self.n)) @ (self.c / self.n)
 
