@@ -1,7 +1,8 @@
 """The ``propagate`` command line.
 
 Exit codes: 0 success; 1 a run stopped by an admissibility event; 2 bad input
-(the message names the flag or key); 130 interrupted.
+(the message names the flag or key); 3 an internal error (one line; ``-v`` for the
+traceback); 130 interrupted.
 """
 
 from __future__ import annotations
@@ -20,9 +21,14 @@ EXAMPLES = {
     "replay": "example:\n  propagate replay runs/nano_ccts.h5 --rrd runs/nano_ccts.rrd --spawn",
     "sweep": "example:\n  propagate sweep runs/admissibility.toml --out runs/admissibility.h5",
     "bench": "example:\n  propagate bench --out bench-out",
+    "export": "examples:\n  propagate export runs/nano_ccts.h5 --csv runs/nano_ccts.csv\n"
+              "  propagate export runs/nano_ccts.h5 --netcdf runs/nano_ccts.nc",
     "plot": "examples:\n  propagate plot runs/nano_ccts.h5 --out runs/nano_ccts_plots\n"
             "  propagate plot runs/admissibility.h5 --output min_opening --x gamma0 --y gamma1",
 }
+
+
+INTERNAL_ERROR = 3
 
 
 class InputError(Exception):
@@ -77,10 +83,18 @@ def _print_history(summary: dict, as_json: bool) -> None:
               f"load = {ev['load']:.8g}  {ev['message']}")
 
 
-def _check_output(flag: str, path: str, suffix: str) -> None:
+HDF5_SUFFIXES = (".h5", ".hdf5")
+
+
+def _check_output(flag: str, path: str, suffix: str | tuple, force: bool | None = None) -> None:
+    """One policy for every file a command writes: the suffix names the format, the directory
+    exists and is writable, and an existing file is replaced only with ``--force``."""
     import os
-    if not path.endswith(suffix):
-        raise InputError(f"{flag} {path}: the file name must end in {suffix}")
+    suffixes = (suffix,) if isinstance(suffix, str) else suffix
+    if not path.endswith(suffixes):
+        raise InputError(f"{flag} {path}: the file name must end in {' or '.join(suffixes)}")
+    if force is not None and os.path.exists(path) and not force:
+        raise InputError(f"{flag} {path} exists; nothing was overwritten (use --force to replace it)")
     parent = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(parent):
         raise InputError(f"{flag} {path}: directory {parent} does not exist")
@@ -131,7 +145,7 @@ def cmd_replay(args) -> int:
 
     hist = _load_history(args.history)
     rrd = args.rrd or os.path.splitext(args.history)[0] + ".rrd"
-    _check_output("--rrd", rrd, ".rrd")
+    _check_output("--rrd", rrd, ".rrd", force=args.force)
     _check_exaggeration(args.exaggeration)
     factor = args.exaggeration or default_exaggeration(hist)
     replay(hist, rrd, factor)
@@ -168,6 +182,9 @@ def cmd_plot(args) -> int:
     out = args.out or os.path.splitext(src)[0] + "_plots"
     if os.path.exists(out) and not os.path.isdir(out):
         raise InputError(f"--out {out} exists and is not a directory")
+    if os.path.isdir(out) and any(n.endswith(".png") for n in os.listdir(out)) and not args.force:
+        raise InputError(f"--out {out} already holds figures; nothing was overwritten (use --force to "
+                         "replace them)")
     parent = os.path.dirname(os.path.abspath(out))
     if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
         raise InputError(f"--out {out}: directory {parent} is missing or not writable")
@@ -200,6 +217,8 @@ def cmd_sweep(args) -> int:
 
     if args.workers is not None and not 1 <= args.workers <= 256:
         raise InputError(f"--workers must be in 1..256, got {args.workers}")
+    if not (math.isfinite(args.connect_timeout) and args.connect_timeout > 0):
+        raise InputError(f"--connect-timeout must be a number of seconds > 0, got {args.connect_timeout}")
     if args.workers is not None and args.scheduler:
         raise InputError("--workers sizes the local cluster; with --scheduler the cluster is given")
     try:
@@ -209,9 +228,10 @@ def cmd_sweep(args) -> int:
             if os.path.exists(args.out) and not args.force:
                 raise InputError(f"--out {args.out} exists; nothing was overwritten (use --force to "
                                  "replace it, or --resume to continue it)")
-            _check_output("--out", args.out, ".h5")
+            _check_output("--out", args.out, HDF5_SUFFIXES)
         res = run_sweep(sweep, args.out, scheduler=args.scheduler, workers=args.workers,
-                        resume=args.resume, force=args.force, progress=not args.quiet)
+                        resume=args.resume, force=args.force, progress=not args.quiet,
+                        connect_timeout=args.connect_timeout)
     except SweepError as exc:
         raise InputError(str(exc)) from None
     except OSError as exc:
@@ -267,6 +287,8 @@ def cmd_run(args) -> int:
             if out:
                 if os.path.isdir(out):
                     raise InputError(f"--out {out} is a directory; give a file name ending in .h5")
+                if not out.endswith(HDF5_SUFFIXES):
+                    raise InputError(f"--out {out}: a history is HDF5, the file name must end in .h5 or .hdf5")
                 if os.path.exists(out) and not args.force:
                     raise InputError(f"--out {out} exists; nothing was overwritten (use --force to "
                                      "replace it, or --resume to continue it)")
@@ -287,7 +309,9 @@ def cmd_run(args) -> int:
         if where:
             print(f"propagate run: interrupted; {where} holds every completed step "
                   f"(continue with: propagate run --resume {where})", file=sys.stderr)
-        raise
+        else:
+            print("propagate run: interrupted", file=sys.stderr)
+        return 130
     summary = hist.summary()
     if out:
         summary["history"] = out
@@ -301,11 +325,34 @@ def cmd_run(args) -> int:
     return 0
 
 
+def cmd_export(args) -> int:
+    hist = _load_history(args.history)
+    if bool(args.csv) == bool(args.netcdf):
+        raise InputError("give one of --csv OUT.csv (the per-step table) or --netcdf OUT.nc (steps and profiles)")
+    if args.csv:
+        _check_output("--csv", args.csv, ".csv", force=args.force)
+        df = hist.to_dataframe()
+        units = df.attrs["units"]
+        df.columns = [f"{c} [{units[c]}]" for c in df.columns]
+        df.to_csv(args.csv)
+        print(f"wrote {args.csv} ({len(df)} steps x {len(df.columns)} columns; units in the header)")
+    else:
+        _check_output("--netcdf", args.netcdf, (".nc", ".nc4"), force=args.force)
+        try:
+            ds = hist.to_xarray()
+        except ImportError as exc:
+            raise InputError(f"--netcdf needs xarray and h5netcdf ({exc}); pip install xarray h5netcdf") from None
+        ds.to_netcdf(args.netcdf, engine="h5netcdf")
+        print(f"wrote {args.netcdf} ({len(hist)} steps; open with xarray.open_dataset)")
+    return 0
+
+
 def cmd_info(args) -> int:
     hist = _load_history(args.history)
     summary = hist.summary()
     summary["complete"] = hist.complete
-    for k in ("format_version", "software_version", "created"):
+    for k in ("format_version", "software_version", "created", "git_revision", "wall_time_s",
+              "units_length", "units_stress", "units_time", "command_line"):
         summary[k] = hist.meta.get(k)
     summary["format_version"] = int(summary["format_version"])
     _print_history(summary, args.json)
@@ -328,7 +375,13 @@ def _command(sub, name: str, help: str, description: str) -> argparse.ArgumentPa
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(
         prog="propagate",
-        description="Mode-I crack growth with nanoscale surface tension (Sendova 2008).")
+        description="Mode-I crack growth with nanoscale surface tension (Sendova 2008).",
+        epilog="exit codes: 0 success; 1 a run stopped by an admissibility event; 2 bad input (the "
+               "message names the flag or key; nothing is written); 3 internal error; 130 interrupted")
+    from . import __version__
+    parser.add_argument("--version", action="version", version=f"propagate (nanofracture) {__version__}")
+    parser.add_argument("-v", "--verbose", action="store_true",
+                        help="on an internal error also print the traceback")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
 
     p = _command(sub, "solve", help="solve the static problem at a fixed crack (scaled units)",
@@ -381,6 +434,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("history", help="history file (HDF5)")
     p.add_argument("--rrd", help="recording to write (default: the history's name with .rrd)")
     p.add_argument("--spawn", action="store_true", help="open the rerun viewer on the recording")
+    p.add_argument("--force", action="store_true", help="replace an existing recording")
     p.add_argument("--exaggeration", type=float,
                    help="vertical exaggeration of the faces (default: a power of ten from the data)")
     p.set_defaults(func=cmd_replay)
@@ -390,7 +444,10 @@ def build_parser() -> argparse.ArgumentParser:
                                    "Dask and store inputs and outputs in one HDF5 file.")
     p.add_argument("sweep", help="sweep file (TOML), see runs/")
     p.add_argument("--out", required=True, help="results file (HDF5)")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="existing Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="existing Dask scheduler, e.g. tcp://host:8786 "
+                   "(trusted: it receives and returns pickled data)")
+    p.add_argument("--connect-timeout", type=float, default=20.0, metavar="S",
+                   help="seconds to wait for --scheduler (default 20)")
     p.add_argument("--workers", type=int, help="workers of the local cluster (default: 2)")
     p.add_argument("--resume", action="store_true", help="continue --out, skipping stored points")
     p.add_argument("--force", action="store_true", help="replace an existing --out file")
@@ -405,6 +462,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--output", help="sweep: the output to map (default admissible)")
     p.add_argument("--x", help="sweep: swept parameter on the horizontal axis (default: the first)")
     p.add_argument("--y", help="sweep: swept parameter on the vertical axis (default: the second)")
+    p.add_argument("--force", action="store_true", help="replace figures already in --out")
     p.set_defaults(func=cmd_plot)
 
     p = _command(sub, "bench", help="measure speed and accuracy of every static method",
@@ -414,6 +472,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="bench-out", help="directory for bench.md, bench.json, bench.png")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_bench)
+
+    p = _command(sub, "export", help="export a history to CSV or NetCDF",
+                       description="Write a history's per-step table to CSV (units in the header) or the "
+                                   "whole history (steps, profiles, scene, events) to NetCDF for xarray.")
+    p.add_argument("history", help="history file (HDF5)")
+    p.add_argument("--csv", metavar="OUT.csv", help="the per-step table")
+    p.add_argument("--netcdf", metavar="OUT.nc", help="steps and profiles with named dimensions")
+    p.add_argument("--force", action="store_true", help="replace an existing output file")
+    p.set_defaults(func=cmd_export)
 
     p = _command(sub, "info", help="summarise a history file",
                        description="Print the summary of a history file written by propagate run.")
@@ -440,6 +507,13 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f"propagate {args.command}: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:                                # noqa: BLE001 - the top-level guard
+        if args.verbose:
+            import traceback
+            traceback.print_exc()
+        print(f"propagate {args.command}: internal error: {type(exc).__name__}: {exc} (a bug: please "
+              "report it with the command line; -v shows the traceback)", file=sys.stderr)
+        return INTERNAL_ERROR
 
 
 if __name__ == "__main__":

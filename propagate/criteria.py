@@ -81,6 +81,20 @@ class TipState:
     mean_error: float = 0.0
     volume1: float = 0.0
     volume_error: float = 0.0
+    min_opening1: float = 0.0
+    min_opening_x: float = 0.0
+
+    def inadmissibility(self, sigma: float, E: float) -> str:
+        """Why the state is not physical *at the far-field load* ``sigma`` (dimensional), or ``""``:
+        at ``sigma = 0`` the opening is zero and nothing interpenetrates; otherwise the unit-load
+        reason with the opening scaled to ``sigma`` (the problem is linear in the load)."""
+        if self.admissible or sigma == 0.0:
+            return ""
+        if self.min_opening1 < 0.0 and self.reason.startswith("faces interpenetrate: u2"):
+            u2 = self.a * sigma / E * self.min_opening1
+            return (f"faces interpenetrate at load {sigma:.6g}: u2 = {u2:.3e} < 0 at X1/a = "
+                    f"{self.min_opening_x:+.4f} (linearised contact is violated)")
+        return f"at load {sigma:.6g}: {self.reason}"
 
 
 class Criterion:

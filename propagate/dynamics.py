@@ -86,6 +86,7 @@ class DynamicSimulation:
         self.stores_energy = scene.model in ("lefm", "constant")
         self.stopped_by_admissibility = False
         self._inaccurate = False
+        self._start_judged = False
         self._progress = progress
         self.interp: TipStateInterpolant | None = None
 
@@ -121,7 +122,7 @@ class DynamicSimulation:
         rel = {k: self._rel(k) for k in it.errors}
         worst = max(rel, key=rel.get)
         out = [(f"wave speeds: c_d = {sp.c_d:.6g}, c_s = {sp.c_s:.6g}, c_R = {sp.c_R:.6g} length/"
-               f"{self.dyn.time_unit} (c_R/c_s = {sp.rayleigh_ratio:.6f})"),
+               f"{self.scene.units['time']} (c_R/c_s = {sp.rayleigh_ratio:.6f})"),
                f"tip-state interpolants: {it.points} static solves on [{self.scene.a0:g}, "
                f"{self.scene.max_half_length:g}], largest relative error estimate {rel[worst]:.2e} "
                f"({worst})" + ("" if it.converged else "; NOT converged to dynamics.interpolation_tol")]
@@ -202,7 +203,7 @@ class DynamicSimulation:
             kind = "initiation" if not st.initiated else "restart"
             st.initiated = True
             self._event(st, kind, start, st.a, f"criterion {sc.criterion!r} met at a = {st.a:.8g}, "
-                        f"critical load {sigma_c:.10g}, t = {start:.10g} {self.dyn.time_unit}")
+                        f"critical load {sigma_c:.10g}, t = {start:.10g} {self.scene.units['time']}")
         return end
 
     def _strain_message(self, ts, sigma: float) -> str:
@@ -288,7 +289,7 @@ class DynamicSimulation:
                 why = ("the driving force fell to the resistance" if mo.massless else
                        "the speed fell to zero (the tip's inertia carries it past F = R)")
                 self._event(st, "arrest", te, ye[0], f"{why}: arrested at a = {ye[0]:.8g}, "
-                            f"t = {te:.10g} {self.dyn.time_unit}")
+                            f"t = {te:.10g} {self.scene.units['time']}")
             elif kind == "max_half_length":
                 st.done = True
                 self._event(st, kind, te, ye[0], f"reached max_half_length = {sc.max_half_length:g}")
@@ -361,8 +362,15 @@ class DynamicSimulation:
         ``tol`` (also when the interpolants did not converge), once each."""
         sc = self.scene
         problems = []
-        if st.row == 0:
-            problems += [(kind, msg) for a, kind, msg in self.barriers if a <= sc.a0]
+        sigma = self.load(st.t)
+        if not self._start_judged and sigma > 0.0:
+            # the start is judged at the first output with a load (a zero load opens nothing)
+            self._start_judged = True
+            for a, kind, msg in self.barriers:
+                if a <= sc.a0 and kind == "interpenetration":
+                    msg = self.interp.tip_state(sc.a0).inadmissibility(sigma, sc.E) or msg
+                if a <= sc.a0:
+                    problems.append((kind, msg))
         if st.row == 0 and not self.interp.converged:
             problems.append(("inaccurate", ("the tip-state interpolants did not reach "
                              f"dynamics.interpolation_tol = {self.dyn.interpolation_tol:g}")))
@@ -392,6 +400,7 @@ class DynamicSimulation:
     def resume_from(self, hist: History) -> None:
         self.stopped_by_admissibility = hist.stopped_by_admissibility
         self._inaccurate = any(e.kind == "inaccurate" for e in hist.events)
+        self._start_judged = bool(np.any(hist.steps["load"] > 0))
 
     def finish(self, hist: History, st: DynState) -> None:
         hist.notes = list(self.scene.notes) + self.notes()

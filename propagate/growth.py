@@ -109,11 +109,13 @@ class Simulation:
         """Record admissibility events for a newly reached half-length; True if the run goes on."""
         if st.advances in self._checked:
             return True
+        if load == 0.0 and not ts.admissible and not ts.near_singular:
+            return True        # a zero load opens nothing: judged at the first load > 0 here
         self._checked.add(st.advances)
         sc = self.scene
         problems = []          # (kind, half-length of the event, message)
         if not ts.admissible and not ts.near_singular:
-            problems.append(("interpenetration", ts.a, ts.reason))
+            problems.append(("interpenetration", ts.a, ts.inadmissibility(load, sc.E)))
         if ts.near_singular:
             problems.append(("near_singular", ts.a, (f"condition number {ts.condition_number:.3e}: "
                                                      "the operator is near-singular (Theorem 2)")))
@@ -286,6 +288,8 @@ def drive(driver, scene, *, out: str | None = None, force: bool = False, resumed
     complete row.  Both drivers offer ``check``, ``axes``, ``state_from``, ``resume_from``,
     ``run`` and ``finish``.  ``flush = (steps, seconds)`` overrides the scene's write batching
     (``output.flush_steps``, ``output.flush_seconds``)."""
+    from .scene import check_text
+    check_text(scene)
     steps, seconds = flush or (None, None)
     base = HDF5Writer(out, force=force, resume=resumed is not None,
                       flush_steps=steps or scene.flush_steps,

@@ -30,65 +30,86 @@ FORMAT = "propagate-history"
 FORMAT_VERSION = 3      # 3: events carry their time; dynamic histories (/steps/time, ... DYNAMIC_FIELDS)
 READABLE_VERSIONS = (2, 3)
 
-#: per-step quantity -> (dtype, units)
-STEP_FIELDS: dict[str, tuple[str, str]] = {
-    "load_index": ("i8", "1"),
-    "load": ("f8", "stress (scene units)"),
-    "half_length": ("f8", "length (scene units)"),
-    "advances": ("i8", "1 (increments da so far)"),
-    "tip_stress": ("f8", "stress: sigma22(tip) from the face side (6.5)"),
-    "critical_load": ("f8", "stress: far-field load at which the criterion holds at this length"),
-    "driving_force": ("f8", "energy/area: per tip, G (lefm, constant) or 2 gamma^ ||P_k F^T nu|| (5.25)"),
-    "dissipation": ("f8", "energy/thickness: per tip, of this step's increment (trapezoidal)"),
-    "dissipation_total": ("f8", "energy/thickness: per tip, running total"),
-    "dissipation_body_total": ("f8", "energy/thickness: whole body (both tips), running total"),
-    "tip_energy_flux": ("f8", "energy/area: energy flux into one tip of the model's near-tip field"),
-    "energy_release_rate": ("f8", "energy/area: per tip, compliance (sigma/4) dDeltaV/da at fixed load"),
-    "tip_strain": ("f8", "1: largest finite tip strain max(|u1,1|, |u2,1|)"),
-    "tip_curvature": ("f8", "1/length: u2,11 at the tip"),
-    "grew": ("i1", "bool: the tips advanced by da after this step"),
-    "admissible": ("i1", "bool"),
-    "error_estimate": ("f8", "relative error estimate of the tip quantity"),
-    "condition_number": ("f8", "1"),
-    "resolution": ("i8", "unknowns of the static solve"),
-    "ended": ("i1", "bool: the run ended after this step"),
-    "step": ("i8", "1 (written last: a step is complete once /steps/step holds it)"),
+#: per-step quantity -> (dtype, kind of unit, long_name); :func:`cf_units` turns the kind into
+#: the CF ``units`` string of the scene's unit system
+STEP_FIELDS: dict[str, tuple[str, str, str]] = {
+    "load_index": ("i8", "1", "load index"),
+    "load": ("f8", "stress", "far-field load sigma"),
+    "half_length": ("f8", "length", "crack half-length a (reference configuration)"),
+    "advances": ("i8", "1", "increments da so far"),
+    "tip_stress": ("f8", "stress", "sigma22(tip) from the face side (6.5)"),
+    "critical_load": ("f8", "stress", "far-field load at which the criterion holds at this length"),
+    "driving_force": ("f8", "energy/area", "per tip, G (lefm, constant) or 2 gamma^ ||P_k F^T nu|| (5.25)"),
+    "dissipation": ("f8", "energy/thickness", "per tip, of this step's increment (trapezoidal)"),
+    "dissipation_total": ("f8", "energy/thickness", "per tip, running total"),
+    "dissipation_body_total": ("f8", "energy/thickness", "whole body (both tips), running total"),
+    "tip_energy_flux": ("f8", "energy/area", "energy flux into one tip of the model's near-tip field"),
+    "energy_release_rate": ("f8", "energy/area", "per tip, compliance (sigma/4) dDeltaV/da at fixed load"),
+    "tip_strain": ("f8", "1", "largest finite tip strain max(|u1,1|, |u2,1|)"),
+    "tip_curvature": ("f8", "1/length", "u2,11 at the tip"),
+    "grew": ("i1", "bool", "the tips advanced by da after this step"),
+    "admissible": ("i1", "bool", "the static solution is admissible (faces open, operator regular)"),
+    "error_estimate": ("f8", "1", "relative error estimate of the tip quantity"),
+    "condition_number": ("f8", "1", "condition number"),
+    "resolution": ("i8", "1", "unknowns of the static solve"),
+    "ended": ("i1", "bool", "the run ended after this step"),
+    "step": ("i8", "1", "step number (written last: a step is complete once /steps/step holds it)"),
 }
 
 
 #: per-output quantities of a dynamic run (``dynamics.mode = "dynamic"``; docs/dynamics.md).
 #: Energies are of the whole body (both tips) per unit thickness; the first nine columns after
 #: ``time`` are the integrator's state, so ``--resume`` continues bit for bit.
-DYNAMIC_FIELDS: dict[str, tuple[str, str]] = {
-    "time": ("f8", "time (scene time unit)"),
-    "speed": ("f8", "length/time: extension speed v = da/dt of each tip (>= 0)"),
-    "moving": ("i1", "bool: the tips are moving (else arrested, waiting for the criterion)"),
-    "complementary_work": ("f8", "energy/thickness: int Delta V dsigma (integrator state)"),
-    "released": ("f8", "energy/thickness: int 2 F v dt, F the static driving force per tip"),
-    "radiated": ("f8", "energy/thickness: int 2 (1 - g(v)) F v dt, to bulk inertia (Freund's factor)"),
-    "kinetic_surface": ("f8", "energy/thickness: int 2 rho_s v^3 dt, kinetic energy given to new faces"),
-    "dissipated": ("f8", "energy/thickness: int 2 D dt, D = v^2 / M the fracture dissipation (5.10)"),
-    "next_step": ("f8", "time: the integrator's next step size (integrator state)"),
-    "load_rate": ("f8", "stress/time: d sigma / dt"),
-    "speed_ratio": ("f8", "1: v / c_R"),
-    "work": ("f8", "energy/thickness: work of the far field, sigma Delta V - int Delta V dsigma"),
-    "stored": ("f8", "energy/thickness: stored elastic energy sigma Delta V / 2 (NaN: model stores none)"),
-    "surface_energy": ("f8", "energy/thickness: 2 R (a - a0), R = 2 (rho_Gc + gamma_s) per tip"),
-    "kinetic_energy": ("f8", "energy/thickness: tip kinetic energy, 2 (rho_c v^2 / 2)"),
-    "dissipation_rate": ("f8", "energy/(thickness time): 2 D, both tips"),
-    "budget_residual": ("f8", ("energy/thickness: (work - stored or released) - surface - kinetic - "
-                              "kinetic_surface - radiated - dissipated")),
-    "budget_error": ("f8", "energy/thickness: error estimate of the budget terms (rtol, interpolants)"),
+DYNAMIC_FIELDS: dict[str, tuple[str, str, str]] = {
+    "time": ("f8", "time", "time"),
+    "speed": ("f8", "length/time", "extension speed v = da/dt of each tip (>= 0)"),
+    "moving": ("i1", "bool", "the tips are moving (else arrested, waiting for the criterion)"),
+    "complementary_work": ("f8", "energy/thickness", "int Delta V dsigma (integrator state)"),
+    "released": ("f8", "energy/thickness", "int 2 F v dt, F the static driving force per tip"),
+    "radiated": ("f8", "energy/thickness", "int 2 (1 - g(v)) F v dt, to bulk inertia (Freund's factor)"),
+    "kinetic_surface": ("f8", "energy/thickness", "int 2 rho_s v^3 dt, kinetic energy given to new faces"),
+    "dissipated": ("f8", "energy/thickness", "int 2 D dt, D = v^2 / M the fracture dissipation (5.10)"),
+    "next_step": ("f8", "time", "the integrator's next step size (integrator state)"),
+    "load_rate": ("f8", "stress/time", "d sigma / dt"),
+    "speed_ratio": ("f8", "1", "v / c_R"),
+    "work": ("f8", "energy/thickness", "work of the far field, sigma Delta V - int Delta V dsigma"),
+    "stored": ("f8", "energy/thickness", "stored elastic energy sigma Delta V / 2 (NaN: model stores none)"),
+    "surface_energy": ("f8", "energy/thickness", "2 R (a - a0), R = 2 (rho_Gc + gamma_s) per tip"),
+    "kinetic_energy": ("f8", "energy/thickness", "tip kinetic energy, 2 (rho_c v^2 / 2)"),
+    "dissipation_rate": ("f8", "energy/(thickness time)", "2 D, both tips"),
+    "budget_residual": ("f8", "energy/thickness", ("(work - stored or released) - surface - kinetic - "
+                                                  "kinetic_surface - radiated - dissipated")),
+    "budget_error": ("f8", "energy/thickness", "error estimate of the budget terms (rtol, interpolants)"),
 }
 
 
-#: per-step profile -> (axis dataset, units)
-PROFILE_FIELDS: dict[str, tuple[str, str]] = {
-    "opening": ("x", "length: u2 on the upper face"),
-    "face_x1": ("x", "length: x1 = X1 + u1, current configuration"),
-    "curvature": ("x", "1/length: u2,11 on the faces"),
-    "stress_ahead": ("ahead_r", "stress: sigma22 ahead of the tip, far field included"),
+#: per-step profile -> (axis dataset, kind of unit, long_name)
+PROFILE_FIELDS: dict[str, tuple[str, str, str]] = {
+    "opening": ("x", "length", "u2 on the upper face"),
+    "face_x1": ("x", "length", "x1 = X1 + u1 on the faces, current configuration"),
+    "curvature": ("x", "1/length", "u2,11 on the faces"),
+    "stress_ahead": ("ahead_r", "stress", "sigma22 ahead of the tip, far field included"),
 }
+AXES = {"x": "X1 / a on the faces, reference configuration (Chebyshev-Lobatto)",
+        "ahead_r": "(x1 - a) / a ahead of the right tip"}
+
+#: kind of unit -> its powers of (stress, length, time)
+_POWERS = {"1": (0, 0, 0), "bool": (0, 0, 0), "stress": (1, 0, 0), "length": (0, 1, 0), "time": (0, 0, 1),
+           "1/length": (0, -1, 0), "energy/area": (1, 1, 0), "energy/thickness": (1, 2, 0),
+           "length/time": (0, 1, -1), "stress/time": (1, 0, -1), "energy/(thickness time)": (1, 2, -1)}
+
+
+def cf_units(kind: str, units: dict) -> str:
+    """The CF/UDUNITS ``units`` string of a kind of quantity in a scene's unit system
+    (``units = {"stress": "Pa", "length": "m", "time": "s"}``; ``"1"`` for dimensionless
+    scaled units): e.g. energy per area in Pa and m is ``"Pa m"``."""
+    parts = []
+    for base, power in zip(("stress", "length", "time"), _POWERS[kind], strict=True):
+        u = units.get(base, "1")
+        if power == 0 or u == "1":
+            continue
+        parts.append(u if power == 1 else f"{u}{power}")
+    return " ".join(parts) or "1"
 
 
 @dataclass
@@ -153,6 +174,49 @@ class History:
             "events": [e.as_dict() for e in self.events],
         }
 
+    def units(self) -> dict:
+        """The scene's unit system ``{"length", "stress", "time"}`` (``"1"``: scaled)."""
+        from .scene import parse_scene
+        return parse_scene(self.scene_text).units
+
+    def to_dataframe(self):
+        """The per-step arrays as a ``pandas.DataFrame`` indexed by ``step``; column attributes
+        (``df.attrs["units"]``) give each column's CF units."""
+        import pandas as pd
+        units = self.units()
+        known = {**STEP_FIELDS, **DYNAMIC_FIELDS}
+        df = pd.DataFrame({k: (v.astype(bool) if known[k][1] == "bool" else v)
+                           for k, v in self.steps.items() if k != "step"},
+                          index=pd.Index(self.steps["step"], name="step"))
+        df.attrs["units"] = {k: cf_units(known[k][1], units) for k in df.columns}
+        return df
+
+    def to_xarray(self):
+        """An ``xarray.Dataset``: the per-step quantities on ``step``, the profiles on
+        ``(step, x)`` and ``(step, ahead_r)``, each with CF ``units`` and ``long_name``; the scene,
+        notes and events in ``attrs``."""
+        import json
+
+        import xarray as xr
+        units = self.units()
+        known = {**STEP_FIELDS, **DYNAMIC_FIELDS}
+        data = {}
+        for k, v in self.steps.items():
+            if k == "step":
+                continue
+            _, kind, long_name = known[k]
+            data[k] = ("step", v.astype(bool) if kind == "bool" else v,
+                       {"units": cf_units(kind, units), "long_name": long_name})
+        for k, (axis, kind, long_name) in PROFILE_FIELDS.items():
+            data[k] = (("step", axis), self.profiles[k], {"units": cf_units(kind, units), "long_name": long_name})
+        coords = {"step": self.steps["step"],
+                  "x": ("x", self.profiles["x"], {"units": "1", "long_name": AXES["x"]}),
+                  "ahead_r": ("ahead_r", self.profiles["ahead_r"], {"units": "1", "long_name": AXES["ahead_r"]})}
+        attrs = {"scene": self.scene_text, "notes": "\n".join(self.notes),
+                 "events": json.dumps([e.as_dict() for e in self.events])}
+        attrs.update({k: v for k, v in self.meta.items() if isinstance(v, (str, int, float)) and k != "scene"})
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
     def _dynamic_summary(self) -> dict:
         """Time, speed and the closed energy budget of a dynamic run (docs/dynamics.md)."""
         s, n = self.steps, len(self)
@@ -161,7 +225,7 @@ class History:
         arrest = self.first_event("arrest")
         from .scene import SceneError, parse_scene
         try:
-            unit = parse_scene(self.scene_text).dynamics.time_unit
+            unit = parse_scene(self.scene_text).units["time"]
         except (SceneError, AttributeError):
             unit = ""
         return {
@@ -205,7 +269,7 @@ class MemoryWriter:
         keys = [k for k in known if k in STEP_FIELDS or (self.rows and k in self.rows[0])]
         steps = {k: np.array([r[k] for r in self.rows], dtype=known[k][0]) for k in keys}
         prof = dict(self.profile_axes)
-        for k, (axis, _) in PROFILE_FIELDS.items():
+        for k, (axis, _, _) in PROFILE_FIELDS.items():
             prof[k] = np.array([p[k] for p in self.profile_rows]).reshape(-1, self.profile_axes[axis].size)
         return History(scene_text, steps, prof, list(self.events))
 
@@ -255,16 +319,18 @@ class HDF5Writer:
 
     def start(self, scene, axes: dict) -> None:
         import time
-        self._last = time.monotonic()
+        self._last = self._started = time.monotonic()
+        self._wall = 0.0
         if self.resume:
             hist = load(self.path)
             self.n, self.events = len(hist), list(hist.events)
+            self._wall = float(hist.meta.get("wall_time_s", 0.0))
             self.file.reopen(lambda f: _truncate(f, self.n))
             return
         if os.path.exists(self.path) and not self.force:
             raise FileExistsError(self.path)
         _ensure_parent(self.path)
-        self.file.create(lambda f: _build(f, scene.text, axes, scene.mode))
+        self.file.create(lambda f: _build(f, scene, axes))
 
     def event(self, ev: Event) -> None:
         self._pending.append(ev)
@@ -286,7 +352,12 @@ class HDF5Writer:
         n = self.n
         last = rows[-1]["step"]
         events = [e for e in self._pending if e.step <= last]
-        self.file.transaction(lambda f: _append(f, n, rows, profiles, events))
+        wall = self._wall + time.monotonic() - self._started
+
+        def change(f):
+            _append(f, n, rows, profiles, events)
+            f.attrs["wall_time_s"] = wall
+        self.file.transaction(change)
         self.n += len(rows)
         self._pending = [e for e in self._pending if e.step > last]
         self._rows, self._profiles = [], []
@@ -300,29 +371,85 @@ class HDF5Writer:
             self.file.close()
 
 
-def _build(f, scene_text: str, axes: dict, mode: str = "quasi-static") -> None:
-    """The empty history layout (module docstring)."""
-    import datetime
+def provenance() -> dict:
+    """Where a file came from: software and library versions, the git revision of the source
+    tree where it is a checkout, the platform and the command line (root attributes)."""
+    import platform
+    import subprocess
+    import sys
+
+    import h5py
+    import scipy
 
     from . import __version__
-    f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, software_version=__version__,
+    out = {"software_version": __version__, "python_version": platform.python_version(),
+           "numpy_version": np.__version__, "scipy_version": scipy.__version__, "h5py_version": h5py.__version__,
+           "platform": platform.platform(), "command_line": " ".join(sys.argv)}
+    try:
+        from importlib.metadata import version
+        out["rerun_version"] = version("rerun-sdk")
+    except Exception:                                    # noqa: BLE001 - optional information
+        out["rerun_version"] = "not installed"
+    here = os.path.dirname(os.path.abspath(__file__))
+    try:
+        rev = subprocess.run(["git", "-C", here, "rev-parse", "HEAD"], capture_output=True, text=True,
+                             timeout=5, check=False)
+        dirty = subprocess.run(["git", "-C", here, "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=5, check=False)
+        if rev.returncode == 0:
+            out["git_revision"] = rev.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
+    except (OSError, subprocess.SubprocessError):
+        pass
+    out.setdefault("git_revision", "unknown (not a git checkout)")
+    return out
+
+
+def _describe(d, kind: str, long_name: str, units: dict) -> None:
+    """CF attributes: a parseable ``units``, the description in ``long_name``; booleans stored as
+    int8 are marked ``dtype = "bool"`` (xarray decodes them as booleans)."""
+    d.attrs["units"] = cf_units(kind, units)
+    d.attrs["long_name"] = long_name
+    if kind == "bool":
+        d.attrs["dtype"] = "bool"
+
+
+def _build(f, scene, axes: dict) -> None:
+    """The empty history layout (module docstring), with CF attributes and HDF5 dimension scales
+    (``/steps/step``, ``/profiles/step``, ``/profiles/x``, ``/profiles/ahead_r``) so that
+    ``xarray.open_dataset(path, group="steps", engine="h5netcdf")`` sees named dimensions."""
+    import datetime
+    units = scene.units
+    f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION,
                    created=datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
-                   scene=scene_text, mode=mode)
+                   scene=scene.text, mode=scene.mode, notes="\n".join(scene.notes),
+                   units_length=units["length"], units_stress=units["stress"], units_time=units["time"],
+                   wall_time_s=0.0, **provenance())
     g = f.create_group("steps")
-    columns = {**DYNAMIC_FIELDS, **STEP_FIELDS} if mode == "dynamic" else STEP_FIELDS
-    for name, (dt, units) in columns.items():
+    columns = {**DYNAMIC_FIELDS, **STEP_FIELDS} if scene.mode == "dynamic" else STEP_FIELDS
+    for name, (dt, kind, long_name) in columns.items():
         d = g.create_dataset(name, shape=(0,), maxshape=(None,), dtype=dt, chunks=(256,),
                              fillvalue=-1 if name == "step" else 0)
-        d.attrs["units"] = units
+        _describe(d, kind, long_name, units)
+    step = g["step"]
+    step.make_scale("step")
+    for name, d in g.items():
+        if name != "step":
+            d.dims[0].attach_scale(step)
     p = f.create_group("profiles")
-    for name, units in (("x", "1 (X1 / a, reference configuration)"),
-                        ("ahead_r", "1 ((x1 - a) / a ahead of the right tip)")):
-        p.create_dataset(name, data=axes[name]).attrs["units"] = units
-    for name, (axis, units) in PROFILE_FIELDS.items():
+    pstep = p.create_dataset("step", shape=(0,), maxshape=(None,), dtype="i8", chunks=(256,), fillvalue=-1)
+    _describe(pstep, "1", "step number of each profile row", units)
+    pstep.make_scale("step")
+    for name in ("x", "ahead_r"):
+        d = p.create_dataset(name, data=axes[name])
+        _describe(d, "1", AXES[name], units)
+        d.make_scale(name)
+    for name, (axis, kind, long_name) in PROFILE_FIELDS.items():
         width = axes[axis].size
         d = p.create_dataset(name, shape=(0, width), maxshape=(None, width), dtype="f8",
                              chunks=(16, width), compression="gzip", compression_opts=4, shuffle=True)
-        d.attrs["units"] = units
+        _describe(d, kind, long_name, units)
+        d.dims[0].attach_scale(pstep)
+        d.dims[1].attach_scale(p[axis])
     f.create_dataset("events", shape=(0,), maxshape=(None,), dtype=_event_dtype(), chunks=(64,))
 
 
@@ -346,6 +473,10 @@ def _append(f, n: int, rows: list, profiles: list, events: list) -> None:
         d = f["profiles"][name]
         d.resize((n + m, d.shape[1]))
         d[n:] = np.array([p[name] for p in profiles], dtype=float)
+    if "step" in f["profiles"]:
+        d = f["profiles"]["step"]
+        d.resize((n + m,))
+        d[n:] = np.array([r["step"] for r in rows], dtype=d.dtype)
     d = g["step"]
     d.resize((n + m,))
     d[n:] = np.array([r["step"] for r in rows], dtype=d.dtype)
@@ -357,6 +488,8 @@ def _truncate(f, n: int) -> None:
     for name in PROFILE_FIELDS:
         d = f["profiles"][name]
         d.resize((n, d.shape[1]))
+    if "step" in f["profiles"]:
+        f["profiles"]["step"].resize((n,))
     ev = f["events"][...]
     f["events"].resize((int(np.count_nonzero(ev["step"] < n)) if ev.size else 0,))
 
@@ -430,6 +563,7 @@ def load(path: str) -> History:
     scene_text = meta["scene"]
     hist = History(scene_text, steps, prof, events)
     hist.meta = meta
+    hist.notes = [n for n in str(meta.get("notes", "")).split("\n") if n]
     ended = bool(n and steps["ended"][-1])
     hist.complete = ended
     from .scene import SceneError, parse_scene

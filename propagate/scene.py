@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -85,10 +85,14 @@ SCHEMA: dict[str, dict[str, tuple]] = {
         "large_strain": ((int, float), 0.05, "positive",
                          "a large_strain event when a finite tip strain exceeds this"),
     },
+    "units": {
+        "length": ((str,), "1", "unit", "unit of lengths (a0, da, gamma1/gamma0, ...), e.g. m or nm; 1: scaled"),
+        "stress": ((str,), "1", "unit", "unit of E, loads and stresses, e.g. Pa; 1: in units of E (E = 1)"),
+        "time": ((str,), "1", "unit", "unit of time (dynamic runs: load.times), e.g. s"),
+    },
     "dynamics": {
         "mode": ((str,), "quasi-static", ("quasi-static", "dynamic"),
                  "growth in load levels (rate-independent) or in time (tip equation of motion)"),
-        "time_unit": ((str,), "s", None, "dynamic: the unit of load.times (recorded, printed)"),
         "density": ((int, float), None, "positive", "dynamic: bulk mass density (wave speeds, c_R)"),
         "tip_mass": ((int, float), 0.0, "nonnegative", "dynamic: rho^(c), tip mass per thickness (5.7)"),
         "surface_density": ((int, float), 0.0, "nonnegative",
@@ -127,7 +131,13 @@ def _check(where: str, value, types, check):
     if isinstance(value, bool) or not isinstance(value, types):
         names = "/".join("number" if t in (int, float) else t.__name__ for t in types)
         names = "integer" if types == (int,) else names
-        raise SceneError(f"{where} must be a {names}, got {value!r}")
+        article = "an" if names[0] in "aeiou" else "a"
+        raise SceneError(f"{where} must be {article} {names}, got {value!r}")
+    if check == "unit":
+        if not value.strip() or any(c in value for c in "\n\r\t") or len(value) > 40:
+            raise SceneError(f"{where} must be a unit string such as \"m\", \"Pa\", \"s\" or \"1\", "
+                             f"got {value!r}")
+        return value.strip()
     if isinstance(check, tuple):
         if value not in check:
             raise SceneError(f"{where} must be one of {', '.join(check)}; got {value!r}")
@@ -157,7 +167,6 @@ class Dynamics:
     """The ``[dynamics]`` section of a dynamic scene (scene units; ``mobility = inf`` for
     rate-independent kinetics).  Equations: ``docs/dynamics.md``."""
 
-    time_unit: str
     density: float
     tip_mass: float
     surface_density: float
@@ -211,6 +220,30 @@ class Scene:
     notes: tuple = field(default_factory=tuple)
     dynamics: Dynamics | None = None
     load_history: LoadHistory | None = None
+    units: dict = field(default_factory=lambda: {"length": "1", "stress": "1", "time": "1"})
+
+    @classmethod
+    def from_dict(cls, data: dict, source: str = "scene dict") -> Scene:
+        """A validated scene from a dict shaped like the TOML file (sections as sub-dicts); its
+        ``text`` is generated from the dict."""
+        if not isinstance(data, dict):
+            raise SceneError(f"{source}: a scene dict maps section names to tables, got {type(data).__name__}")
+        return parse_scene(dump_toml(data), source=source)
+
+    def replace(self, changes: dict | None = None, /, **sections) -> Scene:
+        """A validated copy with some keys changed: ``scene.replace({"surface.gamma0": 0.2})`` or
+        ``scene.replace(surface={"gamma0": 0.2})``.  The new scene's ``text`` is generated from
+        the changed table (the original's comments are not kept), so a stored history and
+        ``--resume`` see exactly these parameters.  Use this, not ``dataclasses.replace``."""
+        raw = tomllib.loads(self.text)
+        for key, value in (changes or {}).items():
+            section, _, name = key.rpartition(".")
+            (raw.setdefault(section, {}) if section else raw)[name] = _plain(value)
+        for section, table in sections.items():
+            if not isinstance(table, dict):
+                raise SceneError(f"replace: {section}= must be a dict of keys of [{section}]")
+            raw.setdefault(section, {}).update({k: _plain(v) for k, v in table.items()})
+        return Scene.from_dict(raw, source="Scene.replace")
 
     @property
     def mode(self) -> str:
@@ -226,6 +259,57 @@ class Scene:
     def uses_release_rate(self) -> bool:
         """``energy`` on a model with a stored energy (LEFM, constant): ``G >= 2 (rho G_c + gamma_s)``."""
         return self.criterion == "energy" and self.model in ("lefm", "constant")
+
+
+def _plain(value):
+    """numpy scalars and arrays as the TOML types they stand for."""
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    return value
+
+
+def dump_toml(raw: dict) -> str:
+    """TOML text of a scene-shaped dict (top-level keys, then one table per section)."""
+    def lit(v):
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, str):
+            return '"' + v.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+        if isinstance(v, (list, tuple)):
+            return "[" + ", ".join(lit(x) for x in v) + "]"
+        if isinstance(v, float):
+            return repr(v)
+        if isinstance(v, int):
+            return str(v)
+        raise SceneError(f"a scene value must be a number, string, boolean or list, got {type(v).__name__}")
+    lines = [f"{k} = {lit(v)}" for k, v in raw.items() if not isinstance(v, dict)]
+    for sec, body in raw.items():
+        if isinstance(body, dict):
+            lines.append(f"[{sec}]")
+            lines += [f"{k} = {lit(v)}" for k, v in body.items()]
+    return "\n".join(lines) + "\n"
+
+
+def _both_nan(a, b) -> bool:
+    return isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b)
+
+
+def check_text(scene: Scene) -> None:
+    """Refuse a scene whose fields are not those of its text (``dataclasses.replace`` changes the
+    fields only; a history would store the old text and ``--resume`` continue with it)."""
+    parsed = parse_scene(scene.text, source="scene text")
+    for f in fields(Scene):
+        if f.name in ("text", "notes"):
+            continue
+        a, b = getattr(scene, f.name), getattr(parsed, f.name)
+        same = (np.array_equal(a, b) if isinstance(a, np.ndarray) else
+                (a.times.tolist(), a.values.tolist()) == (b.times.tolist(), b.values.tolist())
+                if isinstance(a, LoadHistory) else a == b or _both_nan(a, b))
+        if not same:
+            raise SceneError(f"scene field {f.name!r} is {a!r} but its text says {b!r} (changed with "
+                             "dataclasses.replace?): use Scene.replace, which validates and regenerates the text")
 
 
 def parse_scene(text: str, source: str = "scene") -> Scene:
@@ -354,7 +438,7 @@ def _dynamics(dyn: dict, raw_dyn: dict, model: str, kind: str) -> Dynamics:
                          "bulk has no speed limit (the crack jumps): give dynamics.mobility with kinetics "
                          "\"linear\", a mass, bulk_inertia = \"freund\" (LEFM), or use the quasi-static mode")
     return Dynamics(
-        time_unit=dyn["time_unit"], density=float(dyn["density"]), tip_mass=float(dyn["tip_mass"]),
+        density=float(dyn["density"]), tip_mass=float(dyn["tip_mass"]),
         surface_density=float(dyn["surface_density"]), kinetics=dyn["kinetics"],
         mobility=float(dyn["mobility"]) if dyn["mobility"] is not None else math.inf,
         bulk_inertia=dyn["bulk_inertia"], speed_threshold=float(dyn["speed_threshold"]),
@@ -486,7 +570,7 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
         method=num["method"], tol=tol, terms=num["terms"], nodes=num["nodes"],
         profile_points=int(v["output"]["profile_points"]), flush_steps=int(v["output"]["flush_steps"]),
         flush_seconds=float(v["output"]["flush_seconds"]), notes=tuple(notes),
-        dynamics=dynamics, load_history=history)
+        dynamics=dynamics, load_history=history, units=dict(v["units"]))
 
 
 def load_scene(path: str) -> Scene:

@@ -161,33 +161,12 @@ class Sweep:
 
 
 def point_scene(text: str, point: dict) -> Scene:
-    """The scene of one growth point: the base scene with the dotted keys replaced."""
+    """The scene of one growth point: the base scene with the dotted keys replaced (validated)."""
     from .scene import SceneError, parse_scene
-    raw = tomllib.loads(text)
-    for key, value in point.items():
-        section, name = key.split(".")
-        raw.setdefault(section, {})[name] = value.item() if isinstance(value, np.generic) else value
     try:
-        return parse_scene(_dump_toml(raw), source="sweep point")
+        return parse_scene(text, source="sweep scene").replace(dict(point))
     except SceneError as exc:
         raise SweepError(f"point {point}: {exc}") from None
-
-
-def _dump_toml(raw: dict) -> str:
-    def lit(v):
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, str):
-            return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-        if isinstance(v, list):
-            return "[" + ", ".join(lit(x) for x in v) + "]"
-        return repr(float(v)) if isinstance(v, float) else repr(v)
-    lines = [f"{k} = {lit(v)}" for k, v in raw.items() if not isinstance(v, dict)]
-    for sec, body in raw.items():
-        if isinstance(body, dict):
-            lines.append(f"[{sec}]")
-            lines += [f"{k} = {lit(v)}" for k, v in body.items()]
-    return "\n".join(lines) + "\n"
 
 
 def evaluate_solve(base: dict, point: dict) -> dict:
@@ -332,7 +311,8 @@ def load_results(path: str) -> dict:
 
 
 def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: int | None = None,
-              resume: bool = False, force: bool = False, progress: bool = True) -> dict:
+              resume: bool = False, force: bool = False, progress: bool = True,
+              connect_timeout: float = 20.0) -> dict:
     """Evaluate every point not yet stored in ``out`` on Dask; return :func:`load_results`."""
     from dask.distributed import Client, LocalCluster, as_completed
 
@@ -346,12 +326,10 @@ def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: 
             raise SweepError(f"{out}: sweep format_version {stored['format_version']} predates version "
                              f"{FORMAT_VERSION} (its tip_energy_flux is Irwin's value); nothing was changed: "
                              "run the sweep again with --force")
-        file.reopen()
         todo = [i for i in range(len(sweep.points)) if not stored["done"][i]]
     else:
         if os.path.exists(out) and not force:
             raise FileExistsError(out)
-        file.create(lambda f: _build(f, sweep))
         todo = list(range(len(sweep.points)))
     payload = sweep.base if sweep.kind == "solve" else sweep.scene_text
     batches = [[(i, sweep.points[i]) for i in todo[j:j + sweep.batch]]
@@ -360,7 +338,7 @@ def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: 
     bar = None
     try:
         if scheduler:
-            client = Client(scheduler, timeout="20s")
+            client = Client(scheduler, timeout=f"{connect_timeout}s")
         else:
             import dask
             # distributed's nannies start workers with MALLOC_TRIM_THRESHOLD_ set; setting it (to any
@@ -370,8 +348,14 @@ def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: 
             environ = {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1}
             with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
                 cluster = LocalCluster(n_workers=workers or min(2, os.cpu_count() or 1), threads_per_worker=1,
-                                       processes=True, dashboard_address=":0")
+                                       processes=True, dashboard_address="127.0.0.1:0")
             client = Client(cluster)
+        # the results file is created (or reopened) only once the cluster answers: a sweep that
+        # cannot start leaves nothing behind, and its retry is not refused
+        if resume:
+            file.reopen()
+        else:
+            file.create(lambda f: _build(f, sweep))
         if progress:
             from tqdm import tqdm
             bar = tqdm(total=len(sweep.points), initial=len(sweep.points) - len(todo), unit="point")

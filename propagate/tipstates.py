@@ -119,6 +119,11 @@ class StaticTips:
             mean, err = sol.mean_stress_ahead(d, coarser=coarser)
         return sol, mean, err
 
+    @staticmethod
+    def _min_opening_x(sol) -> float:
+        x, u2 = sol._profile
+        return float(x[int(np.argmin(u2))])
+
     def state(self, a: float) -> tuple[TipState, dict]:
         """The :class:`TipState` at ``a`` and the unit-load profiles ``u2``, ``u1`` (on the reference
         grid, units of ``a``), ``ahead`` (``sigma22 / E`` at ``1 + AHEAD_R``) and ``curv``."""
@@ -141,7 +146,8 @@ class StaticTips:
                       g1=sol.energy_release_rate, g_error=est.get("energy_release_rate", 0.0),
                       f1=sol.tip_energy_flux, f_error=est.get("tip_energy_flux", 0.0),
                       mean1=mean, mean_error=mean_err,
-                      volume1=sol.crack_volume, volume_error=est.get("crack_volume", 0.0))
+                      volume1=sol.crack_volume, volume_error=est.get("crack_volume", 0.0),
+                      min_opening1=sol.min_opening, min_opening_x=self._min_opening_x(sol))
         _, x1, u2, _ = sol.faces(sc.profile_points)
         ahead = sol.stress_ahead(1.0 + AHEAD_R)
         curv = sol.curvature(self.x) if sol.model != "lefm" else np.full(self.x.shape, np.nan)

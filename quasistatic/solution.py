@@ -104,8 +104,14 @@ class Solution:
         return self.representation.curvature(x)
 
     def opening(self, x) -> np.ndarray:
-        """``u2(x, 0)`` on the upper face (``u2(+-1) = 0``)."""
-        return fields.opening(self.representation, x)
+        """``u2(x, 0)`` on the upper face (``u2(+-1) = 0``); 0 on the bonded line ``|x| >= 1``
+        ahead of the tips (the faces end there)."""
+        x = np.asarray(x, dtype=float)
+        inside = np.abs(x) < 1.0
+        out = np.zeros(x.shape)
+        if np.any(inside):
+            out[inside] = fields.opening(self.representation, x[inside])
+        return out
 
     def face_traction(self, x) -> tuple[np.ndarray, np.ndarray]:
         """``(sigma12, sigma22)`` on the upper face, (3.35)/(3.60)."""

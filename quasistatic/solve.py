@@ -41,6 +41,9 @@ RESOLUTION = {
     "spline": (16, 1024, 30),
 }
 MIN_RESOLUTION = {"chebyshev": 1, "spectral": 2, "galerkin": 2, "spline": 4}
+#: the largest fixed resolution per method: dense systems, solved at R, R/2 and R/4 for the
+#: estimate (galerkin at 2048 takes about 7 s and 0.3 GB here; at 4096 over a minute)
+MAX_RESOLUTION = {"chebyshev": 4096, "spectral": 2048, "galerkin": 2048, "spline": 2048}
 DEFAULT_TOL = 1e-10
 #: the condition number grows like resolution**p for a healthy operator; beyond
 #: NEAR_SINGULAR_FACTOR times that, the operator is treated as near-singular.
@@ -51,14 +54,16 @@ CONDITION_GROWTH = {"chebyshev": 1, "spectral": 1, "galerkin": 1, "spline": 3, "
 NEAR_SINGULAR_FACTOR = 1e4
 
 
-def _check_resolution(name: str, value, minimum: int) -> int:
+def _check_resolution(name: str, value, minimum: int, maximum: int, method: str) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
         if isinstance(value, float) and value.is_integer():
             value = int(value)
         else:
-            raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    if value < minimum:
-        raise ValueError(f"{name} must be >= {minimum}, got {value}")
+            raise ValueError(f"{name} must be an integer in {minimum}..{maximum}, got {value!r}")
+    if not minimum <= value <= maximum:
+        raise ValueError(f"{name} must be in {minimum}..{maximum} for method {method!r}, got {value} "
+                         "(dense systems: larger ones cost minutes and gigabytes; use tol to let the "
+                         "solver choose)")
     return int(value)
 
 
@@ -257,7 +262,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     fixed = nodes if nodes is not None else terms
     if fixed is not None:
         fixed = _check_resolution("nodes" if method == "spline" else "terms", fixed,
-                                  MIN_RESOLUTION[method])
+                                  MIN_RESOLUTION[method], MAX_RESOLUTION[method], method)
     elif tol is None and default is not None:
         fixed = default
     elif tol is None:

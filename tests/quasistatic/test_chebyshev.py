@@ -28,8 +28,8 @@ def test_printed_system_3_52_does_not_reproduce_table_3_1():
 
 def test_tip_slope_converges_like_inverse_square_of_terms():
     q = {k: solve("constant", nu=0.33, sigma=0.02, gamma0=0.1, method="chebyshev", terms=k).tip_slope
-         for k in (100, 200, 400, 6400)}
-    e1, e2 = abs(q[100] - q[6400]), abs(q[200] - q[6400])
+         for k in (100, 200, 400, 3200)}
+    e1, e2 = abs(q[100] - q[3200]), abs(q[200] - q[3200])
     assert 3.3 < e1 / e2 < 4.7
 
 
