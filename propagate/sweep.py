@@ -183,12 +183,13 @@ def evaluate_solve(base: dict, point: dict) -> dict:
 
 def evaluate_growth(scene_text: str, point: dict) -> dict:
     from .growth import simulate
-    hist = simulate(point_scene(scene_text, point))
+    scene = point_scene(scene_text, point)
+    hist = simulate(scene)
     s = hist.summary()
     out = {k: (float("nan") if s.get(k) is None else float(s[k])) for k in GROWTH_OUTPUTS}
     events = [e.as_dict() for e in hist.events]
     text = "; ".join(f"{e['kind']} (a = {e['half_length']:.6g}, load = {e['load']:.6g})" for e in events)
-    return {"outputs": out, "steps": hist.steps, "events": events, "text": text}
+    return {"outputs": out, "steps": hist.steps, "events": events, "text": text, "scene": scene.text}
 
 
 def evaluate_batch(sweep_kind: str, payload, batch: list) -> list:
@@ -215,8 +216,12 @@ def _evaluate(sweep_kind: str, payload, batch: list) -> list:
 # ------------------------------------------------------------------- results file
 def _build(f, sweep: Sweep) -> None:
     import h5py
+    import datetime
+
+    from .history import provenance
     f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, sweep=sweep.text, kind=sweep.kind,
-                   varied=json.dumps(sweep.names))
+                   varied=json.dumps(sweep.names),
+                   created=datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"), **provenance())
     g = f.create_group("inputs")
     for name in sweep.names:
         vals = [p[name] for p in sweep.points]
@@ -264,6 +269,7 @@ def _store(f, sweep: Sweep, rows: list) -> None:
                        ("load", "f8"), ("message", h5py.string_dtype())])
         for index, result, _ in ok:
             g = f["runs"].create_group(str(index))
+            g.attrs["scene"] = result["scene"]             # the point's own validated scene
             for k, v in result["steps"].items():
                 g.create_dataset(f"steps/{k}", data=v)
             g.create_dataset("events", data=np.array(

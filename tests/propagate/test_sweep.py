@@ -111,6 +111,8 @@ scene = "scene.toml"
         assert res["outputs"]["events"][i].split(" (")[0] == h.events[0].kind
         with h5py.File(tmp_path / "g.h5", "r") as f:
             assert np.array_equal(f[f"runs/{i}/steps/half_length"][...], h.steps["half_length"])
+            assert parse_scene(f[f"runs/{i}"].attrs["scene"]).sigma_crit == sc       # the point's scene
+            assert f.attrs["git_revision"] and f.attrs["numpy_version"] == np.__version__
 
 
 def test_killed_sweep_resumes_to_same_file_contents(tmp_path):
