@@ -202,7 +202,11 @@ def cmd_plot(args) -> int:
         numeric = [k for k, v in res["outputs"].items() if not isinstance(v, list)]
         if output not in numeric:
             raise InputError(f"--output must be one of {', '.join(numeric)}; got {output!r}")
-        paths = plot_sweep(res, out, output, x, y)
+        from .plots import PlotError
+        try:
+            paths = plot_sweep(res, out, output, x, y)
+        except PlotError as exc:
+            raise InputError(str(exc)) from None
     else:
         hist = _load_history(src)
         scene = parse_scene(hist.scene_text)

@@ -23,46 +23,117 @@ def _pyplot():
     return plt
 
 
+EVENT_MARKS = ("initiation", "restart", "unstable_growth", "arrest", "max_half_length")
+
+
+def plain(text: str) -> str:
+    """A title or label as plain text: matplotlib reads ``$...$`` as mathtext."""
+    return text.replace("$", r"\$")
+
+
 def selected_steps(history, count: int = 6) -> np.ndarray:
-    """``count`` steps spread over the run (first and last included)."""
+    """The steps whose profiles are drawn: first and last, the steps of the growth events
+    (initiation, instability, arrest), filled up to ``count`` spread over the run."""
     n = len(history)
-    return np.unique(np.linspace(0, n - 1, min(count, n)).astype(int)) if n else np.zeros(0, int)
+    if not n:
+        return np.zeros(0, int)
+    at_events = [min(e.step, n - 1) for e in history.events if e.kind in EVENT_MARKS]
+    spread = np.linspace(0, n - 1, max(count - len(at_events), 2)).astype(int)
+    return np.unique(np.concatenate([[0, n - 1], at_events, spread]))[: max(count, len(at_events) + 2)]
+
+
+def _units(history) -> dict:
+    try:
+        return history.units()
+    except Exception:                                    # noqa: BLE001 - labels only
+        return {"length": "1", "stress": "1", "time": "1"}
+
+
+def _label(name: str, kind: str, units: dict) -> str:
+    from .history import cf_units
+    u = cf_units(kind, units)
+    return f"{name} [{u}]" if u != "1" else name
+
+
+def _mark_events(ax, history, by: str) -> None:
+    """Dashed lines at the growth events, against ``load`` or ``half_length``."""
+    for ev in history.events:
+        if ev.kind in EVENT_MARKS:
+            xv = ev.load if by == "load" else ev.half_length
+            ax.axvline(xv, color="0.6", lw=0.8, ls="--")
+            ax.annotate(ev.kind, (xv, ax.get_ylim()[1]), fontsize=7, rotation=90, va="top")
 
 
 def plot_history(history, out_dir: str, gamma1: float = 0.0, title: str = "") -> list[str]:
-    """Write the four PNGs to ``out_dir``; return their paths."""
+    """Write the figures of a run to ``out_dir`` and return their paths: the profiles (at the
+    events), the R-curve view (critical load against length with the run's path), half-length
+    against load, and by criterion the driving force against the resistance (energy, griffith)
+    or the tip stress against its threshold (ccts); the energy release rate and tip flux against
+    length, the dissipation; dynamic runs add time.png and energy.png."""
+    from .scene import parse_scene
     plt = _pyplot()
     os.makedirs(out_dir, exist_ok=True)
     s, p = history.steps, history.profiles
+    scene = parse_scene(history.scene_text)
+    units = _units(history)
+    title = plain(title)
     paths = []
 
-    fig, (ax0, ax1) = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    curv = scene.model != "lefm"                    # LEFM has no finite face curvature to draw
+    fig, axes = plt.subplots(2 if curv else 1, 1, figsize=(7, 7 if curv else 4), sharex=True, squeeze=False)
     for i in selected_steps(history):
         label = f"step {int(s['step'][i])}: load {s['load'][i]:.4g}, a {s['half_length'][i]:.4g}"
-        ax0.plot(p["x"], p["opening"][i], label=label)
-        ax1.plot(p["x"], gamma1 * p["curvature"][i])
-    ax0.set_ylabel("opening u2")
-    ax1.set_ylabel("gamma1 u2,11 (face stress scale)")
-    ax1.set_xlabel("X1 / a (reference configuration)")
-    ax0.legend(fontsize=7)
-    ax0.set_title(title or "crack opening profiles")
+        axes[0, 0].plot(p["x"], p["opening"][i], label=label)
+        if curv:
+            axes[1, 0].plot(p["x"], gamma1 * p["curvature"][i])
+    axes[0, 0].set_ylabel(_label("opening u2", "length", units))
+    if curv:
+        axes[1, 0].set_ylabel(_label("gamma1 u2,11 (face stress scale)", "stress", units))
+    axes[-1, 0].set_xlabel("X1 / a (reference configuration)")
+    axes[0, 0].legend(fontsize=7)
+    axes[0, 0].set_title(title or "crack opening profiles (steps at the events)")
     paths.append(_save(fig, out_dir, "profiles.png"))
 
-    for name, (x, y, xl, yl) in {
-        "half_length.png": (s["load"], s["half_length"], "far-field load", "half-length a"),
-        "tip_stress.png": (s["load"], s["tip_stress"], "far-field load", "tip stress sigma22(tip) (6.5)"),
-        "dissipation.png": (s["half_length"], s["dissipation_total"], "half-length a",
-                            "dissipation, running total per tip"),
-    }.items():
+    L, S = ("half-length a", "length"), ("far-field load", "stress")
+    figures = {
+        "r_curve.png": ([(s["half_length"], s["critical_load"], "critical load at this length"),
+                         (s["half_length"], s["load"], "the run's path (load, a)")], L, S),
+        "half_length.png": ([(s["load"], s["half_length"], "")], S, L),
+        "dissipation.png": ([(s["half_length"], s["dissipation_total"], "")], L,
+                            ("dissipation, running total per tip", "energy/thickness")),
+        "release_rate.png": ([(s["half_length"], s["energy_release_rate"], "G (compliance, per tip)"),
+                              (s["half_length"], s["tip_energy_flux"], "energy flux into the tip")], L,
+                             ("energy per area", "energy/area")),
+    }
+    if scene.criterion == "ccts":
+        # the stress the criterion compares is linear in the load: sigma_crit load / critical_load
+        with np.errstate(divide="ignore", invalid="ignore"):
+            compared = np.where(s["critical_load"] > 0, scene.sigma_crit * s["load"] / s["critical_load"], np.nan)
+        what = ("mean sigma22 over the distance ahead" if scene.stress == "averaged"
+                else ("|tip stress| (6.5)" if scene.reading == "absolute" else "tip stress (6.5)"))
+        series = [(s["load"], compared, f"compared stress: {what}")]
+        if scene.stress == "face":
+            series.append((s["load"], s["tip_stress"], "tip stress sigma22(tip) (6.5), signed"))
+        figures["tip_stress.png"] = (series, S, ("stress at the tip", "stress"))
+    else:
+        figures["driving_force.png"] = ([(s["half_length"], s["driving_force"], "driving force per tip")], L,
+                                        ("driving force / resistance per tip", "energy/area"))
+    for name, (series, (xl, xk), (yl, yk)) in figures.items():
         fig, ax = plt.subplots(figsize=(6, 4))
-        ax.plot(x, y, ".-", ms=3)
-        for ev in history.events:
-            if ev.kind in ("initiation", "unstable_growth", "arrest"):
-                xv = ev.load if "load" in xl else ev.half_length
-                ax.axvline(xv, color="0.6", lw=0.8, ls="--")
-                ax.annotate(ev.kind, (xv, ax.get_ylim()[1]), fontsize=7, rotation=90, va="top")
-        ax.set_xlabel(xl)
-        ax.set_ylabel(yl)
+        for x, y, lab in series:
+            finite = np.isfinite(y)
+            if np.any(finite):
+                ax.plot(x[finite], y[finite], ".-", ms=3, label=lab or None)
+        if name == "driving_force.png":
+            resistance = 2 * scene.gamma_s if scene.criterion == "griffith" else 2 * scene.resistance
+            ax.axhline(resistance, color="C3", lw=1, label="resistance 2 (rho_Gc + gamma_s)")
+        if name == "tip_stress.png":
+            ax.axhline(scene.sigma_crit, color="C3", lw=1, label="threshold sigma_crit")
+        _mark_events(ax, history, "load" if xk == "stress" else "half_length")
+        ax.set_xlabel(_label(xl, xk, units))
+        ax.set_ylabel(_label(yl, yk, units))
+        if any(lab for _, _, lab in series) or name in ("driving_force.png", "tip_stress.png"):
+            ax.legend(fontsize=7)
         ax.set_title(title)
         paths.append(_save(fig, out_dir, name))
     if "time" in s:
@@ -110,22 +181,40 @@ def _save(fig, out_dir: str, name: str) -> str:
     return path
 
 
+#: axis names of the swept solve() parameters (they are the scaled ones, (2.7))
+SCALED_NAMES = {"gamma0": "gamma0 / (E a)", "gamma1": "gamma1 / (E a^2)", "sigma": "sigma / E", "nu": "nu"}
+
+
+class PlotError(ValueError):
+    """A figure that cannot be drawn as asked; the message says why."""
+
+
 def plot_sweep(results: dict, out_dir: str, output: str, x: str, y: str) -> list[str]:
-    """Heat maps of ``output`` over the swept parameters ``x`` and ``y`` (log axes for log ranges);
-    one PNG per value combination of the other swept parameters."""
+    """Heat maps of ``output`` over the swept parameters ``x`` and ``y`` (log axes for log
+    ranges, with log tick labels); one PNG per value combination of the other swept parameters.
+    Booleans get two discrete colours; the colour range is the data's, and where outliers make
+    it clip to the 1st-99th percentile the colour bar says so.  Categorical (text) axes are
+    refused: they go in the per-combination files instead."""
     plt = _pyplot()
-    from matplotlib.colors import Normalize
+    from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize
     os.makedirs(out_dir, exist_ok=True)
     inputs, outputs = results["inputs"], results["outputs"]
+    for axis in (x, y):
+        if inputs[axis].dtype.kind not in "fiu":
+            raise PlotError(f"--x/--y {axis!r} is categorical ({', '.join(map(str, np.unique(inputs[axis])))}): "
+                            "put it in neither axis; one figure per value is written")
     val = np.asarray(outputs[output], dtype=float)
+    boolean = output in ("admissible", "near_singular", "stopped_by_admissibility")
     if output == "condition_number":
         val = np.log10(val)
+    kind = results.get("kind", "solve")
+    names = SCALED_NAMES if kind == "solve" else {}
     others = [k for k in inputs if k not in (x, y)]
     combos = sorted({tuple(inputs[k][i] for k in others) for i in range(val.size)}, key=str)
     paths = []
     for combo in combos:
         mask = np.ones(val.size, bool)
-        for k, v in zip(others, combo):
+        for k, v in zip(others, combo, strict=True):
             mask &= inputs[k] == v
         xs, ys = np.unique(inputs[x][mask]), np.unique(inputs[y][mask])
         grid = np.full((ys.size, xs.size), np.nan)
@@ -133,19 +222,30 @@ def plot_sweep(results: dict, out_dir: str, output: str, x: str, y: str) -> list
         iy = np.searchsorted(ys, inputs[y][mask])
         grid[iy, ix] = val[mask]
         fig, ax = plt.subplots(figsize=(6, 5))
-        finite = grid[np.isfinite(grid)]
-        norm = Normalize(*(np.percentile(finite, [1, 99]) if finite.size else (0, 1)))
-        m = ax.pcolormesh(xs, ys, grid, shading="nearest", norm=norm, cmap="viridis")
         label = ("log10 " if output == "condition_number" else "") + output
-        fig.colorbar(m, ax=ax, label=label)
+        finite = grid[np.isfinite(grid)]
+        if boolean:
+            cmap = ListedColormap(["#d95f02", "#1b9e77"])
+            m = ax.pcolormesh(xs, ys, grid, shading="nearest", cmap=cmap, norm=BoundaryNorm([-0.5, 0.5, 1.5], 2))
+            bar = fig.colorbar(m, ax=ax, ticks=[0, 1], label=label)
+            bar.ax.set_yticklabels(["false", "true"])
+        else:
+            lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+            p1, p99 = np.percentile(finite, [1, 99]) if finite.size else (lo, hi)
+            clipped = finite.size and (hi - lo) > 10 * max(p99 - p1, 1e-300)
+            norm = Normalize(p1, p99) if clipped else Normalize(lo, hi)
+            m = ax.pcolormesh(xs, ys, grid, shading="nearest", norm=norm, cmap="viridis")
+            fig.colorbar(m, ax=ax, extend="both" if clipped else "neither",
+                         label=label + (f" (colours clipped to the 1st-99th percentile; range {lo:.3g} to "
+                                        f"{hi:.3g})" if clipped else ""))
         for axis, vals, setter in ((x, xs, ax.set_xscale), (y, ys, ax.set_yscale)):
             if vals.size > 2 and np.all(vals > 0) and np.allclose(np.diff(np.log(vals)), np.log(vals[1] / vals[0])):
                 setter("log")
-        ax.set_xlabel(x)
-        ax.set_ylabel(y)
-        tag = ", ".join(f"{k} = {v}" for k, v in zip(others, combo))
-        ax.set_title(f"{label}" + (f" ({tag})" if tag else ""))
-        name = "_".join([output] + [f"{k}-{v}" for k, v in zip(others, combo)]) + ".png"
+        ax.set_xlabel(names.get(x, x))
+        ax.set_ylabel(names.get(y, y))
+        tag = ", ".join(f"{k} = {v}" for k, v in zip(others, combo, strict=True))
+        ax.set_title(plain(f"{label}" + (f" ({tag})" if tag else "")))
+        name = "_".join([output] + [f"{k}-{v}" for k, v in zip(others, combo, strict=True)]) + ".png"
         paths.append(_save(fig, out_dir, name.replace("/", "-")))
     return paths
 

@@ -215,8 +215,9 @@ def _evaluate(sweep_kind: str, payload, batch: list) -> list:
 
 # ------------------------------------------------------------------- results file
 def _build(f, sweep: Sweep) -> None:
-    import h5py
     import datetime
+
+    import h5py
 
     from .history import provenance
     f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, sweep=sweep.text, kind=sweep.kind,

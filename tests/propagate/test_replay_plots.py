@@ -107,10 +107,36 @@ def test_plots_exist_are_nontrivial_and_differ_between_runs(history, tmp_path):
         p = cli("plot", str(src), "--out", str(d))
         assert p.returncode == 0, p.stderr
         outs.append(d)
-    for name in ("profiles.png", "half_length.png", "tip_stress.png", "dissipation.png"):
+    for name in ("profiles.png", "half_length.png", "r_curve.png", "release_rate.png", "dissipation.png"):
         a, b = _pixels(outs[0] / name), _pixels(outs[1] / name)
         assert a.std() > 0.01 and b.std() > 0.01, name          # not blank
         assert a.shape != b.shape or not np.array_equal(a, b), name
+    # the figure set follows the criterion: the tip stress against its threshold for ccts, the
+    # driving force against the resistance for griffith; LEFM draws no (NaN) curvature panel
+    assert (outs[0] / "tip_stress.png").exists() and not (outs[0] / "driving_force.png").exists()
+    assert (outs[1] / "driving_force.png").exists() and not (outs[1] / "tip_stress.png").exists()
+    assert _pixels(outs[1] / "profiles.png").shape[0] < _pixels(outs[0] / "profiles.png").shape[0]
+
+
+def test_profiles_are_drawn_at_the_events_and_titles_are_plain_text(tmp_path):
+    from propagate.plots import plot_history, selected_steps
+    h = simulate(parse_scene(GRIFFITH))
+    chosen = set(selected_steps(h).tolist())
+    assert {e.step for e in h.events if e.kind in ("initiation", "unstable_growth")} <= chosen
+    assert plot_history(h, str(tmp_path), title="$$ a mathtext trap $")         # no ParseException
+
+
+def test_sweep_heat_map_refuses_categorical_axes_and_draws_booleans_in_two_colours(tmp_path):
+    from propagate.plots import PlotError, plot_sweep
+    res = {"kind": "solve", "inputs": {"gamma0": np.array([0.1, 0.1, 1.0, 1.0]), "gamma1": np.array([0.1, 1.0, 0.1, 1.0]),
+                                       "formulation": np.array(["printed"] * 4)},
+           "outputs": {"admissible": np.array([1.0, 0.0, 1.0, 1.0]), "tip_curvature": np.array([1.0, 2.0, 3.0, 1e6])}}
+    with pytest.raises(PlotError, match="categorical"):
+        plot_sweep(res, str(tmp_path), "admissible", "formulation", "gamma1")
+    path = plot_sweep(res, str(tmp_path), "admissible", "gamma0", "gamma1")[0]
+    img = np.round(_pixels(path)[..., :3] * 255).astype(int)
+    colours = {tuple(int(v) for v in c) for c in img.reshape(-1, 3)}
+    assert (217, 95, 2) in colours and (27, 158, 119) in colours            # false, true
 
 
 @pytest.mark.parametrize("args,needle", [
