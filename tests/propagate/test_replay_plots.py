@@ -192,3 +192,26 @@ def test_dynamic_recording_has_a_time_timeline_speed_and_energy_series(tmp_path)
     assert p.returncode == 0, p.stderr
     for name in ("time.png", "energy.png"):
         assert _pixels(tmp_path / "plots" / name).std() > 0.01
+
+
+def test_replay_has_no_wall_clock_the_scene_document_and_the_live_default_exaggeration(history, tmp_path):
+    import rerun.chunk as rc
+    h5, hist = history
+    rrd = tmp_path / "r.rrd"
+    assert cli("replay", str(h5), "--rrd", str(rrd)).returncode == 0
+    timelines = set()
+    for chunk in rc.RrdReader(str(rrd)).store().stream():
+        timelines |= {n for n in chunk.to_record_batch().schema.names if ":" not in n}
+    assert "log_time" not in timelines and "load" not in timelines and "step" in timelines
+    data = read_rrd(rrd)
+    assert data["/scene"]["TextDocument:text"][0][0] == hist.scene_text
+    for k in ("critical_load", "driving_force"):
+        e = data[f"/history/{k}"]
+        vals = np.array([v[0] for v in e["Scalars:scalars"]])[np.argsort(e["step"])]
+        assert np.allclose(vals, hist.steps[k], rtol=1e-15, atol=0, equal_nan=True), k
+    scene = tmp_path / "s.toml"
+    scene.write_text(CCTS)
+    live = tmp_path / "live.rrd"
+    assert cli("run", str(scene), "--rerun", str(live), "--quiet").returncode == 0
+    factor = read_rrd(live)["/crack/exaggeration"]["TextDocument:text"][0][0]
+    assert factor == data["/crack/exaggeration"]["TextDocument:text"][0][0]
