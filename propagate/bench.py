@@ -100,7 +100,8 @@ def run_bench(progress: bool = True) -> dict:
     bar = None
     if progress:
         from tqdm import tqdm
-        bar = tqdm(total=total, unit="case", leave=False)
+        bar = tqdm(total=total + 4, unit="phase", leave=True, disable=None)
+        bar.set_description("static methods")
     for model, formulation, method, resolutions in CASES:
         for res in resolutions:
             kw = _kwargs(model, formulation, method, res)
@@ -116,12 +117,21 @@ def run_bench(progress: bool = True) -> dict:
                          "time_ms": 1e3 * t, "condition_number": sol.condition_number})
             if bar is not None:
                 bar.update()
+    phases = {}
+    for name, fn in (("Table 3.2", table_3_2_distances), ("energy share", energy_share),
+                     ("dynamic run", dynamic_trade), ("costs around the solver", run_costs)):
+        if bar is not None:
+            bar.set_description(name)
+        phases[name] = fn()
+        if bar is not None:
+            bar.update()
     if bar is not None:
         bar.close()
     return {"parameters": {"nu": NU, "sigma": SIGMA, "gamma0": GAMMA0, "gamma1": GAMMA1},
             "reference": {f"{m}/{f}": v for (m, f), v in ref.items()}, "rows": rows,
-            "table_3_2": table_3_2_distances(), "equal_time": equal_time_ratios(rows),
-            "energy_share": energy_share(), "dynamic": dynamic_trade(), "costs": run_costs()}
+            "table_3_2": phases["Table 3.2"], "equal_time": equal_time_ratios(rows),
+            "energy_share": phases["energy share"], "dynamic": phases["dynamic run"],
+            "costs": phases["costs around the solver"]}
 
 
 def dynamic_trade(rtols=(1e-4, 1e-6, 1e-8), repeats: int = 3) -> list[dict]:

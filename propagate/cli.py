@@ -53,8 +53,11 @@ def _print_table(rows: dict) -> None:
 
 
 def cmd_solve(args) -> int:
-    from quasistatic import solve
+    import warnings
 
+    from quasistatic import SolutionWarning, solve
+
+    warnings.simplefilter("ignore", SolutionWarning)        # the table and JSON list the warnings
     try:
         sol = solve(args.model, nu=args.nu, sigma=args.sigma, gamma0=args.gamma0,
                     gamma1=args.gamma1, formulation=args.formulation, method=args.method,
@@ -355,6 +358,13 @@ def cmd_info(args) -> int:
     hist = _load_history(args.history)
     summary = hist.summary()
     summary["complete"] = hist.complete
+    import numpy as np
+
+    from .scene import parse_scene
+    scene = parse_scene(hist.scene_text, source=args.history)
+    summary.update({"name": scene.name, "mode": scene.mode, "criterion": scene.criterion, "model": scene.model,
+                    "material": f"E = {scene.E:g}, nu = {scene.nu:g}",
+                    "growth_increments": int(np.count_nonzero(hist.steps["grew"])) if len(hist) else 0})
     for k in ("format_version", "software_version", "created", "git_revision", "wall_time_s",
               "units_length", "units_stress", "units_time", "command_line"):
         summary[k] = hist.meta.get(k)
@@ -385,7 +395,8 @@ def build_parser() -> argparse.ArgumentParser:
     from . import __version__
     parser.add_argument("--version", action="version", version=f"propagate (nanofracture) {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true",
-                        help="on an internal error also print the traceback")
+                        help="log what the program chooses and does (logging, INFO), and on an internal "
+                             "error print the traceback")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
 
     p = _command(sub, "solve", help="solve the static problem at a fixed crack (scaled units)",
@@ -403,7 +414,8 @@ def build_parser() -> argparse.ArgumentParser:
     res = p.add_mutually_exclusive_group()
     res.add_argument("--nodes", type=int, help="spline intervals N on [0, 1] (method spline)")
     res.add_argument("--terms", type=int, help="series unknowns (chebyshev, spectral, galerkin)")
-    p.add_argument("--tol", type=float, help="relative tolerance on the tip quantity")
+    p.add_argument("--tol", type=float, help="relative tolerance on the tip quantity (default 1e-10 "
+                   "unless --terms/--nodes; the chebyshev and spline methods default to terms 400, nodes 30)")
     p.add_argument("--residual", action="store_true",
                    help="also check the equation's residual by an independent quadrature (QUADPACK, "
                         "about 0.5 s)")
@@ -452,7 +464,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "(trusted: it receives and returns pickled data)")
     p.add_argument("--connect-timeout", type=float, default=20.0, metavar="S",
                    help="seconds to wait for --scheduler (default 20)")
-    p.add_argument("--workers", type=int, help="workers of the local cluster (default: 2)")
+    p.add_argument("--workers", type=int, help="workers of the local cluster (default: this machine's cores)")
     p.add_argument("--resume", action="store_true", help="continue --out, skipping stored points")
     p.add_argument("--force", action="store_true", help="replace an existing --out file")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -495,6 +507,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    import logging
+
     from quasistatic.blas import set_environment_default
     try:
         set_environment_default()
@@ -503,6 +517,8 @@ def main(argv=None) -> int:
         return 2
     parser = build_parser()
     args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+                        format="propagate: %(name)s: %(message)s")
     try:
         return args.func(args)
     except InputError as exc:

@@ -27,6 +27,7 @@ left-hand side is ``released`` (``int 2 F v dt``) and ``stored`` is NaN.
 from __future__ import annotations
 
 import itertools
+import logging
 import math
 from dataclasses import dataclass
 
@@ -38,6 +39,8 @@ from .history import Event, History, MemoryWriter
 from .kinetics import TipMotion
 from .tipstates import AHEAD_R, StaticTips, TipStateInterpolant
 from .waves import wave_speeds
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -112,6 +115,8 @@ class DynamicSimulation:
             if self.crossing is not None:
                 self.barriers.append((self.crossing, "singular_crossing",
                                       self.static.crossing_message(self.crossing)))
+            for note in self.notes():
+                log.info(note)
         return self.interp
 
     def axes(self) -> dict:
@@ -121,8 +126,10 @@ class DynamicSimulation:
         it, sp = self.build(), self.speeds
         rel = {k: self._rel(k) for k in it.errors}
         worst = max(rel, key=rel.get)
-        out = [(f"wave speeds: c_d = {sp.c_d:.6g}, c_s = {sp.c_s:.6g}, c_R = {sp.c_R:.6g} length/"
-               f"{self.scene.units['time']} (c_R/c_s = {sp.rayleigh_ratio:.6f})"),
+        u = self.scene.units
+        speed = f"{u['length']}/{u['time']}" if u["length"] != "1" or u["time"] != "1" else "length/time"
+        out = [(f"wave speeds: c_d = {sp.c_d:.6g}, c_s = {sp.c_s:.6g}, c_R = {sp.c_R:.6g} {speed} "
+                f"(c_R/c_s = {sp.rayleigh_ratio:.6f})"),
                f"tip-state interpolants: {it.points} static solves on [{self.scene.a0:g}, "
                f"{self.scene.max_half_length:g}], largest relative error estimate {rel[worst]:.2e} "
                f"({worst})" + ("" if it.converged else "; NOT converged to dynamics.interpolation_tol")]
@@ -340,7 +347,7 @@ class DynamicSimulation:
             "dissipation_body_total": 2.0 * total, "tip_energy_flux": crit.energy_flux(ts, sigma),
             "energy_release_rate": crit.release_rate(ts, sigma), "tip_strain": crit.tip_strain(ts, sigma),
             "tip_curvature": s * ts.kappa1 / st.a, "grew": int(st.moving), "admissible": int(ts.admissible),
-            "error_estimate": crit.relative_error(ts, sigma), "condition_number": ts.condition_number,
+            "relative_error_estimate": crit.relative_error(ts, sigma), "condition_number": ts.condition_number,
             "resolution": ts.resolution, "ended": int(st.done),
             "time": st.t, "speed": st.v, "moving": int(st.moving), "complementary_work": st.q,
             "released": st.released, "radiated": st.radiated, "kinetic_surface": st.kinetic_surface,
@@ -374,9 +381,9 @@ class DynamicSimulation:
         if st.row == 0 and not self.interp.converged:
             problems.append(("inaccurate", ("the tip-state interpolants did not reach "
                              f"dynamics.interpolation_tol = {self.dyn.interpolation_tol:g}")))
-        if sc.tol is not None and row["error_estimate"] > sc.tol and not self._inaccurate:
+        if sc.tol is not None and row["relative_error_estimate"] > sc.tol and not self._inaccurate:
             self._inaccurate = True
-            problems.append(("inaccurate", (f"relative error estimate {row['error_estimate']:.2e} of the "
+            problems.append(("inaccurate", (f"relative error estimate {row['relative_error_estimate']:.2e} of the "
                              f"criterion's quantity is above tol {sc.tol:g}")))
         for kind, msg in problems:
             self._event(st, kind, st.t, st.a, msg)
@@ -423,7 +430,8 @@ class DynamicSimulation:
         bar = None
         if progress:
             from tqdm import tqdm
-            bar = tqdm(total=n, initial=st.row, unit="output", leave=False, dynamic_ncols=True)
+            bar = tqdm(total=n, initial=st.row, unit="output", leave=True, dynamic_ncols=True,
+                       disable=None)   # None: off when stderr is not a terminal
         with _stop_requests() as stop:
             try:
                 if st.row == 0:

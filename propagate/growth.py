@@ -22,6 +22,7 @@ of sign of the determinant of the collocated operator, located by bisection).
 from __future__ import annotations
 
 import contextlib
+import logging
 import math
 import os
 import signal
@@ -35,6 +36,8 @@ from .criteria import TipState, make_criterion
 from .history import Event, HDF5Writer, History, MemoryWriter, load
 from .replay import TeeWriter
 from .tipstates import AHEAD_R, StaticTips
+
+log = logging.getLogger(__name__)
 
 
 @contextlib.contextmanager
@@ -158,7 +161,7 @@ class Simulation:
             "energy_release_rate": crit.release_rate(ts, load),
             "tip_strain": crit.tip_strain(ts, load),
             "tip_curvature": s * ts.kappa1 / a, "grew": int(grow), "admissible": int(ts.admissible),
-            "error_estimate": crit.relative_error(ts, load), "condition_number": ts.condition_number,
+            "relative_error_estimate": crit.relative_error(ts, load), "condition_number": ts.condition_number,
             "resolution": ts.resolution,
         }
         profile = {"opening": a * s * prof["u2"], "face_x1": a * (self.x + s * prof["u1"]),
@@ -222,7 +225,7 @@ class Simulation:
         bar = None
         if progress:
             from tqdm import tqdm
-            bar = tqdm(total=len(self.scene.loads), initial=st.k, unit="level", leave=False,
+            bar = tqdm(total=len(self.scene.loads), initial=st.k, unit="level", leave=True, disable=None,
                        dynamic_ncols=True)
         with _stop_requests() as stop:
             try:
@@ -290,6 +293,8 @@ def drive(driver, scene, *, out: str | None = None, force: bool = False, resumed
     (``output.flush_steps``, ``output.flush_seconds``)."""
     from .scene import check_text
     check_text(scene)
+    for note in scene.notes:
+        log.info(note)
     steps, seconds = flush or (None, None)
     base = HDF5Writer(out, force=force, resume=resumed is not None,
                       flush_steps=steps or scene.flush_steps,

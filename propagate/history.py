@@ -49,7 +49,7 @@ STEP_FIELDS: dict[str, tuple[str, str, str]] = {
     "tip_curvature": ("f8", "1/length", "u2,11 at the tip"),
     "grew": ("i1", "bool", "the tips advanced by da after this step"),
     "admissible": ("i1", "bool", "the static solution is admissible (faces open, operator regular)"),
-    "error_estimate": ("f8", "1", "relative error estimate of the tip quantity"),
+    "relative_error_estimate": ("f8", "1", "relative error estimate of the criterion's quantity (solver and interpolants)"),
     "condition_number": ("f8", "1", "condition number"),
     "resolution": ("i8", "1", "unknowns of the static solve"),
     "ended": ("i1", "bool", "the run ended after this step"),
@@ -82,6 +82,9 @@ DYNAMIC_FIELDS: dict[str, tuple[str, str, str]] = {
     "budget_error": ("f8", "energy/thickness", "error estimate of the budget terms (rtol, interpolants)"),
 }
 
+
+#: columns renamed since format version 2: old name -> new name (read under the new name)
+RENAMED = {"error_estimate": "relative_error_estimate"}
 
 #: per-step profile -> (axis dataset, kind of unit, long_name)
 PROFILE_FIELDS: dict[str, tuple[str, str, str]] = {
@@ -163,7 +166,7 @@ class History:
             "initial_half_length": float(s["half_length"][0]) if n else None,
             "final_half_length": self.final_half_length,
             "dissipation_total": float(s["dissipation_total"][-1]) if n else 0.0,
-            "max_error_estimate": float(np.max(s["error_estimate"])) if n else 0.0,
+            "max_relative_error_estimate": float(np.max(s["relative_error_estimate"])) if n else 0.0,
             "resolution": f"{int(np.min(s['resolution']))}-{int(np.max(s['resolution']))}" if n else "",
             # the flux can be negative (curvature model): the value of largest magnitude, signed
             "max_tip_energy_flux": float(s["tip_energy_flux"][np.argmax(np.abs(s["tip_energy_flux"]))])
@@ -532,6 +535,9 @@ def _read(f, path: str) -> tuple:
                            "surface models, and its dissipation a left-point sum): run the scene again")
     n = _complete_steps(f)
     steps = {k: f["steps"][k][:n] for k in {**STEP_FIELDS, **DYNAMIC_FIELDS} if k in f["steps"]}
+    for old, new in RENAMED.items():                 # files written before a column was renamed
+        if new not in steps and old in f["steps"]:
+            steps[new] = f["steps"][old][:n]
     prof = {k: f["profiles"][k][...] for k in ("x", "ahead_r")}
     for k in PROFILE_FIELDS:
         prof[k] = f["profiles"][k][:n]

@@ -170,10 +170,15 @@ def point_scene(text: str, point: dict) -> Scene:
 
 
 def evaluate_solve(base: dict, point: dict) -> dict:
-    from quasistatic import solve
+    """One static point: its outputs and its warnings as text (the Python warnings are the same)."""
+    import warnings
+
+    from quasistatic import SolutionWarning, solve
     kw = {**base, **{k: (v.item() if isinstance(v, np.generic) else v) for k, v in point.items()}}
     model = kw.pop("model")
-    sol = solve(model, **kw)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SolutionWarning)
+        sol = solve(model, **kw)
     out = {k: getattr(sol, k) for k in SOLVE_OUTPUTS if k not in ("min_opening", "admissible")}
     out["min_opening"] = sol.min_opening
     out["admissible"] = sol.admissible
@@ -354,7 +359,7 @@ def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: 
             # workers get the BLAS settings only (one thread each, as quasistatic.blas pins too).
             environ = {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1}
             with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
-                cluster = LocalCluster(n_workers=workers or min(2, os.cpu_count() or 1), threads_per_worker=1,
+                cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                                        processes=True, dashboard_address="127.0.0.1:0")
             client = Client(cluster)
         # the results file is created (or reopened) only once the cluster answers: a sweep that
@@ -365,7 +370,7 @@ def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: 
             file.create(lambda f: _build(f, sweep))
         if progress:
             from tqdm import tqdm
-            bar = tqdm(total=len(sweep.points), initial=len(sweep.points) - len(todo), unit="point")
+            bar = tqdm(total=len(sweep.points), initial=len(sweep.points) - len(todo), unit="point", disable=None)
         with client:
             futures = [client.submit(evaluate_batch, sweep.kind, payload, b, pure=False) for b in batches]
             for fut in as_completed(futures):

@@ -20,11 +20,12 @@ from __future__ import annotations
 
 import itertools
 import math
+import warnings
 from dataclasses import replace
 
 import numpy as np
 
-from quasistatic import determinant_sign, solve
+from quasistatic import SolutionWarning, determinant_sign, solve
 from quasistatic.fields import reference_grid
 from quasistatic.solve import RESOLUTION
 
@@ -61,7 +62,10 @@ class StaticTips:
         if sc.model != "lefm":
             kw.update(tol=sc.tol, terms=sc.terms, nodes=sc.nodes)
         self.solves += 1
-        return solve(sc.model, **kw)
+        with warnings.catch_warnings():
+            # the loops record near-singular and inadmissible states as events instead
+            warnings.simplefilter("ignore", SolutionWarning)
+            return solve(sc.model, **kw)
 
     def det_sign(self, a: float) -> float:
         """Sign of det of the collocated printed operator at ``a`` (fixed resolution)."""
@@ -239,7 +243,7 @@ class TipStateInterpolant:
     def _solver_errors(self, states: list, scale: np.ndarray) -> np.ndarray:
         """Largest solver error estimate per field over ``states``; a field without its own
         estimate carries the solve's tolerance ``tol * scale`` (what the solver promises)."""
-        tol = self.static.scene.tol or 0.0
+        tol = (self.static.scene.tol or 0.0) if self.static.scene.model != "lefm" else 0.0   # LEFM: exact
         return np.array([max(getattr(ts, e) for ts in states) if e else tol * sc
                          for e, sc in zip(INTERPOLATED.values(), scale, strict=True)])
 

@@ -16,14 +16,15 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from .parameters import FORMULATIONS, MODELS, Parameters
     from .singular import determinant_sign, singular_points
-    from .solution import Solution
+    from .solution import Solution, SolutionWarning
     from .solve import METHODS, solve
 
 _WHERE = {"FORMULATIONS": "parameters", "MODELS": "parameters", "Parameters": "parameters",
           "determinant_sign": "singular", "singular_points": "singular", "Solution": "solution",
+          "SolutionWarning": "solution",
           "METHODS": "solve", "solve": "solve"}
 
-__all__ = ["FORMULATIONS", "METHODS", "MODELS", "Parameters", "Solution", "determinant_sign",
+__all__ = ["FORMULATIONS", "METHODS", "MODELS", "Parameters", "Solution", "SolutionWarning", "determinant_sign",
            "singular_points", "solve"]
 __version__ = "0.1.0"
 

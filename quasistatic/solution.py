@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
+from typing import NamedTuple
 
 import numpy as np
 
@@ -20,7 +21,28 @@ def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
     return np.polynomial.legendre.leggauss(n)
 
 
-@dataclass
+class SolutionWarning(UserWarning):
+    """A solution that is not to be trusted as it stands: near-singular operator (Theorem 2) or
+    a closing load.  Raised by :func:`quasistatic.solve` besides the ``warnings`` list."""
+
+
+class Faces(NamedTuple):
+    """Current-configuration faces on the reference points, scaled by ``a`` (3.3)."""
+
+    X1: np.ndarray
+    x1: np.ndarray
+    x2_upper: np.ndarray
+    x2_lower: np.ndarray
+
+
+class FaceTraction(NamedTuple):
+    """Face tractions on the upper face, units of ``E``: (3.35)/(3.60)."""
+
+    sigma12: np.ndarray
+    sigma22: np.ndarray
+
+
+@dataclass(repr=False)
 class Solution:
     """A solution of the static problem at a fixed crack, like scipy's ``OdeResult``.
 
@@ -113,9 +135,9 @@ class Solution:
             out[inside] = fields.opening(self.representation, x[inside])
         return out
 
-    def face_traction(self, x) -> tuple[np.ndarray, np.ndarray]:
+    def face_traction(self, x) -> FaceTraction:
         """``(sigma12, sigma22)`` on the upper face, (3.35)/(3.60)."""
-        return fields.face_traction(self.model, self.params, self.sign, self.representation, x)
+        return FaceTraction(*fields.face_traction(self.model, self.params, self.sign, self.representation, x))
 
     def stress_ahead(self, x) -> np.ndarray:
         """``sigma22(x, 0)`` for ``|x| > 1`` with the far field added back (3.34), (3.36)."""
@@ -125,9 +147,16 @@ class Solution:
         """``u1,1`` on the faces including the far field (3.33), (3.37)."""
         return fields.face_strain(self.model, self.params, self.sign, self.representation, x)
 
-    def faces(self, n: int = 201) -> tuple[np.ndarray, ...]:
+    def faces(self, n: int = 201) -> Faces:
         """Current faces ``(X1, x1, x2_upper, x2_lower)`` on ``n`` reference points (3.3)."""
-        return fields.faces(self.model, self.params, self.sign, self.representation, n)
+        return Faces(*fields.faces(self.model, self.params, self.sign, self.representation, n))
+
+    def __repr__(self) -> str:
+        q = "tip_curvature" if self.model == "curvature" else ("tip_slope" if self.model == "constant" else "tip_stress")
+        return (f"Solution(model={self.model!r}, formulation={self.formulation!r}, method={self.method!r}, "
+                f"resolution={self.resolution}, {q}={getattr(self, q):.10g}, "
+                f"error_estimate={self.error_estimate:.2e}, condition_number={self.condition_number:.3g}, "
+                f"near_singular={self.near_singular})")
 
     # ---------------------------------------------------------- tip quantities
     @property

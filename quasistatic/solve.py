@@ -24,7 +24,7 @@ from .enriched import solve_enriched
 from .fields import crack_volume, face_strain
 from .lefm import LefmClosedForm
 from .parameters import FORMULATIONS, check_choice, shear_sign, validate
-from .solution import Solution
+from .solution import Solution, SolutionWarning
 from .spectral import solve_weighted
 from .spline import solve_spline
 
@@ -336,5 +336,10 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                         "tip_slope converges like terms^-2")
     sol = Solution(model, formulation, method, params, rep, condition_number=cond,
                    error_estimates=est, tip_values=now, notes=warnings, near_singular=near)
+    if near or params.sigma < 0:
+        import warnings as _warnings
+        _warnings.warn(("operator near-singular (Theorem 2): " if near else "closing load sigma < 0: ")
+                       + f"{model} at nu = {params.nu:g}, gamma0 = {params.gamma0:g}, gamma1 = {params.gamma1:g}; "
+                       "see Solution.warnings", SolutionWarning, stacklevel=2)
     sol.elapsed_s = time.perf_counter() - start
     return sol

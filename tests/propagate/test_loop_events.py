@@ -110,5 +110,5 @@ def test_growth_over_decades_records_inaccurate_steps_where_tol_is_missed():
     assert a[-1] > 900
     bad = sorted({e.half_length for e in h.events if e.kind == "inaccurate"})
     assert bad and 400 < bad[0] < 700 and np.all(np.diff(a) >= 0)
-    ok = h.steps["error_estimate"][a < 400]
+    ok = h.steps["relative_error_estimate"][a < 400]
     assert np.all(ok <= 1e-8)

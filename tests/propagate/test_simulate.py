@@ -153,7 +153,7 @@ def test_averaged_ccts_initiation_load_equals_quadrature_of_the_static_stress_ah
     mean = quad(lambda x: float(sol.stress_ahead(np.array(x))), 1, 1.05, limit=200, epsrel=1e-11)[0] / 0.05
     load = h.first_event("initiation").load
     rel = abs(load - 0.2 / mean) / load      # dimensional mean ahead = sigma * mean (E cancels)
-    assert rel <= max(h.steps["error_estimate"][0], 1e-10), (rel, h.steps["error_estimate"][0])
+    assert rel <= max(h.steps["relative_error_estimate"][0], 1e-10), (rel, h.steps["relative_error_estimate"][0])
 
 
 def test_energy_on_constant_tension_uses_g_equal_to_gamma0_tip_slope_squared():

@@ -114,3 +114,19 @@ def test_tol_loop_stops_where_the_estimate_stagnates_and_the_estimate_still_boun
     assert any("stagnates" in w for w in sol.warnings) and sol.resolution < 1024
     ref = solve("constant", nu=0.33, sigma=0.02, gamma0=0.01, terms=1024)
     assert abs(sol.tip_slope - ref.tip_slope) <= sol.error_estimate
+
+
+def test_near_singular_and_closing_solutions_raise_a_solution_warning_and_repr_is_short():
+    from quasistatic import SolutionWarning, singular_points
+    g0 = float(singular_points(1.0, 0.33, (0.0, 1.0))[0])
+    with pytest.warns(SolutionWarning, match="near-singular"):
+        sol = solve("curvature", nu=0.33, sigma=0.02, gamma0=g0 + 1e-9, gamma1=1.0, formulation="printed", terms=128)
+    assert sol.near_singular
+    with pytest.warns(SolutionWarning, match="closing"):
+        solve("constant", nu=0.33, sigma=-0.02, gamma0=0.1)
+    r = repr(solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0))
+    assert r.startswith("Solution(model='curvature'") and len(r) < 250 and "tip_curvature=" in r
+    faces = solve("lefm", nu=0.3, sigma=0.1).faces(11)
+    assert faces.X1.shape == (11,) and faces.x2_lower[5] == -faces.x2_upper[5]
+    t = solve("constant", nu=0.3, sigma=0.1, gamma0=0.1).face_traction([0.5])
+    assert t.sigma12[0] == 0.0 and t.sigma22 is t[1]
