@@ -175,6 +175,11 @@ class Criterion:
         s = sigma / self.scene.E
         return float(s * s * ts.f1 * self.scene.E * ts.a)
 
+    def intensity_ratio(self, ts: TipState) -> float:
+        """``K / (sigma sqrt(pi a))`` (load-independent: the problem is linear): ``k1 / sqrt(pi)``
+        with ``k1 = K / (E sqrt(a))`` at unit load; 1 for LEFM."""
+        return float(ts.k1 / math.sqrt(math.pi))
+
     def tip_strain(self, ts: TipState, sigma: float) -> float:
         """Largest finite tip strain, ``max(|u1,1(1)|, |u2,1(1)|)`` at ``sigma``."""
         s = abs(sigma / self.scene.E)

@@ -346,6 +346,7 @@ class DynamicSimulation:
             "driving_force": f, "dissipation": total - st.total, "dissipation_total": total,
             "dissipation_body_total": 2.0 * total, "tip_energy_flux": crit.energy_flux(ts, sigma),
             "energy_release_rate": crit.release_rate(ts, sigma), "tip_strain": crit.tip_strain(ts, sigma),
+            "stress_intensity_ratio": crit.intensity_ratio(ts),
             "tip_curvature": s * ts.kappa1 / st.a, "grew": int(st.moving), "admissible": int(ts.admissible),
             "relative_error_estimate": crit.relative_error(ts, sigma), "condition_number": ts.condition_number,
             "resolution": ts.resolution, "ended": int(st.done),

@@ -159,6 +159,7 @@ class Simulation:
             "dissipation": diss, "dissipation_total": total, "dissipation_body_total": 2.0 * total,
             "tip_energy_flux": crit.energy_flux(ts, load),
             "energy_release_rate": crit.release_rate(ts, load),
+            "stress_intensity_ratio": crit.intensity_ratio(ts),
             "tip_strain": crit.tip_strain(ts, load),
             "tip_curvature": s * ts.kappa1 / a, "grew": int(grow), "admissible": int(ts.admissible),
             "relative_error_estimate": crit.relative_error(ts, load), "condition_number": ts.condition_number,

@@ -45,6 +45,8 @@ STEP_FIELDS: dict[str, tuple[str, str, str]] = {
     "dissipation_body_total": ("f8", "energy/thickness", "whole body (both tips), running total"),
     "tip_energy_flux": ("f8", "energy/area", "energy flux into one tip of the model's near-tip field"),
     "energy_release_rate": ("f8", "energy/area", "per tip, compliance (sigma/4) dDeltaV/da at fixed load"),
+    "stress_intensity_ratio": ("f8", "1", ("K / (sigma sqrt(pi a)): the mode-I intensity ahead of the tip "
+                                           "over Griffith's (1 for LEFM)")),
     "tip_strain": ("f8", "1", "largest finite tip strain max(|u1,1|, |u2,1|)"),
     "tip_curvature": ("f8", "1/length", "u2,11 at the tip"),
     "grew": ("i1", "bool", "the tips advanced by da after this step"),

@@ -104,6 +104,8 @@ def plot_history(history, out_dir: str, gamma1: float = 0.0, title: str = "") ->
         "release_rate.png": ([(s["half_length"], s["energy_release_rate"], "G (compliance, per tip)"),
                               (s["half_length"], s["tip_energy_flux"], "energy flux into the tip")], L,
                              ("energy per area", "energy/area")),
+        "stress_intensity.png": ([(s["half_length"], s.get("stress_intensity_ratio", np.full(len(history), np.nan)),
+                                   "K / (sigma sqrt(pi a))")], L, ("stress intensity over Griffith's", "1")),
     }
     if scene.criterion == "ccts":
         # the stress the criterion compares is linear in the load: sigma_crit load / critical_load

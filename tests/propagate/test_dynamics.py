@@ -70,6 +70,7 @@ def test_rayleigh_ratio_is_the_root_of_the_rationalised_cubic():
 
 
 # ------------------------------------------------------------- kinetic relation
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None)
 @given(F=st.floats(0, 1e3), R=st.floats(0, 1e3), M=st.one_of(st.just(math.inf), st.floats(1e-3, 1e6)),
        rho=st.one_of(st.just(0.0), st.floats(1e-6, 1e2)), c_R=st.floats(1e-2, 1e4), freund=st.booleans())
@@ -87,7 +88,9 @@ def test_massless_speed_is_the_nonnegative_root_and_dissipation_is_nonnegative(F
         scale = F + R + 1e-300
         assert abs(mo.net_force(F, v)) <= 1e-9 * scale
         power = (mo.bulk_factor(v) * F - R) * v
-        assert math.isclose(power, mo.dissipation(v) + rho * v**3, rel_tol=1e-8, abs_tol=1e-9 * scale * v)
+        # below the smallest normal float the two sides are subnormal and keep few digits
+        assert math.isclose(power, mo.dissipation(v) + rho * v**3, rel_tol=1e-8,
+                            abs_tol=1e-9 * scale * v + np.finfo(float).tiny)
 
 
 # ---------------------------------------------------------------- closed forms
@@ -313,6 +316,7 @@ def test_dynamic_run_ends_at_the_singular_crossing_the_quasi_static_loop_finds()
     assert stop.stopped_by_admissibility and len(stop) == 1
 
 
+@pytest.mark.slow
 def test_sigkill_mid_dynamic_run_then_resume_is_bit_for_bit(tmp_path):
     """A real SIGKILL of ``propagate run`` while it writes rows; the file holds complete rows equal
     to an uninterrupted run's, and ``--resume`` ends with the same arrays, profiles and events."""

@@ -55,6 +55,7 @@ def test_history_layout_has_units_and_format(reference):
     assert "[material]" in hist.meta["scene"] and hist.meta["created"].endswith("+00:00")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed,batch", [(1, 1), (2, 3), (3, 16)])
 def test_sigkill_leaves_plain_h5py_file_with_complete_steps_and_resume_is_bit_for_bit(
         reference, tmp_path, seed, batch):
@@ -134,6 +135,7 @@ def _bad_files(tmp_path):
             "newer": (newer, "newer"), "missing": (tmp_path / "nope.h5", "not found")}
 
 
+@pytest.mark.slow
 def test_bad_history_files_give_clear_errors(tmp_path):
     for name, (path, needle) in _bad_files(tmp_path).items():
         with pytest.raises(HistoryError, match=needle):

@@ -68,6 +68,7 @@ def test_run_stopped_by_admissibility_exits_1_with_message(tmp_path, capsys):
     assert load(str(out)).stopped_by_admissibility
 
 
+@pytest.mark.slow
 def test_sigint_exits_130_and_history_is_resumable(tmp_path):
     scene = tmp_path / "long.toml"
     scene.write_text(LONG)
@@ -84,6 +85,7 @@ def test_sigint_exits_130_and_history_is_resumable(tmp_path):
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert "Traceback" not in err and "--resume" in err
+    assert len(err.strip().splitlines()) == 1, err                 # one message, not two
     n = len(load(str(out)))
     assert n > 0 and not os.path.exists(str(out) + ".prev")
     p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", "--resume", str(out), "--quiet"],
@@ -91,7 +93,7 @@ def test_sigint_exits_130_and_history_is_resumable(tmp_path):
     assert p.returncode == 0 and load(str(out)).complete and len(load(str(out))) > n
 
 
-@pytest.mark.parametrize("command", ["solve", "run", "info", "replay", "plot", "sweep", "bench"])
+@pytest.mark.parametrize("command", ["solve", "run", "info", "replay", "plot", "sweep", "bench", "export"])
 def test_every_subcommand_has_help_with_an_example(command, capsys):
     with pytest.raises(SystemExit) as exc:
         main([command, "--help"])

@@ -72,6 +72,7 @@ def test_printed_scene_is_not_inadmissible_at_zero_load_and_quotes_the_opening_a
     assert u2 < 0 and u2 <= np.min(h.profiles["opening"][first]) * (1 - 1e-9) + 1e-15
 
 
+@pytest.mark.slow
 def test_unreachable_scheduler_leaves_no_file_so_the_retry_is_not_refused(tmp_path):
     from .test_sweep import SMALL
     (tmp_path / "s.toml").write_text(SMALL)

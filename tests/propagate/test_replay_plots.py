@@ -107,7 +107,8 @@ def test_plots_exist_are_nontrivial_and_differ_between_runs(history, tmp_path):
         p = cli("plot", str(src), "--out", str(d))
         assert p.returncode == 0, p.stderr
         outs.append(d)
-    for name in ("profiles.png", "half_length.png", "r_curve.png", "release_rate.png", "dissipation.png"):
+    for name in ("profiles.png", "half_length.png", "r_curve.png", "release_rate.png", "stress_intensity.png",
+                 "dissipation.png"):
         a, b = _pixels(outs[0] / name), _pixels(outs[1] / name)
         assert a.std() > 0.01 and b.std() > 0.01, name          # not blank
         assert a.shape != b.shape or not np.array_equal(a, b), name

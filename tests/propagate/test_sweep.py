@@ -89,6 +89,7 @@ def test_failed_point_records_error_and_sweep_goes_on(tmp_path):
     assert np.all(np.isnan(res["outputs"]["tip_curvature"][bad]))
 
 
+@pytest.mark.slow
 def test_growth_sweep_stores_each_history_in_its_group(tmp_path):
     (tmp_path / "scene.toml").write_text(CCTS)
     text = """
@@ -115,6 +116,7 @@ scene = "scene.toml"
             assert f.attrs["git_revision"] and f.attrs["numpy_version"] == np.__version__
 
 
+@pytest.mark.slow
 def test_killed_sweep_resumes_to_same_file_contents(tmp_path):
     big = SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.01, 1.0, 40] }").replace(
         "{ linear = [0.5, 2.0, 3] }", "{ linear = [0.5, 2.0, 30] }").replace("batch = 4", "batch = 20")
@@ -150,6 +152,7 @@ def _free_port():
         return s.getsockname()[1]
 
 
+@pytest.mark.slow
 def test_sweep_on_a_real_scheduler_started_on_localhost(tmp_path):
     port = _free_port()
     dask = shutil.which("dask") or pytest.skip("dask command not installed")
