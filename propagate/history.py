@@ -161,8 +161,13 @@ class History:
         init = self.first_event("initiation")
         unstable = self.first_event("unstable_growth")
         s = self.steps
+        try:
+            units = ", ".join(f"{k} {v}" for k, v in self.units().items())
+        except Exception:                                # noqa: BLE001 - a summary never fails on this
+            units = "unknown"
         return {
             "steps": n,
+            "units": units,
             "initiation_load": init.load if init else None,
             "instability_load": unstable.load if unstable else None,
             "initial_half_length": float(s["half_length"][0]) if n else None,
@@ -440,6 +445,8 @@ def _build(f, scene, axes: dict) -> None:
     for name, d in g.items():
         if name != "step":
             d.dims[0].attach_scale(step)
+            if scene.mode == "dynamic" and name != "time":
+                d.attrs["coordinates"] = "time"        # CF: xarray reads time as a coordinate
     p = f.create_group("profiles")
     pstep = p.create_dataset("step", shape=(0,), maxshape=(None,), dtype="i8", chunks=(256,), fillvalue=-1)
     _describe(pstep, "1", "step number of each profile row", units)

@@ -83,13 +83,13 @@ def plot_history(history, out_dir: str, gamma1: float = 0.0, title: str = "") ->
     fig, axes = plt.subplots(2 if curv else 1, 1, figsize=(7, 7 if curv else 4), sharex=True, squeeze=False)
     for i in selected_steps(history):
         label = f"step {int(s['step'][i])}: load {s['load'][i]:.4g}, a {s['half_length'][i]:.4g}"
-        axes[0, 0].plot(p["x"], p["opening"][i], label=label)
+        axes[0, 0].plot(p["face_x1"][i], p["opening"][i], label=label)      # dimensional, current faces
         if curv:
-            axes[1, 0].plot(p["x"], gamma1 * p["curvature"][i])
+            axes[1, 0].plot(p["face_x1"][i], gamma1 * p["curvature"][i])
     axes[0, 0].set_ylabel(_label("opening u2", "length", units))
     if curv:
         axes[1, 0].set_ylabel(_label("gamma1 u2,11 (face stress scale)", "stress", units))
-    axes[-1, 0].set_xlabel("X1 / a (reference configuration)")
+    axes[-1, 0].set_xlabel(_label("x1 = X1 + u1 (current configuration)", "length", units))
     axes[0, 0].legend(fontsize=7)
     axes[0, 0].set_title(title or "crack opening profiles (steps at the events)")
     paths.append(_save(fig, out_dir, "profiles.png"))
