@@ -2,7 +2,8 @@
 
 Exit codes: 0 success; 1 a run stopped by an admissibility event; 2 bad input
 (the message names the flag or key); 3 an internal error (one line; ``-v`` for the
-traceback); 130 interrupted.
+traceback); 4 the history could not be written (full disk, I/O error: the file keeps every
+step before, and ``--resume`` continues); 130 interrupted.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ EXAMPLES = {
 
 
 INTERNAL_ERROR = 3
+WRITE_FAILED = 4
 
 
 class InputError(Exception):
@@ -220,6 +222,9 @@ def cmd_plot(args) -> int:
 
 
 def cmd_sweep(args) -> int:
+    import os
+
+    from .shadowfile import WriteError
     from .sweep import SweepError, load_sweep, run_sweep
 
     if args.workers is not None and not 1 <= args.workers <= 256:
@@ -241,6 +246,12 @@ def cmd_sweep(args) -> int:
                         connect_timeout=args.connect_timeout)
     except SweepError as exc:
         raise InputError(str(exc)) from None
+    except WriteError as exc:
+        print(f"propagate sweep: could not write the results: {exc} (free space, then continue with "
+              "--resume)", file=sys.stderr)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(WRITE_FAILED)
     except OSError as exc:
         if args.scheduler:
             raise InputError(f"--scheduler {args.scheduler}: cannot connect ({exc})") from None
@@ -273,6 +284,7 @@ def cmd_run(args) -> int:
     from .growth import resume, simulate
     from .history import HistoryError
     from .scene import SceneError, load_scene
+    from .shadowfile import WriteError
 
     progress = not (args.quiet or args.json)
     if args.flush_steps is not None and not 1 <= args.flush_steps <= 100000:
@@ -311,6 +323,14 @@ def cmd_run(args) -> int:
                             flush=flush)
     except (SceneError, HistoryError) as exc:
         raise InputError(str(exc)) from None
+    except WriteError as exc:
+        where = args.resume or args.out
+        print(f"propagate run: could not write the history: {exc} (free space, then continue with: "
+              f"propagate run --resume {where})", file=sys.stderr)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        # HDF5 may hold the failed file open; its exit handlers must not run over it
+        os._exit(WRITE_FAILED)
     except KeyboardInterrupt:
         where = args.resume or args.out
         if where:
@@ -391,7 +411,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="propagate",
         description="Mode-I crack growth with nanoscale surface tension (Sendova 2008).",
         epilog="exit codes: 0 success; 1 a run stopped by an admissibility event; 2 bad input (the "
-               "message names the flag or key; nothing is written); 3 internal error; 130 interrupted")
+               "message names the flag or key; nothing is written); 3 internal error; 4 the history could "
+               "not be written (full disk; --resume continues); 130 interrupted")
     from . import __version__
     parser.add_argument("--version", action="version", version=f"propagate (nanofracture) {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true",

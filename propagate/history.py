@@ -326,6 +326,7 @@ class HDF5Writer:
         self._profiles: list[dict] = []
         self._last = 0.0
         self.transactions = 0
+        self.failed = False           # a transaction failed: the run stops, nothing more is written
 
     def start(self, scene, axes: dict) -> None:
         import time
@@ -356,7 +357,7 @@ class HDF5Writer:
     def flush(self) -> None:
         """Store the buffered steps (and the events before them) in one transaction."""
         import time
-        if not self._rows:
+        if not self._rows or self.failed:
             return
         rows, profiles = self._rows, self._profiles
         n = self.n
@@ -367,7 +368,24 @@ class HDF5Writer:
         def change(f):
             _append(f, n, rows, profiles, events)
             f.attrs["wall_time_s"] = wall
-        self.file.transaction(change)
+
+        def verify(f):
+            """The batch reads back as written (a silent write failure must not commit)."""
+            got = f["steps/step"][n:]
+            if not np.array_equal(got, [r["step"] for r in rows]):
+                raise OSError("the batch's step numbers did not read back")
+            for name in PROFILE_FIELDS:
+                if not np.array_equal(f["profiles"][name][n:], np.array([p[name] for p in profiles]),
+                                      equal_nan=True):
+                    raise OSError(f"the batch's {name} profiles did not read back")
+        # the batch's raw size, three times over (chunk allocation, metadata), plus 256 KiB
+        width = sum(np.asarray(v).size for v in profiles[0].values())
+        reserve = 3 * 8 * len(rows) * (len(rows[0]) + width) + 2**18
+        try:
+            self.file.transaction(change, verify, reserve)
+        except OSError:
+            self.failed = True
+            raise
         self.n += len(rows)
         self._pending = [e for e in self._pending if e.step > last]
         self._rows, self._profiles = [], []

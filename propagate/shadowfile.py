@@ -42,6 +42,46 @@ def _interrupts_deferred():
         signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
+class WriteError(OSError):
+    """A transaction that could not be written (full disk, I/O error); the file is unchanged."""
+
+
+def _reason(exc: BaseException) -> str:
+    text = str(exc)
+    if "No space left" in text or getattr(exc, "errno", None) == 28:
+        return "no space left on the device"
+    return text.split("\n")[0][:200]
+
+
+def _apply(path: str, change, verify) -> str | None:
+    """``change`` the file at ``path`` (and read it back with ``verify``); the reason it failed,
+    or None.  h5py reports some write failures only as it releases its objects, by printing
+    ("Can't decrement id ref count ... No space left on device") instead of raising: stderr is
+    captured meanwhile, such reports count as a failure, and anything else is passed on."""
+    import gc
+    import io
+    import sys
+    captured = io.StringIO()
+    failure = None
+    with contextlib.redirect_stderr(captured):
+        try:
+            with h5py.File(path, "r+", locking=False) as f:
+                change(f)
+            if verify is not None:
+                with h5py.File(path, "r", locking=False) as f:
+                    verify(f)
+        except (OSError, RuntimeError, ValueError, KeyError) as exc:
+            failure = _reason(exc)
+        f = None
+        gc.collect()
+    text = captured.getvalue()
+    if "write failed" in text or "No space left" in text:
+        failure = failure or _reason(OSError(text.strip().splitlines()[-1]))
+    elif text:
+        sys.stderr.write(text)
+    return failure
+
+
 class ShadowedFile:
     """Transactions on ``path`` that a SIGKILL cannot leave half done."""
 
@@ -71,16 +111,45 @@ class ShadowedFile:
                 repair(f)
         shutil.copyfile(self.path, self.shadow)
 
-    def transaction(self, change: Callable[[h5py.File], None]) -> None:
-        """Apply ``change(f)`` to the file, atomically; Ctrl-C waits until it is done."""
+    def transaction(self, change: Callable[[h5py.File], None],
+                    verify: Callable[[h5py.File], None] | None = None, reserve: int = 2**20) -> None:
+        """Apply ``change(f)`` to the file, atomically; Ctrl-C waits until it is done.
+
+        Before anything is touched the free space must hold twice ``reserve`` bytes (the growth of
+        the shadow and of the old file, which are both changed); the changed shadow is closed (HDF5 reports write errors
+        there) and, with ``verify``, read back before it replaces the file.  Any failure leaves
+        ``path`` as it was and raises :class:`WriteError`; the half-written copy is removed."""
         with _interrupts_deferred():
-            with h5py.File(self.shadow, "r+", locking=False) as f:
-                change(f)
+            self._check_space(reserve)
+            failure = _apply(self.shadow, change, verify)
+            if failure is not None:
+                self._discard(self.shadow)
+                raise WriteError(f"writing {self.shadow} failed ({failure}; {self._free()} bytes of free space "
+                                 f"left); {self.path} keeps every step written before")
             os.link(self.path, self.prev)
             os.replace(self.shadow, self.path)
-            with h5py.File(self.prev, "r+", locking=False) as f:
-                change(f)
+            failure = _apply(self.prev, change, None)
+            if failure is not None:
+                self._discard(self.prev)
+                raise WriteError(f"updating the spare copy {self.prev} failed ({failure}; {self._free()} bytes "
+                                 f"of free space left); {self.path} holds every step including the last batch")
             os.replace(self.prev, self.shadow)
+
+    def _check_space(self, reserve: int) -> None:
+        """Refuse a transaction that could fill the disk: ``2 reserve`` bytes must be free."""
+        need = 2 * int(reserve)
+        free = shutil.disk_usage(os.path.dirname(os.path.abspath(self.path))).free
+        if free < need:
+            raise WriteError(f"only {free} bytes free beside {self.path} (a write needs about {need}): "
+                             f"{self.path} keeps every step written before")
+
+    def _free(self) -> int:
+        return shutil.disk_usage(os.path.dirname(os.path.abspath(self.path))).free
+
+    @staticmethod
+    def _discard(path: str) -> None:
+        with contextlib.suppress(OSError):
+            os.remove(path)
 
     def close(self) -> None:
         if os.path.exists(self.shadow):

@@ -173,3 +173,62 @@ def test_format_version_2_history_still_reads_with_event_times_nan(tmp_path):
     h2 = load(str(out))
     assert [(e.kind, e.step, e.load) for e in h2.events] == [(e.kind, e.step, e.load) for e in h3.events]
     assert all(np.isnan(e.time) for e in h2.events) and len(h2) == len(h3)
+
+
+@pytest.fixture
+def small_fs(tmp_path):
+    """A 2 MiB tmpfs (needs root; skipped elsewhere)."""
+    mnt = tmp_path / "small"
+    mnt.mkdir()
+    p = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=2M", "tmpfs", str(mnt)], capture_output=True,
+                       check=False)
+    if p.returncode != 0:
+        pytest.skip("cannot mount a size-limited tmpfs here (not root)")
+    yield mnt
+    subprocess.run(["umount", "-l", str(mnt)], check=False)
+
+
+_NO_SPACE_CHECK = """
+import os, sys
+import propagate.shadowfile as sf
+sf.ShadowedFile._check_space = lambda self, reserve: None      # let HDF5 itself hit ENOSPC
+from propagate.growth import simulate
+from propagate.scene import load_scene
+try:
+    simulate(load_scene(sys.argv[1]), out=sys.argv[2], flush=(4, 1e6))
+except sf.WriteError as exc:
+    print(exc, file=sys.stderr)
+    sys.stderr.flush()
+    os._exit(4)
+os._exit(0)
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("space_check", [True, False], ids=["refused-before-writing", "hdf5-hits-enospc"])
+def test_full_disk_keeps_the_last_good_file_exit_4_and_resume_completes_bit_for_bit(small_fs, tmp_path,
+                                                                                     space_check):
+    import shutil
+    scene = tmp_path / "long.toml"
+    scene.write_text(LONG.replace("da = 0.004", "da = 0.001").replace("profile_points = 41", "profile_points = 201"))
+    ref = simulate(parse_scene(scene.read_text()))
+    out = small_fs / "h.h5"
+    if space_check:
+        p = cli("run", str(scene), "--out", str(out), "--quiet", "--flush-steps", "4")
+    else:
+        p = subprocess.run([sys.executable, "-c", _NO_SPACE_CHECK, str(scene), str(out)], capture_output=True,
+                           text=True, timeout=300, check=False)
+    assert p.returncode == 4, p.stderr
+    assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert "space" in p.stderr
+    hist = load(str(out))                                 # the committed file is whole
+    n = len(hist)
+    assert 0 < n < len(ref)
+    for k in STEP_FIELDS:
+        assert np.array_equal(hist.steps[k], ref.steps[k][:n]), k
+    for k in PROFILE_FIELDS:
+        assert np.array_equal(hist.profiles[k], ref.profiles[k][:n], equal_nan=True), k
+    moved = tmp_path / "h.h5"                             # free space: continue elsewhere
+    shutil.copy(out, moved)
+    assert cli("run", "--resume", str(moved), "--quiet").returncode == 0
+    _assert_same(load(str(moved)), ref)
