@@ -224,6 +224,7 @@ def cmd_plot(args) -> int:
 def cmd_sweep(args) -> int:
     import os
 
+    from .locking import FileLocked
     from .shadowfile import WriteError
     from .sweep import SweepError, load_sweep, run_sweep
 
@@ -236,7 +237,6 @@ def cmd_sweep(args) -> int:
     try:
         sweep = load_sweep(args.sweep)
         if not args.resume:
-            import os
             if os.path.exists(args.out) and not args.force:
                 raise InputError(f"--out {args.out} exists; nothing was overwritten (use --force to "
                                  "replace it, or --resume to continue it)")
@@ -244,7 +244,7 @@ def cmd_sweep(args) -> int:
         res = run_sweep(sweep, args.out, scheduler=args.scheduler, workers=args.workers,
                         resume=args.resume, force=args.force, progress=not args.quiet,
                         connect_timeout=args.connect_timeout)
-    except SweepError as exc:
+    except (SweepError, FileLocked) as exc:
         raise InputError(str(exc)) from None
     except WriteError as exc:
         print(f"propagate sweep: could not write the results: {exc} (free space, then continue with "
@@ -283,6 +283,7 @@ def cmd_run(args) -> int:
 
     from .growth import resume, simulate
     from .history import HistoryError
+    from .locking import FileLocked
     from .scene import SceneError, load_scene
     from .shadowfile import WriteError
 
@@ -321,8 +322,11 @@ def cmd_run(args) -> int:
                 _probe_writable("--out", out)
             hist = simulate(scene, progress=progress, out=out, force=args.force, observers=observers,
                             flush=flush)
-    except (SceneError, HistoryError) as exc:
+    except (SceneError, HistoryError, FileLocked) as exc:
         raise InputError(str(exc)) from None
+    except FileExistsError:
+        raise InputError(f"--out {args.out} exists (another run created it meanwhile); nothing was "
+                         "overwritten") from None
     except WriteError as exc:
         where = args.resume or args.out
         print(f"propagate run: could not write the history: {exc} (free space, then continue with: "

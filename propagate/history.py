@@ -329,6 +329,18 @@ class HDF5Writer:
         self.failed = False           # a transaction failed: the run stops, nothing more is written
 
     def start(self, scene, axes: dict) -> None:
+
+        from .locking import WriterLock
+        _ensure_parent(self.path)
+        self._lock = WriterLock(self.path)
+        self._lock.acquire()              # FileLocked if a live process writes this history
+        try:
+            self._open(scene, axes)
+        except BaseException:
+            self._lock.release()
+            raise
+
+    def _open(self, scene, axes: dict) -> None:
         import time
         self._last = self._started = time.monotonic()
         self._wall = 0.0
@@ -340,7 +352,6 @@ class HDF5Writer:
             return
         if os.path.exists(self.path) and not self.force:
             raise FileExistsError(self.path)
-        _ensure_parent(self.path)
         self.file.create(lambda f: _build(f, scene, axes))
 
     def event(self, ev: Event) -> None:
@@ -397,6 +408,9 @@ class HDF5Writer:
             self.flush()
         finally:
             self.file.close()
+            lock = getattr(self, "_lock", None)
+            if lock is not None:
+                lock.release()
 
 
 def provenance() -> dict:

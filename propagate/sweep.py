@@ -326,6 +326,17 @@ def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: 
               resume: bool = False, force: bool = False, progress: bool = True,
               connect_timeout: float = 20.0) -> dict:
     """Evaluate every point not yet stored in ``out`` on Dask; return :func:`load_results`."""
+
+    from .locking import WriterLock
+    lock = WriterLock(out)
+    lock.acquire()                      # FileLocked: a live sweep writes this file
+    try:
+        return _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_timeout)
+    finally:
+        lock.release()
+
+
+def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_timeout) -> dict:
     from dask.distributed import Client, LocalCluster, as_completed
 
     from .shadowfile import ShadowedFile

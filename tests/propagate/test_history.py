@@ -232,3 +232,25 @@ def test_full_disk_keeps_the_last_good_file_exit_4_and_resume_completes_bit_for_
     shutil.copy(out, moved)
     assert cli("run", "--resume", str(moved), "--quiet").returncode == 0
     _assert_same(load(str(moved)), ref)
+
+
+@pytest.mark.slow
+def test_a_second_writer_is_refused_naming_the_live_one_and_the_history_is_unchanged(reference, tmp_path):
+    """--resume and --force of a history whose run is alive, and a second start, exit 2 naming the
+    live process; the live run then finishes with exactly its own steps."""
+    scene, ref = reference
+    out = tmp_path / "run.h5"
+    proc = subprocess.Popen([sys.executable, "-m", "propagate.cli", "run", str(scene), "--out", str(out),
+                             "--quiet", "--flush-steps", "4"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None and _stored_steps(out) < 8:
+        time.sleep(0.005)
+    assert proc.poll() is None, "the run ended before a second writer could try"
+    for args in (["--resume", str(out)], [str(scene), "--out", str(out), "--force"]):
+        p = cli("run", *args, "--quiet")
+        assert p.returncode == 2, p.stderr
+        assert f"process {proc.pid}" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    proc.wait(timeout=300)
+    assert proc.returncode == 0
+    _assert_same(load(str(out)), ref)
+    assert not os.path.exists(str(out) + ".lock")
