@@ -343,11 +343,36 @@ def state_from_history(hist: History, scene) -> LoopState:
     return st
 
 
+def _check_rows(hist: History, scene, path: str) -> None:
+    """The stored rows must be those of the stored scene (a crafted or mixed-up file is refused)."""
+    from .history import HistoryError
+    s, n = hist.steps, len(hist)
+    if not n:
+        return
+    problems = []
+    if s["half_length"][0] != scene.a0:
+        problems.append(f"the first half-length {s['half_length'][0]!r} is not crack.a0 = {scene.a0!r}")
+    if scene.mode == "quasi-static":
+        k = s["load_index"]
+        if np.any((k < 0) | (k >= len(scene.loads))) or not np.array_equal(s["load"], scene.loads[np.clip(k, 0, None)
+                                                                                                  % len(scene.loads)]):
+            problems.append("the stored loads are not the scene's load levels")
+        if not np.array_equal(s["half_length"], scene.a0 + s["advances"] * scene.da):
+            problems.append("the stored half-lengths are not a0 + advances da")
+    elif s["time"][0] != scene.load_history.start:
+        problems.append("the first time is not the start of the load history")
+    if not np.array_equal(s["step"], np.arange(n)):
+        problems.append("the step numbers are not 0, 1, 2, ...")
+    if problems:
+        raise HistoryError(f"{path}: its rows disagree with its scene ({problems[0]}); nothing was changed")
+
+
 def resume(path: str, *, progress: bool = False, observers=(), flush: tuple | None = None) -> History:
     """Continue the run stored in ``path`` from its last complete step."""
     from .scene import parse_scene
     hist = load(path)
     scene = parse_scene(hist.scene_text, source=path)
+    _check_rows(hist, scene, path)
     if scene.mode == "dynamic":
         from .dynamics import DynamicSimulation
         return drive(DynamicSimulation, scene, out=path, resumed=hist, progress=progress, observers=observers,

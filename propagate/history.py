@@ -556,6 +556,52 @@ def _event_from_row(r) -> Event:
                  time)
 
 
+def _validate_layout(f, path: str) -> None:
+    """Accept only the layout this program writes: no external or soft links and no external
+    storage anywhere (a crafted file could make ``--resume`` write into another file), 1-D numeric
+    chunked step arrays, 2-D chunked profiles as wide as their axis, a text ``scene``."""
+    import h5py
+
+    def bad(msg: str):
+        raise HistoryError(f"{path}: not a history this program wrote ({msg}); nothing was changed")
+
+    def walk(group, where):
+        for name in group:
+            link = group.get(name, getlink=True)
+            if isinstance(link, (h5py.ExternalLink, h5py.SoftLink)):
+                bad(f"{where}{name} is a {type(link).__name__}")
+            obj = group[name]
+            if isinstance(obj, h5py.Group):
+                walk(obj, f"{where}{name}/")
+            elif obj.external:
+                bad(f"{where}{name} keeps its data in external files")
+    walk(f, "/")
+    scene = f.attrs.get("scene")
+    if not isinstance(scene, (str, bytes)):
+        bad("the root attribute scene is missing or not text")
+    for group in ("steps", "profiles"):
+        if group not in f or not isinstance(f[group], h5py.Group):
+            bad(f"/{group} is missing")
+    known = {**STEP_FIELDS, **DYNAMIC_FIELDS, **{k: None for k in RENAMED}}
+    for name, d in f["steps"].items():
+        if not isinstance(d, h5py.Dataset) or d.ndim != 1 or d.dtype.kind not in "fiub" or d.chunks is None:
+            bad(f"/steps/{name} is not a 1-D chunked numeric array")
+        if name not in known:
+            bad(f"/steps/{name} is not a quantity of a history")
+    if "step" not in f["steps"]:
+        bad("/steps/step is missing")
+    for name, (axis, _, _) in PROFILE_FIELDS.items():
+        if name not in f["profiles"] or axis not in f["profiles"]:
+            bad(f"/profiles/{name} or its axis /profiles/{axis} is missing")
+        d, ax = f["profiles"][name], f["profiles"][axis]
+        if (not isinstance(d, h5py.Dataset) or d.ndim != 2 or d.dtype.kind != "f" or d.chunks is None
+                or ax.ndim != 1 or d.shape[1] != ax.shape[0]):
+            bad(f"/profiles/{name} is not a chunked (steps x {axis}) float array as wide as /profiles/{axis}")
+    ev = f.get("events")
+    if not isinstance(ev, h5py.Dataset) or ev.dtype.names is None or "step" not in ev.dtype.names:
+        bad("/events is not the event table")
+
+
 def _read(f, path: str) -> tuple:
     """Everything :func:`load` needs from an open history file."""
     fmt = f.attrs.get("format")
@@ -570,6 +616,7 @@ def _read(f, path: str) -> tuple:
                            f"program reads ({FORMAT_VERSION}); upgrade nanofracture")
     if version < 1:
         raise HistoryError(f"{path}: missing or invalid format_version attribute")
+    _validate_layout(f, path)
     if version not in READABLE_VERSIONS:
         raise HistoryError(f"{path}: history format_version {version} predates the energy fields of "
                            f"version {READABLE_VERSIONS[0]} (its tip_energy_flux is Irwin's value, wrong for the "

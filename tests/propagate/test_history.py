@@ -254,3 +254,75 @@ def test_a_second_writer_is_refused_naming_the_live_one_and_the_history_is_uncha
     assert proc.returncode == 0
     _assert_same(load(str(out)), ref)
     assert not os.path.exists(str(out) + ".lock")
+
+
+def _craft(path, how, other):
+    import h5py
+    with h5py.File(path, "r+") as f:
+        if how == "external link":
+            with h5py.File(other, "w") as g:
+                g.create_dataset("load", data=np.zeros(3), maxshape=(None,), chunks=True)
+            del f["steps/load"]
+            f["steps/load"] = h5py.ExternalLink(str(other), "load")
+        elif how == "soft link":
+            del f["steps/load"]
+            f["steps/load"] = h5py.SoftLink("/steps/half_length")
+        elif how == "external storage":
+            raw = other.with_suffix(".bin")
+            raw.write_bytes(np.zeros(f["steps/load"].shape[0]).tobytes())
+            n = f["steps/load"].shape[0]
+            del f["steps/load"]
+            f.create_dataset("steps/load", shape=(n,), dtype="f8", external=[(str(raw), 0, 8 * n)])
+        elif how == "2-D step array":
+            v = f["steps/load"][...]
+            del f["steps/load"]
+            f.create_dataset("steps/load", data=np.c_[v, v], maxshape=(None, 2), chunks=True)
+        elif how == "string data":
+            n = f["steps/load"].shape[0]
+            del f["steps/load"]
+            f.create_dataset("steps/load", data=np.array(["x"] * n, dtype=object), dtype=h5py.string_dtype(),
+                             maxshape=(None,), chunks=True)
+        elif how == "unchunked":
+            v = f["steps/load"][...]
+            del f["steps/load"]
+            f.create_dataset("steps/load", data=v)
+        elif how == "profile width":
+            v = f["profiles/opening"][...]
+            del f["profiles/opening"]
+            f.create_dataset("profiles/opening", data=v[:, :-1], maxshape=(None, v.shape[1] - 1), chunks=True)
+        elif how == "missing scene":
+            del f.attrs["scene"]
+        elif how == "scene not text":
+            f.attrs["scene"] = np.arange(3)
+        elif how == "rows not the scene's":
+            f["steps/half_length"][0] = 7.0
+
+
+@pytest.mark.parametrize("how", ["external link", "soft link", "external storage", "2-D step array", "string data",
+                                 "unchunked", "profile width", "missing scene", "scene not text",
+                                 "rows not the scene's"])
+def test_crafted_histories_are_refused_by_readers_and_resume_and_nothing_is_written(tmp_path, how):
+    path = tmp_path / "h.h5"
+    simulate(parse_scene(CCTS.replace("stop = 0.02\nsteps = 21", "stop = 0.02\nsteps = 61")), out=str(path))
+    import h5py
+    with h5py.File(path, "r+") as f:                  # make it resumable: drop the last steps
+        for d in f["steps"].values():
+            d.resize((5,))
+        for k in PROFILE_FIELDS:
+            f["profiles"][k].resize((5, f["profiles"][k].shape[1]))
+        f["profiles/step"].resize((5,))
+        ev = f["events"][...]
+        f["events"].resize((int(np.count_nonzero(ev["step"] < 5)),))
+    other = tmp_path / "other.h5"
+    _craft(path, how, other)
+    before = path.read_bytes()
+    other_before = other.read_bytes() if other.exists() else None
+    commands = [["run", "--resume", str(path), "--quiet"]]
+    if how != "rows not the scene's":              # a reader may show such a file; --resume refuses it
+        commands.append(["info", str(path)])
+    for args in commands:
+        p = cli(*args)
+        assert p.returncode == 2, (how, args, p.stderr)
+        assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert path.read_bytes() == before
+    assert (other.read_bytes() if other.exists() else None) == other_before
