@@ -234,8 +234,21 @@ def cmd_sweep(args) -> int:
         raise InputError(f"--connect-timeout must be a number of seconds > 0, got {args.connect_timeout}")
     if args.workers is not None and args.scheduler:
         raise InputError("--workers sizes the local cluster; with --scheduler the cluster is given")
+    if args.scheduler is not None:
+        import re
+        if not re.fullmatch(r"tcp://[A-Za-z0-9.\-\[\]:]+:\d{1,5}", args.scheduler):
+            raise InputError(f"--scheduler must be tcp://HOST:PORT (a running dask scheduler), got "
+                             f"{args.scheduler!r}")
+    if not 1 <= args.max_points <= 10**9:
+        raise InputError(f"--max-points must be in 1..10^9, got {args.max_points}")
     try:
-        sweep = load_sweep(args.sweep)
+        sweep = load_sweep(args.sweep, max_points=args.max_points)
+        if not args.quiet and not args.resume:
+            from .sweep import estimate_seconds
+            workers = args.workers or (os.cpu_count() or 1)
+            print(f"{len(sweep.points)} points; about {estimate_seconds(sweep, workers):.0f} s on "
+                  f"{'the scheduler' if args.scheduler else f'{workers} local workers'} (a rough estimate)",
+                  file=sys.stderr)
         if not args.resume:
             if os.path.exists(args.out) and not args.force:
                 raise InputError(f"--out {args.out} exists; nothing was overwritten (use --force to "
@@ -491,6 +504,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="seconds to wait for --scheduler (default 20)")
     p.add_argument("--workers", type=int, help="workers of the local cluster (default: this machine's cores)")
     p.add_argument("--resume", action="store_true", help="continue --out, skipping stored points")
+    p.add_argument("--max-points", type=int, default=100_000, metavar="N",
+                   help="refuse sweeps with more points than this (default 100000)")
     p.add_argument("--force", action="store_true", help="replace an existing --out file")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_sweep)

@@ -56,6 +56,7 @@ GROWTH_OUTPUTS = ("initiation_load", "instability_load", "final_half_length", "d
                   "max_tip_energy_flux", "stopped_by_admissibility", "steps")
 #: the per-point text column of each kind of sweep
 TEXT_OUTPUT = {"solve": "warnings", "growth": "events"}
+MAX_POINTS = 100_000     #: points a sweep may have unless --max-points raises it
 SOLVE_KEYS = ("model", "nu", "sigma", "gamma0", "gamma1", "formulation", "method", "nodes", "terms", "tol")
 
 
@@ -67,6 +68,13 @@ def _values(name: str, spec) -> list:
     if isinstance(spec, list):
         if not spec:
             raise SweepError(f"vary.{name} must not be empty")
+        for i, v in enumerate(spec):
+            if isinstance(v, bool) or not isinstance(v, (int, float, str)):
+                raise SweepError(f"vary.{name}[{i}] must be a number or a string, got {type(v).__name__} {v!r}")
+            if isinstance(v, float) and not math.isfinite(v):
+                raise SweepError(f"vary.{name}[{i}] must be finite, got {v!r}")
+        if len({type(v) is str for v in spec}) > 1:
+            raise SweepError(f"vary.{name} mixes numbers and strings; give one kind")
         return spec
     if isinstance(spec, dict) and len(spec) == 1:
         (kind, args), = spec.items()
@@ -92,7 +100,7 @@ def _values(name: str, spec) -> list:
 class Sweep:
     """A validated sweep: its points and how to evaluate one."""
 
-    def __init__(self, text: str, source: str = "sweep", base_dir: str = "."):
+    def __init__(self, text: str, source: str = "sweep", base_dir: str = ".", max_points: int = MAX_POINTS):
         try:
             raw = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
@@ -118,14 +126,16 @@ class Sweep:
         self.base = dict(base)
         self.names = list(vary)
         lists = [_values(k, v) for k, v in vary.items()]
+        if self.combine == "zip" and len({len(v) for v in lists}) != 1:
+            raise SweepError("combine = 'zip' needs every vary list to have the same length")
+        count = math.prod(len(v) for v in lists) if self.combine == "product" else len(lists[0])
+        if count > max_points:
+            raise SweepError(f"the sweep has {count} points, more than the limit {max_points} (raise it with "
+                             "--max-points if you mean it)")
         if self.combine == "zip":
-            if len({len(v) for v in lists}) != 1:
-                raise SweepError("combine = 'zip' needs every vary list to have the same length")
-            self.points = [dict(zip(self.names, vals)) for vals in zip(*lists)]
+            self.points = [dict(zip(self.names, vals, strict=True)) for vals in zip(*lists, strict=True)]
         else:
-            self.points = [dict(zip(self.names, vals)) for vals in itertools.product(*lists)]
-        if len(self.points) > 1_000_000:
-            raise SweepError(f"the sweep has {len(self.points)} points; at most 1000000")
+            self.points = [dict(zip(self.names, vals, strict=True)) for vals in itertools.product(*lists)]
         if self.kind == "solve":
             for k in list(self.base) + self.names:
                 if k not in SOLVE_KEYS:
@@ -134,6 +144,15 @@ class Sweep:
             if "model" not in self.base and "model" not in self.names:
                 raise SweepError("missing key base.model")
             self.outputs = SOLVE_OUTPUTS
+            # every point is checked by solve()'s own rules before anything runs
+            from quasistatic.solve import check_arguments
+            for i, p in enumerate(self.points):
+                kw = {**self.base, **p}
+                model = kw.pop("model")
+                try:
+                    check_arguments(model, **kw)
+                except (ValueError, TypeError) as exc:
+                    raise SweepError(f"point {i} {p}: {exc}") from None
         else:
             scene = self.base.get("scene")
             if not isinstance(scene, str) or set(self.base) - {"scene"}:
@@ -398,7 +417,7 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
     return load_results(out)
 
 
-def load_sweep(path: str) -> Sweep:
+def load_sweep(path: str, max_points: int = MAX_POINTS) -> Sweep:
     try:
         with open(path, encoding="utf-8") as fh:
             text = fh.read()
@@ -406,4 +425,14 @@ def load_sweep(path: str) -> Sweep:
         raise SweepError(f"sweep file not found: {path}") from None
     except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
         raise SweepError(f"sweep file not readable: {path} ({type(exc).__name__})") from None
-    return Sweep(text, source=path, base_dir=os.path.dirname(os.path.abspath(path)))
+    return Sweep(text, source=path, base_dir=os.path.dirname(os.path.abspath(path)), max_points=max_points)
+
+
+def estimate_seconds(sweep: Sweep, workers: int, sample: int = 3) -> float:
+    """A rough wall time: a few points evaluated here, times the count, over the workers."""
+    import time
+    points = sweep.points[:: max(1, len(sweep.points) // sample)][:sample]
+    payload = sweep.base if sweep.kind == "solve" else sweep.scene_text
+    t0 = time.perf_counter()
+    _evaluate(sweep.kind, payload, list(enumerate(points)))
+    return (time.perf_counter() - t0) / max(len(points), 1) * len(sweep.points) / max(workers, 1)

@@ -12,6 +12,22 @@ from scipy.linalg import lapack
 
 from .blas import pin_blas_threads
 
+ALIGN = 64     # bytes: OpenBLAS's vector kernels sum in an order that depends on the alignment
+
+
+def aligned(a: np.ndarray) -> np.ndarray:
+    """A Fortran-ordered copy of ``a`` starting on a 64-byte boundary.
+
+    LAPACK's condition estimate (``gecon``: triangular solves, dot products) gives results that
+    differ in the last bits with the alignment of its input, which depends on what was allocated
+    before: aligned, every result is a function of the matrix alone (sweeps resume bit for bit)."""
+    a = np.asarray(a, dtype=float)
+    buf = np.empty(a.nbytes + ALIGN, dtype=np.uint8)
+    start = (-buf.ctypes.data) % ALIGN
+    out = buf[start:start + a.nbytes].view(np.float64).reshape(a.shape, order="F")
+    out[...] = a
+    return out
+
 
 class FactoredSystem:
     """LU factorisation of a square matrix with a 1-norm condition estimate.
@@ -28,24 +44,53 @@ class FactoredSystem:
         # LAPACK getrf directly: scipy.linalg.lu_factor's array-API wrapper costs more than the
         # factorisation at the resolutions a solve uses (K/4..K, K <= 64); info > 0 (an exactly
         # singular U) is kept and shows as an infinite condition number
-        self.lu, self.piv, info = lapack.dgetrf(self.matrix)
+        self.lu, self.piv, info = lapack.dgetrf(aligned(self.matrix), overwrite_a=1)
+        self.lu = aligned(self.lu)
         if info < 0:
             raise ValueError(f"getrf: argument {-info} is invalid")
 
-    def solve(self, rhs: np.ndarray) -> np.ndarray:
-        """``A^-1 rhs`` from the stored factors (LAPACK ``getrs``, without scipy's per-call checks)."""
-        x, info = lapack.dgetrs(self.lu, self.piv, np.asarray(rhs, dtype=float))
+    def solve(self, rhs: np.ndarray, transpose: bool = False) -> np.ndarray:
+        """``A^-1 rhs`` (or ``A^-T rhs``) from the stored factors: LAPACK ``getrs`` in place on an
+        aligned copy of ``rhs`` (:func:`aligned`), without scipy's per-call checks."""
+        b = aligned(rhs)
+        x, info = lapack.dgetrs(self.lu, self.piv, b, trans=1 if transpose else 0, overwrite_b=1)
         if info != 0:
             raise ValueError(f"getrs failed with info = {info}")
         return x
 
     @property
     def condition_number(self) -> float:
-        """1-norm condition number estimate ``||A||_1 ||A^-1||_1`` (``inf`` if singular)."""
+        """1-norm condition number ``||A||_1 ||A^-1||_1``, ``||A^-1||_1`` by Hager's estimator with
+        Higham's safeguard vector (the method of LAPACK ``gecon``, Higham 2002, Alg. 15.4), on
+        aligned solves so that it is a function of the matrix alone; ``inf`` if singular."""
         if not np.all(np.isfinite(self.lu)) or np.any(np.diag(self.lu) == 0.0):
             return float("inf")
-        rcond, _ = lapack.dgecon(self.lu, self.norm1, norm="1")
-        return float("inf") if rcond == 0.0 else float(1.0 / rcond)
+        inv = self.inverse_norm1()
+        return float("inf") if not np.isfinite(inv) else float(self.norm1 * inv)
+
+    def inverse_norm1(self, iterations: int = 5) -> float:
+        """Hager's lower bound of ``||A^-1||_1`` (exact for most matrices), at most ``iterations``
+        pairs of solves, and Higham's alternative vector ``b_i = (-1)^i (1 + i/(n-1))``."""
+        n = self.lu.shape[0]
+        x = np.full(n, 1.0 / n)
+        est = 0.0
+        for it in range(iterations):
+            y = self.solve(x)
+            new = float(np.abs(y).sum())
+            if it > 0 and new <= est:
+                break
+            est = new
+            z = self.solve(np.where(y >= 0.0, 1.0, -1.0), transpose=True)
+            j = int(np.argmax(np.abs(z)))
+            if it > 0 and abs(z[j]) <= float(z @ x):
+                break
+            x = np.zeros(n)
+            x[j] = 1.0
+        if n > 1:
+            i = np.arange(n)
+            b = (-1.0) ** i * (1.0 + i / (n - 1))
+            est = max(est, 2.0 * float(np.abs(self.solve(b)).sum()) / (3.0 * n))
+        return est
 
     @property
     def det_sign(self) -> float:

@@ -188,6 +188,50 @@ def _residual_points(model: str, method: str, resolution: int) -> tuple:
     return ()
 
 
+def check_arguments(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: float = 0.0,
+                    formulation: str = "consistent", method: str = "auto", nodes: int | None = None,
+                    terms: int | None = None, tol: float | None = None) -> tuple:
+    """Validate the arguments of :func:`solve` without solving (what sweeps check for every point
+    before they start): ``(params, method, tol, notes)`` with ``auto`` resolved; ``ValueError``
+    naming the argument otherwise (resolution bounds included)."""
+    if not isinstance(model, str):
+        raise ValueError(f"model must be one of {', '.join(METHODS)}, got {model!r}")
+    check_choice("model", model, tuple(METHODS))
+    params = validate(model, nu, sigma, gamma0, gamma1)
+    check_choice("method", method, METHODS[model])
+    check_choice("formulation", formulation, FORMULATIONS)
+    if model != "curvature" and formulation != "consistent":
+        raise ValueError(f"formulation is a choice of model 'curvature' only, not of {model!r}")
+    if nodes is not None and terms is not None:
+        raise ValueError("give nodes (spline) or terms (series), not both")
+    if tol is not None:
+        tol = float(tol)
+        if not (math.isfinite(tol) and 0.0 < tol < 1.0):
+            raise ValueError(f"tol must satisfy 0 < tol < 1, got {tol!r}")
+        if nodes is not None or terms is not None:
+            raise ValueError("give tol or a fixed resolution (nodes/terms), not both")
+
+    notes = []
+    if method == "auto":
+        method = {"lefm": "closed-form", "constant": "spectral", "curvature": "galerkin"}[model]
+        notes.append(f"auto picked method {method!r}" + {
+            "lefm": " (exact)",
+            "constant": " (Chebyshev series enriched with the tip singularities: the cheapest to a "
+                        "given tol; see `propagate bench`)",
+            "curvature": " (weighted Chebyshev basis, Petrov-Galerkin: the cheapest to a given tol; "
+                         "see `propagate bench`)"}[model])
+    if nodes is not None and method != "spline":
+        raise ValueError(f"nodes is the resolution of method 'spline'; method {method!r} takes terms")
+    if terms is not None and method not in ("chebyshev", "spectral", "galerkin"):
+        raise ValueError(f"terms is not a parameter of method {method!r}"
+                         + (" (use nodes)" if method == "spline" else ""))
+    if nodes is not None or terms is not None:
+        fixed = nodes if nodes is not None else terms
+        _check_resolution("nodes" if method == "spline" else "terms", fixed, MIN_RESOLUTION.get(method, 1),
+                          MAX_RESOLUTION.get(method, 4096), method)
+    return params, method, tol, notes
+
+
 def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: float = 0.0,
           formulation: str = "consistent", method: str = "auto", nodes: int | None = None,
           terms: int | None = None, tol: float | None = None) -> Solution:
@@ -220,34 +264,9 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     Solution
     """
     start = time.perf_counter()
-    params = validate(model, nu, sigma, gamma0, gamma1)
-    check_choice("method", method, METHODS[model])
-    check_choice("formulation", formulation, FORMULATIONS)
-    if model != "curvature" and formulation != "consistent":
-        raise ValueError(f"formulation is a choice of model 'curvature' only, not of {model!r}")
-    if nodes is not None and terms is not None:
-        raise ValueError("give nodes (spline) or terms (series), not both")
-    if tol is not None:
-        tol = float(tol)
-        if not (math.isfinite(tol) and 0.0 < tol < 1.0):
-            raise ValueError(f"tol must satisfy 0 < tol < 1, got {tol!r}")
-        if nodes is not None or terms is not None:
-            raise ValueError("give tol or a fixed resolution (nodes/terms), not both")
-
-    notes = []
-    if method == "auto":
-        method = {"lefm": "closed-form", "constant": "spectral", "curvature": "galerkin"}[model]
-        notes.append(f"auto picked method {method!r}" + {
-            "lefm": " (exact)",
-            "constant": " (Chebyshev series enriched with the tip singularities: the cheapest to a "
-                        "given tol; see `propagate bench`)",
-            "curvature": " (weighted Chebyshev basis, Petrov-Galerkin: the cheapest to a given tol; "
-                         "see `propagate bench`)"}[model])
-    if nodes is not None and method != "spline":
-        raise ValueError(f"nodes is the resolution of method 'spline'; method {method!r} takes terms")
-    if terms is not None and method not in ("chebyshev", "spectral", "galerkin"):
-        raise ValueError(f"terms is not a parameter of method {method!r}"
-                         + (" (use nodes)" if method == "spline" else ""))
+    params, method, tol, notes = check_arguments(model, nu=nu, sigma=sigma, gamma0=gamma0, gamma1=gamma1,
+                                                 formulation=formulation, method=method, nodes=nodes,
+                                                 terms=terms, tol=tol)
     sign = shear_sign(formulation) if model == "curvature" else -1.0
     if model != "curvature":
         formulation = "n/a"

@@ -211,3 +211,40 @@ def test_sweep_heat_map_png(tmp_path):
     assert pngs == ["min_opening_formulation-consistent.png", "min_opening_formulation-printed.png"]
     p = cli("plot", str(out), "--output", "nonsense")
     assert p.returncode == 2 and "--output" in p.stderr
+
+
+@pytest.mark.slow
+def test_results_are_a_function_of_the_point_alone_whatever_the_batching_and_workers(tmp_path):
+    """Bit for bit on every dataset: batches of 1 on one worker against batches of 9 on two
+    (BLAS pinned to one thread: no reduction order depends on the schedule)."""
+    grid = SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.001, 10.0, 12] }").replace(
+        "{ linear = [0.5, 2.0, 3] }", "{ log = [0.001, 10.0, 10] }")
+    a, b = tmp_path / "a.h5", tmp_path / "b.h5"
+    run_sweep(Sweep(grid.replace("batch = 4", "batch = 1")), str(a), workers=1, progress=False)
+    run_sweep(Sweep(grid.replace("batch = 4", "batch = 9")), str(b), workers=2, progress=False)
+    _same_file(a, b)
+
+
+@pytest.mark.parametrize("text,needle", [
+    (SMALL.replace("nu = 0.33", "nu = 0.7"), "nu must satisfy"),
+    (SMALL.replace("nu = 0.33", 'nu = "x"'), "nu must be a real number"),
+    (SMALL.replace('model = "curvature"', 'model = "potato"'), "model must be one of"),
+    (SMALL.replace("tol = 1e-6", "tol = 1e-6\nterms = 16"), "not both"),
+    (SMALL.replace('formulation = ["consistent", "printed"]', 'formulation = ["consistent", 3]'), "mixes"),
+    (SMALL.replace('formulation = ["consistent", "printed"]', "formulation = [1979-05-27]"), "vary.formulation[0]"),
+    (SMALL.replace('formulation = ["consistent", "printed"]', "formulation = [{ a = 1 }]"), "vary.formulation[0]"),
+    (SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.01, 1.0, 100000] }"), "--max-points"),
+])
+def test_every_point_is_validated_before_the_sweep_starts(tmp_path, text, needle):
+    (tmp_path / "s.toml").write_text(text)
+    out = tmp_path / "r.h5"
+    p = cli("sweep", str(tmp_path / "s.toml"), "--out", str(out), "--quiet")
+    assert p.returncode == 2 and needle in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert "Traceback" not in p.stderr and not out.exists()
+
+
+@pytest.mark.parametrize("address", ["foo", "inproc://x", "tls://127.0.0.1:1", "ucx://127.0.0.1:1", ""])
+def test_scheduler_addresses_other_than_tcp_host_port_are_refused(tmp_path, address):
+    (tmp_path / "s.toml").write_text(SMALL)
+    p = cli("sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / "r.h5"), "--scheduler", address, "--quiet")
+    assert p.returncode == 2 and "--scheduler" in p.stderr and len(p.stderr.strip().splitlines()) == 1

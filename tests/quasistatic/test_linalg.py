@@ -1,0 +1,36 @@
+"""The dense solves: condition numbers against LAPACK's gecon and the exact norm, and results
+that do not depend on where in memory the arrays happen to lie."""
+
+import numpy as np
+import pytest
+from scipy.linalg import lapack
+
+from quasistatic.linalg import FactoredSystem
+
+
+@pytest.mark.parametrize("n", [2, 7, 32, 128])
+def test_condition_number_is_gecons_estimate_and_bounded_by_the_exact_norm(n):
+    rng = np.random.default_rng(n)
+    for _ in range(5):
+        a = rng.standard_normal((n, n)) + np.diag(rng.uniform(-3, 3, n))
+        f = FactoredSystem(a)
+        rcond, _ = lapack.dgecon(f.lu, f.norm1, norm="1")
+        exact = np.linalg.norm(a, 1) * np.linalg.norm(np.linalg.inv(a), 1)
+        assert abs(f.condition_number * rcond - 1.0) < 1e-10
+        assert f.condition_number <= exact * (1 + 1e-12) and f.condition_number >= exact / 3
+
+
+def test_factors_solutions_and_condition_numbers_are_the_same_at_every_memory_offset():
+    rng = np.random.default_rng(5)
+    a = rng.standard_normal((96, 96))
+    b = rng.standard_normal(96)
+    seen = set()
+    for off in range(12):
+        buf = np.empty(a.size + off + 8)
+        view = buf[off:off + a.size].reshape(a.shape)
+        view[...] = a
+        junk = [np.empty(k) for k in range(off)]          # shift later allocations too
+        f = FactoredSystem(view)
+        seen.add((f.lu.tobytes(), f.solve(b).tobytes(), f.condition_number))
+        del junk
+    assert len(seen) == 1
