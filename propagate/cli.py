@@ -243,17 +243,17 @@ def cmd_sweep(args) -> int:
         raise InputError(f"--max-points must be in 1..10^9, got {args.max_points}")
     try:
         sweep = load_sweep(args.sweep, max_points=args.max_points)
+        if not args.resume:
+            if os.path.exists(args.out) and not args.force:
+                raise InputError(f"--out {args.out} exists; nothing was overwritten (use --force to "
+                                 "replace it, or --resume to continue it)")
+            _check_output("--out", args.out, HDF5_SUFFIXES)
         if not args.quiet and not args.resume:
             from .sweep import estimate_seconds
             workers = args.workers or (os.cpu_count() or 1)
             print(f"{len(sweep.points)} points; about {estimate_seconds(sweep, workers):.0f} s on "
                   f"{'the scheduler' if args.scheduler else f'{workers} local workers'} (a rough estimate)",
                   file=sys.stderr)
-        if not args.resume:
-            if os.path.exists(args.out) and not args.force:
-                raise InputError(f"--out {args.out} exists; nothing was overwritten (use --force to "
-                                 "replace it, or --resume to continue it)")
-            _check_output("--out", args.out, HDF5_SUFFIXES)
         res = run_sweep(sweep, args.out, scheduler=args.scheduler, workers=args.workers,
                         resume=args.resume, force=args.force, progress=not args.quiet,
                         connect_timeout=args.connect_timeout)

@@ -161,25 +161,37 @@ def _signature(path: str) -> tuple:
     return st.st_ino, st.st_mtime_ns, st.st_size
 
 
-def read_consistent(path: str, read: Callable[[h5py.File], object], tries: int = 50) -> object:
-    """``read(f)`` on a private copy of ``path`` taken while no writer touched it.
+def read_consistent(path: str, read: Callable[[h5py.File], object], tries: int = 200) -> object:
+    """``read(f)`` on ``path`` itself, kept only if no writer touched the file meanwhile.
 
-    The copy is taken in one pass and kept only if the file's inode, size and
-    modification time are the same before and after it (a writer replaces
-    ``path`` before it modifies the inode a reader may have open); h5py then parses
-    the copy at leisure.  Raises whatever ``read`` or h5py raise.
+    A writer never modifies the inode ``path`` names: it changes a shadow and then points
+    ``path`` at it; the old inode is changed only after that.  So a read is consistent when the
+    inode, size and modification time ``path`` shows are the same before and after it (an inode
+    that comes back as ``path`` two transactions later has a new modification time); otherwise
+    it is repeated.  Nothing is copied, so a large history that grows while it is read costs one
+    read per attempt, and writes come at most every ``flush_seconds``.  Raises whatever ``read``
+    or h5py raise on a file that was not being changed.
     """
-    import tempfile
     import time
-    with tempfile.TemporaryDirectory(prefix="propagate-read-") as tmp:
-        copy = os.path.join(tmp, "copy.h5")
-        for _ in range(tries):
-            before = _signature(path)
-            shutil.copyfile(path, copy)
+    last = None
+    for _ in range(tries):
+        before = _signature(path)
+        try:
+            with h5py.File(path, "r", locking=False) as f:
+                if os.fstat(f.id.get_vfd_handle()).st_ino != before[0]:
+                    raise _Changed
+                result = read(f)
+        except _Changed:
+            result = _Changed
+        except Exception as exc:
             if _signature(path) == before:
-                break
-            time.sleep(0.002)
-        else:
-            raise OSError(f"{path} kept changing while it was read")
-        with h5py.File(copy, "r", locking=False) as f:
-            return read(f)
+                raise
+            last, result = exc, _Changed
+        if result is not _Changed and _signature(path) == before:
+            return result
+        time.sleep(0.005)
+    raise OSError(f"{path} kept changing while it was read ({tries} attempts)") from last
+
+
+class _Changed(Exception):
+    """The file was replaced or changed while it was being read."""

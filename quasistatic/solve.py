@@ -194,9 +194,7 @@ def check_arguments(model: str, *, nu: float, sigma: float, gamma0: float = 0.0,
     """Validate the arguments of :func:`solve` without solving (what sweeps check for every point
     before they start): ``(params, method, tol, notes)`` with ``auto`` resolved; ``ValueError``
     naming the argument otherwise (resolution bounds included)."""
-    if not isinstance(model, str):
-        raise ValueError(f"model must be one of {', '.join(METHODS)}, got {model!r}")
-    check_choice("model", model, tuple(METHODS))
+    check_choice("model", model if isinstance(model, str) else repr(model), tuple(METHODS))
     params = validate(model, nu, sigma, gamma0, gamma1)
     check_choice("method", method, METHODS[model])
     check_choice("formulation", formulation, FORMULATIONS)

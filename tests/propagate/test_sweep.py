@@ -79,14 +79,19 @@ def test_resume_refuses_a_sweep_file_of_an_older_format_and_changes_nothing(tmp_
     assert len(p.stderr.strip().splitlines()) == 1 and out.read_bytes() == before
 
 
-def test_failed_point_records_error_and_sweep_goes_on(tmp_path):
+def test_invalid_points_are_refused_up_front_and_a_point_failing_at_run_time_is_recorded():
+    """Points that break solve()'s rules stop the sweep before it starts, naming the point; a point
+    that fails while it runs records its error and the batch goes on."""
+    from propagate.sweep import SweepError, evaluate_batch
     text = SMALL.replace("[vary]", "[vary]\nnu = [0.3, 0.7]").replace("nu = 0.33\n", "")
-    res = run_sweep(Sweep(text), str(tmp_path / "f.h5"), workers=1, progress=False)
-    bad = res["inputs"]["nu"] == 0.7
-    assert res["done"].all()
-    assert all("nu must satisfy" in res["error"][i] for i in np.nonzero(bad)[0])
-    assert not any(res["error"][i] for i in np.nonzero(~bad)[0])
-    assert np.all(np.isnan(res["outputs"]["tip_curvature"][bad]))
+    with pytest.raises(SweepError, match=r"point \d+ .*nu must satisfy"):
+        Sweep(text)
+    sweep = Sweep(SMALL)
+    batch = [(0, sweep.points[0]), (1, {**sweep.points[1], "gamma0": "not a number"}), (2, sweep.points[2])]
+    out = evaluate_batch("solve", sweep.base, batch)
+    assert [i for i, _, _ in out] == [0, 1, 2]
+    assert out[1][1] is None and "gamma0" in out[1][2]
+    assert out[0][1] is not None and out[2][1] is not None and not out[0][2] and not out[2][2]
 
 
 @pytest.mark.slow
