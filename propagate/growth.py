@@ -93,16 +93,18 @@ class Simulation:
         return self.static.scaled(a)
 
     def _tip_uncached(self, advances: int):
-        return self.static.state(self.half_length(advances))
+        a = self.half_length(advances)
+        try:
+            return self.static.state(a)
+        except ValueError as exc:
+            from .scene import SceneError
+            raise SceneError(f"the solver refuses the static problem at a = {a:.10g} ({exc}); the history "
+                             "holds every step before") from None
 
     def check(self) -> None:
         """Solve at ``a0`` before anything is written: a scene whose static problem the solver
         refuses is a bad scene (:class:`~propagate.scene.SceneError`), not a crash mid-run."""
-        from .scene import SceneError
-        try:
-            self._tip(0)
-        except ValueError as exc:
-            raise SceneError(f"the scene's static problem at a0 is refused by the solver: {exc}") from None
+        self._tip(0)          # SceneError naming a0 if the solver refuses it
 
     # -------------------------------------------------------------------- loop
     def _event(self, st: LoopState, kind: str, a: float, load: float, message: str) -> None:

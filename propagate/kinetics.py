@@ -59,8 +59,12 @@ class TipMotion:
         excess = driving - self.resistance
         if excess <= 0.0:
             return 0.0
-        b = (driving / self.c_R if self.freund else 0.0) + (1.0 / self.mobility if math.isfinite(self.mobility)
-                                                            else 0.0)
+        drag = 1.0 / self.mobility if math.isfinite(self.mobility) else 0.0
+        if self.freund and self.surface_density == 0.0:
+            # c_R (F - R) / (F + c_R/M): no F/c_R to underflow; at most c_R (g >= 0)
+            return min(self.c_R, self.c_R * excess / (driving + self.c_R * drag))
+        b = (driving / self.c_R if self.freund else 0.0) + drag
         if self.surface_density == 0.0:
             return excess / b if b > 0.0 else math.inf
-        return 2.0 * excess / (b + math.sqrt(b * b + 4.0 * self.surface_density * excess))
+        v = 2.0 * excess / (b + math.sqrt(b * b + 4.0 * self.surface_density * excess))
+        return min(v, self.c_R) if self.freund else v

@@ -143,8 +143,12 @@ def _check(where: str, value, types, check):
             raise SceneError(f"{where} must be one of {', '.join(check)}; got {value!r}")
         return value
     if isinstance(value, (int, float)) and not isinstance(value, bool):
+        if isinstance(value, int) and abs(value) > 10**300:
+            raise SceneError(f"{where} is too large ({len(str(abs(value)))} digits): at most 1e300")
         if not math.isfinite(value):
             raise SceneError(f"{where} must be finite, got {value!r}")
+        if value != 0 and not 1e-300 <= abs(value) <= 1e300:
+            raise SceneError(f"{where} must be 0 or of magnitude in [1e-300, 1e300], got {value!r}")
         bad = {
             "positive": value <= 0, "nonnegative": value < 0,
             "poisson": not -1 < value < 0.5, "levels": not 2 <= value <= 100000,
@@ -546,6 +550,16 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
     if method == "spline" and num["nodes"] is not None and num["nodes"] < 4:
         raise SceneError(f"numerics.nodes must be >= 4, got {num['nodes']}")
     dynamics = _dynamics(v["dynamics"], raw_dyn, model, kind) if dynamic else None
+    if not dynamic:
+        increments = (v["stop"]["max_half_length"] - v["crack"]["a0"]) / v["crack"]["da"]
+        estimate = len(loads) + math.ceil(increments)
+        if estimate > 10**7:
+            raise SceneError(f"the run may take up to {estimate:.3g} steps ({len(loads)} load levels and "
+                             f"{increments:.3g} increments da to reach stop.max_half_length): more than 10^7; "
+                             "make crack.da larger or stop.max_half_length smaller")
+        if estimate > v["stop"]["max_steps"]:
+            notes.append(f"the run may take up to {estimate} steps, more than stop.max_steps = "
+                         f"{v['stop']['max_steps']}: it may end at max_steps")
     if v["stop"]["max_half_length"] < v["crack"]["a0"]:
         raise SceneError("stop.max_half_length must be >= crack.a0")
     fixed = [k for k in ("terms", "nodes") if num[k] is not None]

@@ -177,7 +177,7 @@ def read_consistent(path: str, read: Callable[[h5py.File], object], tries: int =
     for _ in range(tries):
         before = _signature(path)
         try:
-            with h5py.File(path, "r", locking=False) as f:
+            with _open_for_reading(path) as f:
                 if os.fstat(f.id.get_vfd_handle()).st_ino != before[0]:
                     raise _Changed
                 result = read(f)
@@ -191,6 +191,17 @@ def read_consistent(path: str, read: Callable[[h5py.File], object], tries: int =
             return result
         time.sleep(0.005)
     raise OSError(f"{path} kept changing while it was read ({tries} attempts)") from last
+
+
+def _open_for_reading(path: str) -> h5py.File:
+    """Without HDF5 file locks (the writer uses none); if this process already has the file open
+    with locks (an xarray dataset, say), HDF5 insists on the same flags: then with them."""
+    try:
+        return h5py.File(path, "r", locking=False)
+    except OSError as exc:
+        if "locking flag" not in str(exc):
+            raise
+        return h5py.File(path, "r")
 
 
 class _Changed(Exception):

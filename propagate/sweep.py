@@ -151,7 +151,7 @@ class Sweep:
                 model = kw.pop("model")
                 try:
                     check_arguments(model, **kw)
-                except (ValueError, TypeError) as exc:
+                except (ValueError, TypeError, ArithmeticError) as exc:
                     raise SweepError(f"point {i} {p}: {exc}") from None
         else:
             scene = self.base.get("scene")

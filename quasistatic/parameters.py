@@ -19,10 +19,20 @@ MODELS = ("lefm", "constant", "curvature")
 FORMULATIONS = ("consistent", "printed")
 
 
+#: the largest magnitude of a scaled parameter (sigma/E, gamma0/(E a), gamma1/(E a^2)): the
+#: problem is linear in sigma and its energies quadratic, so 1e100 keeps every derived number
+#: (G ~ sigma^2, volumes, fluxes) far from overflow; the smallest nonzero one, likewise
+SCALED_MAX = 1e100
+SCALED_MIN = 1e-100
+
+
 def check_finite(name: str, value: float, *, nonnegative: bool = False) -> float:
     """Return ``value`` as float, or raise ``ValueError`` naming ``name``."""
     try:
         v = float(value)
+    except OverflowError:
+        raise ValueError(f"{name} is too large to be a float, got an integer of "
+                         f"{len(str(abs(int(value))))} digits") from None
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a real number, got {value!r}") from None
     if not math.isfinite(v):
@@ -90,6 +100,10 @@ def validate(model: str, nu, sigma, gamma0, gamma1) -> Parameters:
     sigma = check_finite("sigma", sigma)
     gamma0 = check_finite("gamma0", gamma0, nonnegative=True)
     gamma1 = check_finite("gamma1", gamma1, nonnegative=True)
+    for name, v in (("sigma", sigma), ("gamma0", gamma0), ("gamma1", gamma1)):
+        if v != 0.0 and not SCALED_MIN <= abs(v) <= SCALED_MAX:
+            raise ValueError(f"{name} (scaled) must be 0 or of magnitude in [{SCALED_MIN:g}, {SCALED_MAX:g}], "
+                             f"got {v!r} (README, Limits: the scaled problem cannot represent it)")
     if model == "lefm" and (gamma0 != 0.0 or gamma1 != 0.0):
         raise ValueError("model 'lefm' has no surface properties: gamma0 and gamma1 must be 0")
     if model == "constant":

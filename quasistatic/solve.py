@@ -23,7 +23,7 @@ from .energy import compliance_release_rate, constant_tip_flux, curvature_tip_fl
 from .enriched import solve_enriched
 from .fields import crack_volume, face_strain
 from .lefm import LefmClosedForm
-from .parameters import FORMULATIONS, check_choice, shear_sign, validate
+from .parameters import FORMULATIONS, check_choice, check_finite, shear_sign, validate
 from .solution import Solution, SolutionWarning
 from .spectral import solve_weighted
 from .spline import solve_spline
@@ -203,7 +203,7 @@ def check_arguments(model: str, *, nu: float, sigma: float, gamma0: float = 0.0,
     if nodes is not None and terms is not None:
         raise ValueError("give nodes (spline) or terms (series), not both")
     if tol is not None:
-        tol = float(tol)
+        tol = check_finite("tol", tol)
         if not (math.isfinite(tol) and 0.0 < tol < 1.0):
             raise ValueError(f"tol must satisfy 0 < tol < 1, got {tol!r}")
         if nodes is not None or terms is not None:
@@ -351,6 +351,11 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     if method == "chebyshev":
         warnings.append("constant tension: u2,11 and the face stress are log-singular at the tip; "
                         "tip_slope converges like terms^-2")
+    if not all(math.isfinite(v) for k, v in now.items() if k != "tip_curvature" or model == "curvature"):
+        bad = [k for k, v in now.items() if not math.isfinite(v) and (k != "tip_curvature" or model == "curvature")]
+        raise ValueError(f"the solve at resolution {rep.resolution} gave non-finite {', '.join(bad)} "
+                         f"(condition number {cond:.3g}): the parameters are beyond what the discretisation "
+                         "represents (README, Limits)")
     sol = Solution(model, formulation, method, params, rep, condition_number=cond,
                    error_estimates=est, tip_values=now, notes=warnings, near_singular=near)
     if near or params.sigma < 0:

@@ -49,7 +49,7 @@ def test_zero_load_gives_exactly_zero_solution(model, kw):
 @pytest.mark.parametrize("model,kw", [("constant", {"gamma0": 0.1}), ("curvature", {"gamma0": 0.1, "gamma1": 1.0})])
 def test_tiny_and_huge_loads_scale_to_rounding(model, kw):
     unit = solve(model, nu=0.33, sigma=1.0, terms=32, **kw)
-    for s in (1e-200, 1e-12, 1e12, 1e100):
+    for s in (1e-100, 1e-12, 1e12, 1e100):                 # the ends of the admissible range
         sol = solve(model, nu=0.33, sigma=s, terms=32, **kw)
         assert abs(sol.tip_slope - s * unit.tip_slope) <= 1e-14 * abs(s * unit.tip_slope) + 0.0
         if model == "curvature":
@@ -57,6 +57,14 @@ def test_tiny_and_huge_loads_scale_to_rounding(model, kw):
         # the estimate is a difference of nearly equal numbers: it is exact to eps * |q|
         q = abs(unit.tip_curvature if model == "curvature" else unit.tip_slope)
         assert abs(sol.error_estimate - s * unit.error_estimate) <= 1e-14 * s * q
+
+
+@pytest.mark.parametrize("name,value", [("sigma", 1e-200), ("sigma", 1e101), ("sigma", 1e308), ("gamma0", 1e150),
+                                        ("gamma1", 1e-120)])
+def test_scaled_parameters_outside_the_representable_range_are_refused_by_name(name, value):
+    kw = {"nu": 0.33, "sigma": 0.02, "gamma0": 0.1, "gamma1": 1.0, name: value}
+    with pytest.raises(ValueError, match=f"{name} .scaled. must be 0 or of magnitude"):
+        solve("curvature", **kw)
 
 
 def test_closing_load_is_flagged():
