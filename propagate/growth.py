@@ -228,7 +228,9 @@ class Simulation:
         bar = None
         if progress:
             from tqdm import tqdm
-            bar = tqdm(total=len(self.scene.loads), initial=st.k, unit="level", leave=True, disable=None,
+            sc = self.scene
+            bound = len(sc.loads) + math.ceil((sc.max_half_length - sc.a0) / sc.da)   # at most this many
+            bar = tqdm(total=min(bound, sc.max_steps), initial=st.step, unit="step", leave=True, disable=None,
                        dynamic_ncols=True)
         with _stop_requests() as stop:
             try:
@@ -236,10 +238,11 @@ class Simulation:
                     k = st.k
                     st = self.step(st)
                     if bar is not None:
-                        bar.update(st.k - k)
+                        bar.update(1)
                         last = getattr(self.writer, "events", [])
                         load = self.scene.loads[min(k, len(self.scene.loads) - 1)]
-                        bar.set_postfix_str(f"load={load:.4g} a={self.half_length(st.advances):.5g}"
+                        bar.set_postfix_str(f"level {min(k + 1, len(self.scene.loads))}/{len(self.scene.loads)} "
+                                            f"load={load:.4g} a={self.half_length(st.advances):.5g}"
                                             + (f" {last[-1].kind}" if last else ""))
                     if stop and not st.done:
                         raise KeyboardInterrupt
