@@ -44,8 +44,10 @@ class FactoredSystem:
         # LAPACK getrf directly: scipy.linalg.lu_factor's array-API wrapper costs more than the
         # factorisation at the resolutions a solve uses (K/4..K, K <= 64); info > 0 (an exactly
         # singular U) is kept and shows as an infinite condition number
-        self.lu, self.piv, info = lapack.dgetrf(aligned(self.matrix), overwrite_a=1)
-        self.lu = aligned(self.lu)
+        work = aligned(self.matrix)
+        self.lu, self.piv, info = lapack.dgetrf(work, overwrite_a=1)
+        if self.lu.ctypes.data % ALIGN:              # getrf worked on a copy after all
+            self.lu = aligned(self.lu)
         if info < 0:
             raise ValueError(f"getrf: argument {-info} is invalid")
 
@@ -70,17 +72,28 @@ class FactoredSystem:
 
     def inverse_norm1(self, iterations: int = 5) -> float:
         """Hager's lower bound of ``||A^-1||_1`` (exact for most matrices), at most ``iterations``
-        pairs of solves, and Higham's alternative vector ``b_i = (-1)^i (1 + i/(n-1))``."""
+        pairs of solves, and Higham's alternative vector ``b_i = (-1)^i (1 + i/(n-1))``.  The
+        solves work in place in one aligned buffer (the estimate is a function of the matrix)."""
         n = self.lu.shape[0]
+        buf = aligned(np.zeros(n))
+        lu, piv, getrs = self.lu, self.piv, lapack.dgetrs
+
+        def solve(v, trans=0):
+            buf[:] = v
+            out, info = getrs(lu, piv, buf, trans=trans, overwrite_b=1)
+            if info != 0:
+                raise ValueError(f"getrs failed with info = {info}")
+            return out.copy()
+
         x = np.full(n, 1.0 / n)
         est = 0.0
         for it in range(iterations):
-            y = self.solve(x)
+            y = solve(x)
             new = float(np.abs(y).sum())
             if it > 0 and new <= est:
                 break
             est = new
-            z = self.solve(np.where(y >= 0.0, 1.0, -1.0), transpose=True)
+            z = solve(np.where(y >= 0.0, 1.0, -1.0), trans=1)
             j = int(np.argmax(np.abs(z)))
             if it > 0 and abs(z[j]) <= float(z @ x):
                 break
@@ -89,11 +102,5 @@ class FactoredSystem:
         if n > 1:
             i = np.arange(n)
             b = (-1.0) ** i * (1.0 + i / (n - 1))
-            est = max(est, 2.0 * float(np.abs(self.solve(b)).sum()) / (3.0 * n))
+            est = max(est, 2.0 * float(np.abs(solve(b)).sum()) / (3.0 * n))
         return est
-
-    @property
-    def det_sign(self) -> float:
-        """Sign of ``det(A)`` from the LU factors (0 if singular)."""
-        swaps = int(np.count_nonzero(self.piv != np.arange(self.piv.size)))
-        return float(np.prod(np.sign(np.diag(self.lu))) * (-1.0) ** swaps)
