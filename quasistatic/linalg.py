@@ -104,3 +104,9 @@ class FactoredSystem:
             b = (-1.0) ** i * (1.0 + i / (n - 1))
             est = max(est, 2.0 * float(np.abs(solve(b)).sum()) / (3.0 * n))
         return est
+
+    @property
+    def det_sign(self) -> float:
+        """Sign of ``det(A)`` from the LU factors (0 if singular)."""
+        swaps = int(np.count_nonzero(self.piv != np.arange(self.piv.size)))
+        return float(np.prod(np.sign(np.diag(self.lu))) * (-1.0) ** swaps)
