@@ -38,6 +38,7 @@ import itertools
 import json
 import math
 import os
+import time
 import tomllib
 from typing import TYPE_CHECKING
 
@@ -57,6 +58,7 @@ GROWTH_OUTPUTS = ("initiation_load", "instability_load", "final_half_length", "d
 #: the per-point text column of each kind of sweep
 TEXT_OUTPUT = {"solve": "warnings", "growth": "events"}
 MAX_POINTS = 100_000     #: points a sweep may have unless --max-points raises it
+FLUSH_SECONDS = 1.0      #: finished batches are written together at most this often
 SOLVE_KEYS = ("model", "nu", "sigma", "gamma0", "gamma1", "formulation", "method", "nodes", "terms", "tol")
 
 
@@ -403,11 +405,21 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
             bar = tqdm(total=len(sweep.points), initial=len(sweep.points) - len(todo), unit="point", disable=None)
         with client:
             futures = [client.submit(evaluate_batch, sweep.kind, payload, b, pure=False) for b in batches]
-            for fut in as_completed(futures):
-                done = fut.result()
-                file.transaction(lambda f, rows=done: _store(f, sweep, rows))
-                if bar is not None:
-                    bar.update(len(done))
+            # finished batches are stored together, every FLUSH_SECONDS (and at the end): the
+            # client's writes then take a small share of a core the workers also need
+            pending, last = [], time.monotonic()
+            try:
+                for fut in as_completed(futures):
+                    done = fut.result()
+                    pending += done
+                    if bar is not None:
+                        bar.update(len(done))
+                    if time.monotonic() - last >= FLUSH_SECONDS:
+                        file.transaction(lambda f, rows=pending: _store(f, sweep, rows))
+                        pending, last = [], time.monotonic()
+            finally:
+                if pending:                 # an interrupt or an error still stores what finished
+                    file.transaction(lambda f, rows=pending: _store(f, sweep, rows))
     finally:
         if bar is not None:
             bar.close()

@@ -11,6 +11,8 @@ The names below load their modules on first use (PEP 562), so that importing a s
 from __future__ import annotations
 
 import importlib
+import sys
+import types
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -39,3 +41,20 @@ def __getattr__(name: str):
 
 def __dir__() -> list[str]:
     return sorted(list(globals()) + __all__)
+
+
+class _Package(types.ModuleType):
+    """``quasistatic.solve`` is the function even after ``quasistatic.solve`` the submodule was
+    imported (the import system binds a submodule to its package's attribute of the same name;
+    with lazy names that would shadow the function)."""
+
+    @property
+    def solve(self):
+        return importlib.import_module(".solve", __name__).solve
+
+    @solve.setter
+    def solve(self, value) -> None:
+        """The import system's binding of the submodule: ignored (it stays in ``sys.modules``)."""
+
+
+sys.modules[__name__].__class__ = _Package

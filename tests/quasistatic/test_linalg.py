@@ -34,3 +34,15 @@ def test_factors_solutions_and_condition_numbers_are_the_same_at_every_memory_of
         seen.add((f.lu.tobytes(), f.solve(b).tobytes(), f.condition_number))
         del junk
     assert len(seen) == 1
+
+
+def test_quasistatic_solve_is_the_function_after_the_submodule_is_imported():
+    """Importing ``quasistatic.solve`` (the module, as sweeps do for check_arguments) must not
+    shadow the package's ``solve`` function (the names load lazily)."""
+    import subprocess
+    import sys
+    code = ("from quasistatic.solve import check_arguments\n"
+            "from quasistatic import solve\n"
+            "assert callable(solve) and solve('lefm', nu=0.3, sigma=0.1).model == 'lefm'\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert p.returncode == 0, p.stderr
