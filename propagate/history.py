@@ -505,8 +505,10 @@ def _append(f, n: int, rows: list, profiles: list, events: list) -> None:
         d = f["events"]
         k = d.shape[0]
         d.resize((k + len(events),))
-        d[k:] = np.array([(e.step, e.kind, e.half_length, e.load, e.message, e.time) for e in events],
-                         dtype=_event_dtype())
+        full = np.array([(e.step, e.kind, e.half_length, e.load, e.message, e.time) for e in events],
+                        dtype=_event_dtype())
+        names = d.dtype.names                  # a format-2 file, resumed, has no time column
+        d[k:] = full if names == full.dtype.names else full[list(names)]
     g = f["steps"]
     for name in g:
         if name != "step":

@@ -10,7 +10,7 @@ import h5py
 import numpy as np
 import pytest
 
-from propagate.growth import simulate
+from propagate.growth import resume, simulate
 from propagate.history import PROFILE_FIELDS, STEP_FIELDS, HistoryError, load
 from propagate.scene import parse_scene
 
@@ -326,3 +326,27 @@ def test_crafted_histories_are_refused_by_readers_and_resume_and_nothing_is_writ
         assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr
     assert path.read_bytes() == before
     assert (other.read_bytes() if other.exists() else None) == other_before
+
+
+def test_a_format_2_history_resumes_to_the_same_steps(tmp_path):
+    """A history of the previous format (events without times, no newer columns) continues."""
+    import h5py
+    out = tmp_path / "h.h5"
+    ref = simulate(parse_scene(CCTS), out=str(out))
+    with h5py.File(out, "r+") as f:
+        ev = f["events"][...]
+        names = [n for n in ev.dtype.names if n != "time"]
+        del f["events"]
+        f.create_dataset("events", data=ev[names][ev["step"] < 5], maxshape=(None,), chunks=(64,))
+        f.attrs["format_version"] = 2
+        f.attrs["complete"] = False
+        for d in f["steps"].values():
+            d.resize((5,))
+        for k in PROFILE_FIELDS:
+            f["profiles"][k].resize((5, f["profiles"][k].shape[1]))
+        f["profiles/step"].resize((5,))
+    got = resume(str(out))
+    assert len(got) == len(ref)
+    for k in STEP_FIELDS:
+        assert np.array_equal(got.steps[k], ref.steps[k]), k
+    assert [(e.kind, e.step) for e in got.events] == [(e.kind, e.step) for e in ref.events]
