@@ -5,6 +5,7 @@ A sweep file (TOML) names what each point is and what varies::
     kind = "solve"                 # "solve": a static problem; "growth": a scene
     combine = "product"            # "product" (grid) or "zip" (equal-length lists)
     batch = 50                     # points per Dask task (optional)
+    flush_seconds = 1.0            # finished points are written together at most this often
     [base]                         # solve: the keyword arguments of quasistatic.solve
     model = "curvature"            # growth: scene = "nano_ccts.toml" (relative to the sweep file)
     nu = 0.33
@@ -107,10 +108,14 @@ class Sweep:
             raw = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise SweepError(f"{source}: not valid TOML: {exc}") from None
-        unknown = set(raw) - {"kind", "combine", "batch", "base", "vary", "name"}
+        unknown = set(raw) - {"kind", "combine", "batch", "base", "vary", "name", "flush_seconds"}
         if unknown:
-            raise SweepError(f"unknown key {min(unknown)!r} (allowed: kind, combine, batch, name, "
-                             "base, vary)")
+            raise SweepError(f"unknown key {min(unknown)!r} (allowed: kind, combine, batch, flush_seconds, "
+                             "name, base, vary)")
+        self.flush_seconds = raw.get("flush_seconds", FLUSH_SECONDS)
+        if (isinstance(self.flush_seconds, bool) or not isinstance(self.flush_seconds, (int, float))
+                or not (math.isfinite(self.flush_seconds) and 0 < self.flush_seconds <= 3600)):
+            raise SweepError(f"flush_seconds must be a number of seconds in (0, 3600], got {self.flush_seconds!r}")
         self.text, self.kind = text, raw.get("kind")
         if self.kind not in ("solve", "growth"):
             raise SweepError(f"kind must be 'solve' or 'growth', got {self.kind!r}")
@@ -414,7 +419,7 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
                     pending += done
                     if bar is not None:
                         bar.update(len(done))
-                    if time.monotonic() - last >= FLUSH_SECONDS:
+                    if time.monotonic() - last >= sweep.flush_seconds:
                         file.transaction(lambda f, rows=pending: _store(f, sweep, rows))
                         pending, last = [], time.monotonic()
             finally:

@@ -124,7 +124,8 @@ scene = "scene.toml"
 @pytest.mark.slow
 def test_killed_sweep_resumes_to_same_file_contents(tmp_path):
     big = SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.01, 1.0, 40] }").replace(
-        "{ linear = [0.5, 2.0, 3] }", "{ linear = [0.5, 2.0, 30] }").replace("batch = 4", "batch = 20")
+        "{ linear = [0.5, 2.0, 3] }", "{ linear = [0.5, 2.0, 30] }").replace(
+        "batch = 4", "batch = 20\nflush_seconds = 0.05")         # many writes: a kill lands between two
     (tmp_path / "big.toml").write_text(big)
     ref = tmp_path / "ref.h5"
     assert cli("sweep", str(tmp_path / "big.toml"), "--out", str(ref), "--quiet").returncode == 0
@@ -253,3 +254,10 @@ def test_scheduler_addresses_other_than_tcp_host_port_are_refused(tmp_path, addr
     (tmp_path / "s.toml").write_text(SMALL)
     p = cli("sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / "r.h5"), "--scheduler", address, "--quiet")
     assert p.returncode == 2 and "--scheduler" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "1e9", '"soon"', "true"])
+def test_sweep_flush_seconds_is_validated(tmp_path, value):
+    (tmp_path / "s.toml").write_text(SMALL.replace("batch = 4", f"batch = 4\nflush_seconds = {value}"))
+    p = cli("sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / "r.h5"), "--quiet")
+    assert p.returncode == 2 and "flush_seconds" in p.stderr and not (tmp_path / "r.h5").exists()
