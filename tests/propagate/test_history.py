@@ -158,6 +158,17 @@ def test_info_json_summary(tmp_path):
     assert s["complete"] is True and s["format_version"] == 3 and s["steps"] == len(load(str(out)))
 
 
+def _as_format_2(f, steps: int | None = None) -> None:
+    """Turn an open history into the previous format: events without times (only those before
+    ``steps``, if given), format_version 2."""
+    ev = f["events"][...]
+    names = [n for n in ev.dtype.names if n != "time"]
+    keep = ev if steps is None else ev[ev["step"] < steps]
+    del f["events"]
+    f.create_dataset("events", data=keep[names], maxshape=(None,), chunks=(64,))
+    f.attrs["format_version"] = 2
+
+
 def test_format_version_2_history_still_reads_with_event_times_nan(tmp_path):
     """A version-2 file (events without a time column) reads back with the same steps and events."""
     import h5py
@@ -165,11 +176,7 @@ def test_format_version_2_history_still_reads_with_event_times_nan(tmp_path):
     out = tmp_path / "h.h5"
     h3 = simulate(parse_scene(CCTS), out=str(out))
     with h5py.File(out, "r+") as f:
-        ev = f["events"][...]
-        names = [n for n in ev.dtype.names if n != "time"]
-        del f["events"]
-        f.create_dataset("events", data=ev[names], maxshape=(None,), chunks=(64,))
-        f.attrs["format_version"] = 2
+        _as_format_2(f)
     h2 = load(str(out))
     assert [(e.kind, e.step, e.load) for e in h2.events] == [(e.kind, e.step, e.load) for e in h3.events]
     assert all(np.isnan(e.time) for e in h2.events) and len(h2) == len(h3)
@@ -334,11 +341,7 @@ def test_a_format_2_history_resumes_to_the_same_steps(tmp_path):
     out = tmp_path / "h.h5"
     ref = simulate(parse_scene(CCTS), out=str(out))
     with h5py.File(out, "r+") as f:
-        ev = f["events"][...]
-        names = [n for n in ev.dtype.names if n != "time"]
-        del f["events"]
-        f.create_dataset("events", data=ev[names][ev["step"] < 5], maxshape=(None,), chunks=(64,))
-        f.attrs["format_version"] = 2
+        _as_format_2(f, steps=5)
         f.attrs["complete"] = False
         for d in f["steps"].values():
             d.resize((5,))
