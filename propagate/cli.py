@@ -33,6 +33,16 @@ INTERNAL_ERROR = 3
 WRITE_FAILED = 4
 
 
+def _write_failed(message: str) -> None:
+    """Report a failed write (one line) and exit with :data:`WRITE_FAILED` at once: HDF5 may hold
+    the failed file open, and its exit handlers must not run over it."""
+    import os
+    print(message, file=sys.stderr)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(WRITE_FAILED)
+
+
 class InputError(Exception):
     """Bad input from the user: printed as one line, exit code 2."""
 
@@ -260,11 +270,8 @@ def cmd_sweep(args) -> int:
     except (SweepError, FileLocked) as exc:
         raise InputError(str(exc)) from None
     except WriteError as exc:
-        print(f"propagate sweep: could not write the results: {exc} (free space, then continue with "
-              "--resume)", file=sys.stderr)
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(WRITE_FAILED)
+        _write_failed(f"propagate sweep: could not write the results: {exc} (free space, then continue "
+                      "with --resume)")
     except OSError as exc:
         if args.scheduler:
             raise InputError(f"--scheduler {args.scheduler}: cannot connect ({exc})") from None
@@ -342,12 +349,8 @@ def cmd_run(args) -> int:
                          "overwritten") from None
     except WriteError as exc:
         where = args.resume or args.out
-        print(f"propagate run: could not write the history: {exc} (free space, then continue with: "
-              f"propagate run --resume {where})", file=sys.stderr)
-        sys.stdout.flush()
-        sys.stderr.flush()
-        # HDF5 may hold the failed file open; its exit handlers must not run over it
-        os._exit(WRITE_FAILED)
+        _write_failed(f"propagate run: could not write the history: {exc} (free space, then continue "
+                      f"with: propagate run --resume {where})")
     except KeyboardInterrupt:
         where = args.resume or args.out
         if where:

@@ -135,8 +135,7 @@ class Criterion:
             return self.release_rate(ts, sigma)
         f = 2.0 * self.surface_working(ts, sigma)
         if self.scene.bulk_flux == "included":
-            s = np.asarray(sigma, dtype=float) / self.scene.E
-            f = f + s * s * ts.f1 * self.scene.E * ts.a
+            f = f + self.energy_flux(ts, sigma)
         return float(f) if np.ndim(f) == 0 else f
 
     def excess(self, ts: TipState, sigma) -> float | np.ndarray:
@@ -170,10 +169,11 @@ class Criterion:
         """Face-side tip stress (6.5); 0 at zero load (the limit), even where singular (LEFM)."""
         return float(sigma * ts.t1) if sigma != 0.0 else 0.0
 
-    def energy_flux(self, ts: TipState, sigma: float) -> float:
+    def energy_flux(self, ts: TipState, sigma) -> float | np.ndarray:
         """Energy flux into one tip, ``(sigma/E)^2 f1 E a`` (:attr:`quasistatic.Solution.tip_energy_flux`)."""
-        s = sigma / self.scene.E
-        return float(s * s * ts.f1 * self.scene.E * ts.a)
+        s = np.asarray(sigma, dtype=float) / self.scene.E
+        flux = s * s * ts.f1 * self.scene.E * ts.a
+        return float(flux) if np.ndim(flux) == 0 else flux
 
     def intensity_ratio(self, ts: TipState) -> float:
         """``K / (sigma sqrt(pi a))`` (load-independent: the problem is linear): ``k1 / sqrt(pi)``

@@ -71,7 +71,7 @@ _INTEGRALS = ("q", "released", "radiated", "kinetic_surface", "dissipated")
 class DynamicSimulation:
     """One dynamic scene's run; observers receive each output row and event."""
 
-    def __init__(self, scene, writer=None, progress: bool = False):
+    def __init__(self, scene, writer=None):
         if scene.dynamics is None:
             raise ValueError("DynamicSimulation needs a scene with dynamics.mode = \"dynamic\"")
         self.scene = scene
@@ -90,7 +90,6 @@ class DynamicSimulation:
         self.stopped_by_admissibility = False
         self._inaccurate = False
         self._start_judged = False
-        self._progress = progress
         self.interp: TipStateInterpolant | None = None
 
     # ------------------------------------------------------------ static part
@@ -166,8 +165,8 @@ class DynamicSimulation:
     def _unpack(self, st: DynState, y: np.ndarray, t: float) -> None:
         st.t, st.a = float(t), float(y[0])
         off = 1 if self.motion.massless else 2
-        st.v = self.motion.speed(self.criterion.driving_force(self.interp.tip_state(st.a), self.load(t))) \
-            if self.motion.massless else max(float(y[1]), 0.0)
+        if not self.motion.massless:        # a massless tip's speed is set from the state by row()
+            st.v = max(float(y[1]), 0.0)
         for i, k in enumerate(_INTEGRALS):
             setattr(st, k, float(y[off + i]))
 

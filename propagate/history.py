@@ -233,10 +233,10 @@ class History:
         if not n:
             return {"mode": "dynamic"}
         arrest = self.first_event("arrest")
-        from .scene import SceneError, parse_scene
+        from .scene import SceneError
         try:
-            unit = parse_scene(self.scene_text).units["time"]
-        except (SceneError, AttributeError):
+            unit = self.units()["time"]
+        except SceneError:
             unit = ""
         return {
             "mode": "dynamic", "time_unit": unit,
