@@ -89,13 +89,19 @@ class ChebyshevSeries:
         return np.cos(np.multiply.outer(th, self.m)) @ self.a
 
     def opening(self, x) -> np.ndarray:
-        """``u2(x) = -sum a_m int_x^1 T_m`` with ``int_x^1 T_m = int_0^theta cos(m t) sin t dt``."""
+        """``u2(x) = -sum a_m int_x^1 T_m`` (:meth:`opening_columns`)."""
+        return self.opening_columns(x, self.a.size) @ self.a
+
+    @staticmethod
+    def opening_columns(x, terms: int) -> np.ndarray:
+        """``-int_x^1 T_m`` for ``m = 1, 3, ..., 2 terms - 1`` (shape ``x.shape + (terms,)``), with
+        ``int_x^1 T_m = int_0^theta cos(m t) sin t dt``."""
         th = np.arccos(np.clip(np.abs(np.asarray(x, float)), -1.0, 1.0))
-        m = self.m[1:]
+        m = (2 * np.arange(terms) + 1)[1:]
         mt = np.multiply.outer(th, m)
         tail = 0.5 * ((1.0 - np.cos(mt + th[..., None])) / (m + 1)
                       + (1.0 - np.cos(mt - th[..., None])) / (1 - m))
-        return -(self.a[0] * np.sin(th) ** 2 / 2.0 + tail @ self.a[1:])
+        return -np.concatenate([(np.sin(th) ** 2 / 2.0)[..., None], tail], axis=-1)
 
     @property
     def crack_volume(self) -> float:

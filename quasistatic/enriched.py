@@ -160,11 +160,7 @@ class EnrichedSeries(ChebyshevSeries):
     def opening(self, x) -> np.ndarray:
         """``u2 = -int_x^1 phi``; ``int_x^1 s_kj = F(1-x) - F(2) + F(1+x)``."""
         ax = np.abs(np.asarray(x, dtype=float))
-        out = super().opening(ax)
-        for e, (k, j) in zip(self.e, ENRICHMENT):
-            out = out - e * (_antiderivative(1.0 - ax, k, j) - _antiderivative(2.0, k, j)
-                             + _antiderivative(1.0 + ax, k, j))
-        return out
+        return super().opening(ax) + enrichment_openings(ax) @ self.e
 
     @property
     def crack_volume(self) -> float:
@@ -176,6 +172,20 @@ class EnrichedSeries(ChebyshevSeries):
     def tip_slope(self) -> float:
         """``phi(1) = sum A_m + sum e_kj s_kj(1)``, ``s_kj(1) = -2^k ln^j 2``."""
         return float(self.a.sum() - sum(e * _f(2.0, k, j) for e, (k, j) in zip(self.e, ENRICHMENT)))
+
+
+def enrichment_openings(x) -> np.ndarray:
+    """``-int_x^1 s_kj`` for each enrichment function (shape ``x.shape + (J,)``)."""
+    ax = np.abs(np.asarray(x, dtype=float))
+    return -np.stack([_antiderivative(1.0 - ax, k, j) - _antiderivative(2.0, k, j)
+                      + _antiderivative(1.0 + ax, k, j) for k, j in ENRICHMENT], axis=-1)
+
+
+def raw_opening_columns(x, terms: int) -> np.ndarray:
+    """``u2`` of each column of the orthogonalised, scaled system (:func:`enriched_parts`)."""
+    _, _, beta, scale = enriched_parts(terms)
+    poly = ChebyshevSeries.opening_columns(x, terms)
+    return np.concatenate([poly, (enrichment_openings(x) - poly @ beta.T) / scale], axis=-1)
 
 
 def _series(raw: np.ndarray, terms: int) -> EnrichedSeries:

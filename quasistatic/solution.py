@@ -385,3 +385,98 @@ class Solution:
         if residual:
             out["residual"] = self.residual
         return out
+
+
+@dataclass
+class BodyForceSolution(Solution):
+    """A solution of (3.108)-(3.110), with the mutual body force of Section 3.5.
+
+    The profile, slope, tip slope and curvature, ``b0`` and the tip stress are those of the
+    representation, as for :class:`Solution`; for ``lefm`` the stress intensity comes from the
+    strength of the square-root term (:class:`quasistatic.bodyforce.SingularSeries`).  The local
+    tip flux is Irwin's ``(1 - nu^2) K^2`` for ``lefm`` (the body force is bounded at the tip) and
+    as for :class:`Solution` otherwise.  Not derived with a body force (``NotImplementedError``):
+    the compliance energy release rate, the stress ahead of the tip, the face strain, the
+    residual.
+    """
+
+    body_force: object = None
+
+    @property
+    def error_estimate(self) -> float:
+        key = {"curvature": "tip_curvature", "constant": "tip_slope",
+               "lefm": "stress_intensity_ratio"}[self.model]
+        return float(self.error_estimates.get(key, 0.0))
+
+    @property
+    def stress_intensity_ratio(self) -> float:
+        """``K_I / (sigma sqrt(pi a))``: 1 without the body force (``lefm`` only)."""
+        return float(self.tip_values.get("stress_intensity_ratio", math.nan))
+
+    @property
+    def stress_intensity(self) -> float:
+        if self.model == "lefm":
+            return float(self.params.sigma * np.sqrt(np.pi) * self.stress_intensity_ratio)
+        return super().stress_intensity
+
+    @property
+    def tip_energy_flux(self) -> float:
+        if self.model == "lefm":
+            return irwin_flux(self.params.nu, self.stress_intensity)
+        from .energy import constant_tip_flux, curvature_tip_flux
+        if self.model == "constant":
+            return constant_tip_flux(self.params.gamma0, self.tip_slope)
+        return curvature_tip_flux(self.params.nu, self.sign * self.params.gamma1 * self.b0)
+
+    def resolve(self, resolution: int | None = None, **changes) -> Solution:
+        """As :meth:`Solution.resolve`, with the same body force."""
+        from .solve import solve
+        kw = dict(self.params.as_dict(), **changes)
+        if self.model != "curvature":
+            kw.pop("gamma1")
+        if self.model == "lefm":
+            kw.pop("gamma0")
+        else:
+            kw["formulation"] = self.formulation if self.model == "curvature" else "consistent"
+        return solve(self.model, method=self.method, terms=resolution or self.resolution,
+                     body_force=self.body_force, **kw)
+
+    @property
+    def crack_volume(self) -> float:
+        return float(self.tip_values["crack_volume"])
+
+    def _not_derived(self, what: str):
+        raise NotImplementedError(f"{what} is not derived for the body-force model (Section 3.5): the "
+                                  "maps (3.32)-(3.34) would need the body force's own contribution")
+
+    @property
+    def energy_release_rate(self) -> float:
+        self._not_derived("the compliance energy release rate")
+
+    def stress_ahead(self, x) -> np.ndarray:
+        self._not_derived("the stress ahead of the tip")
+
+    def face_strain(self, x) -> np.ndarray:
+        self._not_derived("the face strain u1,1")
+
+    def face_traction(self, x):
+        self._not_derived("the face traction")
+
+    @cached_property
+    def residual(self) -> float:
+        self._not_derived("the QUADPACK residual")
+
+    def summary(self, residual: bool = False) -> dict:
+        p = self.params
+        return {
+            "model": self.model, "formulation": self.formulation, "method": self.method,
+            "body_force": self.body_force.description, "resolution": self.resolution,
+            "nu": p.nu, "sigma": p.sigma, "gamma0": p.gamma0, "gamma1": p.gamma1,
+            "tip_slope": self.tip_slope, "tip_curvature": self.tip_curvature,
+            "tip_stress": self.tip_stress, "opening_center": self.opening_center,
+            "min_opening": self.min_opening, "error_estimate": self.error_estimate,
+            "condition_number": self.condition_number, "elapsed_s": self.elapsed_s,
+            "warnings": list(self.warnings), "admissible": self.admissible, "b0": self.b0,
+            "stress_intensity": self.stress_intensity, "tip_energy_flux": self.tip_energy_flux,
+            "crack_volume": self.crack_volume,
+        }

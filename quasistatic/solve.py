@@ -39,18 +39,23 @@ RESOLUTION = {
     "spectral": (16, 1024, None),
     "galerkin": (16, 512, None),
     "spline": (16, 1024, 30),
+    "weighted": (8, 1024, None),
 }
-MIN_RESOLUTION = {"chebyshev": 1, "spectral": 2, "galerkin": 2, "spline": 4}
+MIN_RESOLUTION = {"chebyshev": 1, "spectral": 2, "galerkin": 2, "spline": 4, "weighted": 1}
+#: methods with the mutual body force of Section 3.5 (quasistatic.bodyforce); "weighted" is the
+#: square-root weighted basis of (3.108) without surface tension
+BODY_FORCE_METHODS = {"lefm": ("auto", "weighted"), "constant": ("auto", "spectral", "chebyshev"),
+                      "curvature": ("auto", "spectral", "galerkin")}
 #: the largest fixed resolution per method: dense systems, solved at R, R/2 and R/4 for the
 #: estimate (galerkin at 2048 takes about 7 s and 0.3 GB here; at 4096 over a minute)
-MAX_RESOLUTION = {"chebyshev": 4096, "spectral": 2048, "galerkin": 2048, "spline": 2048}
+MAX_RESOLUTION = {"chebyshev": 4096, "spectral": 2048, "galerkin": 2048, "spline": 2048, "weighted": 2048}
 DEFAULT_TOL = 1e-10
 #: the condition number grows like resolution**p for a healthy operator; beyond
 #: NEAR_SINGULAR_FACTOR times that, the operator is treated as near-singular.
 #: algebraic order of the tip quantities (measured, README); used by the error estimate
 #: ("enriched": the constant model's spectral method, whose convergence is fast but irregular)
-ORDER = {"chebyshev": 2, "spectral": 4, "galerkin": 4, "spline": 1, "enriched": 2}
-CONDITION_GROWTH = {"chebyshev": 1, "spectral": 1, "galerkin": 1, "spline": 3, "enriched": 3}
+ORDER = {"chebyshev": 2, "spectral": 4, "galerkin": 4, "spline": 1, "enriched": 2, "weighted": 4}
+CONDITION_GROWTH = {"chebyshev": 1, "spectral": 1, "galerkin": 1, "spline": 3, "enriched": 3, "weighted": 1}
 NEAR_SINGULAR_FACTOR = 1e4
 
 
@@ -67,8 +72,17 @@ def _check_resolution(name: str, value, minimum: int, maximum: int, method: str)
     return int(value)
 
 
-def _discretise(model, method, params, sign, resolution):
+def _discretise(model, method, params, sign, resolution, body=None):
     """One solve at one resolution: ``(representation, factored system or None)``."""
+    if body is not None:
+        from . import bodyforce
+        if model == "lefm":
+            return bodyforce.solve_singular(resolution, params.zeta1, params.sigma, body)
+        if model == "constant":
+            solver = bodyforce.solve_enriched_body if method == "spectral" else bodyforce.solve_chebyshev_body
+            return solver(resolution, params.gamma0, params.zeta1, params.sigma, body)
+        return bodyforce.solve_weighted_body(resolution, params.zeta1, params.zeta2, params.gamma0,
+                                             params.gamma1, params.sigma, sign, method, body)
     if method == "closed-form":
         return LefmClosedForm(params.sigma, params.zeta1), None
     if method == "chebyshev":
@@ -93,10 +107,20 @@ def scaling_tangent(model, method, params, sign, rep, system):
     return module.scaling_tangent(rep, system, params.zeta2, params.gamma0, params.gamma1, sign)
 
 
-def _tip_values(model, params, sign, rep, system) -> dict:
+def _tip_values(model, params, sign, rep, system, body=None) -> dict:
     """The tip quantities whose accuracy is estimated: tip slope and curvature, ``b0``, ``u1,1``
-    at the tip (curvature), the compliance energy release rate and the tip energy flux."""
+    at the tip (curvature), the compliance energy release rate and the tip energy flux.
+
+    With a body force: the tip quantities, ``b0``, the crack volume and (``lefm``) the
+    stress-intensity ratio; the energy quantities are not derived for it."""
     out = {"tip_slope": float(rep.tip_slope), "tip_curvature": float(rep.tip_curvature)}
+    if body is not None:
+        if hasattr(rep, "b0_from_equation") and params.zeta2 >= 1e-3:
+            out["b0"] = rep.b0_from_equation(params.sigma, params.gamma0, params.zeta2, params.gamma1, sign)
+        out["crack_volume"] = crack_volume(rep)
+        if model == "lefm":
+            out["stress_intensity_ratio"] = rep.intensity * params.zeta1 / params.sigma if params.sigma else 0.0
+        return out
     if hasattr(rep, "b0_from_equation") and params.zeta2 >= 1e-3:
         out["b0"] = rep.b0_from_equation(params.sigma, params.gamma0, params.zeta2, params.gamma1, sign)
     elif hasattr(rep, "b0"):
@@ -167,7 +191,9 @@ def oscillation_wavenumber(params, sign: float) -> float:
 STAGNATION_FACTOR = 1000.0
 
 
-def _primary(model: str) -> str:
+def _primary(model: str, body=None) -> str:
+    if body is not None and model == "lefm":
+        return "stress_intensity_ratio"
     return "tip_curvature" if model == "curvature" else "tip_slope"
 
 
@@ -190,12 +216,30 @@ def _residual_points(model: str, method: str, resolution: int) -> tuple:
 
 def check_arguments(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: float = 0.0,
                     formulation: str = "consistent", method: str = "auto", nodes: int | None = None,
-                    terms: int | None = None, tol: float | None = None) -> tuple:
+                    terms: int | None = None, tol: float | None = None, body_force=None) -> tuple:
     """Validate the arguments of :func:`solve` without solving (what sweeps check for every point
     before they start): ``(params, method, tol, notes)`` with ``auto`` resolved; ``ValueError``
     naming the argument otherwise (resolution bounds included)."""
     check_choice("model", model if isinstance(model, str) else repr(model), tuple(METHODS))
     params = validate(model, nu, sigma, gamma0, gamma1)
+    if body_force is not None:
+        check_choice("method (with a body force)", method, BODY_FORCE_METHODS[model])
+        notes = []
+        if method == "auto":
+            method = {"lefm": "weighted", "constant": "spectral", "curvature": "galerkin"}[model]
+            notes.append(f"auto picked method {method!r} (with the mutual body force, Section 3.5)")
+        fixed = nodes if nodes is not None else terms
+        if nodes is not None:
+            raise ValueError("nodes is the resolution of method 'spline', not available with a body force")
+        if tol is not None:
+            tol = check_finite("tol", tol)
+            if not 0.0 < tol < 1.0:
+                raise ValueError(f"tol must satisfy 0 < tol < 1, got {tol!r}")
+            if fixed is not None:
+                raise ValueError("give tol or a fixed resolution (terms), not both")
+        if fixed is not None:
+            _check_resolution("terms", fixed, MIN_RESOLUTION[method], MAX_RESOLUTION[method], method)
+        return params, method, tol, notes
     check_choice("method", method, METHODS[model])
     check_choice("formulation", formulation, FORMULATIONS)
     if model != "curvature" and formulation != "consistent":
@@ -232,7 +276,7 @@ def check_arguments(model: str, *, nu: float, sigma: float, gamma0: float = 0.0,
 
 def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: float = 0.0,
           formulation: str = "consistent", method: str = "auto", nodes: int | None = None,
-          terms: int | None = None, tol: float | None = None) -> Solution:
+          terms: int | None = None, tol: float | None = None, body_force=None) -> Solution:
     """Solve the static crack problem at a fixed (scaled) crack length.
 
     Parameters
@@ -256,6 +300,9 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         Unknown coefficients (``chebyshev``, ``spectral``, ``galerkin``, ``>= 1``).
     tol : float, optional
         Relative tolerance on the primary tip quantity; the resolution is chosen to meet it.
+    body_force : quasistatic.bodyforce.BodyForce, optional
+        The mutual body force of Section 3.5 ((3.108)-(3.110)); methods ``weighted`` (``lefm``),
+        ``chebyshev`` (``constant``), ``spectral``/``galerkin`` (``curvature``).
 
     Returns
     -------
@@ -264,7 +311,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     start = time.perf_counter()
     params, method, tol, notes = check_arguments(model, nu=nu, sigma=sigma, gamma0=gamma0, gamma1=gamma1,
                                                  formulation=formulation, method=method, nodes=nodes,
-                                                 terms=terms, tol=tol)
+                                                 terms=terms, tol=tol, body_force=body_force)
     sign = shear_sign(formulation) if model == "curvature" else -1.0
     if model != "curvature":
         formulation = "n/a"
@@ -286,7 +333,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         tol = DEFAULT_TOL
 
     warnings = list(notes)
-    key = _primary(model)
+    key = _primary(model, body_force)
     kind = "enriched" if model == "constant" and method == "spectral" else method
     order = ORDER[kind]
     minimum = MIN_RESOLUTION[method]
@@ -296,8 +343,8 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         first = min(cap, 2 ** math.ceil(math.log2(k_star)))
 
     def values(r):
-        rep_r, system_r = _discretise(model, method, params, sign, r)
-        return rep_r, system_r, _tip_values(model, params, sign, rep_r, system_r)
+        rep_r, system_r = _discretise(model, method, params, sign, r, body_force)
+        return rep_r, system_r, _tip_values(model, params, sign, rep_r, system_r, body_force)
 
     if fixed is not None:
         rep, system, now = values(fixed)
@@ -342,8 +389,9 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     cond = system.condition_number
     near = cond > NEAR_SINGULAR_FACTOR * rep.resolution ** CONDITION_GROWTH[kind]
     if near:
+        why = "the body force's strength" if body_force is not None else "Theorem 2"
         warnings.append(f"operator near-singular: condition number {cond:.2e} at resolution "
-                        f"{rep.resolution} (Theorem 2); tip quantities are not reliable")
+                        f"{rep.resolution} ({why}); tip quantities are not reliable")
     if method == "spline":
         warnings.append("spline collocation (3.72) imposes phi''(1) = 0 and skips [0, h]: it converges "
                         "to (3.61) plus a concentrated centre load (see centre_load), not to (3.61); "
@@ -351,13 +399,23 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     if method == "chebyshev":
         warnings.append("constant tension: u2,11 and the face stress are log-singular at the tip; "
                         "tip_slope converges like terms^-2")
-    if not all(math.isfinite(v) for k, v in now.items() if k != "tip_curvature" or model == "curvature"):
-        bad = [k for k, v in now.items() if not math.isfinite(v) and (k != "tip_curvature" or model == "curvature")]
+    def checked(k):
+        return (k != "tip_curvature" or model == "curvature") and (k != "tip_slope" or model != "lefm")
+    if not all(math.isfinite(v) for k, v in now.items() if checked(k)):
+        bad = [k for k, v in now.items() if not math.isfinite(v) and checked(k)]
         raise ValueError(f"the solve at resolution {rep.resolution} gave non-finite {', '.join(bad)} "
                          f"(condition number {cond:.3g}): the parameters are beyond what the discretisation "
                          "represents (README, Limits)")
-    sol = Solution(model, formulation, method, params, rep, condition_number=cond,
-                   error_estimates=est, tip_values=now, notes=warnings, near_singular=near)
+    if body_force is not None:
+        from .solution import BodyForceSolution
+        warnings.append(f"mutual body force ({body_force.description}; Section 3.5): the energy "
+                        "quantities, the stress ahead and the face strain are not derived for it")
+        sol = BodyForceSolution(model, formulation, method, params, rep, condition_number=cond,
+                                error_estimates=est, tip_values=now, notes=warnings, near_singular=near,
+                                body_force=body_force)
+    else:
+        sol = Solution(model, formulation, method, params, rep, condition_number=cond,
+                       error_estimates=est, tip_values=now, notes=warnings, near_singular=near)
     if near or params.sigma < 0:
         import warnings as _warnings
         _warnings.warn(("operator near-singular (Theorem 2): " if near else "closing load sigma < 0: ")

@@ -147,10 +147,17 @@ class WeightedChebyshev:
         return (np.pi / 4.0) * self.c[0] * x - g @ (self.c / n)
 
     def opening(self, x) -> np.ndarray:
-        """``u2(x) = -int_x^1 phi`` in closed form, from ``int_0^theta sin(m t) sin t dt``
-        ``= (sin((m-1) theta)/(m-1) - sin((m+1) theta)/(m+1))/2`` (``m >= 2``)."""
-        x, th = self._theta(np.abs(np.asarray(x, dtype=float)))
-        n = self.n
+        """``u2(x) = -int_x^1 phi`` in closed form (:meth:`opening_columns`)."""
+        return self.opening_columns(x, self.resolution) @ self.c
+
+    @staticmethod
+    def opening_columns(x, terms: int) -> np.ndarray:
+        """``u2`` of each basis function at ``x`` (shape ``x.shape + (terms,)``), from
+        ``int_0^theta sin(m t) sin t dt = (sin((m-1) theta)/(m-1) - sin((m+1) theta)/(m+1))/2``
+        (``m >= 2``)."""
+        ax = np.abs(np.asarray(x, dtype=float))
+        th = np.arccos(np.clip(ax, -1.0, 1.0))
+        n = 2 * np.arange(terms) + 1
 
         def ssin(m):
             mt = np.multiply.outer(th, m)
@@ -160,8 +167,8 @@ class WeightedChebyshev:
         ig = -0.5 * (ssin(nn - 1) / (nn - 1) - ssin(nn + 1) / (nn + 1))
         st, ct = np.sin(th), np.cos(th)
         ig1 = 0.5 * (st**3 / 3.0 + 0.5 * np.pi * (1.0 - ct) - st + th * ct)
-        integral = (np.pi / 4.0) * self.c[0] * (1.0 - x**2) / 2.0 - ig1 * self.c[0] - ig @ (self.c[1:] / nn)
-        return -integral
+        first = -((np.pi / 4.0) * (1.0 - ax**2) / 2.0 - ig1)
+        return np.concatenate([first[..., None], ig / nn], axis=-1)
 
     def hilbert_slope(self, x) -> np.ndarray:
         """``H[phi](x)`` on the faces in closed form (module docstring)."""
