@@ -288,3 +288,73 @@ def plot_singular_set(path: str, nu: float = 0.33, gamma1_range=(0.05, 10.0), ga
     ax.legend(fontsize=7)
     _save(fig, os.path.dirname(path) or ".", os.path.basename(path))
     return found
+
+
+def _exponential_body(nu: float, strength: float, width: float):
+    """The scaled body force of an exponential potential of range ``width`` (units of ``a``) whose
+    Winkler stiffness (P13) ``4 pi n^2 eps l^2`` is ``strength`` (units of ``E / a``)."""
+    from quasistatic.bodyforce import from_potential
+    from quasistatic.potentials import make_potential
+    eps = strength / (4.0 * np.pi * width**2)
+    return from_potential(make_potential({"kind": "exponential", "epsilon": eps, "length": width,
+                                          "density": 1.0}), nu, 1.0, 1.0)
+
+
+def plot_conjectures(path1: str, path2: str, nu: float = 0.3, sigma: float = 0.01) -> dict:
+    """Conjectures 1 and 2 of Section 3.5 measured with exponential potentials.
+
+    ``path1``: the stress-intensity ratio ``K_I / (sigma sqrt(pi a))`` of (3.108) with
+    ``gamma~ = 0`` against the potential's strength (its Winkler stiffness over ``zeta1``) for
+    several ranges; a nonzero ratio is a persisting square-root singularity.  ``path2``: the
+    curvature model (3.110) with and without the body force: ``phi'`` (bounded, finite at the
+    tip) and ``|phi''|`` against ``1 - x`` (the ``(1-x)^(-1/2)`` term stays).  Returns the data.
+    """
+    from quasistatic import solve
+    plt = _pyplot()
+    zeta1 = 1.0 / (2.0 * (1.0 - nu * nu))
+    strengths = np.array([0.01, 0.03, 0.1, 0.3]) * zeta1
+    widths = (0.01, 0.03, 0.1)
+    data = {"strength_over_zeta1": strengths / zeta1, "ratio": {}, "error": {}}
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for w in widths:
+        sols = [solve("lefm", nu=nu, sigma=sigma, tol=1e-8, body_force=_exponential_body(nu, m, w))
+                for m in strengths]
+        data["ratio"][w] = np.array([s.stress_intensity_ratio for s in sols])
+        data["error"][w] = np.array([s.error_estimate for s in sols])
+        ax.plot(strengths / zeta1, data["ratio"][w], "o-", label=f"range l = {w:g} a")
+    ax.axhline(1.0, color="0.6", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_xlabel("potential strength: Winkler stiffness 4 pi n^2 eps l^2 / zeta1")
+    ax.set_ylabel("K_I / (sigma sqrt(pi a))")
+    ax.set_title("Conjecture 1: gamma~ = 0, the square-root term persists")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path1, dpi=120)
+    plt.close(fig)
+
+    kw = {"nu": nu, "sigma": sigma, "gamma0": 0.1, "gamma1": 0.01, "tol": 1e-8}
+    x = np.concatenate([np.linspace(0.9, 0.99, 100), 1.0 - np.geomspace(1e-2, 1e-6, 60)])
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    data["tip_curvature"] = {}
+    for m in (0.0, 0.1 * zeta1, 0.3 * zeta1):
+        body = _exponential_body(nu, m, 0.03) if m else None
+        sol = solve("curvature", body_force=body, **kw)
+        label = "no body force" if not m else f"stiffness {m / zeta1:g} zeta1, l = 0.03 a"
+        data["tip_curvature"][float(m / zeta1)] = (sol.tip_curvature, sol.error_estimate)
+        a1.plot(x, sol.curvature(x), label=label)
+        r = 1.0 - x[x < 1.0]
+        a2.loglog(r, np.abs(sol.representation.shear(x[x < 1.0])), label=label)
+    r = np.geomspace(1e-6, 1e-2, 5)
+    a2.loglog(r, 0.3 * r**-0.5, "k--", lw=0.8, label="(1 - x)^(-1/2)")
+    a1.set_xlabel("x (near the tip)")
+    a1.set_ylabel("phi' = u2,11 (bounded)")
+    a2.set_xlabel("1 - x")
+    a2.set_ylabel("|phi''|")
+    a1.set_title("Conjecture 2: phi, phi' bounded with the body force")
+    a2.set_title("phi'' keeps its square-root term")
+    a1.legend(fontsize=8)
+    a2.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path2, dpi=120)
+    plt.close(fig)
+    return data

@@ -44,6 +44,15 @@ SCHEMA: dict[str, dict[str, tuple]] = {
                         "shear face condition of the curvature model"),
         "gamma0": ((int, float), 0.0, "nonnegative", "constant surface tension (force/length)"),
         "gamma1": ((int, float), 0.0, "nonnegative", "curvature coefficient (force)"),
+        "potential": ((dict,), None, None,
+                      ("pair potential {kind = \"lennard-jones\"|\"morse\"|\"exponential\", ...} (scene "
+                       "units: energy = stress*length^3): gamma0 from (2.61), gamma1 from (2.65) instead "
+                       "of giving them")),
+    },
+    "body_force": {
+        "potential": ((dict,), None, None,
+                      ("pair potential of the mutual body force of Section 3.5, (3.100)-(3.110) "
+                       "(criterion ccts with the face-side stress, model curvature)")),
     },
     "crack": {
         "a0": ((int, float), REQUIRED, "positive", "initial half-length"),
@@ -225,6 +234,10 @@ class Scene:
     dynamics: Dynamics | None = None
     load_history: LoadHistory | None = None
     units: dict = field(default_factory=lambda: {"length": "1", "stress": "1", "time": "1"})
+    #: the pair potential of the mutual body force (quasistatic.potentials.PairPotential) or None
+    body_force: object = None
+    #: the excess properties derived from surface.potential (quasistatic.potentials) or None
+    excess: object = None
 
     @classmethod
     def from_dict(cls, data: dict, source: str = "scene dict") -> Scene:
@@ -287,6 +300,8 @@ def dump_toml(raw: dict) -> str:
             return repr(v)
         if isinstance(v, int):
             return str(v)
+        if isinstance(v, dict):
+            return "{" + ", ".join(f"{k} = {lit(x)}" for k, x in v.items()) + "}"
         raise SceneError(f"a scene value must be a number, string, boolean or list, got {type(v).__name__}")
     lines = [f"{k} = {lit(v)}" for k, v in raw.items() if not isinstance(v, dict)]
     for sec, body in raw.items():
@@ -497,6 +512,50 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
     if kind == "griffith" and crit["rho_Gc"] is not None:
         raise SceneError("criterion.rho_Gc is not a key of criterion 'griffith' (G against 2 gamma_s)")
 
+    derived = None
+    if surf["potential"] is not None:
+        for k in ("gamma0", "gamma1"):
+            if k in raw.get("surface", {}):
+                raise SceneError(f"surface.{k} and surface.potential: give the surface parameters or the "
+                                 "potential they are derived from, not both")
+        from quasistatic.potentials import excess_properties, make_potential
+        try:
+            pot = make_potential(surf["potential"], "surface.potential")
+        except ValueError as exc:
+            raise SceneError(str(exc)) from None
+        derived = excess_properties(pot)
+        surf = dict(surf, gamma0=derived.gamma0.value, gamma1=derived.gamma1.value)
+        for k in ("gamma0", "gamma1"):
+            m = getattr(derived, k)
+            if not m.value > 0:
+                raise SceneError(f"surface.potential gives {k} = {m.value:.4g} <= 0 ((2.61), (2.65)): "
+                                 "this potential has no positive surface tension; check its constants")
+        notes.append(f"surface.potential ({pot.kind}): gamma0 = {derived.gamma0.value:.6g} "
+                     f"(+- {derived.gamma0.error:.1e}) by (2.61), gamma1 = {derived.gamma1.value:.6g} "
+                     f"(+- {derived.gamma1.error:.1e}) by (2.65), Phi0 = {derived.phi0.value:.6g} by (2.51) "
+                     f"[units: gamma0 {v['units']['stress']}*{v['units']['length']}, gamma1 "
+                     f"{v['units']['stress']}*{v['units']['length']}^2]")
+    body = None
+    if v["body_force"]["potential"] is not None:
+        from quasistatic.potentials import make_potential
+        try:
+            body = make_potential(v["body_force"]["potential"], "body_force.potential")
+        except ValueError as exc:
+            raise SceneError(str(exc)) from None
+        if kind != "ccts" or crit["stress"] != "face":
+            raise SceneError("body_force.potential goes with criterion 'ccts' and the face-side tip stress "
+                             "(6.5): the energy quantities and the stress ahead are not derived for the "
+                             "body-force model (docs/potentials.md)")
+        width = body.length_scale / max(v["stop"]["max_half_length"], v["crack"]["a0"])
+        from quasistatic.bodyforce import MIN_WIDTH
+        if width < MIN_WIDTH:
+            raise SceneError(f"body_force.potential: its length scale is {width:.2e} of the largest "
+                             f"half-length, below the {MIN_WIDTH:g} the body-force quadrature resolves")
+        if num["method"] not in ("auto", "galerkin", "spectral"):
+            raise SceneError("numerics.method with body_force.potential must be auto, galerkin or spectral")
+        notes.append(f"body force: {body.kind} potential (Section 3.5), kernel range "
+                     f"{body.length_scale:g} {v['units']['length']}")
+
     model = surf["model"]
     if model == "auto":
         by_params = "curvature" if surf["gamma1"] > 0 else ("constant" if surf["gamma0"] > 0 else "lefm")
@@ -584,7 +643,8 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
         method=num["method"], tol=tol, terms=num["terms"], nodes=num["nodes"],
         profile_points=int(v["output"]["profile_points"]), flush_steps=int(v["output"]["flush_steps"]),
         flush_seconds=float(v["output"]["flush_seconds"]), notes=tuple(notes),
-        dynamics=dynamics, load_history=history, units=dict(v["units"]))
+        dynamics=dynamics, load_history=history, units=dict(v["units"]), body_force=body,
+        excess=derived)
 
 
 def load_scene(path: str) -> Scene:

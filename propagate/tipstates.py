@@ -61,6 +61,9 @@ class StaticTips:
             kw.update(gamma1=p["gamma1"], formulation=sc.formulation)
         if sc.model != "lefm":
             kw.update(tol=sc.tol, terms=sc.terms, nodes=sc.nodes)
+        if sc.body_force is not None:
+            from quasistatic.bodyforce import from_potential
+            kw["body_force"] = from_potential(sc.body_force, sc.nu, sc.E, a)
         self.solves += 1
         with warnings.catch_warnings():
             # the loops record near-singular and inadmissible states as events instead
@@ -138,8 +141,10 @@ class StaticTips:
             sol, mean, mean_err = self.mean_ahead(a, sol)
         est = sol.error_estimates
         curvature = sol.model == "curvature"
+        # the body-force model has no derived face strain, release rate or stress ahead: NaN
+        body = sc.body_force is not None
         ts = TipState(a=a, t1=sol.tip_stress, kappa1=sol.tip_curvature if curvature else 0.0,
-                      strain1=sol.tip_face_strain if curvature else 0.0,
+                      strain1=math.nan if body else (sol.tip_face_strain if curvature else 0.0),
                       slope1=sol.tip_slope if sol.model == "constant" else 0.0,
                       k1=sol.stress_intensity,
                       kappa_error=est.get("tip_curvature", 0.0),
@@ -147,13 +152,14 @@ class StaticTips:
                       condition_number=sol.condition_number, resolution=sol.resolution,
                       method=sol.method, admissible=sol.admissible, reason=sol.admissibility_reason,
                       near_singular=sol.near_singular,
-                      g1=sol.energy_release_rate, g_error=est.get("energy_release_rate", 0.0),
+                      g1=math.nan if body else sol.energy_release_rate,
+                      g_error=est.get("energy_release_rate", 0.0),
                       f1=sol.tip_energy_flux, f_error=est.get("tip_energy_flux", 0.0),
                       mean1=mean, mean_error=mean_err,
                       volume1=sol.crack_volume, volume_error=est.get("crack_volume", 0.0),
                       min_opening1=sol.min_opening, min_opening_x=self._min_opening_x(sol))
         _, x1, u2, _ = sol.faces(sc.profile_points)
-        ahead = sol.stress_ahead(1.0 + AHEAD_R)
+        ahead = np.full(AHEAD_R.shape, np.nan) if body else sol.stress_ahead(1.0 + AHEAD_R)
         curv = sol.curvature(self.x) if sol.model != "lefm" else np.full(self.x.shape, np.nan)
         return ts, {"u2": u2, "u1": x1 - self.x, "ahead": ahead, "curv": curv}
 

@@ -170,8 +170,11 @@ def from_potential(potential, nu: float, E: float, a: float) -> BodyForce:
                          f"below the {MIN_WIDTH:g} this quadrature resolves (README, Limits)")
     breaks = [b / a for b in potential.breakpoints if 0.0 < b / a < 2.0]
     grade = [width * 2.0**-k for k in range(8, -1, -1)]
-    base = np.unique(np.concatenate([[0.0], grade, breaks, np.linspace(width, 2.0, 12), [2.0]]))
-    base = base[base <= 2.0]
+    # panels graded geometrically toward 0 and toward both sides of each breakpoint, where
+    # Theta has square-root kinks (hard core) or a kink of its derivative (cut-off)
+    near = [b + sgn * width * 2.0**-k for b in breaks for sgn in (-1.0, 1.0) for k in range(2, 12)]
+    base = np.unique(np.concatenate([[0.0], grade, breaks, near, np.linspace(width, 2.0, 12), [2.0]]))
+    base = base[(base >= 0.0) & (base <= 2.0)]
 
     def scaled(s):
         return a * a * crack_line_kernel(potential, nu, a * s) / E

@@ -20,7 +20,7 @@ def test_profile_equals_an_independent_bvp_solve_of_4_26_2(phi0):
 
     def rhs(x, y):
         # (4.26)2 as printed, solved for h'' with gamma~0 = g sqrt(1 + h'^2) (2.61)
-        h, dh = y
+        _, dh = y
         q = 1.0 + dh * dh
         coeff = g * dh * dh / q + g / q
         return np.vstack([dh, -(phi0 + 0.02) / coeff])
