@@ -173,9 +173,63 @@ def small_surface(tol: float = 1e-10) -> list[dict]:
     return rows
 
 
+def numba_gains(repeats: int = 5) -> list[dict]:
+    """What numba buys, warm (compiled on a first call), as medians in this run: the body-force
+    kernel of a Lennard-Jones potential at the 800 points its interpolant needs, against the same
+    quadrature vectorised in numpy; and the Hager condition estimate of a K = 32 system against
+    the same algorithm calling LAPACK ``getrs`` from Python (the previous implementation)."""
+    from scipy.linalg import lapack
+
+    from quasistatic.linalg import FactoredSystem, aligned
+    from quasistatic.potentials import (
+        crack_line_kernel,
+        crack_line_kernel_reference,
+        make_potential,
+    )
+    lj = make_potential({"kind": "lennard-jones", "epsilon": 1.654e-3, "sigma": 0.3405, "density": 26.70})
+    s = np.linspace(0.0, 10.0, 800)
+    crack_line_kernel(lj, 0.254, s)
+    t_nb = _median_time(lambda: crack_line_kernel(lj, 0.254, s), repeats)
+    t_np = _median_time(lambda: crack_line_kernel_reference(lj, 0.254, s), repeats)
+    rng = np.random.default_rng(2)
+    sys_ = FactoredSystem(rng.standard_normal((32, 32)))
+    sys_.inverse_norm1()
+
+    def python_hager():
+        n = sys_.lu.shape[0]
+        buf = aligned(np.zeros(n))
+
+        def solve(v, trans=0):
+            buf[:] = v
+            return lapack.dgetrs(sys_.lu, sys_.piv, buf, trans=trans, overwrite_b=1)[0].copy()
+        x, est = np.full(n, 1.0 / n), 0.0
+        for it in range(5):
+            y = solve(x)
+            new = float(np.abs(y).sum())
+            if it > 0 and new <= est:
+                break
+            est = new
+            z = solve(np.where(y >= 0.0, 1.0, -1.0), trans=1)
+            j = int(np.argmax(np.abs(z)))
+            if it > 0 and abs(z[j]) <= float(z @ x):
+                break
+            x = np.zeros(n)
+            x[j] = 1.0
+        i = np.arange(n)
+        return max(est, 2.0 * float(np.abs(solve((-1.0) ** i * (1.0 + i / (n - 1)))).sum()) / (3.0 * n))
+
+    t_h_nb = _median_time(lambda: [sys_.inverse_norm1() for _ in range(200)], repeats) / 200
+    t_h_py = _median_time(lambda: [python_hager() for _ in range(200)], repeats) / 200
+    return [{"what": "body-force kernel (Lennard-Jones, 800 points)", "numba_s": t_nb, "numpy_s": t_np,
+             "gain": t_np / t_nb},
+            {"what": "Hager condition estimate, K = 32", "numba_s": t_h_nb, "numpy_s": t_h_py,
+             "gain": t_h_py / t_h_nb}]
+
+
 def run_costs() -> dict:
     return {"history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
-            "solve_overhead": solve_overhead(), "cli": cli_solve_wall(), "small_surface": small_surface()}
+            "solve_overhead": solve_overhead(), "cli": cli_solve_wall(), "small_surface": small_surface(),
+            "numba": numba_gains()}
 
 
 def markdown(c: dict) -> str:
@@ -198,4 +252,7 @@ def markdown(c: dict) -> str:
         lines.append(f"| {r['model']}, {r['parameter']} = {r['value']:g}, tol {r['tol']:g} | "
                      f"{'met' if r['met'] else 'NOT met'} (estimate {r['relative_estimate']:.1e}), "
                      f"resolution {r['resolution']}, cold {r['cold_s']:.2f} s, warm {r['warm_s']:.3f} s |")
+    for r in c.get("numba", []):
+        lines.append(f"| numba: {r['what']}, compiled / Python+numpy | {r['gain']:.1f}x faster "
+                     f"({1e3 * r['numba_s']:.3f} ms / {1e3 * r['numpy_s']:.3f} ms) |")
     return "\n".join(lines) + "\n"

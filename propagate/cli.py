@@ -70,14 +70,23 @@ def cmd_solve(args) -> int:
     from quasistatic import SolutionWarning, solve
 
     warnings.simplefilter("ignore", SolutionWarning)        # the table and JSON list the warnings
+    if args.model != "perturbation" and args.phi0 is not None:
+        raise InputError("--phi0 is the constant Phi0 of (2.51) for --model perturbation only")
     try:
-        sol = solve(args.model, nu=args.nu, sigma=args.sigma, gamma0=args.gamma0,
-                    gamma1=args.gamma1, formulation=args.formulation, method=args.method,
-                    nodes=args.nodes, terms=args.terms, tol=args.tol)
+        if args.model == "perturbation":
+            from quasistatic.perturbation import solve_perturbation
+            if args.gamma1 or args.method != "auto" or args.terms or args.nodes or args.tol:
+                raise ValueError("--model perturbation (Chapter IV, closed form) takes --nu, --sigma, "
+                                 "--gamma0 and --phi0 only")
+            sol = solve_perturbation(args.nu, args.sigma, args.gamma0, args.phi0 or 0.0)
+        else:
+            sol = solve(args.model, nu=args.nu, sigma=args.sigma, gamma0=args.gamma0,
+                        gamma1=args.gamma1, formulation=args.formulation, method=args.method,
+                        nodes=args.nodes, terms=args.terms, tol=args.tol)
     except ValueError as exc:
         raise InputError(str(exc)) from None
     out = sol.summary(residual=args.residual)
-    if sol.method == "spline":
+    if getattr(sol, "method", "") == "spline":
         out["centre_load"] = sol.centre_load
     if args.json:
         print(json.dumps({k: _json_value(v) for k, v in out.items()}))
@@ -443,11 +452,13 @@ def build_parser() -> argparse.ArgumentParser:
     p = _command(sub, "solve", help="solve the static problem at a fixed crack (scaled units)",
                        description="Solve the static problem at a fixed crack length in scaled "
                                    "units (E = 1, half-length 1).")
-    p.add_argument("--model", required=True, choices=("lefm", "constant", "curvature"))
+    p.add_argument("--model", required=True, choices=("lefm", "constant", "curvature", "perturbation"),
+                   help="perturbation: Chapter IV's zero-order profile (4.26)2, closed form")
     p.add_argument("--nu", required=True, type=float, help="Poisson's ratio, -1 < nu < 0.5")
     p.add_argument("--sigma", required=True, type=float, help="far-field tension / E")
     p.add_argument("--gamma0", type=float, default=0.0, help="gamma0 / (E a) (default 0)")
     p.add_argument("--gamma1", type=float, default=0.0, help="gamma1 / (E a^2) (default 0)")
+    p.add_argument("--phi0", type=float, help="Phi0 / E of (2.51), --model perturbation (default 0)")
     p.add_argument("--formulation", choices=("consistent", "printed"), default="consistent",
                    help="shear face condition of model curvature (default consistent)")
     p.add_argument("--method", default="auto",

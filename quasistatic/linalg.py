@@ -8,10 +8,14 @@ estimate) and further right-hand sides cost no new factorisation.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from scipy.linalg import lapack
 
 from .blas import pin_blas_threads
 
+#: systems up to this size solve one right-hand side in compiled loops (quicker than the LAPACK
+#: wrapper's call overhead there; measured in `propagate bench`)
+COMPILED_SOLVE = 256
 ALIGN = 64     # bytes: OpenBLAS's vector kernels sum in an order that depends on the alignment
 
 
@@ -50,10 +54,19 @@ class FactoredSystem:
             self.lu = aligned(self.lu)
         if info < 0:
             raise ValueError(f"getrf: argument {-info} is invalid")
+        self._lu_c = None
+        self._piv64 = None
 
     def solve(self, rhs: np.ndarray, transpose: bool = False) -> np.ndarray:
-        """``A^-1 rhs`` (or ``A^-T rhs``) from the stored factors: LAPACK ``getrs`` in place on an
-        aligned copy of ``rhs`` (:func:`aligned`), without scipy's per-call checks."""
+        """``A^-1 rhs`` (or ``A^-T rhs``) from the stored factors.  One right-hand side up to
+        :data:`COMPILED_SOLVE` unknowns: compiled loops (:func:`_lu_solve_nb`, a fixed summation
+        order, no per-call wrapper cost); otherwise LAPACK ``getrs`` in place on an aligned copy
+        of ``rhs`` (:func:`aligned`)."""
+        if np.ndim(rhs) == 1 and self.lu.shape[0] <= COMPILED_SOLVE:
+            if self._lu_c is None:
+                self._lu_c = np.ascontiguousarray(self.lu)
+                self._piv64 = np.asarray(self.piv, dtype=np.int64)
+            return _lu_solve_nb(self._lu_c, self._piv64, np.asarray(rhs, dtype=float), 1 if transpose else 0)
         b = aligned(rhs)
         x, info = lapack.dgetrs(self.lu, self.piv, b, trans=1 if transpose else 0, overwrite_b=1)
         if info != 0:
@@ -72,41 +85,97 @@ class FactoredSystem:
 
     def inverse_norm1(self, iterations: int = 5) -> float:
         """Hager's lower bound of ``||A^-1||_1`` (exact for most matrices), at most ``iterations``
-        pairs of solves, and Higham's alternative vector ``b_i = (-1)^i (1 + i/(n-1))``.  The
-        solves work in place in one aligned buffer (the estimate is a function of the matrix)."""
-        n = self.lu.shape[0]
-        buf = aligned(np.zeros(n))
-        lu, piv, getrs = self.lu, self.piv, lapack.dgetrs
-
-        def solve(v, trans=0):
-            buf[:] = v
-            out, info = getrs(lu, piv, buf, trans=trans, overwrite_b=1)
-            if info != 0:
-                raise ValueError(f"getrs failed with info = {info}")
-            return out.copy()
-
-        x = np.full(n, 1.0 / n)
-        est = 0.0
-        for it in range(iterations):
-            y = solve(x)
-            new = float(np.abs(y).sum())
-            if it > 0 and new <= est:
-                break
-            est = new
-            z = solve(np.where(y >= 0.0, 1.0, -1.0), trans=1)
-            j = int(np.argmax(np.abs(z)))
-            if it > 0 and abs(z[j]) <= float(z @ x):
-                break
-            x = np.zeros(n)
-            x[j] = 1.0
-        if n > 1:
-            i = np.arange(n)
-            b = (-1.0) ** i * (1.0 + i / (n - 1))
-            est = max(est, 2.0 * float(np.abs(solve(b)).sum()) / (3.0 * n))
-        return est
+        pairs of solves, and Higham's alternative vector ``b_i = (-1)^i (1 + i/(n-1))``.  Compiled
+        (:func:`_hager_nb`): the triangular solves run in a fixed order, so the estimate is a
+        function of the matrix alone (no BLAS kernel whose summation order follows alignment)."""
+        if self._lu_c is None:
+            self._lu_c = np.ascontiguousarray(self.lu)
+            self._piv64 = np.asarray(self.piv, dtype=np.int64)
+        return float(_hager_nb(self._lu_c, self._piv64, iterations))
 
     @property
     def det_sign(self) -> float:
         """Sign of ``det(A)`` from the LU factors (0 if singular)."""
         swaps = int(np.count_nonzero(self.piv != np.arange(self.piv.size)))
         return float(np.prod(np.sign(np.diag(self.lu))) * (-1.0) ** swaps)
+
+
+@njit(cache=True)
+def _lu_solve_nb(lu, piv, b, trans):
+    """``A^-1 b`` (``trans = 0``) or ``A^-T b`` from ``getrf``'s factors (0-based ``piv``), in
+    plain loops (fixed summation order)."""
+    n = b.size
+    x = b.copy()
+    if trans == 0:
+        for i in range(n):
+            p = piv[i]
+            if p != i:
+                x[i], x[p] = x[p], x[i]
+        for i in range(n):                       # L y = P b, unit diagonal
+            acc = x[i]
+            for k in range(i):
+                acc -= lu[i, k] * x[k]
+            x[i] = acc
+        for i in range(n - 1, -1, -1):           # U x = y
+            acc = x[i]
+            for k in range(i + 1, n):
+                acc -= lu[i, k] * x[k]
+            x[i] = acc / lu[i, i]
+        return x
+    for i in range(n):                           # U^T y = b
+        acc = x[i]
+        for k in range(i):
+            acc -= lu[k, i] * x[k]
+        x[i] = acc / lu[i, i]
+    for i in range(n - 1, -1, -1):               # L^T z = y
+        acc = x[i]
+        for k in range(i + 1, n):
+            acc -= lu[k, i] * x[k]
+        x[i] = acc
+    for i in range(n - 1, -1, -1):
+        p = piv[i]
+        if p != i:
+            x[i], x[p] = x[p], x[i]
+    return x
+
+
+@njit(cache=True)
+def _hager_nb(lu, piv, iterations):
+    """Hager (1984) with Higham's safeguard (Higham 2002, Alg. 15.4): ``||A^-1||_1`` from LU."""
+    n = lu.shape[0]
+    x = np.full(n, 1.0 / n)
+    est = 0.0
+    for it in range(iterations):
+        y = _lu_solve_nb(lu, piv, x, 0)
+        new = 0.0
+        for i in range(n):
+            new += abs(y[i])
+        if it > 0 and new <= est:
+            break
+        est = new
+        sgn = np.empty(n)
+        for i in range(n):
+            sgn[i] = 1.0 if y[i] >= 0.0 else -1.0
+        z = _lu_solve_nb(lu, piv, sgn, 1)
+        j = 0
+        for i in range(n):
+            if abs(z[i]) > abs(z[j]):
+                j = i
+        zx = 0.0
+        for i in range(n):
+            zx += z[i] * x[i]
+        if it > 0 and abs(z[j]) <= zx:
+            break
+        x = np.zeros(n)
+        x[j] = 1.0
+    if n > 1:
+        b = np.empty(n)
+        for i in range(n):
+            b[i] = (1.0 if i % 2 == 0 else -1.0) * (1.0 + i / (n - 1))
+        y = _lu_solve_nb(lu, piv, b, 0)
+        alt = 0.0
+        for i in range(n):
+            alt += abs(y[i])
+        alt = 2.0 * alt / (3.0 * n)
+        est = max(est, alt)
+    return est

@@ -98,6 +98,16 @@ class PerturbationSolution:
         dgamma = self.gamma0 * dh * d2h / np.sqrt(q)              # d/dx (g sqrt(1 + h'^2))
         return dgamma * dh / np.sqrt(q) + self.gamma0 * np.sqrt(q) * d2h * q**-1.5 + self.phi0 + self.sigma
 
+    def summary(self, residual: bool = False) -> dict:
+        """The profile's numbers as a plain dict (``propagate solve --model perturbation --json``):
+        closed form, so the error estimate is 0 and there is no discrete system."""
+        return {"model": self.model, "method": "closed-form", "nu": self.nu, "sigma": self.sigma,
+                "gamma0": self.gamma0, "phi0": self.phi0, "opening_center": float(self.opening(0.0)),
+                "tip_slope": self.tip_slope, "tip_curvature": self.tip_curvature,
+                "shear_near_tip": float(self.shear_near_faces(1.0)),
+                "extraneous_residual_at_tip": float(self.extraneous_residual(1.0)),
+                "error_estimate": 0.0, "warnings": self.warnings, "admissible": self.sigma + self.phi0 >= 0}
+
     @property
     def warnings(self) -> list:
         out = []

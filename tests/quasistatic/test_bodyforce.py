@@ -106,3 +106,17 @@ def test_body_force_solution_refuses_what_is_not_derived(body):
             call()
     with pytest.raises(ValueError, match="method"):
         solve("curvature", nu=NU, sigma=SIGMA, gamma0=0.1, gamma1=0.01, method="spline", body_force=body)
+
+
+@pytest.mark.parametrize("model, kw, method, sizes, order", [
+    ("curvature", {"gamma0": 0.1, "gamma1": 0.01}, "galerkin", (16, 32, 64, 128), 4.0),
+    ("constant", {"gamma0": 0.1}, "chebyshev", (32, 64, 128, 256), 2.0),
+])
+def test_observed_convergence_orders_with_the_body_force_match_the_models_without(body, model, kw, method,
+                                                                                  sizes, order):
+    key = "tip_curvature" if model == "curvature" else "tip_slope"
+    vals = [solve(model, nu=NU, sigma=SIGMA, terms=k, method=method, body_force=body, **kw).tip_values[key]
+            for k in sizes]
+    d = np.abs(np.diff(vals))
+    observed = np.log2(d[:-1] / d[1:])
+    assert np.all(np.abs(observed - order) < 0.5), observed

@@ -69,3 +69,16 @@ def test_constant_tension_model_tends_to_the_perturbation_profile_at_large_tensi
 def test_bad_gamma0_names_the_parameter():
     with pytest.raises(ValueError, match="gamma0"):
         solve_perturbation(NU, 0.01, 0.0)
+
+
+def test_cli_solve_perturbation_json_and_bad_input():
+    import json
+    import subprocess
+    import sys
+    run = [sys.executable, "-m", "propagate.cli", "solve", "--model", "perturbation", "--nu", "0.3", "--sigma",
+           "0.01", "--gamma0", "0.1"]
+    p = subprocess.run([*run, "--json"], capture_output=True, text=True, check=False)
+    out = json.loads(p.stdout)
+    assert p.returncode == 0 and out["opening_center"] == pytest.approx(0.01 / 0.2) and not out["warnings"]
+    p = subprocess.run([*run, "--gamma1", "1"], capture_output=True, text=True, check=False)
+    assert p.returncode == 2 and "perturbation" in p.stderr and "Traceback" not in p.stderr
