@@ -72,6 +72,8 @@ def cmd_solve(args) -> int:
     warnings.simplefilter("ignore", SolutionWarning)        # the table and JSON list the warnings
     if args.model != "perturbation" and args.phi0 is not None:
         raise InputError("--phi0 is the constant Phi0 of (2.51) for --model perturbation only")
+    if args.model != "steigmann-ogden" and (args.stretching is not None or args.bending is not None):
+        raise InputError("--stretching and --bending are parameters of --model steigmann-ogden")
     try:
         if args.model == "perturbation":
             from quasistatic.perturbation import solve_perturbation
@@ -79,13 +81,22 @@ def cmd_solve(args) -> int:
                 raise ValueError("--model perturbation (Chapter IV, closed form) takes --nu, --sigma, "
                                  "--gamma0 and --phi0 only")
             sol = solve_perturbation(args.nu, args.sigma, args.gamma0, args.phi0 or 0.0)
+        elif args.model == "steigmann-ogden":
+            from quasistatic.steigmann import solve_steigmann_ogden
+            if args.gamma1 or args.nodes or args.method not in ("auto", "spectral", "galerkin"):
+                raise ValueError("--model steigmann-ogden takes --gamma0, --stretching, --bending and "
+                                 "--method auto|spectral|galerkin (--terms or --tol)")
+            sol = solve_steigmann_ogden(nu=args.nu, sigma=args.sigma, gamma0=args.gamma0,
+                                        stretching=args.stretching or 0.0, bending=args.bending or 0.0,
+                                        terms=args.terms, tol=args.tol,
+                                        method="spectral" if args.method == "auto" else args.method)
         else:
             sol = solve(args.model, nu=args.nu, sigma=args.sigma, gamma0=args.gamma0,
                         gamma1=args.gamma1, formulation=args.formulation, method=args.method,
                         nodes=args.nodes, terms=args.terms, tol=args.tol)
     except ValueError as exc:
         raise InputError(str(exc)) from None
-    out = sol.summary(residual=args.residual)
+    out = sol.summary() if args.model == "steigmann-ogden" else sol.summary(residual=args.residual)
     if getattr(sol, "method", "") == "spline":
         out["centre_load"] = sol.centre_load
     if args.json:
@@ -452,13 +463,17 @@ def build_parser() -> argparse.ArgumentParser:
     p = _command(sub, "solve", help="solve the static problem at a fixed crack (scaled units)",
                        description="Solve the static problem at a fixed crack length in scaled "
                                    "units (E = 1, half-length 1).")
-    p.add_argument("--model", required=True, choices=("lefm", "constant", "curvature", "perturbation"),
-                   help="perturbation: Chapter IV's zero-order profile (4.26)2, closed form")
+    p.add_argument("--model", required=True,
+                   choices=("lefm", "constant", "curvature", "perturbation", "steigmann-ogden"),
+                   help="perturbation: Chapter IV's zero-order profile (4.26)2, closed form; "
+                        "steigmann-ogden: faces with a stored surface energy (docs/steigmann_ogden.md)")
     p.add_argument("--nu", required=True, type=float, help="Poisson's ratio, -1 < nu < 0.5")
     p.add_argument("--sigma", required=True, type=float, help="far-field tension / E")
     p.add_argument("--gamma0", type=float, default=0.0, help="gamma0 / (E a) (default 0)")
     p.add_argument("--gamma1", type=float, default=0.0, help="gamma1 / (E a^2) (default 0)")
     p.add_argument("--phi0", type=float, help="Phi0 / E of (2.51), --model perturbation (default 0)")
+    p.add_argument("--stretching", type=float, help="C_s / (E a), --model steigmann-ogden (default 0)")
+    p.add_argument("--bending", type=float, help="chi / (E a^3), --model steigmann-ogden (default 0)")
     p.add_argument("--formulation", choices=("consistent", "printed"), default="consistent",
                    help="shear face condition of model curvature (default consistent)")
     p.add_argument("--method", default="auto",

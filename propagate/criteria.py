@@ -46,6 +46,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from .scene import STORES_ENERGY
+
 
 @dataclass(frozen=True)
 class TipState:
@@ -131,7 +133,7 @@ class Criterion:
         """Per tip: ``G`` where the model stores energy; else ``2 f`` of (5.25) plus, with
         ``bulk_flux = "included"`` (the default), the bulk energy flux into the tip (E8) that
         Lemma 2 assumes away (docs/dynamics.md, (D3))."""
-        if self.scene.model in ("lefm", "constant"):
+        if self.scene.model in STORES_ENERGY:
             return self.release_rate(ts, sigma)
         f = 2.0 * self.surface_working(ts, sigma)
         if self.scene.bulk_flux == "included":
@@ -149,7 +151,7 @@ class Criterion:
     def relative_error(self, ts: TipState, sigma: float) -> float:
         """Relative error estimate of the quantity this criterion compares (first order in the
         solver's estimates)."""
-        if self.scene.model in ("lefm", "constant"):
+        if self.scene.model in STORES_ENERGY:
             return float(ts.g_error / abs(ts.g1)) if ts.g1 else 0.0
         sc, s = self.scene, sigma / self.scene.E
         f = abs(self.surface_working(ts, sigma))
@@ -223,7 +225,7 @@ class EnergyInequality(Criterion):
         sc = self.scene
         if self.excess(ts, 0.0) >= 0.0:
             return 0.0
-        if sc.model in ("lefm", "constant"):
+        if sc.model in STORES_ENERGY:
             return float(sc.E * math.sqrt(self.resistance / (ts.g1 * sc.E * ts.a))) if ts.g1 > 0 else math.inf
         if sc.linearisation == "first-order" and sc.bulk_flux == "omitted":
             slope = sc.gamma1 * ts.kappa1 / ts.a + sc.gamma0 * ts.strain1

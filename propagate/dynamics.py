@@ -86,6 +86,9 @@ class DynamicSimulation:
                                 c_R=self.speeds.c_R, freund=self.dyn.bulk_inertia == "freund")
         self.load = scene.load_history
         self.times = np.linspace(self.load.start, self.load.end, self.dyn.outputs)
+        # Clapeyron's stored = sigma Delta V / 2 holds where sigma is the only load: LEFM and constant
+        # tension.  Steigmann-Ogden also stores energy, but the far field stretches its faces (a second
+        # load, docs/steigmann_ogden.md (S10)), so its budget uses the released energy int 2 G v dt
         self.stores_energy = scene.model in ("lefm", "constant")
         self.stopped_by_admissibility = False
         self._inaccurate = False

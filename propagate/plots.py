@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 
 import numpy as np
@@ -358,3 +359,71 @@ def plot_conjectures(path1: str, path2: str, nu: float = 0.3, sigma: float = 0.0
     fig.savefig(path2, dpi=120)
     plt.close(fig)
     return data
+
+
+def _comparison_scene(surface: dict):
+    from .scene import Scene
+    return Scene.from_dict({
+        "name": "comparison", "material": {"E": 1.0, "nu": 0.33}, "surface": surface,
+        "crack": {"a0": 1.0, "da": 0.01}, "load": {"start": 0.0, "stop": 0.06, "steps": 61},
+        "criterion": {"kind": "energy", "rho_Gc": 0.0015, "gamma_s": 0.0005},
+        "stop": {"max_half_length": 1.5}, "numerics": {"tol": 1e-8} if surface["model"] != "lefm" else {},
+        "output": {"profile_points": 201}})
+
+
+def model_comparison(sigma: float = 0.02) -> list[dict]:
+    """LEFM, the dissertation's curvature tension (both shear signs) and Steigmann-Ogden (with
+    its Gurtin-Murdoch case) on one crack (``runs/nano_energy.toml``'s ``a0``, ``nu``, residual
+    tension ``gamma0 = 0.1`` and resistance): tip fields at ``sigma`` and the critical load of the
+    energy criterion, each from the growth loop's own static solutions and criteria."""
+    import warnings
+
+    from quasistatic import SolutionWarning
+
+    from .criteria import make_criterion
+    from .tipstates import StaticTips
+    cases = [("LEFM", {"model": "lefm"}),
+             ("curvature, consistent", {"model": "curvature", "gamma0": 0.1, "gamma1": 1.0}),
+             ("curvature, printed", {"model": "curvature", "formulation": "printed", "gamma0": 0.1, "gamma1": 1.0}),
+             ("Gurtin-Murdoch", {"model": "steigmann-ogden", "gamma0": 0.1, "stretching": 0.1}),
+             ("Steigmann-Ogden", {"model": "steigmann-ogden", "gamma0": 0.1, "stretching": 0.1, "bending": 0.01})]
+    rows = []
+    for label, surface in cases:
+        scene = _comparison_scene(surface)
+        static = StaticTips(scene)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", SolutionWarning)
+            sol = static.solve_unit(1.0)
+            ts, prof = static.state(1.0)
+        crit = make_criterion(scene)
+        rows.append({"label": label, "x": static.x, "u2": sigma * prof["u2"], "tip_slope": sigma * sol.tip_slope,
+                     "tip_curvature": sigma * sol.tip_curvature if sol.model != "lefm" else math.inf,
+                     "tip_stress": sigma * sol.tip_stress, "K": sigma * sol.stress_intensity,
+                     "driving_force": crit.driving_force(ts, sigma), "critical_load": crit.critical_load(ts),
+                     "stores_energy": scene.uses_release_rate, "admissible": ts.admissible})
+    return rows
+
+
+def plot_model_comparison(path: str, sigma: float = 0.02) -> list[dict]:
+    """Opening profiles of :func:`model_comparison` at ``sigma`` (whole crack and near the tip)."""
+    plt = _pyplot()
+    rows = model_comparison(sigma)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    for r in rows:
+        style = "--" if not r["admissible"] else "-"
+        a1.plot(r["x"], r["u2"], style, label=r["label"] + ("" if r["admissible"] else " (interpenetrates)"))
+        near = r["x"] > 0.9
+        a2.plot(1.0 - r["x"][near], r["u2"][near], style, label=r["label"])
+    a1.set_xlabel("X1 / a")
+    a1.set_ylabel("u2 / a")
+    a1.set_title(f"opening, sigma = {sigma:g} E")
+    a2.set_xscale("log")
+    a2.set_yscale("log")
+    a2.set_xlabel("1 - X1 / a (distance to the tip)")
+    a2.set_ylabel("u2 / a")
+    a2.set_title("near the tip")
+    a1.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return rows

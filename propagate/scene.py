@@ -26,6 +26,8 @@ class SceneError(ValueError):
 
 
 REQUIRED = object()
+#: models with a stored energy (reciprocal): their compliance-type G is the released energy
+STORES_ENERGY = ("lefm", "constant", "steigmann-ogden")
 
 #: section -> key -> (types, default, check, description)
 SCHEMA: dict[str, dict[str, tuple]] = {
@@ -38,12 +40,15 @@ SCHEMA: dict[str, dict[str, tuple]] = {
         "nu": ((int, float), REQUIRED, "poisson", "Poisson's ratio, -1 < nu < 0.5 (plane strain)"),
     },
     "surface": {
-        "model": ((str,), "auto", ("auto", "lefm", "constant", "curvature"),
+        "model": ((str,), "auto", ("auto", "lefm", "constant", "curvature", "steigmann-ogden"),
                   "surface model; auto picks the cheapest the criterion needs"),
         "formulation": ((str,), "consistent", ("consistent", "printed"),
                         "shear face condition of the curvature model"),
         "gamma0": ((int, float), 0.0, "nonnegative", "constant surface tension (force/length)"),
         "gamma1": ((int, float), 0.0, "nonnegative", "curvature coefficient (force)"),
+        "stretching": ((int, float), 0.0, "nonnegative",
+                       "steigmann-ogden: surface stretching modulus lambda_s + 2 mu_s (force/length)"),
+        "bending": ((int, float), 0.0, "nonnegative", "steigmann-ogden: bending rigidity (force*length)"),
         "potential": ((dict,), None, None,
                       ("pair potential {kind = \"lennard-jones\"|\"morse\"|\"exponential\", ...} (scene "
                        "units: energy = stress*length^3): gamma0 from (2.61), gamma1 from (2.65) instead "
@@ -234,6 +239,9 @@ class Scene:
     dynamics: Dynamics | None = None
     load_history: LoadHistory | None = None
     units: dict = field(default_factory=lambda: {"length": "1", "stress": "1", "time": "1"})
+    #: Steigmann-Ogden stretching modulus (force/length) and bending rigidity (force*length)
+    stretching: float = 0.0
+    bending: float = 0.0
     #: the pair potential of the mutual body force (quasistatic.potentials.PairPotential) or None
     body_force: object = None
     #: the excess properties derived from surface.potential (quasistatic.potentials) or None
@@ -274,8 +282,9 @@ class Scene:
 
     @property
     def uses_release_rate(self) -> bool:
-        """``energy`` on a model with a stored energy (LEFM, constant): ``G >= 2 (rho G_c + gamma_s)``."""
-        return self.criterion == "energy" and self.model in ("lefm", "constant")
+        """``energy`` on a model with a stored energy (LEFM, constant, Steigmann-Ogden):
+        ``G >= 2 (rho G_c + gamma_s)``."""
+        return self.criterion == "energy" and self.model in STORES_ENERGY
 
 
 def _plain(value):
@@ -568,16 +577,39 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
                                      + {"curvature": "gamma1 > 0", "constant": "gamma1 = 0, gamma0 > 0",
                                         "lefm": "gamma0 = gamma1 = 0"}[by_params])
         notes.append(f"model auto: picked {model!r} (the cheapest model whose {why})")
+    so_keys = [k for k in ("stretching", "bending") if k in raw.get("surface", {})]
+    if so_keys and model != "steigmann-ogden":
+        raise SceneError(f"surface.{so_keys[0]} is a parameter of model 'steigmann-ogden'")
+    if model == "steigmann-ogden":
+        if surf["gamma1"]:
+            raise SceneError("surface.gamma1 is not a parameter of model 'steigmann-ogden' (its curvature "
+                             "term is surface.bending)")
+        if surf["gamma0"] <= 0 and surf["bending"] <= 0:
+            raise SceneError("model 'steigmann-ogden' needs surface.gamma0 > 0 or surface.bending > 0")
+        if kind == "ccts" and crit["stress"] == "averaged":
+            raise SceneError("criterion.stress = \"averaged\" is not available for model 'steigmann-ogden' "
+                             "(use the face-side stress or criterion 'energy')")
+        if kind == "griffith":
+            raise SceneError("criterion 'griffith' is the LEFM baseline, not for model 'steigmann-ogden'")
+        if num["method"] != "auto" or num["nodes"] is not None:
+            raise SceneError("model 'steigmann-ogden' has one method: numerics.method must be auto "
+                             "(numerics.terms or tol set its resolution)")
+        if body is not None:
+            raise SceneError("body_force.potential is not available with model 'steigmann-ogden'")
     if kind == "ccts" and crit["stress"] == "face" and model in ("lefm", "constant"):
         raise SceneError(f"criterion 'ccts' with the face-side tip stress (6.5) needs model 'curvature'; "
                          f"model {model!r} makes it singular (use criterion.stress = \"averaged\" with a "
                          "distance, finite for every model)")
+    if kind == "energy" and model == "steigmann-ogden":
+        notes.append("criterion 'energy' on model 'steigmann-ogden': the model stores energy, so G = released "
+                     "energy (compliance plus the far-field stretch of the faces, docs/steigmann_ogden.md (S10)) "
+                     "against 2 (rho_Gc + gamma_s)")
     if kind == "energy" and model == "curvature" and surf["gamma1"] > 0:
         notes.append("criterion 'energy' on the curvature model is (5.25) as the dissertation states it: "
                      "the model stores no energy (not reciprocal), so its driving force is not backed "
                      "by released elastic energy (docs/energy.md)")
     for k in ("linearisation", "bulk_flux"):
-        if kind == "energy" and model in ("lefm", "constant") and k in raw.get("criterion", {}):
+        if kind == "energy" and model in STORES_ENERGY and k in raw.get("criterion", {}):
             raise SceneError(f"criterion.{k} is a choice of (5.25) on model 'curvature'; on "
                              f"{model!r} the criterion is G >= 2 (rho_Gc + gamma_s), exact")
     if kind == "griffith" and model != "lefm":
@@ -596,7 +628,7 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
 
     from quasistatic.solve import METHODS
     method = num["method"]
-    if method not in METHODS[model]:
+    if model != "steigmann-ogden" and method not in METHODS[model]:
         raise SceneError(f"numerics.method {method!r} is not a method of model {model!r} "
                          f"(allowed: {', '.join(METHODS[model])})")
     if num["nodes"] is not None and method != "spline":
@@ -604,6 +636,8 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
                          "\"spline\" or use numerics.terms")
     if num["terms"] is not None and method not in ("auto", "chebyshev", "spectral", "galerkin"):
         raise SceneError(f"numerics.terms is not a parameter of method {method!r}")
+    if num["terms"] is not None and model == "steigmann-ogden" and not 4 <= num["terms"] <= 512:
+        raise SceneError(f"numerics.terms must be in 4..512 for model 'steigmann-ogden', got {num['terms']}")
     if num["terms"] is not None and model == "lefm":
         raise SceneError("numerics.terms: model 'lefm' is solved in closed form")
     if method == "spline" and num["nodes"] is not None and num["nodes"] < 4:
@@ -631,6 +665,7 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
         text=text, name=v[""]["name"], E=float(v["material"]["E"]), nu=float(v["material"]["nu"]),
         model=model, formulation=surf["formulation"] if model == "curvature" else "n/a",
         gamma0=float(surf["gamma0"]), gamma1=float(surf["gamma1"]),
+        stretching=float(surf["stretching"]), bending=float(surf["bending"]),
         a0=float(v["crack"]["a0"]), da=float(v["crack"]["da"]) if not dynamic else math.nan,
         loads=loads, criterion=kind,
         sigma_crit=float(crit["sigma_crit"] or 0.0), reading=crit["reading"], stress=crit["stress"],

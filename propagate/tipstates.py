@@ -54,6 +54,12 @@ class StaticTips:
     def solve_unit(self, a: float):
         sc = self.scene
         p = self.scaled(a)
+        if sc.model == "steigmann-ogden":
+            from quasistatic.steigmann import solve_steigmann_ogden
+            self.solves += 1
+            return solve_steigmann_ogden(nu=sc.nu, sigma=1.0, gamma0=p["gamma0"],
+                                         stretching=sc.stretching / (sc.E * a),
+                                         bending=sc.bending / (sc.E * a**3), terms=sc.terms, tol=sc.tol)
         kw = {"nu": p["nu"], "sigma": 1.0, "method": sc.method}
         if sc.model in ("constant", "curvature"):
             kw["gamma0"] = p["gamma0"]
@@ -140,7 +146,7 @@ class StaticTips:
         if sc.stress == "averaged":
             sol, mean, mean_err = self.mean_ahead(a, sol)
         est = sol.error_estimates
-        curvature = sol.model == "curvature"
+        curvature = sol.model in ("curvature", "steigmann-ogden")
         # the body-force model has no derived face strain, release rate or stress ahead: NaN
         body = sc.body_force is not None
         ts = TipState(a=a, t1=sol.tip_stress, kappa1=sol.tip_curvature if curvature else 0.0,

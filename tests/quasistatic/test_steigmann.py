@@ -1,0 +1,126 @@
+"""Steigmann-Ogden faces: reciprocity, the energy identity, limits, a second method, orders."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy import integrate
+
+from quasistatic import solve
+from quasistatic.steigmann import (
+    _hilbert_matrix,
+    betti,
+    check_parameters,
+    solve_series,
+    solve_steigmann_ogden,
+)
+
+SETS = [
+    {"gamma0": 0.1, "stretching": 0.0, "bending": 0.01},
+    {"gamma0": 0.1, "stretching": 0.1, "bending": 0.01},
+    {"gamma0": 0.05, "stretching": 0.3, "bending": 0.003},
+    {"gamma0": 0.1, "stretching": 0.1, "bending": 0.0},
+]
+
+
+def test_hilbert_transform_of_chebyshev_polynomials_S8_matches_quadpack():
+    theta = np.array([0.3, 1.1, 2.0])
+    h = _hilbert_matrix(tuple(theta), 7)
+    for n in (1, 4, 7):
+        for j, x in enumerate(np.cos(theta)):
+            v, _ = integrate.quad(lambda r, n=n: math.cos(n * math.acos(r)), -1, 1, weight="cauchy", wvar=x)
+            assert h[j, n] == pytest.approx(v / math.pi, abs=1e-13)
+
+
+@pytest.mark.parametrize("kw", SETS)
+def test_reciprocity_holds_to_solver_accuracy(kw):
+    gaps = []
+    for k in (16, 32, 64):
+        a, b = betti(nu=0.3, terms=k, **kw)
+        gaps.append(abs(a - b) / abs(a))
+    assert gaps[-1] < 1e-7 and gaps[-1] < gaps[0]
+
+
+@pytest.mark.parametrize("nu", [0.0, 0.3, 0.45])
+@pytest.mark.parametrize("kw", SETS[:3])
+def test_release_rate_equals_bulk_flux_plus_surface_flux_S11(nu, kw):
+    sol = solve_steigmann_ogden(nu=nu, sigma=0.01, tol=1e-9, **kw)
+    total = sol.tip_energy_flux + sol.surface_flux
+    assert sol.energy_release_rate == pytest.approx(total, rel=2e-6)
+    if kw["stretching"] and nu:
+        # the compliance rate alone (E1) misses the work of the far-field stretch of the faces (S10)
+        assert abs(sol.tip_values["compliance_release_rate"] - total) > 1e-4 * total
+
+
+def test_release_rate_tangent_equals_finite_differences_of_resolved_problems():
+    nu, sigma, g0, cs, chi, k = 0.3, 0.01, 0.1, 0.1, 0.01, 64
+    sol = solve_steigmann_ogden(nu=nu, sigma=sigma, gamma0=g0, stretching=cs, bending=chi, terms=k)
+
+    def released_energy_terms(a):
+        # Delta V(a) and int w over the faces, dimensional in a (the potential's a-dependent parts, S10)
+        rep = solve_series(check_parameters(nu, sigma, g0 / a, cs / a, chi / a**3), k)[0]
+        return a * a * rep.crack_volume, a * math.pi * rep.d[0] / 2.0
+
+    h = 1e-5
+    (v1, j1), (v0, j0) = released_energy_terms(1 + h), released_energy_terms(1 - h)
+    w_far = -nu * (1 + nu) * sigma
+    fd = sigma / 4 * (v1 - v0) / (2 * h) - 0.5 * cs * w_far * (j1 - j0) / (2 * h)
+    assert sol.energy_release_rate == pytest.approx(fd, rel=1e-8)
+
+
+def test_without_stretching_and_bending_it_is_the_constant_tension_model():
+    so = solve_steigmann_ogden(nu=0.3, sigma=0.01, gamma0=0.1, tol=1e-8)
+    const = solve("constant", nu=0.3, sigma=0.01, gamma0=0.1, tol=1e-11)
+    assert so.tip_slope == pytest.approx(const.tip_slope, abs=4 * so.error_estimate + 1e-12)
+    assert so.energy_release_rate == pytest.approx(const.energy_release_rate, rel=1e-5)
+
+
+def test_gurtin_murdoch_case_two_methods_agree_within_their_estimates():
+    kw = {"nu": 0.3, "sigma": 0.01, "gamma0": 0.1, "stretching": 0.1}
+    a = solve_steigmann_ogden(**kw)
+    b = solve_steigmann_ogden(method="galerkin", **kw)
+    assert abs(a.tip_slope - b.tip_slope) <= 2 * (a.error_estimate + b.error_estimate)
+    assert a.energy_release_rate == pytest.approx(b.energy_release_rate, rel=1e-8)
+
+
+def test_bending_case_two_methods_agree():
+    kw = {"nu": 0.3, "sigma": 0.01, "gamma0": 0.1, "stretching": 0.1, "bending": 0.01}
+    a, b = solve_steigmann_ogden(**kw), solve_steigmann_ogden(method="galerkin", **kw)
+    assert a.tip_curvature == pytest.approx(b.tip_curvature, rel=1e-9)
+    assert a.tip_slope == 0.0 and abs(a.representation.face_strain(1.0)) < 1e-12       # (S3)
+
+
+def test_all_surface_parameters_to_zero_recover_lefm():
+    lefm = 0.01 / (1 / (2 * (1 - 0.3**2)))
+    gaps = []
+    for eps in (1e-1, 1e-2, 1e-3):
+        sol = solve_steigmann_ogden(nu=0.3, sigma=0.01, gamma0=eps, stretching=eps, bending=eps**3, terms=128)
+        gaps.append(abs(float(sol.opening(0.0)) - lefm) / lefm)
+    assert gaps[0] > gaps[1] > gaps[2] and gaps[2] < 0.03
+
+
+def test_observed_convergence_orders():
+    def diffs(kw, key):
+        vals = [solve_steigmann_ogden(nu=0.3, sigma=0.01, terms=k, **kw).tip_values[key] for k in (8, 16, 32, 64)]
+        d = np.abs(np.diff(vals))
+        return np.log2(d[:-1] / d[1:])
+    assert np.all(diffs(SETS[1], "tip_curvature") > 3.0)            # measured about 4
+    assert np.all(np.abs(diffs(SETS[3], "tip_slope") - 2.0) < 0.5)   # log-singular, like (3.52)
+
+
+def test_conditioning_over_the_parameter_plane_has_no_singular_set():
+    conds = []
+    for cs in np.geomspace(1e-3, 10, 5):
+        for chi in np.geomspace(1e-5, 1, 5):
+            sol = solve_steigmann_ogden(nu=0.3, sigma=0.01, gamma0=0.1, stretching=cs, bending=chi, terms=32)
+            conds.append(sol.condition_number)
+            assert sol.admissible, (cs, chi)
+    assert max(conds) < 1e12
+
+
+@pytest.mark.parametrize("kw, key", [({"stretching": -1.0}, "stretching"), ({"bending": math.nan}, "bending"),
+                                     ({"gamma0": 0.0}, "gamma0")])
+def test_bad_parameters_name_the_key(kw, key):
+    args = {"nu": 0.3, "sigma": 0.01, "gamma0": 0.1, **kw}
+    with pytest.raises(ValueError, match=key):
+        solve_steigmann_ogden(**args)
