@@ -25,7 +25,8 @@ from .parameters import check_choice, check_finite, shear_sign, validate
 from .spectral import solve_weighted
 
 #: default resolution per method
-TERMS = {"closed-form": 64, "spectral": 128, "galerkin": 128, "chebyshev": 400, "enriched": 64}
+TERMS = {"closed-form": 64, "spectral": 128, "galerkin": 128, "chebyshev": 400, "enriched": 64,
+         "steigmann-ogden-spectral": 64, "steigmann-ogden-galerkin": 64}
 _GX, _GW = np.polynomial.legendre.leggauss(256)
 _THETA = 0.5 * np.pi * (_GX + 1.0)
 _DX = 0.5 * np.pi * _GW * np.sin(_THETA)         # int_{-1}^{1} f dx = sum _DX f(cos theta)
@@ -74,6 +75,9 @@ def _as_pressure(name: str, value):
 
 
 def _opening(model, method, params, sign, terms, pressure):
+    if method.startswith("steigmann-ogden-"):
+        from .steigmann import solve_series
+        return solve_series(params, terms, pressure=pressure, method=method.rsplit("-", 1)[1])[0]
     if method == "closed-form":
         return LefmPressureSeries(terms, params.zeta1, pressure)
     if method == "enriched":
@@ -89,13 +93,15 @@ def _opening(model, method, params, sign, terms, pressure):
 
 def reciprocity(model: str, *, nu: float, gamma0: float = 0.0, gamma1: float = 0.0,
                 formulation: str = "consistent", loads=(1.0, lambda x: x * x),
-                method: str = "auto", terms: int | None = None) -> Reciprocity:
+                method: str = "auto", terms: int | None = None, stretching: float = 0.0,
+                bending: float = 0.0) -> Reciprocity:
     """Betti asymmetry of ``model`` for the face pressures ``loads = (p_A, p_B)``.
 
     Parameters
     ----------
     model, nu, gamma0, gamma1, formulation
-        As in :func:`quasistatic.solve` (scaled, ``E = 1``).
+        As in :func:`quasistatic.solve` (scaled, ``E = 1``); ``steigmann-ogden`` takes
+        ``gamma0``, ``stretching``, ``bending`` (:mod:`quasistatic.steigmann`).
     loads : pair
         Two even face pressures: numbers (uniform) or callables ``p(x)`` on arrays.
     method : str
@@ -108,14 +114,23 @@ def reciprocity(model: str, *, nu: float, gamma0: float = 0.0, gamma1: float = 0
     -------
     Reciprocity
     """
-    params = validate(model, nu, 1.0, gamma0, gamma1)
-    sign = shear_sign(formulation) if model == "curvature" else -1.0
+    if model == "steigmann-ogden":
+        from .steigmann import check_parameters
+        params = check_parameters(nu, 0.0, gamma0, stretching, bending)
+        sign = -1.0
+    else:
+        params = validate(model, nu, 1.0, gamma0, gamma1)
+        sign = shear_sign(formulation) if model == "curvature" else -1.0
     allowed = {"lefm": ("auto", "closed-form"), "constant": ("auto", "spectral", "chebyshev"),
-               "curvature": ("auto", "spectral", "galerkin")}[model]
+               "curvature": ("auto", "spectral", "galerkin"),
+               "steigmann-ogden": ("auto", "spectral", "galerkin")}[model]
     check_choice("method", method, allowed)
     if method == "auto":
-        method = {"lefm": "closed-form", "constant": "spectral", "curvature": "galerkin"}[model]
+        method = {"lefm": "closed-form", "constant": "spectral", "curvature": "galerkin",
+                  "steigmann-ogden": "spectral"}[model]
     kind = "enriched" if model == "constant" and method == "spectral" else method
+    if model == "steigmann-ogden":
+        kind = "steigmann-ogden-" + method
     if isinstance(loads, (str, bytes)) or not hasattr(loads, "__len__") or len(loads) != 2:
         raise ValueError(f"loads must be a pair (p_A, p_B) of face pressures, got {loads!r}")
     p_a, p_b = _as_pressure("loads[0]", loads[0]), _as_pressure("loads[1]", loads[1])

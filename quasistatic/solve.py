@@ -276,7 +276,8 @@ def check_arguments(model: str, *, nu: float, sigma: float, gamma0: float = 0.0,
 
 def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: float = 0.0,
           formulation: str = "consistent", method: str = "auto", nodes: int | None = None,
-          terms: int | None = None, tol: float | None = None, body_force=None) -> Solution:
+          terms: int | None = None, tol: float | None = None, body_force=None,
+          stretching: float = 0.0, bending: float = 0.0) -> Solution:
     """Solve the static crack problem at a fixed (scaled) crack length.
 
     Parameters
@@ -300,6 +301,10 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         Unknown coefficients (``chebyshev``, ``spectral``, ``galerkin``, ``>= 1``).
     tol : float, optional
         Relative tolerance on the primary tip quantity; the resolution is chosen to meet it.
+    stretching, bending : float
+        ``steigmann-ogden`` only: the surface stretching modulus / ``(E a)`` and the bending
+        rigidity / ``(E a^3)`` (:func:`quasistatic.steigmann.solve_steigmann_ogden`, which this
+        dispatches to; its result is a :class:`~quasistatic.steigmann.SteigmannOgdenSolution`).
     body_force : quasistatic.bodyforce.BodyForce, optional
         The mutual body force of Section 3.5 ((3.108)-(3.110)); methods ``weighted`` (``lefm``),
         ``chebyshev`` (``constant``), ``spectral``/``galerkin`` (``curvature``).
@@ -308,6 +313,15 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     -------
     Solution
     """
+    if model == "steigmann-ogden":
+        from .steigmann import solve_steigmann_ogden
+        if gamma1 or nodes is not None or body_force is not None or formulation != "consistent":
+            raise ValueError("model 'steigmann-ogden' takes nu, sigma, gamma0, stretching, bending, method "
+                             "(spectral, galerkin), terms or tol")
+        return solve_steigmann_ogden(nu=nu, sigma=sigma, gamma0=gamma0, stretching=stretching, bending=bending,
+                                     terms=terms, tol=tol, method="spectral" if method == "auto" else method)
+    if stretching or bending:
+        raise ValueError("stretching and bending are parameters of model 'steigmann-ogden'")
     start = time.perf_counter()
     params, method, tol, notes = check_arguments(model, nu=nu, sigma=sigma, gamma0=gamma0, gamma1=gamma1,
                                                  formulation=formulation, method=method, nodes=nodes,

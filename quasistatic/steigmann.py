@@ -575,13 +575,3 @@ def solve_steigmann_ogden(*, nu: float, sigma: float, gamma0: float = 0.0, stret
                      "(docs/steigmann_ogden.md)")
     return SteigmannOgdenSolution(params, rep, system.condition_number, now, est, notes, method=method)
 
-
-def betti(*, nu: float, gamma0: float, stretching: float, bending: float, terms: int,
-          loads=(lambda x: 1.0 + 0.0 * x, lambda x: x * x), method: str = "spectral") -> tuple[float, float]:
-    """``(int p_A u2^B, int p_B u2^A)`` over the faces for two even face pressures (no far field):
-    equal for a model with a stored energy (reciprocity, Betti)."""
-    params = check_parameters(nu, 0.0, gamma0, stretching, bending)
-    reps = [solve_series(params, terms, pressure=q, method=method)[0] for q in loads]
-    g, w = np.polynomial.legendre.leggauss(200)
-    work = [float(2.0 * np.dot(w, loads[i](g) * reps[1 - i].opening(g))) for i in (0, 1)]
-    return work[0], work[1]

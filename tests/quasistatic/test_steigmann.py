@@ -7,9 +7,9 @@ import pytest
 from scipy import integrate
 
 from quasistatic import solve
+from quasistatic.reciprocity import reciprocity
 from quasistatic.steigmann import (
     _hilbert_matrix,
-    betti,
     check_parameters,
     solve_series,
     solve_steigmann_ogden,
@@ -32,13 +32,14 @@ def test_hilbert_transform_of_chebyshev_polynomials_S8_matches_quadpack():
             assert h[j, n] == pytest.approx(v / math.pi, abs=1e-13)
 
 
+@pytest.mark.parametrize("method", ["spectral", "galerkin"])
 @pytest.mark.parametrize("kw", SETS)
-def test_reciprocity_holds_to_solver_accuracy(kw):
-    gaps = []
-    for k in (16, 32, 64):
-        a, b = betti(nu=0.3, terms=k, **kw)
-        gaps.append(abs(a - b) / abs(a))
-    assert gaps[-1] < 1e-7 and gaps[-1] < gaps[0]
+def test_reciprocity_holds_to_solver_accuracy(kw, method):
+    # the energy issue's Betti diagnostic: int p_A u_B = int p_B u_A for two face pressures
+    rec = reciprocity("steigmann-ogden", nu=0.3, method=method, terms=64, **kw)
+    assert rec.asymmetry < 1e-7 and rec.asymmetry <= 10 * rec.error_estimate + 1e-12
+    # the dissertation's curvature tension at the same gamma0 is not reciprocal (docs/energy.md)
+    assert reciprocity("curvature", nu=0.3, gamma0=0.1, gamma1=0.01).asymmetry > 1e-3
 
 
 @pytest.mark.parametrize("nu", [0.0, 0.3, 0.45])
