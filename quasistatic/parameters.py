@@ -49,8 +49,24 @@ def check_choice(name: str, value: str, allowed: tuple[str, ...]) -> str:
     return value
 
 
+class PlaneStrain:
+    """The elastic constants of the integro-differential equations from ``nu`` (``E = 1``)."""
+
+    nu: float
+
+    @property
+    def zeta1(self) -> float:
+        """``E / (2 (1 - nu^2))`` with ``E = 1`` (3.40)."""
+        return 1.0 / (2.0 * (1.0 - self.nu**2))
+
+    @property
+    def zeta2(self) -> float:
+        """``(1 - 2 nu) / (2 (1 - nu))`` (3.61)."""
+        return (1.0 - 2.0 * self.nu) / (2.0 * (1.0 - self.nu))
+
+
 @dataclass(frozen=True)
-class Parameters:
+class Parameters(PlaneStrain):
     """Scaled parameters of one static problem.
 
     Attributes
@@ -71,18 +87,23 @@ class Parameters:
     gamma0: float = 0.0
     gamma1: float = 0.0
 
-    @property
-    def zeta1(self) -> float:
-        """``E / (2 (1 - nu^2))`` with ``E = 1`` (3.40)."""
-        return 1.0 / (2.0 * (1.0 - self.nu**2))
-
-    @property
-    def zeta2(self) -> float:
-        """``(1 - 2 nu) / (2 (1 - nu))`` (3.61)."""
-        return (1.0 - 2.0 * self.nu) / (2.0 * (1.0 - self.nu))
-
     def as_dict(self) -> dict[str, float]:
         return {"nu": self.nu, "sigma": self.sigma, "gamma0": self.gamma0, "gamma1": self.gamma1}
+
+
+def check_scaled(nu, sigma, **surface) -> tuple[float, float, dict]:
+    """``nu`` in ``(-1, 0.5)``, a finite ``sigma`` and non-negative surface parameters, each 0 or
+    of magnitude in ``[SCALED_MIN, SCALED_MAX]``: the checks every model shares."""
+    nu = check_finite("nu", nu)
+    if not -1.0 < nu < 0.5:
+        raise ValueError(f"nu must satisfy -1 < nu < 0.5 (plane strain), got {nu!r}")
+    sigma = check_finite("sigma", sigma)
+    out = {k: check_finite(k, v, nonnegative=True) for k, v in surface.items()}
+    for name, v in (("sigma", sigma), *out.items()):
+        if v != 0.0 and not SCALED_MIN <= abs(v) <= SCALED_MAX:
+            raise ValueError(f"{name} (scaled) must be 0 or of magnitude in [{SCALED_MIN:g}, {SCALED_MAX:g}], "
+                             f"got {v!r} (README, Limits: the scaled problem cannot represent it)")
+    return nu, sigma, out
 
 
 def validate(model: str, nu, sigma, gamma0, gamma1) -> Parameters:
@@ -94,16 +115,8 @@ def validate(model: str, nu, sigma, gamma0, gamma1) -> Parameters:
         Naming the offending parameter and what is allowed.
     """
     check_choice("model", model, MODELS)
-    nu = check_finite("nu", nu)
-    if not -1.0 < nu < 0.5:
-        raise ValueError(f"nu must satisfy -1 < nu < 0.5 (plane strain), got {nu!r}")
-    sigma = check_finite("sigma", sigma)
-    gamma0 = check_finite("gamma0", gamma0, nonnegative=True)
-    gamma1 = check_finite("gamma1", gamma1, nonnegative=True)
-    for name, v in (("sigma", sigma), ("gamma0", gamma0), ("gamma1", gamma1)):
-        if v != 0.0 and not SCALED_MIN <= abs(v) <= SCALED_MAX:
-            raise ValueError(f"{name} (scaled) must be 0 or of magnitude in [{SCALED_MIN:g}, {SCALED_MAX:g}], "
-                             f"got {v!r} (README, Limits: the scaled problem cannot represent it)")
+    nu, sigma, surface = check_scaled(nu, sigma, gamma0=gamma0, gamma1=gamma1)
+    gamma0, gamma1 = surface["gamma0"], surface["gamma1"]
     if model == "lefm" and (gamma0 != 0.0 or gamma1 != 0.0):
         raise ValueError("model 'lefm' has no surface properties: gamma0 and gamma1 must be 0")
     if model == "constant":

@@ -25,12 +25,11 @@ Units are those of (2.7): lengths by ``a``, stresses by ``E``, ``g`` by ``E a``.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .parameters import check_finite
+from .parameters import check_finite, check_scaled
 
 
 @dataclass(frozen=True)
@@ -128,12 +127,10 @@ def solve_perturbation(nu: float, sigma: float, gamma0: float, phi0: float = 0.0
         Naming the parameter: ``gamma0`` must be > 0 (the profile is ``(sigma + Phi0)/(2 gamma0)``
         times ``1 - x^2``), ``nu`` in ``(-1, 0.5)``.
     """
-    nu = check_finite("nu", nu)
-    if not -1.0 < nu < 0.5:
-        raise ValueError(f"nu must satisfy -1 < nu < 0.5 (plane strain), got {nu!r}")
-    sigma, phi0 = check_finite("sigma", sigma), check_finite("phi0", phi0)
-    gamma0 = check_finite("gamma0", gamma0)
-    if not gamma0 > 0.0 or not math.isfinite(gamma0):
+    phi0 = check_finite("phi0", phi0)
+    nu, sigma, surface = check_scaled(nu, sigma, gamma0=gamma0)
+    gamma0 = surface["gamma0"]
+    if not gamma0 > 0.0:
         raise ValueError(f"gamma0 must be > 0 for model 'perturbation' (the profile is proportional "
                          f"to 1/gamma0), got {gamma0!r}")
     return PerturbationSolution(nu, sigma, gamma0, phi0)

@@ -38,11 +38,11 @@ from numpy.polynomial import chebyshev as cheb
 
 from .energy import curvature_tip_flux
 from .linalg import FactoredSystem
-from .parameters import check_finite
+from .parameters import PlaneStrain, check_scaled
 
 
 @dataclass(frozen=True)
-class SurfaceParameters:
+class SurfaceParameters(PlaneStrain):
     """Scaled parameters of the Steigmann-Ogden faces (2.7).
 
     Attributes
@@ -64,28 +64,15 @@ class SurfaceParameters:
     bending: float
 
     @property
-    def zeta1(self) -> float:
-        return 1.0 / (2.0 * (1.0 - self.nu**2))
-
-    @property
-    def zeta2(self) -> float:
-        return (1.0 - 2.0 * self.nu) / (2.0 * (1.0 - self.nu))
-
-    @property
     def m1(self) -> float:
         """``(1 + nu)(1 - 2 nu) = 1 / (2 (lambda + mu))`` with ``E = 1``."""
         return (1.0 + self.nu) * (1.0 - 2.0 * self.nu)
 
 
 def check_parameters(nu, sigma, gamma0, stretching, bending) -> SurfaceParameters:
-    """Validate; ``ValueError`` names the parameter."""
-    nu = check_finite("nu", nu)
-    if not -1.0 < nu < 0.5:
-        raise ValueError(f"nu must satisfy -1 < nu < 0.5 (plane strain), got {nu!r}")
-    sigma = check_finite("sigma", sigma)
-    gamma0 = check_finite("gamma0", gamma0, nonnegative=True)
-    stretching = check_finite("stretching", stretching, nonnegative=True)
-    bending = check_finite("bending", bending, nonnegative=True)
+    """Validate (:func:`quasistatic.parameters.check_scaled`); ``ValueError`` names the parameter."""
+    nu, sigma, surface = check_scaled(nu, sigma, gamma0=gamma0, stretching=stretching, bending=bending)
+    gamma0, stretching, bending = surface["gamma0"], surface["stretching"], surface["bending"]
     if gamma0 == 0.0 and bending == 0.0:
         raise ValueError("model 'steigmann-ogden' needs gamma0 > 0 or bending > 0 (with both 0 the "
                          "normal face condition is LEFM's: use model 'lefm')")
@@ -395,7 +382,8 @@ class SteigmannOgdenSolution:
 
     @property
     def energy_release_rate(self) -> float:
-        """Compliance ``G = (sigma/4) d Delta V / da`` per tip (E1), units ``E a``."""
+        """Released energy per tip (S10): the compliance rate (E1) plus the work of the far-field
+        stretch of the faces; units ``E a``."""
         return self.tip_values["energy_release_rate"]
 
     @property
