@@ -16,6 +16,9 @@ from .blas import pin_blas_threads
 #: systems up to this size solve one right-hand side in compiled loops (quicker than the LAPACK
 #: wrapper's call overhead there; measured in `propagate bench`)
 COMPILED_SOLVE = 256
+#: systems up to this size are also factorised in compiled loops (LAPACK's blocked getrf wins
+#: beyond: measured 3 us against 9 us at n = 16, 13 us against 10 us at n = 32)
+COMPILED_LU = 24
 ALIGN = 64     # bytes: OpenBLAS's vector kernels sum in an order that depends on the alignment
 
 
@@ -45,9 +48,17 @@ class FactoredSystem:
         pin_blas_threads()
         self.matrix = np.asarray(matrix, dtype=float)
         self.norm1 = float(np.abs(self.matrix).sum(axis=0).max())
+        n = self.matrix.shape[0]
+        if self.matrix.ndim == 2 and n == self.matrix.shape[1] and 0 < n <= COMPILED_LU:
+            # small systems (the coarse levels of every estimate): partial-pivoting LU in compiled
+            # loops, the factors getrf would give up to rounding, in a fixed order (deterministic)
+            # and without the wrapper's call cost, which exceeds the factorisation there
+            self._lu_c, self._piv64 = _lu_nb(np.ascontiguousarray(self.matrix))
+            self.lu, self.piv = self._lu_c, self._piv64
+            return
         # LAPACK getrf directly: scipy.linalg.lu_factor's array-API wrapper costs more than the
-        # factorisation at the resolutions a solve uses (K/4..K, K <= 64); info > 0 (an exactly
-        # singular U) is kept and shows as an infinite condition number
+        # factorisation at moderate sizes; info > 0 (an exactly singular U) is kept and shows as
+        # an infinite condition number
         work = aligned(self.matrix)
         self.lu, self.piv, info = lapack.dgetrf(work, overwrite_a=1)
         if self.lu.ctypes.data % ALIGN:              # getrf worked on a copy after all
@@ -98,6 +109,37 @@ class FactoredSystem:
         """Sign of ``det(A)`` from the LU factors (0 if singular)."""
         swaps = int(np.count_nonzero(self.piv != np.arange(self.piv.size)))
         return float(np.prod(np.sign(np.diag(self.lu))) * (-1.0) ** swaps)
+
+
+@njit(cache=True)
+def _lu_nb(a):
+    """``P A = L U`` with partial pivoting (unit ``L``), in place on a copy; ``piv`` as LAPACK's
+    ``getrf`` (0-based: row ``i`` was swapped with ``piv[i]`` at step ``i``).  A zero pivot is kept
+    (the condition number is then infinite)."""
+    lu = a.copy()
+    n = lu.shape[0]
+    piv = np.empty(n, dtype=np.int64)
+    for k in range(n):
+        p = k
+        big = abs(lu[k, k])
+        for i in range(k + 1, n):
+            if abs(lu[i, k]) > big:
+                big = abs(lu[i, k])
+                p = i
+        piv[k] = p
+        if p != k:
+            for j in range(n):
+                lu[k, j], lu[p, j] = lu[p, j], lu[k, j]
+        d = lu[k, k]
+        if d == 0.0:
+            continue
+        for i in range(k + 1, n):
+            f = lu[i, k] / d
+            lu[i, k] = f
+            if f != 0.0:
+                for j in range(k + 1, n):
+                    lu[i, j] -= f * lu[k, j]
+    return lu, piv
 
 
 @njit(cache=True)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -137,6 +138,72 @@ def _tip_values(model, params, sign, rep, system, body=None) -> dict:
     else:
         out["tip_energy_flux"] = constant_tip_flux(params.gamma0, out["tip_slope"])
     return out
+
+
+def _primary_value(model: str, params, rep, body=None) -> float:
+    """The primary tip quantity of :func:`_primary` straight from the representation."""
+    if body is not None and model == "lefm":
+        return rep.intensity * params.zeta1 / params.sigma if params.sigma else 0.0
+    return float(rep.tip_curvature if model == "curvature" else rep.tip_slope)
+
+
+class _Level:
+    """One coarser resolution of an error estimate: the representation and system are solved
+    when the level is made; the tip quantities other than the primary one only when asked for."""
+
+    def __init__(self, resolution, solve, tip_values, key, primary):
+        self.resolution = resolution
+        self.rep, self.system = solve() if solve is not None else (None, None)
+        self._tip_values, self._full = tip_values, None
+        self.primary = {key: primary(self.rep)} if primary is not None else {}
+
+    @classmethod
+    def known(cls, resolution, rep, system, full: dict, key: str) -> _Level:
+        """A level whose tip quantities are all computed already (the previous finest)."""
+        out = cls(resolution, None, None, None, None)
+        out.rep, out.system, out._full, out.primary = rep, system, full, {key: full[key]}
+        return out
+
+    def full(self) -> dict:
+        if self._full is None:
+            self._full = self._tip_values(self.rep, self.system)
+        return self._full
+
+
+class _Estimates(Mapping):
+    """The error estimates of :func:`_estimates`, the primary quantity's at once and the others
+    (two more sets of tip quantities at the coarser resolutions) on first access; picklable as
+    the plain dict it stands for."""
+
+    def __init__(self, fine: dict, coarse: _Level, coarser: _Level | None, order: int):
+        self._fine, self._coarse, self._coarser, self._order = fine, coarse, coarser, order
+        keys = list(coarse.primary)
+        self._primary = _estimates({k: fine[k] for k in keys}, coarse.primary,
+                                   coarser.primary if coarser is not None else None, order)
+        self._all = None
+
+    def _everything(self) -> dict:
+        if self._all is None:
+            self._all = _estimates(self._fine, self._coarse.full(),
+                                   self._coarser.full() if self._coarser is not None else None, self._order)
+        return self._all
+
+    def __getitem__(self, k):
+        if k in self._primary:
+            return self._primary[k]
+        return self._everything()[k]
+
+    def __iter__(self):
+        return iter(self._everything())
+
+    def __len__(self) -> int:
+        return len(self._everything())
+
+    def __reduce__(self):
+        return (dict, (dict(self._everything()),))
+
+    def __repr__(self) -> str:
+        return repr(dict(self._everything()))
 
 
 def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int) -> dict:
@@ -360,22 +427,28 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         rep_r, system_r = _discretise(model, method, params, sign, r, body_force)
         return rep_r, system_r, _tip_values(model, params, sign, rep_r, system_r, body_force)
 
+    def level(r):
+        """A coarser resolution of the estimate: its primary tip quantity now, the rest on demand."""
+        return _Level(r, lambda r=r: _discretise(model, method, params, sign, r, body_force),
+                      lambda rep_r, system_r: _tip_values(model, params, sign, rep_r, system_r, body_force),
+                      key, lambda rep_r: _primary_value(model, params, rep_r, body_force))
+
     if fixed is not None:
         rep, system, now = values(fixed)
         if fixed // 2 >= minimum:
-            half = values(fixed // 2)[2]
-            quarter = values(fixed // 4)[2] if fixed // 4 >= minimum else None
-            est = _estimates(now, half, quarter, order)
+            half = level(fixed // 2)
+            quarter = level(fixed // 4) if fixed // 4 >= minimum else None
         else:
-            est = _estimates(now, values(2 * fixed)[2], None, order)
+            half, quarter = level(2 * fixed), None
+        est = _Estimates(now, half, quarter, order)
     else:
         res = first
-        older = values(max(first // 4, minimum))[2] if first // 4 >= minimum else None
-        prev_vals = values(max(first // 2, minimum))[2]
+        older = level(max(first // 4, minimum)) if first // 4 >= minimum else None
+        prev_vals = level(max(first // 2, minimum))
         last = math.inf
         while True:
             rep, system, now = values(res)
-            est = _estimates(now, prev_vals, older, order)
+            est = _Estimates(now, prev_vals, older, order)
             q = abs(now[key])
             if est[key] <= tol * max(q, 1e-300):
                 break
@@ -393,7 +466,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                                 "more unknowns would only cost time: returned that resolution")
                 break
             last = est[key]
-            older, prev_vals, res = prev_vals, now, 2 * res
+            older, prev_vals, res = prev_vals, _Level.known(res, rep, system, now, key), 2 * res
 
     if rep.resolution < k_star:
         est = {k: math.inf for k in est}
