@@ -596,6 +596,15 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f"propagate {args.command}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader went away (`propagate info h.h5 | head`): not an error of ours; silence the
+        # interpreter's own complaint when it flushes stdout at exit
+        import os
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (AttributeError, OSError, ValueError):       # not a real file descriptor
+            pass
+        return 141
     except Exception as exc:                                # noqa: BLE001 - the top-level guard
         if args.verbose:
             import traceback

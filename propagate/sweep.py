@@ -364,6 +364,7 @@ def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: 
 
 def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_timeout) -> dict:
     from dask.distributed import Client, LocalCluster, as_completed
+    t_start = time.perf_counter()
 
     from .shadowfile import ShadowedFile
     file = ShadowedFile(out)
@@ -408,6 +409,7 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
         if progress:
             from tqdm import tqdm
             bar = tqdm(total=len(sweep.points), initial=len(sweep.points) - len(todo), unit="point", disable=None)
+        t_ready = time.perf_counter()
         with client:
             futures = [client.submit(evaluate_batch, sweep.kind, payload, b, pure=False) for b in batches]
             # finished batches are stored together, every FLUSH_SECONDS (and at the end): the
@@ -425,13 +427,17 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
             finally:
                 if pending:                 # an interrupt or an error still stores what finished
                     file.transaction(lambda f, rows=pending: _store(f, sweep, rows))
+        t_done = time.perf_counter()
     finally:
         if bar is not None:
             bar.close()
         if cluster is not None:
             cluster.close()
         file.close()
-    return load_results(out)
+    results = load_results(out)
+    # wall time of the start-up (cluster, file) and of the evaluation itself (submit to last store)
+    results["timing"] = {"startup_s": t_ready - t_start, "evaluate_s": t_done - t_ready}
+    return results
 
 
 def load_sweep(path: str, max_points: int = MAX_POINTS) -> Sweep:

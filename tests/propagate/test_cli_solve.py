@@ -85,3 +85,19 @@ def test_api_value_error_names_parameter(kwargs, needle):
     model = kwargs.pop("model")
     with pytest.raises(ValueError, match=needle):
         solve(model, **kwargs)
+
+
+def test_a_closed_pipe_is_exit_141_not_an_internal_error(monkeypatch, capsys):
+    # `propagate info h.h5 | head -1`: the reader goes away; the command must not report a bug
+    import io
+
+    from propagate import cli
+
+    class Closed(io.StringIO):
+        def write(self, text):
+            raise BrokenPipeError(32, "Broken pipe")
+
+    monkeypatch.setattr("sys.stdout", Closed())
+    code = cli.main(["solve", "--model", "lefm", "--nu", "0.3", "--sigma", "0.01", "--json"])
+    assert code == 141
+    assert "internal error" not in capsys.readouterr().err
