@@ -127,7 +127,7 @@ SCHEMA: dict[str, dict[str, tuple]] = {
                               "dynamic: relative accuracy of the tip-state interpolants in a"),
     },
     "numerics": {
-        "method": ((str,), "auto", ("auto", "closed-form", "chebyshev", "spectral", "galerkin", "spline"),
+        "method": ((str,), "auto", ("auto", "closed-form", "chebyshev", "spectral", "galerkin", "spline", "hp"),
                    "static method"),
         "tol": ((int, float), 1e-8, "tol", "relative tolerance on the tip quantity"),
         "terms": ((int,), None, "resolution", "fixed series resolution instead of tol"),
@@ -634,7 +634,7 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
     if num["nodes"] is not None and method != "spline":
         raise SceneError("numerics.nodes is the resolution of method 'spline'; set numerics.method = "
                          "\"spline\" or use numerics.terms")
-    if num["terms"] is not None and method not in ("auto", "chebyshev", "spectral", "galerkin"):
+    if num["terms"] is not None and method not in ("auto", "chebyshev", "spectral", "galerkin", "hp"):
         raise SceneError(f"numerics.terms is not a parameter of method {method!r}")
     if num["terms"] is not None and model == "steigmann-ogden" and not 4 <= num["terms"] <= 512:
         raise SceneError(f"numerics.terms must be in 4..512 for model 'steigmann-ogden', got {num['terms']}")

@@ -31,7 +31,7 @@ from .spline import solve_spline
 
 METHODS = {
     "lefm": ("auto", "closed-form"),
-    "constant": ("auto", "spectral", "chebyshev"),
+    "constant": ("auto", "spectral", "chebyshev", "hp"),
     "curvature": ("auto", "spectral", "galerkin", "spline"),
 }
 #: (first resolution in tol mode, cap, default fixed resolution or None -> tol mode)
@@ -41,22 +41,29 @@ RESOLUTION = {
     "galerkin": (16, 512, None),
     "spline": (16, 1024, 30),
     "weighted": (8, 1024, None),
+    "hp": (8, 48, None),
 }
-MIN_RESOLUTION = {"chebyshev": 1, "spectral": 2, "galerkin": 2, "spline": 4, "weighted": 1}
+MIN_RESOLUTION = {"chebyshev": 1, "spectral": 2, "galerkin": 2, "spline": 4, "weighted": 1, "hp": 2}
 #: methods with the mutual body force of Section 3.5 (quasistatic.bodyforce); "weighted" is the
 #: square-root weighted basis of (3.108) without surface tension
 BODY_FORCE_METHODS = {"lefm": ("auto", "weighted"), "constant": ("auto", "spectral", "chebyshev"),
                       "curvature": ("auto", "spectral", "galerkin")}
 #: the largest fixed resolution per method: dense systems, solved at R, R/2 and R/4 for the
 #: estimate (galerkin at 2048 takes about 7 s and 0.3 GB here; at 4096 over a minute)
-MAX_RESOLUTION = {"chebyshev": 4096, "spectral": 2048, "galerkin": 2048, "spline": 2048, "weighted": 2048}
+MAX_RESOLUTION = {"chebyshev": 4096, "spectral": 2048, "galerkin": 2048, "spline": 2048, "weighted": 2048,
+                  "hp": 64}
+#: the constant model's auto method: the enriched series where it meets tol cheaply, hp collocation on
+#: the graded mesh (quasistatic.hp) where gamma0/zeta1 is below this (propagate bench, small surface)
+HP_BELOW = 0.1
 DEFAULT_TOL = 1e-10
 #: the condition number grows like resolution**p for a healthy operator; beyond
 #: NEAR_SINGULAR_FACTOR times that, the operator is treated as near-singular.
 #: algebraic order of the tip quantities (measured, README); used by the error estimate
 #: ("enriched": the constant model's spectral method, whose convergence is fast but irregular)
-ORDER = {"chebyshev": 2, "spectral": 4, "galerkin": 4, "spline": 1, "enriched": 2, "weighted": 4}
-CONDITION_GROWTH = {"chebyshev": 1, "spectral": 1, "galerkin": 1, "spline": 3, "enriched": 3, "weighted": 1}
+ORDER = {"chebyshev": 2, "spectral": 4, "galerkin": 4, "spline": 1, "enriched": 2, "weighted": 4,
+         "hp": 0}          # hp: exponential in the degree (0 selects the estimate for that, _estimates)
+CONDITION_GROWTH = {"chebyshev": 1, "spectral": 1, "galerkin": 1, "spline": 3, "enriched": 3, "weighted": 1,
+                    "hp": 2}
 NEAR_SINGULAR_FACTOR = 1e4
 
 
@@ -88,6 +95,9 @@ def _discretise(model, method, params, sign, resolution, body=None):
         return LefmClosedForm(params.sigma, params.zeta1), None
     if method == "chebyshev":
         return solve_chebyshev(resolution, params.gamma0, params.zeta1, params.sigma)
+    if method == "hp":
+        from .hp import solve_hp
+        return solve_hp(resolution, params.gamma0, params.zeta1, params.sigma)
     if model == "constant":
         return solve_enriched(resolution, params.gamma0, params.zeta1, params.sigma)
     if method == "spline":
@@ -102,6 +112,9 @@ def scaling_tangent(model, method, params, sign, rep, system):
     at fixed load: exact for the discrete system (each discretisation's ``scaling_tangent``)."""
     if method == "chebyshev":
         return chebyshev.scaling_tangent(rep, system, params.gamma0, params.zeta1)
+    if method == "hp":
+        from . import hp
+        return hp.scaling_tangent(rep, system, params.gamma0, params.zeta1)
     if model == "constant":
         return enriched.scaling_tangent(rep, system, params.gamma0)
     module = spline if method == "spline" else spectral
@@ -213,7 +226,8 @@ def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int) -> di
     the error of ``q(R)`` is about ``|d| rho / (1 - rho)`` (geometric tail) and, for a
     method of order ``p``, asymptotically ``|d| / (2^p - 1)`` and ``|d_prev| / ((2^p-1) 2^p)``.
     The estimate is twice the largest of the three; with only a pair it is ``|d|``, and
-    when ``rho >= 1/2`` (no convergence yet) ``|d| max(1, 2 rho / (1 - rho))``.
+    when ``rho >= 1/2`` (no convergence yet) ``|d| max(1, 2 rho / (1 - rho))``.  ``order = 0``
+    (exponential convergence, hp): ``|d| max(1, 2 rho / (1 - rho))`` throughout.
     """
     est = {}
     for k, v in fine.items():
@@ -227,7 +241,12 @@ def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int) -> di
             est[k] = d
             continue
         rho = d / prev
-        if rho >= 0.5:
+        if order == 0:
+            # exponential convergence (hp, steps of the degree): the error of q(R) is below the
+            # last change |d| once the ratio is below 1/2; |d| itself is the estimate, which the
+            # pre-asymptotic degrees (ratio not yet settled) need
+            est[k] = d * max(1.0, 2.0 * rho / (1.0 - rho)) if rho < 1.0 else d
+        elif rho >= 0.5:
             # no convergence yet (rho >= 1, e.g. two changes at rounding level): |d|
             est[k] = d * max(1.0, 2.0 * rho / (1.0 - rho)) if rho < 1.0 else d
         else:
@@ -323,15 +342,20 @@ def check_arguments(model: str, *, nu: float, sigma: float, gamma0: float = 0.0,
     notes = []
     if method == "auto":
         method = {"lefm": "closed-form", "constant": "spectral", "curvature": "galerkin"}[model]
+        if model == "constant" and params.gamma0 < HP_BELOW * params.zeta1:
+            method = "hp"
         notes.append(f"auto picked method {method!r}" + {
             "lefm": " (exact)",
-            "constant": " (Chebyshev series enriched with the tip singularities: the cheapest to a "
-                        "given tol; see `propagate bench`)",
+            "constant": (" (Chebyshev series enriched with the tip singularities: the cheapest to a "
+                         "given tol; see `propagate bench`)") if method == "spectral" else
+                        (f" (gamma0/zeta1 = {params.gamma0 / params.zeta1:.3g} < {HP_BELOW:g}: hp collocation "
+                         "on a mesh graded to the tips, whose cost grows like log(zeta1/gamma0); see "
+                         "`propagate bench`)"),
             "curvature": " (weighted Chebyshev basis, Petrov-Galerkin: the cheapest to a given tol; "
                          "see `propagate bench`)"}[model])
     if nodes is not None and method != "spline":
         raise ValueError(f"nodes is the resolution of method 'spline'; method {method!r} takes terms")
-    if terms is not None and method not in ("chebyshev", "spectral", "galerkin"):
+    if terms is not None and method not in ("chebyshev", "spectral", "galerkin", "hp"):
         raise ValueError(f"terms is not a parameter of method {method!r}"
                          + (" (use nodes)" if method == "spline" else ""))
     if nodes is not None or terms is not None:
@@ -404,6 +428,14 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         return sol
 
     first, cap, default = RESOLUTION[method]
+
+    def coarser(r: int) -> int:
+        """The next coarser resolution of the estimate: halved, or p - 4 for hp (exponential
+        convergence in p: doubling would overshoot)."""
+        return r - 4 if method == "hp" else r // 2
+
+    def finer(r: int) -> int:
+        return r + 4 if method == "hp" else 2 * r
     fixed = nodes if nodes is not None else terms
     if fixed is not None:
         fixed = _check_resolution("nodes" if method == "spline" else "terms", fixed,
@@ -435,24 +467,28 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
 
     if fixed is not None:
         rep, system, now = values(fixed)
-        if fixed // 2 >= minimum:
-            half = level(fixed // 2)
-            quarter = level(fixed // 4) if fixed // 4 >= minimum else None
+        if coarser(fixed) >= minimum:
+            half = level(coarser(fixed))
+            quarter = level(coarser(coarser(fixed))) if coarser(coarser(fixed)) >= minimum else None
         else:
-            half, quarter = level(2 * fixed), None
+            half, quarter = level(finer(fixed)), None
         est = _Estimates(now, half, quarter, order)
     else:
         res = first
-        older = level(max(first // 4, minimum)) if first // 4 >= minimum else None
-        prev_vals = level(max(first // 2, minimum))
+        also = ("energy_release_rate",) if model == "constant" and body_force is None else ()
+        older = level(coarser(coarser(first))) if coarser(coarser(first)) >= minimum else None
+        prev_vals = level(max(coarser(first), minimum))
         last = math.inf
         while True:
             rep, system, now = values(res)
             est = _Estimates(now, prev_vals, older, order)
             q = abs(now[key])
-            if est[key] <= tol * max(q, 1e-300):
+            # constant tension: the energy criterion compares G = gamma0 phi(1)^2 (E3), whose
+            # relative error is about twice the tip slope's, so G must meet tol too
+            if est[key] <= tol * max(q, 1e-300) and all(
+                    est[k] <= tol * max(abs(now[k]), 1e-300) for k in also):
                 break
-            if 2 * res > cap:
+            if finer(res) > cap:
                 warnings.append(f"tol={tol:g} not met at the largest resolution {res} "
                                 f"(error estimate {est[key]:.2e}); returned that resolution")
                 break
@@ -466,7 +502,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                                 "more unknowns would only cost time: returned that resolution")
                 break
             last = est[key]
-            older, prev_vals, res = prev_vals, _Level.known(res, rep, system, now, key), 2 * res
+            older, prev_vals, res = prev_vals, _Level.known(res, rep, system, now, key), finer(res)
 
     if rep.resolution < k_star:
         est = {k: math.inf for k in est}

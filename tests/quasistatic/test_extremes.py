@@ -19,9 +19,11 @@ def test_thin_surface_layer_default_tol_threshold():
     assert abs(low.tip_curvature - ref.tip_curvature) <= low.error_estimate
 
 
-def test_constant_enriched_meets_1e10_from_gamma_005():
-    assert _met(solve("constant", nu=0.33, sigma=0.02, gamma0=0.05))
-    assert not _met(solve("constant", nu=0.33, sigma=0.02, gamma0=1e-3))
+def test_constant_enriched_meets_1e10_from_gamma_005_and_auto_hp_below():
+    assert _met(solve("constant", nu=0.33, sigma=0.02, gamma0=0.05, method="spectral"))
+    assert not _met(solve("constant", nu=0.33, sigma=0.02, gamma0=1e-3, method="spectral"))
+    auto = solve("constant", nu=0.33, sigma=0.02, gamma0=1e-3)
+    assert auto.method == "hp" and _met(auto)
 
 
 def test_growth_path_tolerance_limit_in_scaled_parameters():
@@ -115,12 +117,12 @@ def test_solver_reports_near_singularity_next_to_every_singular_curve(g1):
 
 
 def test_tol_loop_stops_where_the_estimate_stagnates_and_the_estimate_still_bounds_the_error():
-    """Constant tension at gamma0 = 0.01 cannot reach tol = 1e-10 (the tip expansion's terms grow
-    like (zeta/gamma)^k): the loop stops doubling once the estimate stagnates, says so, and the
-    estimate covers the change to the largest resolution."""
-    sol = solve("constant", nu=0.33, sigma=0.02, gamma0=0.01, tol=1e-10)
+    """The enriched series at gamma0 = 0.01 cannot reach tol = 1e-10 (the tip expansion's terms grow
+    like (zeta/gamma)^k; auto picks hp there): the loop stops doubling once the estimate
+    stagnates, says so, and the estimate covers the change to the largest resolution."""
+    sol = solve("constant", nu=0.33, sigma=0.02, gamma0=0.01, tol=1e-10, method="spectral")
     assert any("stagnates" in w for w in sol.warnings) and sol.resolution < 1024
-    ref = solve("constant", nu=0.33, sigma=0.02, gamma0=0.01, terms=1024)
+    ref = solve("constant", nu=0.33, sigma=0.02, gamma0=0.01, terms=1024, method="spectral")
     assert abs(sol.tip_slope - ref.tip_slope) <= sol.error_estimate
 
 

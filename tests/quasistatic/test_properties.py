@@ -93,6 +93,14 @@ def test_error_estimate_bounds_error_against_finer_solve(nu, g0, g1, s, f, metho
 @settings(max_examples=60, deadline=None)
 @given(g=st.floats(0.01, 10.0), s=sigmas, nu=nus)
 def test_constant_model_estimate_bounds_error(g, s, nu):
-    sol = solve("constant", nu=nu, sigma=s, gamma0=g, terms=32)
-    fine = solve("constant", nu=nu, sigma=s, gamma0=g, terms=256)
+    sol = solve("constant", nu=nu, sigma=s, gamma0=g, terms=32, method="spectral")
+    fine = solve("constant", nu=nu, sigma=s, gamma0=g, terms=256, method="spectral")
     assert abs(sol.tip_slope - fine.tip_slope) <= sol.error_estimate
+
+
+@settings(max_examples=30, deadline=None)
+@given(g=st.floats(1e-4, 0.05), s=sigmas, nu=nus)
+def test_hp_estimate_bounds_error(g, s, nu):
+    sol = solve("constant", nu=nu, sigma=s, gamma0=g, terms=16, method="hp")
+    fine = solve("constant", nu=nu, sigma=s, gamma0=g, terms=40, method="hp")
+    assert abs(sol.tip_slope - fine.tip_slope) <= sol.error_estimate + fine.error_estimate

@@ -1,0 +1,233 @@
+"""Constant surface tension (3.41) by hp collocation on a mesh graded geometrically to the tips.
+
+Why.  As ``eps = gamma / zeta`` falls, the solution of (3.41) is LEFM's away from the tips and
+turns, in a layer of width ``~ eps`` at each tip, into the finite tip angle ``phi(1)`` with the
+``(1-x)^k ln^j(1-x)`` terms of :mod:`quasistatic.enriched` (E1), whose coefficients grow like
+``eps^-k``.  Global series then need more terms as ``eps`` falls.  Piecewise polynomials on a
+mesh graded geometrically toward ``x = 1`` (ratio ``q``, down to ``q^L < eps * 1e-7``) resolve the
+layer and the logarithms at a cost that grows only like ``log(1/eps)`` (the hp-FEM argument:
+exponential convergence in the degree ``p`` on geometric meshes for such singular functions).
+
+Method (docs/hp.md).  ``phi`` is odd, so only ``[0, 1]`` is meshed, with nodes ``0, 1 - q, ...,
+1 - q^L, 1``.  On each element ``r = m + h s``, ``s in [-1, 1]``, ``phi`` is a polynomial of degree
+``p`` in the hierarchical basis ``(1 - s)/2``, ``(1 + s)/2``, ``P_k(s) - P_{k-2}(s)`` (``k = 2..p``),
+continuous across elements, ``phi(0) = 0``; the tip value ``phi(1)`` is an unknown.  For odd
+``phi``::
+
+    H[phi](x) = (1/pi) int_0^1 phi(r) (1/(r - x) + 1/(r + x)) dr,
+
+and on one element ``int P_k(s) / (s - y) ds = -2 Q_k(y)`` (Legendre functions of the second
+kind; principal value on the cut), by the three-term recurrence, forward for ``|y| <= 1.05`` and
+backward (Miller) beyond, where the forward recurrence loses the minimal solution.  The equation
+``gamma phi' + zeta H[phi] = -sigma`` is collocated at the ``p`` Gauss points of each element:
+``L p`` unknowns and equations.  ``resolution`` is ``p``.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+from numpy.polynomial import legendre as leg
+
+from .linalg import FactoredSystem
+
+#: the mesh ratio and how far below the layer width the grading goes
+RATIO = 0.15
+DEPTH = 1e-7
+#: forward recurrence where |y| <= this; Miller's backward recurrence beyond
+FORWARD = 1.05
+
+
+def levels_for(eps: float) -> int:
+    """The number of geometric levels ``L``: ``q^L <= min(eps, 1) * DEPTH``."""
+    return max(2, math.ceil(math.log(min(eps, 1.0) * DEPTH) / math.log(RATIO) - 1e-9))
+
+
+def mesh(levels: int) -> np.ndarray:
+    """Nodes ``0, 1 - q, 1 - q^2, ..., 1 - q^L, 1``."""
+    inner = 1.0 - RATIO ** np.arange(1, levels + 1)
+    return np.concatenate([[0.0], inner, [1.0]])
+
+
+def legendre_q(y: np.ndarray, kmax: int) -> np.ndarray:
+    """``Q_k(y)``, ``k = 0..kmax`` (rows: points): ``Q_0 = ln|(1+y)/(1-y)|/2`` and
+    ``(k+1) Q_{k+1} = (2k+1) y Q_k - k Q_{k-1}``; ``int_{-1}^{1} P_k(s)/(s - y) ds = -2 Q_k(y)``."""
+    y = np.asarray(y, float)
+    out = np.empty(y.shape + (kmax + 1,))
+    q0 = 0.5 * np.log(np.abs((1.0 + y) / (1.0 - y)))
+    near = np.abs(y) <= FORWARD
+    # forward on and near the cut (far points overflow harmlessly: they are replaced below)
+    qa, qb = q0, y * q0 - 1.0
+    out[..., 0] = q0
+    if kmax >= 1:
+        out[..., 1] = qb
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k in range(1, kmax):
+            qa, qb = qb, ((2 * k + 1) * y * qb - k * qa) / (k + 1)
+            out[..., k + 1] = qb
+    if np.any(~near):
+        # Miller: backward from well above kmax with arbitrary seeds, normalised by Q_0
+        yf = y[~near]
+        start = kmax + 40 + int(20 / max(float(np.min(np.abs(yf))) - 1.0, 1e-3) ** 0.5)
+        nxt, cur = np.zeros_like(yf), np.full_like(yf, 1e-300)
+        back = np.empty(yf.shape + (kmax + 1,))
+        for k in range(start, 0, -1):
+            # k Q_{k-1} = (2k+1) y Q_k - (k+1) Q_{k+1}
+            prev = ((2 * k + 1) * yf * cur - (k + 1) * nxt) / k
+            nxt, cur = cur, prev
+            if k - 1 <= kmax:
+                back[..., k - 1] = cur
+            big = np.abs(cur) > 1e250
+            if np.any(big):
+                scale = np.where(big, 1e-250, 1.0)
+                cur, nxt, back = cur * scale, nxt * scale, back * scale[..., None]
+        out[~near] = back * (q0[~near] / back[..., 0])[..., None]
+    return out
+
+
+@lru_cache(maxsize=8)
+def _shape_coefficients(p: int) -> np.ndarray:
+    """Legendre coefficients (rows ``P_0..P_p``) of the local shape functions (columns): left and
+    right vertex, then the bubbles ``P_k - P_{k-2}``."""
+    s = np.zeros((p + 1, p + 1))
+    s[0, 0], s[1, 0] = 0.5, -0.5
+    s[0, 1], s[1, 1] = 0.5, 0.5
+    for k in range(2, p + 1):
+        s[k, k], s[k - 2, k] = 1.0, -1.0
+    s.flags.writeable = False
+    return s
+
+
+def _dofs(elements: int, p: int) -> np.ndarray:
+    """Global index of each element's local shape functions; ``-1`` for ``phi(0) = 0``.
+    Vertex ``j`` (node ``j``, ``j = 1..L+1``) is unknown ``j - 1``; bubbles follow."""
+    out = np.empty((elements, p + 1), dtype=int)
+    for e in range(elements):
+        out[e, 0] = e - 1                      # left vertex (node e); node 0 is fixed
+        out[e, 1] = e                          # right vertex (node e + 1)
+        out[e, 2:] = elements + e * (p - 1) + np.arange(p - 1)
+    return out
+
+
+@lru_cache(maxsize=16)
+def parts(levels: int, p: int) -> tuple:
+    """``(A1, A0, nodes, dofs, points)``: ``A = gamma A1 + zeta A0`` collocates ``phi'`` and
+    ``H[phi]`` at the Gauss points (cached per mesh and degree; the mesh depends on ``eps`` only
+    through its number of levels)."""
+    nodes = mesh(levels)
+    ne = nodes.size - 1
+    m, h = 0.5 * (nodes[1:] + nodes[:-1]), 0.5 * (nodes[1:] - nodes[:-1])
+    g, _ = leg.leggauss(p)
+    x = (m[:, None] + h[:, None] * g).ravel()                     # collocation points
+    shape = _shape_coefficients(p)
+    dshape = leg.legder(shape, axis=0)                            # d/ds, rows P_0..P_{p-1}
+    dofs = _dofs(ne, p)
+    n = ne * p
+    a1 = np.zeros((n, n))
+    a0 = np.zeros((n, n))
+    # phi' at the points of its own element
+    dvals = leg.legvander(g, p - 1) @ dshape                      # (p, p+1)
+    for e in range(ne):
+        rows = slice(e * p, (e + 1) * p)
+        cols = dofs[e]
+        keep = cols >= 0
+        a1[rows, cols[keep]] += dvals[:, keep] / h[e]
+    # H[phi] at every point from every element, both halves of the odd function
+    for e in range(ne):
+        y1 = (x - m[e]) / h[e]
+        y2 = (-x - m[e]) / h[e]
+        moments = -2.0 * (legendre_q(y1, p) + legendre_q(y2, p))  # int P_k/(s-y) ds, summed
+        block = (moments @ shape) / np.pi                         # (n, p+1)
+        cols = dofs[e]
+        keep = cols >= 0
+        a0[:, cols[keep]] += block[:, keep]
+    for arr in (a1, a0, nodes, dofs, x):
+        arr.flags.writeable = False
+    return a1, a0, nodes, dofs, x
+
+
+class HpSeries:
+    """``phi`` on the graded mesh (module docstring): nodal values and bubble coefficients."""
+
+    method = "hp"
+
+    def __init__(self, raw: np.ndarray, nodes: np.ndarray, dofs: np.ndarray, p: int):
+        self.raw = np.asarray(raw, float)
+        self.nodes, self.dofs, self.p = nodes, dofs, p
+        self.resolution = p
+        full = np.concatenate([self.raw, [0.0]])                  # index -1 -> phi(0) = 0
+        self.coef = _shape_coefficients(p) @ full[dofs].T         # (p+1, elements) Legendre coefficients
+        self._m = 0.5 * (nodes[1:] + nodes[:-1])
+        self._h = 0.5 * (nodes[1:] - nodes[:-1])
+
+    def _locate(self, x):
+        ax = np.abs(np.asarray(x, float)).ravel()
+        e = np.clip(np.searchsorted(self.nodes, ax, side="right") - 1, 0, self.nodes.size - 2)
+        return ax, e, (ax - self._m[e]) / self._h[e]
+
+    def _series(self, x, coef, degree: int) -> np.ndarray:
+        """``sum_k coef[k, e(x)] P_k(s(x))`` at every ``x`` (flattened)."""
+        _, e, s = self._locate(x)
+        return np.einsum("ik,ki->i", leg.legvander(s, degree), coef[:, e])
+
+    def slope(self, x) -> np.ndarray:
+        x = np.asarray(x, float)
+        return (np.sign(x).ravel() * self._series(x, self.coef, self.p)).reshape(x.shape)
+
+    def curvature(self, x) -> np.ndarray:
+        """``phi'``; log-singular at the tips (infinite there), as for the constant model."""
+        x = np.asarray(x, float)
+        _, e, _ = self._locate(x)
+        vals = self._series(x, leg.legder(self.coef, axis=0), self.p - 1) / self._h[e]
+        return np.where(np.abs(x) >= 1.0, np.copysign(np.inf, self.tip_slope), vals.reshape(x.shape))
+
+    def opening(self, x) -> np.ndarray:
+        """``u2(x) = -int_x^1 phi``: element integrals of the Legendre series (exact)."""
+        x = np.asarray(x, float)
+        _, e, _ = self._locate(x)
+        integ = leg.legint(self.coef, axis=0, lbnd=-1.0)          # int_{-1}^{s} per element
+        whole = leg.legval(1.0, integ) * self._h                  # each element's integral
+        tail = np.concatenate([np.cumsum(whole[::-1])[::-1], [0.0]])   # int from node e to 1
+        partial = self._series(x, integ, self.p + 1) * self._h[e]
+        return np.where(np.abs(x) <= 1.0, (-(tail[e] - partial)).reshape(x.shape), 0.0)
+
+    @property
+    def tip_slope(self) -> float:
+        return float(self.raw[self.nodes.size - 2])
+
+    @property
+    def tip_curvature(self) -> float:
+        return -math.inf if self.tip_slope < 0 else math.inf
+
+    @property
+    def crack_volume(self) -> float:
+        """``Delta V = -4 int_0^1 x phi dx`` (both faces), Gauss-Legendre per element (exact)."""
+        g, w = leg.leggauss(self.p + 2)
+        r = self._m[:, None] + self._h[:, None] * g
+        vals = (leg.legvander(g, self.p) @ self.coef).T            # (elements, points)
+        return float(-4.0 * np.sum(self._h[:, None] * w * r * vals))
+
+    def shear(self, x) -> np.ndarray:
+        return np.zeros_like(np.asarray(x, float))
+
+
+def solve_hp(p: int, gamma: float, zeta: float, sigma: float):
+    """Solve (3.41) at degree ``p`` on the mesh for ``eps = gamma / zeta``: ``(series, system)``."""
+    a1, a0, nodes, dofs, _ = parts(levels_for(gamma / zeta), p)
+    matrix = gamma * a1 + zeta * a0
+    # row equilibration: the phi' rows carry 1/h over element sizes spanning many decades; scaled
+    # rows leave the solution unchanged and give the condition number of the problem, not of
+    # the mesh's units
+    scale = 1.0 / np.abs(matrix).max(axis=1)
+    system = FactoredSystem(matrix * scale[:, None])
+    system.row_scale = scale
+    raw = system.solve(np.full(a0.shape[0], -sigma) * scale)
+    return HpSeries(raw, nodes, dofs, p), system
+
+
+def scaling_tangent(rep: HpSeries, system: FactoredSystem, gamma: float, zeta: float) -> HpSeries:
+    """``d phi / dt`` along ``gamma e^-t`` at a fixed mesh: ``A c_t = gamma A1 c``."""
+    a1, _, nodes, dofs, _ = parts(levels_for(gamma / zeta), rep.p)
+    return HpSeries(system.solve(system.row_scale * (gamma * (a1 @ rep.raw))), nodes, dofs, rep.p)

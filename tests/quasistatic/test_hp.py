@@ -1,0 +1,66 @@
+"""hp collocation for constant tension (3.41) on the graded mesh: moments, agreement, tol, orders."""
+
+import math
+
+import numpy as np
+import pytest
+from numpy.polynomial import legendre as leg
+from scipy import integrate
+
+from quasistatic import solve
+from quasistatic.hp import legendre_q, solve_hp
+
+NU, SIGMA = 0.33, 0.02
+ZETA1 = 1.0 / (2.0 * (1.0 - NU**2))
+
+
+@pytest.mark.parametrize("y", [0.3, -0.99, 0.999, 1.01, 1.3, -3.0, 40.0])
+def test_legendre_q_moments_match_quadpack(y):
+    q = legendre_q(np.array([y]), 12)[0]
+    for k in range(13):
+        pk = np.eye(13)[k]
+        if abs(y) < 1:
+            ref, _ = integrate.quad(lambda s, pk=pk: leg.legval(s, pk), -1, 1, weight="cauchy", wvar=y, limit=200)
+        else:
+            ref, _ = integrate.quad(lambda s, pk=pk: leg.legval(s, pk) / (s - y), -1, 1, epsabs=1e-15, limit=200)
+        assert -2 * q[k] == pytest.approx(ref, abs=1e-12)
+
+
+@pytest.mark.parametrize("gamma0", [0.1, 0.05])
+def test_hp_agrees_with_the_enriched_series_where_both_converge(gamma0):
+    e = solve("constant", nu=NU, sigma=SIGMA, gamma0=gamma0, tol=1e-10, method="spectral")
+    h = solve("constant", nu=NU, sigma=SIGMA, gamma0=gamma0, tol=1e-10, method="hp")
+    assert h.tip_slope == pytest.approx(e.tip_slope, rel=1e-10)
+    # tol bounds the tip slope; the profile (not estimated) agrees to about 1e-9 at that degree and to
+    # rounding once the degree is raised
+    x = np.linspace(-0.95, 0.95, 9)
+    assert np.allclose(h.opening(x), e.opening(x), rtol=1e-8, atol=0)
+    fine = solve("constant", nu=NU, sigma=SIGMA, gamma0=gamma0, terms=32, method="hp")
+    assert np.allclose(fine.opening(x), e.opening(x), rtol=1e-13, atol=1e-16)
+
+
+@pytest.mark.parametrize("gamma0", [1e-2, 1e-3, 1e-4])
+def test_tol_1e10_is_met_down_to_gamma0_1e4_and_the_estimate_is_honest(gamma0):
+    sol = solve("constant", nu=NU, sigma=SIGMA, gamma0=gamma0, tol=1e-10)
+    assert sol.method == "hp" and not [w for w in sol.warnings if "not met" in w]
+    assert sol.error_estimate <= 1e-10 * abs(sol.tip_slope)
+    # a much finer solve (itself at the rounding floor, so its own estimate counts): the change
+    # is within the estimates
+    fine = solve("constant", nu=NU, sigma=SIGMA, gamma0=gamma0, terms=36, method="hp")
+    assert abs(sol.tip_slope - fine.tip_slope) <= sol.error_estimate + fine.error_estimate
+
+
+def test_exponential_convergence_in_the_degree():
+    vals = [solve_hp(p, 1e-3, ZETA1, SIGMA)[0].tip_slope for p in (6, 10, 14, 18, 30)]
+    errs = np.abs(np.array(vals[:-1]) - vals[-1])
+    ratios = errs[:-1] / errs[1:]
+    assert np.all(ratios > 10), ratios            # each +4 in p gains more than a digit
+
+
+def test_release_rate_equals_string_flux_E3_and_lefm_limit():
+    sol = solve("constant", nu=NU, sigma=SIGMA, gamma0=1e-4, tol=1e-10)
+    assert sol.energy_release_rate == pytest.approx(1e-4 * sol.tip_slope**2, rel=1e-8)
+    # far from the tips the opening approaches LEFM's as gamma0 -> 0
+    lefm = SIGMA / ZETA1 * math.sqrt(1 - 0.5**2)
+    assert abs(float(sol.opening(0.5)) - lefm) < 1e-3 * lefm
+    assert sol.residual < 1e-8
