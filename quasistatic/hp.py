@@ -29,6 +29,7 @@ import math
 from functools import lru_cache
 
 import numpy as np
+from numba import njit
 from numpy.polynomial import legendre as leg
 
 from .linalg import FactoredSystem
@@ -52,38 +53,45 @@ def mesh(levels: int) -> np.ndarray:
 
 
 def legendre_q(y: np.ndarray, kmax: int) -> np.ndarray:
-    """``Q_k(y)``, ``k = 0..kmax`` (rows: points): ``Q_0 = ln|(1+y)/(1-y)|/2`` and
-    ``(k+1) Q_{k+1} = (2k+1) y Q_k - k Q_{k-1}``; ``int_{-1}^{1} P_k(s)/(s - y) ds = -2 Q_k(y)``."""
+    """``Q_k(y)``, ``k = 0..kmax`` (last axis): ``Q_0 = ln|(1+y)/(1-y)|/2`` and
+    ``(k+1) Q_{k+1} = (2k+1) y Q_k - k Q_{k-1}``; ``int_{-1}^{1} P_k(s)/(s - y) ds = -2 Q_k(y)``.
+    Compiled (:func:`_legendre_q_nb`): the recurrences are loops over ``k`` per point."""
     y = np.asarray(y, float)
-    out = np.empty(y.shape + (kmax + 1,))
-    q0 = 0.5 * np.log(np.abs((1.0 + y) / (1.0 - y)))
-    near = np.abs(y) <= FORWARD
-    # forward on and near the cut (far points overflow harmlessly: they are replaced below)
-    qa, qb = q0, y * q0 - 1.0
-    out[..., 0] = q0
-    if kmax >= 1:
-        out[..., 1] = qb
-    with np.errstate(over="ignore", invalid="ignore"):
-        for k in range(1, kmax):
-            qa, qb = qb, ((2 * k + 1) * y * qb - k * qa) / (k + 1)
-            out[..., k + 1] = qb
-    if np.any(~near):
+    return _legendre_q_nb(np.ascontiguousarray(y.ravel()), int(kmax), FORWARD).reshape(y.shape + (kmax + 1,))
+
+
+@njit(cache=True)
+def _legendre_q_nb(y, kmax, forward):
+    out = np.empty((y.size, kmax + 1))
+    for i in range(y.size):
+        yi = y[i]
+        q0 = 0.5 * math.log(abs((1.0 + yi) / (1.0 - yi)))
+        out[i, 0] = q0
+        if abs(yi) <= forward:
+            # forward on and near the cut
+            qa, qb = q0, yi * q0 - 1.0
+            if kmax >= 1:
+                out[i, 1] = qb
+            for k in range(1, kmax):
+                qa, qb = qb, ((2 * k + 1) * yi * qb - k * qa) / (k + 1)
+                out[i, k + 1] = qb
+            continue
         # Miller: backward from well above kmax with arbitrary seeds, normalised by Q_0
-        yf = y[~near]
-        start = kmax + 40 + int(20 / max(float(np.min(np.abs(yf))) - 1.0, 1e-3) ** 0.5)
-        nxt, cur = np.zeros_like(yf), np.full_like(yf, 1e-300)
-        back = np.empty(yf.shape + (kmax + 1,))
+        start = kmax + 40 + int(20.0 / math.sqrt(max(abs(yi) - 1.0, 1e-3)))
+        nxt, cur = 0.0, 1e-300
         for k in range(start, 0, -1):
-            # k Q_{k-1} = (2k+1) y Q_k - (k+1) Q_{k+1}
-            prev = ((2 * k + 1) * yf * cur - (k + 1) * nxt) / k
+            prev = ((2 * k + 1) * yi * cur - (k + 1) * nxt) / k
             nxt, cur = cur, prev
             if k - 1 <= kmax:
-                back[..., k - 1] = cur
-            big = np.abs(cur) > 1e250
-            if np.any(big):
-                scale = np.where(big, 1e-250, 1.0)
-                cur, nxt, back = cur * scale, nxt * scale, back * scale[..., None]
-        out[~near] = back * (q0[~near] / back[..., 0])[..., None]
+                out[i, k - 1] = cur
+            if abs(cur) > 1e250:
+                cur *= 1e-250
+                nxt *= 1e-250
+                for j in range(k - 1, kmax + 1):
+                    out[i, j] *= 1e-250
+        scale = q0 / out[i, 0]
+        for j in range(kmax + 1):
+            out[i, j] *= scale
     return out
 
 
