@@ -161,7 +161,7 @@ def small_surface(tol: float = 1e-10) -> list[dict]:
     """Cold and warm time, resolution and whether ``tol`` is met as the surface parameters fall."""
     from quasistatic import solve
     rows = []
-    for model, values in (("constant", (0.1, 0.01, 1e-3)), ("curvature", (1e-2, 1e-3, 1e-4))):
+    for model, values in (("constant", (0.1, 0.01, 1e-3, 1e-4)), ("curvature", (1e-2, 1e-3, 1e-4))):
         for v in values:
             kw = {"nu": 0.33, "sigma": 0.02, "tol": tol if model == "constant" else 1e-8}
             kw.update({"gamma0": v} if model == "constant" else {"gamma0": 0.1, "gamma1": v})
