@@ -125,3 +125,14 @@ def test_bad_parameters_name_the_key(kw, key):
     args = {"nu": 0.3, "sigma": 0.01, "gamma0": 0.1, **kw}
     with pytest.raises(ValueError, match=key):
         solve_steigmann_ogden(**args)
+
+
+@pytest.mark.parametrize("nu", [0.0, 0.3])
+def test_gurtin_murdoch_energy_identity_holds_within_the_estimates(nu):
+    # chi = 0: phi(1) != 0 and phi' is log-singular, so everything converges like K^-2; the released
+    # energy still equals the bulk flux plus the strings' flux gamma0 phi(1)^2 within the estimates
+    sol = solve_steigmann_ogden(nu=nu, sigma=0.01, gamma0=0.1, stretching=0.1, terms=256)
+    e = sol.error_estimates
+    gap = abs(sol.energy_release_rate - sol.tip_energy_flux - sol.surface_flux)
+    assert gap <= e["energy_release_rate"] + e["tip_energy_flux"] + e["surface_flux"]
+    assert gap < 1e-3 * sol.energy_release_rate
