@@ -41,9 +41,15 @@ DEPTH = 1e-7
 FORWARD = 1.05
 
 
+#: the smallest element, ``q^L``, stays above this: absolute coordinates near ``x = 1`` carry a
+#: rounding of 1e-16, so smaller elements would not be represented (README, Limits)
+SMALLEST = 1e-13
+
+
 def levels_for(eps: float) -> int:
-    """The number of geometric levels ``L``: ``q^L <= min(eps, 1) * DEPTH``."""
-    return max(2, math.ceil(math.log(min(eps, 1.0) * DEPTH) / math.log(RATIO) - 1e-9))
+    """The number of geometric levels ``L``: ``q^L <= min(eps, 1) * DEPTH``, and ``q^L >= SMALLEST``."""
+    want = math.ceil(math.log(min(eps, 1.0) * DEPTH) / math.log(RATIO) - 1e-9)
+    return max(2, min(want, math.floor(math.log(SMALLEST) / math.log(RATIO))))
 
 
 def mesh(levels: int) -> np.ndarray:

@@ -64,3 +64,10 @@ def test_release_rate_equals_string_flux_E3_and_lefm_limit():
     lefm = SIGMA / ZETA1 * math.sqrt(1 - 0.5**2)
     assert abs(float(sol.opening(0.5)) - lefm) < 1e-3 * lefm
     assert sol.residual < 1e-8
+
+
+def test_below_the_mesh_floor_the_solver_says_tol_is_not_met_instead_of_failing():
+    # gamma0 = 1e-90: the grading stops at elements of 1e-13 (double precision near x = 1)
+    sol = solve("constant", nu=0.0, sigma=0.01, gamma0=1e-90, tol=1e-10)
+    assert sol.method == "hp" and any("not met" in w for w in sol.warnings)
+    assert math.isfinite(sol.tip_slope) and sol.error_estimate > 1e-10 * abs(sol.tip_slope)
