@@ -86,8 +86,8 @@ class BodyForce:
     Attributes
     ----------
     kernel : callable
-        ``kappa(s)`` for ``|s| <= 2`` in units of ``E / a^2`` per unit scaled opening... scaled:
-        ``kappa*(s*) = a^2 kappa(a s*) / E``.
+        ``kappa(s)`` for ``|s| <= 2``, scaled (2.7): ``kappa*(s*) = a^2 kappa(a s*) / E``, so that
+        ``K[phi]`` is in units of ``E`` for ``u2`` in units of ``a``.
     width : float
         Length over which ``kappa`` varies, scaled by ``a`` (the quadrature resolves it).
     description : str
