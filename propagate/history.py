@@ -39,12 +39,14 @@ STEP_FIELDS: dict[str, tuple[str, str, str]] = {
     "advances": ("i8", "1", "increments da so far"),
     "tip_stress": ("f8", "stress", "sigma22(tip) from the face side (6.5)"),
     "critical_load": ("f8", "stress", "far-field load at which the criterion holds at this length"),
-    "driving_force": ("f8", "energy/area", "per tip, G (lefm, constant) or 2 gamma^ ||P_k F^T nu|| (5.25)"),
+    "driving_force": ("f8", "energy/area", ("per tip, G (lefm, constant, steigmann-ogden) or "
+                                            "2 gamma^ ||P_k F^T nu|| (5.25)")),
     "dissipation": ("f8", "energy/thickness", "per tip, of this step's increment (trapezoidal)"),
     "dissipation_total": ("f8", "energy/thickness", "per tip, running total"),
     "dissipation_body_total": ("f8", "energy/thickness", "whole body (both tips), running total"),
     "tip_energy_flux": ("f8", "energy/area", "energy flux into one tip of the model's near-tip field"),
-    "energy_release_rate": ("f8", "energy/area", "per tip, compliance (sigma/4) dDeltaV/da at fixed load"),
+    "energy_release_rate": ("f8", "energy/area", ("per tip, compliance (sigma/4) dDeltaV/da at fixed load "
+                                                  "(steigmann-ogden: plus the far-field stretch work, (S10))")),
     "stress_intensity_ratio": ("f8", "1", ("K / (sigma sqrt(pi a)): the mode-I intensity ahead of the tip "
                                            "over Griffith's (1 for LEFM)")),
     "tip_strain": ("f8", "1", "largest finite tip strain max(|u1,1|, |u2,1|)"),
@@ -75,7 +77,8 @@ DYNAMIC_FIELDS: dict[str, tuple[str, str, str]] = {
     "load_rate": ("f8", "stress/time", "d sigma / dt"),
     "speed_ratio": ("f8", "1", "v / c_R"),
     "work": ("f8", "energy/thickness", "work of the far field, sigma Delta V - int Delta V dsigma"),
-    "stored": ("f8", "energy/thickness", "stored elastic energy sigma Delta V / 2 (NaN: model stores none)"),
+    "stored": ("f8", "energy/thickness", ("stored elastic energy sigma Delta V / 2 (NaN where that does not "
+                                          "hold: no stored energy, or the far field is not the only load)")),
     "surface_energy": ("f8", "energy/thickness", "2 R (a - a0), R = 2 (rho_Gc + gamma_s) per tip"),
     "kinetic_energy": ("f8", "energy/thickness", "tip kinetic energy, 2 (rho_c v^2 / 2)"),
     "dissipation_rate": ("f8", "energy/(thickness time)", "2 D, both tips"),
