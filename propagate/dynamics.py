@@ -426,31 +426,18 @@ class DynamicSimulation:
     def run(self, state: DynState | None = None, progress: bool = False) -> DynState:
         """Integrate to the end of the load history (or a terminal event), one row per output time.
         Ctrl-C (SIGINT) or SIGTERM stop the run after the row in hand."""
-        from .growth import _stop_requests
+        from .growth import stepping
         self.build()
         st = state or self.initial_state()
         n = self.times.size
-        bar = None
-        if progress:
-            from tqdm import tqdm
-            bar = tqdm(total=n, initial=st.row, unit="output", leave=True, dynamic_ncols=True,
-                       disable=None)   # None: off when stderr is not a terminal
-        with _stop_requests() as stop:
-            try:
-                if st.row == 0:
-                    self._stuck(st, st.t, st.t)         # the criterion may already hold at the start
-                    self._write(st, last=False)
-                while not st.done and st.row < n:
-                    self.advance(st, float(self.times[st.row]))
-                    self._write(st, last=st.done or st.row == n - 1)
-                    if bar is not None:
-                        bar.update(1)
-                        bar.set_postfix_str(f"t={st.t:.4g} a={st.a:.5g} v/c_R={st.v / self.speeds.c_R:.3g}")
-                    if stop and not st.done:
-                        raise KeyboardInterrupt
-            finally:
-                if bar is not None:
-                    bar.close()
+        with stepping(progress, n, st.row, "output") as tick:
+            if st.row == 0:
+                self._stuck(st, st.t, st.t)         # the criterion may already hold at the start
+                self._write(st, last=False)
+            while not st.done and st.row < n:
+                self.advance(st, float(self.times[st.row]))
+                self._write(st, last=st.done or st.row == n - 1)
+                tick(lambda: f"t={st.t:.4g} a={st.a:.5g} v/c_R={st.v / self.speeds.c_R:.3g}", st.done)
         return st
 
 

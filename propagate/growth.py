@@ -57,6 +57,31 @@ def _stop_requests():
             signal.signal(sig, handler)
 
 
+@contextlib.contextmanager
+def stepping(progress: bool, total: int, initial: int, unit: str):
+    """The loop around the steps of either driver: a progress bar (tqdm, off when stderr is not a
+    terminal) and the stop requests of :func:`_stop_requests`.  Yields ``tick(postfix, finished)``,
+    called after each step: it advances the bar (``postfix()`` is evaluated only when a bar is
+    shown) and raises ``KeyboardInterrupt`` between steps, never inside a write, when a stop was
+    requested and the run is not finished."""
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=total, initial=initial, unit=unit, leave=True, dynamic_ncols=True, disable=None)
+    with _stop_requests() as stop:
+        def tick(postfix, finished: bool) -> None:
+            if bar is not None:
+                bar.update(1)
+                bar.set_postfix_str(postfix())
+            if stop and not finished:
+                raise KeyboardInterrupt
+        try:
+            yield tick
+        finally:
+            if bar is not None:
+                bar.close()
+
+
 @dataclass
 class LoopState:
     """Everything the next step depends on (a history's last step determines it)."""
@@ -225,30 +250,20 @@ class Simulation:
         """Step until done.  Ctrl-C (SIGINT) or SIGTERM stop the run after the step in hand:
         ``KeyboardInterrupt`` is raised between steps, never inside a write."""
         st = state or LoopState()
-        bar = None
-        if progress:
-            from tqdm import tqdm
-            sc = self.scene
-            bound = len(sc.loads) + math.ceil((sc.max_half_length - sc.a0) / sc.da)   # at most this many
-            bar = tqdm(total=min(bound, sc.max_steps), initial=st.step, unit="step", leave=True, disable=None,
-                       dynamic_ncols=True)
-        with _stop_requests() as stop:
-            try:
-                while not st.done:
-                    k = st.k
-                    st = self.step(st)
-                    if bar is not None:
-                        bar.update(1)
-                        last = getattr(self.writer, "events", [])
-                        load = self.scene.loads[min(k, len(self.scene.loads) - 1)]
-                        bar.set_postfix_str(f"level {min(k + 1, len(self.scene.loads))}/{len(self.scene.loads)} "
-                                            f"load={load:.4g} a={self.half_length(st.advances):.5g}"
-                                            + (f" {last[-1].kind}" if last else ""))
-                    if stop and not st.done:
-                        raise KeyboardInterrupt
-            finally:
-                if bar is not None:
-                    bar.close()
+        sc = self.scene
+        bound = len(sc.loads) + math.ceil((sc.max_half_length - sc.a0) / sc.da)   # at most this many
+
+        def postfix(k: int, st: LoopState) -> str:
+            last = getattr(self.writer, "events", [])
+            load = sc.loads[min(k, len(sc.loads) - 1)]
+            return (f"level {min(k + 1, len(sc.loads))}/{len(sc.loads)} load={load:.4g} "
+                    f"a={self.half_length(st.advances):.5g}" + (f" {last[-1].kind}" if last else ""))
+
+        with stepping(progress, min(bound, sc.max_steps), st.step, "step") as tick:
+            while not st.done:
+                k = st.k
+                st = self.step(st)
+                tick(lambda k=k, st=st: postfix(k, st), st.done)
         return st
 
     def axes(self) -> dict:
