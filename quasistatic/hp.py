@@ -218,13 +218,20 @@ class HpSeries:
     @property
     def crack_volume(self) -> float:
         """``Delta V = -4 int_0^1 x phi dx`` (both faces), Gauss-Legendre per element (exact)."""
-        g, w = leg.leggauss(self.p + 2)
+        g, w, van = _volume_rule(self.p)
         r = self._m[:, None] + self._h[:, None] * g
-        vals = (leg.legvander(g, self.p) @ self.coef).T            # (elements, points)
+        vals = (van @ self.coef).T                                 # (elements, points)
         return float(-4.0 * np.sum(self._h[:, None] * w * r * vals))
 
     def shear(self, x) -> np.ndarray:
         return np.zeros_like(np.asarray(x, float))
+
+
+@lru_cache(maxsize=16)
+def _volume_rule(p: int) -> tuple:
+    """Gauss-Legendre with ``p + 2`` points and the Legendre values there (exact for ``x phi``)."""
+    g, w = leg.leggauss(p + 2)
+    return g, w, leg.legvander(g, p)
 
 
 def solve_hp(p: int, gamma: float, zeta: float, sigma: float):

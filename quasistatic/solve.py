@@ -492,8 +492,9 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                 warnings.append(f"tol={tol:g} not met at the largest resolution {res} "
                                 f"(error estimate {est[key]:.2e}); returned that resolution")
                 break
-            floor = STAGNATION_FACTOR * system.condition_number * np.finfo(float).eps * max(q, 1e-300)
-            if est[key] >= 0.5 * last and est[key] <= floor:
+            # (the condition number, a Hager estimate, only where the estimate stopped halving)
+            if est[key] >= 0.5 * last and est[key] <= (
+                    STAGNATION_FACTOR * system.condition_number * np.finfo(float).eps * max(q, 1e-300)):
                 # doubling no longer helps: the estimate sits at rounding amplified by the
                 # conditioning; more unknowns would only cost time
                 warnings.append(f"tol={tol:g} not met: the error estimate {est[key]:.2e} stagnates (it no "
