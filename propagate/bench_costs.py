@@ -230,9 +230,12 @@ def numba_gains(repeats: int = 5) -> list[dict]:
 
 
 def run_costs() -> dict:
-    return {"history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
-            "solve_overhead": solve_overhead(), "cli": cli_solve_wall(), "small_surface": small_surface(),
-            "numba": numba_gains()}
+    # the short, sensitive timings first: the sweep's cluster and the busy-core spinner of the
+    # BLAS rows leave the machine noisier for a while after them
+    solve_rows, small = solve_overhead(), small_surface()
+    return {"solve_overhead": solve_rows, "small_surface": small, "numba": numba_gains(),
+            "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
+            "cli": cli_solve_wall()}
 
 
 def markdown(c: dict) -> str:
