@@ -41,6 +41,7 @@ from functools import lru_cache
 import numpy as np
 
 from .linalg import FactoredSystem
+from .spectral import galerkin_rule
 
 #: Chebyshev points per kernel panel and Gauss-Legendre points per quadrature panel
 KERNEL_DEGREE = 24
@@ -235,8 +236,14 @@ class SingularSeries:
         return -(np.sin(np.multiply.outer(th, self.n)) / self.n) @ self.c
 
     def curvature(self, x) -> np.ndarray:
-        h = 1e-6
-        return (self.slope(np.asarray(x) + h) - self.slope(np.asarray(x) - h)) / (2 * h)
+        """``phi' = (d phi / d theta) / (-sin theta)`` with ``phi = sum c_n cos(n theta) / sin theta``:
+        ``phi' = sum c_n (n sin(n theta) sin theta + cos(n theta) cos theta) / sin^3 theta``."""
+        x = np.asarray(x, float)
+        th = np.arccos(np.clip(x, -1.0, 1.0))
+        nt = np.multiply.outer(th, self.n)
+        st, ct = np.sin(th)[..., None], np.cos(th)[..., None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return ((self.n * np.sin(nt) * st + np.cos(nt) * ct) / st**3) @ self.c
 
     @property
     def crack_volume(self) -> float:
@@ -282,7 +289,7 @@ def solve_chebyshev_body(terms: int, gamma: float, zeta: float, sigma: float, bo
     the second kind with ``4 K`` points."""
     from .chebyshev import ChebyshevSeries, galerkin_system
     matrix, rhs = galerkin_system(terms, gamma, zeta, sigma)
-    theta, proj = _second_kind_rule(terms)
+    theta, proj = galerkin_rule(terms)
     kcols = operator_columns(body, np.cos(theta), lambda a: ChebyshevSeries.opening_columns(a, terms), terms)
     system = FactoredSystem(matrix + (proj @ kcols) / zeta)
     return ChebyshevSeries(system.solve(rhs)), system
@@ -294,7 +301,7 @@ def solve_enriched_body(terms: int, gamma: float, zeta: float, sigma: float, bod
     from .enriched import _series, enriched_parts, raw_opening_columns
     p1, p0, _, _ = enriched_parts(terms)
     size = p0.shape[0]
-    theta, proj = _second_kind_rule(size)
+    theta, proj = galerkin_rule(size)
     kmat = proj @ operator_columns(body, np.cos(theta), lambda a: raw_opening_columns(a, terms), terms)
     system = FactoredSystem(gamma * p1 + zeta * p0 + kmat)
     rhs = np.zeros(size)
@@ -302,22 +309,11 @@ def solve_enriched_body(terms: int, gamma: float, zeta: float, sigma: float, bod
     return _series(system.solve(rhs), terms), system
 
 
-@lru_cache(maxsize=16)
-def _second_kind_rule(terms: int) -> tuple[np.ndarray, np.ndarray]:
-    """``<U_{n-1} sqrt(1-x^2), f> = proj @ f(cos theta)`` for odd ``n`` (``4 K`` points)."""
-    n = 2 * np.arange(terms) + 1
-    q = 4 * terms
-    theta = np.arange(1, q + 1) * np.pi / (q + 1)
-    w = np.pi / (q + 1) * np.sin(theta) ** 2
-    test = np.sin(np.multiply.outer(theta, n)) / np.sin(theta)[:, None]
-    return theta, (test * w[:, None]).T
-
-
 def solve_weighted_body(terms: int, zeta1: float, zeta2: float, gamma0: float, gamma1: float,
                         sigma: float, sign: float, method: str, body: BodyForce):
     """(3.109)-(3.110) (either shear sign): the weighted-Chebyshev systems of
     :mod:`quasistatic.spectral` plus the collocated or projected ``K[u2_n]``."""
-    from .spectral import WeightedChebyshev, _galerkin_rule, collocation_parts, galerkin_parts
+    from .spectral import WeightedChebyshev, collocation_parts, galerkin_parts
 
     def columns(a):
         return WeightedChebyshev.opening_columns(a, terms)
@@ -328,7 +324,7 @@ def solve_weighted_body(terms: int, zeta1: float, zeta2: float, gamma0: float, g
         rhs = np.full(terms, -sigma)
     else:
         a0, a1, a2 = galerkin_parts(terms)
-        theta, proj = _galerkin_rule(terms)
+        theta, proj = galerkin_rule(terms)
         kmat = proj @ operator_columns(body, np.cos(theta), columns, terms)
         rhs = np.zeros(terms)
         rhs[0] = -sigma * np.pi / 2.0

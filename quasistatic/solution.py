@@ -21,6 +21,25 @@ def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
     return np.polynomial.legendre.leggauss(n)
 
 
+CLOSING = "closing load (sigma < 0): the faces of the linear solution interpenetrate"
+
+
+def profile(opening) -> tuple[np.ndarray, np.ndarray]:
+    """``(x, u2)`` on 399 interior tip-clustered points: where admissibility is judged."""
+    x = fields.reference_grid(401)[1:-1]
+    return x, opening(x)
+
+
+def interpenetration(x: np.ndarray, u2: np.ndarray, sigma: float) -> str:
+    """Why an opening profile under a tensile load is not physical (``u2 < 0``), or ``""``."""
+    scale = max(float(np.abs(u2).max()), 1e-300)
+    if sigma > 0 and u2.min() < -1e-9 * scale:
+        where = float(x[np.argmin(u2)])
+        return (f"faces interpenetrate: u2 = {u2.min():.3e} < 0 at x = {where:+.4f} "
+                f"(min_opening; linearised contact is violated)")
+    return ""
+
+
 class SolutionWarning(UserWarning):
     """A solution that is not to be trusted as it stands: near-singular operator (Theorem 2) or
     a closing load.  Raised by :func:`quasistatic.solve` besides the ``warnings`` list."""
@@ -294,8 +313,7 @@ class Solution:
     # ------------------------------------------------------------- diagnostics
     @cached_property
     def _profile(self) -> tuple[np.ndarray, np.ndarray]:
-        x = fields.reference_grid(401)[1:-1]
-        return x, self.opening(x)
+        return profile(self.opening)
 
     @property
     def opening_center(self) -> float:
@@ -313,17 +331,14 @@ class Solution:
     @property
     def admissibility_reason(self) -> str:
         """Why the solution is not physical, or ``""``."""
-        x, u2 = self._profile
-        scale = max(float(np.abs(u2).max()), 1e-300)
-        if self.params.sigma > 0 and u2.min() < -1e-9 * scale:
-            where = float(x[np.argmin(u2)])
-            return (f"faces interpenetrate: u2 = {u2.min():.3e} < 0 at x = {where:+.4f} "
-                    f"(min_opening; linearised contact is violated)")
+        reason = interpenetration(*self._profile, self.params.sigma)
+        if reason:
+            return reason
         if self.params.sigma > 0 and self.model == "curvature" and self.tip_curvature < 0:
             return ("faces interpenetrate at the tips: u2 ~ phi'(1) (1-x)^2 / 2 with "
                     f"phi'(1) = {self.tip_curvature:.3e} < 0")
         if self.params.sigma < 0:
-            return "closing load (sigma < 0): the faces of the linear solution interpenetrate"
+            return CLOSING
         if self.near_singular:
             return "operator near-singular (Theorem 2): tip quantities are not reliable"
         return ""

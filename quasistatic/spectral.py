@@ -91,7 +91,7 @@ def collocation_parts(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 @lru_cache(maxsize=32)
-def _galerkin_rule(terms: int) -> tuple[np.ndarray, np.ndarray]:
+def galerkin_rule(terms: int) -> tuple[np.ndarray, np.ndarray]:
     """Nodes ``theta_k`` and the projection ``proj[i, k]``: ``<U_{2i} sqrt(1-x^2), f> = proj @ f(cos theta)``
     by Gauss-Chebyshev of the second kind with ``4 K`` points."""
     n = 2 * np.arange(terms) + 1
@@ -108,7 +108,7 @@ def _galerkin_rule(terms: int) -> tuple[np.ndarray, np.ndarray]:
 @lru_cache(maxsize=32)
 def galerkin_parts(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Petrov-Galerkin parts: rows ``<U_{2i} sqrt(1-x^2), .>`` by Gauss-Chebyshev (2nd kind)."""
-    theta, proj = _galerkin_rule(terms)
+    theta, proj = galerkin_rule(terms)
     parts = tuple(proj @ a for a in _basis_columns(theta, 2 * np.arange(terms) + 1))
     for a in parts:
         a.flags.writeable = False
@@ -272,7 +272,7 @@ def pressure_rhs(terms: int, method: str, pressure) -> np.ndarray:
     if method == "spectral":
         theta = (2 * np.arange(1, terms + 1) - 1) * np.pi / (4 * terms)
         return -np.asarray(pressure(np.cos(theta)), dtype=float)
-    theta, proj = _galerkin_rule(terms)
+    theta, proj = galerkin_rule(terms)
     return -proj @ np.asarray(pressure(np.cos(theta)), dtype=float)
 
 

@@ -39,6 +39,7 @@ from numpy.polynomial import chebyshev as cheb
 from .energy import curvature_tip_flux
 from .linalg import FactoredSystem
 from .parameters import PlaneStrain, check_scaled
+from .spectral import galerkin_rule
 
 
 @dataclass(frozen=True)
@@ -227,27 +228,21 @@ class SteigmannOgdenSeries:
 
 
 @lru_cache(maxsize=16)
-def _galerkin_rule(terms: int) -> tuple[np.ndarray, np.ndarray]:
-    """Nodes and the projection on ``U_{2i}(x) sqrt(1-x^2)``, ``i < K``, by Gauss-Chebyshev of the
-    second kind with ``4 K`` points (the residuals are even)."""
-    q = 4 * terms
-    theta = np.arange(1, q + 1) * np.pi / (q + 1)
-    w = np.pi / (q + 1) * np.sin(theta) ** 2
-    test = _u(theta, 2 * np.arange(terms))
-    return theta, (test * w[:, None]).T
-
-
 def assemble_parts(params: SurfaceParameters, terms: int, method: str = "spectral") -> tuple:
     """``(A0, Ag, Ac, Ab, basis)`` with ``A = A0 + gamma0 Ag + C_s Ac + chi Ab`` for (S4)-(S5),
     collocated (``spectral``) or projected on ``U_{2i} sqrt(1-x^2)`` (``galerkin``, the second
     method); the basis and the block structure follow ``params`` (bending or not, stretching
-    or not)."""
+    or not).  Cached and read-only: a level's solve and its scaling tangent share one assembly."""
     p = params
     if method == "galerkin":
-        theta, proj = _galerkin_rule(terms)
+        theta, proj = galerkin_rule(terms)
         parts = _parts_at(p, terms, theta)
-        return (*(_project(a, proj, len(theta)) for a in parts[:4]), parts[4])
-    return _parts_at(p, terms, _collocation_theta(terms))
+        parts = (*(_project(a, proj, len(theta)) for a in parts[:4]), parts[4])
+    else:
+        parts = _parts_at(p, terms, _collocation_theta(terms))
+    for a in parts:
+        a.flags.writeable = False
+    return parts
 
 
 def _project(a: np.ndarray, proj: np.ndarray, n: int) -> np.ndarray:
@@ -283,7 +278,7 @@ def _rhs(params: SurfaceParameters, terms: int, pressure=None, method: str = "sp
     collocation points or projected (``galerkin``)."""
     p = params
     if method == "galerkin":
-        theta, proj = _galerkin_rule(terms)
+        theta, proj = galerkin_rule(terms)
     else:
         theta, proj = _collocation_theta(terms), None
     x = np.cos(theta)
@@ -442,9 +437,8 @@ class SteigmannOgdenSolution:
 
     @property
     def _profile(self):
-        from .fields import reference_grid
-        x = reference_grid(401)[1:-1]
-        return x, self.opening(x)
+        from .solution import profile
+        return profile(self.opening)
 
     @property
     def min_opening(self) -> float:
@@ -452,12 +446,9 @@ class SteigmannOgdenSolution:
 
     @property
     def admissibility_reason(self) -> str:
-        x, u2 = self._profile
-        if self.params.sigma > 0 and u2.min() < -1e-9 * max(float(np.abs(u2).max()), 1e-300):
-            return f"faces interpenetrate: u2 = {u2.min():.3e} < 0 at x = {float(x[np.argmin(u2)]):+.4f}"
-        if self.params.sigma < 0:
-            return "closing load (sigma < 0): the faces of the linear solution interpenetrate"
-        return ""
+        from .solution import CLOSING, interpenetration
+        reason = interpenetration(*self._profile, self.params.sigma)
+        return reason or (CLOSING if self.params.sigma < 0 else "")
 
     @property
     def admissible(self) -> bool:

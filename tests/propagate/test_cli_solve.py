@@ -101,3 +101,18 @@ def test_a_closed_pipe_is_exit_141_not_an_internal_error(monkeypatch, capsys):
     code = cli.main(["solve", "--model", "lefm", "--nu", "0.3", "--sigma", "0.01", "--json"])
     assert code == 141
     assert "internal error" not in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("args, key", [
+    (["--model", "steigmann-ogden", "--gamma0", "0.1", "--stretching", "-1"], "stretching"),
+    (["--model", "steigmann-ogden", "--gamma0", "0.1", "--method", "spline"], "steigmann-ogden"),
+    (["--model", "constant", "--gamma0", "0.1", "--bending", "0.01"], "--bending"),
+    (["--model", "lefm", "--phi0", "0.1"], "--phi0"),
+])
+def test_new_models_bad_input_exits_2_with_one_line_naming_it(args, key):
+    import subprocess
+    import sys
+    p = subprocess.run([sys.executable, "-m", "propagate.cli", "solve", "--nu", "0.3", "--sigma", "0.01", *args],
+                       capture_output=True, text=True, check=False)
+    assert p.returncode == 2 and key in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in p.stderr and not p.stdout

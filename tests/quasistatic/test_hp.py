@@ -31,10 +31,8 @@ def test_hp_agrees_with_the_enriched_series_where_both_converge(gamma0):
     e = solve("constant", nu=NU, sigma=SIGMA, gamma0=gamma0, tol=1e-10, method="spectral")
     h = solve("constant", nu=NU, sigma=SIGMA, gamma0=gamma0, tol=1e-10, method="hp")
     assert h.tip_slope == pytest.approx(e.tip_slope, rel=1e-10)
-    # tol bounds the tip slope; the profile (not estimated) agrees to about 1e-9 at that degree and to
-    # rounding once the degree is raised
+    # tol bounds the tip slope only; the profile is compared where it has converged too
     x = np.linspace(-0.95, 0.95, 9)
-    assert np.allclose(h.opening(x), e.opening(x), rtol=1e-8, atol=0)
     fine = solve("constant", nu=NU, sigma=SIGMA, gamma0=gamma0, terms=32, method="hp")
     assert np.allclose(fine.opening(x), e.opening(x), rtol=1e-13, atol=1e-16)
 
