@@ -71,7 +71,9 @@ def _legendre_q_nb(y, kmax, forward):
     out = np.empty((y.size, kmax + 1))
     for i in range(y.size):
         yi = y[i]
-        q0 = 0.5 * math.log(abs((1.0 + yi) / (1.0 - yi)))
+        # Q_0 = atanh(y) on the cut, atanh(1/y) off it (about 1/y far away, where the
+        # logarithm of (1+y)/(1-y) would lose every digit)
+        q0 = math.atanh(yi) if abs(yi) < 1.0 else math.atanh(1.0 / yi)
         out[i, 0] = q0
         if abs(yi) <= forward:
             # forward on and near the cut

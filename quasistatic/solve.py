@@ -32,7 +32,7 @@ from .spline import solve_spline
 METHODS = {
     "lefm": ("auto", "closed-form"),
     "constant": ("auto", "spectral", "chebyshev", "hp"),
-    "curvature": ("auto", "spectral", "galerkin", "spline"),
+    "curvature": ("auto", "spectral", "galerkin", "spline", "hp"),
 }
 #: (first resolution in tol mode, cap, default fixed resolution or None -> tol mode)
 RESOLUTION = {
@@ -55,6 +55,10 @@ MAX_RESOLUTION = {"chebyshev": 4096, "spectral": 2048, "galerkin": 2048, "spline
 #: the constant model's auto method: the enriched series where it meets tol cheaply, hp collocation on
 #: the graded mesh (quasistatic.hp) where gamma0/zeta1 is below this (propagate bench, small surface)
 HP_BELOW = 0.1
+#: the curvature model's auto method (consistent formulation): the weighted Galerkin series where the
+#: tip layer is thick, hp collocation (quasistatic.hpcurvature) where its width
+#: hpcurvature.layer_width is below this (propagate bench, small surface)
+HP_LAYER_BELOW = 0.01
 DEFAULT_TOL = 1e-10
 #: the condition number grows like resolution**p for a healthy operator; beyond
 #: NEAR_SINGULAR_FACTOR times that, the operator is treated as near-singular.
@@ -95,6 +99,10 @@ def _discretise(model, method, params, sign, resolution, body=None):
         return LefmClosedForm(params.sigma, params.zeta1), None
     if method == "chebyshev":
         return solve_chebyshev(resolution, params.gamma0, params.zeta1, params.sigma)
+    if method == "hp" and model == "curvature":
+        from .hpcurvature import solve_hp_curvature
+        return solve_hp_curvature(resolution, params.zeta1, params.zeta2, params.gamma0, params.gamma1,
+                                  params.sigma, sign)
     if method == "hp":
         from .hp import solve_hp
         return solve_hp(resolution, params.gamma0, params.zeta1, params.sigma)
@@ -112,6 +120,10 @@ def scaling_tangent(model, method, params, sign, rep, system):
     at fixed load: exact for the discrete system (each discretisation's ``scaling_tangent``)."""
     if method == "chebyshev":
         return chebyshev.scaling_tangent(rep, system, params.gamma0, params.zeta1)
+    if method == "hp" and model == "curvature":
+        from . import hpcurvature
+        return hpcurvature.scaling_tangent(rep, system, params.zeta1, params.zeta2, params.gamma0,
+                                           params.gamma1, sign)
     if method == "hp":
         from . import hp
         return hp.scaling_tangent(rep, system, params.gamma0, params.zeta1)
@@ -289,7 +301,7 @@ def _residual_points(model: str, method: str, resolution: int) -> tuple:
         h = 1.0 / resolution
         j = np.unique(np.linspace(1, resolution - 1, 8).astype(int))
         return tuple(np.concatenate([(j + 0.25) * h, [1.0 - 0.25 * h]]))
-    if method == "chebyshev" or model == "constant":
+    if method in ("chebyshev", "hp") or model == "constant":
         return (0.0, 0.3, 0.6, 0.9, 0.99)
     if method in ("spectral", "galerkin"):
         # midpoints (in theta) between collocation points, kept 1e-3 from the tip where
@@ -298,6 +310,23 @@ def _residual_points(model: str, method: str, resolution: int) -> tuple:
         x = np.cos(j * np.pi / (2 * resolution))
         return tuple(x[x <= 0.999]) + (0.0, 0.999)
     return ()
+
+
+def _layer(params) -> float:
+    """The curvature model's tip-layer width (:func:`quasistatic.hpcurvature.layer_width`)."""
+    from .hpcurvature import layer_width
+    return layer_width(params.zeta1, params.zeta2, params.gamma0, params.gamma1)
+
+
+def _condition_scale(model: str, kind: str, params, resolution: int) -> float:
+    """The condition number a healthy operator has at this resolution: ``resolution**p``
+    (:data:`CONDITION_GROWTH`), and for the curvature model's hp method also the ratio
+    ``zeta1 / (zeta2 gamma1)`` of the symbol's extremes in ``psi`` (``zeta1 + gamma0 k +
+    zeta2 gamma1 k^2`` over ``k^2``), which the equilibrated system inherits (docs/hp.md)."""
+    scale = float(resolution) ** CONDITION_GROWTH[kind]
+    if model == "curvature" and kind == "hp":
+        scale *= max(1.0, params.zeta1 / (params.zeta2 * params.gamma1))
+    return scale
 
 
 def check_arguments(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: float = 0.0,
@@ -344,6 +373,9 @@ def check_arguments(model: str, *, nu: float, sigma: float, gamma0: float = 0.0,
         method = {"lefm": "closed-form", "constant": "spectral", "curvature": "galerkin"}[model]
         if model == "constant" and params.gamma0 < HP_BELOW * params.zeta1:
             method = "hp"
+        layer = _layer(params) if model == "curvature" else 1.0
+        if model == "curvature" and formulation == "consistent" and layer < HP_LAYER_BELOW:
+            method = "hp"
         notes.append(f"auto picked method {method!r}" + {
             "lefm": " (exact)",
             "constant": (" (Chebyshev series enriched with the tip singularities: the cheapest to a "
@@ -351,8 +383,14 @@ def check_arguments(model: str, *, nu: float, sigma: float, gamma0: float = 0.0,
                         (f" (gamma0/zeta1 = {params.gamma0 / params.zeta1:.3g} < {HP_BELOW:g}: hp collocation "
                          "on a mesh graded to the tips, whose cost grows like log(zeta1/gamma0); see "
                          "`propagate bench`)"),
-            "curvature": " (weighted Chebyshev basis, Petrov-Galerkin: the cheapest to a given tol; "
-                         "see `propagate bench`)"}[model])
+            "curvature": (" (weighted Chebyshev basis, Petrov-Galerkin: the cheapest to a given tol; "
+                          "see `propagate bench`)") if method == "galerkin" else
+                         (f" (tip layer width {layer:.3g} < {HP_LAYER_BELOW:g}: hp collocation on a "
+                          "mesh graded to the tips, whose cost grows like log(1/width); see `propagate bench`)")}[model])
+    if model == "curvature" and method == "hp" and formulation != "consistent":
+        raise ValueError("method 'hp' of model 'curvature' solves formulation 'consistent' only: the printed "
+                         "operator's symbol changes sign at k* (oscillations along the whole crack), which a "
+                         "mesh graded to the tips does not resolve; use method 'galerkin' or 'spectral'")
     if nodes is not None and method != "spline":
         raise ValueError(f"nodes is the resolution of method 'spline'; method {method!r} takes terms")
     if terms is not None and method not in ("chebyshev", "spectral", "galerkin", "hp"):
@@ -511,7 +549,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                         f"more than the {rep.resolution} terms used; the solution oscillates on that scale "
                         "and no error estimate is possible (use terms >= k* or tol)")
     cond = system.condition_number
-    near = cond > NEAR_SINGULAR_FACTOR * rep.resolution ** CONDITION_GROWTH[kind]
+    near = cond > NEAR_SINGULAR_FACTOR * _condition_scale(model, kind, params, rep.resolution)
     if near:
         why = "the body force's strength" if body_force is not None else "Theorem 2"
         warnings.append(f"operator near-singular: condition number {cond:.2e} at resolution "

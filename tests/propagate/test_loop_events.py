@@ -102,15 +102,17 @@ def test_every_subcommand_has_help_with_an_example(command, capsys):
 
 
 def test_growth_over_decades_records_inaccurate_steps_where_tol_is_missed():
-    """From 1 nm to 1 um the scaled parameters fall like 1/a and 1/a^2 (README, Limits)."""
+    """From 1 nm to 10 um the scaled parameters fall like 1/a and 1/a^2 (README, Limits): hp on the
+    graded mesh meets tol to about 5 um (gamma1 ~ 4e-8); beyond, the conditioning floor (cond ~
+    zeta1 / (zeta2 gamma1)) and each step is recorded as inaccurate."""
     text = SINGULAR.replace('formulation = "printed"\n', "").replace("gamma0 = 1.0", "gamma0 = 0.1") \
-        .replace("da = 0.01", "da = 60.0").replace("max_half_length = 1.6", "max_half_length = 1000.0") \
+        .replace("da = 0.01", "da = 600.0").replace("max_half_length = 1.6", "max_half_length = 10000.0") \
         .replace("terms = 64", "tol = 1e-8")
     from propagate.growth import simulate
     h = simulate(parse_scene(text))
     a = h.steps["half_length"]
-    assert a[-1] > 900
+    assert a[-1] > 9000
     bad = sorted({e.half_length for e in h.events if e.kind == "inaccurate"})
-    assert bad and 400 < bad[0] < 700 and np.all(np.diff(a) >= 0)
-    ok = h.steps["relative_error_estimate"][a < 400]
+    assert bad and 3000 < bad[0] < 8000 and np.all(np.diff(a) >= 0)
+    ok = h.steps["relative_error_estimate"][a < 3000]
     assert np.all(ok <= 1e-8)

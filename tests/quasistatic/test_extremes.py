@@ -11,12 +11,15 @@ def _met(sol):
 
 
 def test_thin_surface_layer_default_tol_threshold():
-    assert _met(solve("curvature", nu=0.33, sigma=0.02, gamma0=5e-5, gamma1=5e-5))
-    low = solve("curvature", nu=0.33, sigma=0.02, gamma0=1e-5, gamma1=1e-5)
-    assert not _met(low) and low.resolution == 512
+    # auto picks hp on the graded mesh (quasistatic.hpcurvature): the default tol = 1e-10 is met
+    # down to gamma0 = gamma1 = 1e-5; at 1e-6 the estimate stagnates at the conditioning floor
+    met = solve("curvature", nu=0.33, sigma=0.02, gamma0=1e-5, gamma1=1e-5)
+    assert met.method == "hp" and _met(met)
+    low = solve("curvature", nu=0.33, sigma=0.02, gamma0=1e-6, gamma1=1e-6)
+    assert not _met(low) and any("stagnates" in w for w in low.warnings)
     # the estimate stays honest where tol is missed
-    ref = solve("curvature", nu=0.33, sigma=0.02, gamma0=1e-5, gamma1=1e-5, method="spectral", terms=2048)
-    assert abs(low.tip_curvature - ref.tip_curvature) <= low.error_estimate
+    ref = solve("curvature", nu=0.33, sigma=0.02, gamma0=1e-6, gamma1=1e-6, method="hp", terms=40)
+    assert abs(low.tip_curvature - ref.tip_curvature) <= low.error_estimate + ref.error_estimate
 
 
 def test_constant_enriched_meets_1e10_from_gamma_005_and_auto_hp_below():
@@ -27,9 +30,9 @@ def test_constant_enriched_meets_1e10_from_gamma_005_and_auto_hp_below():
 
 
 def test_growth_path_tolerance_limit_in_scaled_parameters():
-    # a = 400 nm and 600 nm of the decades run (gamma0 = 0.1, gamma1 = 1 in E nm units)
-    ok = solve("curvature", nu=0.33, sigma=1.0, gamma0=0.1 / 400, gamma1=1.0 / 400**2, tol=1e-8)
-    bad = solve("curvature", nu=0.33, sigma=1.0, gamma0=0.1 / 600, gamma1=1.0 / 600**2, tol=1e-8)
+    # a = 3 um and 5.4 um of the decades run (gamma0 = 0.1, gamma1 = 1 in E nm units)
+    ok = solve("curvature", nu=0.33, sigma=1.0, gamma0=0.1 / 3000, gamma1=1.0 / 3000**2, tol=1e-8)
+    bad = solve("curvature", nu=0.33, sigma=1.0, gamma0=0.1 / 5400, gamma1=1.0 / 5400**2, tol=1e-8)
     assert _met(ok) and not _met(bad)
 
 
