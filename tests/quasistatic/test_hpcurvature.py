@@ -2,6 +2,7 @@
 agreement with the weighted Galerkin series, tol at small gamma1, an independent residual, the
 energy balance and exponential convergence."""
 
+import itertools
 import math
 import subprocess
 import sys
@@ -10,10 +11,9 @@ import numpy as np
 import pytest
 from scipy import integrate
 
+from quasistatic import hpcurvature as H
 from quasistatic import solve
 from quasistatic.energy import energy_balance
-from quasistatic import hpcurvature as H
-from quasistatic.residual import max_residual
 
 SQ2 = math.sqrt(2.0)
 KW = {"nu": 0.33, "sigma": 0.02, "gamma0": 0.1}
@@ -147,7 +147,7 @@ def test_printed_formulation_is_refused_by_name():
     assert solve("curvature", gamma1=1e-2, formulation="printed", tol=1e-6, **KW).method != "hp"
     out = subprocess.run([sys.executable, "-m", "propagate.cli", "solve", "--model", "curvature", "--method", "hp",
                           "--formulation", "printed", "--nu", "0.33", "--sigma", "0.02", "--gamma0", "0.1",
-                          "--gamma1", "0.001"], capture_output=True, text=True)
+                          "--gamma1", "0.001"], check=False, capture_output=True, text=True)
     assert out.returncode == 2 and "Traceback" not in out.stderr and "formulation" in out.stderr
 
 
@@ -164,4 +164,4 @@ def test_values_at_nodes_and_tips_are_the_limits_from_nearby_points():
     # H[phi''] is continuous there (its logs cancel, module docstring) and approaches like d^(1/2) ln d
     tip = float(rep.hilbert_shear(np.array(1.0)))
     gaps = [abs(float(rep.hilbert_shear(np.array(1 - d))) - tip) for d in (1e-6, 1e-8, 1e-10)]
-    assert all(5 < a / b < 20 for a, b in zip(gaps, gaps[1:])), gaps
+    assert all(5 < a / b < 20 for a, b in itertools.pairwise(gaps)), gaps
