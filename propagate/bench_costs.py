@@ -158,21 +158,24 @@ def cli_solve_wall(repeats: int = 3) -> dict:
 
 
 def small_surface(tol: float = 1e-10) -> list[dict]:
-    """Cold and warm time, resolution and whether ``tol`` is met as the surface parameters fall."""
+    """Cold and warm time, method, resolution and whether ``tol`` is met as the surface parameters
+    fall; at ``gamma1 = 1e-4`` also the weighted Galerkin series at its cap (the method ``auto``
+    picked there before the curvature model's hp method)."""
     from quasistatic import solve
     rows = []
-    for model, values in (("constant", (0.1, 0.01, 1e-3, 1e-4)), ("curvature", (1e-2, 1e-3, 1e-4))):
-        for v in values:
-            kw = {"nu": 0.33, "sigma": 0.02, "tol": tol if model == "constant" else 1e-8}
-            kw.update({"gamma0": v} if model == "constant" else {"gamma0": 0.1, "gamma1": v})
-            t0 = time.perf_counter()
-            sol = solve(model, **kw)
-            cold = time.perf_counter() - t0
-            warm = _median_time(lambda m=model, kw=kw: solve(m, **kw), 3)
-            rel = sol.error_estimate / abs(sol.tip_slope if model == "constant" else sol.tip_curvature)
-            rows.append({"model": model, "parameter": "gamma0" if model == "constant" else "gamma1", "value": v,
-                         "tol": kw["tol"], "met": bool(rel <= kw["tol"]), "relative_estimate": rel,
-                         "resolution": sol.resolution, "cold_s": cold, "warm_s": warm})
+    cases = [("constant", v, "auto") for v in (0.1, 0.01, 1e-3, 1e-4)]
+    cases += [("curvature", v, "auto") for v in (1e-2, 1e-3, 1e-4, 1e-5)] + [("curvature", 1e-4, "galerkin")]
+    for model, v, method in cases:
+        kw = {"nu": 0.33, "sigma": 0.02, "tol": tol if model == "constant" else 1e-8, "method": method}
+        kw.update({"gamma0": v} if model == "constant" else {"gamma0": 0.1, "gamma1": v})
+        t0 = time.perf_counter()
+        sol = solve(model, **kw)
+        cold = time.perf_counter() - t0
+        warm = _median_time(lambda m=model, kw=kw: solve(m, **kw), 3)
+        rel = sol.error_estimate / abs(sol.tip_slope if model == "constant" else sol.tip_curvature)
+        rows.append({"model": model, "parameter": "gamma0" if model == "constant" else "gamma1", "value": v,
+                     "tol": kw["tol"], "met": bool(rel <= kw["tol"]), "relative_estimate": rel,
+                     "method": sol.method, "resolution": sol.resolution, "cold_s": cold, "warm_s": warm})
     return rows
 
 
@@ -181,9 +184,7 @@ def numba_gains(repeats: int = 5) -> list[dict]:
     kernel of a Lennard-Jones potential at the 800 points its interpolant needs, against the same
     quadrature vectorised in numpy; and the Hager condition estimate of a K = 32 system against
     the same algorithm calling LAPACK ``getrs`` from Python (the previous implementation)."""
-    from scipy.linalg import lapack
-
-    from quasistatic.linalg import FactoredSystem, aligned
+    from quasistatic.linalg import FactoredSystem, hager_lapack
     from quasistatic.potentials import (
         crack_line_kernel,
         crack_line_kernel_reference,
@@ -199,27 +200,7 @@ def numba_gains(repeats: int = 5) -> list[dict]:
     sys_.inverse_norm1()
 
     def python_hager():
-        n = sys_.lu.shape[0]
-        buf = aligned(np.zeros(n))
-
-        def solve(v, trans=0):
-            buf[:] = v
-            return lapack.dgetrs(sys_.lu, sys_.piv, buf, trans=trans, overwrite_b=1)[0].copy()
-        x, est = np.full(n, 1.0 / n), 0.0
-        for it in range(5):
-            y = solve(x)
-            new = float(np.abs(y).sum())
-            if it > 0 and new <= est:
-                break
-            est = new
-            z = solve(np.where(y >= 0.0, 1.0, -1.0), trans=1)
-            j = int(np.argmax(np.abs(z)))
-            if it > 0 and abs(z[j]) <= float(z @ x):
-                break
-            x = np.zeros(n)
-            x[j] = 1.0
-        i = np.arange(n)
-        return max(est, 2.0 * float(np.abs(solve((-1.0) ** i * (1.0 + i / (n - 1)))).sum()) / (3.0 * n))
+        return hager_lapack(sys_.lu, sys_.piv)
 
     t_h_nb = _median_time(lambda: [sys_.inverse_norm1() for _ in range(200)], repeats) / 200
     t_h_py = _median_time(lambda: [python_hager() for _ in range(200)], repeats) / 200
@@ -259,7 +240,8 @@ def markdown(c: dict) -> str:
     for r in c["small_surface"]:
         lines.append(f"| {r['model']}, {r['parameter']} = {r['value']:g}, tol {r['tol']:g} | "
                      f"{'met' if r['met'] else 'NOT met'} (estimate {r['relative_estimate']:.1e}), "
-                     f"resolution {r['resolution']}, cold {r['cold_s']:.2f} s, warm {r['warm_s']:.3f} s |")
+                     f"method {r['method']} at resolution {r['resolution']}, cold {1e3 * r['cold_s']:.0f} ms, "
+                     f"warm {1e3 * r['warm_s']:.1f} ms |")
     for r in c.get("numba", []):
         lines.append(f"| numba: {r['what']}, compiled / Python+numpy | {r['gain']:.1f}x faster "
                      f"({1e3 * r['numba_s']:.3f} ms / {1e3 * r['numpy_s']:.3f} ms) |")

@@ -67,9 +67,16 @@ def _print_table(rows: dict) -> None:
 def cmd_solve(args) -> int:
     import warnings
 
-    from quasistatic import SolutionWarning, solve
+    from quasistatic import SolutionWarning, linalg, solve
 
     warnings.simplefilter("ignore", SolutionWarning)        # the table and JSON list the warnings
+    # one solve in a new process: LAPACK-only kernels, since numba's start-up (0.35 s) would cost
+    # more than the solve (quasistatic.linalg; NANOFRACTURE_COMPILED=1 keeps the compiled ones)
+    with linalg.one_shot():
+        return _solve_and_print(args, solve)
+
+
+def _solve_and_print(args, solve) -> int:
     if args.model != "perturbation" and args.phi0 is not None:
         raise InputError("--phi0 is the constant Phi0 of (2.51) for --model perturbation only")
     if args.model != "steigmann-ogden" and (args.stretching is not None or args.bending is not None):
@@ -579,8 +586,10 @@ def main(argv=None) -> int:
     import logging
 
     from quasistatic.blas import set_environment_default
+    from quasistatic.linalg import compiled
     try:
         set_environment_default()
+        compiled()                   # NANOFRACTURE_COMPILED, checked before any work
     except ValueError as exc:
         print(f"propagate: error: {exc}", file=sys.stderr)
         return 2

@@ -54,6 +54,7 @@ from numpy.polynomial import legendre as leg
 
 from .hp import RATIO, _shape_coefficients, legendre_q
 from .linalg import FactoredSystem
+from .parameters import layer_width
 
 SQ2 = math.sqrt(2.0)
 #: the grading goes this far below the layer width: phi'(1) no longer changes once q^L < 1e-3 delta,
@@ -67,15 +68,6 @@ W_MOMENT = (8.0 * SQ2 / 9.0 + (4.0 / 3.0) * (4.0 / 35.0 - (2.0 / 7.0) * (2.0**3.
 W_HILBERT_TIP = SQ2 * (48.0 * math.log(2.0) - 32.0) / (9.0 * math.pi)
 #: finite part of H[w] at |x| = 1 (hilbert_w)
 W_SHEAR_TIP = SQ2 / math.pi + 3.0 * math.log(2.0) / (SQ2 * math.pi)
-
-
-def layer_width(zeta1: float, zeta2: float, gamma0: float, gamma1: float) -> float:
-    """``delta = 1 / max|k|`` over the roots of ``zeta2 gamma1 k^2 + gamma0 k + zeta1`` (the
-    consistent symbol, module docstring), capped at 1."""
-    e = zeta2 * gamma1
-    disc = gamma0 * gamma0 - 4.0 * e * zeta1
-    big = (gamma0 + math.sqrt(disc)) / (2.0 * e) if disc >= 0.0 else math.sqrt(zeta1 / e)
-    return min(1.0, 1.0 / big)
 
 
 def levels_for(delta: float) -> int:

@@ -1,14 +1,30 @@
 """Dense linear systems with their condition numbers.
 
 Every discretisation ends in one small dense solve.  :class:`FactoredSystem`
-keeps the LU factors so that the condition number (LAPACK ``gecon``, 1-norm
-estimate) and further right-hand sides cost no new factorisation.
+keeps the LU factors so that the condition number (Hager's 1-norm estimate, the
+method of LAPACK ``gecon``) and further right-hand sides cost no new factorisation.
+
+Two kernels, chosen per process (:func:`compiled`):
+
+* compiled (the default): systems up to :data:`COMPILED_LU` unknowns are factorised, and up to
+  :data:`COMPILED_SOLVE` solved, in numba-compiled loops (:mod:`quasistatic.lukernels`), and the
+  condition estimate is compiled too.  Warm, this is what makes a solve cost a few times the
+  LAPACK floor (``propagate bench``).
+* LAPACK only: ``getrf``/``getrs`` on aligned copies, and the same Hager estimator calling
+  ``getrs`` from Python.  numba is not imported.  ``propagate solve`` runs so, because numba's
+  start-up (about 0.35 s) would dominate a one-shot solve.  ``NANOFRACTURE_COMPILED`` (``1``/``0``)
+  overrides both defaults.
+
+Both are deterministic (each result a function of the matrix alone), and they agree to rounding:
+the same pivots, and sums in another order (tested).
 """
 
 from __future__ import annotations
 
+import contextlib
+import os
+
 import numpy as np
-from numba import njit
 from scipy.linalg import lapack
 
 from .blas import pin_blas_threads
@@ -20,6 +36,52 @@ COMPILED_SOLVE = 256
 #: beyond: measured 3 us against 9 us at n = 16, 13 us against 10 us at n = 32)
 COMPILED_LU = 24
 ALIGN = 64     # bytes: OpenBLAS's vector kernels sum in an order that depends on the alignment
+ENV = "NANOFRACTURE_COMPILED"
+_compiled: bool | None = None
+
+
+def _from_environment() -> bool | None:
+    raw = os.environ.get(ENV, "").strip()
+    if raw == "":
+        return None
+    if raw not in ("0", "1"):
+        raise ValueError(f"{ENV} must be 0 (LAPACK only) or 1 (compiled kernels), got {raw!r}")
+    return raw == "1"
+
+
+def compiled() -> bool:
+    """Whether this process factorises small systems with the compiled kernels (module docstring)."""
+    global _compiled
+    if _compiled is None:
+        env = _from_environment()
+        _compiled = True if env is None else env
+    return _compiled
+
+
+def use_compiled(flag: bool) -> None:
+    """Choose the kernels for the rest of this process (overriding ``NANOFRACTURE_COMPILED``)."""
+    global _compiled
+    _compiled = bool(flag)
+
+
+@contextlib.contextmanager
+def kernels(compiled_: bool):
+    """``with kernels(False): ...``: the LAPACK-only kernels inside the block (tests, comparisons);
+    the previous choice afterwards."""
+    global _compiled
+    before = compiled()
+    _compiled = bool(compiled_)
+    try:
+        yield
+    finally:
+        _compiled = before
+
+
+def one_shot():
+    """The kernels of a one-shot solve (``propagate solve``): LAPACK only unless
+    ``NANOFRACTURE_COMPILED`` says otherwise, restored afterwards."""
+    env = _from_environment()
+    return kernels(False if env is None else env)
 
 
 def aligned(a: np.ndarray) -> np.ndarray:
@@ -49,11 +111,15 @@ class FactoredSystem:
         self.matrix = np.asarray(matrix, dtype=float)
         self.norm1 = float(np.abs(self.matrix).sum(axis=0).max())
         n = self.matrix.shape[0]
-        if self.matrix.ndim == 2 and n == self.matrix.shape[1] and 0 < n <= COMPILED_LU:
+        self._kernels = None
+        if compiled():
+            from . import lukernels
+            self._kernels = lukernels
+        if self._kernels is not None and self.matrix.ndim == 2 and n == self.matrix.shape[1] and 0 < n <= COMPILED_LU:
             # small systems (the coarse levels of every estimate): partial-pivoting LU in compiled
             # loops, the factors getrf would give up to rounding, in a fixed order (deterministic)
             # and without the wrapper's call cost, which exceeds the factorisation there
-            self._lu_c, self._piv64 = _lu_nb(np.ascontiguousarray(self.matrix))
+            self._lu_c, self._piv64 = self._kernels.lu(np.ascontiguousarray(self.matrix))
             self.lu, self.piv = self._lu_c, self._piv64
             return
         # LAPACK getrf directly: scipy.linalg.lu_factor's array-API wrapper costs more than the
@@ -70,14 +136,15 @@ class FactoredSystem:
 
     def solve(self, rhs: np.ndarray, transpose: bool = False) -> np.ndarray:
         """``A^-1 rhs`` (or ``A^-T rhs``) from the stored factors.  One right-hand side up to
-        :data:`COMPILED_SOLVE` unknowns: compiled loops (:func:`_lu_solve_nb`, a fixed summation
+        :data:`COMPILED_SOLVE` unknowns, with the compiled kernels: compiled loops (a fixed summation
         order, no per-call wrapper cost); otherwise LAPACK ``getrs`` in place on an aligned copy
         of ``rhs`` (:func:`aligned`)."""
-        if np.ndim(rhs) == 1 and self.lu.shape[0] <= COMPILED_SOLVE:
+        if self._kernels is not None and np.ndim(rhs) == 1 and self.lu.shape[0] <= COMPILED_SOLVE:
             if self._lu_c is None:
                 self._lu_c = np.ascontiguousarray(self.lu)
                 self._piv64 = np.asarray(self.piv, dtype=np.int64)
-            return _lu_solve_nb(self._lu_c, self._piv64, np.asarray(rhs, dtype=float), 1 if transpose else 0)
+            return self._kernels.lu_solve(self._lu_c, self._piv64, np.asarray(rhs, dtype=float),
+                                          1 if transpose else 0)
         b = aligned(rhs)
         x, info = lapack.dgetrs(self.lu, self.piv, b, trans=1 if transpose else 0, overwrite_b=1)
         if info != 0:
@@ -97,12 +164,14 @@ class FactoredSystem:
     def inverse_norm1(self, iterations: int = 5) -> float:
         """Hager's lower bound of ``||A^-1||_1`` (exact for most matrices), at most ``iterations``
         pairs of solves, and Higham's alternative vector ``b_i = (-1)^i (1 + i/(n-1))``.  Compiled
-        (:func:`_hager_nb`): the triangular solves run in a fixed order, so the estimate is a
-        function of the matrix alone (no BLAS kernel whose summation order follows alignment)."""
+        (:func:`quasistatic.lukernels.hager`, a fixed order) or the same steps on LAPACK ``getrs``
+        with aligned vectors (:func:`hager_lapack`): either way a function of the matrix alone."""
+        if self._kernels is None:
+            return hager_lapack(self.lu, self.piv, iterations)
         if self._lu_c is None:
             self._lu_c = np.ascontiguousarray(self.lu)
             self._piv64 = np.asarray(self.piv, dtype=np.int64)
-        return float(_hager_nb(self._lu_c, self._piv64, iterations))
+        return float(self._kernels.hager(self._lu_c, self._piv64, iterations))
 
     @property
     def det_sign(self) -> float:
@@ -111,113 +180,33 @@ class FactoredSystem:
         return float(np.prod(np.sign(np.diag(self.lu))) * (-1.0) ** swaps)
 
 
-@njit(cache=True)
-def _lu_nb(a):
-    """``P A = L U`` with partial pivoting (unit ``L``), in place on a copy; ``piv`` as LAPACK's
-    ``getrf`` (0-based: row ``i`` was swapped with ``piv[i]`` at step ``i``).  A zero pivot is kept
-    (the condition number is then infinite)."""
-    lu = a.copy()
+
+
+def hager_lapack(lu: np.ndarray, piv: np.ndarray, iterations: int = 5) -> float:
+    """Hager (1984) with Higham's safeguard (Higham 2002, Alg. 15.4) on LAPACK ``getrs``: the
+    algorithm of :func:`quasistatic.lukernels.hager`, for the LAPACK-only kernels."""
     n = lu.shape[0]
-    piv = np.empty(n, dtype=np.int64)
-    for k in range(n):
-        p = k
-        big = abs(lu[k, k])
-        for i in range(k + 1, n):
-            if abs(lu[i, k]) > big:
-                big = abs(lu[i, k])
-                p = i
-        piv[k] = p
-        if p != k:
-            for j in range(n):
-                lu[k, j], lu[p, j] = lu[p, j], lu[k, j]
-        d = lu[k, k]
-        if d == 0.0:
-            continue
-        for i in range(k + 1, n):
-            f = lu[i, k] / d
-            lu[i, k] = f
-            if f != 0.0:
-                for j in range(k + 1, n):
-                    lu[i, j] -= f * lu[k, j]
-    return lu, piv
+    buf = aligned(np.zeros(n))
+    lu = aligned(lu) if lu.ctypes.data % ALIGN or not lu.flags.f_contiguous else lu
+    piv = np.asarray(piv, dtype=np.int32)
 
-
-@njit(cache=True)
-def _lu_solve_nb(lu, piv, b, trans):
-    """``A^-1 b`` (``trans = 0``) or ``A^-T b`` from ``getrf``'s factors (0-based ``piv``), in
-    plain loops (fixed summation order)."""
-    n = b.size
-    x = b.copy()
-    if trans == 0:
-        for i in range(n):
-            p = piv[i]
-            if p != i:
-                x[i], x[p] = x[p], x[i]
-        for i in range(n):                       # L y = P b, unit diagonal
-            acc = x[i]
-            for k in range(i):
-                acc -= lu[i, k] * x[k]
-            x[i] = acc
-        for i in range(n - 1, -1, -1):           # U x = y
-            acc = x[i]
-            for k in range(i + 1, n):
-                acc -= lu[i, k] * x[k]
-            x[i] = acc / lu[i, i]
-        return x
-    for i in range(n):                           # U^T y = b
-        acc = x[i]
-        for k in range(i):
-            acc -= lu[k, i] * x[k]
-        x[i] = acc / lu[i, i]
-    for i in range(n - 1, -1, -1):               # L^T z = y
-        acc = x[i]
-        for k in range(i + 1, n):
-            acc -= lu[k, i] * x[k]
-        x[i] = acc
-    for i in range(n - 1, -1, -1):
-        p = piv[i]
-        if p != i:
-            x[i], x[p] = x[p], x[i]
-    return x
-
-
-@njit(cache=True)
-def _hager_nb(lu, piv, iterations):
-    """Hager (1984) with Higham's safeguard (Higham 2002, Alg. 15.4): ``||A^-1||_1`` from LU."""
-    n = lu.shape[0]
-    x = np.full(n, 1.0 / n)
-    est = 0.0
+    def solve(v, trans=0):
+        buf[:] = v
+        return lapack.dgetrs(lu, piv, buf, trans=trans, overwrite_b=1)[0].copy()
+    x, est = np.full(n, 1.0 / n), 0.0
     for it in range(iterations):
-        y = _lu_solve_nb(lu, piv, x, 0)
-        new = 0.0
-        for i in range(n):
-            new += abs(y[i])
+        y = solve(x)
+        new = float(np.abs(y).sum())
         if it > 0 and new <= est:
             break
         est = new
-        sgn = np.empty(n)
-        for i in range(n):
-            sgn[i] = 1.0 if y[i] >= 0.0 else -1.0
-        z = _lu_solve_nb(lu, piv, sgn, 1)
-        j = 0
-        for i in range(n):
-            if abs(z[i]) > abs(z[j]):
-                j = i
-        zx = 0.0
-        for i in range(n):
-            zx += z[i] * x[i]
-        if it > 0 and abs(z[j]) <= zx:
+        z = solve(np.where(y >= 0.0, 1.0, -1.0), trans=1)
+        j = int(np.argmax(np.abs(z)))
+        if it > 0 and abs(z[j]) <= float(z @ x):
             break
         x = np.zeros(n)
         x[j] = 1.0
     if n > 1:
-        b = np.empty(n)
-        for i in range(n):
-            b[i] = (1.0 if i % 2 == 0 else -1.0) * (1.0 + i / (n - 1))
-        y = _lu_solve_nb(lu, piv, b, 0)
-        alt = 0.0
-        for i in range(n):
-            alt += abs(y[i])
-        alt = 2.0 * alt / (3.0 * n)
-        est = max(est, alt)
+        i = np.arange(n)
+        est = max(est, 2.0 * float(np.abs(solve((-1.0) ** i * (1.0 + i / (n - 1)))).sum()) / (3.0 * n))
     return est

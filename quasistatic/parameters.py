@@ -139,3 +139,13 @@ def shear_sign(formulation: str) -> float:
     """
     check_choice("formulation", formulation, FORMULATIONS)
     return 1.0 if formulation == "printed" else -1.0
+
+
+def layer_width(zeta1: float, zeta2: float, gamma0: float, gamma1: float) -> float:
+    """The curvature model's tip-layer width, consistent sign: ``delta = 1 / max|k|`` over the roots
+    of ``zeta2 gamma1 k^2 + gamma0 k + zeta1`` (the symbol of (3.61) with ``s = -1`` over ``i sgn k``,
+    :mod:`quasistatic.hpcurvature`), capped at 1; about ``zeta2 gamma1 / gamma0`` as ``gamma1 -> 0``."""
+    e = zeta2 * gamma1
+    disc = gamma0 * gamma0 - 4.0 * e * zeta1
+    big = (gamma0 + math.sqrt(disc)) / (2.0 * e) if disc >= 0.0 else math.sqrt(zeta1 / e)
+    return min(1.0, 1.0 / big)

@@ -24,7 +24,7 @@ from .energy import compliance_release_rate, constant_tip_flux, curvature_tip_fl
 from .enriched import solve_enriched
 from .fields import crack_volume, face_strain
 from .lefm import LefmClosedForm
-from .parameters import FORMULATIONS, check_choice, check_finite, shear_sign, validate
+from .parameters import FORMULATIONS, check_choice, check_finite, layer_width, shear_sign, validate
 from .solution import Solution, SolutionWarning
 from .spectral import solve_weighted
 from .spline import solve_spline
@@ -313,8 +313,7 @@ def _residual_points(model: str, method: str, resolution: int) -> tuple:
 
 
 def _layer(params) -> float:
-    """The curvature model's tip-layer width (:func:`quasistatic.hpcurvature.layer_width`)."""
-    from .hpcurvature import layer_width
+    """The curvature model's tip-layer width (:func:`quasistatic.parameters.layer_width`)."""
     return layer_width(params.zeta1, params.zeta2, params.gamma0, params.gamma1)
 
 

@@ -6,7 +6,7 @@ import sys
 
 import pytest
 
-from quasistatic import solve
+from quasistatic import linalg, solve
 
 JSON_KEYS = {"model", "formulation", "method", "resolution", "nu", "sigma", "gamma0", "gamma1",
              "tip_slope", "tip_curvature", "tip_stress", "opening_center", "min_opening",
@@ -26,7 +26,8 @@ def test_solve_json_has_exactly_the_contract_keys_and_matches_api():
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
     assert set(out) == JSON_KEYS
-    ref = solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, terms=64)
+    with linalg.kernels(False):                 # propagate solve's kernels (quasistatic.linalg)
+        ref = solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, terms=64)
     assert out["tip_curvature"] == ref.tip_curvature and out["resolution"] == 64
     assert out["method"] == "galerkin" and out["formulation"] == "consistent"
     assert out["admissible"] is True and out["b0"] == ref.b0 and out["tip_energy_flux"] == ref.tip_energy_flux
@@ -41,7 +42,8 @@ def test_solve_residual_only_when_asked_and_infinity_is_json_null():
     p = run("solve", "--model", "constant", "--nu", "0.33", "--sigma", "0.02", "--gamma0", "0.1", "--json",
             "--residual")
     out = json.loads(p.stdout)
-    ref = solve("constant", nu=0.33, sigma=0.02, gamma0=0.1)
+    with linalg.kernels(False):
+        ref = solve("constant", nu=0.33, sigma=0.02, gamma0=0.1)
     assert out["residual"] == ref.residual and out["residual"] < 1e-8
 
 

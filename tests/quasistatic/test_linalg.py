@@ -5,15 +5,18 @@ import numpy as np
 import pytest
 from scipy.linalg import lapack
 
+from quasistatic import linalg, solve
 from quasistatic.linalg import FactoredSystem
 
 
+@pytest.mark.parametrize("compiled", [True, False])
 @pytest.mark.parametrize("n", [2, 7, 32, 128])
-def test_condition_number_is_gecons_estimate_and_bounded_by_the_exact_norm(n):
+def test_condition_number_is_gecons_estimate_and_bounded_by_the_exact_norm(n, compiled):
     rng = np.random.default_rng(n)
     for _ in range(5):
         a = rng.standard_normal((n, n)) + np.diag(rng.uniform(-3, 3, n))
-        f = FactoredSystem(a)
+        with linalg.kernels(compiled):
+            f = FactoredSystem(a)
         rcond, _ = lapack.dgecon(f.lu, f.norm1, norm="1")
         exact = np.linalg.norm(a, 1) * np.linalg.norm(np.linalg.inv(a), 1)
         assert abs(f.condition_number * rcond - 1.0) < 1e-10
@@ -46,3 +49,34 @@ def test_quasistatic_solve_is_the_function_after_the_submodule_is_imported():
             "assert callable(solve) and solve('lefm', nu=0.3, sigma=0.1).model == 'lefm'\n")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
     assert p.returncode == 0, p.stderr
+
+
+@pytest.mark.parametrize("model,kw", [("curvature", {"gamma0": 0.1, "gamma1": 1.0}), ("constant", {"gamma0": 0.1}),
+                                      ("curvature", {"gamma0": 0.1, "gamma1": 1e-3})])
+def test_lapack_only_and_compiled_kernels_agree_to_rounding(model, kw):
+    a = solve(model, nu=0.33, sigma=0.02, **kw)
+    with linalg.kernels(False):
+        b = solve(model, nu=0.33, sigma=0.02, **kw)
+    assert a.resolution == b.resolution and a.method == b.method
+    for k, v in a.tip_values.items():
+        assert b.tip_values[k] == pytest.approx(v, rel=1e-11, abs=1e-300), k
+    assert b.condition_number == pytest.approx(a.condition_number, rel=1e-8)
+
+
+def test_propagate_solve_runs_without_numba_unless_asked():
+    code = ("import sys; from propagate.cli import main; main(['solve', '--model', 'curvature', '--nu', '0.33', "
+            "'--sigma', '0.02', '--gamma0', '0.1', '--gamma1', '1', '--json']); "
+            "print('numba' in sys.modules, file=sys.stderr)")
+    import os
+    import subprocess
+    import sys
+    env = {k: v for k, v in os.environ.items() if k != linalg.ENV}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=False)
+    assert out.returncode == 0 and out.stderr.strip().endswith("False"), out.stderr
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False,
+                         env=dict(env, **{linalg.ENV: "1"}))
+    assert out.returncode == 0 and out.stderr.strip().endswith("True"), out.stderr
+    bad = subprocess.run([sys.executable, "-m", "propagate.cli", "solve", "--model", "lefm", "--nu", "0.3",
+                          "--sigma", "0.01"], capture_output=True, text=True, check=False,
+                         env=dict(env, **{linalg.ENV: "yes"}))
+    assert bad.returncode == 2 and linalg.ENV in bad.stderr and "Traceback" not in bad.stderr
