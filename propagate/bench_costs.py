@@ -88,6 +88,7 @@ def sweep_scaling() -> dict:
             out[f"workers_{workers}_evaluate_s"] = res["timing"]["evaluate_s"]
             out[f"workers_{workers}_startup_s"] = res["timing"]["startup_s"]
     out["one_worker_over_bare"] = out["workers_1_s"] / bare
+    out["one_worker_evaluate_over_bare"] = out["workers_1_evaluate_s"] / bare
     out["two_workers_speedup"] = out["workers_1_s"] / out["workers_2_s"]
     out["two_workers_evaluate_speedup"] = out["workers_1_evaluate_s"] / out["workers_2_evaluate_s"]
     return out
@@ -226,9 +227,10 @@ def markdown(c: dict) -> str:
              (f"| growth run (runs/nano_ccts.toml, {h['steps']} steps) with its history file / in memory | "
               f"{h['ratio']:.2f}x ({h['with_file_s']:.2f} s / {h['in_memory_s']:.2f} s); file "
               f"{h['size_ratio']:.2f}x a repacked copy |"),
-             f"| sweep of {s['points']} solves: 1 worker / bare in-process loop | {s['one_worker_over_bare']:.2f}x |",
+             (f"| sweep of {s['points']} solves: 1 worker / bare in-process loop, end to end / evaluation only | "
+              f"{s['one_worker_over_bare']:.2f}x / {s['one_worker_evaluate_over_bare']:.2f}x |"),
              (f"| sweep: 2 workers speed-up over 1, end to end / evaluation only (submit to last store; the "
-              f"cluster start-up, {s['workers_2_startup_s']:.1f} s, excluded) | {s['two_workers_speedup']:.2f}x / "
+              f"cluster and worker start-up, {s['workers_2_startup_s']:.1f} s, excluded) | {s['two_workers_speedup']:.2f}x / "
               f"{s['two_workers_evaluate_speedup']:.2f}x |")]
     for r in c["solve_overhead"]:
         lines.append(f"| `solve` at K = {r['K']} / its LAPACK factorisations (K, K/2, K/4) | {r['ratio']:.1f}x "

@@ -73,7 +73,9 @@ def _apply(path: str, change, verify) -> str | None:
         except (OSError, RuntimeError, ValueError, KeyError) as exc:
             failure = _reason(exc)
         f = None
-        gc.collect()
+        # objects of this transaction are young: collecting generations 0 and 1 releases any in a
+        # reference cycle, without the full collection (50-100 ms beside a Dask client's objects)
+        gc.collect(1)
     text = captured.getvalue()
     if "write failed" in text or "No space left" in text:
         failure = failure or _reason(OSError(text.strip().splitlines()[-1]))

@@ -223,6 +223,16 @@ def evaluate_growth(scene_text: str, point: dict) -> dict:
     return {"outputs": out, "steps": hist.steps, "events": events, "text": text, "scene": scene.text}
 
 
+def warm_worker() -> None:
+    """A worker's start-up before the first batch: its imports, the BLAS pin and numba's first
+    dispatch (about 1 s together), so that they are paid while the cluster starts and not by the
+    first batch, which would then finish late and leave the other workers idle at the end."""
+    from quasistatic.blas import pin_blas_threads
+    pin_blas_threads()
+    from quasistatic import solve
+    solve("curvature", nu=0.3, sigma=0.01, gamma0=0.1, gamma1=1.0, terms=4, method="galerkin")
+
+
 def evaluate_batch(sweep_kind: str, payload, batch: list) -> list:
     """Evaluate a batch of points on a worker (BLAS pinned there too, :mod:`quasistatic.blas`)."""
     from quasistatic.blas import pin_blas_threads
@@ -396,7 +406,11 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
             # mmapped and unmapped again: the solves here run 1.5x slower (propagate bench). The
             # workers get the BLAS settings only (one thread each, as quasistatic.blas pins too).
             environ = {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1}
-            with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+            # the workers' statistical profiler (a stack sample every 10 ms) and GIL monitor (every
+            # 1 ms) take the GIL from the solves; nothing here reads them
+            quiet = {"distributed.nanny.pre-spawn-environ": environ, "distributed.worker.profile.enabled": False,
+                     "distributed.admin.system-monitor.gil.enabled": False}
+            with dask.config.set(quiet):
                 cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                                        processes=True, dashboard_address="127.0.0.1:0")
             client = Client(cluster)
@@ -409,6 +423,7 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
         if progress:
             from tqdm import tqdm
             bar = tqdm(total=len(sweep.points), initial=len(sweep.points) - len(todo), unit="point", disable=None)
+        client.run(warm_worker)
         t_ready = time.perf_counter()
         with client:
             futures = [client.submit(evaluate_batch, sweep.kind, payload, b, pure=False) for b in batches]

@@ -240,11 +240,19 @@ def parts(levels: int, p: int) -> tuple:
     r = (dm[:, None] - h[:, None] * g).ravel()                  # distances of the collocation points
     a0, a1, a2 = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
     vdphi = leg.legvander(g, p + 1)
+    # phi on element e is local (h^2 I2 of its own psi) plus P0, P1 terms that depend on every
+    # unknown (the integrals up to node e and C): the local parts over the element's own columns,
+    # the global ones as two products of rank ne, not ne dense (n x n) products
+    first, second = np.empty((n, ne)), np.empty((n, ne))
     for e in range(ne):
         a1[e * p:(e + 1) * p] = vdphi @ tdphi[e]
         mom = element_moments(r, dm[e], h[e], p + 2) / math.pi
-        a0 += mom @ tphi[e]
-        a2 += mom[:, :p + 1] @ tpsi[e]
+        own = np.flatnonzero(np.any(tpsi[e] != 0.0, axis=0))
+        a0[:, own] += mom @ (h[e] ** 2 * ti2[e][:, own])
+        a2[:, own] += mom[:, :p + 1] @ tpsi[e][:, own]
+        first[:, e], second[:, e] = mom[:, 0], mom[:, 1]
+    a0 += first @ (tphi[:, 0, :] - h[:, None] ** 2 * ti2[:, 0, :])
+    a0 += second @ (tphi[:, 1, :] - h[:, None] ** 2 * ti2[:, 1, :])
     a0[:, -1] += hilbert_phi_w(r)
     a1[:, -1] += dphi_w(r)
     a2[:, -1] += hilbert_w(r)

@@ -147,7 +147,12 @@ class WeightedChebyshev:
         return (np.pi / 4.0) * self.c[0] * x - g @ (self.c / n)
 
     def opening(self, x) -> np.ndarray:
-        """``u2(x) = -int_x^1 phi`` in closed form (:meth:`opening_columns`)."""
+        """``u2(x) = -int_x^1 phi`` in closed form (:meth:`opening_columns`; the columns of a grid
+        that is evaluated again and again, such as the admissibility profile of every solution,
+        are cached)."""
+        x = np.asarray(x, dtype=float)
+        if CACHED_GRID[0] <= x.size <= CACHED_GRID[1] and self.resolution <= CACHED_GRID[1]:
+            return _cached_opening_columns(x.tobytes(), x.shape, self.resolution) @ self.c
         return self.opening_columns(x, self.resolution) @ self.c
 
     @staticmethod
@@ -264,6 +269,19 @@ class WeightedChebyshev:
         c, n = self.c, self.n
         top = -np.pi * sigma - gamma0 * np.pi**2 * c[0] / 4.0 + 2.0 * gamma0 * float((c / n**2).sum())
         return float(top / (np.pi * np.sqrt(2.0) * sign * zeta2 * gamma1))
+
+
+#: grids of this many points (and up to that many terms) get their opening columns cached: the
+#: 399-point admissibility profile costs 2 ms at 512 terms to build and 0.1 ms to apply
+CACHED_GRID = (64, 1024)
+
+
+@lru_cache(maxsize=16)
+def _cached_opening_columns(key: bytes, shape: tuple, terms: int) -> np.ndarray:
+    x = np.frombuffer(key, dtype=float).reshape(shape)
+    out = WeightedChebyshev.opening_columns(x, terms)
+    out.flags.writeable = False
+    return out
 
 
 def pressure_rhs(terms: int, method: str, pressure) -> np.ndarray:

@@ -253,10 +253,15 @@ def test_a_second_writer_is_refused_naming_the_live_one_and_the_history_is_uncha
     while time.time() < deadline and proc.poll() is None and _stored_steps(out) < 8:
         time.sleep(0.005)
     assert proc.poll() is None, "the run ended before a second writer could try"
-    for args in (["--resume", str(out)], [str(scene), "--out", str(out), "--force"]):
-        p = cli("run", *args, "--quiet")
-        assert p.returncode == 2, p.stderr
-        assert f"process {proc.pid}" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    # held (alive, its lock kept) while the second writers try: the run is quicker than their start-up
+    os.kill(proc.pid, signal.SIGSTOP)
+    try:
+        for args in (["--resume", str(out)], [str(scene), "--out", str(out), "--force"]):
+            p = cli("run", *args, "--quiet")
+            assert p.returncode == 2, p.stderr
+            assert f"process {proc.pid}" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    finally:
+        os.kill(proc.pid, signal.SIGCONT)
     proc.wait(timeout=300)
     assert proc.returncode == 0
     _assert_same(load(str(out)), ref)
