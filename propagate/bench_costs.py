@@ -238,7 +238,8 @@ def markdown(c: dict) -> str:
     lines.append(f"| `propagate solve --json`, new process | {cli['solve_json_s']:.2f} s (of which "
                  f"`import quasistatic.solve` {cli['import_quasistatic_s']:.2f} s) |")
     for r in c["blas"]:
-        lines.append(f"| LU at K = {r['K']}, other core {r['load']}: 2 BLAS threads / 1 | {r['two_over_one']:.2f}x |")
+        lines.append(f"| LU at K = {r['K']}, other core {r['load']}: 2 BLAS threads / 1 (the solver pins 1: "
+                     f"quasistatic.blas) | {r['two_over_one']:.2f}x |")
     for r in c["small_surface"]:
         lines.append(f"| {r['model']}, {r['parameter']} = {r['value']:g}, tol {r['tol']:g} | "
                      f"{'met' if r['met'] else 'NOT met'} (estimate {r['relative_estimate']:.1e}), "
