@@ -484,10 +484,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--formulation", choices=("consistent", "printed"), default="consistent",
                    help="shear face condition of model curvature (default consistent)")
     p.add_argument("--method", default="auto",
-                   help="auto (default), closed-form, chebyshev, spectral, galerkin, spline")
+                   help="auto (default), closed-form, chebyshev, spectral, galerkin, spline, hp (graded mesh: "
+                        "constant, and curvature with the consistent formulation)")
     res = p.add_mutually_exclusive_group()
     res.add_argument("--nodes", type=int, help="spline intervals N on [0, 1] (method spline)")
-    res.add_argument("--terms", type=int, help="series unknowns (chebyshev, spectral, galerkin)")
+    res.add_argument("--terms", type=int, help="series unknowns (chebyshev, spectral, galerkin), or the degree (hp)")
     p.add_argument("--tol", type=float, help="relative tolerance on the tip quantity (default 1e-10 "
                    "unless --terms/--nodes; the chebyshev and spline methods default to terms 400, nodes 30)")
     p.add_argument("--residual", action="store_true",

@@ -631,6 +631,9 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
     if model != "steigmann-ogden" and method not in METHODS[model]:
         raise SceneError(f"numerics.method {method!r} is not a method of model {model!r} "
                          f"(allowed: {', '.join(METHODS[model])})")
+    if model == "curvature" and method == "hp" and surf.get("formulation", "consistent") != "consistent":
+        raise SceneError("numerics.method 'hp' of model 'curvature' solves surface.formulation 'consistent' "
+                         "only (the printed operator's k* oscillations span the crack); use 'galerkin'")
     if num["nodes"] is not None and method != "spline":
         raise SceneError("numerics.nodes is the resolution of method 'spline'; set numerics.method = "
                          "\"spline\" or use numerics.terms")

@@ -421,12 +421,16 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     formulation : {"consistent", "printed"}
         Shear face condition for ``curvature`` (see :func:`quasistatic.parameters.shear_sign`).
     method : str
-        ``auto`` (default), or per model: ``closed-form``; ``chebyshev``;
-        ``spectral``, ``galerkin``, ``spline``.
+        ``auto`` (default), or per model: ``closed-form`` (lefm); ``spectral``, ``chebyshev``,
+        ``hp`` (constant: :mod:`quasistatic.hp`); ``spectral``, ``galerkin``, ``spline``, ``hp``
+        (curvature, ``hp`` for the consistent formulation: :mod:`quasistatic.hpcurvature`).
+        ``auto`` picks ``hp`` where the tip layer is thin (``gamma0 < 0.1 zeta1``; layer width
+        below :data:`HP_LAYER_BELOW`) and says so in the notes.
     nodes : int, optional
         Spline intervals ``N`` on ``[0, 1]`` (``spline`` only, ``>= 4``).
     terms : int, optional
-        Unknown coefficients (``chebyshev``, ``spectral``, ``galerkin``, ``>= 1``).
+        Unknown coefficients (``chebyshev``, ``spectral``, ``galerkin``, ``>= 1``), or the degree
+        ``p`` (``hp``, ``>= 2``).
     tol : float, optional
         Relative tolerance on the primary tip quantity; the resolution is chosen to meet it.
     stretching, bending : float

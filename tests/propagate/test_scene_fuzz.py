@@ -49,6 +49,8 @@ CASES = [
     ("tol and terms", mutate("tol = 1e-8", "tol = 1e-8\nterms = 32"), "not both"),
     ("bad method", mutate("tol = 1e-8", 'tol = 1e-8\nmethod = "fast"'), "numerics.method"),
     ("method of another model", mutate("tol = 1e-8", 'tol = 1e-8\nmethod = "chebyshev"'), "numerics.method"),
+    ("hp with the printed sign", mutate("tol = 1e-8", 'tol = 1e-8\nmethod = "hp"').replace(
+        "gamma1 = 1.0", 'gamma1 = 1.0\nformulation = "printed"'), "numerics.method 'hp'"),
     ("nodes without spline", mutate("tol = 1e-8", "nodes = 30"), "numerics.nodes"),
     ("terms with spline", mutate("tol = 1e-8", 'terms = 30\nmethod = "spline"'), "numerics.terms"),
     ("too few nodes", mutate("tol = 1e-8", 'nodes = 3\nmethod = "spline"'), "numerics.nodes"),
