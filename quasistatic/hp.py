@@ -32,24 +32,36 @@ import numpy as np
 from numba import njit
 from numpy.polynomial import legendre as leg
 
-from .linalg import FactoredSystem
+from .linalg import FactoredSystem, equilibrated, solve_equilibrated
 
-#: the mesh ratio and how far below the layer width the grading goes
+#: the mesh ratio and how far below the layer width the grading goes: with the last element's
+#: enrichment the error of phi(1) falls like (q^L / eps)^(5/2) (about 1e-11 at q^L = 1e-3 eps,
+#: measured at gamma0 = 1e-2 and 1e-4; without it, only like 1.5e-3 q^L / eps), docs/hp.md
 RATIO = 0.15
-DEPTH = 1e-7
+DEPTH = 1e-3
 #: forward recurrence where |y| <= this; Miller's backward recurrence beyond
 FORWARD = 1.05
 
 
 #: the smallest element, ``q^L``, stays above this: absolute coordinates near ``x = 1`` carry a
-#: rounding of 1e-16, so smaller elements would not be represented (README, Limits)
-SMALLEST = 1e-13
+#: rounding of 1e-16, which puts a noise of about ``1e-21 / q^L`` on ``phi(1)`` (measured: 1e-9 at
+#: ``q^L = 2e-12``, 1e-11 at ``9e-10``), README, Limits
+SMALLEST = 1e-10
+
+
+def _wanted_levels(eps: float) -> int:
+    return math.ceil(math.log(min(eps, 1.0) * DEPTH) / math.log(RATIO) - 1e-9)
 
 
 def levels_for(eps: float) -> int:
     """The number of geometric levels ``L``: ``q^L <= min(eps, 1) * DEPTH``, and ``q^L >= SMALLEST``."""
-    want = math.ceil(math.log(min(eps, 1.0) * DEPTH) / math.log(RATIO) - 1e-9)
-    return max(2, min(want, math.floor(math.log(SMALLEST) / math.log(RATIO))))
+    return max(2, min(_wanted_levels(eps), math.floor(math.log(SMALLEST) / math.log(RATIO))))
+
+
+def mesh_floor_reached(eps: float) -> bool:
+    """Whether the grading stopped at :data:`SMALLEST` above ``eps * DEPTH``: the error of the
+    grading, which no change of ``p`` shows, is then not estimated."""
+    return _wanted_levels(eps) > levels_for(eps)
 
 
 def mesh(levels: int) -> np.ndarray:
@@ -103,6 +115,48 @@ def _legendre_q_nb(y, kmax, forward):
     return out
 
 
+_SERIES = np.arange(60)
+
+
+def tip_log_moment(y: np.ndarray) -> np.ndarray:
+    """``K(y) = int_0^1 u ln u / (u - y) du`` (principal value for ``0 < y < 1``): ``-1 + y J(y)``
+    with ``J(y) = PV int_0^1 ln u/(u - y) du = ln y ln|1/y - 1| + pi^2/6 - spence(1/y)`` (``y > 0``),
+    ``-(ln|y| ln(1 + c) + ln c ln(1 + c) + spence(1 + c))``, ``c = 1/|y|`` (``y < 0``), and for
+    ``|y| > 2`` the series ``sum_j y^-(j+1) / (j+2)^2`` (``spence(z) = int_1^z ln t/(1-t) dt``)."""
+    from scipy.special import spence
+    y = np.asarray(y, float)
+    out = np.empty_like(y)
+    big = np.abs(y) > 2.0
+    out[big] = (y[big, None] ** -(_SERIES + 1.0) / (_SERIES + 2.0) ** 2).sum(axis=1)
+    pos = ~big & (y > 0.0)
+    yp = y[pos]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        jp = np.where(yp == 1.0, math.pi**2 / 6.0 - spence(1.0),
+                      np.log(yp) * np.log(np.abs(1.0 / yp - 1.0)) + math.pi**2 / 6.0 - spence(1.0 / yp))
+    out[pos] = -1.0 + yp * jp
+    neg = ~big & (y < 0.0)
+    yn = -y[neg]
+    c = 1.0 / yn
+    out[neg] = -1.0 - yn * (np.log(yn) * np.log1p(c) + np.log(c) * np.log1p(c) + spence(1.0 + c))
+    out[~big & (y == 0.0)] = -1.0
+    return out
+
+
+def _enrichment(x: np.ndarray, rho: float) -> tuple:
+    """The last element's function ``v = s ln(s/rho)``, ``s = 1 - |x| < rho`` (odd in ``x``, 0 beyond
+    the element), with its slope ``v'`` and transform ``H[v]`` at ``x >= 0``:
+    ``H[v](x) = -(rho/pi) (K(s/rho) + K((2 - s)/rho))`` (:func:`tip_log_moment`, both halves)."""
+    s = 1.0 - np.asarray(x, float)
+    inside = (s > 0.0) & (s < rho)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        logs = np.log(np.where(inside, s, rho) / rho)
+    v = np.where(inside, s * logs, 0.0)
+    dv = np.where(inside, -(logs + 1.0), 0.0)
+    dv = np.where(s == 0.0, np.inf, dv)
+    hv = -(rho / math.pi) * (tip_log_moment(s / rho) + tip_log_moment((2.0 - s) / rho))
+    return v, dv, hv
+
+
 @lru_cache(maxsize=8)
 def _shape_coefficients(p: int) -> np.ndarray:
     """Legendre coefficients (rows ``P_0..P_p``) of the local shape functions (columns): left and
@@ -130,23 +184,25 @@ def _dofs(elements: int, p: int) -> np.ndarray:
 @lru_cache(maxsize=16)
 def parts(levels: int, p: int) -> tuple:
     """``(A1, A0, nodes, dofs, points)``: ``A = gamma A1 + zeta A0`` collocates ``phi'`` and
-    ``H[phi]`` at the Gauss points (cached per mesh and degree; the mesh depends on ``eps`` only
+    ``H[phi]`` at the Gauss points (``p`` per element, ``p + 1`` on the last, for the enrichment's
+    coefficient, the last unknown); cached per mesh and degree (the mesh depends on ``eps`` only
     through its number of levels)."""
     nodes = mesh(levels)
     ne = nodes.size - 1
     m, h = 0.5 * (nodes[1:] + nodes[:-1]), 0.5 * (nodes[1:] - nodes[:-1])
     g, _ = leg.leggauss(p)
-    x = (m[:, None] + h[:, None] * g).ravel()                     # collocation points
+    gl, _ = leg.leggauss(p + 1)
+    x = np.concatenate([(m[:-1, None] + h[:-1, None] * g).ravel(), m[-1] + h[-1] * gl])
     shape = _shape_coefficients(p)
     dshape = leg.legder(shape, axis=0)                            # d/ds, rows P_0..P_{p-1}
     dofs = _dofs(ne, p)
-    n = ne * p
+    n = ne * p + 1
     a1 = np.zeros((n, n))
     a0 = np.zeros((n, n))
     # phi' at the points of its own element
-    dvals = leg.legvander(g, p - 1) @ dshape                      # (p, p+1)
     for e in range(ne):
-        rows = slice(e * p, (e + 1) * p)
+        rows = slice(e * p, (e + 1) * p + (1 if e == ne - 1 else 0))
+        dvals = leg.legvander(gl if e == ne - 1 else g, p - 1) @ dshape     # (points, p+1)
         cols = dofs[e]
         keep = cols >= 0
         a1[rows, cols[keep]] += dvals[:, keep] / h[e]
@@ -159,6 +215,7 @@ def parts(levels: int, p: int) -> tuple:
         cols = dofs[e]
         keep = cols >= 0
         a0[:, cols[keep]] += block[:, keep]
+    _, a1[:, -1], a0[:, -1] = _enrichment(x, 2.0 * h[-1])
     for arr in (a1, a0, nodes, dofs, x):
         arr.flags.writeable = False
     return a1, a0, nodes, dofs, x
@@ -177,6 +234,12 @@ class HpSeries:
         self.coef = _shape_coefficients(p) @ full[dofs].T         # (p+1, elements) Legendre coefficients
         self._m = 0.5 * (nodes[1:] + nodes[:-1])
         self._h = 0.5 * (nodes[1:] - nodes[:-1])
+        #: the last element's enrichment: phi += c s ln(s/rho), s = 1 - |x| < rho (module docstring)
+        self.c_tip, self.rho = float(self.raw[-1]), float(2.0 * self._h[-1])
+
+    def _tip_part(self, x, which: int) -> np.ndarray:
+        """``c v`` (``which = 0``) or ``c v'`` (1) of the enrichment at ``|x|``, flattened."""
+        return self.c_tip * _enrichment(np.abs(np.asarray(x, float)).ravel(), self.rho)[which]
 
     def _locate(self, x):
         ax = np.abs(np.asarray(x, float)).ravel()
@@ -190,13 +253,14 @@ class HpSeries:
 
     def slope(self, x) -> np.ndarray:
         x = np.asarray(x, float)
-        return (np.sign(x).ravel() * self._series(x, self.coef, self.p)).reshape(x.shape)
+        return (np.sign(x).ravel() * (self._series(x, self.coef, self.p) + self._tip_part(x, 0))).reshape(x.shape)
 
     def curvature(self, x) -> np.ndarray:
         """``phi'``; log-singular at the tips (infinite there), as for the constant model."""
         x = np.asarray(x, float)
         _, e, _ = self._locate(x)
-        vals = self._series(x, leg.legder(self.coef, axis=0), self.p - 1) / self._h[e]
+        with np.errstate(invalid="ignore"):
+            vals = self._series(x, leg.legder(self.coef, axis=0), self.p - 1) / self._h[e] + self._tip_part(x, 1)
         return np.where(np.abs(x) >= 1.0, np.copysign(np.inf, self.tip_slope), vals.reshape(x.shape))
 
     def opening(self, x) -> np.ndarray:
@@ -207,7 +271,11 @@ class HpSeries:
         whole = leg.legval(1.0, integ) * self._h                  # each element's integral
         tail = np.concatenate([np.cumsum(whole[::-1])[::-1], [0.0]])   # int from node e to 1
         partial = self._series(x, integ, self.p + 1) * self._h[e]
-        return np.where(np.abs(x) <= 1.0, (-(tail[e] - partial)).reshape(x.shape), 0.0)
+        # the enrichment: int_x^1 c v = c F(min(s, rho)), F(s) = s^2 ln(s/rho)/2 - s^2/4
+        s = np.clip(1.0 - np.abs(x).ravel(), 0.0, self.rho)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = np.where(s > 0.0, 0.5 * s * s * np.log(s / self.rho) - 0.25 * s * s, 0.0)
+        return np.where(np.abs(x) <= 1.0, (-(tail[e] - partial) - self.c_tip * f).reshape(x.shape), 0.0)
 
     @property
     def tip_slope(self) -> float:
@@ -219,11 +287,14 @@ class HpSeries:
 
     @property
     def crack_volume(self) -> float:
-        """``Delta V = -4 int_0^1 x phi dx`` (both faces), Gauss-Legendre per element (exact)."""
+        """``Delta V = -4 int_0^1 x phi dx`` (both faces), Gauss-Legendre per element (exact), and the
+        enrichment's part in closed form."""
         g, w, van = _volume_rule(self.p)
         r = self._m[:, None] + self._h[:, None] * g
         vals = (van @ self.coef).T                                 # (elements, points)
-        return float(-4.0 * np.sum(self._h[:, None] * w * r * vals))
+        # int_0^1 x c v dx = c rho^2 (rho/9 - 1/4)
+        tip = self.c_tip * self.rho**2 * (self.rho / 9.0 - 0.25)
+        return float(-4.0 * (np.sum(self._h[:, None] * w * r * vals) + tip))
 
     def shear(self, x) -> np.ndarray:
         return np.zeros_like(np.asarray(x, float))
@@ -237,20 +308,17 @@ def _volume_rule(p: int) -> tuple:
 
 
 def solve_hp(p: int, gamma: float, zeta: float, sigma: float):
-    """Solve (3.41) at degree ``p`` on the mesh for ``eps = gamma / zeta``: ``(series, system)``."""
+    """Solve (3.41) at degree ``p`` on the mesh for ``eps = gamma / zeta``: ``(series, system)``.
+    Rows and columns are equilibrated (:func:`quasistatic.linalg.equilibrated`): the ``phi'`` rows
+    carry ``1/h`` over element sizes spanning many decades, and the enrichment's coefficient grows
+    like ``1/eps``; the condition number is then the problem's."""
     a1, a0, nodes, dofs, _ = parts(levels_for(gamma / zeta), p)
-    matrix = gamma * a1 + zeta * a0
-    # row equilibration: the phi' rows carry 1/h over element sizes spanning many decades; scaled
-    # rows leave the solution unchanged and give the condition number of the problem, not of
-    # the mesh's units
-    scale = 1.0 / np.abs(matrix).max(axis=1)
-    system = FactoredSystem(matrix * scale[:, None])
-    system.row_scale = scale
-    raw = system.solve(np.full(a0.shape[0], -sigma) * scale)
+    system = equilibrated(gamma * a1 + zeta * a0)
+    raw = solve_equilibrated(system, np.full(a0.shape[0], -sigma))
     return HpSeries(raw, nodes, dofs, p), system
 
 
 def scaling_tangent(rep: HpSeries, system: FactoredSystem, gamma: float, zeta: float) -> HpSeries:
     """``d phi / dt`` along ``gamma e^-t`` at a fixed mesh: ``A c_t = gamma A1 c``."""
     a1, _, nodes, dofs, _ = parts(levels_for(gamma / zeta), rep.p)
-    return HpSeries(system.solve(system.row_scale * (gamma * (a1 @ rep.raw))), nodes, dofs, rep.p)
+    return HpSeries(solve_equilibrated(system, gamma * (a1 @ rep.raw)), nodes, dofs, rep.p)

@@ -41,7 +41,7 @@ The piecewise polynomials' transforms are the Legendre-Q moments of :mod:`quasis
 ``gamma0 phi' + zeta1 H[phi] + s zeta2 gamma1 H[psi] = -sigma`` is collocated at the ``p`` Gauss
 points of each element: ``L p`` equations for the ``L p - 1`` polynomial unknowns and ``b``
 (``L`` elements).
-Rows are equilibrated as in :func:`quasistatic.hp.solve_hp`.
+Rows and columns are equilibrated (:func:`quasistatic.linalg.equilibrated`).
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ import numpy as np
 from numpy.polynomial import legendre as leg
 
 from .hp import RATIO, _shape_coefficients, legendre_q
-from .linalg import FactoredSystem
+from .linalg import FactoredSystem, equilibrated, solve_equilibrated
 from .parameters import layer_width
 
 SQ2 = math.sqrt(2.0)
@@ -382,28 +382,13 @@ class CurvatureHpSeries:
         return float(-4.0 * (np.sum(self._h[:, None] * wg * x * vals) + self.b0 * W_MOMENT))
 
 
-def _equilibrated(matrix: np.ndarray) -> FactoredSystem:
-    """Rows, then columns, scaled by their largest entries: the solution is unchanged, and the
-    condition number is the problem's, not that of element sizes spanning many decades."""
-    rows = 1.0 / np.abs(matrix).max(axis=1)
-    scaled = matrix * rows[:, None]
-    cols = 1.0 / np.abs(scaled).max(axis=0)
-    system = FactoredSystem(scaled * cols)
-    system.row_scale, system.col_scale = rows, cols
-    return system
-
-
-def _solve(system: FactoredSystem, rhs: np.ndarray) -> np.ndarray:
-    return system.col_scale * system.solve(system.row_scale * rhs)
-
-
 def solve_hp_curvature(p: int, zeta1: float, zeta2: float, gamma0: float, gamma1: float, sigma: float,
                        sign: float):
     """Solve (3.61) at degree ``p`` on the mesh for the layer width :func:`layer_width`:
     ``(series, system)``."""
     a0, a1, a2, tensors, dist, _ = parts(levels_for(layer_width(zeta1, zeta2, gamma0, gamma1)), p)
-    system = _equilibrated(zeta1 * a0 + gamma0 * a1 + sign * zeta2 * gamma1 * a2)
-    raw = _solve(system, np.full(a0.shape[0], -sigma))
+    system = equilibrated(zeta1 * a0 + gamma0 * a1 + sign * zeta2 * gamma1 * a2)
+    raw = solve_equilibrated(system, np.full(a0.shape[0], -sigma))
     return CurvatureHpSeries(raw, dist, tensors, p), system
 
 
@@ -413,4 +398,4 @@ def scaling_tangent(rep: CurvatureHpSeries, system: FactoredSystem, zeta1: float
     ``A c_t = (gamma0 A1 + 2 s zeta2 gamma1 A2) c``."""
     _, a1, a2, tensors, dist, _ = parts(levels_for(layer_width(zeta1, zeta2, gamma0, gamma1)), rep.p)
     rhs = gamma0 * (a1 @ rep.raw) + 2.0 * sign * zeta2 * gamma1 * (a2 @ rep.raw)
-    return CurvatureHpSeries(_solve(system, rhs), dist, tensors, rep.p)
+    return CurvatureHpSeries(solve_equilibrated(system, rhs), dist, tensors, rep.p)

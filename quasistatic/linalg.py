@@ -182,6 +182,24 @@ class FactoredSystem:
 
 
 
+def equilibrated(matrix: np.ndarray) -> FactoredSystem:
+    """The factored system of ``matrix`` with its rows, then its columns, scaled by their largest
+    entries (``row_scale``, ``col_scale``): the solution is unchanged (:func:`solve_equilibrated`),
+    and the condition number is the problem's, not that of unknowns and equations whose units span
+    many decades (the graded meshes of :mod:`quasistatic.hp` and :mod:`quasistatic.hpcurvature`)."""
+    rows = 1.0 / np.abs(matrix).max(axis=1)
+    scaled = matrix * rows[:, None]
+    cols = 1.0 / np.abs(scaled).max(axis=0)
+    system = FactoredSystem(scaled * cols)
+    system.row_scale, system.col_scale = rows, cols
+    return system
+
+
+def solve_equilibrated(system: FactoredSystem, rhs: np.ndarray) -> np.ndarray:
+    """``A^-1 rhs`` for a system made by :func:`equilibrated`."""
+    return system.col_scale * system.solve(system.row_scale * rhs)
+
+
 def hager_lapack(lu: np.ndarray, piv: np.ndarray, iterations: int = 5) -> float:
     """Hager (1984) with Higham's safeguard (Higham 2002, Alg. 15.4) on LAPACK ``getrs``: the
     algorithm of :func:`quasistatic.lukernels.hager`, for the LAPACK-only kernels."""

@@ -546,6 +546,13 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
             last = est[key]
             older, prev_vals, res = prev_vals, _Level.known(res, rep, system, now, key), finer(res)
 
+    if method == "hp" and model == "constant":
+        from .hp import SMALLEST, mesh_floor_reached
+        if mesh_floor_reached(params.gamma0 / params.zeta1):
+            est = {k: math.inf for k in est}
+            warnings.append(f"tol not met: the mesh graded to the tips stops at elements of {SMALLEST:g} "
+                            f"(double precision near x = 1), above what gamma0/zeta1 = "
+                            f"{params.gamma0 / params.zeta1:.3g} needs; its error is not estimated (README, Limits)")
     if rep.resolution < k_star:
         est = {k: math.inf for k in est}
         warnings.append(f"under-resolved: the printed operator's symbol changes sign at k* = {k_star:.4g}, "

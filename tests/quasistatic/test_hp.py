@@ -64,8 +64,65 @@ def test_release_rate_equals_string_flux_E3_and_lefm_limit():
     assert sol.residual < 1e-8
 
 
-def test_below_the_mesh_floor_the_solver_says_tol_is_not_met_instead_of_failing():
-    # gamma0 = 1e-90: the grading stops at elements of 1e-13 (double precision near x = 1)
-    sol = solve("constant", nu=0.0, sigma=0.01, gamma0=1e-90, tol=1e-10)
-    assert sol.method == "hp" and any("not met" in w for w in sol.warnings)
-    assert math.isfinite(sol.tip_slope) and sol.error_estimate > 1e-10 * abs(sol.tip_slope)
+@pytest.mark.parametrize("gamma0", [1e-8, 1e-90])
+def test_below_the_mesh_floor_the_solver_says_tol_is_not_met_instead_of_failing(gamma0):
+    # the grading stops at elements of 1e-10 (double precision near x = 1): the grading's error is
+    # then not estimated, so the estimate is infinite and the solver says why
+    sol = solve("constant", nu=0.0, sigma=0.01, gamma0=gamma0, tol=1e-10)
+    assert sol.method == "hp" and any("mesh graded to the tips stops" in w for w in sol.warnings)
+    assert math.isfinite(sol.tip_slope) and sol.error_estimate == math.inf
+
+
+@pytest.mark.parametrize("y", [0.3, 0.999, 1.5, 2.5, 40.0, -0.5, -3.0])
+def test_tip_log_moment_matches_quadpack(y):
+    from quasistatic.hp import tip_log_moment
+    if 0 < y < 1:
+        ref = integrate.quad(lambda u: u * math.log(u) if u > 0 else 0.0, 0, 1, weight="cauchy", wvar=y,
+                             epsabs=1e-14, limit=200)[0]
+    else:
+        ref = integrate.quad(lambda u: u * np.log(u) / (u - y), 0, 1, epsabs=1e-15, limit=200)[0]
+    assert float(tip_log_moment(np.array([y]))[0]) == pytest.approx(ref, rel=1e-10, abs=1e-13)
+
+
+def test_last_element_enrichment_transform_slope_and_integrals_match_quadrature():
+    from quasistatic.hp import _enrichment
+    rho = 1e-3
+
+    def v(t):
+        s = 1 - abs(t)
+        return np.sign(t) * s * math.log(s / rho) if 0 < s < rho else 0.0
+    for x in (0.5, 1 - 0.5e-3, 1 - 2e-3, 1 - 0.9e-3):
+        _, dv, hv = _enrichment(np.array([x]), rho)
+        lo = 1 - rho
+        if lo < x:
+            near = integrate.quad(v, lo, 1, weight="cauchy", wvar=x, epsabs=1e-16, limit=200)[0]
+        else:
+            near = integrate.quad(lambda t, x=x: v(t) / (t - x), lo, 1, epsabs=1e-16, limit=200)[0]
+        mirror = integrate.quad(lambda t, x=x: v(t) / (t + x), lo, 1, epsabs=1e-16, limit=200)[0]
+        assert float(hv[0]) == pytest.approx((near + mirror) / math.pi, rel=1e-9, abs=1e-15)
+        if lo < x:
+            h = 1e-9
+            assert float(dv[0]) == pytest.approx((v(x + h) - v(x - h)) / (2 * h), rel=1e-5)
+    sol = solve("constant", nu=NU, sigma=SIGMA, gamma0=1e-3, method="hp", terms=24)
+    rep = sol.representation
+    assert rep.c_tip != 0.0
+    # the crack volume's closed form against QUADPACK of the opening, split at the mesh nodes
+    pts = list(rep.nodes[1:-1])
+    vol = 2 * integrate.quad(lambda t: float(rep.opening(np.array(t))), 0, 1, points=pts, limit=400,
+                             epsabs=1e-15)[0] * 2
+    assert sol.crack_volume == pytest.approx(vol, rel=1e-9)
+
+
+def test_enrichment_makes_the_grading_error_fall_faster_than_the_square_of_the_depth():
+    # without it the error of phi(1) fell like 1.5e-3 q^L / eps (docs/hp.md); with it each level
+    # (a factor q = 0.15 in q^L) gains more than q^-2 = 44 until rounding
+    from quasistatic import hp
+    from quasistatic.linalg import equilibrated, solve_equilibrated
+
+    def tip(levels, p=28):
+        a1, a0, nodes, dofs, _ = hp.parts(levels, p)
+        raw = solve_equilibrated(equilibrated(1e-4 * a1 + ZETA1 * a0), np.full(a0.shape[0], -SIGMA))
+        return hp.HpSeries(raw, nodes, dofs, p).tip_slope
+    ref = tip(12)
+    errs = [abs(tip(L) / ref - 1) for L in (5, 6, 7)]
+    assert errs[0] / errs[1] > 30 and errs[1] / errs[2] > 30, errs
