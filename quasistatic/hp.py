@@ -19,8 +19,14 @@ continuous across elements, ``phi(0) = 0``; the tip value ``phi(1)`` is an unkno
 and on one element ``int P_k(s) / (s - y) ds = -2 Q_k(y)`` (Legendre functions of the second
 kind; principal value on the cut), by the three-term recurrence, forward for ``|y| <= 1.05`` and
 backward (Miller) beyond, where the forward recurrence loses the minimal solution.  The equation
-``gamma phi' + zeta H[phi] = -sigma`` is collocated at the ``p`` Gauss points of each element:
-``L p`` unknowns and equations.  ``resolution`` is ``p``.
+``gamma phi' + zeta H[phi] = -sigma`` is collocated at the ``p`` Gauss points of each element.
+
+On the last element ``phi`` also has ``c s ln(s/rho)`` (``s = 1 - x``, ``rho`` the element's size):
+the ``(1-x) ln(1-x)`` term of the tip expansion, which no polynomial there follows.  Without it
+the error of ``phi(1)`` fell only like the smallest element; with it the grading may stop 1e3
+below the layer (:data:`DEPTH`).  Its transform is closed form (:func:`tip_log_moment`), and the
+last element has ``p + 1`` collocation points: ``L p + 1`` unknowns and equations.
+``resolution`` is ``p``.
 """
 
 from __future__ import annotations
