@@ -121,6 +121,43 @@ def _legendre_q_nb(y, kmax, forward):
     return out
 
 
+def tip_distances(levels: int) -> np.ndarray:
+    """The nodes as distances ``1 - x`` from the tip: ``1, q, q^2, ..., q^L, 0`` (``x = 0`` first)."""
+    return np.concatenate([RATIO ** np.arange(levels + 1), [0.0]])
+
+
+#: points within this (in the local coordinate) of an element end are at the end: the logs dropped
+#: there cancel only if both neighbours drop the same one
+END = 1e-12
+
+
+def _harmonic(kmax: int) -> np.ndarray:
+    return np.concatenate([[0.0], np.cumsum(1.0 / np.arange(1, kmax + 1))])
+
+
+def _q_finite(y: np.ndarray, h: float, kmax: int) -> np.ndarray:
+    """``Q_k(y)``, and at ``|y| = 1`` the finite part with ``ln|r - x|`` dropped:
+    ``Q_k = P_k Q_0 - W_{k-1}``, ``W_{k-1}(+-1) = (+-1)^(k-1) H_k``, ``Q_0 -> +-ln(2h)/2``."""
+    end = np.abs(np.abs(y) - 1.0) <= END          # at an element end, up to the rounding of x
+    y = np.where(end, np.sign(y), y)
+    q = legendre_q(np.where(end, 0.5, y), kmax)
+    if np.any(end):
+        k = np.arange(kmax + 1)
+        sy = np.sign(y[end])[:, None]
+        q[end] = sy ** k * (sy * 0.5 * math.log(2.0 * h)) - sy ** (k - 1) * _harmonic(kmax)[None, :]
+    return q
+
+
+def element_moments(r: np.ndarray, dm: float, h: float, kmax: int) -> np.ndarray:
+    """``int_e P_k(s) (1/(t - x) + 1/(t + x)) dt`` for ``k = 0..kmax`` at ``x = 1 - r`` (rows), over
+    the element of half-width ``h`` whose midpoint lies ``dm`` from the tip (``s = (dm - (1 - t))/h``)
+    and its mirror image: the transform of an odd function's piece.  ``y = (dm - r)/h`` is formed
+    from distances, exact however small the element.  At an element end the finite part
+    (:func:`_q_finite`): the dropped logs cancel between neighbours (where the function is
+    continuous) and at ``x = 0, 1`` (where it vanishes)."""
+    return -2.0 * (_q_finite((dm - r) / h, h, kmax) + _q_finite((r + dm - 2.0) / h, h, kmax))
+
+
 _SERIES = np.arange(60)
 
 
@@ -214,9 +251,7 @@ def parts(levels: int, p: int) -> tuple:
         a1[rows, cols[keep]] += dvals[:, keep] / h[e]
     # H[phi] at every point from every element, both halves of the odd function
     for e in range(ne):
-        y1 = (x - m[e]) / h[e]
-        y2 = (-x - m[e]) / h[e]
-        moments = -2.0 * (legendre_q(y1, p) + legendre_q(y2, p))  # int P_k/(s-y) ds, summed
+        moments = element_moments(1.0 - x, 1.0 - m[e], h[e], p)   # int P_k/(s-y) ds, both halves
         block = (moments @ shape) / np.pi                         # (n, p+1)
         cols = dofs[e]
         keep = cols >= 0

@@ -8,7 +8,7 @@ basis of :mod:`quasistatic.spectral` resolves that layer only with ``K ~ delta^(
 (issue 13: ``tol = 1e-8`` needs ``K ~ 2048`` at ``gamma1 = 1e-4``).  Here the cost grows like
 ``log(1/delta)`` (docs/hp.md, "The curvature model").
 
-Representation (odd ``psi``; only ``[0, 1]`` is meshed, nodes of :func:`quasistatic.hp.mesh`)::
+Representation (odd ``psi``; only ``[0, 1]`` is meshed, nodes of :func:`quasistatic.hp.tip_distances`)::
 
     psi(x) = b (w(x) + t(x) / sqrt2) + p(x),   w(x) = (1 - x)^(-1/2) - (1 + x)^(-1/2),      (H1)
 
@@ -52,7 +52,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.polynomial import legendre as leg
 
-from .hp import RATIO, _shape_coefficients, legendre_q
+from .hp import RATIO, _q_finite, _shape_coefficients, element_moments, tip_distances
 from .linalg import FactoredSystem, equilibrated, solve_equilibrated
 from .parameters import layer_width
 
@@ -72,13 +72,8 @@ W_SHEAR_TIP = SQ2 / math.pi + 3.0 * math.log(2.0) / (SQ2 * math.pi)
 
 def levels_for(delta: float) -> int:
     """Geometric levels ``L`` with ``q^L <= delta * DEPTH``.  Coordinates are distances from the
-    tip (:func:`tip_distances`), so the elements may be far smaller than the rounding of ``x``."""
+    tip (:func:`quasistatic.hp.tip_distances`), so the elements may be far smaller than the rounding of ``x``."""
     return max(2, math.ceil(math.log(min(delta, 1.0) * DEPTH) / math.log(RATIO) - 1e-9))
-
-
-def tip_distances(levels: int) -> np.ndarray:
-    """The nodes as distances ``1 - x`` from the tip: ``1, q, q^2, ..., q^L, 0`` (``x = 0`` first)."""
-    return np.concatenate([RATIO ** np.arange(levels + 1), [0.0]])
 
 
 # --- the enrichment w and what follows from it, (H1)-(H3), at the distance r = 1 - x -------------
@@ -159,40 +154,6 @@ def integral_hilbert_w(r: np.ndarray) -> np.ndarray:
             dl = np.where(d != 0.0, d * np.log(np.abs(np.where(d != 0.0, d, 1.0))), 0.0)
         return 2.0 * (dl + (SQ2 + a) * np.log(SQ2 + a) - 2.0 * SQ2)
     return (m(np.sqrt(2.0 - r)) - m(np.sqrt(r))) / math.pi
-
-
-# --- moments of the piecewise polynomials ----------------------------------------------------
-
-#: points within this (in the local coordinate) of an element end are at the end: the logs dropped
-#: there cancel only if both neighbours drop the same one
-END = 1e-12
-
-
-def _harmonic(kmax: int) -> np.ndarray:
-    return np.concatenate([[0.0], np.cumsum(1.0 / np.arange(1, kmax + 1))])
-
-
-def _q_finite(y: np.ndarray, h: float, kmax: int) -> np.ndarray:
-    """``Q_k(y)``, and at ``|y| = 1`` the finite part with ``ln|r - x|`` dropped:
-    ``Q_k = P_k Q_0 - W_{k-1}``, ``W_{k-1}(+-1) = (+-1)^(k-1) H_k``, ``Q_0 -> +-ln(2h)/2``."""
-    end = np.abs(np.abs(y) - 1.0) <= END          # at an element end, up to the rounding of x
-    y = np.where(end, np.sign(y), y)
-    q = legendre_q(np.where(end, 0.5, y), kmax)
-    if np.any(end):
-        k = np.arange(kmax + 1)
-        sy = np.sign(y[end])[:, None]
-        q[end] = sy ** k * (sy * 0.5 * math.log(2.0 * h)) - sy ** (k - 1) * _harmonic(kmax)[None, :]
-    return q
-
-
-def element_moments(r: np.ndarray, dm: float, h: float, kmax: int) -> np.ndarray:
-    """``int_e P_k(s) (1/(t - x) + 1/(t + x)) dt`` for ``k = 0..kmax`` at ``x = 1 - r`` (rows), over
-    the element of half-width ``h`` whose midpoint lies ``dm`` from the tip (``s = (dm - (1 - t))/h``)
-    and its mirror image: the transform of an odd function's piece.  ``y = (dm - r)/h`` is formed
-    from distances, exact however small the element.  At an element end the finite part
-    (:func:`_q_finite`): the dropped logs cancel between neighbours (where the function is
-    continuous) and at ``x = 0, 1`` (where it vanishes)."""
-    return -2.0 * (_q_finite((dm - r) / h, h, kmax) + _q_finite((r + dm - 2.0) / h, h, kmax))
 
 
 def _dofs(elements: int, p: int) -> np.ndarray:

@@ -58,12 +58,6 @@ def compiled() -> bool:
     return _compiled
 
 
-def use_compiled(flag: bool) -> None:
-    """Choose the kernels for the rest of this process (overriding ``NANOFRACTURE_COMPILED``)."""
-    global _compiled
-    _compiled = bool(flag)
-
-
 @contextlib.contextmanager
 def kernels(compiled_: bool):
     """``with kernels(False): ...``: the LAPACK-only kernels inside the block (tests, comparisons);

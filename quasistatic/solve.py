@@ -57,7 +57,7 @@ MAX_RESOLUTION = {"chebyshev": 4096, "spectral": 2048, "galerkin": 2048, "spline
 HP_BELOW = 0.1
 #: the curvature model's auto method (consistent formulation): the weighted Galerkin series where the
 #: tip layer is thick, hp collocation (quasistatic.hpcurvature) where its width
-#: hpcurvature.layer_width is below this (propagate bench, small surface)
+#: parameters.layer_width is below this (propagate bench, small surface)
 HP_LAYER_BELOW = 0.01
 DEFAULT_TOL = 1e-10
 #: the condition number grows like resolution**p for a healthy operator; beyond
