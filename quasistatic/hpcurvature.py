@@ -217,6 +217,8 @@ def parts(levels: int, p: int) -> tuple:
     a0[:, -1] += hilbert_phi_w(r)
     a1[:, -1] += dphi_w(r)
     a2[:, -1] += hilbert_w(r)
+    # Fortran order: the operator is then in the layout of getrf's workspace (linalg.equilibrated)
+    a0, a1, a2 = np.asfortranarray(a0), np.asfortranarray(a1), np.asfortranarray(a2)
     out = (a0, a1, a2, (tpsi, tdphi, tphi), dist, r)
     for arr in (a0, a1, a2, tpsi, tdphi, tphi, dist, r):
         arr.flags.writeable = False

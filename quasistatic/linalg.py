@@ -22,6 +22,7 @@ the same pivots, and sums in another order (tested).
 from __future__ import annotations
 
 import contextlib
+import functools
 import os
 
 import numpy as np
@@ -85,11 +86,17 @@ def aligned(a: np.ndarray) -> np.ndarray:
     differ in the last bits with the alignment of its input, which depends on what was allocated
     before: aligned, every result is a function of the matrix alone (sweeps resume bit for bit)."""
     a = np.asarray(a, dtype=float)
-    buf = np.empty(a.nbytes + ALIGN, dtype=np.uint8)
-    start = (-buf.ctypes.data) % ALIGN
-    out = buf[start:start + a.nbytes].view(np.float64).reshape(a.shape, order="F")
+    out = aligned_empty(a.shape)
     out[...] = a
     return out
+
+
+def aligned_empty(shape: tuple) -> np.ndarray:
+    """An uninitialised Fortran-ordered float array starting on a 64-byte boundary (:func:`aligned`)."""
+    nbytes = 8 * int(np.prod(shape))
+    buf = np.empty(nbytes + ALIGN, dtype=np.uint8)
+    start = (-buf.ctypes.data) % ALIGN
+    return buf[start:start + nbytes].view(np.float64).reshape(shape, order="F")
 
 
 class FactoredSystem:
@@ -100,10 +107,10 @@ class FactoredSystem:
     matrix : ndarray, shape (n, n)
     """
 
-    def __init__(self, matrix: np.ndarray):
+    def __init__(self, matrix: np.ndarray, *, norm1: float | None = None, overwrite: bool = False):
         pin_blas_threads()
         self.matrix = np.asarray(matrix, dtype=float)
-        self.norm1 = float(np.abs(self.matrix).sum(axis=0).max())
+        self.norm1 = float(np.abs(self.matrix).sum(axis=0).max()) if norm1 is None else float(norm1)
         n = self.matrix.shape[0]
         self._kernels = None
         if compiled():
@@ -119,7 +126,9 @@ class FactoredSystem:
         # LAPACK getrf directly: scipy.linalg.lu_factor's array-API wrapper costs more than the
         # factorisation at moderate sizes; info > 0 (an exactly singular U) is kept and shows as
         # an infinite condition number
-        work = aligned(self.matrix)
+        # (overwrite: the caller's matrix, if already an aligned Fortran buffer, is the workspace)
+        inplace = overwrite and self.matrix.flags.f_contiguous and not self.matrix.ctypes.data % ALIGN
+        work = self.matrix if inplace else aligned(self.matrix)
         self.lu, self.piv, info = lapack.dgetrf(work, overwrite_a=1)
         if self.lu.ctypes.data % ALIGN:              # getrf worked on a copy after all
             self.lu = aligned(self.lu)
@@ -145,7 +154,7 @@ class FactoredSystem:
             raise ValueError(f"getrs failed with info = {info}")
         return x
 
-    @property
+    @functools.cached_property
     def condition_number(self) -> float:
         """1-norm condition number ``||A||_1 ||A^-1||_1``, ``||A^-1||_1`` by Hager's estimator with
         Higham's safeguard vector (the method of LAPACK ``gecon``, Higham 2002, Alg. 15.4), on
@@ -181,10 +190,19 @@ def equilibrated(matrix: np.ndarray) -> FactoredSystem:
     entries (``row_scale``, ``col_scale``): the solution is unchanged (:func:`solve_equilibrated`),
     and the condition number is the problem's, not that of unknowns and equations whose units span
     many decades (the graded meshes of :mod:`quasistatic.hp` and :mod:`quasistatic.hpcurvature`)."""
-    rows = 1.0 / np.abs(matrix).max(axis=1)
-    scaled = matrix * rows[:, None]
-    cols = 1.0 / np.abs(scaled).max(axis=0)
-    system = FactoredSystem(scaled * cols)
+    matrix = np.asarray(matrix, dtype=float)
+    if compiled() and matrix.shape[0] > COMPILED_LU:
+        # the same products in one compiled pass into getrf's aligned workspace: the four
+        # temporaries of the numpy form cost more than the factorisation's memory traffic here
+        from . import lukernels
+        work = aligned_empty(matrix.shape)
+        rows, cols, norm1 = lukernels.equilibrate(np.asfortranarray(matrix), work)
+        system = FactoredSystem(work, norm1=norm1, overwrite=True)
+    else:
+        rows = 1.0 / np.abs(matrix).max(axis=1)
+        scaled = matrix * rows[:, None]
+        cols = 1.0 / np.abs(scaled).max(axis=0)
+        system = FactoredSystem(scaled * cols)
     system.row_scale, system.col_scale = rows, cols
     return system
 

@@ -124,3 +124,40 @@ def hager(lu, piv, iterations):
         alt = 2.0 * alt / (3.0 * n)
         est = max(est, alt)
     return est
+
+
+@njit(cache=True, error_model="numpy")
+def equilibrate(a, out):
+    """Rows, then columns, of ``a`` scaled by their largest entries, written to ``out``:
+    ``(row_scale, col_scale, norm1)`` with ``norm1`` the 1-norm of the result.  The products
+    ``(a_ij r_i) c_j`` of :func:`quasistatic.linalg.equilibrated`'s numpy form, in three passes
+    down the columns (``a`` and ``out`` Fortran-ordered: ``out`` is ``getrf``'s workspace) and
+    no temporaries."""
+    n, m = a.shape
+    rows = np.zeros(n)
+    for j in range(m):
+        for i in range(n):
+            v = abs(a[i, j])
+            if v > rows[i]:
+                rows[i] = v
+    for i in range(n):
+        rows[i] = 1.0 / rows[i]
+    cols = np.empty(m)
+    for j in range(m):
+        big = 0.0
+        for i in range(n):
+            v = abs(a[i, j] * rows[i])
+            if v > big:
+                big = v
+        cols[j] = 1.0 / big
+    norm1 = 0.0
+    for j in range(m):
+        c = cols[j]
+        total = 0.0
+        for i in range(n):
+            v = (a[i, j] * rows[i]) * c
+            out[i, j] = v
+            total += abs(v)
+        if total > norm1:
+            norm1 = total
+    return rows, cols, norm1

@@ -51,8 +51,27 @@ def test_quasistatic_solve_is_the_function_after_the_submodule_is_imported():
     assert p.returncode == 0, p.stderr
 
 
+@pytest.mark.parametrize("order", ["C", "F"])
+def test_compiled_equilibration_is_the_numpy_forms_products_bit_for_bit(order):
+    # the scales and the scaled matrix (hence getrf's factors) are the same products, so equal to the
+    # last bit; the 1-norm is a sum in another order
+    rng = np.random.default_rng(3)
+    a = rng.standard_normal((90, 90)) * np.logspace(-8, 8, 90)[:, None] * np.logspace(4, -4, 90)
+    a = np.asarray(a, order=order)
+    with linalg.kernels(True):
+        c = linalg.equilibrated(a)
+    with linalg.kernels(False):
+        p = linalg.equilibrated(a)
+    assert c.row_scale.tobytes() == p.row_scale.tobytes() and c.col_scale.tobytes() == p.col_scale.tobytes()
+    assert np.asarray(c.lu).tobytes() == np.asarray(p.lu).tobytes() and np.array_equal(c.piv, p.piv)
+    assert c.norm1 == pytest.approx(p.norm1, rel=1e-14)
+    b = rng.standard_normal(90)
+    assert np.allclose(linalg.solve_equilibrated(c, b), np.linalg.solve(a, b), rtol=1e-8, atol=0)
+
+
 @pytest.mark.parametrize("model,kw", [("curvature", {"gamma0": 0.1, "gamma1": 1.0}), ("constant", {"gamma0": 0.1}),
-                                      ("curvature", {"gamma0": 0.1, "gamma1": 1e-3})])
+                                      ("curvature", {"gamma0": 0.1, "gamma1": 1e-3}),
+                                      ("constant", {"gamma0": 1e-4})])
 def test_lapack_only_and_compiled_kernels_agree_to_rounding(model, kw):
     a = solve(model, nu=0.33, sigma=0.02, **kw)
     with linalg.kernels(False):
