@@ -70,6 +70,20 @@ def mesh_floor_reached(eps: float) -> bool:
     return _wanted_levels(eps) > levels_for(eps)
 
 
+#: the tip slope's relative error at degree 8 (the largest for gamma0/zeta1 from 3e-2 down to 1e-5)
+#: and its fall per step of 4 in the degree (0.011-0.02), measured (docs/hp.md)
+ERROR_AT_8 = 2e-5
+FALL_PER_STEP = 0.015
+
+
+def start_degree(tol: float) -> int:
+    """Where the ``tol`` loop starts: the first of ``8, 12, 16, ...`` at which the measured
+    convergence (:data:`ERROR_AT_8`, :data:`FALL_PER_STEP`) puts the error below ``tol``.  Only the
+    start: the loop's estimate (degrees ``p - 8, p - 4, p``) decides, and climbs on if it must."""
+    steps = math.log(tol / ERROR_AT_8) / math.log(FALL_PER_STEP)
+    return 8 + 4 * max(0, math.ceil(steps - 1e-9))
+
+
 def mesh(levels: int) -> np.ndarray:
     """Nodes ``0, 1 - q, 1 - q^2, ..., 1 - q^L, 1``."""
     inner = 1.0 - RATIO ** np.arange(1, levels + 1)
@@ -257,6 +271,8 @@ def parts(levels: int, p: int) -> tuple:
         keep = cols >= 0
         a0[:, cols[keep]] += block[:, keep]
     _, a1[:, -1], a0[:, -1] = _enrichment(x, 2.0 * h[-1])
+    # Fortran order: gamma A1 + zeta A0 is then in the layout of getrf's workspace (linalg.equilibrated)
+    a1, a0 = np.asfortranarray(a1), np.asfortranarray(a0)
     for arr in (a1, a0, nodes, dofs, x):
         arr.flags.writeable = False
     return a1, a0, nodes, dofs, x
@@ -348,12 +364,13 @@ def _volume_rule(p: int) -> tuple:
     return g, w, leg.legvander(g, p)
 
 
-def solve_hp(p: int, gamma: float, zeta: float, sigma: float):
-    """Solve (3.41) at degree ``p`` on the mesh for ``eps = gamma / zeta``: ``(series, system)``.
+def solve_hp(p: int, gamma: float, zeta: float, sigma: float, levels: int | None = None):
+    """Solve (3.41) at degree ``p`` on the mesh for ``eps = gamma / zeta`` (or on ``levels``
+    levels, a deeper grading for reference solutions): ``(series, system)``.
     Rows and columns are equilibrated (:func:`quasistatic.linalg.equilibrated`): the ``phi'`` rows
     carry ``1/h`` over element sizes spanning many decades, and the enrichment's coefficient grows
     like ``1/eps``; the condition number is then the problem's."""
-    a1, a0, nodes, dofs, _ = parts(levels_for(gamma / zeta), p)
+    a1, a0, nodes, dofs, _ = parts(levels_for(gamma / zeta) if levels is None else levels, p)
     system = equilibrated(gamma * a1 + zeta * a0)
     raw = solve_equilibrated(system, np.full(a0.shape[0], -sigma))
     return HpSeries(raw, nodes, dofs, p), system
@@ -361,5 +378,5 @@ def solve_hp(p: int, gamma: float, zeta: float, sigma: float):
 
 def scaling_tangent(rep: HpSeries, system: FactoredSystem, gamma: float, zeta: float) -> HpSeries:
     """``d phi / dt`` along ``gamma e^-t`` at a fixed mesh: ``A c_t = gamma A1 c``."""
-    a1, _, nodes, dofs, _ = parts(levels_for(gamma / zeta), rep.p)
+    a1, _, nodes, dofs, _ = parts(rep.nodes.size - 2, rep.p)
     return HpSeries(solve_equilibrated(system, gamma * (a1 @ rep.raw)), nodes, dofs, rep.p)

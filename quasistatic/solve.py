@@ -64,10 +64,20 @@ DEFAULT_TOL = 1e-10
 #: NEAR_SINGULAR_FACTOR times that, the operator is treated as near-singular.
 #: algebraic order of the tip quantities (measured, README); used by the error estimate
 #: ("enriched": the constant model's spectral method, whose convergence is fast but irregular)
+#: ("hp": exponential in the degree, 0 selects the estimate for that; "hp-constant": the constant
+#: model's hp, whose convergence in the degree is settled and geometric, TAIL selects the geometric
+#: tail for it, :func:`_estimates`)
+TAIL = -1
 ORDER = {"chebyshev": 2, "spectral": 4, "galerkin": 4, "spline": 1, "enriched": 2, "weighted": 4,
-         "hp": 0}          # hp: exponential in the degree (0 selects the estimate for that, _estimates)
+         "hp": 0, "hp-constant": TAIL}
 CONDITION_GROWTH = {"chebyshev": 1, "spectral": 1, "galerkin": 1, "spline": 3, "enriched": 3, "weighted": 1,
-                    "hp": 2}
+                    "hp": 2, "hp-constant": 2}
+#: the geometric tail is trusted where the observed ratio of successive changes is below this
+#: (the constant model's hp: 0.01-0.02 per step of 4 in the degree, measured, docs/hp.md)
+SETTLED = 0.1
+#: ... and where the coarsest of the three resolutions is at least this (degree 4 is pre-asymptotic:
+#: the ratio from 4, 8, 12 is half the later ones, and the tail underestimated G at 12)
+TAIL_FROM = 8
 NEAR_SINGULAR_FACTOR = 1e4
 
 
@@ -200,17 +210,25 @@ class _Estimates(Mapping):
     (two more sets of tip quantities at the coarser resolutions) on first access; picklable as
     the plain dict it stands for."""
 
-    def __init__(self, fine: dict, coarse: _Level, coarser: _Level | None, order: int):
+    def __init__(self, fine: dict, coarse: _Level, coarser: _Level | None, order: int, floor: float = 0.0):
+        if order == TAIL and (coarser is None or coarser.resolution < TAIL_FROM):
+            order = 0
         self._fine, self._coarse, self._coarser, self._order = fine, coarse, coarser, order
+        self.floor = floor
         keys = list(coarse.primary)
         self._primary = _estimates({k: fine[k] for k in keys}, coarse.primary,
-                                   coarser.primary if coarser is not None else None, order)
+                                   coarser.primary if coarser is not None else None, order, floor)
         self._all = None
+
+    def floored(self, floor: float) -> _Estimates:
+        """The same estimates with the rounding floor ``floor`` (relative, :func:`_estimates`)."""
+        return _Estimates(self._fine, self._coarse, self._coarser, self._order, floor)
 
     def _everything(self) -> dict:
         if self._all is None:
             self._all = _estimates(self._fine, self._coarse.full(),
-                                   self._coarser.full() if self._coarser is not None else None, self._order)
+                                   self._coarser.full() if self._coarser is not None else None,
+                                   self._order, self.floor)
         return self._all
 
     def __getitem__(self, k):
@@ -231,7 +249,7 @@ class _Estimates(Mapping):
         return repr(dict(self._everything()))
 
 
-def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int) -> dict:
+def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int, floor: float = 0.0) -> dict:
     """Error estimates of the tip quantities at the finest of ``R/4, R/2, R``.
 
     With ``d = q(R) - q(R/2)`` and the observed ratio ``rho = |d| / |q(R/2) - q(R/4)|``,
@@ -240,6 +258,10 @@ def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int) -> di
     The estimate is twice the largest of the three; with only a pair it is ``|d|``, and
     when ``rho >= 1/2`` (no convergence yet) ``|d| max(1, 2 rho / (1 - rho))``.  ``order = 0``
     (exponential convergence, hp): ``|d| max(1, 2 rho / (1 - rho))`` throughout.
+    ``order = TAIL`` (settled geometric convergence, the constant model's hp): twice the geometric
+    tail, ``2 |d| rho / (1 - rho)``, where ``rho < SETTLED``, but never below ``floor |q(R)|``
+    (``floor``: the rounding, ``condition number * eps``, which the tail does not see); else as for
+    ``order = 0``.
     """
     est = {}
     for k, v in fine.items():
@@ -253,7 +275,9 @@ def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int) -> di
             est[k] = d
             continue
         rho = d / prev
-        if order == 0:
+        if order == TAIL and rho < SETTLED:
+            est[k] = max(2.0 * d * rho / (1.0 - rho), floor * abs(v))
+        elif order in (0, TAIL):
             # exponential convergence (hp, steps of the degree): the error of q(R) is below the
             # last change |d| once the ratio is below 1/2; |d| itself is the estimate, which the
             # pre-asymptotic degrees (ratio not yet settled) need
@@ -488,13 +512,16 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
 
     warnings = list(notes)
     key = _primary(model, body_force)
-    kind = "enriched" if model == "constant" and method == "spectral" else method
+    kind = {("constant", "spectral"): "enriched", ("constant", "hp"): "hp-constant"}.get((model, method), method)
     order = ORDER[kind]
     minimum = MIN_RESOLUTION[method]
     k_star = oscillation_wavenumber(params, sign) if model == "curvature" and method in (
         "spectral", "galerkin") else 0.0
     if fixed is None and k_star > first:
         first = min(cap, 2 ** math.ceil(math.log2(k_star)))
+    if fixed is None and kind == "hp-constant":
+        from .hp import start_degree
+        first = min(cap, start_degree(tol))
 
     def values(r):
         rep_r, system_r = _discretise(model, method, params, sign, r, body_force)
@@ -506,6 +533,11 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                       lambda rep_r, system_r: _tip_values(model, params, sign, rep_r, system_r, body_force),
                       key, lambda rep_r: _primary_value(model, params, rep_r, body_force))
 
+    def rounding(system_r) -> float:
+        """The relative floor of the geometric tail's estimate (``order = TAIL``): the rounding,
+        ``condition number * eps``; 0 for the other estimates."""
+        return system_r.condition_number * np.finfo(float).eps if order == TAIL else 0.0
+
     if fixed is not None:
         rep, system, now = values(fixed)
         if coarser(fixed) >= minimum:
@@ -513,7 +545,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
             quarter = level(coarser(coarser(fixed))) if coarser(coarser(fixed)) >= minimum else None
         else:
             half, quarter = level(finer(fixed)), None
-        est = _Estimates(now, half, quarter, order)
+        est = _Estimates(now, half, quarter, order, rounding(system))
     else:
         res = first
         also = ("energy_release_rate",) if model == "constant" and body_force is None else ()
@@ -524,10 +556,17 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
             rep, system, now = values(res)
             est = _Estimates(now, prev_vals, older, order)
             q = abs(now[key])
-            # constant tension: the energy criterion compares G = gamma0 phi(1)^2 (E3), whose
-            # relative error is about twice the tip slope's, so G must meet tol too
-            if est[key] <= tol * max(q, 1e-300) and all(
-                    est[k] <= tol * max(abs(now[k]), 1e-300) for k in also):
+
+            def met(e) -> bool:
+                # constant tension: the energy criterion compares G = gamma0 phi(1)^2 (E3), whose
+                # relative error is about twice the tip slope's, so G must meet tol too
+                return e[key] <= tol * max(q, 1e-300) and all(
+                    e[k] <= tol * max(abs(now[k]), 1e-300) for k in also)
+            if order == TAIL and met(est):
+                # the geometric tail does not see the rounding: its floor (a Hager estimate) only
+                # where the estimate would be accepted
+                est = est.floored(rounding(system))
+            if met(est):
                 break
             if finer(res) > cap:
                 warnings.append(f"tol={tol:g} not met at the largest resolution {res} "

@@ -48,6 +48,24 @@ def test_tol_1e10_is_met_down_to_gamma0_1e4_and_the_estimate_is_honest(gamma0):
     assert abs(sol.tip_slope - fine.tip_slope) <= sol.error_estimate + fine.error_estimate
 
 
+@pytest.mark.parametrize("gamma0", [3e-2, 1e-3, 1e-4, 1e-5])
+@pytest.mark.parametrize("tol", [1e-6, 1e-8, 1e-10])
+def test_the_geometric_tail_estimate_bounds_the_error_against_a_deeper_finer_solve(gamma0, tol):
+    # the truth: degree 36 on a mesh graded three levels deeper than the solver's (so the grading's
+    # own error, which no change of the degree shows, is in the comparison); the estimate of the
+    # tip slope and of G (compliance, E3) must bound the actual error
+    from quasistatic.hp import levels_for
+    from quasistatic.solve import _tip_values
+    sol = solve("constant", nu=NU, sigma=SIGMA, gamma0=gamma0, tol=tol, method="hp")
+    assert not [w for w in sol.warnings if "not met" in w]
+    rep, system = solve_hp(36, gamma0, ZETA1, SIGMA, levels=levels_for(gamma0 / ZETA1) + 3)
+    truth = _tip_values("constant", sol.params, -1.0, rep, system)
+    for k in ("tip_slope", "energy_release_rate"):
+        error = abs(sol.tip_values[k] - truth[k])
+        assert sol.error_estimates[k] <= tol * abs(truth[k])
+        assert error <= sol.error_estimates[k], (k, error, sol.error_estimates[k])
+
+
 def test_exponential_convergence_in_the_degree():
     vals = [solve_hp(p, 1e-3, ZETA1, SIGMA)[0].tip_slope for p in (6, 10, 14, 18, 30)]
     errs = np.abs(np.array(vals[:-1]) - vals[-1])
