@@ -138,8 +138,7 @@ def equilibrate(a, out):
     for j in range(m):
         for i in range(n):
             v = abs(a[i, j])
-            if v > rows[i]:
-                rows[i] = v
+            rows[i] = max(rows[i], v)
     for i in range(n):
         rows[i] = 1.0 / rows[i]
     cols = np.empty(m)
@@ -147,8 +146,7 @@ def equilibrate(a, out):
         big = 0.0
         for i in range(n):
             v = abs(a[i, j] * rows[i])
-            if v > big:
-                big = v
+            big = max(big, v)
         cols[j] = 1.0 / big
     norm1 = 0.0
     for j in range(m):
@@ -158,6 +156,5 @@ def equilibrate(a, out):
             v = (a[i, j] * rows[i]) * c
             out[i, j] = v
             total += abs(v)
-        if total > norm1:
-            norm1 = total
+        norm1 = max(norm1, total)
     return rows, cols, norm1

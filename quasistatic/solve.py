@@ -552,21 +552,20 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         older = level(coarser(coarser(first))) if coarser(coarser(first)) >= minimum else None
         prev_vals = level(max(coarser(first), minimum))
         last = math.inf
+
+        def met(e, now) -> bool:
+            # constant tension: the energy criterion compares G = gamma0 phi(1)^2 (E3), whose
+            # relative error is about twice the tip slope's, so G must meet tol too
+            return all(e[k] <= tol * max(abs(now[k]), 1e-300) for k in (key, *also))
         while True:
             rep, system, now = values(res)
             est = _Estimates(now, prev_vals, older, order)
             q = abs(now[key])
-
-            def met(e) -> bool:
-                # constant tension: the energy criterion compares G = gamma0 phi(1)^2 (E3), whose
-                # relative error is about twice the tip slope's, so G must meet tol too
-                return e[key] <= tol * max(q, 1e-300) and all(
-                    e[k] <= tol * max(abs(now[k]), 1e-300) for k in also)
-            if order == TAIL and met(est):
+            if order == TAIL and met(est, now):
                 # the geometric tail does not see the rounding: its floor (a Hager estimate) only
                 # where the estimate would be accepted
                 est = est.floored(rounding(system))
-            if met(est):
+            if met(est, now):
                 break
             if finer(res) > cap:
                 warnings.append(f"tol={tol:g} not met at the largest resolution {res} "
