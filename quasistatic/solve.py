@@ -520,8 +520,12 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     if fixed is None and k_star > first:
         first = min(cap, 2 ** math.ceil(math.log2(k_star)))
     if fixed is None and kind == "hp-constant":
-        from .hp import start_degree
+        from .hp import mesh_floor_reached, start_degree
         first = min(cap, start_degree(tol))
+        if mesh_floor_reached(params.gamma0 / params.zeta1):
+            # the grading's error, which no degree shows, is not estimated there (the estimate is
+            # set to inf below): climbing in the degree would only cost time
+            fixed = first
 
     def values(r):
         rep_r, system_r = _discretise(model, method, params, sign, r, body_force)
