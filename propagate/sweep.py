@@ -4,7 +4,7 @@ A sweep file (TOML) names what each point is and what varies::
 
     kind = "solve"                 # "solve": a static problem; "growth": a scene
     combine = "product"            # "product" (grid) or "zip" (equal-length lists)
-    batch = 50                     # points per Dask task (optional)
+    batch = 50                     # at most this many points per Dask task (optional; the last are smaller)
     flush_seconds = 1.0            # finished points are written together at most this often
     [base]                         # solve: the keyword arguments of quasistatic.solve
     model = "curvature"            # growth: scene = "nano_ccts.toml" (relative to the sweep file)
@@ -18,9 +18,9 @@ A sweep file (TOML) names what each point is and what varies::
 
 Each point is solved on Dask (``dask.distributed``): a ``LocalCluster`` on this
 machine's cores by default, or an existing scheduler (``--scheduler
-tcp://host:port``), unchanged.  Results are written by this process only, one
-task (``batch`` points) at a time, as :class:`~propagate.shadowfile.ShadowedFile`
-transactions:
+tcp://host:port``), unchanged, in tasks of ``batch`` consecutive points, smaller toward the end
+(:func:`guided_batches`).  Results are written by this process only, the finished tasks together
+every ``flush_seconds``, as :class:`~propagate.shadowfile.ShadowedFile` transactions:
 
 * root attributes ``format = "propagate-sweep"``, ``format_version``, ``sweep`` (text), ``kind``;
 * ``/inputs/<name>``: the varied values per point;
@@ -224,13 +224,32 @@ def evaluate_growth(scene_text: str, point: dict) -> dict:
 
 
 def warm_worker() -> None:
-    """A worker's start-up before the first batch: its imports, the BLAS pin and numba's first
-    dispatch (about 1 s together), so that they are paid while the cluster starts and not by the
-    first batch, which would then finish late and leave the other workers idle at the end."""
+    """A worker's start-up before the first batch: its imports, the BLAS pin and the first dispatch
+    of every numba kernel a solve may call (the LU kernels, the equilibration, the hp methods'
+    Legendre functions; about 1 s together), so that they are paid while the cluster starts and not
+    by the first batch that needs them, which would then finish late and leave the other workers
+    idle at the end."""
     from quasistatic.blas import pin_blas_threads
     pin_blas_threads()
     from quasistatic import solve
     solve("curvature", nu=0.3, sigma=0.01, gamma0=0.1, gamma1=1.0, terms=4, method="galerkin")
+    solve("constant", nu=0.3, sigma=0.01, gamma0=1e-3, terms=4, method="hp")
+
+
+def guided_batches(todo: list, size: int, workers: int) -> list[list]:
+    """Consecutive runs of ``todo`` as Dask tasks: ``size`` points each (the sweep's ``batch``) until
+    the points left, divided over twice the workers, are fewer; then that share (guided
+    self-scheduling, at least 1 point).  The last tasks are small, so the workers finish within
+    a small batch of each other instead of one idling while another runs a whole one (the points
+    of a grid often cost more toward its end: 20x from the first batch to the last in
+    ``propagate bench``'s sweep)."""
+    out, j, n = [], 0, len(todo)
+    share = 2 * max(1, workers)
+    while j < n:
+        step = min(size, max(1, math.ceil((n - j) / share)))
+        out.append(todo[j:j + step])
+        j += step
+    return out
 
 
 def evaluate_batch(sweep_kind: str, payload, batch: list) -> list:
@@ -282,41 +301,53 @@ def _build(f, sweep: Sweep) -> None:
     f.create_group("runs")
 
 
-def _store(f, sweep: Sweep, rows: list) -> None:
-    """Store finished points ``(index, result, error)``: for each output dataset one read and one
-    write of the slab spanning their indices (a batch's indices are consecutive unless resumed),
-    and each growth point's history as its own group."""
+def _storer(sweep: Sweep, rows: list):
+    """The transaction that stores finished points ``(index, result, error)``: for each output
+    dataset one write of the slab spanning their indices (read first only where the rows leave gaps
+    in it, as batches finishing out of order do), and each growth point's history as its own
+    group.  The rows are tabulated here, once; the change returned is applied twice (to the shadow
+    and to the file, :class:`~propagate.shadowfile.ShadowedFile`) and only writes."""
     import h5py
-    o = f["outputs"]
     rows = sorted(rows, key=lambda r: r[0])
     idx = np.array([r[0] for r in rows])
     lo, hi = int(idx[0]), int(idx[-1]) + 1
     ok = [r for r in rows if r[1] is not None]
-    for name in sweep.outputs:
-        slab = o[name][lo:hi]
-        for i, r, _ in ok:
-            slab[i - lo] = r["outputs"][name]
-        o[name][lo:hi] = slab
-    for name, values in ((TEXT_OUTPUT[sweep.kind], {i: r["text"] for i, r, _ in ok}),
-                         ("error", {i: e for i, _, e in rows})):
-        slab = o[name][lo:hi].astype(object)
-        for i, v in values.items():
-            slab[i - lo] = v
-        o[name][lo:hi] = slab
-    done = o["done"][lo:hi]
-    done[idx - lo] = 1
-    o["done"][lo:hi] = done
-    if sweep.kind == "growth":
-        dt = np.dtype([("step", "i8"), ("kind", h5py.string_dtype()), ("half_length", "f8"),
-                       ("load", "f8"), ("message", h5py.string_dtype())])
-        for index, result, _ in ok:
-            g = f["runs"].create_group(str(index))
-            g.attrs["scene"] = result["scene"]             # the point's own validated scene
-            for k, v in result["steps"].items():
-                g.create_dataset(f"steps/{k}", data=v)
-            g.create_dataset("events", data=np.array(
-                [(e["step"], e["kind"], e["half_length"], e["load"], e["message"]) for e in result["events"]],
-                dtype=dt))
+    at = np.array([i for i, _, _ in ok], dtype=int) - lo
+    table = np.array([[r["outputs"][name] for name in sweep.outputs] for _, r, _ in ok],
+                     dtype=float).reshape(len(ok), len(sweep.outputs))
+    texts = np.array([r["text"] for _, r, _ in ok], dtype=object)
+    errors = np.array([e for _, _, e in rows], dtype=object)
+    whole = len(ok) == hi - lo
+
+    def put(o, name, values, kind=float):
+        ds = o[name]
+        slab = np.empty(hi - lo, dtype=kind) if whole else ds[lo:hi].astype(kind)
+        slab[at] = values
+        ds[lo:hi] = slab
+
+    def change(f) -> None:
+        o = f["outputs"]
+        for k, name in enumerate(sweep.outputs):
+            put(o, name, table[:, k])
+        put(o, TEXT_OUTPUT[sweep.kind], texts, object)
+        slab = o["error"][lo:hi].astype(object)
+        slab[idx - lo] = errors
+        o["error"][lo:hi] = slab
+        done = o["done"][lo:hi]
+        done[idx - lo] = 1
+        o["done"][lo:hi] = done
+        if sweep.kind == "growth":
+            dt = np.dtype([("step", "i8"), ("kind", h5py.string_dtype()), ("half_length", "f8"),
+                           ("load", "f8"), ("message", h5py.string_dtype())])
+            for index, result, _ in ok:
+                g = f["runs"].create_group(str(index))
+                g.attrs["scene"] = result["scene"]             # the point's own validated scene
+                for k, v in result["steps"].items():
+                    g.create_dataset(f"steps/{k}", data=v)
+                g.create_dataset("events", data=np.array(
+                    [(e["step"], e["kind"], e["half_length"], e["load"], e["message"])
+                     for e in result["events"]], dtype=dt))
+    return change
 
 
 def load_results(path: str) -> dict:
@@ -392,8 +423,6 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
             raise FileExistsError(out)
         todo = list(range(len(sweep.points)))
     payload = sweep.base if sweep.kind == "solve" else sweep.scene_text
-    batches = [[(i, sweep.points[i]) for i in todo[j:j + sweep.batch]]
-               for j in range(0, len(todo), sweep.batch)]
     cluster = None
     bar = None
     try:
@@ -407,9 +436,16 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
             # workers get the BLAS settings only (one thread each, as quasistatic.blas pins too).
             environ = {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1}
             # the workers' statistical profiler (a stack sample every 10 ms) and GIL monitor (every
-            # 1 ms) take the GIL from the solves; nothing here reads them
+            # 1 ms) take the GIL from the solves; nothing here reads them.  With the client and the
+            # scheduler in this process on the workers' cores, their diagnostics cost the workers too:
+            # the event-loop tick (every 20 ms), the system monitor (500 ms) and work stealing (the
+            # scheduler queues tasks and hands them to idle workers: nothing to steal) took 4 % of a
+            # core in the scheduler and 2 % in each idle worker; 1 % and 0.4 % without (measured)
             quiet = {"distributed.nanny.pre-spawn-environ": environ, "distributed.worker.profile.enabled": False,
-                     "distributed.admin.system-monitor.gil.enabled": False}
+                     "distributed.admin.system-monitor.gil.enabled": False,
+                     "distributed.admin.tick.interval": "1s", "distributed.admin.system-monitor.interval": "5s",
+                     "distributed.scheduler.work-stealing": False,
+                     "distributed.worker.memory.monitor-interval": "1s"}
             with dask.config.set(quiet):
                 cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                                        processes=True, dashboard_address="127.0.0.1:0")
@@ -424,9 +460,13 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
             from tqdm import tqdm
             bar = tqdm(total=len(sweep.points), initial=len(sweep.points) - len(todo), unit="point", disable=None)
         client.run(warm_worker)
+        batches = [[(i, sweep.points[i]) for i in chunk]
+                   for chunk in guided_batches(todo, sweep.batch, len(client.scheduler_info()["workers"]))]
         t_ready = time.perf_counter()
         with client:
-            futures = [client.submit(evaluate_batch, sweep.kind, payload, b, pure=False) for b in batches]
+            # one graph update for every task (a submit each cost the scheduler an update_graph)
+            futures = client.map(evaluate_batch, [sweep.kind] * len(batches), [payload] * len(batches), batches,
+                                 pure=False)
             # finished batches are stored together, every FLUSH_SECONDS (and at the end): the
             # client's writes then take a small share of a core the workers also need
             pending, last = [], time.monotonic()
@@ -437,11 +477,11 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
                     if bar is not None:
                         bar.update(len(done))
                     if time.monotonic() - last >= sweep.flush_seconds:
-                        file.transaction(lambda f, rows=pending: _store(f, sweep, rows))
+                        file.transaction(_storer(sweep, pending))
                         pending, last = [], time.monotonic()
             finally:
                 if pending:                 # an interrupt or an error still stores what finished
-                    file.transaction(lambda f, rows=pending: _store(f, sweep, rows))
+                    file.transaction(_storer(sweep, pending))
         t_done = time.perf_counter()
     finally:
         if bar is not None:

@@ -261,3 +261,17 @@ def test_sweep_flush_seconds_is_validated(tmp_path, value):
     (tmp_path / "s.toml").write_text(SMALL.replace("batch = 4", f"batch = 4\nflush_seconds = {value}"))
     p = cli("sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / "r.h5"), "--quiet")
     assert p.returncode == 2 and "flush_seconds" in p.stderr and not (tmp_path / "r.h5").exists()
+
+
+@pytest.mark.parametrize("n,size,workers", [(1600, 40, 2), (7, 4, 2), (100, 1, 3), (50, 25, 1), (0, 5, 2)])
+def test_guided_batches_cover_every_point_once_in_order_and_shrink_toward_the_end(n, size, workers):
+    from propagate.sweep import guided_batches
+    todo = list(range(3, 3 + n))
+    batches = guided_batches(todo, size, workers)
+    assert [i for b in batches for i in b] == todo
+    assert all(1 <= len(b) <= size for b in batches)
+    sizes = [len(b) for b in batches]
+    assert sizes == sorted(sizes, reverse=True)
+    if n >= 2 * workers * size:
+        # full-size tasks first, down to a single point at the end
+        assert sizes[-1] == 1 and sizes[0] == size
