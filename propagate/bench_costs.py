@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -69,8 +70,10 @@ gamma1 = { log = [0.01, 10.0, 40] }
 """
 
 
-def sweep_scaling() -> dict:
-    """1600 curvature solves: a bare in-process loop, the sweep on 1 and on 2 local workers."""
+def sweep_scaling(repeats: int = 3) -> dict:
+    """1600 curvature solves: a bare in-process loop, then the sweep on 1 and on 2 local workers,
+    ``repeats`` times in alternation (1, 2, 1, 2, ...): on this noisy 2-core machine one pair's
+    ratio moves by +-10 %, so the medians of the pairs' ratios are reported, with their range."""
     from .sweep import Sweep, evaluate_solve, run_sweep
     sweep = Sweep(_SWEEP)
     for point in sweep.points[:20]:
@@ -79,18 +82,24 @@ def sweep_scaling() -> dict:
     for point in sweep.points:
         evaluate_solve(sweep.base, point)
     bare = time.perf_counter() - t0
-    out = {"points": len(sweep.points), "bare_loop_s": bare}
+    out = {"points": len(sweep.points), "bare_loop_s": bare, "repeats": repeats}
+    runs = {1: [], 2: []}
     with tempfile.TemporaryDirectory() as tmp:
-        for workers in (1, 2):
-            t0 = time.perf_counter()
-            res = run_sweep(sweep, os.path.join(tmp, f"s{workers}.h5"), workers=workers, progress=False)
-            out[f"workers_{workers}_s"] = time.perf_counter() - t0
-            out[f"workers_{workers}_evaluate_s"] = res["timing"]["evaluate_s"]
-            out[f"workers_{workers}_startup_s"] = res["timing"]["startup_s"]
+        for rep in range(repeats):
+            for workers in (1, 2):
+                t0 = time.perf_counter()
+                res = run_sweep(sweep, os.path.join(tmp, f"s{workers}_{rep}.h5"), workers=workers, progress=False)
+                runs[workers].append((time.perf_counter() - t0, res["timing"]["evaluate_s"], res["timing"]["startup_s"]))
+    for workers, rows in runs.items():
+        out[f"workers_{workers}_s"] = statistics.median(r[0] for r in rows)
+        out[f"workers_{workers}_evaluate_s"] = statistics.median(r[1] for r in rows)
+        out[f"workers_{workers}_startup_s"] = statistics.median(r[2] for r in rows)
     out["one_worker_over_bare"] = out["workers_1_s"] / bare
     out["one_worker_evaluate_over_bare"] = out["workers_1_evaluate_s"] / bare
-    out["two_workers_speedup"] = out["workers_1_s"] / out["workers_2_s"]
-    out["two_workers_evaluate_speedup"] = out["workers_1_evaluate_s"] / out["workers_2_evaluate_s"]
+    for name, col in (("two_workers_speedup", 0), ("two_workers_evaluate_speedup", 1)):
+        ratios = [a[col] / b[col] for a, b in zip(runs[1], runs[2])]
+        out[name] = statistics.median(ratios)
+        out[name + "_range"] = (min(ratios), max(ratios))
     return out
 
 
@@ -230,8 +239,11 @@ def markdown(c: dict) -> str:
              (f"| sweep of {s['points']} solves: 1 worker / bare in-process loop, end to end / evaluation only | "
               f"{s['one_worker_over_bare']:.2f}x / {s['one_worker_evaluate_over_bare']:.2f}x |"),
              (f"| sweep: 2 workers speed-up over 1, end to end / evaluation only (submit to last store; the "
-              f"cluster and worker start-up, {s['workers_2_startup_s']:.1f} s, excluded) | {s['two_workers_speedup']:.2f}x / "
-              f"{s['two_workers_evaluate_speedup']:.2f}x |")]
+              f"cluster and worker start-up, {s['workers_2_startup_s']:.1f} s, excluded); median of "
+              f"{s['repeats']} alternating pairs (range) | {s['two_workers_speedup']:.2f}x "
+              f"({s['two_workers_speedup_range'][0]:.2f}-{s['two_workers_speedup_range'][1]:.2f}) / "
+              f"{s['two_workers_evaluate_speedup']:.2f}x ({s['two_workers_evaluate_speedup_range'][0]:.2f}-"
+              f"{s['two_workers_evaluate_speedup_range'][1]:.2f}) |")]
     for r in c["solve_overhead"]:
         lines.append(f"| `solve` at K = {r['K']} / its LAPACK factorisations (K, K/2, K/4) | {r['ratio']:.1f}x "
                      f"({r['solve_ms']:.3f} ms / {r['lapack_floor_ms']:.3f} ms) |")
