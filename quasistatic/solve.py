@@ -78,6 +78,11 @@ SETTLED = 0.1
 #: ... and where the coarsest of the three resolutions is at least this (degree 4 is pre-asymptotic:
 #: the ratio from 4, 8, 12 is half the later ones, and the tail underestimated G at 12)
 TAIL_FROM = 8
+#: the constant model's hp estimates are never below this many times ``condition number * eps``
+#: (relative): near that floor of rounding (``cond * eps`` = 1e-12 to 4e-12) and of the grading
+#: (at most 3e-12 against a mesh three levels deeper) the convergence in the degree slows, and the
+#: tail underestimated (6.6e-12 against 2.2e-12 at gamma0 = 0.05, p = 20; docs/hp.md)
+TAIL_FLOOR = 10.0
 NEAR_SINGULAR_FACTOR = 1e4
 
 
@@ -259,9 +264,9 @@ def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int, floor
     when ``rho >= 1/2`` (no convergence yet) ``|d| max(1, 2 rho / (1 - rho))``.  ``order = 0``
     (exponential convergence, hp): ``|d| max(1, 2 rho / (1 - rho))`` throughout.
     ``order = TAIL`` (settled geometric convergence, the constant model's hp): twice the geometric
-    tail, ``2 |d| rho / (1 - rho)``, where ``rho < SETTLED``, but never below ``floor |q(R)|``
-    (``floor``: the rounding, ``condition number * eps``, which the tail does not see); else as for
-    ``order = 0``.
+    tail, ``2 |d| rho / (1 - rho)``, where ``rho < SETTLED``, else as for ``order = 0``.  No
+    estimate is below ``floor |q(R)|`` (``floor``, relative, where changes of the resolution no
+    longer measure the error; 0 but for the constant model's hp, ``rounding`` in :func:`solve`).
     """
     est = {}
     for k, v in fine.items():
@@ -272,11 +277,11 @@ def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int, floor
         d = abs(v - c)
         prev = abs(c - coarser[k]) if coarser is not None and math.isfinite(coarser[k]) else None
         if prev is None or prev == 0.0:
-            est[k] = d
+            est[k] = max(d, floor * abs(v))
             continue
         rho = d / prev
         if order == TAIL and rho < SETTLED:
-            est[k] = max(2.0 * d * rho / (1.0 - rho), floor * abs(v))
+            est[k] = 2.0 * d * rho / (1.0 - rho)
         elif order in (0, TAIL):
             # exponential convergence (hp, steps of the degree): the error of q(R) is below the
             # last change |d| once the ratio is below 1/2; |d| itself is the estimate, which the
@@ -290,6 +295,7 @@ def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int, floor
             # (then d is accidentally small): error(R) ~ error(R/2) / 2^p ~ |d_prev| / ((2^p-1) 2^p)
             est[k] = max(d * max(2.0 * rho / (1.0 - rho), 2.0 / (2.0**order - 1.0)),
                          2.0 * prev / ((2.0**order - 1.0) * 2.0**order))
+        est[k] = max(est[k], floor * abs(v))
     return est
 
 
@@ -538,9 +544,9 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                       key, lambda rep_r: _primary_value(model, params, rep_r, body_force))
 
     def rounding(system_r) -> float:
-        """The relative floor of the geometric tail's estimate (``order = TAIL``): the rounding,
-        ``condition number * eps``; 0 for the other estimates."""
-        return system_r.condition_number * np.finfo(float).eps if order == TAIL else 0.0
+        """The relative floor of the constant model's hp estimates (``order = TAIL``):
+        ``TAIL_FLOOR * condition number * eps``; 0 for the other estimates."""
+        return TAIL_FLOOR * system_r.condition_number * np.finfo(float).eps if order == TAIL else 0.0
 
     if fixed is not None:
         rep, system, now = values(fixed)
@@ -566,8 +572,8 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
             est = _Estimates(now, prev_vals, older, order)
             q = abs(now[key])
             if order == TAIL and met(est, now):
-                # the geometric tail does not see the rounding: its floor (a Hager estimate) only
-                # where the estimate would be accepted
+                # the changes in the degree do not see the rounding and the grading: their floor
+                # (a Hager estimate) only where the estimate would be accepted
                 est = est.floored(rounding(system))
             if met(est, now):
                 break
@@ -587,6 +593,8 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                 break
             last = est[key]
             older, prev_vals, res = prev_vals, _Level.known(res, rep, system, now, key), finer(res)
+        if order == TAIL and not est.floor:
+            est = est.floored(rounding(system))
 
     if method == "hp" and model == "constant":
         from .hp import SMALLEST, mesh_floor_reached

@@ -48,7 +48,7 @@ def test_tol_1e10_is_met_down_to_gamma0_1e4_and_the_estimate_is_honest(gamma0):
     assert abs(sol.tip_slope - fine.tip_slope) <= sol.error_estimate + fine.error_estimate
 
 
-@pytest.mark.parametrize("gamma0", [3e-2, 1e-3, 1e-4, 1e-5])
+@pytest.mark.parametrize("gamma0", [5e-2, 3e-2, 1e-3, 1e-4, 1e-5])
 @pytest.mark.parametrize("tol", [1e-6, 1e-8, 1e-10])
 def test_the_geometric_tail_estimate_bounds_the_error_against_a_deeper_finer_solve(gamma0, tol):
     # the truth: degree 36 on a mesh graded three levels deeper than the solver's (so the grading's
@@ -64,6 +64,18 @@ def test_the_geometric_tail_estimate_bounds_the_error_against_a_deeper_finer_sol
         error = abs(sol.tip_values[k] - truth[k])
         assert sol.error_estimates[k] <= tol * abs(truth[k])
         assert error <= sol.error_estimates[k], (k, error, sol.error_estimates[k])
+
+
+@pytest.mark.parametrize("gamma0", [9e-2, 5e-2, 1e-2, 1e-3, 3e-5, 1e-5])
+def test_the_grading_error_lies_below_the_estimates_floor(gamma0):
+    # the premise of solve.TAIL_FLOOR: no change of the degree shows the grading's own error, which
+    # a mesh three levels deeper measures; it stays below cond eps, a tenth of the floor
+    from quasistatic.hp import levels_for
+    from quasistatic.solve import TAIL_FLOOR
+    rep, system = solve_hp(32, gamma0, ZETA1, SIGMA)
+    deeper, _ = solve_hp(32, gamma0, ZETA1, SIGMA, levels=levels_for(gamma0 / ZETA1) + 3)
+    grading = abs(rep.tip_slope - deeper.tip_slope) / abs(deeper.tip_slope)
+    assert grading < 0.1 * TAIL_FLOOR * system.condition_number * np.finfo(float).eps, grading
 
 
 def test_exponential_convergence_in_the_degree():
