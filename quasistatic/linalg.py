@@ -22,7 +22,6 @@ the same pivots, and sums in another order (tested).
 from __future__ import annotations
 
 import contextlib
-import functools
 import os
 
 import numpy as np
@@ -79,6 +78,18 @@ def one_shot():
     return kernels(False if env is None else env)
 
 
+def _lukernels():
+    """:mod:`quasistatic.lukernels`, imported on first use (compiled mode only)."""
+    global _kernel_module
+    if _kernel_module is None:
+        from . import lukernels
+        _kernel_module = lukernels
+    return _kernel_module
+
+
+_kernel_module = None
+
+
 def aligned(a: np.ndarray) -> np.ndarray:
     """A Fortran-ordered copy of ``a`` starting on a 64-byte boundary.
 
@@ -112,10 +123,8 @@ class FactoredSystem:
         self.matrix = np.asarray(matrix, dtype=float)
         self.norm1 = float(np.abs(self.matrix).sum(axis=0).max()) if norm1 is None else float(norm1)
         n = self.matrix.shape[0]
-        self._kernels = None
-        if compiled():
-            from . import lukernels
-            self._kernels = lukernels
+        self._condition = None
+        self._kernels = _lukernels() if compiled() else None
         if self._kernels is not None and self.matrix.ndim == 2 and n == self.matrix.shape[1] and 0 < n <= COMPILED_LU:
             # small systems (the coarse levels of every estimate): partial-pivoting LU in compiled
             # loops, the factors getrf would give up to rounding, in a fixed order (deterministic)
@@ -154,15 +163,19 @@ class FactoredSystem:
             raise ValueError(f"getrs failed with info = {info}")
         return x
 
-    @functools.cached_property
+    @property
     def condition_number(self) -> float:
         """1-norm condition number ``||A||_1 ||A^-1||_1``, ``||A^-1||_1`` by Hager's estimator with
         Higham's safeguard vector (the method of LAPACK ``gecon``, Higham 2002, Alg. 15.4), on
-        aligned solves so that it is a function of the matrix alone; ``inf`` if singular."""
-        if not np.all(np.isfinite(self.lu)) or np.any(np.diag(self.lu) == 0.0):
-            return float("inf")
-        inv = self.inverse_norm1()
-        return float("inf") if not np.isfinite(inv) else float(self.norm1 * inv)
+        aligned solves so that it is a function of the matrix alone; ``inf`` if singular.  Computed
+        on first access and kept (``functools.cached_property`` takes a lock per access in 3.11)."""
+        if self._condition is None:
+            if not np.all(np.isfinite(self.lu)) or np.any(np.diag(self.lu) == 0.0):
+                self._condition = float("inf")
+            else:
+                inv = self.inverse_norm1()
+                self._condition = float("inf") if not np.isfinite(inv) else float(self.norm1 * inv)
+        return self._condition
 
     def inverse_norm1(self, iterations: int = 5) -> float:
         """Hager's lower bound of ``||A^-1||_1`` (exact for most matrices), at most ``iterations``
@@ -194,9 +207,8 @@ def equilibrated(matrix: np.ndarray) -> FactoredSystem:
     if compiled() and matrix.shape[0] > COMPILED_LU:
         # the same products in one compiled pass into getrf's aligned workspace: the four
         # temporaries of the numpy form cost more than the factorisation's memory traffic here
-        from . import lukernels
         work = aligned_empty(matrix.shape)
-        rows, cols, norm1 = lukernels.equilibrate(np.asfortranarray(matrix), work)
+        rows, cols, norm1 = _lukernels().equilibrate(np.asfortranarray(matrix), work)
         system = FactoredSystem(work, norm1=norm1, overwrite=True)
     else:
         rows = 1.0 / np.abs(matrix).max(axis=1)
