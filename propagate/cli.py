@@ -596,8 +596,13 @@ def main(argv=None) -> int:
         return 2
     parser = build_parser()
     args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
-                        format="propagate: %(name)s: %(message)s")
+    # the level is the handler's too: libraries that set their own loggers' levels (distributed
+    # logs its cluster's start and stop at INFO) are then quiet unless --verbose
+    level = logging.INFO if args.verbose else logging.WARNING
+    handler = logging.StreamHandler()
+    handler.setLevel(level)
+    handler.setFormatter(logging.Formatter("propagate: %(name)s: %(message)s"))
+    logging.basicConfig(level=level, handlers=[handler])
     try:
         return args.func(args)
     except InputError as exc:

@@ -107,6 +107,8 @@ scene = "scene.toml"
     (tmp_path / "g.toml").write_text(text)
     p = cli("sweep", str(tmp_path / "g.toml"), "--out", str(tmp_path / "g.h5"), "--workers", "1", "--quiet")
     assert p.returncode == 0, p.stderr
+    # --quiet, not --verbose: the local cluster's start and stop (distributed, INFO) are not shown
+    assert "distributed" not in p.stderr, p.stderr
     res = load_results(str(tmp_path / "g.h5"))
     assert res["runs"] == [0, 1]
     from propagate.growth import simulate
