@@ -18,7 +18,8 @@ continuous across elements, ``phi(0) = 0``; the tip value ``phi(1)`` is an unkno
 
 and on one element ``int P_k(s) / (s - y) ds = -2 Q_k(y)`` (Legendre functions of the second
 kind; principal value on the cut), by the three-term recurrence, forward for ``|y| <= 1.05`` and
-backward (Miller) beyond, where the forward recurrence loses the minimal solution.  The equation
+backward (Miller) beyond, where the forward recurrence loses the minimal solution
+(:mod:`quasistatic.legendre`).  The equation
 ``gamma phi' + zeta H[phi] = -sigma`` is collocated at the ``p`` Gauss points of each element.
 
 On the last element ``phi`` also has ``c s ln(s/rho)`` (``s = 1 - x``, ``rho`` the element's size):
@@ -35,9 +36,9 @@ import math
 from functools import lru_cache
 
 import numpy as np
-from numba import njit
 from numpy.polynomial import legendre as leg
 
+from .legendre import legendre_q
 from .linalg import FactoredSystem, equilibrated, solve_equilibrated
 
 #: the mesh ratio and how far below the layer width the grading goes: with the last element's
@@ -45,8 +46,6 @@ from .linalg import FactoredSystem, equilibrated, solve_equilibrated
 #: measured at gamma0 = 1e-2 and 1e-4; without it, only like 1.5e-3 q^L / eps), docs/hp.md
 RATIO = 0.15
 DEPTH = 1e-3
-#: forward recurrence where |y| <= this; Miller's backward recurrence beyond
-FORWARD = 1.05
 
 
 #: the smallest element, ``q^L``, stays above this: absolute coordinates near ``x = 1`` carry a
@@ -90,51 +89,6 @@ def mesh(levels: int) -> np.ndarray:
     return np.concatenate([[0.0], inner, [1.0]])
 
 
-def legendre_q(y: np.ndarray, kmax: int) -> np.ndarray:
-    """``Q_k(y)``, ``k = 0..kmax`` (last axis): ``Q_0 = ln|(1+y)/(1-y)|/2`` and
-    ``(k+1) Q_{k+1} = (2k+1) y Q_k - k Q_{k-1}``; ``int_{-1}^{1} P_k(s)/(s - y) ds = -2 Q_k(y)``.
-    Compiled (:func:`_legendre_q_nb`): the recurrences are loops over ``k`` per point."""
-    y = np.asarray(y, float)
-    return _legendre_q_nb(np.ascontiguousarray(y.ravel()), int(kmax), FORWARD).reshape(y.shape + (kmax + 1,))
-
-
-@njit(cache=True)
-def _legendre_q_nb(y, kmax, forward):
-    out = np.empty((y.size, kmax + 1))
-    for i in range(y.size):
-        yi = y[i]
-        # Q_0 = atanh(y) on the cut, atanh(1/y) off it (about 1/y far away, where the
-        # logarithm of (1+y)/(1-y) would lose every digit)
-        q0 = math.atanh(yi) if abs(yi) < 1.0 else math.atanh(1.0 / yi)
-        out[i, 0] = q0
-        if abs(yi) <= forward:
-            # forward on and near the cut
-            qa, qb = q0, yi * q0 - 1.0
-            if kmax >= 1:
-                out[i, 1] = qb
-            for k in range(1, kmax):
-                qa, qb = qb, ((2 * k + 1) * yi * qb - k * qa) / (k + 1)
-                out[i, k + 1] = qb
-            continue
-        # Miller: backward from well above kmax with arbitrary seeds, normalised by Q_0
-        start = kmax + 40 + int(20.0 / math.sqrt(max(abs(yi) - 1.0, 1e-3)))
-        nxt, cur = 0.0, 1e-300
-        for k in range(start, 0, -1):
-            prev = ((2 * k + 1) * yi * cur - (k + 1) * nxt) / k
-            nxt, cur = cur, prev
-            if k - 1 <= kmax:
-                out[i, k - 1] = cur
-            if abs(cur) > 1e250:
-                cur *= 1e-250
-                nxt *= 1e-250
-                for j in range(k - 1, kmax + 1):
-                    out[i, j] *= 1e-250
-        scale = q0 / out[i, 0]
-        for j in range(kmax + 1):
-            out[i, j] *= scale
-    return out
-
-
 def tip_distances(levels: int) -> np.ndarray:
     """The nodes as distances ``1 - x`` from the tip: ``1, q, q^2, ..., q^L, 0`` (``x = 0`` first)."""
     return np.concatenate([RATIO ** np.arange(levels + 1), [0.0]])
@@ -149,27 +103,34 @@ def _harmonic(kmax: int) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(1.0 / np.arange(1, kmax + 1))])
 
 
-def _q_finite(y: np.ndarray, h: float, kmax: int) -> np.ndarray:
+def _q_finite(y: np.ndarray, h, kmax: int) -> np.ndarray:
     """``Q_k(y)``, and at ``|y| = 1`` the finite part with ``ln|r - x|`` dropped:
-    ``Q_k = P_k Q_0 - W_{k-1}``, ``W_{k-1}(+-1) = (+-1)^(k-1) H_k``, ``Q_0 -> +-ln(2h)/2``."""
+    ``Q_k = P_k Q_0 - W_{k-1}``, ``W_{k-1}(+-1) = (+-1)^(k-1) H_k``, ``Q_0 -> +-ln(2h)/2``
+    (``h``: the half-width of each ``y``'s element, broadcast against ``y``)."""
     end = np.abs(np.abs(y) - 1.0) <= END          # at an element end, up to the rounding of x
     y = np.where(end, np.sign(y), y)
     q = legendre_q(np.where(end, 0.5, y), kmax)
     if np.any(end):
         k = np.arange(kmax + 1)
         sy = np.sign(y[end])[:, None]
-        q[end] = sy ** k * (sy * 0.5 * math.log(2.0 * h)) - sy ** (k - 1) * _harmonic(kmax)[None, :]
+        logs = np.log(2.0 * np.broadcast_to(np.asarray(h, float), y.shape)[end])[:, None]
+        q[end] = sy ** k * (sy * 0.5 * logs) - sy ** (k - 1) * _harmonic(kmax)[None, :]
     return q
 
 
-def element_moments(r: np.ndarray, dm: float, h: float, kmax: int) -> np.ndarray:
+def element_moments(r: np.ndarray, dm, h, kmax: int) -> np.ndarray:
     """``int_e P_k(s) (1/(t - x) + 1/(t + x)) dt`` for ``k = 0..kmax`` at ``x = 1 - r`` (rows), over
     the element of half-width ``h`` whose midpoint lies ``dm`` from the tip (``s = (dm - (1 - t))/h``)
     and its mirror image: the transform of an odd function's piece.  ``y = (dm - r)/h`` is formed
     from distances, exact however small the element.  At an element end the finite part
     (:func:`_q_finite`): the dropped logs cancel between neighbours (where the function is
-    continuous) and at ``x = 0, 1`` (where it vanishes)."""
-    return -2.0 * (_q_finite((dm - r) / h, h, kmax) + _q_finite((r + dm - 2.0) / h, h, kmax))
+    continuous) and at ``x = 0, 1`` (where it vanishes).  ``dm``, ``h`` may be arrays (one per
+    element): the moments of every element then come from one evaluation of the recurrences,
+    shape ``(elements, r.size, kmax + 1)``."""
+    dm, h = np.asarray(dm, float)[..., None], np.asarray(h, float)[..., None]
+    y = np.stack(np.broadcast_arrays((dm - r) / h, (r + dm - 2.0) / h))
+    q = _q_finite(y, h, kmax)
+    return -2.0 * (q[0] + q[1])
 
 
 _SERIES = np.arange(60)
@@ -264,9 +225,9 @@ def parts(levels: int, p: int) -> tuple:
         keep = cols >= 0
         a1[rows, cols[keep]] += dvals[:, keep] / h[e]
     # H[phi] at every point from every element, both halves of the odd function
+    moments = element_moments(1.0 - x, 1.0 - m, h, p)             # (elements, n, p+1)
     for e in range(ne):
-        moments = element_moments(1.0 - x, 1.0 - m[e], h[e], p)   # int P_k/(s-y) ds, both halves
-        block = (moments @ shape) / np.pi                         # (n, p+1)
+        block = (moments[e] @ shape) / np.pi                      # (n, p+1)
         cols = dofs[e]
         keep = cols >= 0
         a0[:, cols[keep]] += block[:, keep]

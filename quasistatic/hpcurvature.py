@@ -205,9 +205,10 @@ def parts(levels: int, p: int) -> tuple:
     # unknown (the integrals up to node e and C): the local parts over the element's own columns,
     # the global ones as two products of rank ne, not ne dense (n x n) products
     first, second = np.empty((n, ne)), np.empty((n, ne))
+    moments = element_moments(r, dm, h, p + 2) / math.pi          # (elements, n, p+3)
     for e in range(ne):
         a1[e * p:(e + 1) * p] = vdphi @ tdphi[e]
-        mom = element_moments(r, dm[e], h[e], p + 2) / math.pi
+        mom = moments[e]
         own = np.flatnonzero(np.any(tpsi[e] != 0.0, axis=0))
         a0[:, own] += mom @ (h[e] ** 2 * ti2[e][:, own])
         a2[:, own] += mom[:, :p + 1] @ tpsi[e][:, own]
@@ -262,9 +263,8 @@ class CurvatureHpSeries:
         enrichment's transform, at every ``x`` (even in ``x``)."""
         x = np.asarray(x, float)
         r = 1.0 - np.abs(x).ravel()
-        out = self.b0 * enrichment(r)
-        for e in range(self._dm.size):
-            out += element_moments(r, self._dm[e], self._h[e], coef.shape[1] - 1) @ coef[e] / math.pi
+        moments = element_moments(r, self._dm, self._h, coef.shape[1] - 1)
+        out = self.b0 * enrichment(r) + np.einsum("enk,ek->n", moments, coef) / math.pi
         return out.reshape(x.shape)
 
     def slope(self, x) -> np.ndarray:

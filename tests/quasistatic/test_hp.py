@@ -103,6 +103,19 @@ def test_below_the_mesh_floor_the_solver_says_tol_is_not_met_instead_of_failing(
     assert math.isfinite(sol.tip_slope) and sol.error_estimate == math.inf
 
 
+@pytest.mark.parametrize("kmax", [0, 1, 4, 12, 30])
+def test_compiled_and_vectorised_legendre_q_are_the_same_arithmetic_bit_for_bit(kmax):
+    # the LAPACK-only mode (propagate solve) runs the numpy form: it must give the compiled loops'
+    # numbers, on the cut, just off it (forward recurrence) and far off it (Miller)
+    from quasistatic import legendre
+    rng = np.random.default_rng(kmax)
+    y = np.concatenate([rng.uniform(-1, 1, 60), rng.uniform(1, 1.05, 20), -rng.uniform(1.05, 1.3, 20),
+                        10 ** rng.uniform(0.01, 15, 60) * rng.choice([-1, 1], 60), [1.0500001, 2.0, -1e14]])
+    a = legendre._compiled()(y, kmax, legendre.FORWARD)
+    b = legendre._vectorised(y, kmax, legendre.FORWARD)
+    assert a.tobytes() == b.tobytes()
+
+
 @pytest.mark.parametrize("y", [0.3, 0.999, 1.5, 2.5, 40.0, -0.5, -3.0])
 def test_tip_log_moment_matches_quadpack(y):
     from quasistatic.hp import tip_log_moment

@@ -82,9 +82,12 @@ def test_lapack_only_and_compiled_kernels_agree_to_rounding(model, kw):
     assert b.condition_number == pytest.approx(a.condition_number, rel=1e-8)
 
 
-def test_propagate_solve_runs_without_numba_unless_asked():
-    code = ("import sys; from propagate.cli import main; main(['solve', '--model', 'curvature', '--nu', '0.33', "
-            "'--sigma', '0.02', '--gamma0', '0.1', '--gamma1', '1', '--json']); "
+@pytest.mark.parametrize("case", ["'curvature', '--gamma0', '0.1', '--gamma1', '1'",
+                                  "'constant', '--gamma0', '1e-4'",                       # hp
+                                  "'curvature', '--gamma0', '1e-4', '--gamma1', '1e-4'"])  # hp
+def test_propagate_solve_runs_without_numba_unless_asked(case):
+    code = (f"import sys; from propagate.cli import main; main(['solve', '--model', {case}, '--nu', '0.33', "
+            "'--sigma', '0.02', '--json']); "
             "print('numba' in sys.modules, file=sys.stderr)")
     import os
     import subprocess
@@ -92,6 +95,7 @@ def test_propagate_solve_runs_without_numba_unless_asked():
     env = {k: v for k, v in os.environ.items() if k != linalg.ENV}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=False)
     assert out.returncode == 0 and out.stderr.strip().endswith("False"), out.stderr
+    assert '"method": "' + ("hp" if "1e-4" in case else "galerkin") in out.stdout, out.stdout[:300]
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False,
                          env=dict(env, **{linalg.ENV: "1"}))
     assert out.returncode == 0 and out.stderr.strip().endswith("True"), out.stderr
