@@ -121,7 +121,6 @@ class FactoredSystem:
     def __init__(self, matrix: np.ndarray, *, norm1: float | None = None, overwrite: bool = False):
         pin_blas_threads()
         self.matrix = np.asarray(matrix, dtype=float)
-        self.norm1 = float(np.abs(self.matrix).sum(axis=0).max()) if norm1 is None else float(norm1)
         n = self.matrix.shape[0]
         self._condition = None
         self._kernels = _lukernels() if compiled() else None
@@ -129,12 +128,15 @@ class FactoredSystem:
             # small systems (the coarse levels of every estimate): partial-pivoting LU in compiled
             # loops, the factors getrf would give up to rounding, in a fixed order (deterministic)
             # and without the wrapper's call cost, which exceeds the factorisation there
-            self._lu_c, self._piv64 = self._kernels.lu(np.ascontiguousarray(self.matrix))
+            work = np.ascontiguousarray(self.matrix)
+            self.norm1 = float(self._kernels.norm1(work)) if norm1 is None else float(norm1)
+            self._lu_c, self._piv64 = self._kernels.lu(work)
             self.lu, self.piv = self._lu_c, self._piv64
             return
         # LAPACK getrf directly: scipy.linalg.lu_factor's array-API wrapper costs more than the
         # factorisation at moderate sizes; info > 0 (an exactly singular U) is kept and shows as
         # an infinite condition number
+        self.norm1 = float(np.abs(self.matrix).sum(axis=0).max()) if norm1 is None else float(norm1)
         # (overwrite: the caller's matrix, if already an aligned Fortran buffer, is the workspace)
         inplace = overwrite and self.matrix.flags.f_contiguous and not self.matrix.ctypes.data % ALIGN
         work = self.matrix if inplace else aligned(self.matrix)

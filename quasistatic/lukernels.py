@@ -15,6 +15,17 @@ from numba import njit
 
 
 @njit(cache=True)
+def norm1(a):
+    """``||A||_1``, the largest column sum of ``|a_ij|`` (rows summed in order)."""
+    n, m = a.shape
+    sums = np.zeros(m)
+    for i in range(n):
+        for j in range(m):
+            sums[j] += abs(a[i, j])
+    return sums.max() if m else 0.0
+
+
+@njit(cache=True)
 def lu(a):
     """``P A = L U`` with partial pivoting (unit ``L``), in place on a copy; ``piv`` as LAPACK's
     ``getrf`` (0-based: row ``i`` was swapped with ``piv[i]`` at step ``i``).  A zero pivot is kept

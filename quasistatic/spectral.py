@@ -124,12 +124,20 @@ def _tip_hilbert_row(terms: int) -> np.ndarray:
     return row
 
 
+@lru_cache(maxsize=64)
+def _odd(terms: int) -> np.ndarray:
+    """The odd degrees ``1, 3, ..., 2 terms - 1`` of the basis (read-only, shared)."""
+    n = 2 * np.arange(terms) + 1
+    n.flags.writeable = False
+    return n
+
+
 class WeightedChebyshev:
     """``phi'' = sum c_n T_n / sqrt(1 - x^2)`` (odd ``n``) and what follows from it."""
 
     def __init__(self, coefficients: np.ndarray, method: str = "spectral"):
         self.c = np.asarray(coefficients, dtype=float)
-        self.n = 2 * np.arange(self.c.size) + 1
+        self.n = _odd(self.c.size)
         self.resolution = int(self.c.size)
         self.method = method
 
