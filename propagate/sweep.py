@@ -471,8 +471,9 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
             # client's writes then take a small share of a core the workers also need
             pending, last = [], time.monotonic()
             try:
-                for fut in as_completed(futures):
-                    done = fut.result()
+                # (results gathered by the event loop as the tasks finish: no synchronous
+                # round trip into it per task)
+                for _, done in as_completed(futures, with_results=True):
                     pending += done
                     if bar is not None:
                         bar.update(len(done))
