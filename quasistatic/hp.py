@@ -48,10 +48,15 @@ RATIO = 0.15
 DEPTH = 1e-3
 
 
-#: the smallest element, ``q^L``, stays above this: absolute coordinates near ``x = 1`` carry a
-#: rounding of 1e-16, which puts a noise of about ``1e-21 / q^L`` on ``phi(1)`` (measured: 1e-9 at
-#: ``q^L = 2e-12``, 1e-11 at ``9e-10``), README, Limits
-SMALLEST = 1e-10
+#: the smallest element, ``q^L``, stays above this.  The mesh and the collocation points are
+#: distances from the tip, exact at any depth (in ``x`` they rounded near 1, which put a noise of
+#: about ``1e-21 / q^L`` on ``phi(1)`` and stopped the grading at 1e-10).  What limits it now is the
+#: condition number, which grows like ``(zeta/gamma)^(1/2)`` (the tip slope's size): 4e4 at
+#: ``gamma0 = 1e-8``, 2e6 at ``1e-11`` (measured), so the estimate's floor of 10 cond eps
+#: (:data:`quasistatic.solve.TAIL_FLOOR`) passes 1e-10 near ``gamma0 = 3e-9`` and is 4e-9 at
+#: ``1e-11``, though the error against a deeper mesh stays near 3e-12 to ``1e-10``; deeper grading
+#: would buy estimates no better than that floor (README, Limits)
+SMALLEST = 1e-14
 
 
 def _wanted_levels(eps: float) -> int:
@@ -81,12 +86,6 @@ def start_degree(tol: float) -> int:
     start: the loop's estimate (degrees ``p - 8, p - 4, p``) decides, and climbs on if it must."""
     steps = math.log(tol / ERROR_AT_8) / math.log(FALL_PER_STEP)
     return 8 + 4 * max(0, math.ceil(steps - 1e-9))
-
-
-def mesh(levels: int) -> np.ndarray:
-    """Nodes ``0, 1 - q, 1 - q^2, ..., 1 - q^L, 1``."""
-    inner = 1.0 - RATIO ** np.arange(1, levels + 1)
-    return np.concatenate([[0.0], inner, [1.0]])
 
 
 def tip_distances(levels: int) -> np.ndarray:
@@ -160,11 +159,12 @@ def tip_log_moment(y: np.ndarray) -> np.ndarray:
     return out
 
 
-def _enrichment(x: np.ndarray, rho: float) -> tuple:
+def _enrichment(r: np.ndarray, rho: float) -> tuple:
     """The last element's function ``v = s ln(s/rho)``, ``s = 1 - |x| < rho`` (odd in ``x``, 0 beyond
-    the element), with its slope ``v'`` and transform ``H[v]`` at ``x >= 0``:
+    the element), with its slope ``v'`` and transform ``H[v]`` at the points ``x >= 0`` whose
+    distances from the tip are ``r = 1 - x``:
     ``H[v](x) = -(rho/pi) (K(s/rho) + K((2 - s)/rho))`` (:func:`tip_log_moment`, both halves)."""
-    s = 1.0 - np.asarray(x, float)
+    s = np.asarray(r, float)
     inside = (s > 0.0) & (s < rho)
     with np.errstate(divide="ignore", invalid="ignore"):
         logs = np.log(np.where(inside, s, rho) / rho)
@@ -201,16 +201,19 @@ def _dofs(elements: int, p: int) -> np.ndarray:
 
 @lru_cache(maxsize=16)
 def parts(levels: int, p: int) -> tuple:
-    """``(A1, A0, nodes, dofs, points)``: ``A = gamma A1 + zeta A0`` collocates ``phi'`` and
+    """``(A1, A0, dist, dofs, points)``: ``A = gamma A1 + zeta A0`` collocates ``phi'`` and
     ``H[phi]`` at the Gauss points (``p`` per element, ``p + 1`` on the last, for the enrichment's
-    coefficient, the last unknown); cached per mesh and degree (the mesh depends on ``eps`` only
-    through its number of levels)."""
-    nodes = mesh(levels)
-    ne = nodes.size - 1
-    m, h = 0.5 * (nodes[1:] + nodes[:-1]), 0.5 * (nodes[1:] - nodes[:-1])
+    coefficient, the last unknown); ``dist`` are the nodes and ``points`` the collocation points as
+    distances from the tip (:func:`tip_distances`: exact however small the elements, where ``x``
+    would round to 1).  Cached per mesh and degree (the mesh depends on ``eps`` only through its
+    number of levels)."""
+    dist = tip_distances(levels)
+    ne = dist.size - 1
+    dm, h = 0.5 * (dist[:-1] + dist[1:]), 0.5 * (dist[:-1] - dist[1:])
     g, _ = leg.leggauss(p)
     gl, _ = leg.leggauss(p + 1)
-    x = np.concatenate([(m[:-1, None] + h[:-1, None] * g).ravel(), m[-1] + h[-1] * gl])
+    # x = 1 - dm + h s, so the distance of local point s is dm - h s
+    r = np.concatenate([(dm[:-1, None] - h[:-1, None] * g).ravel(), dm[-1] - h[-1] * gl])
     shape = _shape_coefficients(p)
     dshape = leg.legder(shape, axis=0)                            # d/ds, rows P_0..P_{p-1}
     dofs = _dofs(ne, p)
@@ -225,18 +228,18 @@ def parts(levels: int, p: int) -> tuple:
         keep = cols >= 0
         a1[rows, cols[keep]] += dvals[:, keep] / h[e]
     # H[phi] at every point from every element, both halves of the odd function
-    moments = element_moments(1.0 - x, 1.0 - m, h, p)             # (elements, n, p+1)
+    moments = element_moments(r, dm, h, p)                        # (elements, n, p+1)
     for e in range(ne):
         block = (moments[e] @ shape) / np.pi                      # (n, p+1)
         cols = dofs[e]
         keep = cols >= 0
         a0[:, cols[keep]] += block[:, keep]
-    _, a1[:, -1], a0[:, -1] = _enrichment(x, 2.0 * h[-1])
+    _, a1[:, -1], a0[:, -1] = _enrichment(r, 2.0 * h[-1])
     # Fortran order: gamma A1 + zeta A0 is then in the layout of getrf's workspace (linalg.equilibrated)
     a1, a0 = np.asfortranarray(a1), np.asfortranarray(a0)
-    for arr in (a1, a0, nodes, dofs, x):
+    for arr in (a1, a0, dist, dofs, r):
         arr.flags.writeable = False
-    return a1, a0, nodes, dofs, x
+    return a1, a0, dist, dofs, r
 
 
 class HpSeries:
@@ -244,25 +247,31 @@ class HpSeries:
 
     method = "hp"
 
-    def __init__(self, raw: np.ndarray, nodes: np.ndarray, dofs: np.ndarray, p: int):
+    def __init__(self, raw: np.ndarray, dist: np.ndarray, dofs: np.ndarray, p: int):
         self.raw = np.asarray(raw, float)
-        self.nodes, self.dofs, self.p = nodes, dofs, p
+        self.dist, self.dofs, self.p = dist, dofs, p
+        #: the nodes in x (those within rounding of the tip coincide with it)
+        self.nodes = 1.0 - dist
         self.resolution = p
         full = np.concatenate([self.raw, [0.0]])                  # index -1 -> phi(0) = 0
         self.coef = _shape_coefficients(p) @ full[dofs].T         # (p+1, elements) Legendre coefficients
-        self._m = 0.5 * (nodes[1:] + nodes[:-1])
-        self._h = 0.5 * (nodes[1:] - nodes[:-1])
+        self._dm = 0.5 * (dist[:-1] + dist[1:])                   # midpoints' distances from the tip
+        self._h = 0.5 * (dist[:-1] - dist[1:])
+        self._ascending = dist[::-1].copy()
         #: the last element's enrichment: phi += c s ln(s/rho), s = 1 - |x| < rho (module docstring)
         self.c_tip, self.rho = float(self.raw[-1]), float(2.0 * self._h[-1])
 
     def _tip_part(self, x, which: int) -> np.ndarray:
         """``c v`` (``which = 0``) or ``c v'`` (1) of the enrichment at ``|x|``, flattened."""
-        return self.c_tip * _enrichment(np.abs(np.asarray(x, float)).ravel(), self.rho)[which]
+        return self.c_tip * _enrichment(1.0 - np.abs(np.asarray(x, float)).ravel(), self.rho)[which]
 
     def _locate(self, x):
+        """``(|x|, element, local s)``; at a node, the element nearer the tip."""
         ax = np.abs(np.asarray(x, float)).ravel()
-        e = np.clip(np.searchsorted(self.nodes, ax, side="right") - 1, 0, self.nodes.size - 2)
-        return ax, e, (ax - self._m[e]) / self._h[e]
+        r = 1.0 - ax
+        ne = self._h.size
+        e = np.clip(ne - np.searchsorted(self._ascending, r, side="left"), 0, ne - 1)
+        return ax, e, (self._dm[e] - r) / self._h[e]
 
     def _series(self, x, coef, degree: int) -> np.ndarray:
         """``sum_k coef[k, e(x)] P_k(s(x))`` at every ``x`` (flattened)."""
@@ -297,7 +306,7 @@ class HpSeries:
 
     @property
     def tip_slope(self) -> float:
-        return float(self.raw[self.nodes.size - 2])
+        return float(self.raw[self.dist.size - 2])
 
     @property
     def tip_curvature(self) -> float:
@@ -308,11 +317,11 @@ class HpSeries:
         """``Delta V = -4 int_0^1 x phi dx`` (both faces), Gauss-Legendre per element (exact), and the
         enrichment's part in closed form."""
         g, w, van = _volume_rule(self.p)
-        r = self._m[:, None] + self._h[:, None] * g
+        x = 1.0 - (self._dm[:, None] - self._h[:, None] * g)
         vals = (van @ self.coef).T                                 # (elements, points)
         # int_0^1 x c v dx = c rho^2 (rho/9 - 1/4)
         tip = self.c_tip * self.rho**2 * (self.rho / 9.0 - 0.25)
-        return float(-4.0 * (np.sum(self._h[:, None] * w * r * vals) + tip))
+        return float(-4.0 * (np.sum(self._h[:, None] * w * x * vals) + tip))
 
     def shear(self, x) -> np.ndarray:
         return np.zeros_like(np.asarray(x, float))
@@ -331,13 +340,13 @@ def solve_hp(p: int, gamma: float, zeta: float, sigma: float, levels: int | None
     Rows and columns are equilibrated (:func:`quasistatic.linalg.equilibrated`): the ``phi'`` rows
     carry ``1/h`` over element sizes spanning many decades, and the enrichment's coefficient grows
     like ``1/eps``; the condition number is then the problem's."""
-    a1, a0, nodes, dofs, _ = parts(levels_for(gamma / zeta) if levels is None else levels, p)
+    a1, a0, dist, dofs, _ = parts(levels_for(gamma / zeta) if levels is None else levels, p)
     system = equilibrated(gamma * a1 + zeta * a0)
     raw = solve_equilibrated(system, np.full(a0.shape[0], -sigma))
-    return HpSeries(raw, nodes, dofs, p), system
+    return HpSeries(raw, dist, dofs, p), system
 
 
 def scaling_tangent(rep: HpSeries, system: FactoredSystem, gamma: float, zeta: float) -> HpSeries:
     """``d phi / dt`` along ``gamma e^-t`` at a fixed mesh: ``A c_t = gamma A1 c``."""
-    a1, _, nodes, dofs, _ = parts(rep.nodes.size - 2, rep.p)
-    return HpSeries(solve_equilibrated(system, gamma * (a1 @ rep.raw)), nodes, dofs, rep.p)
+    a1, _, dist, dofs, _ = parts(rep.dist.size - 2, rep.p)
+    return HpSeries(solve_equilibrated(system, gamma * (a1 @ rep.raw)), dist, dofs, rep.p)

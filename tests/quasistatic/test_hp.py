@@ -48,7 +48,7 @@ def test_tol_1e10_is_met_down_to_gamma0_1e4_and_the_estimate_is_honest(gamma0):
     assert abs(sol.tip_slope - fine.tip_slope) <= sol.error_estimate + fine.error_estimate
 
 
-@pytest.mark.parametrize("gamma0", [5e-2, 3e-2, 1e-3, 1e-4, 1e-5])
+@pytest.mark.parametrize("gamma0", [5e-2, 3e-2, 1e-3, 1e-4, 1e-5, 1e-8])
 @pytest.mark.parametrize("tol", [1e-6, 1e-8, 1e-10])
 def test_the_geometric_tail_estimate_bounds_the_error_against_a_deeper_finer_solve(gamma0, tol):
     # the truth: degree 36 on a mesh graded three levels deeper than the solver's (so the grading's
@@ -94,10 +94,10 @@ def test_release_rate_equals_string_flux_E3_and_lefm_limit():
     assert sol.residual < 1e-8
 
 
-@pytest.mark.parametrize("gamma0", [1e-8, 1e-90])
+@pytest.mark.parametrize("gamma0", [1e-12, 1e-90])
 def test_below_the_mesh_floor_the_solver_says_tol_is_not_met_instead_of_failing(gamma0):
-    # the grading stops at elements of 1e-10 (double precision near x = 1): the grading's error is
-    # then not estimated, so the estimate is infinite and the solver says why
+    # the grading stops at elements of 1e-14 (hp.SMALLEST: the condition number's floor): the
+    # grading's error is then not estimated, so the estimate is infinite and the solver says why
     sol = solve("constant", nu=0.0, sigma=0.01, gamma0=gamma0, tol=1e-10)
     assert sol.method == "hp" and any("mesh graded to the tips stops" in w for w in sol.warnings)
     assert math.isfinite(sol.tip_slope) and sol.error_estimate == math.inf
@@ -135,7 +135,7 @@ def test_last_element_enrichment_transform_slope_and_integrals_match_quadrature(
         s = 1 - abs(t)
         return np.sign(t) * s * math.log(s / rho) if 0 < s < rho else 0.0
     for x in (0.5, 1 - 0.5e-3, 1 - 2e-3, 1 - 0.9e-3):
-        _, dv, hv = _enrichment(np.array([x]), rho)
+        _, dv, hv = _enrichment(np.array([1 - x]), rho)      # (the distance from the tip)
         lo = 1 - rho
         if lo < x:
             near = integrate.quad(v, lo, 1, weight="cauchy", wvar=x, epsabs=1e-16, limit=200)[0]
@@ -169,3 +169,18 @@ def test_enrichment_makes_the_grading_error_fall_faster_than_the_square_of_the_d
     ref = tip(12)
     errs = [abs(tip(L) / ref - 1) for L in (5, 6, 7)]
     assert errs[0] / errs[1] > 30 and errs[1] / errs[2] > 30, errs
+
+
+@pytest.mark.parametrize("gamma0", [1e-9, 1e-10])
+def test_where_the_condition_number_floors_the_estimate_it_still_bounds_the_error(gamma0):
+    # below gamma0 ~ 3e-9 tol = 1e-10 is refused (the estimate stagnates at 10 cond eps), and the
+    # estimate that is returned bounds the error against degree 36 three levels deeper
+    from quasistatic.hp import levels_for
+    from quasistatic.solve import _tip_values
+    sol = solve("constant", nu=NU, sigma=SIGMA, gamma0=gamma0, tol=1e-10, method="hp")
+    assert any("stagnates" in w for w in sol.warnings) and math.isfinite(sol.error_estimate)
+    rep, system = solve_hp(36, gamma0, ZETA1, SIGMA, levels=levels_for(gamma0 / ZETA1) + 3)
+    truth = _tip_values("constant", sol.params, -1.0, rep, system)
+    for k in ("tip_slope", "energy_release_rate"):
+        assert abs(sol.tip_values[k] - truth[k]) <= sol.error_estimates[k], k
+    assert sol.error_estimate <= 1e-8 * abs(sol.tip_slope)
