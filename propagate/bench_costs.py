@@ -100,7 +100,24 @@ def sweep_scaling(repeats: int = 3) -> dict:
         ratios = [a[col] / b[col] for a, b in zip(runs[1], runs[2])]
         out[name] = statistics.median(ratios)
         out[name + "_range"] = (min(ratios), max(ratios))
+    out["long"] = long_sweep_scaling()
     return out
+
+
+def long_sweep_scaling() -> dict:
+    """runs/admissibility.toml (5000 solves, about 15 s on one worker) on 1 and on 2 workers, one
+    pair: the fixed costs of a sweep (start-up, each worker's first solves at every resolution)
+    weigh less than in :func:`sweep_scaling`'s 1600 solves."""
+    from .sweep import load_sweep, run_sweep
+    sweep = load_sweep(os.path.join(RUNS, "admissibility.toml"))
+    t = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for workers in (1, 2):
+            t0 = time.perf_counter()
+            res = run_sweep(sweep, os.path.join(tmp, f"a{workers}.h5"), workers=workers, progress=False)
+            t[workers] = (time.perf_counter() - t0, res["timing"]["evaluate_s"])
+    return {"points": len(sweep.points), "workers_1_s": t[1][0], "workers_2_s": t[2][0],
+            "speedup": t[1][0] / t[2][0], "evaluate_speedup": t[1][1] / t[2][1]}
 
 
 @contextlib.contextmanager
@@ -244,6 +261,11 @@ def markdown(c: dict) -> str:
               f"({s['two_workers_speedup_range'][0]:.2f}-{s['two_workers_speedup_range'][1]:.2f}) / "
               f"{s['two_workers_evaluate_speedup']:.2f}x ({s['two_workers_evaluate_speedup_range'][0]:.2f}-"
               f"{s['two_workers_evaluate_speedup_range'][1]:.2f}) |")]
+    if "long" in s:
+        g = s["long"]
+        lines.append(f"| sweep of {g['points']} solves (runs/admissibility.toml, {g['workers_1_s']:.0f} s on 1 worker): "
+                     f"2 workers over 1, end to end / evaluation only, one pair | {g['speedup']:.2f}x / "
+                     f"{g['evaluate_speedup']:.2f}x |")
     for r in c["solve_overhead"]:
         lines.append(f"| `solve` at K = {r['K']} / its LAPACK factorisations (K, K/2, K/4) | {r['ratio']:.1f}x "
                      f"({r['solve_ms']:.3f} ms / {r['lapack_floor_ms']:.3f} ms) |")
