@@ -40,6 +40,7 @@ from numpy.polynomial import legendre as leg
 
 from .legendre import legendre_q
 from .linalg import FactoredSystem, equilibrated, solve_equilibrated
+from .partscache import persistent
 
 #: the mesh ratio and how far below the layer width the grading goes: with the last element's
 #: enrichment the error of phi(1) falls like (q^L / eps)^(5/2) (about 1e-11 at q^L = 1e-3 eps,
@@ -199,7 +200,7 @@ def _dofs(elements: int, p: int) -> np.ndarray:
     return out
 
 
-@lru_cache(maxsize=16)
+@persistent(maxsize=16)
 def parts(levels: int, p: int) -> tuple:
     """``(A1, A0, dist, dofs, points)``: ``A = gamma A1 + zeta A0`` collocates ``phi'`` and
     ``H[phi]`` at the Gauss points (``p`` per element, ``p + 1`` on the last, for the enrichment's

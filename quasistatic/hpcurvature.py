@@ -47,7 +47,6 @@ Rows and columns are equilibrated (:func:`quasistatic.linalg.equilibrated`).
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import numpy as np
 from numpy.polynomial import legendre as leg
@@ -55,6 +54,7 @@ from numpy.polynomial import legendre as leg
 from .hp import RATIO, _q_finite, _shape_coefficients, element_moments, tip_distances
 from .linalg import FactoredSystem, equilibrated, solve_equilibrated
 from .parameters import layer_width
+from .partscache import persistent
 
 SQ2 = math.sqrt(2.0)
 #: the grading goes this far below the layer width: phi'(1) no longer changes once q^L < 1e-3 delta,
@@ -167,7 +167,7 @@ def _dofs(elements: int, p: int) -> np.ndarray:
     return out
 
 
-@lru_cache(maxsize=16)
+@persistent(maxsize=16)
 def parts(levels: int, p: int) -> tuple:
     """``(A0, A1, A2, tensors, dist, points)``: ``A = zeta1 A0 + gamma0 A1 + s zeta2 gamma1 A2``
     collocates ``H[phi]``, ``phi'`` and ``H[psi]`` at the Gauss points (``points``: their distances

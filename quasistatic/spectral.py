@@ -58,6 +58,7 @@ from functools import lru_cache
 import numpy as np
 
 from .linalg import FactoredSystem
+from .partscache import persistent
 
 LN2 = float(np.log(2.0))
 
@@ -105,7 +106,7 @@ def galerkin_rule(terms: int) -> tuple[np.ndarray, np.ndarray]:
     return theta, proj
 
 
-@lru_cache(maxsize=32)
+@persistent(maxsize=32)
 def galerkin_parts(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Petrov-Galerkin parts: rows ``<U_{2i} sqrt(1-x^2), .>`` by Gauss-Chebyshev (2nd kind)."""
     theta, proj = galerkin_rule(terms)
