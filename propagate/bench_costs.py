@@ -187,17 +187,26 @@ def cli_solve_wall(repeats: int = 3) -> dict:
 def small_surface(tol: float = 1e-10) -> list[dict]:
     """Cold and warm time, method, resolution and whether ``tol`` is met as the surface parameters
     fall; at ``gamma1 = 1e-4`` also the weighted Galerkin series at its cap (the method ``auto``
-    picked there before the curvature model's hp method)."""
-    from quasistatic import solve
+    picked there before the curvature model's hp method).  Cold is a first solve with the parts
+    cache's disk level off (:mod:`quasistatic.partscache`): a process's first solve ever."""
+    from quasistatic import partscache, solve
     rows = []
     cases = [("constant", v, "auto") for v in (0.1, 0.01, 1e-3, 1e-4)]
     cases += [("curvature", v, "auto") for v in (1e-2, 1e-3, 1e-4, 1e-5)] + [("curvature", 1e-4, "galerkin")]
     for model, v, method in cases:
         kw = {"nu": 0.33, "sigma": 0.02, "tol": tol if model == "constant" else 1e-8, "method": method}
         kw.update({"gamma0": v} if model == "constant" else {"gamma0": 0.1, "gamma1": v})
-        t0 = time.perf_counter()
-        sol = solve(model, **kw)
-        cold = time.perf_counter() - t0
+        before = os.environ.get(partscache.ENV)
+        os.environ[partscache.ENV] = "off"
+        try:
+            t0 = time.perf_counter()
+            sol = solve(model, **kw)
+            cold = time.perf_counter() - t0
+        finally:
+            if before is None:
+                del os.environ[partscache.ENV]
+            else:
+                os.environ[partscache.ENV] = before
         warm = _median_time(lambda m=model, kw=kw: solve(m, **kw), 3)
         rel = sol.error_estimate / abs(sol.tip_slope if model == "constant" else sol.tip_curvature)
         rows.append({"model": model, "parameter": "gamma0" if model == "constant" else "gamma1", "value": v,
