@@ -601,7 +601,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         if mesh_floor_reached(params.gamma0 / params.zeta1):
             est = {k: math.inf for k in est}
             warnings.append(f"tol not met: the mesh graded to the tips stops at elements of {SMALLEST:g} "
-                            f"(double precision near x = 1), above what gamma0/zeta1 = "
+                            f"(below, the condition number would floor any estimate), above what gamma0/zeta1 = "
                             f"{params.gamma0 / params.zeta1:.3g} needs; its error is not estimated (README, Limits)")
     if rep.resolution < k_star:
         est = {k: math.inf for k in est}
