@@ -274,29 +274,29 @@ def _estimates(fine: dict, coarse: dict, coarser: dict | None, order: int, floor
         if math.isinf(v) and v == c:
             est[k] = 0.0
             continue
-        d = abs(v - c)
         prev = abs(c - coarser[k]) if coarser is not None and math.isfinite(coarser[k]) else None
-        if prev is None or prev == 0.0:
-            est[k] = max(d, floor * abs(v))
-            continue
-        rho = d / prev
-        if order == TAIL and rho < SETTLED:
-            est[k] = 2.0 * d * rho / (1.0 - rho)
-        elif order in (0, TAIL):
-            # exponential convergence (hp, steps of the degree): the error of q(R) is below the
-            # last change |d| once the ratio is below 1/2; |d| itself is the estimate, which the
-            # pre-asymptotic degrees (ratio not yet settled) need
-            est[k] = d * max(1.0, 2.0 * rho / (1.0 - rho)) if rho < 1.0 else d
-        elif rho >= 0.5:
-            # no convergence yet (rho >= 1, e.g. two changes at rounding level): |d|
-            est[k] = d * max(1.0, 2.0 * rho / (1.0 - rho)) if rho < 1.0 else d
-        else:
-            # the last floor guards against an error that changes sign between R/2 and R
-            # (then d is accidentally small): error(R) ~ error(R/2) / 2^p ~ |d_prev| / ((2^p-1) 2^p)
-            est[k] = max(d * max(2.0 * rho / (1.0 - rho), 2.0 / (2.0**order - 1.0)),
-                         2.0 * prev / ((2.0**order - 1.0) * 2.0**order))
-        est[k] = max(est[k], floor * abs(v))
+        est[k] = max(_estimate(abs(v - c), prev, order), floor * abs(v))
     return est
+
+
+def _estimate(d: float, prev: float | None, order: int) -> float:
+    """One quantity's estimate of :func:`_estimates` from its last change ``d`` and the one
+    before, ``prev`` (None with only a pair)."""
+    if prev is None or prev == 0.0:
+        return d
+    rho = d / prev
+    if order == TAIL and rho < SETTLED:
+        return 2.0 * d * rho / (1.0 - rho)
+    if order in (0, TAIL) or rho >= 0.5:
+        # exponential convergence (hp, steps of the degree): the error of q(R) is below the last
+        # change |d| once the ratio is below 1/2; |d| itself is the estimate, which the
+        # pre-asymptotic degrees (ratio not yet settled) need.  An algebraic order with no
+        # convergence yet (rho >= 1/2, e.g. two changes at rounding level): the same
+        return d * max(1.0, 2.0 * rho / (1.0 - rho)) if rho < 1.0 else d
+    # the last floor guards against an error that changes sign between R/2 and R
+    # (then d is accidentally small): error(R) ~ error(R/2) / 2^p ~ |d_prev| / ((2^p-1) 2^p)
+    return max(d * max(2.0 * rho / (1.0 - rho), 2.0 / (2.0**order - 1.0)),
+               2.0 * prev / ((2.0**order - 1.0) * 2.0**order))
 
 
 def oscillation_wavenumber(params, sign: float) -> float:
