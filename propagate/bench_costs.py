@@ -17,6 +17,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from unittest import mock
 
 import numpy as np
 
@@ -74,7 +75,7 @@ def sweep_scaling(repeats: int = 3) -> dict:
     """1600 curvature solves: a bare in-process loop, then the sweep on 1 and on 2 local workers,
     ``repeats`` times in alternation (1, 2, 1, 2, ...): on this noisy 2-core machine one pair's
     ratio moves by +-10 %, so the medians of the pairs' ratios are reported, with their range."""
-    from .sweep import Sweep, evaluate_solve, run_sweep
+    from .sweep import Sweep, evaluate_solve
     sweep = Sweep(_SWEEP)
     for point in sweep.points[:20]:
         evaluate_solve(sweep.base, point)
@@ -87,9 +88,7 @@ def sweep_scaling(repeats: int = 3) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         for rep in range(repeats):
             for workers in (1, 2):
-                t0 = time.perf_counter()
-                res = run_sweep(sweep, os.path.join(tmp, f"s{workers}_{rep}.h5"), workers=workers, progress=False)
-                runs[workers].append((time.perf_counter() - t0, res["timing"]["evaluate_s"], res["timing"]["startup_s"]))
+                runs[workers].append(_timed_sweep(sweep, os.path.join(tmp, f"s{workers}_{rep}.h5"), workers))
     for workers, rows in runs.items():
         out[f"workers_{workers}_s"] = statistics.median(r[0] for r in rows)
         out[f"workers_{workers}_evaluate_s"] = statistics.median(r[1] for r in rows)
@@ -104,18 +103,22 @@ def sweep_scaling(repeats: int = 3) -> dict:
     return out
 
 
+def _timed_sweep(sweep, path: str, workers: int) -> tuple:
+    """``(wall, evaluation, start-up)`` seconds of one sweep on ``workers`` local workers."""
+    from .sweep import run_sweep
+    t0 = time.perf_counter()
+    res = run_sweep(sweep, path, workers=workers, progress=False)
+    return time.perf_counter() - t0, res["timing"]["evaluate_s"], res["timing"]["startup_s"]
+
+
 def long_sweep_scaling() -> dict:
     """runs/admissibility.toml (5000 solves, about 15 s on one worker) on 1 and on 2 workers, one
     pair: the fixed costs of a sweep (start-up, each worker's first solves at every resolution)
     weigh less than in :func:`sweep_scaling`'s 1600 solves."""
-    from .sweep import load_sweep, run_sweep
+    from .sweep import load_sweep
     sweep = load_sweep(os.path.join(RUNS, "admissibility.toml"))
-    t = {}
     with tempfile.TemporaryDirectory() as tmp:
-        for workers in (1, 2):
-            t0 = time.perf_counter()
-            res = run_sweep(sweep, os.path.join(tmp, f"a{workers}.h5"), workers=workers, progress=False)
-            t[workers] = (time.perf_counter() - t0, res["timing"]["evaluate_s"])
+        t = {workers: _timed_sweep(sweep, os.path.join(tmp, f"a{workers}.h5"), workers) for workers in (1, 2)}
     return {"points": len(sweep.points), "workers_1_s": t[1][0], "workers_2_s": t[2][0],
             "speedup": t[1][0] / t[2][0], "evaluate_speedup": t[1][1] / t[2][1]}
 
@@ -196,17 +199,10 @@ def small_surface(tol: float = 1e-10) -> list[dict]:
     for model, v, method in cases:
         kw = {"nu": 0.33, "sigma": 0.02, "tol": tol if model == "constant" else 1e-8, "method": method}
         kw.update({"gamma0": v} if model == "constant" else {"gamma0": 0.1, "gamma1": v})
-        before = os.environ.get(partscache.ENV)
-        os.environ[partscache.ENV] = "off"
-        try:
+        with mock.patch.dict(os.environ, {partscache.ENV: "off"}):
             t0 = time.perf_counter()
             sol = solve(model, **kw)
             cold = time.perf_counter() - t0
-        finally:
-            if before is None:
-                del os.environ[partscache.ENV]
-            else:
-                os.environ[partscache.ENV] = before
         warm = _median_time(lambda m=model, kw=kw: solve(m, **kw), 3)
         rel = sol.error_estimate / abs(sol.tip_slope if model == "constant" else sol.tip_curvature)
         rows.append({"model": model, "parameter": "gamma0" if model == "constant" else "gamma1", "value": v,

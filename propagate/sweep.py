@@ -317,25 +317,22 @@ def _storer(sweep: Sweep, rows: list):
                      dtype=float).reshape(len(ok), len(sweep.outputs))
     texts = np.array([r["text"] for _, r, _ in ok], dtype=object)
     errors = np.array([e for _, _, e in rows], dtype=object)
-    whole = len(ok) == hi - lo
+    every = idx - lo
 
-    def put(o, name, values, kind=float):
+    def put(o, name, values, where, kind=float):
+        """One slab write of ``values`` at the slab positions ``where`` (read first if they leave gaps)."""
         ds = o[name]
-        slab = np.empty(hi - lo, dtype=kind) if whole else ds[lo:hi].astype(kind)
-        slab[at] = values
+        slab = np.empty(hi - lo, dtype=kind) if len(where) == hi - lo else ds[lo:hi].astype(kind)
+        slab[where] = values
         ds[lo:hi] = slab
 
     def change(f) -> None:
         o = f["outputs"]
         for k, name in enumerate(sweep.outputs):
-            put(o, name, table[:, k])
-        put(o, TEXT_OUTPUT[sweep.kind], texts, object)
-        slab = o["error"][lo:hi].astype(object)
-        slab[idx - lo] = errors
-        o["error"][lo:hi] = slab
-        done = o["done"][lo:hi]
-        done[idx - lo] = 1
-        o["done"][lo:hi] = done
+            put(o, name, table[:, k], at)
+        put(o, TEXT_OUTPUT[sweep.kind], texts, at, object)
+        put(o, "error", errors, every, object)
+        put(o, "done", 1, every, "i1")
         if sweep.kind == "growth":
             dt = np.dtype([("step", "i8"), ("kind", h5py.string_dtype()), ("half_length", "f8"),
                            ("load", "f8"), ("message", h5py.string_dtype())])

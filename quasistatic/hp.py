@@ -94,6 +94,26 @@ def tip_distances(levels: int) -> np.ndarray:
     return np.concatenate([RATIO ** np.arange(levels + 1), [0.0]])
 
 
+class TipMesh:
+    """The elements between the nodes ``dist`` (distances from the tip, :func:`tip_distances`):
+    midpoints ``dm`` and half-widths ``h`` as distances, so that ``x = 1 - dm + h s`` on element
+    ``e``; shared by both hp methods' assembly and series."""
+
+    def __init__(self, dist: np.ndarray):
+        self.dist = dist
+        self.dm = 0.5 * (dist[:-1] + dist[1:])
+        self.h = 0.5 * (dist[:-1] - dist[1:])
+        self._increasing = dist[::-1].copy()
+
+    def element(self, r: np.ndarray, nearer_tip: bool) -> tuple:
+        """``(element, local s)`` of the points at distances ``r``; at a node, the element nearer
+        the tip (``nearer_tip``) or the one farther from it."""
+        ne = self.h.size
+        side = "left" if nearer_tip else "right"
+        e = np.clip(ne - np.searchsorted(self._increasing, r, side=side), 0, ne - 1)
+        return e, (self.dm[e] - r) / self.h[e]
+
+
 #: points within this (in the local coordinate) of an element end are at the end: the logs dropped
 #: there cancel only if both neighbours drop the same one
 END = 1e-12
@@ -210,7 +230,8 @@ def parts(levels: int, p: int) -> tuple:
     number of levels)."""
     dist = tip_distances(levels)
     ne = dist.size - 1
-    dm, h = 0.5 * (dist[:-1] + dist[1:]), 0.5 * (dist[:-1] - dist[1:])
+    mesh = TipMesh(dist)
+    dm, h = mesh.dm, mesh.h
     g, _ = leg.leggauss(p)
     gl, _ = leg.leggauss(p + 1)
     # x = 1 - dm + h s, so the distance of local point s is dm - h s
@@ -256,9 +277,8 @@ class HpSeries:
         self.resolution = p
         full = np.concatenate([self.raw, [0.0]])                  # index -1 -> phi(0) = 0
         self.coef = _shape_coefficients(p) @ full[dofs].T         # (p+1, elements) Legendre coefficients
-        self._dm = 0.5 * (dist[:-1] + dist[1:])                   # midpoints' distances from the tip
-        self._h = 0.5 * (dist[:-1] - dist[1:])
-        self._ascending = dist[::-1].copy()
+        self.mesh = TipMesh(dist)
+        self._dm, self._h = self.mesh.dm, self.mesh.h
         #: the last element's enrichment: phi += c s ln(s/rho), s = 1 - |x| < rho (module docstring)
         self.c_tip, self.rho = float(self.raw[-1]), float(2.0 * self._h[-1])
 
@@ -269,10 +289,8 @@ class HpSeries:
     def _locate(self, x):
         """``(|x|, element, local s)``; at a node, the element nearer the tip."""
         ax = np.abs(np.asarray(x, float)).ravel()
-        r = 1.0 - ax
-        ne = self._h.size
-        e = np.clip(ne - np.searchsorted(self._ascending, r, side="left"), 0, ne - 1)
-        return ax, e, (self._dm[e] - r) / self._h[e]
+        e, s = self.mesh.element(1.0 - ax, nearer_tip=True)
+        return ax, e, s
 
     def _series(self, x, coef, degree: int) -> np.ndarray:
         """``sum_k coef[k, e(x)] P_k(s(x))`` at every ``x`` (flattened)."""

@@ -51,7 +51,7 @@ import math
 import numpy as np
 from numpy.polynomial import legendre as leg
 
-from .hp import RATIO, _q_finite, _shape_coefficients, element_moments, tip_distances
+from .hp import RATIO, TipMesh, _q_finite, _shape_coefficients, element_moments, tip_distances
 from .linalg import FactoredSystem, equilibrated, solve_equilibrated
 from .parameters import layer_width
 from .partscache import persistent
@@ -175,7 +175,8 @@ def parts(levels: int, p: int) -> tuple:
     ``phi'`` and ``phi``.  Cached per mesh and degree."""
     dist = tip_distances(levels)
     ne = dist.size - 1
-    dm, h = 0.5 * (dist[:-1] + dist[1:]), 0.5 * (dist[:-1] - dist[1:])
+    mesh = TipMesh(dist)
+    dm, h = mesh.dm, mesh.h
     m = 1.0 - dm
     n = ne * p
     dofs = _dofs(ne, p)
@@ -236,14 +237,11 @@ class CurvatureHpSeries:
         self.dist, self.p, self.resolution = dist, p, p
         self.b0 = float(self.raw[-1])
         self.cpsi, self.cdphi, self.cphi = (t @ self.raw for t in tensors)   # (elements, degree + 1)
-        self._dm = 0.5 * (dist[:-1] + dist[1:])
-        self._h = 0.5 * (dist[:-1] - dist[1:])
-        self._increasing = dist[::-1].copy()
+        self.mesh = TipMesh(dist)
+        self._dm, self._h = self.mesh.dm, self.mesh.h
 
     def _element(self, r: np.ndarray) -> tuple:
-        ne = self._dm.size
-        e = np.clip(ne - np.searchsorted(self._increasing, r, side="right"), 0, ne - 1)
-        return e, (self._dm[e] - r) / self._h[e]
+        return self.mesh.element(r, nearer_tip=False)
 
     def _series(self, r: np.ndarray, coef: np.ndarray) -> np.ndarray:
         e, s = self._element(r)

@@ -120,15 +120,15 @@ class FactoredSystem:
 
     def __init__(self, matrix: np.ndarray, *, norm1: float | None = None, overwrite: bool = False):
         pin_blas_threads()
-        self.matrix = np.asarray(matrix, dtype=float)
-        n = self.matrix.shape[0]
+        matrix = np.asarray(matrix, dtype=float)
+        n = matrix.shape[0]
         self._condition = None
         self._kernels = _lukernels() if compiled() else None
-        if self._kernels is not None and self.matrix.ndim == 2 and n == self.matrix.shape[1] and 0 < n <= COMPILED_LU:
+        if self._kernels is not None and matrix.ndim == 2 and n == matrix.shape[1] and 0 < n <= COMPILED_LU:
             # small systems (the coarse levels of every estimate): partial-pivoting LU in compiled
             # loops, the factors getrf would give up to rounding, in a fixed order (deterministic)
             # and without the wrapper's call cost, which exceeds the factorisation there
-            work = np.ascontiguousarray(self.matrix)
+            work = np.ascontiguousarray(matrix)
             self.norm1 = float(self._kernels.norm1(work)) if norm1 is None else float(norm1)
             self._lu_c, self._piv64 = self._kernels.lu(work)
             self.lu, self.piv = self._lu_c, self._piv64
@@ -136,10 +136,10 @@ class FactoredSystem:
         # LAPACK getrf directly: scipy.linalg.lu_factor's array-API wrapper costs more than the
         # factorisation at moderate sizes; info > 0 (an exactly singular U) is kept and shows as
         # an infinite condition number
-        self.norm1 = float(np.abs(self.matrix).sum(axis=0).max()) if norm1 is None else float(norm1)
+        self.norm1 = float(np.abs(matrix).sum(axis=0).max()) if norm1 is None else float(norm1)
         # (overwrite: the caller's matrix, if already an aligned Fortran buffer, is the workspace)
-        inplace = overwrite and self.matrix.flags.f_contiguous and not self.matrix.ctypes.data % ALIGN
-        work = self.matrix if inplace else aligned(self.matrix)
+        inplace = overwrite and matrix.flags.f_contiguous and not matrix.ctypes.data % ALIGN
+        work = matrix if inplace else aligned(matrix)
         self.lu, self.piv, info = lapack.dgetrf(work, overwrite_a=1)
         if self.lu.ctypes.data % ALIGN:              # getrf worked on a copy after all
             self.lu = aligned(self.lu)
@@ -154,10 +154,7 @@ class FactoredSystem:
         order, no per-call wrapper cost); otherwise LAPACK ``getrs`` in place on an aligned copy
         of ``rhs`` (:func:`aligned`)."""
         if self._kernels is not None and np.ndim(rhs) == 1 and self.lu.shape[0] <= COMPILED_SOLVE:
-            if self._lu_c is None:
-                self._lu_c = np.ascontiguousarray(self.lu)
-                self._piv64 = np.asarray(self.piv, dtype=np.int64)
-            return self._kernels.lu_solve(self._lu_c, self._piv64, np.asarray(rhs, dtype=float),
+            return self._kernels.lu_solve(*self._compiled_factors(), np.asarray(rhs, dtype=float),
                                           1 if transpose else 0)
         b = aligned(rhs)
         x, info = lapack.dgetrs(self.lu, self.piv, b, trans=1 if transpose else 0, overwrite_b=1)
@@ -186,10 +183,14 @@ class FactoredSystem:
         with aligned vectors (:func:`hager_lapack`): either way a function of the matrix alone."""
         if self._kernels is None:
             return hager_lapack(self.lu, self.piv, iterations)
+        return float(self._kernels.hager(*self._compiled_factors(), iterations))
+
+    def _compiled_factors(self) -> tuple:
+        """The factors in the compiled kernels' layout (C order, 64-bit pivots), made once."""
         if self._lu_c is None:
             self._lu_c = np.ascontiguousarray(self.lu)
             self._piv64 = np.asarray(self.piv, dtype=np.int64)
-        return float(self._kernels.hager(self._lu_c, self._piv64, iterations))
+        return self._lu_c, self._piv64
 
     @property
     def det_sign(self) -> float:

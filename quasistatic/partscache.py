@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import json
 import os
 import tempfile
 from pathlib import Path
@@ -58,38 +59,23 @@ def source_digest() -> str:
     return _digest
 
 
-def _flatten(value, prefix: str, out: dict) -> str:
-    """The arrays of a (nested) tuple as ``out[name]``, and the tuple's shape as a spec string."""
+def _flatten(value, prefix: str, out: dict):
+    """The arrays of a (nested) tuple as ``out[name]``; returned, the tuple's shape with the names
+    in place of the arrays (nested lists, stored as JSON)."""
     if isinstance(value, tuple):
-        return "(" + ",".join(_flatten(v, f"{prefix}{i}_", out) for i, v in enumerate(value)) + ")"
+        return [_flatten(v, f"{prefix}{i}_", out) for i, v in enumerate(value)]
     name = prefix.rstrip("_") or "a"
     out[name] = np.asarray(value)
     return name
 
 
-def _unflatten(spec: str, arrays) -> tuple:
-    """The inverse of :func:`_flatten`, from the spec string and the loaded arrays."""
-    stack: list[list] = [[]]
-    token = ""
-    for ch in spec:
-        if ch == "(":
-            stack.append([])
-        elif ch in ",)":
-            if token:
-                arr = arrays[token]
-                arr.flags.writeable = False
-                stack[-1].append(arr)
-                token = ""
-            if ch == ")":
-                done = tuple(stack.pop())
-                stack[-1].append(done)
-        else:
-            token += ch
-    if token:                                    # a single array, no tuple
-        arr = arrays[token]
-        arr.flags.writeable = False
-        return arr
-    return stack[0][0]
+def _unflatten(shape, arrays):
+    """The inverse of :func:`_flatten`: the (nested) tuple of read-only arrays."""
+    if isinstance(shape, list):
+        return tuple(_unflatten(v, arrays) for v in shape)
+    arr = arrays[shape]
+    arr.flags.writeable = False
+    return arr
 
 
 def _path(fn, args: tuple) -> Path | None:
@@ -126,15 +112,15 @@ def _load(path: Path):
     try:
         with np.load(path, allow_pickle=False) as data:
             arrays = {k: data[k] for k in data.files}
-        spec = str(arrays.pop("__spec__"))
-        return _unflatten(spec, arrays)
+        shape = json.loads(str(arrays.pop("__spec__")))
+        return _unflatten(shape, arrays)
     except (OSError, ValueError, KeyError, IndexError, EOFError):
         return None
 
 
 def _save(path: Path, value) -> None:
     arrays: dict = {}
-    spec = _flatten(value, "", arrays)
+    spec = json.dumps(_flatten(value, "", arrays))
     if sum(a.nbytes for a in arrays.values()) > MAX_BYTES:
         return
     try:
