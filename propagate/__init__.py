@@ -10,14 +10,14 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from .history import History
+    from .files.history import History
 
 __version__ = "0.1.0"
 
 
 def simulate(scene, **kwargs) -> History:
-    """Run a scene (a :class:`propagate.scene.Scene` or a scene file); see :func:`propagate.growth.simulate`."""
-    from .growth import simulate as _simulate
+    """Run a scene (a :class:`propagate.scene.Scene` or a scene file); see :func:`propagate.drivers.levels.simulate`."""
+    from .drivers.levels import simulate as _simulate
     return _simulate(scene, **kwargs)
 
 

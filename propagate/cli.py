@@ -67,11 +67,12 @@ def _print_table(rows: dict) -> None:
 def cmd_solve(args) -> int:
     import warnings
 
-    from quasistatic import SolutionWarning, linalg, solve
+    from quasistatic import SolutionWarning, solve
+    from quasistatic.numerics import linalg
 
     warnings.simplefilter("ignore", SolutionWarning)        # the table and JSON list the warnings
     # one solve in a new process: LAPACK-only kernels, since numba's start-up (0.35 s) would cost
-    # more than the solve (quasistatic.linalg; NANOFRACTURE_COMPILED=1 keeps the compiled ones)
+    # more than the solve (quasistatic.numerics.linalg; NANOFRACTURE_COMPILED=1 keeps the compiled ones)
     with linalg.one_shot():
         return _solve_and_print(args, solve)
 
@@ -83,7 +84,7 @@ def _solve_and_print(args, solve) -> int:
         raise InputError("--stretching and --bending are parameters of --model steigmann-ogden")
     try:
         if args.model == "perturbation":
-            from quasistatic.perturbation import solve_perturbation
+            from quasistatic.models.perturbation import solve_perturbation
             if args.gamma1 or args.method != "auto" or args.terms or args.nodes or args.tol:
                 raise ValueError("--model perturbation (Chapter IV, closed form) takes --nu, --sigma, "
                                  "--gamma0 and --phi0 only")
@@ -162,7 +163,7 @@ def _check_exaggeration(value) -> None:
 
 
 def _load_history(path: str):
-    from .history import HistoryError, load
+    from .files.history import HistoryError, load
     try:
         return load(path)
     except HistoryError as exc:
@@ -172,7 +173,7 @@ def _load_history(path: str):
 def _rerun_observers(args, scene):
     if not args.rerun:
         return ()
-    from .replay import RerunLogger, scene_exaggeration
+    from .views.replay import RerunLogger, scene_exaggeration
     _check_output("--rerun", args.rerun, ".rrd")
     _probe_writable("--rerun", args.rerun)
     _check_exaggeration(args.exaggeration)
@@ -183,7 +184,7 @@ def _rerun_observers(args, scene):
 def cmd_replay(args) -> int:
     import os
 
-    from .replay import default_exaggeration, replay
+    from .views.replay import default_exaggeration, replay
 
     hist = _load_history(args.history)
     rrd = args.rrd or os.path.splitext(args.history)[0] + ".rrd"
@@ -209,9 +210,9 @@ def cmd_plot(args) -> int:
 
     import h5py
 
-    from .plots import plot_history, plot_sweep
     from .scene import parse_scene
-    from .sweep import SweepError, load_results
+    from .studies.sweep import SweepError, load_results
+    from .views.plots import plot_history, plot_sweep
 
     src = args.history
     fmt = None
@@ -244,7 +245,7 @@ def cmd_plot(args) -> int:
         numeric = [k for k, v in res["outputs"].items() if not isinstance(v, list)]
         if output not in numeric:
             raise InputError(f"--output must be one of {', '.join(numeric)}; got {output!r}")
-        from .plots import PlotError
+        from .views.plots import PlotError
         try:
             paths = plot_sweep(res, out, output, x, y)
         except PlotError as exc:
@@ -261,9 +262,9 @@ def cmd_plot(args) -> int:
 def cmd_sweep(args) -> int:
     import os
 
-    from .locking import FileLocked
-    from .shadowfile import WriteError
-    from .sweep import SweepError, load_sweep, run_sweep
+    from .files.locking import FileLocked
+    from .files.shadowfile import WriteError
+    from .studies.sweep import SweepError, load_sweep, run_sweep
 
     if args.workers is not None and not 1 <= args.workers <= 256:
         raise InputError(f"--workers must be in 1..256, got {args.workers}")
@@ -286,7 +287,7 @@ def cmd_sweep(args) -> int:
                                  "replace it, or --resume to continue it)")
             _check_output("--out", args.out, HDF5_SUFFIXES)
         if not args.quiet and not args.resume:
-            from .sweep import estimate_seconds
+            from .studies.sweep import estimate_seconds
             workers = args.workers or (os.cpu_count() or 1)
             print(f"{len(sweep.points)} points; about {estimate_seconds(sweep, workers):.0f} s on "
                   f"{'the scheduler' if args.scheduler else f'{workers} local workers'} (a rough estimate)",
@@ -311,7 +312,7 @@ def cmd_sweep(args) -> int:
 def cmd_bench(args) -> int:
     import os
 
-    from .bench import markdown, run_bench, write
+    from .studies.bench import markdown, run_bench, write
 
     out = args.out
     parent = os.path.dirname(os.path.abspath(out))
@@ -328,11 +329,11 @@ def cmd_bench(args) -> int:
 def cmd_run(args) -> int:
     import os
 
-    from .growth import resume, simulate
-    from .history import HistoryError
-    from .locking import FileLocked
+    from .drivers.levels import resume, simulate
+    from .files.history import HistoryError
+    from .files.locking import FileLocked
+    from .files.shadowfile import WriteError
     from .scene import SceneError, load_scene
-    from .shadowfile import WriteError
 
     progress = not (args.quiet or args.json)
     if args.flush_steps is not None and not 1 <= args.flush_steps <= 100000:
@@ -586,8 +587,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     import logging
 
-    from quasistatic.blas import set_environment_default
-    from quasistatic.linalg import compiled
+    from quasistatic.numerics.blas import set_environment_default
+    from quasistatic.numerics.linalg import compiled
     try:
         set_environment_default()
         compiled()                   # NANOFRACTURE_COMPILED, checked before any work

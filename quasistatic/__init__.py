@@ -5,7 +5,7 @@
 >>> sol.tip_curvature, sol.error_estimate, sol.method, sol.resolution   # doctest: +SKIP
 
 The names below load their modules on first use (PEP 562), so that importing a small part
-(``quasistatic.blas`` before numpy, the command line's start-up) does not import them all.
+(``quasistatic.numerics.blas`` before numpy, the command line's start-up) does not import them all.
 """
 
 from __future__ import annotations
@@ -16,12 +16,12 @@ import types
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from .parameters import FORMULATIONS, MODELS, Parameters
+    from .models.parameters import FORMULATIONS, MODELS, Parameters
     from .singular import determinant_sign, singular_points
     from .solution import Solution, SolutionWarning
     from .solve import METHODS, solve
 
-_WHERE = {"FORMULATIONS": "parameters", "MODELS": "parameters", "Parameters": "parameters",
+_WHERE = {"FORMULATIONS": "models.parameters", "MODELS": "models.parameters", "Parameters": "models.parameters",
           "determinant_sign": "singular", "singular_points": "singular", "Solution": "solution",
           "SolutionWarning": "solution",
           "METHODS": "solve", "solve": "solve"}

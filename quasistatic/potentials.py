@@ -18,7 +18,7 @@ From them (units: the potential's own, consistent, e.g. energy = stress * length
 * ``Phi0 = 2 int_0^inf int_0^inf int_R phi = 2 pi int r^2 phi(r) dr`` (2.51) (stress),
 * ``Theta(rho) = int_R phi(sqrt(rho^2 + c^2)) dc`` (the thin-gap potential per unit opening),
   the kernel ``theta(rho) = -2 Theta'(rho) / rho`` of (3.103)-(3.104), and the
-  crack-line kernel ``kappa`` of (3.105) (:mod:`quasistatic.bodyforce`).
+  crack-line kernel ``kappa`` of (3.105) (:mod:`quasistatic.models.bodyforce`).
 
 Singular potentials (Lennard-Jones) use the hard-sphere approximation of Section 2.1: ``w = 0``
 for ``r < core``; every potential may be cut off (and shifted to 0) at ``cutoff``.

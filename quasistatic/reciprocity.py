@@ -16,13 +16,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .chebyshev import ChebyshevSeries, galerkin_system
-from .enriched import pressure_rhs, solve_enriched
 from .fields import opening
-from .lefm import LefmPressureSeries
-from .linalg import FactoredSystem
-from .parameters import check_choice, check_finite, shear_sign, validate
-from .spectral import solve_weighted
+from .methods.chebyshev import ChebyshevSeries, galerkin_system
+from .methods.enriched import pressure_rhs, solve_enriched
+from .methods.spectral import solve_weighted
+from .models.lefm import LefmPressureSeries
+from .models.parameters import check_choice, check_finite, shear_sign, validate
+from .numerics.linalg import FactoredSystem
 
 #: default resolution per method
 TERMS = {"closed-form": 64, "spectral": 128, "galerkin": 128, "chebyshev": 400, "enriched": 64,

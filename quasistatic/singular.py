@@ -1,6 +1,6 @@
 """The singular set of Theorem 2 for the printed formulation.
 
-The collocated operator of :mod:`quasistatic.spectral` is affine in ``gamma0``:
+The collocated operator of :mod:`quasistatic.methods.spectral` is affine in ``gamma0``:
 ``A(gamma0) = (zeta1 A0 + s zeta2 gamma1 A2) + gamma0 A1``, so the parameters
 where it is singular at fixed ``(gamma1, nu)`` are the real eigenvalues of the
 generalized eigenproblem ``(zeta1 A0 + s zeta2 gamma1 A2) v = -gamma0 A1 v``.
@@ -16,9 +16,9 @@ import warnings
 import numpy as np
 import scipy.linalg as sla
 
-from .linalg import FactoredSystem
-from .parameters import check_finite, shear_sign
-from .spectral import collocation_parts
+from .methods.spectral import collocation_parts
+from .models.parameters import check_finite, shear_sign
+from .numerics.linalg import FactoredSystem
 
 
 def _pencil_values(terms: int, gamma1: float, nu: float, sign: float) -> np.ndarray:

@@ -11,7 +11,7 @@ import numpy as np
 
 from . import fields
 from .energy import irwin_flux
-from .parameters import Parameters
+from .models.parameters import Parameters
 
 SQRT_2PI = float(np.sqrt(2.0 * np.pi))
 
@@ -216,7 +216,7 @@ class Solution:
     def b0(self) -> float:
         """Coefficient of ``phi'' ~ b0 (1 - x)^(-1/2)`` at ``x = 1`` (``curvature`` only).
 
-        From the equation ((B0) in :mod:`quasistatic.spectral`) where the representation
+        From the equation ((B0) in :mod:`quasistatic.methods.spectral`) where the representation
         has it and ``zeta2 >= 1e-3``; otherwise ``sum c_n / sqrt 2`` (second order).
         """
         if "b0" in self.tip_values:
@@ -408,7 +408,7 @@ class BodyForceSolution(Solution):
 
     The profile, slope, tip slope and curvature, ``b0`` and the tip stress are those of the
     representation, as for :class:`Solution`; for ``lefm`` the stress intensity comes from the
-    strength of the square-root term (:class:`quasistatic.bodyforce.SingularSeries`).  The local
+    strength of the square-root term (:class:`quasistatic.models.bodyforce.SingularSeries`).  The local
     tip flux is Irwin's ``(1 - nu^2) K^2`` for ``lefm`` (the body force is bounded at the tip) and
     as for :class:`Solution` otherwise.  Not derived with a body force (``NotImplementedError``):
     the compliance energy release rate, the stress ahead of the tip, the face strain, the

@@ -18,16 +18,23 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from . import chebyshev, enriched, spectral, spline
-from .chebyshev import solve_chebyshev
 from .energy import compliance_release_rate, constant_tip_flux, curvature_tip_flux
-from .enriched import solve_enriched
 from .fields import crack_volume, face_strain
-from .lefm import LefmClosedForm
-from .parameters import FORMULATIONS, check_choice, check_finite, layer_width, shear_sign, validate
+from .methods import chebyshev, enriched, spectral, spline
+from .methods.chebyshev import solve_chebyshev
+from .methods.enriched import solve_enriched
+from .methods.spectral import solve_weighted
+from .methods.spline import solve_spline
+from .models.lefm import LefmClosedForm
+from .models.parameters import (
+    FORMULATIONS,
+    check_choice,
+    check_finite,
+    layer_width,
+    shear_sign,
+    validate,
+)
 from .solution import Solution, SolutionWarning
-from .spectral import solve_weighted
-from .spline import solve_spline
 
 METHODS = {
     "lefm": ("auto", "closed-form"),
@@ -44,7 +51,7 @@ RESOLUTION = {
     "hp": (8, 48, None),
 }
 MIN_RESOLUTION = {"chebyshev": 1, "spectral": 2, "galerkin": 2, "spline": 4, "weighted": 1, "hp": 2}
-#: methods with the mutual body force of Section 3.5 (quasistatic.bodyforce); "weighted" is the
+#: methods with the mutual body force of Section 3.5 (quasistatic.models.bodyforce); "weighted" is the
 #: square-root weighted basis of (3.108) without surface tension
 BODY_FORCE_METHODS = {"lefm": ("auto", "weighted"), "constant": ("auto", "spectral", "chebyshev"),
                       "curvature": ("auto", "spectral", "galerkin")}
@@ -53,10 +60,10 @@ BODY_FORCE_METHODS = {"lefm": ("auto", "weighted"), "constant": ("auto", "spectr
 MAX_RESOLUTION = {"chebyshev": 4096, "spectral": 2048, "galerkin": 2048, "spline": 2048, "weighted": 2048,
                   "hp": 64}
 #: the constant model's auto method: the enriched series where it meets tol cheaply, hp collocation on
-#: the graded mesh (quasistatic.hp) where gamma0/zeta1 is below this (propagate bench, small surface)
+#: the graded mesh (quasistatic.methods.hp) where gamma0/zeta1 is below this (propagate bench, small surface)
 HP_BELOW = 0.1
 #: the curvature model's auto method (consistent formulation): the weighted Galerkin series where the
-#: tip layer is thick, hp collocation (quasistatic.hpcurvature) where its width
+#: tip layer is thick, hp collocation (quasistatic.methods.hpcurvature) where its width
 #: parameters.layer_width is below this (propagate bench, small surface)
 HP_LAYER_BELOW = 0.01
 DEFAULT_TOL = 1e-10
@@ -102,7 +109,7 @@ def _check_resolution(name: str, value, minimum: int, maximum: int, method: str)
 def _discretise(model, method, params, sign, resolution, body=None):
     """One solve at one resolution: ``(representation, factored system or None)``."""
     if body is not None:
-        from . import bodyforce
+        from .models import bodyforce
         if model == "lefm":
             return bodyforce.solve_singular(resolution, params.zeta1, params.sigma, body)
         if model == "constant":
@@ -115,11 +122,11 @@ def _discretise(model, method, params, sign, resolution, body=None):
     if method == "chebyshev":
         return solve_chebyshev(resolution, params.gamma0, params.zeta1, params.sigma)
     if method == "hp" and model == "curvature":
-        from .hpcurvature import solve_hp_curvature
+        from .methods.hpcurvature import solve_hp_curvature
         return solve_hp_curvature(resolution, params.zeta1, params.zeta2, params.gamma0, params.gamma1,
                                   params.sigma, sign)
     if method == "hp":
-        from .hp import solve_hp
+        from .methods.hp import solve_hp
         return solve_hp(resolution, params.gamma0, params.zeta1, params.sigma)
     if model == "constant":
         return solve_enriched(resolution, params.gamma0, params.zeta1, params.sigma)
@@ -136,11 +143,11 @@ def scaling_tangent(model, method, params, sign, rep, system):
     if method == "chebyshev":
         return chebyshev.scaling_tangent(rep, system, params.gamma0, params.zeta1)
     if method == "hp" and model == "curvature":
-        from . import hpcurvature
+        from .methods import hpcurvature
         return hpcurvature.scaling_tangent(rep, system, params.zeta1, params.zeta2, params.gamma0,
                                            params.gamma1, sign)
     if method == "hp":
-        from . import hp
+        from .methods import hp
         return hp.scaling_tangent(rep, system, params.gamma0, params.zeta1)
     if model == "constant":
         return enriched.scaling_tangent(rep, system, params.gamma0)
@@ -343,7 +350,7 @@ def _residual_points(model: str, method: str, resolution: int) -> tuple:
 
 
 def _layer(params) -> float:
-    """The curvature model's tip-layer width (:func:`quasistatic.parameters.layer_width`)."""
+    """The curvature model's tip-layer width (:func:`quasistatic.models.parameters.layer_width`)."""
     return layer_width(params.zeta1, params.zeta2, params.gamma0, params.gamma1)
 
 
@@ -449,11 +456,11 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     gamma0, gamma1 : float
         Scaled surface-tension parameters (3.59): ``gamma0 / (E a)``, ``gamma1 / (E a^2)``.
     formulation : {"consistent", "printed"}
-        Shear face condition for ``curvature`` (see :func:`quasistatic.parameters.shear_sign`).
+        Shear face condition for ``curvature`` (see :func:`quasistatic.models.parameters.shear_sign`).
     method : str
         ``auto`` (default), or per model: ``closed-form`` (lefm); ``spectral``, ``chebyshev``,
-        ``hp`` (constant: :mod:`quasistatic.hp`); ``spectral``, ``galerkin``, ``spline``, ``hp``
-        (curvature, ``hp`` for the consistent formulation: :mod:`quasistatic.hpcurvature`).
+        ``hp`` (constant: :mod:`quasistatic.methods.hp`); ``spectral``, ``galerkin``, ``spline``, ``hp``
+        (curvature, ``hp`` for the consistent formulation: :mod:`quasistatic.methods.hpcurvature`).
         ``auto`` picks ``hp`` where the tip layer is thin (``gamma0 < 0.1 zeta1``; layer width
         below :data:`HP_LAYER_BELOW`) and says so in the notes.
     nodes : int, optional
@@ -467,7 +474,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         ``steigmann-ogden`` only: the surface stretching modulus / ``(E a)`` and the bending
         rigidity / ``(E a^3)`` (:func:`quasistatic.steigmann.solve_steigmann_ogden`, which this
         dispatches to; its result is a :class:`~quasistatic.steigmann.SteigmannOgdenSolution`).
-    body_force : quasistatic.bodyforce.BodyForce, optional
+    body_force : quasistatic.models.bodyforce.BodyForce, optional
         The mutual body force of Section 3.5 ((3.108)-(3.110)); methods ``weighted`` (``lefm``),
         ``chebyshev`` (``constant``), ``spectral``/``galerkin`` (``curvature``).
 
@@ -526,7 +533,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     if fixed is None and k_star > first:
         first = min(cap, 2 ** math.ceil(math.log2(k_star)))
     if fixed is None and kind == "hp-constant":
-        from .hp import mesh_floor_reached, start_degree
+        from .methods.hp import mesh_floor_reached, start_degree
         first = min(cap, start_degree(tol))
         if mesh_floor_reached(params.gamma0 / params.zeta1):
             # the grading's error, which no degree shows, is not estimated there (the estimate is
@@ -597,7 +604,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
             est = est.floored(rounding(system))
 
     if method == "hp" and model == "constant":
-        from .hp import SMALLEST, mesh_floor_reached
+        from .methods.hp import SMALLEST, mesh_floor_reached
         if mesh_floor_reached(params.gamma0 / params.zeta1):
             est = {k: math.inf for k in est}
             warnings.append(f"tol not met: the mesh graded to the tips stops at elements of {SMALLEST:g} "

@@ -37,9 +37,9 @@ import numpy as np
 from numpy.polynomial import chebyshev as cheb
 
 from .energy import curvature_tip_flux
-from .linalg import FactoredSystem
-from .parameters import PlaneStrain, check_scaled
-from .spectral import galerkin_rule
+from .methods.spectral import galerkin_rule
+from .models.parameters import PlaneStrain, check_scaled
+from .numerics.linalg import FactoredSystem
 
 
 @dataclass(frozen=True)
@@ -71,7 +71,7 @@ class SurfaceParameters(PlaneStrain):
 
 
 def check_parameters(nu, sigma, gamma0, stretching, bending) -> SurfaceParameters:
-    """Validate (:func:`quasistatic.parameters.check_scaled`); ``ValueError`` names the parameter."""
+    """Validate (:func:`quasistatic.models.parameters.check_scaled`); ``ValueError`` names the parameter."""
     nu, sigma, surface = check_scaled(nu, sigma, gamma0=gamma0, stretching=stretching, bending=bending)
     gamma0, stretching, bending = surface["gamma0"], surface["stretching"], surface["bending"]
     if gamma0 == 0.0 and bending == 0.0:
@@ -173,7 +173,7 @@ class SteigmannOgdenSeries:
 
     def face_displacement(self, x) -> np.ndarray:
         """``u1 = int_0^x w`` on the faces (odd): ``int_0^x sin(m theta(t)) dt`` in closed form
-        (:func:`quasistatic.spectral`'s ``G_m``)."""
+        (:func:`quasistatic.methods.spectral`'s ``G_m``)."""
         x = np.asarray(x, float)
         th = np.arccos(np.clip(x, -1.0, 1.0))
         if not self.d.size:
@@ -514,7 +514,7 @@ def solve_steigmann_ogden(*, nu: float, sigma: float, gamma0: float = 0.0, stret
     method : {"spectral", "galerkin"}
         Collocation, or the Petrov-Galerkin projection on ``U_{2i} sqrt(1-x^2)`` (a second method).
     """
-    from .parameters import check_choice
+    from .models.parameters import check_choice
     from .solve import _estimates
     params = check_parameters(nu, sigma, gamma0, stretching, bending)
     check_choice("method", method, ("spectral", "galerkin"))

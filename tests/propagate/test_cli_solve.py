@@ -6,7 +6,8 @@ import sys
 
 import pytest
 
-from quasistatic import linalg, solve
+from quasistatic import solve
+from quasistatic.numerics import linalg
 
 JSON_KEYS = {"model", "formulation", "method", "resolution", "nu", "sigma", "gamma0", "gamma1",
              "tip_slope", "tip_curvature", "tip_stress", "opening_center", "min_opening",
@@ -26,7 +27,7 @@ def test_solve_json_has_exactly_the_contract_keys_and_matches_api():
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
     assert set(out) == JSON_KEYS
-    with linalg.kernels(False):                 # propagate solve's kernels (quasistatic.linalg)
+    with linalg.kernels(False):                 # propagate solve's kernels (quasistatic.numerics.linalg)
         ref = solve("curvature", nu=0.33, sigma=0.02, gamma0=0.1, gamma1=1.0, terms=64)
     assert out["tip_curvature"] == ref.tip_curvature and out["resolution"] == 64
     assert out["method"] == "galerkin" and out["formulation"] == "consistent"

@@ -13,10 +13,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from propagate.cli import main
-from propagate.sweep import Sweep, SweepError
-
-from .scenes import CCTS
-from .test_sweep import SMALL
+from propagate.studies.sweep import Sweep, SweepError
+from tests.propagate.scenes import CCTS
+from tests.propagate.studies.test_sweep import SMALL
 
 BAD_VALUES = st.one_of(
     st.just(10**400), st.just(-(10**400)), st.just(1e308), st.just(-1e308), st.just(1e-308), st.just(float("nan")),

@@ -11,11 +11,10 @@ import numpy as np
 import pytest
 
 from propagate.cli import main
-from propagate.growth import resume, simulate
-from propagate.history import load
+from propagate.drivers.levels import resume, simulate
+from propagate.files.history import load
 from propagate.scene import SceneError, parse_scene
-
-from .scenes import CCTS, SINGULAR
+from tests.propagate.scenes import CCTS, SINGULAR
 
 
 def cli(*args):
@@ -74,7 +73,7 @@ def test_printed_scene_is_not_inadmissible_at_zero_load_and_quotes_the_opening_a
 
 @pytest.mark.slow
 def test_unreachable_scheduler_leaves_no_file_so_the_retry_is_not_refused(tmp_path):
-    from .test_sweep import SMALL
+    from tests.propagate.studies.test_sweep import SMALL
     (tmp_path / "s.toml").write_text(SMALL)
     out = tmp_path / "r.h5"
     p = cli("sweep", str(tmp_path / "s.toml"), "--out", str(out), "--scheduler", "tcp://127.0.0.1:1",
@@ -143,7 +142,7 @@ def test_xarray_opens_steps_and_profiles_with_named_shared_dimensions_and_cf_uni
     the scene's [units], booleans as booleans; to_xarray and export --netcdf agree with it."""
     xr = pytest.importorskip("xarray")
     pytest.importorskip("h5netcdf")
-    from .test_dynamics import GLASS
+    from tests.propagate.drivers.test_dynamics import GLASS
     out = tmp_path / "g.h5"
     hist = simulate(parse_scene(GLASS.replace("outputs = 101", "outputs = 11")), out=str(out))
     steps = xr.open_dataset(out, group="steps", engine="h5netcdf", phony_dims="sort")

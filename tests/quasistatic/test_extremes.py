@@ -11,7 +11,7 @@ def _met(sol):
 
 
 def test_thin_surface_layer_default_tol_threshold():
-    # auto picks hp on the graded mesh (quasistatic.hpcurvature): the default tol = 1e-10 is met
+    # auto picks hp on the graded mesh (quasistatic.methods.hpcurvature): the default tol = 1e-10 is met
     # down to gamma0 = gamma1 = 1e-5; at 1e-6 the estimate stagnates at the conditioning floor
     met = solve("curvature", nu=0.33, sigma=0.02, gamma0=1e-5, gamma1=1e-5)
     assert met.method == "hp" and _met(met)

@@ -38,7 +38,7 @@ def test_odd_slope_even_opening_zero_at_tips(nu, g0, g1, s, f):
        E=st.floats(1.0, 1e3), s=st.floats(1e-4, 0.05))
 def test_dimensional_growth_solve_equals_scaled_solve(a, g0, g1, E, s):
     """The growth loop's solve at half-length a (dimensional) is the scaled solve (README, Scaling)."""
-    from propagate.growth import Simulation
+    from propagate.drivers.levels import Simulation
     from propagate.scene import parse_scene
     text = f"""
 [material]

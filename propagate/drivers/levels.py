@@ -1,0 +1,400 @@
+"""The growth loop over an evolving reference configuration (Chapter V, Section 5.2).
+
+At half-length ``a`` the reference crack is the slit ``|X1| <= a``; scaled by
+``a`` it is the unit slit with ``gamma0* = gamma0/(E a)``, ``gamma1* = gamma1/(E a^2)``,
+``sigma* = sigma/E``.  Points are not transferred between bulk and surface: a
+growth increment lengthens the slit by ``da`` at each tip and the next static
+solve is on the new slit.
+
+Loop, per load level of the ramp: solve (once per half-length, at unit load:
+the problem is linear in ``sigma``), evaluate the criterion, and while it holds
+advance both tips by ``da`` and re-evaluate at the same load.  Each evaluation
+is a *step*.  Events: ``initiation`` (at the exact critical load, located
+between two ramp levels), ``unstable_growth`` (at fixed load the criterion
+still holds after an advance and the critical load falls with ``a``),
+``stable_growth`` and ``arrest``, ``entropy_violation`` (growth with negative
+dissipation, (5.11)), and the admissibility events ``interpenetration``,
+``inaccurate``, ``near_singular`` and ``singular_crossing`` (the path of the
+scaled parameters crosses the singular set of Theorem 2: detected by a change
+of sign of the determinant of the collocated operator, located by bisection).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import math
+import os
+import signal
+import threading
+from dataclasses import dataclass, replace
+from functools import lru_cache
+
+import numpy as np
+
+from ..files.history import Event, HDF5Writer, History, MemoryWriter, load
+from ..physics.criteria import TipState, make_criterion
+from ..physics.tipstates import AHEAD_R, StaticTips
+from ..views.replay import TeeWriter
+
+log = logging.getLogger(__name__)
+
+
+@contextlib.contextmanager
+def _stop_requests():
+    """A list that becomes non-empty when SIGINT or SIGTERM arrives (main thread only)."""
+    requests: list[int] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield requests
+        return
+    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+    for sig in previous:
+        signal.signal(sig, lambda signum, frame: requests.append(signum))
+    try:
+        yield requests
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+@contextlib.contextmanager
+def stepping(progress: bool, total: int, initial: int, unit: str):
+    """The loop around the steps of either driver: a progress bar (tqdm, off when stderr is not a
+    terminal) and the stop requests of :func:`_stop_requests`.  Yields ``tick(postfix, finished)``,
+    called after each step: it advances the bar (``postfix()`` is evaluated only when a bar is
+    shown) and raises ``KeyboardInterrupt`` between steps, never inside a write, when a stop was
+    requested and the run is not finished."""
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=total, initial=initial, unit=unit, leave=True, dynamic_ncols=True, disable=None)
+    with _stop_requests() as stop:
+        def tick(postfix, finished: bool) -> None:
+            if bar is not None:
+                bar.update(1)
+                bar.set_postfix_str(postfix())
+            if stop and not finished:
+                raise KeyboardInterrupt
+        try:
+            yield tick
+        finally:
+            if bar is not None:
+                bar.close()
+
+
+@dataclass
+class LoopState:
+    """Everything the next step depends on (a history's last step determines it)."""
+
+    step: int = 0
+    k: int = 0                  # load level index
+    advances: int = 0           # increments so far: a = a0 + advances * da
+    grown_here: int = 0         # advances at the current load level
+    initiated: bool = False
+    unstable_here: bool = False
+    total: float = 0.0
+    strained: bool = False      # a large_strain event was recorded
+    done: bool = False
+
+
+class Simulation:
+    """One scene's growth run; observers receive each step and event as it happens."""
+
+    def __init__(self, scene, writer=None):
+        self.scene = scene
+        self.criterion = make_criterion(scene)
+        self.writer = writer if writer is not None else MemoryWriter()
+        self.static = StaticTips(scene)
+        self.x = self.static.x
+        self.stopped_by_admissibility = False
+        self._checked: set[int] = set()
+        self._tip = lru_cache(maxsize=4)(self._tip_uncached)
+
+    # ------------------------------------------------------------------ static
+    def half_length(self, advances: int) -> float:
+        return self.scene.a0 + advances * self.scene.da
+
+    def scaled(self, a: float) -> dict:
+        return self.static.scaled(a)
+
+    def _tip_uncached(self, advances: int):
+        a = self.half_length(advances)
+        try:
+            return self.static.state(a)
+        except ValueError as exc:
+            from ..scene import SceneError
+            raise SceneError(f"the solver refuses the static problem at a = {a:.10g} ({exc}); the history "
+                             "holds every step before") from None
+
+    def check(self) -> None:
+        """Solve at ``a0`` before anything is written: a scene whose static problem the solver
+        refuses is a bad scene (:class:`~propagate.scene.SceneError`), not a crash mid-run."""
+        self._tip(0)          # SceneError naming a0 if the solver refuses it
+
+    # -------------------------------------------------------------------- loop
+    def _event(self, st: LoopState, kind: str, a: float, load: float, message: str) -> None:
+        self.writer.event(Event(st.step, kind, float(a), float(load), message))
+
+    def _admissibility(self, st: LoopState, ts: TipState, load: float) -> bool:
+        """Record admissibility events for a newly reached half-length; True if the run goes on."""
+        if st.advances in self._checked:
+            return True
+        if load == 0.0 and not ts.admissible and not ts.near_singular:
+            return True        # a zero load opens nothing: judged at the first load > 0 here
+        self._checked.add(st.advances)
+        sc = self.scene
+        problems = []          # (kind, half-length of the event, message)
+        if not ts.admissible and not ts.near_singular:
+            problems.append(("interpenetration", ts.a, ts.inadmissibility(load, sc.E)))
+        if ts.near_singular:
+            problems.append(("near_singular", ts.a, (f"condition number {ts.condition_number:.3e}: "
+                                                     "the operator is near-singular (Theorem 2)")))
+        rel = self.criterion.relative_error(ts, load)
+        if sc.tol is not None and rel > sc.tol:
+            problems.append(("inaccurate", ts.a, (f"relative error estimate {rel:.2e} of the criterion's "
+                                                  f"quantity is above tol {sc.tol:g}")))
+        if sc.formulation == "printed" and st.advances > 0:
+            prev = self.half_length(st.advances - 1)
+            a_s = self.static.singular_crossing(prev, ts.a)
+            if a_s is not None:
+                problems.append(("singular_crossing", a_s, self.static.crossing_message(a_s)))
+        for kind, a_ev, msg in problems:
+            self._event(st, kind, a_ev, load, msg)
+        if problems and sc.on_inadmissible == "stop":
+            self.stopped_by_admissibility = True
+            return False
+        return True
+
+    def step(self, st: LoopState) -> LoopState:
+        """Evaluate one step and return the next state."""
+        sc, crit = self.scene, self.criterion
+        ts, prof = self._tip(st.advances)
+        a = ts.a
+        load = float(sc.loads[st.k])
+        s = load / sc.E
+        go_on = self._admissibility(st, ts, load)
+        holds = go_on and crit.holds(ts, load)
+        sigma_c = crit.critical_load(ts)
+        room = a + sc.da <= sc.max_half_length * (1.0 + 1e-12)
+        grow = holds and room
+        diss = crit.dissipation(ts, self._tip(st.advances + 1)[0], load) if grow else 0.0
+        total = st.total + diss
+        row = {
+            "step": st.step, "load_index": st.k, "load": load, "half_length": a,
+            "advances": st.advances, "tip_stress": crit.tip_stress(ts, load),
+            "critical_load": sigma_c, "driving_force": crit.driving_force(ts, load),
+            "dissipation": diss, "dissipation_total": total, "dissipation_body_total": 2.0 * total,
+            "tip_energy_flux": crit.energy_flux(ts, load),
+            "energy_release_rate": crit.release_rate(ts, load),
+            "stress_intensity_ratio": crit.intensity_ratio(ts),
+            "tip_strain": crit.tip_strain(ts, load),
+            "tip_curvature": s * ts.kappa1 / a, "grew": int(grow), "admissible": int(ts.admissible),
+            "relative_error_estimate": crit.relative_error(ts, load), "condition_number": ts.condition_number,
+            "resolution": ts.resolution,
+        }
+        profile = {"opening": a * s * prof["u2"], "face_x1": a * (self.x + s * prof["u1"]),
+                   "stress_ahead": s * sc.E * prof["ahead"],
+                   # 0 at zero load, also where u2,11 is infinite (the tips of the constant model)
+                   "curvature": s * prof["curv"] / a if s else np.zeros_like(prof["curv"])}
+        if not st.strained and row["tip_strain"] > sc.large_strain:
+            self._event(st, "large_strain", a, load, (
+                f"tip strain {row['tip_strain']:.3g} exceeds stop.large_strain = {sc.large_strain:g}: "
+                "outside the small-strain theory the static solution rests on"))
+        if grow and not st.initiated:
+            prev = float(sc.loads[st.k - 1]) if st.k > 0 else -math.inf
+            at = sigma_c if prev < sigma_c <= load else load
+            self._event(st, "initiation", a, at, f"criterion {sc.criterion!r} met at a = {a:.6g}, "
+                        f"critical load {sigma_c:.10g}")
+        if grow and diss < 0.0:
+            self._event(st, "entropy_violation", a, load,
+                        f"growth with negative dissipation {diss:.3e} violates (5.11)")
+        nxt = replace(st, step=st.step + 1, total=total, initiated=st.initiated or grow,
+                      strained=st.strained or row["tip_strain"] > sc.large_strain)
+        if grow and st.grown_here >= 1 and not st.unstable_here:
+            prev_ts, _ = self._tip(st.advances - 1)
+            prev_c = crit.critical_load(prev_ts)
+            if sigma_c <= prev_c:
+                # recorded at the first unstable length, with the exact critical load there
+                self._event(st, "unstable_growth", prev_ts.a, prev_c,
+                            f"at fixed load the criterion keeps holding as the crack grows "
+                            f"(critical load {prev_c:.10g} at a = {prev_ts.a:.6g} falls to {sigma_c:.6g})")
+                nxt.unstable_here = True
+                if sc.on_unstable == "stop":
+                    nxt.done = True
+        if holds and not room:
+            self._event(st, "max_half_length", a, load, f"next increment would pass "
+                        f"max_half_length = {sc.max_half_length:g}")
+            nxt.done = True
+        if grow:
+            nxt.advances, nxt.grown_here = st.advances + 1, st.grown_here + 1
+        else:
+            if st.grown_here > 0 and go_on and not nxt.done:
+                kind = "arrest"
+                if not st.unstable_here:
+                    self._event(st, "stable_growth", a, load, f"grew {st.grown_here} increment(s) "
+                                f"at load {load:.6g}, then the criterion failed")
+                self._event(st, kind, a, load, f"growth arrested at a = {a:.6g}")
+            nxt.k, nxt.grown_here, nxt.unstable_here = st.k + 1, 0, False
+        if not go_on:
+            nxt.done = True
+        if nxt.k >= len(sc.loads):
+            nxt.done = True
+        if not nxt.done and nxt.step >= sc.max_steps:
+            self._event(st, "max_steps", a, load, f"stopped after max_steps = {sc.max_steps}")
+            nxt.done = True
+        row["ended"] = int(nxt.done)
+        self.writer.step(row, profile)
+        return nxt
+
+    def run(self, state: LoopState | None = None, progress: bool = False) -> LoopState:
+        """Step until done.  Ctrl-C (SIGINT) or SIGTERM stop the run after the step in hand:
+        ``KeyboardInterrupt`` is raised between steps, never inside a write."""
+        st = state or LoopState()
+        sc = self.scene
+        bound = len(sc.loads) + math.ceil((sc.max_half_length - sc.a0) / sc.da)   # at most this many
+
+        def postfix(k: int, st: LoopState) -> str:
+            last = getattr(self.writer, "events", [])
+            load = sc.loads[min(k, len(sc.loads) - 1)]
+            return (f"level {min(k + 1, len(sc.loads))}/{len(sc.loads)} load={load:.4g} "
+                    f"a={self.half_length(st.advances):.5g}" + (f" {last[-1].kind}" if last else ""))
+
+        with stepping(progress, min(bound, sc.max_steps), st.step, "step") as tick:
+            while not st.done:
+                k = st.k
+                st = self.step(st)
+                tick(lambda k=k, st=st: postfix(k, st), st.done)
+        return st
+
+    def axes(self) -> dict:
+        return {"x": self.x, "ahead_r": AHEAD_R}
+
+    def state_from(self, hist: History) -> LoopState:
+        return state_from_history(hist, self.scene)
+
+    def resume_from(self, hist: History) -> None:
+        """Continue after ``hist``: its half-lengths are checked, its admissibility stop stands."""
+        self._checked.update(int(a) for a in hist.steps["advances"])
+        self.stopped_by_admissibility = hist.stopped_by_admissibility
+
+    def finish(self, hist: History, st: LoopState) -> None:
+        hist.notes = list(self.scene.notes)
+        hist.stopped_by_admissibility = self.stopped_by_admissibility
+        hist.final_half_length = self.half_length(st.advances)
+
+
+def simulate(scene, *, progress: bool = False, out: str | None = None, force: bool = False,
+             observers=(), flush: tuple | None = None) -> History:
+    """Run ``scene`` (a :class:`propagate.scene.Scene`, or the path of a scene file); return
+    its :class:`History`.  A scene with ``dynamics.mode = "dynamic"`` runs the time-dependent
+    driver (:mod:`propagate.drivers.dynamic`), otherwise this module's quasi-static loop.
+
+    With ``out`` the history is written to that HDF5 file as the run goes
+    (:class:`propagate.files.history.HDF5Writer`; ``force`` to replace an existing file)
+    and read back from it at the end.  ``observers`` (e.g. a
+    :class:`propagate.views.replay.RerunLogger`) receive every step and event too.
+    """
+    if isinstance(scene, (str, os.PathLike)):
+        from ..scene import load_scene
+        scene = load_scene(os.fspath(scene))
+    if scene.mode == "dynamic":
+        from .dynamic import DynamicSimulation
+        return drive(DynamicSimulation, scene, out=out, force=force, progress=progress, observers=observers,
+                     flush=flush)
+    return drive(Simulation, scene, out=out, force=force, progress=progress, observers=observers, flush=flush)
+
+
+def drive(driver, scene, *, out: str | None = None, force: bool = False, resumed: History | None = None,
+          progress: bool = False, observers=(), flush: tuple | None = None) -> History:
+    """Run ``driver(scene, writer)`` (:class:`Simulation` or
+    :class:`propagate.drivers.dynamic.DynamicSimulation`) to its end, writing to ``out`` (or memory) and
+    to ``observers``; with ``resumed`` (the history stored in ``out``) continue it from its last
+    complete row.  Both drivers offer ``check``, ``axes``, ``state_from``, ``resume_from``,
+    ``run`` and ``finish``.  ``flush = (steps, seconds)`` overrides the scene's write batching
+    (``output.flush_steps``, ``output.flush_seconds``)."""
+    from ..scene import check_text
+    check_text(scene)
+    for note in scene.notes:
+        log.info(note)
+    steps, seconds = flush or (None, None)
+    base = HDF5Writer(out, force=force, resume=resumed is not None,
+                      flush_steps=steps or scene.flush_steps,
+                      flush_seconds=seconds or scene.flush_seconds) if out else MemoryWriter()
+    writer = TeeWriter(base, *observers) if observers else base
+    sim = driver(scene, writer)
+    sim.check()
+    st = sim.state_from(resumed) if resumed is not None else None
+    writer.start(scene, sim.axes())
+    if resumed is not None:
+        sim.resume_from(resumed)
+    try:
+        if st is None or not st.done:
+            st = sim.run(st, progress=progress)
+    finally:
+        writer.close()
+    hist = load(out) if out else base.history(scene.text)
+    sim.finish(hist, st)
+    return hist
+
+
+def state_from_history(hist: History, scene) -> LoopState:
+    """The loop state after the last complete step of ``hist`` (the run resumes from it)."""
+    s = hist.steps
+    n = len(hist)
+    if n == 0:
+        return LoopState()
+    k, adv, grew = int(s["load_index"][-1]), int(s["advances"][-1]), bool(s["grew"][-1])
+    st = LoopState(step=n, total=float(s["dissipation_total"][-1]), initiated=bool(s["grew"].any()),
+                   strained=any(e.kind == "large_strain" for e in hist.events), done=bool(s["ended"][-1]))
+    if grew:
+        same = (s["load_index"] == k) & (s["grew"] == 1)
+        run = 0
+        for i in range(n - 1, -1, -1):
+            if not same[i]:
+                break
+            run += 1
+        st.k, st.advances, st.grown_here = k, adv + 1, run
+        st.unstable_here = any(e.kind == "unstable_growth" and s["load_index"][e.step] == k
+                               for e in hist.events)
+    else:
+        st.k, st.advances = k + 1, adv
+    if st.k >= len(scene.loads):
+        st.done = True
+    return st
+
+
+def _check_rows(hist: History, scene, path: str) -> None:
+    """The stored rows must be those of the stored scene (a crafted or mixed-up file is refused)."""
+    from ..files.history import HistoryError
+    s, n = hist.steps, len(hist)
+    if not n:
+        return
+    problems = []
+    if s["half_length"][0] != scene.a0:
+        problems.append(f"the first half-length {s['half_length'][0]!r} is not crack.a0 = {scene.a0!r}")
+    if scene.mode == "quasi-static":
+        k = s["load_index"]
+        if np.any((k < 0) | (k >= len(scene.loads))) or not np.array_equal(s["load"], scene.loads[np.clip(k, 0, None)
+                                                                                                  % len(scene.loads)]):
+            problems.append("the stored loads are not the scene's load levels")
+        if not np.array_equal(s["half_length"], scene.a0 + s["advances"] * scene.da):
+            problems.append("the stored half-lengths are not a0 + advances da")
+    elif s["time"][0] != scene.load_history.start:
+        problems.append("the first time is not the start of the load history")
+    if not np.array_equal(s["step"], np.arange(n)):
+        problems.append("the step numbers are not 0, 1, 2, ...")
+    if problems:
+        raise HistoryError(f"{path}: its rows disagree with its scene ({problems[0]}); nothing was changed")
+
+
+def resume(path: str, *, progress: bool = False, observers=(), flush: tuple | None = None) -> History:
+    """Continue the run stored in ``path`` from its last complete step."""
+    from ..scene import parse_scene
+    hist = load(path)
+    scene = parse_scene(hist.scene_text, source=path)
+    _check_rows(hist, scene, path)
+    if scene.mode == "dynamic":
+        from .dynamic import DynamicSimulation
+        return drive(DynamicSimulation, scene, out=path, resumed=hist, progress=progress, observers=observers,
+                     flush=flush)
+    return drive(Simulation, scene, out=path, resumed=hist, progress=progress, observers=observers, flush=flush)

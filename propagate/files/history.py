@@ -1,0 +1,688 @@
+"""Histories: the per-step arrays and events of a growth run, in memory and in HDF5.
+
+The HDF5 layout (``format = "propagate-history"``):
+
+* root attributes: ``format``, ``format_version``, ``software_version``,
+  ``created`` (ISO 8601), ``scene`` (the full scene text), ``complete`` (bool);
+* ``/steps/<quantity>``: one extendable 1-D dataset per per-step quantity
+  (:data:`STEP_FIELDS`), each with a ``units`` attribute;
+* ``/profiles/x`` (fixed scaled abscissa ``X1/a``), ``/profiles/opening``,
+  ``/profiles/face_x1`` and ``/profiles/curvature`` (steps x points, current
+  configuration, dimensional), ``/profiles/ahead_r`` and ``/profiles/stress_ahead``
+  (distance ahead of the tip / a, and ``sigma22`` there), chunked and compressed
+  (:data:`PROFILE_FIELDS`);
+* ``/events``: a compound table of step, kind, half_length, load, message.
+
+``/steps/step`` is written last in each step, and a step counts only once all
+datasets hold it: a file killed between two writes is read back up to its last
+complete step.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+FORMAT = "propagate-history"
+FORMAT_VERSION = 3      # 3: events carry their time; dynamic histories (/steps/time, ... DYNAMIC_FIELDS)
+READABLE_VERSIONS = (2, 3)
+
+#: per-step quantity -> (dtype, kind of unit, long_name); :func:`cf_units` turns the kind into
+#: the CF ``units`` string of the scene's unit system
+STEP_FIELDS: dict[str, tuple[str, str, str]] = {
+    "load_index": ("i8", "1", "load index"),
+    "load": ("f8", "stress", "far-field load sigma"),
+    "half_length": ("f8", "length", "crack half-length a (reference configuration)"),
+    "advances": ("i8", "1", "increments da so far"),
+    "tip_stress": ("f8", "stress", "sigma22(tip) from the face side (6.5)"),
+    "critical_load": ("f8", "stress", "far-field load at which the criterion holds at this length"),
+    "driving_force": ("f8", "energy/area", ("per tip, G (lefm, constant, steigmann-ogden) or "
+                                            "2 gamma^ ||P_k F^T nu|| (5.25)")),
+    "dissipation": ("f8", "energy/thickness", "per tip, of this step's increment (trapezoidal)"),
+    "dissipation_total": ("f8", "energy/thickness", "per tip, running total"),
+    "dissipation_body_total": ("f8", "energy/thickness", "whole body (both tips), running total"),
+    "tip_energy_flux": ("f8", "energy/area", "energy flux into one tip of the model's near-tip field"),
+    "energy_release_rate": ("f8", "energy/area", ("per tip, compliance (sigma/4) dDeltaV/da at fixed load "
+                                                  "(steigmann-ogden: plus the far-field stretch work, (S10))")),
+    "stress_intensity_ratio": ("f8", "1", ("K / (sigma sqrt(pi a)): the mode-I intensity ahead of the tip "
+                                           "over Griffith's (1 for LEFM)")),
+    "tip_strain": ("f8", "1", "largest finite tip strain max(|u1,1|, |u2,1|)"),
+    "tip_curvature": ("f8", "1/length", "u2,11 at the tip"),
+    "grew": ("i1", "bool", "the tips advanced by da after this step"),
+    "admissible": ("i1", "bool", "the static solution is admissible (faces open, operator regular)"),
+    "relative_error_estimate": ("f8", "1", "relative error estimate of the criterion's quantity (solver and interpolants)"),
+    "condition_number": ("f8", "1", "condition number"),
+    "resolution": ("i8", "1", "unknowns of the static solve"),
+    "ended": ("i1", "bool", "the run ended after this step"),
+    "step": ("i8", "1", "step number (written last: a step is complete once /steps/step holds it)"),
+}
+
+
+#: per-output quantities of a dynamic run (``dynamics.mode = "dynamic"``; docs/dynamics.md).
+#: Energies are of the whole body (both tips) per unit thickness; the first nine columns after
+#: ``time`` are the integrator's state, so ``--resume`` continues bit for bit.
+DYNAMIC_FIELDS: dict[str, tuple[str, str, str]] = {
+    "time": ("f8", "time", "time"),
+    "speed": ("f8", "length/time", "extension speed v = da/dt of each tip (>= 0)"),
+    "moving": ("i1", "bool", "the tips are moving (else arrested, waiting for the criterion)"),
+    "complementary_work": ("f8", "energy/thickness", "int Delta V dsigma (integrator state)"),
+    "released": ("f8", "energy/thickness", "int 2 F v dt, F the static driving force per tip"),
+    "radiated": ("f8", "energy/thickness", "int 2 (1 - g(v)) F v dt, to bulk inertia (Freund's factor)"),
+    "kinetic_surface": ("f8", "energy/thickness", "int 2 rho_s v^3 dt, kinetic energy given to new faces"),
+    "dissipated": ("f8", "energy/thickness", "int 2 D dt, D = v^2 / M the fracture dissipation (5.10)"),
+    "next_step": ("f8", "time", "the integrator's next step size (integrator state)"),
+    "load_rate": ("f8", "stress/time", "d sigma / dt"),
+    "speed_ratio": ("f8", "1", "v / c_R"),
+    "work": ("f8", "energy/thickness", "work of the far field, sigma Delta V - int Delta V dsigma"),
+    "stored": ("f8", "energy/thickness", ("stored elastic energy sigma Delta V / 2 (NaN where that does not "
+                                          "hold: no stored energy, or the far field is not the only load)")),
+    "surface_energy": ("f8", "energy/thickness", "2 R (a - a0), R = 2 (rho_Gc + gamma_s) per tip"),
+    "kinetic_energy": ("f8", "energy/thickness", "tip kinetic energy, 2 (rho_c v^2 / 2)"),
+    "dissipation_rate": ("f8", "energy/(thickness time)", "2 D, both tips"),
+    "budget_residual": ("f8", "energy/thickness", ("(work - stored or released) - surface - kinetic - "
+                                                  "kinetic_surface - radiated - dissipated")),
+    "budget_error": ("f8", "energy/thickness", "error estimate of the budget terms (rtol, interpolants)"),
+}
+
+
+#: columns renamed since format version 2: old name -> new name (read under the new name)
+RENAMED = {"error_estimate": "relative_error_estimate"}
+
+#: per-step profile -> (axis dataset, kind of unit, long_name)
+PROFILE_FIELDS: dict[str, tuple[str, str, str]] = {
+    "opening": ("x", "length", "u2 on the upper face"),
+    "face_x1": ("x", "length", "x1 = X1 + u1 on the faces, current configuration"),
+    "curvature": ("x", "1/length", "u2,11 on the faces"),
+    "stress_ahead": ("ahead_r", "stress", "sigma22 ahead of the tip, far field included"),
+}
+AXES = {"x": "X1 / a on the faces, reference configuration (Chebyshev-Lobatto)",
+        "ahead_r": "(x1 - a) / a ahead of the right tip"}
+
+#: kind of unit -> its powers of (stress, length, time)
+_POWERS = {"1": (0, 0, 0), "bool": (0, 0, 0), "stress": (1, 0, 0), "length": (0, 1, 0), "time": (0, 0, 1),
+           "1/length": (0, -1, 0), "energy/area": (1, 1, 0), "energy/thickness": (1, 2, 0),
+           "length/time": (0, 1, -1), "stress/time": (1, 0, -1), "energy/(thickness time)": (1, 2, -1)}
+
+
+def cf_units(kind: str, units: dict) -> str:
+    """The CF/UDUNITS ``units`` string of a kind of quantity in a scene's unit system
+    (``units = {"stress": "Pa", "length": "m", "time": "s"}``; ``"1"`` for dimensionless
+    scaled units): e.g. energy per area in Pa and m is ``"Pa m"``."""
+    parts = []
+    for base, power in zip(("stress", "length", "time"), _POWERS[kind], strict=True):
+        u = units.get(base, "1")
+        if power == 0 or u == "1":
+            continue
+        parts.append(u if power == 1 else f"{u}{power}")
+    return " ".join(parts) or "1"
+
+
+@dataclass
+class Event:
+    """Something that happened at ``step`` (the row it precedes); ``time`` in dynamic runs."""
+
+    step: int
+    kind: str
+    half_length: float
+    load: float
+    message: str
+    time: float = math.nan
+
+    def as_dict(self) -> dict:
+        out = {"step": self.step, "kind": self.kind, "half_length": self.half_length,
+               "load": self.load, "message": self.message}
+        if not math.isnan(self.time):
+            out["time"] = self.time
+        return out
+
+
+@dataclass
+class History:
+    """Per-step arrays and events of a run (what :func:`propagate.simulate` returns)."""
+
+    scene_text: str
+    steps: dict = field(default_factory=dict)
+    profiles: dict = field(default_factory=dict)
+    events: list = field(default_factory=list)
+    notes: list = field(default_factory=list)
+    stopped_by_admissibility: bool = False
+    complete: bool = True
+    final_half_length: float | None = None
+    meta: dict = field(default_factory=dict)
+
+    def __len__(self) -> int:
+        return len(self.steps.get("step", ()))
+
+    def first_event(self, kind: str) -> Event | None:
+        return next((e for e in self.events if e.kind == kind), None)
+
+    def summary(self) -> dict:
+        n = len(self)
+        init = self.first_event("initiation")
+        unstable = self.first_event("unstable_growth")
+        s = self.steps
+        try:
+            units = ", ".join(f"{k} {v}" for k, v in self.units().items())
+        except Exception:                                # noqa: BLE001 - a summary never fails on this
+            units = "unknown"
+        return {
+            "steps": n,
+            "units": units,
+            "initiation_load": init.load if init else None,
+            "instability_load": unstable.load if unstable else None,
+            "initial_half_length": float(s["half_length"][0]) if n else None,
+            "final_half_length": self.final_half_length,
+            "dissipation_total": float(s["dissipation_total"][-1]) if n else 0.0,
+            "max_relative_error_estimate": float(np.max(s["relative_error_estimate"])) if n else 0.0,
+            "resolution": f"{int(np.min(s['resolution']))}-{int(np.max(s['resolution']))}" if n else "",
+            # the flux can be negative (curvature model): the value of largest magnitude, signed
+            "max_tip_energy_flux": float(s["tip_energy_flux"][np.argmax(np.abs(s["tip_energy_flux"]))])
+            if n else 0.0,
+            "stopped_by_admissibility": self.stopped_by_admissibility,
+            **(self._dynamic_summary() if "time" in s else {}),
+            "notes": list(self.notes),
+            "events": [e.as_dict() for e in self.events],
+        }
+
+    def units(self) -> dict:
+        """The scene's unit system ``{"length", "stress", "time"}`` (``"1"``: scaled)."""
+        from ..scene import parse_scene
+        return parse_scene(self.scene_text).units
+
+    def to_dataframe(self):
+        """The per-step arrays as a ``pandas.DataFrame`` indexed by ``step``; column attributes
+        (``df.attrs["units"]``) give each column's CF units."""
+        import pandas as pd
+        units = self.units()
+        known = {**STEP_FIELDS, **DYNAMIC_FIELDS}
+        df = pd.DataFrame({k: (v.astype(bool) if known[k][1] == "bool" else v)
+                           for k, v in self.steps.items() if k != "step"},
+                          index=pd.Index(self.steps["step"], name="step"))
+        df.attrs["units"] = {k: cf_units(known[k][1], units) for k in df.columns}
+        return df
+
+    def to_xarray(self):
+        """An ``xarray.Dataset``: the per-step quantities on ``step``, the profiles on
+        ``(step, x)`` and ``(step, ahead_r)``, each with CF ``units`` and ``long_name``; the scene,
+        notes and events in ``attrs``."""
+        import json
+
+        import xarray as xr
+        units = self.units()
+        known = {**STEP_FIELDS, **DYNAMIC_FIELDS}
+        data = {}
+        for k, v in self.steps.items():
+            if k == "step":
+                continue
+            _, kind, long_name = known[k]
+            data[k] = ("step", v.astype(bool) if kind == "bool" else v,
+                       {"units": cf_units(kind, units), "long_name": long_name})
+        for k, (axis, kind, long_name) in PROFILE_FIELDS.items():
+            data[k] = (("step", axis), self.profiles[k], {"units": cf_units(kind, units), "long_name": long_name})
+        coords = {"step": self.steps["step"],
+                  "x": ("x", self.profiles["x"], {"units": "1", "long_name": AXES["x"]}),
+                  "ahead_r": ("ahead_r", self.profiles["ahead_r"], {"units": "1", "long_name": AXES["ahead_r"]})}
+        attrs = {"scene": self.scene_text, "notes": "\n".join(self.notes),
+                 "events": json.dumps([e.as_dict() for e in self.events])}
+        attrs.update({k: v for k, v in self.meta.items() if isinstance(v, (str, int, float)) and k != "scene"})
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
+    def _dynamic_summary(self) -> dict:
+        """Time, speed and the closed energy budget of a dynamic run (docs/dynamics.md)."""
+        s, n = self.steps, len(self)
+        if not n:
+            return {"mode": "dynamic"}
+        arrest = self.first_event("arrest")
+        from ..scene import SceneError
+        try:
+            unit = self.units()["time"]
+        except SceneError:
+            unit = ""
+        return {
+            "mode": "dynamic", "time_unit": unit,
+            "end_time": float(s["time"][-1]),
+            "max_speed_ratio": float(np.max(s["speed_ratio"])),
+            "arrest_time": arrest.time if arrest else None,
+            "work": float(s["work"][-1]), "stored": float(s["stored"][-1]),
+            "surface_energy": float(s["surface_energy"][-1]), "kinetic_energy": float(s["kinetic_energy"][-1]),
+            "kinetic_surface": float(s["kinetic_surface"][-1]), "radiated": float(s["radiated"][-1]),
+            "dissipated": float(s["dissipated"][-1]),
+            "max_budget_residual": float(np.max(np.abs(s["budget_residual"]))),
+            "max_budget_error": float(np.max(s["budget_error"])),
+        }
+
+
+class MemoryWriter:
+    """Collects steps in lists (the default observer of :func:`propagate.simulate`)."""
+
+    def __init__(self):
+        self.rows: list[dict] = []
+        self.profile_rows: list[dict] = []
+        self.events: list[Event] = []
+        self.profile_axes: dict = {}
+
+    def start(self, scene, axes: dict) -> None:
+        self.profile_axes = axes
+
+    def step(self, row: dict, profile: dict) -> None:
+        self.rows.append(row)
+        self.profile_rows.append(profile)
+
+    def event(self, ev: Event) -> None:
+        self.events.append(ev)
+
+    def close(self) -> None:
+        pass
+
+    def history(self, scene_text: str) -> History:
+        known = {**STEP_FIELDS, **DYNAMIC_FIELDS}
+        keys = [k for k in known if k in STEP_FIELDS or (self.rows and k in self.rows[0])]
+        steps = {k: np.array([r[k] for r in self.rows], dtype=known[k][0]) for k in keys}
+        prof = dict(self.profile_axes)
+        for k, (axis, _, _) in PROFILE_FIELDS.items():
+            prof[k] = np.array([p[k] for p in self.profile_rows]).reshape(-1, self.profile_axes[axis].size)
+        return History(scene_text, steps, prof, list(self.events))
+
+
+class HistoryError(ValueError):
+    """A file that is not a readable history; the message says why."""
+
+
+_EVENT_DTYPE = None
+
+
+def _event_dtype():
+    import h5py
+    global _EVENT_DTYPE
+    if _EVENT_DTYPE is None:
+        text = h5py.string_dtype("utf-8")
+        _EVENT_DTYPE = np.dtype([("step", "i8"), ("kind", text), ("half_length", "f8"),
+                                 ("load", "f8"), ("message", text), ("time", "f8")])
+    return _EVENT_DTYPE
+
+
+FLUSH_STEPS = 64          #: default rows per transaction (``output.flush_steps``)
+FLUSH_SECONDS = 2.0       #: default longest time between transactions (``output.flush_seconds``)
+
+
+class HDF5Writer:
+    """Writes a history as the run goes, in batches: the rows, profiles and events of up to
+    ``flush_steps`` steps (or of ``flush_seconds`` of running, whichever comes first) go into one
+    :class:`~propagate.files.shadowfile.ShadowedFile` transaction, one slab per dataset
+    (``/steps/step`` last).  A kill at any moment leaves a consistent file holding every flushed
+    step and no partial one: it loses at most the unflushed batch, which ``--resume`` recomputes
+    bit for bit.  ``close`` (also on an interrupt or an error) flushes what is buffered."""
+
+    def __init__(self, path: str, force: bool = False, resume: bool = False,
+                 flush_steps: int = FLUSH_STEPS, flush_seconds: float = FLUSH_SECONDS):
+        from .shadowfile import ShadowedFile
+        self.path, self.force, self.resume = path, force, resume
+        self.flush_steps, self.flush_seconds = int(flush_steps), float(flush_seconds)
+        self.file = ShadowedFile(path)
+        self.n = 0                      # steps stored in the file
+        self.events: list[Event] = []   # every event, stored or pending
+        self._pending: list[Event] = []
+        self._rows: list[dict] = []
+        self._profiles: list[dict] = []
+        self._last = 0.0
+        self.transactions = 0
+        self.failed = False           # a transaction failed: the run stops, nothing more is written
+
+    def start(self, scene, axes: dict) -> None:
+
+        from .locking import WriterLock
+        _ensure_parent(self.path)
+        self._lock = WriterLock(self.path)
+        self._lock.acquire()              # FileLocked if a live process writes this history
+        try:
+            self._open(scene, axes)
+        except BaseException:
+            self._lock.release()
+            raise
+
+    def _open(self, scene, axes: dict) -> None:
+        import time
+        self._last = self._started = time.monotonic()
+        self._wall = 0.0
+        if self.resume:
+            hist = load(self.path)
+            self.n, self.events = len(hist), list(hist.events)
+            self._wall = float(hist.meta.get("wall_time_s", 0.0))
+            self.file.reopen(lambda f: _truncate(f, self.n))
+            return
+        if os.path.exists(self.path) and not self.force:
+            raise FileExistsError(self.path)
+        self.file.create(lambda f: _build(f, scene, axes))
+
+    def event(self, ev: Event) -> None:
+        self._pending.append(ev)
+        self.events.append(ev)
+
+    def step(self, row: dict, profile: dict) -> None:
+        import time
+        self._rows.append(row)
+        self._profiles.append(profile)
+        if len(self._rows) >= self.flush_steps or time.monotonic() - self._last >= self.flush_seconds:
+            self.flush()
+
+    def flush(self) -> None:
+        """Store the buffered steps (and the events before them) in one transaction."""
+        import time
+        if not self._rows or self.failed:
+            return
+        rows, profiles = self._rows, self._profiles
+        n = self.n
+        last = rows[-1]["step"]
+        events = [e for e in self._pending if e.step <= last]
+        wall = self._wall + time.monotonic() - self._started
+
+        def change(f):
+            _append(f, n, rows, profiles, events)
+            f.attrs["wall_time_s"] = wall
+
+        def verify(f):
+            """The batch reads back as written (a silent write failure must not commit)."""
+            got = f["steps/step"][n:]
+            if not np.array_equal(got, [r["step"] for r in rows]):
+                raise OSError("the batch's step numbers did not read back")
+            for name in PROFILE_FIELDS:
+                if not np.array_equal(f["profiles"][name][n:], np.array([p[name] for p in profiles]),
+                                      equal_nan=True):
+                    raise OSError(f"the batch's {name} profiles did not read back")
+        # the batch's raw size, three times over (chunk allocation, metadata), plus 256 KiB
+        width = sum(np.asarray(v).size for v in profiles[0].values())
+        reserve = 3 * 8 * len(rows) * (len(rows[0]) + width) + 2**18
+        try:
+            self.file.transaction(change, verify, reserve)
+        except OSError:
+            self.failed = True
+            raise
+        self.n += len(rows)
+        self._pending = [e for e in self._pending if e.step > last]
+        self._rows, self._profiles = [], []
+        self._last = time.monotonic()
+        self.transactions += 1
+
+    def close(self) -> None:
+        try:
+            self.flush()
+        finally:
+            self.file.close()
+            lock = getattr(self, "_lock", None)
+            if lock is not None:
+                lock.release()
+
+
+def provenance() -> dict:
+    """Where a file came from: software and library versions, the git revision of the source
+    tree where it is a checkout, the platform and the command line (root attributes)."""
+    import platform
+    import subprocess
+    import sys
+
+    import h5py
+    import scipy
+
+    from .. import __version__
+    out = {"software_version": __version__, "python_version": platform.python_version(),
+           "numpy_version": np.__version__, "scipy_version": scipy.__version__, "h5py_version": h5py.__version__,
+           "platform": platform.platform(), "command_line": " ".join(sys.argv)}
+    try:
+        from importlib.metadata import version
+        out["rerun_version"] = version("rerun-sdk")
+    except Exception:                                    # noqa: BLE001 - optional information
+        out["rerun_version"] = "not installed"
+    here = os.path.dirname(os.path.abspath(__file__))
+    try:
+        rev = subprocess.run(["git", "-C", here, "rev-parse", "HEAD"], capture_output=True, text=True,
+                             timeout=5, check=False)
+        dirty = subprocess.run(["git", "-C", here, "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=5, check=False)
+        if rev.returncode == 0:
+            out["git_revision"] = rev.stdout.strip() + ("-dirty" if dirty.stdout.strip() else "")
+    except (OSError, subprocess.SubprocessError):
+        pass
+    out.setdefault("git_revision", "unknown (not a git checkout)")
+    return out
+
+
+def _describe(d, kind: str, long_name: str, units: dict) -> None:
+    """CF attributes: a parseable ``units``, the description in ``long_name``; booleans stored as
+    int8 are marked ``dtype = "bool"`` (xarray decodes them as booleans)."""
+    d.attrs["units"] = cf_units(kind, units)
+    d.attrs["long_name"] = long_name
+    if kind == "bool":
+        d.attrs["dtype"] = "bool"
+
+
+def _build(f, scene, axes: dict) -> None:
+    """The empty history layout (module docstring), with CF attributes and HDF5 dimension scales
+    (``/steps/step``, ``/profiles/step``, ``/profiles/x``, ``/profiles/ahead_r``) so that
+    ``xarray.open_dataset(path, group="steps", engine="h5netcdf")`` sees named dimensions."""
+    import datetime
+    units = scene.units
+    f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION,
+                   created=datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+                   scene=scene.text, mode=scene.mode, notes="\n".join(scene.notes),
+                   units_length=units["length"], units_stress=units["stress"], units_time=units["time"],
+                   wall_time_s=0.0, **provenance())
+    g = f.create_group("steps")
+    columns = {**DYNAMIC_FIELDS, **STEP_FIELDS} if scene.mode == "dynamic" else STEP_FIELDS
+    for name, (dt, kind, long_name) in columns.items():
+        d = g.create_dataset(name, shape=(0,), maxshape=(None,), dtype=dt, chunks=(256,),
+                             fillvalue=-1 if name == "step" else 0)
+        _describe(d, kind, long_name, units)
+    step = g["step"]
+    step.make_scale("step")
+    for name, d in g.items():
+        if name != "step":
+            d.dims[0].attach_scale(step)
+            if scene.mode == "dynamic" and name != "time":
+                d.attrs["coordinates"] = "time"        # CF: xarray reads time as a coordinate
+    p = f.create_group("profiles")
+    pstep = p.create_dataset("step", shape=(0,), maxshape=(None,), dtype="i8", chunks=(256,), fillvalue=-1)
+    _describe(pstep, "1", "step number of each profile row", units)
+    pstep.make_scale("step")
+    for name in ("x", "ahead_r"):
+        d = p.create_dataset(name, data=axes[name])
+        _describe(d, "1", AXES[name], units)
+        d.make_scale(name)
+    for name, (axis, kind, long_name) in PROFILE_FIELDS.items():
+        width = axes[axis].size
+        d = p.create_dataset(name, shape=(0, width), maxshape=(None, width), dtype="f8",
+                             chunks=(16, width), compression="gzip", compression_opts=4, shuffle=True)
+        _describe(d, kind, long_name, units)
+        d.dims[0].attach_scale(pstep)
+        d.dims[1].attach_scale(p[axis])
+    f.create_dataset("events", shape=(0,), maxshape=(None,), dtype=_event_dtype(), chunks=(64,))
+
+
+def _append(f, n: int, rows: list, profiles: list, events: list) -> None:
+    """Append steps ``n, n+1, ...`` (and their events) to an open history file: one resize and
+    one slab write per dataset, ``/steps/step`` last."""
+    m = len(rows)
+    if events:
+        d = f["events"]
+        k = d.shape[0]
+        d.resize((k + len(events),))
+        full = np.array([(e.step, e.kind, e.half_length, e.load, e.message, e.time) for e in events],
+                        dtype=_event_dtype())
+        names = d.dtype.names                  # a format-2 file, resumed, has no time column
+        d[k:] = full if names == full.dtype.names else full[list(names)]
+    g = f["steps"]
+    for name in g:
+        if name != "step":
+            d = g[name]
+            d.resize((n + m,))
+            d[n:] = np.array([r[name] for r in rows], dtype=d.dtype)
+    for name in PROFILE_FIELDS:
+        d = f["profiles"][name]
+        d.resize((n + m, d.shape[1]))
+        d[n:] = np.array([p[name] for p in profiles], dtype=float)
+    if "step" in f["profiles"]:
+        d = f["profiles"]["step"]
+        d.resize((n + m,))
+        d[n:] = np.array([r["step"] for r in rows], dtype=d.dtype)
+    d = g["step"]
+    d.resize((n + m,))
+    d[n:] = np.array([r["step"] for r in rows], dtype=d.dtype)
+
+
+def _truncate(f, n: int) -> None:
+    for d in f["steps"].values():
+        d.resize((n,))
+    for name in PROFILE_FIELDS:
+        d = f["profiles"][name]
+        d.resize((n, d.shape[1]))
+    if "step" in f["profiles"]:
+        f["profiles"]["step"].resize((n,))
+    ev = f["events"][...]
+    f["events"].resize((int(np.count_nonzero(ev["step"] < n)) if ev.size else 0,))
+
+
+def _complete_steps(f) -> int:
+    """Steps whose ``/steps/step`` entry is written (``step[i] == i``) and present in every dataset."""
+    step = f["steps/step"][...]
+    ok = step == np.arange(step.size)
+    n = int(np.argmin(ok)) if not ok.all() else int(step.size)
+    sizes = [d.shape[0] for d in f["steps"].values()]
+    sizes += [f["profiles"][k].shape[0] for k in PROFILE_FIELDS]
+    return min([n] + sizes)
+
+
+def _event_from_row(r) -> Event:
+    def text(v):
+        return v.decode() if isinstance(v, bytes) else str(v)
+    time = float(r["time"]) if "time" in r.dtype.names else math.nan      # format_version 2: none
+    return Event(int(r["step"]), text(r["kind"]), float(r["half_length"]), float(r["load"]), text(r["message"]),
+                 time)
+
+
+def _validate_layout(f, path: str) -> None:
+    """Accept only the layout this program writes: no external or soft links and no external
+    storage anywhere (a crafted file could make ``--resume`` write into another file), 1-D numeric
+    chunked step arrays, 2-D chunked profiles as wide as their axis, a text ``scene``."""
+    import h5py
+
+    def bad(msg: str):
+        raise HistoryError(f"{path}: not a history this program wrote ({msg}); nothing was changed")
+
+    def walk(group, where):
+        for name in group:
+            link = group.get(name, getlink=True)
+            if isinstance(link, (h5py.ExternalLink, h5py.SoftLink)):
+                bad(f"{where}{name} is a {type(link).__name__}")
+            obj = group[name]
+            if isinstance(obj, h5py.Group):
+                walk(obj, f"{where}{name}/")
+            elif obj.external:
+                bad(f"{where}{name} keeps its data in external files")
+    walk(f, "/")
+    scene = f.attrs.get("scene")
+    if not isinstance(scene, (str, bytes)):
+        bad("the root attribute scene is missing or not text")
+    for group in ("steps", "profiles"):
+        if group not in f or not isinstance(f[group], h5py.Group):
+            bad(f"/{group} is missing")
+    known = {**STEP_FIELDS, **DYNAMIC_FIELDS, **{k: None for k in RENAMED}}
+    for name, d in f["steps"].items():
+        if not isinstance(d, h5py.Dataset) or d.ndim != 1 or d.dtype.kind not in "fiub" or d.chunks is None:
+            bad(f"/steps/{name} is not a 1-D chunked numeric array")
+        if name not in known:
+            bad(f"/steps/{name} is not a quantity of a history")
+    if "step" not in f["steps"]:
+        bad("/steps/step is missing")
+    for name, (axis, _, _) in PROFILE_FIELDS.items():
+        if name not in f["profiles"] or axis not in f["profiles"]:
+            bad(f"/profiles/{name} or its axis /profiles/{axis} is missing")
+        d, ax = f["profiles"][name], f["profiles"][axis]
+        if (not isinstance(d, h5py.Dataset) or d.ndim != 2 or d.dtype.kind != "f" or d.chunks is None
+                or ax.ndim != 1 or d.shape[1] != ax.shape[0]):
+            bad(f"/profiles/{name} is not a chunked (steps x {axis}) float array as wide as /profiles/{axis}")
+    ev = f.get("events")
+    if not isinstance(ev, h5py.Dataset) or ev.dtype.names is None or "step" not in ev.dtype.names:
+        bad("/events is not the event table")
+
+
+def _read(f, path: str) -> tuple:
+    """Everything :func:`load` needs from an open history file."""
+    fmt = f.attrs.get("format")
+    if isinstance(fmt, bytes):
+        fmt = fmt.decode()
+    if fmt != FORMAT:
+        raise HistoryError(f"{path}: HDF5 file but not a propagate history "
+                           f"(root attribute format = {fmt!r}, expected {FORMAT!r})")
+    version = int(f.attrs.get("format_version", -1))
+    if version > FORMAT_VERSION:
+        raise HistoryError(f"{path}: history format_version {version} is newer than this "
+                           f"program reads ({FORMAT_VERSION}); upgrade nanofracture")
+    if version < 1:
+        raise HistoryError(f"{path}: missing or invalid format_version attribute")
+    _validate_layout(f, path)
+    if version not in READABLE_VERSIONS:
+        raise HistoryError(f"{path}: history format_version {version} predates the energy fields of "
+                           f"version {READABLE_VERSIONS[0]} (its tip_energy_flux is Irwin's value, wrong for the "
+                           "surface models, and its dissipation a left-point sum): run the scene again")
+    n = _complete_steps(f)
+    steps = {k: f["steps"][k][:n] for k in {**STEP_FIELDS, **DYNAMIC_FIELDS} if k in f["steps"]}
+    for old, new in RENAMED.items():                 # files written before a column was renamed
+        if new not in steps and old in f["steps"]:
+            steps[new] = f["steps"][old][:n]
+    prof = {k: f["profiles"][k][...] for k in ("x", "ahead_r")}
+    for k in PROFILE_FIELDS:
+        prof[k] = f["profiles"][k][:n]
+    events = [_event_from_row(r) for r in f["events"][...] if int(r["step"]) < n]
+    meta = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
+    return n, steps, prof, events, meta
+
+
+def load(path: str) -> History:
+    """Read a history file back; :class:`HistoryError` if it is not a readable history.
+
+    Safe while a run is writing the file (:func:`propagate.files.shadowfile.read_consistent`).
+    """
+    from .shadowfile import read_consistent
+    if not os.path.exists(path):
+        raise HistoryError(f"history file not found: {path}")
+    if os.path.isdir(path):
+        raise HistoryError(f"history path is a directory: {path}")
+    with open(path, "rb") as fh:
+        if fh.read(8) != b"\x89HDF\r\n\x1a\n":
+            raise HistoryError(f"{path}: not an HDF5 file")
+    try:
+        n, steps, prof, events, meta = read_consistent(path, lambda f: _read(f, path))
+    except HistoryError:
+        raise
+    except (KeyError, OSError, ValueError, TypeError, RuntimeError, IndexError, AttributeError) as exc:
+        # h5py reports damaged or truncated structures as any of these
+        raise HistoryError(f"{path}: corrupt or truncated history ({exc})") from None
+    scene_text = meta["scene"]
+    hist = History(scene_text, steps, prof, events)
+    hist.meta = meta
+    hist.notes = [n for n in str(meta.get("notes", "")).split("\n") if n]
+    ended = bool(n and steps["ended"][-1])
+    hist.complete = ended
+    from ..scene import SceneError, parse_scene
+    try:
+        scene = parse_scene(scene_text, source=f"{path}: scene attribute")
+    except SceneError as exc:
+        raise HistoryError(f"{path}: corrupt history, its scene does not parse ({exc})") from None
+    if n and scene.mode == "dynamic":
+        hist.final_half_length = float(steps["half_length"][-1])
+    elif n:
+        hist.final_half_length = scene.a0 + (int(steps["advances"][-1]) + int(steps["grew"][-1])) * scene.da
+    hist.stopped_by_admissibility = (ended and scene.on_inadmissible == "stop"
+                                     and any(e.kind in ADMISSIBILITY_KINDS for e in events))
+    return hist
+
+
+ADMISSIBILITY_KINDS = ("interpenetration", "inaccurate", "near_singular", "singular_crossing")
+
+
+def _ensure_parent(path: str) -> None:
+    parent = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(parent):
+        raise FileNotFoundError(parent)

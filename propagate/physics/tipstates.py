@@ -1,0 +1,364 @@
+"""Tip states of a scene: unit-load static solutions at half-lengths ``a``, and their
+interpolants in ``a`` for the dynamic driver.
+
+:class:`StaticTips` asks :func:`quasistatic.solve` for the solution at ``a`` at unit scaled
+load (``sigma/E = 1``; the static problem is linear in the load) and condenses it into a
+:class:`~propagate.physics.criteria.TipState` and unit-load profiles.  Both growth drivers use it.
+
+:class:`TipStateInterpolant` samples :class:`StaticTips` at Chebyshev-Lobatto points in
+``s = ln a`` on ``[a0, a_max]`` (``2^k + 1`` points, nested: every refinement reuses the
+solves made) and doubles until every quantity's interpolation error, measured at the new
+points against fresh solves, is below ``interpolation_tol`` relative to its size (or the
+solver's own error, whichever is larger).  The static quantities are smooth in ``a`` (the
+scaled parameters ``gamma0/(E a)``, ``gamma1/(E a^2)`` are analytic in ``a > 0``), so the
+interpolant converges spectrally and a dynamic run costs tens of static solves however many
+steps its integrator takes.  The error estimate of every interpolated quantity is the
+measured interpolation error plus the largest solver estimate over the points.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import warnings
+from dataclasses import replace
+
+import numpy as np
+
+from quasistatic import SolutionWarning, determinant_sign, solve
+from quasistatic.fields import reference_grid
+from quasistatic.solve import RESOLUTION
+
+from .criteria import TipState
+
+AHEAD_R = np.geomspace(1e-4, 1.0, 40)    # distances ahead of the tip, in units of a
+TRACK_TERMS = 128          # resolution of the determinant-sign tracking (printed formulation)
+
+#: TipState fields interpolated in a, each with the error field it adds to
+INTERPOLATED = {"t1": None, "kappa1": "kappa_error", "strain1": "strain_error", "slope1": None, "k1": None,
+                "g1": "g_error", "f1": "f_error", "mean1": "mean_error", "volume1": "volume_error"}
+
+
+class StaticTips:
+    """Unit-load static solutions of ``scene`` at half-length ``a`` (dimensional ``a``)."""
+
+    def __init__(self, scene):
+        self.scene = scene
+        self.x = reference_grid(scene.profile_points)
+        self.solves = 0
+
+    def scaled(self, a: float) -> dict:
+        sc = self.scene
+        return {"nu": sc.nu, "gamma0": sc.gamma0 / (sc.E * a), "gamma1": sc.gamma1 / (sc.E * a * a)}
+
+    def solve_unit(self, a: float):
+        sc = self.scene
+        p = self.scaled(a)
+        if sc.model == "steigmann-ogden":
+            from quasistatic.steigmann import solve_steigmann_ogden
+            self.solves += 1
+            return solve_steigmann_ogden(nu=sc.nu, sigma=1.0, gamma0=p["gamma0"],
+                                         stretching=sc.stretching / (sc.E * a),
+                                         bending=sc.bending / (sc.E * a**3), terms=sc.terms, tol=sc.tol)
+        kw = {"nu": p["nu"], "sigma": 1.0, "method": sc.method}
+        if sc.model in ("constant", "curvature"):
+            kw["gamma0"] = p["gamma0"]
+        if sc.model == "curvature":
+            kw.update(gamma1=p["gamma1"], formulation=sc.formulation)
+        if sc.model != "lefm":
+            kw.update(tol=sc.tol, terms=sc.terms, nodes=sc.nodes)
+        if sc.body_force is not None:
+            from quasistatic.models.bodyforce import from_potential
+            kw["body_force"] = from_potential(sc.body_force, sc.nu, sc.E, a)
+        self.solves += 1
+        with warnings.catch_warnings():
+            # the loops record near-singular and inadmissible states as events instead
+            warnings.simplefilter("ignore", SolutionWarning)
+            return solve(sc.model, **kw)
+
+    def det_sign(self, a: float) -> float:
+        """Sign of det of the collocated printed operator at ``a`` (fixed resolution)."""
+        p = self.scaled(a)
+        return determinant_sign(p["gamma0"], p["gamma1"], p["nu"], "printed", TRACK_TERMS)
+
+    def singular_crossing(self, a_lo: float, a_hi: float) -> float | None:
+        """Where the path of scaled parameters between two half-lengths crosses the singular set
+        of Theorem 2 (printed formulation only): the determinant sign changes; bisected to
+        ``1e-13`` relative.  None if the signs agree (or for the consistent formulation)."""
+        if self.scene.formulation != "printed":
+            return None
+        s_lo = self.det_sign(a_lo)
+        if s_lo == self.det_sign(a_hi):
+            return None
+        for _ in range(60):
+            mid = 0.5 * (a_lo + a_hi)
+            if self.det_sign(mid) == s_lo:
+                a_lo = mid
+            else:
+                a_hi = mid
+            if a_hi - a_lo <= 1e-13 * a_hi:
+                break
+        return 0.5 * (a_lo + a_hi)
+
+    def first_crossing(self, a_lo: float, a_hi: float, samples: int = 65) -> float | None:
+        """The first crossing of the singular set on ``[a_lo, a_hi]``: determinant signs at
+        ``samples`` points geometric in ``a``, bisected where they change (printed only)."""
+        if self.scene.formulation != "printed" or a_hi <= a_lo:
+            return None
+        grid = np.geomspace(a_lo, a_hi, samples)
+        for lo, hi in itertools.pairwise(grid):
+            a_s = self.singular_crossing(float(lo), float(hi))
+            if a_s is not None:
+                return a_s
+        return None
+
+    def crossing_message(self, a_s: float) -> str:
+        p = self.scaled(a_s)
+        return (f"the scaled parameters crossed the singular set of Theorem 2 at a = {a_s:.12g} "
+                f"(gamma0* = {p['gamma0']:.10g}, gamma1* = {p['gamma1']:.10g}): tip quantities "
+                "blow up and change sign there")
+
+    def mean_ahead(self, a: float, sol):
+        """Mean of ``sigma22`` over ``distance`` ahead at unit load, its error estimate, and the
+        solution it came from: in ``tol`` mode the resolution is doubled until the estimate
+        (:meth:`quasistatic.Solution.mean_stress_ahead`) meets ``tol`` or the method's cap."""
+        sc = self.scene
+        d = sc.distance / a
+        mean, err = sol.mean_stress_ahead(d)
+        cap = RESOLUTION.get(sol.method, (0, 0))[1]
+        while sc.tol is not None and err > sc.tol * abs(mean) and 2 * sol.resolution <= cap:
+            sol, coarser = sol.resolve(2 * sol.resolution), sol
+            self.solves += 1
+            mean, err = sol.mean_stress_ahead(d, coarser=coarser)
+        return sol, mean, err
+
+    @staticmethod
+    def _min_opening_x(sol) -> float:
+        x, u2 = sol._profile
+        return float(x[int(np.argmin(u2))])
+
+    def state(self, a: float) -> tuple[TipState, dict]:
+        """The :class:`TipState` at ``a`` and the unit-load profiles ``u2``, ``u1`` (on the reference
+        grid, units of ``a``), ``ahead`` (``sigma22 / E`` at ``1 + AHEAD_R``) and ``curv``."""
+        sc = self.scene
+        sol = self.solve_unit(a)
+        mean, mean_err = 0.0, 0.0
+        if sc.stress == "averaged":
+            sol, mean, mean_err = self.mean_ahead(a, sol)
+        est = sol.error_estimates
+        curvature = sol.model in ("curvature", "steigmann-ogden")
+        # the body-force model has no derived face strain, release rate or stress ahead: NaN
+        body = sc.body_force is not None
+        ts = TipState(a=a, t1=sol.tip_stress, kappa1=sol.tip_curvature if curvature else 0.0,
+                      strain1=math.nan if body else (sol.tip_face_strain if curvature else 0.0),
+                      slope1=sol.tip_slope if sol.model == "constant" else 0.0,
+                      k1=sol.stress_intensity,
+                      kappa_error=est.get("tip_curvature", 0.0),
+                      strain_error=est.get("tip_face_strain", 0.0),
+                      condition_number=sol.condition_number, resolution=sol.resolution,
+                      method=sol.method, admissible=sol.admissible, reason=sol.admissibility_reason,
+                      near_singular=sol.near_singular,
+                      g1=math.nan if body else sol.energy_release_rate,
+                      g_error=est.get("energy_release_rate", 0.0),
+                      f1=sol.tip_energy_flux, f_error=est.get("tip_energy_flux", 0.0),
+                      mean1=mean, mean_error=mean_err,
+                      volume1=sol.crack_volume, volume_error=est.get("crack_volume", 0.0),
+                      min_opening1=sol.min_opening, min_opening_x=self._min_opening_x(sol))
+        _, x1, u2, _ = sol.faces(sc.profile_points)
+        ahead = np.full(AHEAD_R.shape, np.nan) if body else sol.stress_ahead(1.0 + AHEAD_R)
+        curv = sol.curvature(self.x) if sol.model != "lefm" else np.full(self.x.shape, np.nan)
+        return ts, {"u2": u2, "u1": x1 - self.x, "ahead": ahead, "curv": curv}
+
+
+def lobatto(n: int) -> np.ndarray:
+    """Chebyshev-Lobatto points ``cos(pi j / (n - 1))``, ``j = 0..n-1`` (descending from 1)."""
+    return np.cos(np.pi * np.arange(n) / (n - 1))
+
+
+def barycentric_weights(n: int) -> np.ndarray:
+    """Weights of the barycentric formula on :func:`lobatto` points: ``(-1)^j``, halved at the ends."""
+    w = (-1.0) ** np.arange(n)
+    w[0] *= 0.5
+    w[-1] *= 0.5
+    return w
+
+
+def barycentric_row(nodes: np.ndarray, weights: np.ndarray, x: float) -> np.ndarray:
+    """The row ``l`` with ``p(x) = l @ values`` (second barycentric formula; exact at a node)."""
+    d = x - nodes
+    hit = np.nonzero(d == 0.0)[0]
+    if hit.size:
+        row = np.zeros(nodes.size)
+        row[hit[0]] = 1.0
+        return row
+    q = weights / d
+    return q / q.sum()
+
+
+class TipStateInterpolant:
+    """Chebyshev interpolants in ``ln a`` of the unit-load tip state and profiles on ``[a_lo, a_hi]``.
+
+    Attributes
+    ----------
+    nodes : ndarray
+        The half-lengths sampled (Chebyshev-Lobatto in ``ln a``), ascending.
+    errors : dict
+        Absolute interpolation error estimate per interpolated :class:`TipState` field.
+    solver_errors : dict
+        Largest solver error estimate over the nodes per field.
+    states : list of TipState
+        The sampled states (admissibility, conditioning, resolution).
+    converged : bool
+        Whether ``tol`` was met within ``max_points``.
+    """
+
+    def __init__(self, static: StaticTips, a_lo: float, a_hi: float, tol: float = 1e-9,
+                 max_points: int = 257, first: int = 9):
+        self.static, self.a_lo, self.a_hi, self.tol = static, float(a_lo), float(a_hi), float(tol)
+        self._cache: dict[float, tuple[TipState, dict]] = {}
+        if a_hi <= a_lo:
+            self._single = True
+            ts, prof = self._sample(np.array([self.a_lo]))[0]
+            self.nodes, self.states = np.array([self.a_lo]), [ts]
+            self.values = np.array([[getattr(ts, k) for k in INTERPOLATED]])
+            self._finite_values = np.isfinite(self.values[0])
+            self.profiles = {k: v[None, :] for k, v in prof.items()}
+            self.errors = dict.fromkeys(INTERPOLATED, 0.0)
+            self.converged = True
+            self._finish()
+            return
+        self._single = False
+        n = first
+        self._set(n)
+        while True:
+            fine = 2 * n - 1
+            new = self._s_to_a(lobatto(fine)[1::2])
+            samples = self._sample(new)
+            exact = np.array([[getattr(ts, k) for k in INTERPOLATED] for ts, _ in samples])
+            approx = np.array([self._values_at(a) for a in new])
+            both = np.vstack([self.values, exact])
+            fin = np.all(np.isfinite(both), axis=0)         # e.g. the constant model's infinite t1
+            err, scale = np.zeros(fin.size), np.zeros(fin.size)
+            err[fin] = np.max(np.abs(exact[:, fin] - approx[:, fin]), axis=0)
+            scale[fin] = np.max(np.abs(both[:, fin]), axis=0)
+            self._set(fine)
+            noise = self._solver_errors(self._states_desc, scale)
+            ok = np.all(err <= np.maximum(self.tol * scale, 10.0 * noise))
+            if ok or 2 * fine - 1 > max_points:
+                self.errors = {k: float(e) for k, e in zip(INTERPOLATED, err)}
+                self.converged = bool(ok)
+                break
+            n = fine
+        self._finish()
+
+    # ---------------------------------------------------------------- build
+    def _solver_errors(self, states: list, scale: np.ndarray) -> np.ndarray:
+        """Largest solver error estimate per field over ``states``; a field without its own
+        estimate carries the solve's tolerance ``tol * scale`` (what the solver promises)."""
+        tol = (self.static.scene.tol or 0.0) if self.static.scene.model != "lefm" else 0.0   # LEFM: exact
+        return np.array([max(getattr(ts, e) for ts in states) if e else tol * sc
+                         for e, sc in zip(INTERPOLATED.values(), scale, strict=True)])
+
+    def _s_to_a(self, s: np.ndarray) -> np.ndarray:
+        lo, hi = math.log(self.a_lo), math.log(self.a_hi)
+        return np.exp(0.5 * (hi + lo) + 0.5 * (hi - lo) * s)
+
+    def _a_to_s(self, a: float) -> float:
+        lo, hi = math.log(self.a_lo), math.log(self.a_hi)
+        return (2.0 * math.log(a) - hi - lo) / (hi - lo)
+
+    def _sample(self, a: np.ndarray) -> list:
+        out = []
+        for ai in a:
+            key = float(ai)
+            if key not in self._cache:
+                self._cache[key] = self.static.state(key)
+            out.append(self._cache[key])
+        return out
+
+    def _set(self, n: int) -> None:
+        self._s = lobatto(n)
+        self._w = barycentric_weights(n)
+        a = self._s_to_a(self._s)
+        a[0], a[-1] = self.a_hi, self.a_lo
+        samples = self._sample(a)
+        self.values = np.array([[getattr(ts, k) for k in INTERPOLATED] for ts, _ in samples])
+        self.profiles = {k: np.array([p[k] for _, p in samples]) for k in samples[0][1]}
+        self._states_desc = [ts for ts, _ in samples]
+        self._finite_values = np.all(np.isfinite(self.values), axis=0)
+
+    def _finish(self) -> None:
+        if not self._single:
+            order = np.argsort(self._s_to_a(self._s))
+            self.nodes = self._s_to_a(self._s)[order]
+            self.nodes[0], self.nodes[-1] = self.a_lo, self.a_hi
+            self.states = [self._states_desc[i] for i in order]
+        fin = np.all(np.isfinite(self.values), axis=0)
+        scale = np.where(fin, np.max(np.abs(np.where(fin, self.values, 0.0)), axis=0), 0.0)
+        self.solver_errors = dict(zip(INTERPOLATED, map(float, self._solver_errors(self.states, scale)),
+                                      strict=True))
+        self._finite = {k: np.all(np.isfinite(v), axis=0) for k, v in self.profiles.items()}
+
+    def _row(self, a: float) -> np.ndarray:
+        if self._single:
+            return np.ones(1)
+        return barycentric_row(self._s, self._w, self._a_to_s(min(max(a, self.a_lo), self.a_hi)))
+
+    def _values_at(self, a: float) -> np.ndarray:
+        fin = self._finite_values
+        out = self.values[0].copy()
+        out[fin] = self._row(a) @ self.values[:, fin]
+        return out
+
+    # ---------------------------------------------------------------- use
+    @property
+    def points(self) -> int:
+        """Static solves the interpolant rests on."""
+        return len(self._cache)
+
+    def error(self, name: str) -> float:
+        """Absolute error estimate of the interpolated field ``name``: interpolation + solver."""
+        return self.errors[name] + self.solver_errors[name]
+
+    def tip_state(self, a: float) -> TipState:
+        """The interpolated :class:`TipState` at ``a`` (error fields include the interpolation
+        error; admissibility and conditioning from the nearest sampled point)."""
+        v = self._values_at(a)
+        near = self.states[int(np.argmin(np.abs(self.nodes - a)))]
+        upd = {k: float(x) for k, x in zip(INTERPOLATED, v)}
+        for k, e in INTERPOLATED.items():
+            if e:
+                upd[e] = self.error(k)
+        return replace(near, a=float(a), **upd)
+
+    def profile(self, a: float) -> dict:
+        """Interpolated unit-load profiles at ``a`` (non-finite entries, e.g. the constant model's
+        infinite tip curvature, are taken from the sampled points)."""
+        row = self._row(a)
+        out = {}
+        for k, v in self.profiles.items():
+            fin = self._finite[k]
+            p = v[0].copy()
+            p[fin] = row @ v[:, fin]
+            out[k] = p
+        return out
+
+    def barriers(self) -> list[tuple[float, str, str]]:
+        """Half-lengths the crack should not pass, ascending, with event kind and message: every
+        crossing of the singular set of Theorem 2 between two sampled points (printed
+        formulation), and the first sampled point whose static state is near-singular, and the
+        first where it is inadmissible."""
+        out, seen = [], set()
+        for i, (a, ts) in enumerate(zip(self.nodes, self.states, strict=True)):
+            if i:
+                a_s = self.static.singular_crossing(float(self.nodes[i - 1]), float(a))
+                if a_s is not None:
+                    out.append((a_s, "singular_crossing", self.static.crossing_message(a_s)))
+            if ts.near_singular and "near_singular" not in seen:
+                seen.add("near_singular")
+                out.append((float(a), "near_singular", (f"condition number {ts.condition_number:.3e} at "
+                            f"a = {a:.8g}: the operator is near-singular (Theorem 2)")))
+            if not ts.admissible and not ts.near_singular and "interpenetration" not in seen:
+                seen.add("interpenetration")
+                out.append((float(a), "interpenetration", f"the static state at a = {a:.8g}: {ts.reason}"))
+        return sorted(out)

@@ -1,0 +1,291 @@
+"""``propagate bench``: where the time goes around the solver, as ratios in one run.
+
+Each measurement is a ratio of two timings taken in the same run on this machine (medians of
+repeated warm calls where a call is short): the share of a growth run spent writing its
+history, a sweep against a bare in-process loop and one worker against two, BLAS threads with
+the other core idle and busy, ``solve`` against the LAPACK factorisations it needs, the start-up
+of ``propagate solve --json``, and the small-surface-parameter regimes (what they cost and
+whether ``tol`` is met).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from unittest import mock
+
+import numpy as np
+
+RUNS = os.path.join(os.path.dirname(__file__), "..", "..", "runs")
+
+
+def _median_time(fn, repeats: int = 3) -> float:
+    ts = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t)
+    return float(np.median(ts))
+
+
+def history_writes(repeats: int = 3) -> dict:
+    """A growth run (runs/nano_ccts.toml) into a history file against the same run in memory,
+    and the file's size against a copy rewritten in one pass (``h5py`` ``copy``)."""
+    import h5py
+
+    from ..drivers.levels import simulate
+    from ..scene import load_scene
+    scene = load_scene(os.path.join(RUNS, "nano_ccts.toml"))
+    simulate(scene)                                   # warm: caches, numba, imports
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "h.h5")
+        t_file = _median_time(lambda: simulate(scene, out=out, force=True), repeats)
+        t_mem = _median_time(lambda: simulate(scene), repeats)
+        packed = os.path.join(tmp, "packed.h5")
+        with h5py.File(out, "r") as src, h5py.File(packed, "w") as dst:
+            for k, v in src.attrs.items():
+                dst.attrs[k] = v
+            for k in src:
+                src.copy(k, dst)
+        size, size_packed = os.path.getsize(out), os.path.getsize(packed)
+        steps = len(simulate(scene))
+    return {"steps": steps, "with_file_s": t_file, "in_memory_s": t_mem, "ratio": t_file / t_mem,
+            "file_bytes": size, "repacked_bytes": size_packed, "size_ratio": size / size_packed}
+
+
+_SWEEP = """kind = "solve"
+batch = 40
+[base]
+model = "curvature"
+nu = 0.33
+sigma = 0.02
+tol = 1e-8
+[vary]
+gamma0 = { log = [0.01, 10.0, 40] }
+gamma1 = { log = [0.01, 10.0, 40] }
+"""
+
+
+def sweep_scaling(repeats: int = 3) -> dict:
+    """1600 curvature solves: a bare in-process loop, then the sweep on 1 and on 2 local workers,
+    ``repeats`` times in alternation (1, 2, 1, 2, ...): on this noisy 2-core machine one pair's
+    ratio moves by +-10 %, so the medians of the pairs' ratios are reported, with their range."""
+    from .sweep import Sweep, evaluate_solve
+    sweep = Sweep(_SWEEP)
+    for point in sweep.points[:20]:
+        evaluate_solve(sweep.base, point)
+    t0 = time.perf_counter()
+    for point in sweep.points:
+        evaluate_solve(sweep.base, point)
+    bare = time.perf_counter() - t0
+    out = {"points": len(sweep.points), "bare_loop_s": bare, "repeats": repeats}
+    runs = {1: [], 2: []}
+    with tempfile.TemporaryDirectory() as tmp:
+        for rep in range(repeats):
+            for workers in (1, 2):
+                runs[workers].append(_timed_sweep(sweep, os.path.join(tmp, f"s{workers}_{rep}.h5"), workers))
+    for workers, rows in runs.items():
+        out[f"workers_{workers}_s"] = statistics.median(r[0] for r in rows)
+        out[f"workers_{workers}_evaluate_s"] = statistics.median(r[1] for r in rows)
+        out[f"workers_{workers}_startup_s"] = statistics.median(r[2] for r in rows)
+    out["one_worker_over_bare"] = out["workers_1_s"] / bare
+    out["one_worker_evaluate_over_bare"] = out["workers_1_evaluate_s"] / bare
+    for name, col in (("two_workers_speedup", 0), ("two_workers_evaluate_speedup", 1)):
+        ratios = [a[col] / b[col] for a, b in zip(runs[1], runs[2])]
+        out[name] = statistics.median(ratios)
+        out[name + "_range"] = (min(ratios), max(ratios))
+    out["long"] = long_sweep_scaling()
+    return out
+
+
+def _timed_sweep(sweep, path: str, workers: int) -> tuple:
+    """``(wall, evaluation, start-up)`` seconds of one sweep on ``workers`` local workers."""
+    from .sweep import run_sweep
+    t0 = time.perf_counter()
+    res = run_sweep(sweep, path, workers=workers, progress=False)
+    return time.perf_counter() - t0, res["timing"]["evaluate_s"], res["timing"]["startup_s"]
+
+
+def long_sweep_scaling() -> dict:
+    """runs/admissibility.toml (5000 solves, about 15 s on one worker) on 1 and on 2 workers, one
+    pair: the fixed costs of a sweep (start-up, each worker's first solves at every resolution)
+    weigh less than in :func:`sweep_scaling`'s 1600 solves."""
+    from .sweep import load_sweep
+    sweep = load_sweep(os.path.join(RUNS, "admissibility.toml"))
+    with tempfile.TemporaryDirectory() as tmp:
+        t = {workers: _timed_sweep(sweep, os.path.join(tmp, f"a{workers}.h5"), workers) for workers in (1, 2)}
+    return {"points": len(sweep.points), "workers_1_s": t[1][0], "workers_2_s": t[2][0],
+            "speedup": t[1][0] / t[2][0], "evaluate_speedup": t[1][1] / t[2][1]}
+
+
+@contextlib.contextmanager
+def _busy_core():
+    """Keep one core busy with a spinning process for the duration."""
+    proc = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    try:
+        time.sleep(0.3)
+        yield
+    finally:
+        proc.kill()
+        proc.wait()
+
+
+def blas_threads(sizes=(256, 512, 1024)) -> list[dict]:
+    """LU of a K x K matrix with 1 and 2 BLAS threads, the other core idle and busy."""
+    import scipy.linalg as sla
+    from threadpoolctl import threadpool_limits
+
+    from quasistatic.numerics.blas import pin_blas_threads
+    rows = []
+    rng = np.random.default_rng(0)
+    for load in ("idle", "busy"):
+        with _busy_core() if load == "busy" else contextlib.nullcontext():
+            for k in sizes:
+                a = rng.standard_normal((k, k))
+                times = {}
+                for threads in (1, 2):
+                    with threadpool_limits(threads, user_api="blas"):
+                        reps = max(3, int(200 / (k / 256) ** 3))
+                        sla.lu_factor(a)
+                        times[threads] = _median_time(lambda a=a: sla.lu_factor(a), reps)
+                rows.append({"load": load, "K": k, "one_thread_ms": 1e3 * times[1],
+                             "two_threads_ms": 1e3 * times[2], "two_over_one": times[2] / times[1]})
+    pin_blas_threads()
+    return rows
+
+
+def solve_overhead(sizes=(16, 32)) -> list[dict]:
+    """A warm ``solve`` (curvature, galerkin, fixed K: it also solves K/2 and K/4 for the
+    estimate) against the LU factorisations of those three systems."""
+    import scipy.linalg as sla
+
+    from quasistatic import solve
+    rows = []
+    rng = np.random.default_rng(1)
+    for k in sizes:
+        kw = {"nu": 0.33, "sigma": 0.02, "gamma0": 0.1, "gamma1": 1.0, "method": "galerkin", "terms": k}
+        solve("curvature", **kw)
+        t_solve = _median_time(lambda kw=kw: solve("curvature", **kw), 201)
+        mats = [rng.standard_normal((m, m)) for m in (k, k // 2, k // 4)]
+        t_lu = _median_time(lambda mats=mats: [sla.lu_factor(m) for m in mats], 201)
+        rows.append({"K": k, "solve_ms": 1e3 * t_solve, "lapack_floor_ms": 1e3 * t_lu, "ratio": t_solve / t_lu})
+    return rows
+
+
+def cli_solve_wall(repeats: int = 3) -> dict:
+    """Wall time of ``propagate solve ... --json`` (a new process: imports included)."""
+    cmd = [sys.executable, "-m", "propagate.cli", "solve", "--model", "curvature", "--nu", "0.33",
+           "--sigma", "0.02", "--gamma0", "0.1", "--gamma1", "1", "--json"]
+    t = _median_time(lambda: subprocess.run(cmd, capture_output=True, check=True), repeats)
+    imports = _median_time(lambda: subprocess.run([sys.executable, "-c", "import quasistatic.solve"],
+                                                  capture_output=True, check=True), repeats)
+    return {"solve_json_s": t, "import_quasistatic_s": imports}
+
+
+def small_surface(tol: float = 1e-10) -> list[dict]:
+    """Cold and warm time, method, resolution and whether ``tol`` is met as the surface parameters
+    fall; at ``gamma1 = 1e-4`` also the weighted Galerkin series at its cap (the method ``auto``
+    picked there before the curvature model's hp method).  Cold is a first solve with the parts
+    cache's disk level off (:mod:`quasistatic.numerics.partscache`): a process's first solve ever."""
+    from quasistatic import solve
+    from quasistatic.numerics import partscache
+    rows = []
+    cases = [("constant", v, "auto") for v in (0.1, 0.01, 1e-3, 1e-4)]
+    cases += [("curvature", v, "auto") for v in (1e-2, 1e-3, 1e-4, 1e-5)] + [("curvature", 1e-4, "galerkin")]
+    for model, v, method in cases:
+        kw = {"nu": 0.33, "sigma": 0.02, "tol": tol if model == "constant" else 1e-8, "method": method}
+        kw.update({"gamma0": v} if model == "constant" else {"gamma0": 0.1, "gamma1": v})
+        with mock.patch.dict(os.environ, {partscache.ENV: "off"}):
+            t0 = time.perf_counter()
+            sol = solve(model, **kw)
+            cold = time.perf_counter() - t0
+        warm = _median_time(lambda m=model, kw=kw: solve(m, **kw), 3)
+        rel = sol.error_estimate / abs(sol.tip_slope if model == "constant" else sol.tip_curvature)
+        rows.append({"model": model, "parameter": "gamma0" if model == "constant" else "gamma1", "value": v,
+                     "tol": kw["tol"], "met": bool(rel <= kw["tol"]), "relative_estimate": rel,
+                     "method": sol.method, "resolution": sol.resolution, "cold_s": cold, "warm_s": warm})
+    return rows
+
+
+def numba_gains(repeats: int = 5) -> list[dict]:
+    """What numba buys, warm (compiled on a first call), as medians in this run: the body-force
+    kernel of a Lennard-Jones potential at the 800 points its interpolant needs, against the same
+    quadrature vectorised in numpy; and the Hager condition estimate of a K = 32 system against
+    the same algorithm calling LAPACK ``getrs`` from Python (the previous implementation)."""
+    from quasistatic.numerics.linalg import FactoredSystem, hager_lapack
+    from quasistatic.potentials import (
+        crack_line_kernel,
+        crack_line_kernel_reference,
+        make_potential,
+    )
+    lj = make_potential({"kind": "lennard-jones", "epsilon": 1.654e-3, "sigma": 0.3405, "density": 26.70})
+    s = np.linspace(0.0, 10.0, 800)
+    crack_line_kernel(lj, 0.254, s)
+    t_nb = _median_time(lambda: crack_line_kernel(lj, 0.254, s), repeats)
+    t_np = _median_time(lambda: crack_line_kernel_reference(lj, 0.254, s), repeats)
+    rng = np.random.default_rng(2)
+    sys_ = FactoredSystem(rng.standard_normal((32, 32)))
+    sys_.inverse_norm1()
+
+    def python_hager():
+        return hager_lapack(sys_.lu, sys_.piv)
+
+    t_h_nb = _median_time(lambda: [sys_.inverse_norm1() for _ in range(200)], repeats) / 200
+    t_h_py = _median_time(lambda: [python_hager() for _ in range(200)], repeats) / 200
+    return [{"what": "body-force kernel (Lennard-Jones, 800 points)", "numba_s": t_nb, "numpy_s": t_np,
+             "gain": t_np / t_nb},
+            {"what": "Hager condition estimate, K = 32", "numba_s": t_h_nb, "numpy_s": t_h_py,
+             "gain": t_h_py / t_h_nb}]
+
+
+def run_costs() -> dict:
+    # the short, sensitive timings first: the sweep's cluster and the busy-core spinner of the
+    # BLAS rows leave the machine noisier for a while after them
+    solve_rows, small = solve_overhead(), small_surface()
+    return {"solve_overhead": solve_rows, "small_surface": small, "numba": numba_gains(),
+            "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
+            "cli": cli_solve_wall()}
+
+
+def markdown(c: dict) -> str:
+    h, s, cli = c["history_writes"], c["sweep"], c["cli"]
+    lines = ["", "Costs around the solver (ratios within this run):", "",
+             "| what | measured |", "|---|---|",
+             (f"| growth run (runs/nano_ccts.toml, {h['steps']} steps) with its history file / in memory | "
+              f"{h['ratio']:.2f}x ({h['with_file_s']:.2f} s / {h['in_memory_s']:.2f} s); file "
+              f"{h['size_ratio']:.2f}x a repacked copy |"),
+             (f"| sweep of {s['points']} solves: 1 worker / bare in-process loop, end to end / evaluation only | "
+              f"{s['one_worker_over_bare']:.2f}x / {s['one_worker_evaluate_over_bare']:.2f}x |"),
+             (f"| sweep: 2 workers speed-up over 1, end to end / evaluation only (submit to last store; the "
+              f"cluster and worker start-up, {s['workers_2_startup_s']:.1f} s, excluded); median of "
+              f"{s['repeats']} alternating pairs (range) | {s['two_workers_speedup']:.2f}x "
+              f"({s['two_workers_speedup_range'][0]:.2f}-{s['two_workers_speedup_range'][1]:.2f}) / "
+              f"{s['two_workers_evaluate_speedup']:.2f}x ({s['two_workers_evaluate_speedup_range'][0]:.2f}-"
+              f"{s['two_workers_evaluate_speedup_range'][1]:.2f}) |")]
+    if "long" in s:
+        g = s["long"]
+        lines.append(f"| sweep of {g['points']} solves (runs/admissibility.toml, {g['workers_1_s']:.0f} s on 1 worker): "
+                     f"2 workers over 1, end to end / evaluation only, one pair | {g['speedup']:.2f}x / "
+                     f"{g['evaluate_speedup']:.2f}x |")
+    for r in c["solve_overhead"]:
+        lines.append(f"| `solve` at K = {r['K']} / its LAPACK factorisations (K, K/2, K/4) | {r['ratio']:.1f}x "
+                     f"({r['solve_ms']:.3f} ms / {r['lapack_floor_ms']:.3f} ms) |")
+    lines.append(f"| `propagate solve --json`, new process | {cli['solve_json_s']:.2f} s (of which "
+                 f"`import quasistatic.solve` {cli['import_quasistatic_s']:.2f} s) |")
+    for r in c["blas"]:
+        lines.append(f"| LU at K = {r['K']}, other core {r['load']}: 2 BLAS threads / 1 (the solver pins 1: "
+                     f"quasistatic.numerics.blas) | {r['two_over_one']:.2f}x |")
+    for r in c["small_surface"]:
+        lines.append(f"| {r['model']}, {r['parameter']} = {r['value']:g}, tol {r['tol']:g} | "
+                     f"{'met' if r['met'] else 'NOT met'} (estimate {r['relative_estimate']:.1e}), "
+                     f"method {r['method']} at resolution {r['resolution']}, cold {1e3 * r['cold_s']:.0f} ms, "
+                     f"warm {1e3 * r['warm_s']:.1f} ms |")
+    for r in c.get("numba", []):
+        lines.append(f"| numba: {r['what']}, compiled / Python+numpy | {r['gain']:.1f}x faster "
+                     f"({1e3 * r['numba_s']:.3f} ms / {1e3 * r['numpy_s']:.3f} ms) |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,429 @@
+"""Figures of a history for papers (matplotlib, Agg backend; PNG).
+
+* ``profiles.png`` — opening ``u2`` and ``gamma1 u2,11`` along the face at selected
+  steps, in the manner of Figures 3.4-3.6 (abscissa ``X1 / a``);
+* ``half_length.png`` — half-length against load;
+* ``tip_stress.png`` — tip stress (6.5) against load;
+* ``dissipation.png`` — running dissipation against half-length;
+* dynamic runs also: ``time.png`` — half-length, ``v / c_R`` and load against time, and
+  ``energy.png`` — the energy budget (D13) against time (docs/dynamics.md).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+EVENT_MARKS = ("initiation", "restart", "unstable_growth", "arrest", "max_half_length")
+
+
+def plain(text: str) -> str:
+    """A title or label as plain text: matplotlib reads ``$...$`` as mathtext."""
+    return text.replace("$", r"\$")
+
+
+def selected_steps(history, count: int = 6) -> np.ndarray:
+    """The steps whose profiles are drawn: first and last, the steps of the growth events
+    (initiation, instability, arrest), filled up to ``count`` spread over the run."""
+    n = len(history)
+    if not n:
+        return np.zeros(0, int)
+    at_events = [min(e.step, n - 1) for e in history.events if e.kind in EVENT_MARKS]
+    spread = np.linspace(0, n - 1, max(count - len(at_events), 2)).astype(int)
+    return np.unique(np.concatenate([[0, n - 1], at_events, spread]))[: max(count, len(at_events) + 2)]
+
+
+def _units(history) -> dict:
+    try:
+        return history.units()
+    except Exception:                                    # noqa: BLE001 - labels only
+        return {"length": "1", "stress": "1", "time": "1"}
+
+
+def _label(name: str, kind: str, units: dict) -> str:
+    from ..files.history import cf_units
+    u = cf_units(kind, units)
+    return f"{name} [{u}]" if u != "1" else name
+
+
+def _mark_events(ax, history, by: str) -> None:
+    """Dashed lines at the growth events, against ``load`` or ``half_length``."""
+    for ev in history.events:
+        if ev.kind in EVENT_MARKS:
+            xv = ev.load if by == "load" else ev.half_length
+            ax.axvline(xv, color="0.6", lw=0.8, ls="--")
+            ax.annotate(ev.kind, (xv, ax.get_ylim()[1]), fontsize=7, rotation=90, va="top")
+
+
+def plot_history(history, out_dir: str, gamma1: float = 0.0, title: str = "") -> list[str]:
+    """Write the figures of a run to ``out_dir`` and return their paths: the profiles (at the
+    events), the R-curve view (critical load against length with the run's path), half-length
+    against load, and by criterion the driving force against the resistance (energy, griffith)
+    or the tip stress against its threshold (ccts); the energy release rate and tip flux against
+    length, the dissipation; dynamic runs add time.png and energy.png."""
+    from ..scene import parse_scene
+    plt = _pyplot()
+    os.makedirs(out_dir, exist_ok=True)
+    s, p = history.steps, history.profiles
+    scene = parse_scene(history.scene_text)
+    units = _units(history)
+    title = plain(title)
+    paths = []
+
+    curv = scene.model != "lefm"                    # LEFM has no finite face curvature to draw
+    fig, axes = plt.subplots(2 if curv else 1, 1, figsize=(7, 7 if curv else 4), sharex=True, squeeze=False)
+    for i in selected_steps(history):
+        label = f"step {int(s['step'][i])}: load {s['load'][i]:.4g}, a {s['half_length'][i]:.4g}"
+        axes[0, 0].plot(p["face_x1"][i], p["opening"][i], label=label)      # dimensional, current faces
+        if curv:
+            axes[1, 0].plot(p["face_x1"][i], gamma1 * p["curvature"][i])
+    axes[0, 0].set_ylabel(_label("opening u2", "length", units))
+    if curv:
+        axes[1, 0].set_ylabel(_label("gamma1 u2,11 (face stress scale)", "stress", units))
+    axes[-1, 0].set_xlabel(_label("x1 = X1 + u1 (current configuration)", "length", units))
+    axes[0, 0].legend(fontsize=7)
+    axes[0, 0].set_title(title or "crack opening profiles (steps at the events)")
+    paths.append(_save(fig, out_dir, "profiles.png"))
+
+    L, S = ("half-length a", "length"), ("far-field load", "stress")
+    figures = {
+        "r_curve.png": ([(s["half_length"], s["critical_load"], "critical load at this length"),
+                         (s["half_length"], s["load"], "the run's path (load, a)")], L, S),
+        "half_length.png": ([(s["load"], s["half_length"], "")], S, L),
+        "dissipation.png": ([(s["half_length"], s["dissipation_total"], "")], L,
+                            ("dissipation, running total per tip", "energy/thickness")),
+        "release_rate.png": ([(s["half_length"], s["energy_release_rate"], "G (compliance, per tip)"),
+                              (s["half_length"], s["tip_energy_flux"], "energy flux into the tip")], L,
+                             ("energy per area", "energy/area")),
+        "stress_intensity.png": ([(s["half_length"], s.get("stress_intensity_ratio", np.full(len(history), np.nan)),
+                                   "K / (sigma sqrt(pi a))")], L, ("stress intensity over Griffith's", "1")),
+    }
+    if scene.criterion == "ccts":
+        # the stress the criterion compares is linear in the load: sigma_crit load / critical_load
+        with np.errstate(divide="ignore", invalid="ignore"):
+            compared = np.where(s["critical_load"] > 0, scene.sigma_crit * s["load"] / s["critical_load"], np.nan)
+        what = ("mean sigma22 over the distance ahead" if scene.stress == "averaged"
+                else ("|tip stress| (6.5)" if scene.reading == "absolute" else "tip stress (6.5)"))
+        series = [(s["load"], compared, f"compared stress: {what}")]
+        if scene.stress == "face":
+            series.append((s["load"], s["tip_stress"], "tip stress sigma22(tip) (6.5), signed"))
+        figures["tip_stress.png"] = (series, S, ("stress at the tip", "stress"))
+    else:
+        figures["driving_force.png"] = ([(s["half_length"], s["driving_force"], "driving force per tip")], L,
+                                        ("driving force / resistance per tip", "energy/area"))
+    for name, (series, (xl, xk), (yl, yk)) in figures.items():
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for x, y, lab in series:
+            finite = np.isfinite(y)
+            if np.any(finite):
+                ax.plot(x[finite], y[finite], ".-", ms=3, label=lab or None)
+        if name == "driving_force.png":
+            resistance = 2 * scene.gamma_s if scene.criterion == "griffith" else 2 * scene.resistance
+            ax.axhline(resistance, color="C3", lw=1, label="resistance 2 (rho_Gc + gamma_s)")
+        if name == "tip_stress.png":
+            ax.axhline(scene.sigma_crit, color="C3", lw=1, label="threshold sigma_crit")
+        _mark_events(ax, history, "load" if xk == "stress" else "half_length")
+        ax.set_xlabel(_label(xl, xk, units))
+        ax.set_ylabel(_label(yl, yk, units))
+        if any(lab for _, _, lab in series) or name in ("driving_force.png", "tip_stress.png"):
+            ax.legend(fontsize=7)
+        ax.set_title(title)
+        paths.append(_save(fig, out_dir, name))
+    if "time" in s:
+        paths += _plot_dynamic(plt, history, out_dir, title)
+    return paths
+
+
+def _plot_dynamic(plt, history, out_dir: str, title: str) -> list[str]:
+    s = history.steps
+    t = s["time"]
+    unit = history.summary().get("time_unit") or "scene time unit"
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    for ax, (k, label) in zip(axes, (("half_length", "half-length a"), ("speed_ratio", "v / c_R"),
+                                     ("load", "far-field load")), strict=True):
+        ax.plot(t, s[k], ".-", ms=2)
+        ax.set_ylabel(label)
+        for ev in history.events:
+            if ev.kind in ("initiation", "restart", "arrest", "fast_crack", "max_half_length"):
+                ax.axvline(ev.time, color="0.6", lw=0.8, ls="--")
+    for ev in history.events:
+        if ev.kind in ("initiation", "restart", "arrest", "fast_crack", "max_half_length"):
+            axes[0].annotate(ev.kind, (ev.time, axes[0].get_ylim()[1]), fontsize=7, rotation=90, va="top")
+    axes[-1].set_xlabel(f"time ({unit})")
+    axes[0].set_title(title or "crack length, speed and load")
+    paths = [_save(fig, out_dir, "time.png")]
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for k in ("work", "stored", "surface_energy", "kinetic_energy", "kinetic_surface", "radiated", "dissipated"):
+        if np.any(np.isfinite(s[k])) and np.any(s[k] != 0):
+            ax.plot(t, s[k], label=k)
+    ax.plot(t, s["budget_residual"], "k:", label="budget residual (D13)")
+    ax.set_xlabel(f"time ({unit})")
+    ax.set_ylabel("energy per thickness (body)")
+    ax.legend(fontsize=7)
+    ax.set_title(title or "energy budget")
+    paths.append(_save(fig, out_dir, "energy.png"))
+    return paths
+
+
+def _save(fig, out_dir: str, name: str) -> str:
+    path = os.path.join(out_dir, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+    return path
+
+
+#: axis names of the swept solve() parameters (they are the scaled ones, (2.7))
+SCALED_NAMES = {"gamma0": "gamma0 / (E a)", "gamma1": "gamma1 / (E a^2)", "sigma": "sigma / E", "nu": "nu"}
+
+
+class PlotError(ValueError):
+    """A figure that cannot be drawn as asked; the message says why."""
+
+
+def plot_sweep(results: dict, out_dir: str, output: str, x: str, y: str) -> list[str]:
+    """Heat maps of ``output`` over the swept parameters ``x`` and ``y`` (log axes for log
+    ranges, with log tick labels); one PNG per value combination of the other swept parameters.
+    Booleans get two discrete colours; the colour range is the data's, and where outliers make
+    it clip to the 1st-99th percentile the colour bar says so.  Categorical (text) axes are
+    refused: they go in the per-combination files instead."""
+    plt = _pyplot()
+    from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize
+    os.makedirs(out_dir, exist_ok=True)
+    inputs, outputs = results["inputs"], results["outputs"]
+    for axis in (x, y):
+        if inputs[axis].dtype.kind not in "fiu":
+            raise PlotError(f"--x/--y {axis!r} is categorical ({', '.join(map(str, np.unique(inputs[axis])))}): "
+                            "put it in neither axis; one figure per value is written")
+    val = np.asarray(outputs[output], dtype=float)
+    boolean = output in ("admissible", "near_singular", "stopped_by_admissibility")
+    if output == "condition_number":
+        val = np.log10(val)
+    kind = results.get("kind", "solve")
+    names = SCALED_NAMES if kind == "solve" else {}
+    others = [k for k in inputs if k not in (x, y)]
+    combos = sorted({tuple(inputs[k][i] for k in others) for i in range(val.size)}, key=str)
+    paths = []
+    for combo in combos:
+        mask = np.ones(val.size, bool)
+        for k, v in zip(others, combo, strict=True):
+            mask &= inputs[k] == v
+        xs, ys = np.unique(inputs[x][mask]), np.unique(inputs[y][mask])
+        grid = np.full((ys.size, xs.size), np.nan)
+        ix = np.searchsorted(xs, inputs[x][mask])
+        iy = np.searchsorted(ys, inputs[y][mask])
+        grid[iy, ix] = val[mask]
+        fig, ax = plt.subplots(figsize=(6, 5))
+        label = ("log10 " if output == "condition_number" else "") + output
+        finite = grid[np.isfinite(grid)]
+        if boolean:
+            cmap = ListedColormap(["#d95f02", "#1b9e77"])
+            m = ax.pcolormesh(xs, ys, grid, shading="nearest", cmap=cmap, norm=BoundaryNorm([-0.5, 0.5, 1.5], 2))
+            bar = fig.colorbar(m, ax=ax, ticks=[0, 1], label=label)
+            bar.ax.set_yticklabels(["false", "true"])
+        else:
+            lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+            p1, p99 = np.percentile(finite, [1, 99]) if finite.size else (lo, hi)
+            clipped = finite.size and (hi - lo) > 10 * max(p99 - p1, 1e-300)
+            norm = Normalize(p1, p99) if clipped else Normalize(lo, hi)
+            m = ax.pcolormesh(xs, ys, grid, shading="nearest", norm=norm, cmap="viridis")
+            fig.colorbar(m, ax=ax, extend="both" if clipped else "neither",
+                         label=label + (f" (colours clipped to the 1st-99th percentile; range {lo:.3g} to "
+                                        f"{hi:.3g})" if clipped else ""))
+        for axis, vals, setter in ((x, xs, ax.set_xscale), (y, ys, ax.set_yscale)):
+            if vals.size > 2 and np.all(vals > 0) and np.allclose(np.diff(np.log(vals)), np.log(vals[1] / vals[0])):
+                setter("log")
+        ax.set_xlabel(names.get(x, x))
+        ax.set_ylabel(names.get(y, y))
+        tag = ", ".join(f"{k} = {v}" for k, v in zip(others, combo, strict=True))
+        ax.set_title(plain(f"{label}" + (f" ({tag})" if tag else "")))
+        name = "_".join([output] + [f"{k}-{v}" for k, v in zip(others, combo, strict=True)]) + ".png"
+        paths.append(_save(fig, out_dir, name.replace("/", "-")))
+    return paths
+
+
+def plot_singular_set(path: str, nu: float = 0.33, gamma1_range=(0.05, 10.0), gamma0_max: float = 10.0,
+                      count: int = 80, terms: int = 256) -> dict:
+    """The singular curves of Theorem 2 (printed formulation) in the ``(gamma0, gamma1)`` plane.
+
+    For ``count`` log-spaced ``gamma1`` the singular ``gamma0`` of
+    :func:`quasistatic.singular_points` below ``gamma0_max`` are drawn as points; the
+    first five branches are joined.  Returns ``{gamma1: singular gamma0 array}``.
+    """
+    import warnings
+
+    from quasistatic import singular_points
+    plt = _pyplot()
+    g1s = np.geomspace(*gamma1_range, count)
+    found, incomplete = {}, []
+    for g1 in g1s:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", RuntimeWarning)
+            found[float(g1)] = singular_points(float(g1), nu, (0.0, gamma0_max), terms=terms)
+        if caught:
+            incomplete.append(float(g1))
+    fig, ax = plt.subplots(figsize=(6, 5))
+    allx = [x for v in found.values() for x in v]
+    ally = [g1 for g1, v in found.items() for _ in v]
+    ax.plot(allx, ally, ".", ms=3, color="C3", label="singular (gamma0, gamma1)")
+    if incomplete:
+        right = [float(found[g][-1]) if found[g].size else gamma0_max for g in incomplete]
+        ax.plot(right, incomplete, "|", ms=6, color="0.5",
+                label=f"search incomplete beyond (terms = {terms})")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("gamma0 / (E a)")
+    ax.set_ylabel("gamma1 / (E a^2)")
+    ax.set_title(f"singular set of Theorem 2, printed formulation, nu = {nu:g}")
+    ax.legend(fontsize=7)
+    _save(fig, os.path.dirname(path) or ".", os.path.basename(path))
+    return found
+
+
+def _exponential_body(nu: float, strength: float, width: float):
+    """The scaled body force of an exponential potential of range ``width`` (units of ``a``) whose
+    Winkler stiffness (P13) ``4 pi n^2 eps l^2`` is ``strength`` (units of ``E / a``)."""
+    from quasistatic.models.bodyforce import from_potential
+    from quasistatic.potentials import make_potential
+    eps = strength / (4.0 * np.pi * width**2)
+    return from_potential(make_potential({"kind": "exponential", "epsilon": eps, "length": width,
+                                          "density": 1.0}), nu, 1.0, 1.0)
+
+
+def plot_conjectures(path1: str, path2: str, nu: float = 0.3, sigma: float = 0.01) -> dict:
+    """Conjectures 1 and 2 of Section 3.5 measured with exponential potentials.
+
+    ``path1``: the stress-intensity ratio ``K_I / (sigma sqrt(pi a))`` of (3.108) with
+    ``gamma~ = 0`` against the potential's strength (its Winkler stiffness over ``zeta1``) for
+    several ranges; a nonzero ratio is a persisting square-root singularity.  ``path2``: the
+    curvature model (3.110) with and without the body force: ``phi'`` (bounded, finite at the
+    tip) and ``|phi''|`` against ``1 - x`` (the ``(1-x)^(-1/2)`` term stays).  Returns the data.
+    """
+    from quasistatic import solve
+    plt = _pyplot()
+    zeta1 = 1.0 / (2.0 * (1.0 - nu * nu))
+    strengths = np.array([0.01, 0.03, 0.1, 0.3]) * zeta1
+    widths = (0.01, 0.03, 0.1)
+    data = {"strength_over_zeta1": strengths / zeta1, "ratio": {}, "error": {}}
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for w in widths:
+        sols = [solve("lefm", nu=nu, sigma=sigma, tol=1e-8, body_force=_exponential_body(nu, m, w))
+                for m in strengths]
+        data["ratio"][w] = np.array([s.stress_intensity_ratio for s in sols])
+        data["error"][w] = np.array([s.error_estimate for s in sols])
+        ax.plot(strengths / zeta1, data["ratio"][w], "o-", label=f"range l = {w:g} a")
+    ax.axhline(1.0, color="0.6", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_xlabel("potential strength: Winkler stiffness 4 pi n^2 eps l^2 / zeta1")
+    ax.set_ylabel("K_I / (sigma sqrt(pi a))")
+    ax.set_title("Conjecture 1: gamma~ = 0, the square-root term persists")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path1, dpi=120)
+    plt.close(fig)
+
+    kw = {"nu": nu, "sigma": sigma, "gamma0": 0.1, "gamma1": 0.01, "tol": 1e-8}
+    x = np.concatenate([np.linspace(0.9, 0.99, 100), 1.0 - np.geomspace(1e-2, 1e-6, 60)])
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    data["tip_curvature"] = {}
+    for m in (0.0, 0.1 * zeta1, 0.3 * zeta1):
+        body = _exponential_body(nu, m, 0.03) if m else None
+        sol = solve("curvature", body_force=body, **kw)
+        label = "no body force" if not m else f"stiffness {m / zeta1:g} zeta1, l = 0.03 a"
+        data["tip_curvature"][float(m / zeta1)] = (sol.tip_curvature, sol.error_estimate)
+        a1.plot(x, sol.curvature(x), label=label)
+        r = 1.0 - x[x < 1.0]
+        a2.loglog(r, np.abs(sol.representation.shear(x[x < 1.0])), label=label)
+    r = np.geomspace(1e-6, 1e-2, 5)
+    a2.loglog(r, 0.3 * r**-0.5, "k--", lw=0.8, label="(1 - x)^(-1/2)")
+    a1.set_xlabel("x (near the tip)")
+    a1.set_ylabel("phi' = u2,11 (bounded)")
+    a2.set_xlabel("1 - x")
+    a2.set_ylabel("|phi''|")
+    a1.set_title("Conjecture 2: phi, phi' bounded with the body force")
+    a2.set_title("phi'' keeps its square-root term")
+    a1.legend(fontsize=8)
+    a2.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path2, dpi=120)
+    plt.close(fig)
+    return data
+
+
+def _comparison_scene(surface: dict):
+    from ..scene import Scene
+    return Scene.from_dict({
+        "name": "comparison", "material": {"E": 1.0, "nu": 0.33}, "surface": surface,
+        "crack": {"a0": 1.0, "da": 0.01}, "load": {"start": 0.0, "stop": 0.06, "steps": 61},
+        "criterion": {"kind": "energy", "rho_Gc": 0.0015, "gamma_s": 0.0005},
+        "stop": {"max_half_length": 1.5}, "numerics": {"tol": 1e-8} if surface["model"] != "lefm" else {},
+        "output": {"profile_points": 201}})
+
+
+def model_comparison(sigma: float = 0.02) -> list[dict]:
+    """LEFM, the dissertation's curvature tension (both shear signs) and Steigmann-Ogden (with
+    its Gurtin-Murdoch case) on one crack (``runs/nano_energy.toml``'s ``a0``, ``nu``, residual
+    tension ``gamma0 = 0.1`` and resistance): tip fields at ``sigma`` and the critical load of the
+    energy criterion, each from the growth loop's own static solutions and criteria."""
+    import warnings
+
+    from quasistatic import SolutionWarning
+
+    from ..physics.criteria import make_criterion
+    from ..physics.tipstates import StaticTips
+    cases = [("LEFM", {"model": "lefm"}),
+             ("curvature, consistent", {"model": "curvature", "gamma0": 0.1, "gamma1": 1.0}),
+             ("curvature, printed", {"model": "curvature", "formulation": "printed", "gamma0": 0.1, "gamma1": 1.0}),
+             ("Gurtin-Murdoch", {"model": "steigmann-ogden", "gamma0": 0.1, "stretching": 0.1}),
+             ("Steigmann-Ogden", {"model": "steigmann-ogden", "gamma0": 0.1, "stretching": 0.1, "bending": 0.01})]
+    rows = []
+    for label, surface in cases:
+        scene = _comparison_scene(surface)
+        static = StaticTips(scene)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", SolutionWarning)
+            sol = static.solve_unit(1.0)
+            ts, prof = static.state(1.0)
+        crit = make_criterion(scene)
+        rows.append({"label": label, "x": static.x, "u2": sigma * prof["u2"], "tip_slope": sigma * sol.tip_slope,
+                     "tip_curvature": sigma * sol.tip_curvature if sol.model != "lefm" else math.inf,
+                     "tip_stress": sigma * sol.tip_stress, "K": sigma * sol.stress_intensity,
+                     "driving_force": crit.driving_force(ts, sigma), "critical_load": crit.critical_load(ts),
+                     "stores_energy": scene.uses_release_rate, "admissible": ts.admissible})
+    return rows
+
+
+def plot_model_comparison(path: str, sigma: float = 0.02) -> list[dict]:
+    """Opening profiles of :func:`model_comparison` at ``sigma`` (whole crack and near the tip)."""
+    plt = _pyplot()
+    rows = model_comparison(sigma)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    for r in rows:
+        style = "--" if not r["admissible"] else "-"
+        a1.plot(r["x"], r["u2"], style, label=r["label"] + ("" if r["admissible"] else " (interpenetrates)"))
+        near = r["x"] > 0.9
+        a2.plot(1.0 - r["x"][near], r["u2"][near], style, label=r["label"])
+    a1.set_xlabel("X1 / a")
+    a1.set_ylabel("u2 / a")
+    a1.set_title(f"opening, sigma = {sigma:g} E")
+    a2.set_xscale("log")
+    a2.set_yscale("log")
+    a2.set_xlabel("1 - X1 / a (distance to the tip)")
+    a2.set_ylabel("u2 / a")
+    a2.set_title("near the tip")
+    a1.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return rows

@@ -1,0 +1,183 @@
+"""rerun recordings of a growth run: crack faces, tips, stress ahead, scalar histories, events.
+
+Entities (rerun-sdk 0.41):
+
+* ``crack/upper``, ``crack/lower`` — ``LineStrips2D`` of the current faces
+  ``(x1, +-u2 * exaggeration)``, dimensional;
+* ``crack/tips`` — ``Points2D`` at the current tips;
+* ``stress/ahead`` — ``BarChart`` of ``sigma22`` against the distance ahead of the right
+  tip (dimensional abscissa and bar widths), shown in a bar-chart view with axes;
+* ``history/<quantity>`` — ``Scalars`` of :data:`SCALARS` (the load among them, as a series);
+* ``events`` — ``TextLog``;
+* ``crack/exaggeration``, ``scene`` — static ``TextDocument`` of the vertical factor and
+  the scene text.
+
+Timelines: ``step`` (sequence; the one the blueprint's time panel shows).  Replays carry no
+wall-clock ``log_time``.  Dynamic runs add ``time`` (a duration timeline in the scene's time
+unit), ``history/speed_ratio`` (``v / c_R``) and ``energy/<term>`` (the budget (D13)).
+``run --rerun`` and ``replay`` pick the same default exaggeration, from the scene
+(:func:`scene_exaggeration`).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    import rerun.blueprint as rrb
+
+SCALARS = ("half_length", "load", "critical_load", "driving_force", "tip_stress", "dissipation_total",
+           "tip_energy_flux")
+#: dynamic runs add the speed and the energy budget (docs/dynamics.md)
+DYNAMIC_SCALARS = ("speed_ratio", "work", "stored", "surface_energy", "kinetic_energy", "radiated", "dissipated",
+                   "budget_residual")
+
+
+def blueprint(exaggeration: float, dynamic: bool = False) -> rrb.Blueprint:
+    """The crack view beside the scalar plots, events below (dynamic runs: speed and energy too)."""
+    import rerun.blueprint as rrb
+    views = [rrb.TimeSeriesView(origin=f"history/{k}", name=k) for k in SCALARS]
+    if dynamic:
+        views += [rrb.TimeSeriesView(origin="history/speed_ratio", name="v / c_R"),
+                  rrb.TimeSeriesView(origin="energy", name="energy budget (body)")]
+    return rrb.Blueprint(
+        rrb.Vertical(
+            rrb.Horizontal(
+                rrb.Spatial2DView(origin="crack", name=f"crack faces (vertical x{exaggeration:g})"),
+                rrb.Vertical(*views),
+                column_shares=[3, 2]),
+            rrb.Horizontal(rrb.BarChartView(origin="stress", name="sigma22 against the distance ahead of the tip"),
+                           rrb.TextLogView(origin="events", name="events"),
+                           rrb.TextDocumentView(origin="scene", name="scene")),
+            row_shares=[3, 1]),
+        rrb.TimePanel(timeline="step"),
+        collapse_panels=True)
+
+
+class RerunLogger:
+    """Logs steps and events to a rerun recording saved at ``path`` (an observer of the loop)."""
+
+    def __init__(self, path: str, exaggeration: float = 1.0, application_id: str = "nanofracture",
+                 dynamic: bool = False, wall_clock: bool = True):
+        import rerun as rr
+        self.rr = rr
+        self.path = path
+        self.exaggeration = float(exaggeration)
+        self.rec = rr.RecordingStream(application_id)
+        self.rec.set_log_time_enabled(wall_clock)
+        self.rec.save(path, default_blueprint=blueprint(self.exaggeration, dynamic))
+        self.axes = None
+
+    def start(self, scene, axes: dict) -> None:
+        rr = self.rr
+        self.axes = axes
+        self.rec.log("crack/exaggeration", rr.TextDocument(
+            f"Vertical exaggeration of the crack faces: x{self.exaggeration:g} "
+            "(openings are tiny next to the crack length)."), static=True)
+        if scene is not None:
+            self.rec.log("scene", rr.TextDocument(scene.text), static=True)
+
+    def _time(self, row: dict) -> None:
+        self.rec.set_time("step", sequence=int(row["step"]))
+        if "time" in row:
+            self.rec.set_time("time", duration=float(row["time"]))
+
+    def step(self, row: dict, profile: dict) -> None:
+        rr = self.rr
+        self._time(row)
+        x1 = np.asarray(profile["face_x1"])
+        u2 = np.asarray(profile["opening"]) * self.exaggeration
+        self.rec.log("crack/upper", rr.LineStrips2D([np.c_[x1, u2]], colors=[[66, 135, 245]]))
+        self.rec.log("crack/lower", rr.LineStrips2D([np.c_[x1, -u2]], colors=[[245, 100, 66]]))
+        self.rec.log("crack/tips", rr.Points2D([[x1[0], 0.0], [x1[-1], 0.0]], radii=[0.004 * x1[-1]]))
+        r = np.asarray(self.axes["ahead_r"]) * float(row["half_length"])
+        edges = np.concatenate([[r[0] - 0.5 * (r[1] - r[0])], 0.5 * (r[1:] + r[:-1]), [r[-1] + 0.5 * (r[-1] - r[-2])]])
+        self.rec.log("stress/ahead", rr.BarChart(np.asarray(profile["stress_ahead"], dtype=float), abscissa=r,
+                                                 widths=np.diff(edges)))
+        for k in SCALARS:
+            self.rec.log(f"history/{k}", rr.Scalars(float(row[k])))
+        if "time" in row:
+            self.rec.log("history/speed_ratio", rr.Scalars(float(row["speed_ratio"])))
+            for k in DYNAMIC_SCALARS[1:]:
+                value = float(row[k])
+                if np.isfinite(value):
+                    self.rec.log(f"energy/{k}", rr.Scalars(value))
+
+    def event(self, ev) -> None:
+        self.rec.set_time("step", sequence=int(ev.step))
+        if not np.isnan(getattr(ev, "time", np.nan)):
+            self.rec.set_time("time", duration=float(ev.time))
+        self.rec.log("events", self.rr.TextLog(f"{ev.kind}: a = {ev.half_length:.6g}, load = {ev.load:.6g}; "
+                                               f"{ev.message}"))
+
+    def close(self) -> None:
+        self.rec.flush()
+        self.rec.disconnect()
+
+
+class TeeWriter:
+    """Sends the loop's steps and events to several observers."""
+
+    def __init__(self, *writers):
+        self.writers = writers
+
+    @property
+    def events(self):
+        return self.writers[0].events
+
+    def start(self, scene, axes):
+        for w in self.writers:
+            w.start(scene, axes)
+
+    def step(self, row, profile):
+        for w in self.writers:
+            w.step(row, profile)
+
+    def event(self, ev):
+        for w in self.writers:
+            w.event(ev)
+
+    def close(self):
+        for w in self.writers:
+            w.close()
+
+
+def replay(history, path: str, exaggeration: float = 1.0) -> str:
+    """Write the recording of a stored ``history`` to ``path``; events go in at their steps (no
+    wall-clock timeline: a replay's time is the run's)."""
+    from ..scene import parse_scene
+    log = RerunLogger(path, exaggeration, dynamic="time" in history.steps, wall_clock=False)
+    log.start(parse_scene(history.scene_text), history.profiles)
+    by_step: dict[int, list] = {}
+    for ev in history.events:
+        by_step.setdefault(ev.step, []).append(ev)
+    names = list(history.steps)
+    for i in range(len(history)):
+        row = {k: history.steps[k][i] for k in names}
+        for ev in by_step.get(i, ()):
+            log.event(ev)
+        log.step(row, {k: history.profiles[k][i] for k in ("opening", "face_x1", "stress_ahead")})
+    log.close()
+    return path
+
+
+def _decade_factor(a: float, u: float) -> float:
+    """A power of ten that makes an opening ``u`` about a tenth of the length ``a``."""
+    if not (np.isfinite(u) and u > 0 and 0.1 * a / u > 1):
+        return 1.0
+    return float(10 ** np.floor(np.log10(0.1 * a / u)))
+
+
+def scene_exaggeration(scene) -> float:
+    """From the LEFM opening at the largest load, ``2 (1 - nu^2) sigma a / E``: the default of
+    both ``run --rerun`` and ``replay`` (the same scene gives the same factor)."""
+    u = 2.0 * (1.0 - scene.nu**2) * float(np.max(scene.loads)) * scene.max_half_length / scene.E
+    return _decade_factor(scene.max_half_length, u)
+
+
+def default_exaggeration(history) -> float:
+    """The replay default: :func:`scene_exaggeration` of the history's scene, as ``run --rerun``."""
+    from ..scene import parse_scene
+    return scene_exaggeration(parse_scene(history.scene_text))

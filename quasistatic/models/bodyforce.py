@@ -1,0 +1,332 @@
+"""The mutual body-force model of Section 3.5: the compact perturbation ``K`` of (3.105)-(3.110).
+
+The body force ``b = -grad Phi`` (2.6) of the gap potential (3.100) adds to the face equation
+a term ``z(x)``, the normal stress that ``b`` alone produces on the crack line (3.84)-(3.85).
+To first order in the opening (3.103)-(3.104) it is linear in ``u2`` and translation-invariant::
+
+    K[phi](x) = T[u2](x) = int_{-1}^{1} u2(a) kappa(x - a) da,      u2(a) = -int_a^1 phi   (3.105), (3.107)
+
+so the three equations solved here are, with the shear sign ``s`` of
+:func:`quasistatic.models.parameters.shear_sign`::
+
+    zeta1 H[phi] + K[phi] = -sigma                                        (3.108), gamma~ = 0
+    gamma0 phi' + zeta1 H[phi] + K[phi] = -sigma                          (3.108)
+    gamma0 phi' + H[zeta1 phi + s zeta2 gamma1 phi''] + K[phi] = -sigma   (3.109)-(3.110)
+
+The kernel.  (3.99) leaves its constants implicit.  ``z`` is ``sigma22(x, 0)`` of the half-plane
+with ``u2 = 0``, ``sigma12 = 0`` on its edge, i.e. of the whole plane with the body force
+mirrored (``b1`` even, ``b2`` odd in ``X2``), so Kelvin's plane-strain solution gives the constants
+(:func:`kernel_constants`, docs/potentials.md (P12)).  For one gap element the mirrored force is
+radial about it, ``f(rho) = -2 Theta'(rho)``, so the axisymmetric Lame problem gives ``kappa`` in
+closed form from ``Theta`` (:func:`quasistatic.potentials.crack_line_kernel`, (P10)-(P11)): two
+independent routes, checked against each other in the tests.  The constants obtained by
+collecting (3.95)-(3.98) as printed (``which="printed"``) do not satisfy the equilibrium of a
+force layer at the edge (``int k2 dX = 1``); they are kept only to show that.
+
+Discretisation.  ``K`` is smooth on the scale ``width`` (the potential's length over ``a``); it
+is evaluated by composite Gauss-Legendre in ``theta`` (``a = cos theta``) with panels no wider
+than ``width / 2`` and at least ``2 R`` of them, so refining the resolution ``R`` refines the
+quadrature and the solver's error estimate covers both (Nystrom).  The kernel itself is
+tabulated once per (potential, ``nu``, ``a``) as a piecewise Chebyshev interpolant on panels
+graded toward ``s = 0`` and split at the potential's breakpoints (its interpolation error is
+``BodyForce.kernel_error``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from ..methods.spectral import galerkin_rule
+from ..numerics.linalg import FactoredSystem
+
+#: Chebyshev points per kernel panel and Gauss-Legendre points per quadrature panel
+KERNEL_DEGREE = 24
+QUAD_POINTS = 8
+#: the smallest kernel width (potential length / a) resolved; below it refuse (README, Limits)
+MIN_WIDTH = 2e-3
+
+
+def kernel_constants(nu: float, which: str = "derived") -> dict:
+    """``c1, c2, c3, d1, d2, d3`` of (3.99) in units of ``1 / (2 pi)`` times the printed form.
+
+    ``derived``: Kelvin's plane-strain point force with its mirror image (P12),
+    ``c = (0, 1-2nu, -(1+2nu)) / (2 pi (1-nu))``, ``d = (0, 3-2nu, 1-2nu) / (2 pi (1-nu))``.
+    ``printed``: (3.95) with (3.96)-(3.98) collected as printed (lambda, mu in units of ``E``).
+    """
+    if which == "derived":
+        q = 2.0 * math.pi * (1.0 - nu)
+        return {"c1": 0.0, "c2": (1 - 2 * nu) / q, "c3": -(1 + 2 * nu) / q,
+                "d1": 0.0, "d2": (3 - 2 * nu) / q, "d3": (1 - 2 * nu) / q}
+    if which == "printed":
+        q = 2.0 * math.pi * (4 * nu**2 - 7 * nu + 3)
+        return {"c1": 0.0, "c2": (8 * nu**2 - 10 * nu + 3) / q, "c3": (8 * nu**2 - 4 * nu - 2) / q,
+                "d1": 0.0, "d2": (4 * nu**2 - 12 * nu + 7) / q, "d3": (4 * nu**2 - 6 * nu + 2) / q}
+    raise ValueError(f"which must be 'derived' or 'printed', got {which!r}")
+
+
+def line_kernels(X, t, constants: dict) -> tuple[np.ndarray, np.ndarray]:
+    """The bracketed kernels of (3.99): ``k1 = c1 X/r^2 + c2 X^3/r^4 + c3 X t^2/r^4`` and
+    ``k2 = d1 t/r^2 + d2 t^3/r^4 + d3 t X^2/r^4``, ``r^2 = X^2 + t^2``: ``sigma22`` at the origin
+    of the line per unit force at ``(-X, t)`` (and its mirror)."""
+    X, t = np.asarray(X, float), np.asarray(t, float)
+    r2 = X * X + t * t
+    c = constants
+    k1 = c["c1"] * X / r2 + (c["c2"] * X**3 + c["c3"] * X * t * t) / r2**2
+    k2 = c["d1"] * t / r2 + (c["d2"] * t**3 + c["d3"] * t * X * X) / r2**2
+    return k1, k2
+
+
+@dataclass(frozen=True, eq=False)
+class BodyForce:
+    """A scaled crack-line kernel ``kappa(s)`` (even), ``K[phi](x) = int u2(a) kappa(x - a) da``.
+
+    Attributes
+    ----------
+    kernel : callable
+        ``kappa(s)`` for ``|s| <= 2``, scaled (2.7): ``kappa*(s*) = a^2 kappa(a s*) / E``, so that
+        ``K[phi]`` is in units of ``E`` for ``u2`` in units of ``a``.
+    width : float
+        Length over which ``kappa`` varies, scaled by ``a`` (the quadrature resolves it).
+    description : str
+        What the kernel is (for reports).
+    kernel_error : float
+        Estimated absolute interpolation error of ``kernel`` (0 for exact kernels).
+    separable : tuple or None
+        ``(lam, p, q)`` for a rank-one kernel ``lam p(x) q(a)`` (the closed-form tests).
+    """
+
+    kernel: object
+    width: float
+    description: str
+    kernel_error: float = 0.0
+    separable: tuple | None = field(default=None)
+
+    def matrix(self, x: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """``kernel`` at every pair ``(x_j, a_k)``."""
+        if self.separable is not None:
+            lam, p, q = self.separable
+            return lam * np.multiply.outer(p(x), q(a))
+        return self.kernel(np.subtract.outer(x, a))
+
+
+def rank_one(strength: float, p=None, q=None) -> BodyForce:
+    """The separable kernel ``strength p(x) q(a)`` (default ``p = q = 1``): a test case with a
+    closed-form solution (docs/potentials.md, (P14))."""
+    one = (lambda x: np.ones_like(np.asarray(x, float)))
+    return BodyForce(kernel=None, width=1.0, description=f"rank one, strength {strength:g}",
+                     separable=(float(strength), p or one, q or one))
+
+
+class _PanelInterpolant:
+    """Piecewise Chebyshev interpolant of an even function on ``[0, 2]``."""
+
+    def __init__(self, f, edges: np.ndarray, degree: int):
+        self.edges = edges
+        k = np.arange(degree)
+        nodes = np.cos(np.pi * (k + 0.5) / degree)               # first-kind points in (-1, 1)
+        lo, hi = edges[:-1, None], edges[1:, None]
+        pts = 0.5 * (lo + hi) + 0.5 * (hi - lo) * nodes
+        vals = f(pts.ravel()).reshape(pts.shape)
+        # coefficients by the discrete cosine sums
+        T = np.cos(np.outer(np.arccos(nodes), k))
+        coef = (2.0 / degree) * vals @ T
+        coef[:, 0] /= 2.0
+        self.coef = coef
+        self.error = float(np.abs(coef[:, -4:]).max())
+
+    def __call__(self, s) -> np.ndarray:
+        s = np.abs(np.asarray(s, float))
+        shape = s.shape
+        s = s.ravel()
+        j = np.clip(np.searchsorted(self.edges, s, side="right") - 1, 0, len(self.edges) - 2)
+        lo, hi = self.edges[j], self.edges[j + 1]
+        t = np.clip((2.0 * s - lo - hi) / (hi - lo), -1.0, 1.0)
+        # Clenshaw, vectorised over points (the loop runs over the degree)
+        b1 = np.zeros_like(t)
+        b2 = np.zeros_like(t)
+        c = self.coef[j]
+        for k in range(c.shape[1] - 1, 0, -1):
+            b1, b2 = 2.0 * t * b1 - b2 + c[:, k], b1
+        return (t * b1 - b2 + c[:, 0]).reshape(shape)
+
+
+def from_potential(potential, nu: float, E: float, a: float) -> BodyForce:
+    """The scaled kernel of a pair potential (:mod:`quasistatic.potentials`) for a crack of
+    half-length ``a`` in a solid of Young's modulus ``E`` (the potential's units).
+
+    Raises
+    ------
+    ValueError
+        If the potential's range is below :data:`MIN_WIDTH` of ``a`` (the kernel is then a
+        near-delta that this quadrature does not resolve).
+    """
+    from ..potentials import crack_line_kernel
+    width = potential.length_scale / a
+    if width < MIN_WIDTH:
+        raise ValueError(f"body_force: the potential's length scale is {width:.2e} of the crack half-length, "
+                         f"below the {MIN_WIDTH:g} this quadrature resolves (README, Limits)")
+    breaks = [b / a for b in potential.breakpoints if 0.0 < b / a < 2.0]
+    grade = [width * 2.0**-k for k in range(8, -1, -1)]
+    # panels graded geometrically toward 0 and toward both sides of each breakpoint, where
+    # Theta has square-root kinks (hard core) or a kink of its derivative (cut-off)
+    near = [b + sgn * width * 2.0**-k for b in breaks for sgn in (-1.0, 1.0) for k in range(2, 12)]
+    base = np.unique(np.concatenate([[0.0], grade, breaks, near, np.linspace(width, 2.0, 12), [2.0]]))
+    base = base[(base >= 0.0) & (base <= 2.0)]
+
+    def scaled(s):
+        return a * a * crack_line_kernel(potential, nu, a * s) / E
+
+    interp = _PanelInterpolant(scaled, base, KERNEL_DEGREE)
+    return BodyForce(kernel=interp, width=width, kernel_error=interp.error,
+                     description=f"{potential.kind} potential, range {width:.3g} a")
+
+
+@lru_cache(maxsize=16)
+def _theta_rule(panels: int) -> tuple[np.ndarray, np.ndarray]:
+    """Composite Gauss-Legendre on ``theta in (0, pi)``: nodes ``a = cos theta`` and weights of ``da``."""
+    g, w = np.polynomial.legendre.leggauss(QUAD_POINTS)
+    edges = np.linspace(0.0, np.pi, panels + 1)
+    half = 0.5 * (edges[1:] - edges[:-1])
+    th = (0.5 * (edges[1:] + edges[:-1])[:, None] + half[:, None] * g).ravel()
+    wt = (half[:, None] * w).ravel() * np.sin(th)
+    for arr in (th, wt):
+        arr.flags.writeable = False
+    return np.cos(th), wt
+
+
+def panels_for(body: BodyForce, resolution: int) -> int:
+    """Quadrature panels in ``theta`` for resolution ``R``: at least ``2 R`` and none wider than
+    ``width / 2`` in ``a``."""
+    return int(max(2 * resolution, math.ceil(2.0 * math.pi / (0.5 * body.width)), 16))
+
+
+def operator_columns(body: BodyForce, x: np.ndarray, openings, resolution: int) -> np.ndarray:
+    """``K[u2_n](x_j)`` for the basis openings ``openings(a) -> (len(a), terms)``."""
+    a, w = _theta_rule(panels_for(body, resolution))
+    return (body.matrix(np.asarray(x, float), a) * w) @ openings(a)
+
+
+# ------------------------------------------------------------------- bases and solvers
+
+class SingularSeries:
+    """``phi = sum c_n T_n(x) / sqrt(1 - x^2)`` (odd ``n``): the weighted basis of the body-force
+    model without surface tension, ``H[phi] = sum c_n U_{n-1}`` (3.46),
+    ``u2 = -sum c_n sin(n theta) / n``.  The square-root tip singularity is in the span; its
+    strength is ``sum c_n``."""
+
+    method = "weighted"
+
+    def __init__(self, coefficients: np.ndarray):
+        self.c = np.asarray(coefficients, dtype=float)
+        self.n = 2 * np.arange(self.c.size) + 1
+        self.resolution = int(self.c.size)
+
+    def slope(self, x) -> np.ndarray:
+        x = np.asarray(x, float)
+        th = np.arccos(np.clip(x, -1.0, 1.0))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.cos(np.multiply.outer(th, self.n)) @ self.c / np.sin(th)
+
+    def opening(self, x) -> np.ndarray:
+        th = np.arccos(np.clip(np.abs(np.asarray(x, float)), -1.0, 1.0))
+        return -(np.sin(np.multiply.outer(th, self.n)) / self.n) @ self.c
+
+    def curvature(self, x) -> np.ndarray:
+        """``phi' = (d phi / d theta) / (-sin theta)`` with ``phi = sum c_n cos(n theta) / sin theta``:
+        ``phi' = sum c_n (n sin(n theta) sin theta + cos(n theta) cos theta) / sin^3 theta``."""
+        x = np.asarray(x, float)
+        th = np.arccos(np.clip(x, -1.0, 1.0))
+        nt = np.multiply.outer(th, self.n)
+        st, ct = np.sin(th)[..., None], np.cos(th)[..., None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return ((self.n * np.sin(nt) * st + np.cos(nt) * ct) / st**3) @ self.c
+
+    @property
+    def crack_volume(self) -> float:
+        """``2 int u2 = -2 sum c_n int_0^pi sin(n t) sin t dt / n = -pi c_1``."""
+        return float(-np.pi * self.c[0])
+
+    @property
+    def intensity(self) -> float:
+        """``lim u2 / sqrt(2 (1 - x))`` at the tip: ``-sum c_n``."""
+        return float(-self.c.sum())
+
+    @property
+    def tip_slope(self) -> float:
+        return -math.copysign(math.inf, self.intensity) if self.intensity else 0.0
+
+    @property
+    def tip_curvature(self) -> float:
+        return self.tip_slope
+
+
+def _collocation_theta(terms: int) -> np.ndarray:
+    return (2 * np.arange(1, terms + 1) - 1) * np.pi / (4 * terms)
+
+
+def _singular_openings(terms: int):
+    n = 2 * np.arange(terms) + 1
+    return lambda a: -np.sin(np.multiply.outer(np.arccos(np.clip(np.abs(a), -1, 1)), n)) / n
+
+
+def solve_singular(terms: int, zeta1: float, sigma: float, body: BodyForce):
+    """(3.108) with ``gamma~ = 0`` by collocation at ``theta_j = (2j - 1) pi / (4 K)``."""
+    th = _collocation_theta(terms)
+    n = 2 * np.arange(terms) + 1
+    u = np.sin(np.multiply.outer(th, n)) / np.sin(th)[:, None]
+    kcols = operator_columns(body, np.cos(th), _singular_openings(terms), terms)
+    system = FactoredSystem(zeta1 * u + kcols)
+    return SingularSeries(system.solve(np.full(terms, -sigma))), system
+
+
+def solve_chebyshev_body(terms: int, gamma: float, zeta: float, sigma: float, body: BodyForce):
+    """(3.108) with ``gamma~ > 0``: the Galerkin system of :mod:`quasistatic.methods.chebyshev` plus
+    ``(1/zeta) <U_{n-1} sqrt(1-x^2), K[u2_m]>`` (docs/potentials.md, (P15)), by Gauss-Chebyshev of
+    the second kind with ``4 K`` points."""
+    from ..methods.chebyshev import ChebyshevSeries, galerkin_system
+    matrix, rhs = galerkin_system(terms, gamma, zeta, sigma)
+    theta, proj = galerkin_rule(terms)
+    kcols = operator_columns(body, np.cos(theta), lambda a: ChebyshevSeries.opening_columns(a, terms), terms)
+    system = FactoredSystem(matrix + (proj @ kcols) / zeta)
+    return ChebyshevSeries(system.solve(rhs)), system
+
+
+def solve_enriched_body(terms: int, gamma: float, zeta: float, sigma: float, body: BodyForce):
+    """(3.108) with ``gamma~ > 0`` in the enriched basis of :mod:`quasistatic.methods.enriched` (its
+    Petrov-Galerkin rows ``<U_{n-1} sqrt(1-x^2), .>`` applied to ``K[u2]`` of every column)."""
+    from ..methods.enriched import _series, enriched_parts, raw_opening_columns
+    p1, p0, _, _ = enriched_parts(terms)
+    size = p0.shape[0]
+    theta, proj = galerkin_rule(size)
+    kmat = proj @ operator_columns(body, np.cos(theta), lambda a: raw_opening_columns(a, terms), terms)
+    system = FactoredSystem(gamma * p1 + zeta * p0 + kmat)
+    rhs = np.zeros(size)
+    rhs[0] = -sigma * np.pi / 2.0
+    return _series(system.solve(rhs), terms), system
+
+
+def solve_weighted_body(terms: int, zeta1: float, zeta2: float, gamma0: float, gamma1: float,
+                        sigma: float, sign: float, method: str, body: BodyForce):
+    """(3.109)-(3.110) (either shear sign): the weighted-Chebyshev systems of
+    :mod:`quasistatic.methods.spectral` plus the collocated or projected ``K[u2_n]``."""
+    from ..methods.spectral import WeightedChebyshev, collocation_parts, galerkin_parts
+
+    def columns(a):
+        return WeightedChebyshev.opening_columns(a, terms)
+    if method == "spectral":
+        a0, a1, a2 = collocation_parts(terms)
+        x = np.cos(_collocation_theta(terms))
+        kmat = operator_columns(body, x, columns, terms)
+        rhs = np.full(terms, -sigma)
+    else:
+        a0, a1, a2 = galerkin_parts(terms)
+        theta, proj = galerkin_rule(terms)
+        kmat = proj @ operator_columns(body, np.cos(theta), columns, terms)
+        rhs = np.zeros(terms)
+        rhs[0] = -sigma * np.pi / 2.0
+    system = FactoredSystem(zeta1 * a0 + gamma0 * a1 + sign * zeta2 * gamma1 * a2 + kmat)
+    return WeightedChebyshev(system.solve(rhs), method), system

@@ -1,0 +1,359 @@
+"""HDF5 histories: SIGKILL at random moments, resume bit for bit, bad files, --force."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from propagate.drivers.levels import resume, simulate
+from propagate.files.history import PROFILE_FIELDS, STEP_FIELDS, HistoryError, load
+from propagate.scene import parse_scene
+from tests.propagate.scenes import CCTS, LONG
+
+
+def cli(*args, timeout=300):
+    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, check=False,
+                          text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    d = tmp_path_factory.mktemp("ref")
+    scene = d / "long.toml"
+    scene.write_text(LONG)
+    out = d / "ref.h5"
+    hist = simulate(parse_scene(LONG), out=str(out))
+    return scene, hist
+
+
+def _stored_steps(path) -> int:
+    try:
+        with h5py.File(path, "r") as f:
+            return int(f["steps/step"].shape[0])
+    except (OSError, KeyError):
+        return 0
+
+
+def _assert_same(a, b):
+    assert len(a) == len(b)
+    for k in STEP_FIELDS:
+        assert np.array_equal(a.steps[k], b.steps[k]), k
+    for k in PROFILE_FIELDS:
+        assert np.array_equal(a.profiles[k], b.profiles[k], equal_nan=True), k
+    assert [e.as_dict() for e in a.events] == [e.as_dict() for e in b.events]
+
+
+def test_history_layout_has_units_and_format(reference):
+    _, hist = reference
+    assert hist.complete and hist.meta["format"] == "propagate-history"
+    assert "[material]" in hist.meta["scene"] and hist.meta["created"].endswith("+00:00")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed,batch", [(1, 1), (2, 3), (3, 16)])
+def test_sigkill_leaves_plain_h5py_file_with_complete_steps_and_resume_is_bit_for_bit(
+        reference, tmp_path, seed, batch):
+    """Killed anywhere (during a step's compute or inside a transaction); the file holds whole
+    batches of ``--flush-steps`` rows (the time limit set out of reach), equal to the
+    uninterrupted run's, and --resume recomputes the lost batch bit for bit."""
+    scene, ref = reference
+    out = tmp_path / "run.h5"
+    rng = np.random.default_rng(seed)
+    proc = subprocess.Popen([sys.executable, "-m", "propagate.cli", "run", str(scene), "--out", str(out),
+                             "--quiet", "--flush-steps", str(batch), "--flush-seconds", "1e6"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    # a random point inside the run: once a random number of steps is stored, plus a random
+    # fraction of a step's time (so the kill lands anywhere in a step's compute or write)
+    target = int(rng.integers(1, len(ref) - 1))
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        if out.exists() and _stored_steps(out) >= target:
+            break
+        time.sleep(0.002)
+    time.sleep(float(rng.uniform(0.0, 0.02)))
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    with h5py.File(out, "r") as f:                      # plain h5py, no special flags
+        n = f["steps/step"].shape[0]
+        assert np.array_equal(f["steps/step"][...], np.arange(n))
+        for k in STEP_FIELDS:
+            assert f["steps"][k].shape == (n,)
+        assert f["profiles/opening"].shape[0] == n
+        assert np.all(f["events"]["step"][...] < n)
+        for k in STEP_FIELDS:                           # what is there equals the uninterrupted run
+            assert np.array_equal(f["steps"][k][...], ref.steps[k][:n]), k
+    assert 0 < n < len(ref), "kill landed outside the run; widen the scene"
+    assert n % batch == 0, (n, batch)                    # the batch of the kill is lost, whole
+    p = cli("run", "--resume", str(out), "--quiet")
+    assert p.returncode == 0, p.stderr
+    _assert_same(load(str(out)), ref)
+    assert not os.path.exists(str(out) + ".shadow")
+
+
+def test_existing_file_is_not_overwritten_without_force(tmp_path):
+    scene = tmp_path / "s.toml"
+    scene.write_text(CCTS)
+    out = tmp_path / "h.h5"
+    out.write_bytes(b"precious")
+    p = cli("run", str(scene), "--out", str(out), "--quiet")
+    assert p.returncode == 2 and "--force" in p.stderr and "Traceback" not in p.stderr
+    assert out.read_bytes() == b"precious"
+    p = cli("run", str(scene), "--out", str(out), "--quiet", "--force")
+    assert p.returncode == 0 and load(str(out)).complete
+
+
+def _bad_files(tmp_path):
+    good = tmp_path / "good.h5"
+    simulate(parse_scene(CCTS), out=str(good))
+    trunc = tmp_path / "trunc.h5"
+    data = good.read_bytes()
+    trunc.write_bytes(data[: len(data) // 2])
+    text = tmp_path / "text.h5"
+    text.write_text("not hdf5 at all")
+    other = tmp_path / "other.h5"
+    with h5py.File(other, "w") as f:
+        f["x"] = np.arange(3)
+    wrong = tmp_path / "wrong.h5"
+    with h5py.File(wrong, "w") as f:
+        f.attrs["format"] = "something-else"
+    newer = tmp_path / "newer.h5"
+    newer.write_bytes(data)
+    with h5py.File(newer, "r+") as f:
+        f.attrs["format_version"] = 99
+    older = tmp_path / "older.h5"            # version 1 logged Irwin's flux for every model
+    older.write_bytes(data)
+    with h5py.File(older, "r+") as f:
+        f.attrs["format_version"] = 1
+    return {"older": (older, "predates the energy fields"), "truncated": (trunc, "corrupt or truncated"), "not hdf5": (text, "not an HDF5 file"),
+            "other": (other, "not a propagate history"), "wrong format": (wrong, "not a propagate history"),
+            "newer": (newer, "newer"), "missing": (tmp_path / "nope.h5", "not found")}
+
+
+@pytest.mark.slow
+def test_bad_history_files_give_clear_errors(tmp_path):
+    for name, (path, needle) in _bad_files(tmp_path).items():
+        with pytest.raises(HistoryError, match=needle):
+            load(str(path))
+        before = path.read_bytes() if path.exists() else None
+        for args in (("info", str(path)), ("run", "--resume", str(path), "--quiet")):
+            p = cli(*args)
+            assert p.returncode == 2, (name, args, p.stderr)
+            assert needle in p.stderr and "Traceback" not in p.stderr, (name, p.stderr)
+        assert (path.read_bytes() if path.exists() else None) == before
+
+
+def test_info_json_summary(tmp_path):
+    out = tmp_path / "h.h5"
+    simulate(parse_scene(CCTS), out=str(out))
+    import json
+    p = cli("info", str(out), "--json")
+    assert p.returncode == 0
+    s = json.loads(p.stdout)
+    assert s["complete"] is True and s["format_version"] == 3 and s["steps"] == len(load(str(out)))
+
+
+def _as_format_2(f, steps: int | None = None) -> None:
+    """Turn an open history into the previous format: events without times (only those before
+    ``steps``, if given), format_version 2."""
+    ev = f["events"][...]
+    names = [n for n in ev.dtype.names if n != "time"]
+    keep = ev if steps is None else ev[ev["step"] < steps]
+    del f["events"]
+    f.create_dataset("events", data=keep[names], maxshape=(None,), chunks=(64,))
+    f.attrs["format_version"] = 2
+
+
+def test_format_version_2_history_still_reads_with_event_times_nan(tmp_path):
+    """A version-2 file (events without a time column) reads back with the same steps and events."""
+    import h5py
+
+    out = tmp_path / "h.h5"
+    h3 = simulate(parse_scene(CCTS), out=str(out))
+    with h5py.File(out, "r+") as f:
+        _as_format_2(f)
+    h2 = load(str(out))
+    assert [(e.kind, e.step, e.load) for e in h2.events] == [(e.kind, e.step, e.load) for e in h3.events]
+    assert all(np.isnan(e.time) for e in h2.events) and len(h2) == len(h3)
+
+
+@pytest.fixture
+def small_fs(tmp_path):
+    """A 2 MiB tmpfs (needs root; skipped elsewhere)."""
+    mnt = tmp_path / "small"
+    mnt.mkdir()
+    p = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=2M", "tmpfs", str(mnt)], capture_output=True,
+                       check=False)
+    if p.returncode != 0:
+        pytest.skip("cannot mount a size-limited tmpfs here (not root)")
+    yield mnt
+    subprocess.run(["umount", "-l", str(mnt)], check=False)
+
+
+_NO_SPACE_CHECK = """
+import os, sys
+import propagate.files.shadowfile as sf
+sf.ShadowedFile._check_space = lambda self, reserve: None      # let HDF5 itself hit ENOSPC
+from propagate.drivers.levels import simulate
+from propagate.scene import load_scene
+try:
+    simulate(load_scene(sys.argv[1]), out=sys.argv[2], flush=(4, 1e6))
+except sf.WriteError as exc:
+    print(exc, file=sys.stderr)
+    sys.stderr.flush()
+    os._exit(4)
+os._exit(0)
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("space_check", [True, False], ids=["refused-before-writing", "hdf5-hits-enospc"])
+def test_full_disk_keeps_the_last_good_file_exit_4_and_resume_completes_bit_for_bit(small_fs, tmp_path,
+                                                                                     space_check):
+    import shutil
+    scene = tmp_path / "long.toml"
+    scene.write_text(LONG.replace("da = 0.004", "da = 0.001").replace("profile_points = 41", "profile_points = 201"))
+    ref = simulate(parse_scene(scene.read_text()))
+    out = small_fs / "h.h5"
+    if space_check:
+        p = cli("run", str(scene), "--out", str(out), "--quiet", "--flush-steps", "4")
+    else:
+        p = subprocess.run([sys.executable, "-c", _NO_SPACE_CHECK, str(scene), str(out)], capture_output=True,
+                           text=True, timeout=300, check=False)
+    assert p.returncode == 4, p.stderr
+    assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert "space" in p.stderr
+    hist = load(str(out))                                 # the committed file is whole
+    n = len(hist)
+    assert 0 < n < len(ref)
+    for k in STEP_FIELDS:
+        assert np.array_equal(hist.steps[k], ref.steps[k][:n]), k
+    for k in PROFILE_FIELDS:
+        assert np.array_equal(hist.profiles[k], ref.profiles[k][:n], equal_nan=True), k
+    moved = tmp_path / "h.h5"                             # free space: continue elsewhere
+    shutil.copy(out, moved)
+    assert cli("run", "--resume", str(moved), "--quiet").returncode == 0
+    _assert_same(load(str(moved)), ref)
+
+
+@pytest.mark.slow
+def test_a_second_writer_is_refused_naming_the_live_one_and_the_history_is_unchanged(reference, tmp_path):
+    """--resume and --force of a history whose run is alive, and a second start, exit 2 naming the
+    live process; the live run then finishes with exactly its own steps."""
+    scene, ref = reference
+    out = tmp_path / "run.h5"
+    proc = subprocess.Popen([sys.executable, "-m", "propagate.cli", "run", str(scene), "--out", str(out),
+                             "--quiet", "--flush-steps", "4"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None and _stored_steps(out) < 8:
+        time.sleep(0.005)
+    assert proc.poll() is None, "the run ended before a second writer could try"
+    # held (alive, its lock kept) while the second writers try: the run is quicker than their start-up
+    os.kill(proc.pid, signal.SIGSTOP)
+    try:
+        for args in (["--resume", str(out)], [str(scene), "--out", str(out), "--force"]):
+            p = cli("run", *args, "--quiet")
+            assert p.returncode == 2, p.stderr
+            assert f"process {proc.pid}" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    finally:
+        os.kill(proc.pid, signal.SIGCONT)
+    proc.wait(timeout=300)
+    assert proc.returncode == 0
+    _assert_same(load(str(out)), ref)
+    assert not os.path.exists(str(out) + ".lock")
+
+
+def _craft(path, how, other):
+    import h5py
+    with h5py.File(path, "r+") as f:
+        if how == "external link":
+            with h5py.File(other, "w") as g:
+                g.create_dataset("load", data=np.zeros(3), maxshape=(None,), chunks=True)
+            del f["steps/load"]
+            f["steps/load"] = h5py.ExternalLink(str(other), "load")
+        elif how == "soft link":
+            del f["steps/load"]
+            f["steps/load"] = h5py.SoftLink("/steps/half_length")
+        elif how == "external storage":
+            raw = other.with_suffix(".bin")
+            raw.write_bytes(np.zeros(f["steps/load"].shape[0]).tobytes())
+            n = f["steps/load"].shape[0]
+            del f["steps/load"]
+            f.create_dataset("steps/load", shape=(n,), dtype="f8", external=[(str(raw), 0, 8 * n)])
+        elif how == "2-D step array":
+            v = f["steps/load"][...]
+            del f["steps/load"]
+            f.create_dataset("steps/load", data=np.c_[v, v], maxshape=(None, 2), chunks=True)
+        elif how == "string data":
+            n = f["steps/load"].shape[0]
+            del f["steps/load"]
+            f.create_dataset("steps/load", data=np.array(["x"] * n, dtype=object), dtype=h5py.string_dtype(),
+                             maxshape=(None,), chunks=True)
+        elif how == "unchunked":
+            v = f["steps/load"][...]
+            del f["steps/load"]
+            f.create_dataset("steps/load", data=v)
+        elif how == "profile width":
+            v = f["profiles/opening"][...]
+            del f["profiles/opening"]
+            f.create_dataset("profiles/opening", data=v[:, :-1], maxshape=(None, v.shape[1] - 1), chunks=True)
+        elif how == "missing scene":
+            del f.attrs["scene"]
+        elif how == "scene not text":
+            f.attrs["scene"] = np.arange(3)
+        elif how == "rows not the scene's":
+            f["steps/half_length"][0] = 7.0
+
+
+@pytest.mark.parametrize("how", ["external link", "soft link", "external storage", "2-D step array", "string data",
+                                 "unchunked", "profile width", "missing scene", "scene not text",
+                                 "rows not the scene's"])
+def test_crafted_histories_are_refused_by_readers_and_resume_and_nothing_is_written(tmp_path, how):
+    path = tmp_path / "h.h5"
+    simulate(parse_scene(CCTS.replace("stop = 0.02\nsteps = 21", "stop = 0.02\nsteps = 61")), out=str(path))
+    import h5py
+    with h5py.File(path, "r+") as f:                  # make it resumable: drop the last steps
+        for d in f["steps"].values():
+            d.resize((5,))
+        for k in PROFILE_FIELDS:
+            f["profiles"][k].resize((5, f["profiles"][k].shape[1]))
+        f["profiles/step"].resize((5,))
+        ev = f["events"][...]
+        f["events"].resize((int(np.count_nonzero(ev["step"] < 5)),))
+    other = tmp_path / "other.h5"
+    _craft(path, how, other)
+    before = path.read_bytes()
+    other_before = other.read_bytes() if other.exists() else None
+    commands = [["run", "--resume", str(path), "--quiet"]]
+    if how != "rows not the scene's":              # a reader may show such a file; --resume refuses it
+        commands.append(["info", str(path)])
+    for args in commands:
+        p = cli(*args)
+        assert p.returncode == 2, (how, args, p.stderr)
+        assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert path.read_bytes() == before
+    assert (other.read_bytes() if other.exists() else None) == other_before
+
+
+def test_a_format_2_history_resumes_to_the_same_steps(tmp_path):
+    """A history of the previous format (events without times, no newer columns) continues."""
+    import h5py
+    out = tmp_path / "h.h5"
+    ref = simulate(parse_scene(CCTS), out=str(out))
+    with h5py.File(out, "r+") as f:
+        _as_format_2(f, steps=5)
+        f.attrs["complete"] = False
+        for d in f["steps"].values():
+            d.resize((5,))
+        for k in PROFILE_FIELDS:
+            f["profiles"][k].resize((5, f["profiles"][k].shape[1]))
+        f["profiles/step"].resize((5,))
+    got = resume(str(out))
+    assert len(got) == len(ref)
+    for k in STEP_FIELDS:
+        assert np.array_equal(got.steps[k], ref.steps[k]), k
+    assert [(e.kind, e.step) for e in got.events] == [(e.kind, e.step) for e in ref.events]

@@ -1,0 +1,162 @@
+"""Scene files: every bad input gets exit code 2, one clear line naming the problem, no file written."""
+
+import os
+
+import numpy as np
+import pytest
+
+from propagate.cli import main
+from tests.propagate.scenes import CCTS
+
+
+def mutate(old, new):
+    assert old in CCTS, old
+    return CCTS.replace(old, new, 1)
+
+
+CASES = [
+    ("missing section", CCTS.replace("[material]\nE = 1.0\nnu = 0.33\n", ""), "material"),
+    ("missing key", mutate("E = 1.0\n", ""), "material.E"),
+    ("unknown key", mutate("gamma1 = 1.0", "gamma1 = 1.0\ngamma2 = 3.0"), "surface.gamma2"),
+    ("unknown section", CCTS + "\n[extra]\nx = 1\n", "extra"),
+    ("wrong type", mutate("E = 1.0", 'E = "one"'), "material.E"),
+    ("bool as number", mutate("E = 1.0", "E = true"), "material.E"),
+    ("nan", mutate("E = 1.0", "E = nan"), "material.E"),
+    ("inf", mutate("da = 0.01", "da = inf"), "crack.da"),
+    ("negative length", mutate("a0 = 1.0", "a0 = -1.0"), "crack.a0"),
+    ("zero advance", mutate("da = 0.01", "da = 0.0"), "crack.da"),
+    ("nu too large", mutate("nu = 0.33", "nu = 0.5"), "material.nu"),
+    ("empty ramp", mutate("start = 0.0\nstop = 0.02\nsteps = 21", "values = []"), "load.values"),
+    ("non-monotone ramp", mutate("start = 0.0\nstop = 0.02\nsteps = 21", "values = [0.01, 0.005]"),
+     "non-decreasing"),
+    ("nan in values", mutate("start = 0.0\nstop = 0.02\nsteps = 21", "values = [0.01, nan]"), "load.values[1]"),
+    ("reversed ramp", mutate("stop = 0.02", "stop = -0.02"), "load.stop"),
+    ("one-level ramp", mutate("steps = 21", "steps = 1"), "load.steps"),
+    ("absurd steps", mutate("steps = 21", "steps = 1000000000"), "load.steps"),
+    ("absurd max_steps", mutate("max_half_length = 1.1", "max_half_length = 1.1\nmax_steps = 1000000000000"),
+     "stop.max_steps"),
+    ("ramp and values", mutate("steps = 21", "steps = 21\nvalues = [0.1]"), "not both"),
+    ("closing load", mutate("start = 0.0", "start = -0.01"), "load"),
+    ("unknown criterion", mutate('kind = "ccts"', 'kind = "magic"'), "criterion.kind"),
+    ("ccts on constant", mutate('model = "curvature"', 'model = "constant"').replace("gamma1 = 1.0\n", ""),
+     "ccts"),
+    ("energy without rho_Gc", mutate('kind = "ccts"\nsigma_crit = 0.003\nrho_Gc = 0.09', 'kind = "energy"'),
+     "criterion.rho_Gc"),
+    ("sigma_crit under energy", mutate('kind = "ccts"', 'kind = "energy"'), "criterion.sigma_crit"),
+    ("max below a0", mutate("max_half_length = 1.1", "max_half_length = 0.5"), "max_half_length"),
+    ("bad tol", mutate("tol = 1e-8", "tol = 2.0"), "numerics.tol"),
+    ("tol and terms", mutate("tol = 1e-8", "tol = 1e-8\nterms = 32"), "not both"),
+    ("bad method", mutate("tol = 1e-8", 'tol = 1e-8\nmethod = "fast"'), "numerics.method"),
+    ("method of another model", mutate("tol = 1e-8", 'tol = 1e-8\nmethod = "chebyshev"'), "numerics.method"),
+    ("hp with the printed sign", mutate("tol = 1e-8", 'tol = 1e-8\nmethod = "hp"').replace(
+        "gamma1 = 1.0", 'gamma1 = 1.0\nformulation = "printed"'), "numerics.method 'hp'"),
+    ("nodes without spline", mutate("tol = 1e-8", "nodes = 30"), "numerics.nodes"),
+    ("terms with spline", mutate("tol = 1e-8", 'terms = 30\nmethod = "spline"'), "numerics.terms"),
+    ("too few nodes", mutate("tol = 1e-8", 'nodes = 3\nmethod = "spline"'), "numerics.nodes"),
+    ("resolution the solver refuses", mutate("tol = 1e-8", "terms = 1"), "terms"),
+    ("not toml", "this is [not toml", "TOML"),
+    ("section as value", "material = 3\n" + CCTS.replace("[material]\nE = 1.0\nnu = 0.33\n", ""), "material"),
+    ("profile points", mutate("profile_points = 21", "profile_points = 2"), "output.profile_points"),
+    ("averaged without distance", mutate("sigma_crit = 0.003", 'sigma_crit = 0.003\nstress = "averaged"'),
+     "criterion.distance"),
+    ("zero distance", mutate("sigma_crit = 0.003", 'sigma_crit = 0.003\nstress = "averaged"\ndistance = 0'),
+     "criterion.distance"),
+    ("negative distance", mutate("sigma_crit = 0.003", 'sigma_crit = 0.003\nstress = "averaged"\ndistance = -1'),
+     "criterion.distance"),
+    ("distance without averaged", mutate("sigma_crit = 0.003", "sigma_crit = 0.003\ndistance = 0.1"),
+     "criterion.distance"),
+    ("unknown stress", mutate("sigma_crit = 0.003", 'sigma_crit = 0.003\nstress = "peak"'), "criterion.stress"),
+    ("linearisation under ccts", mutate("sigma_crit = 0.003", 'sigma_crit = 0.003\nlinearisation = "full"'),
+     "criterion.linearisation"),
+    ("bad linearisation", mutate('kind = "ccts"\nsigma_crit = 0.003', 'kind = "energy"\nlinearisation = "second"'),
+     "criterion.linearisation"),
+    ("zero strain threshold", mutate("max_half_length = 1.1", "max_half_length = 1.1\nlarge_strain = 0"),
+     "stop.large_strain"),
+    ("negative strain threshold", mutate("max_half_length = 1.1", "max_half_length = 1.1\nlarge_strain = -0.1"),
+     "stop.large_strain"),
+]
+
+
+@pytest.mark.parametrize("name,text,needle", CASES, ids=[c[0] for c in CASES])
+def test_bad_scene_exit_2_names_problem_writes_nothing(tmp_path, capsys, name, text, needle):
+    scene = tmp_path / "scene.toml"
+    scene.write_text(text)
+    out = tmp_path / "h.h5"
+    code = main(["run", str(scene), "--out", str(out), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert needle in err and len(err.strip().splitlines()) == 1
+    assert not out.exists() and os.listdir(tmp_path) == ["scene.toml"]
+
+
+@pytest.mark.parametrize("kind", ["missing", "directory", "binary"])
+def test_unreadable_scene_files(tmp_path, capsys, kind):
+    path = tmp_path / "s.toml"
+    if kind == "directory":
+        path.mkdir()
+    elif kind == "binary":
+        path.write_bytes(b"\xff\xfe\x00\x81")
+    assert main(["run", str(path), "--quiet"]) == 2
+    assert "scene" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("out,needle", [
+    ("/nonexistent-dir/h.h5", "does not exist"),
+    ("/proc/h.h5", "cannot create"),
+    ("DIR", "directory"),
+])
+def test_unwritable_output_paths(tmp_path, capsys, out, needle):
+    scene = tmp_path / "s.toml"
+    scene.write_text(CCTS)
+    out = str(tmp_path) if out == "DIR" else out
+    assert main(["run", str(scene), "--out", out, "--quiet"]) == 2
+    assert needle in capsys.readouterr().err
+
+
+def test_existing_history_survives_a_bad_rerun_path(tmp_path, capsys):
+    scene = tmp_path / "s.toml"
+    scene.write_text(CCTS)
+    out = tmp_path / "h.h5"
+    out.write_bytes(b"keep me")
+    assert main(["run", str(scene), "--out", str(out), "--force", "--rerun", "/nonexistent/x.rrd",
+                 "--quiet"]) == 2
+    assert out.read_bytes() == b"keep me"
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_corrupted_history_bytes_give_clean_answer(tmp_path, capsys, seed):
+    from propagate.drivers.levels import simulate
+    from propagate.scene import parse_scene
+    good = tmp_path / "h.h5"
+    simulate(parse_scene(CCTS), out=str(good))
+    data = bytearray(good.read_bytes())
+    rng = np.random.default_rng(seed)
+    for i in rng.integers(0, len(data), size=64):
+        data[i] ^= 0xFF
+    good.write_bytes(bytes(data))
+    code = main(["info", str(good)])
+    captured = capsys.readouterr()
+    assert code in (0, 2)
+    assert "Traceback" not in captured.err
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["bench", "--out", "/nonexistent-dir/deeper/out"], "--out"),
+    (["sweep", "SWEEP", "--out", "OUT", "--workers", "0"], "--workers"),
+    (["sweep", "SWEEP", "--out", "OUT", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "--workers"),
+    (["sweep", "SWEEP", "--out", "EXISTING"], "--force"),
+    (["sweep", "SWEEP", "--out", "OUT.txt"], ".h5"),
+    (["sweep", "missing.toml", "--out", "OUT"], "not found"),
+])
+def test_bench_and_sweep_bad_flags_exit_2_and_write_nothing(tmp_path, capsys, args, needle):
+    sweep = tmp_path / "s.toml"
+    sweep.write_text("kind = 'solve'\n[base]\nmodel = 'lefm'\nnu = 0.3\n[vary]\nsigma = [0.01]\n")
+    existing = tmp_path / "old.h5"
+    existing.write_bytes(b"keep")
+    subst = {"SWEEP": str(sweep), "OUT": str(tmp_path / "o.h5"), "OUT.txt": str(tmp_path / "o.txt"),
+             "EXISTING": str(existing)}
+    code = main([subst.get(a, a) for a in args])
+    err = capsys.readouterr().err
+    assert code == 2 and needle in err and len(err.strip().splitlines()) == 1
+    assert existing.read_bytes() == b"keep"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["old.h5", "s.toml"]

@@ -1,0 +1,278 @@
+"""Sweeps on Dask: results equal one-by-one solves, kill and resume, a real scheduler, failures."""
+
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from propagate.studies.sweep import SOLVE_OUTPUTS, Sweep, load_results, run_sweep
+from quasistatic import solve
+from tests.propagate.scenes import CCTS
+
+SMALL = """
+kind = "solve"
+batch = 4
+[base]
+model = "curvature"
+nu = 0.33
+sigma = 0.02
+tol = 1e-6
+[vary]
+gamma0 = { log = [0.01, 1.0, 4] }
+gamma1 = { linear = [0.5, 2.0, 3] }
+formulation = ["consistent", "printed"]
+"""
+
+
+def cli(*args, timeout=600):
+    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, check=False,
+                          text=True, timeout=timeout)
+
+
+def _same_file(a, b):
+    ra, rb = load_results(str(a)), load_results(str(b))
+    for k in ra["inputs"]:
+        assert np.array_equal(ra["inputs"][k], rb["inputs"][k])
+    for k in ra["outputs"]:
+        if isinstance(ra["outputs"][k], list):
+            assert ra["outputs"][k] == rb["outputs"][k]
+        else:
+            assert np.array_equal(ra["outputs"][k], rb["outputs"][k], equal_nan=True), k
+    assert ra["error"] == rb["error"] and np.array_equal(ra["done"], rb["done"])
+    with h5py.File(a, "r") as fa, h5py.File(b, "r") as fb:
+        assert sorted(fa["runs"]) == sorted(fb["runs"])
+        for run in fa["runs"]:
+            for k in fa[f"runs/{run}/steps"]:
+                assert np.array_equal(fa[f"runs/{run}/steps/{k}"][...], fb[f"runs/{run}/steps/{k}"][...])
+
+
+def test_sweep_results_equal_points_solved_one_by_one(tmp_path):
+    sweep = Sweep(SMALL)
+    res = run_sweep(sweep, str(tmp_path / "s.h5"), workers=2, progress=False)
+    assert res["done"].all() and not any(res["error"])
+    for i, p in enumerate(sweep.points):
+        sol = solve("curvature", nu=0.33, sigma=0.02, tol=1e-6, **p)
+        for k in SOLVE_OUTPUTS:
+            assert res["outputs"][k][i] == float(getattr(sol, k)), (k, p)
+        assert res["outputs"]["warnings"][i] == "; ".join(w for w in sol.warnings
+                                                           if not w.startswith("auto picked"))
+
+
+def test_resume_refuses_a_sweep_file_of_an_older_format_and_changes_nothing(tmp_path):
+    sweep_file = tmp_path / "s.toml"
+    sweep_file.write_text(SMALL)
+    out = tmp_path / "s.h5"
+    run_sweep(Sweep(SMALL), str(out), workers=1, progress=False)
+    with h5py.File(out, "r+") as f:
+        f.attrs["format_version"] = 1
+    before = out.read_bytes()
+    p = cli("sweep", str(sweep_file), "--out", str(out), "--resume", "--quiet")
+    assert p.returncode == 2 and "predates version 2" in p.stderr and "Traceback" not in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1 and out.read_bytes() == before
+
+
+def test_invalid_points_are_refused_up_front_and_a_point_failing_at_run_time_is_recorded():
+    """Points that break solve()'s rules stop the sweep before it starts, naming the point; a point
+    that fails while it runs records its error and the batch goes on."""
+    from propagate.studies.sweep import SweepError, evaluate_batch
+    text = SMALL.replace("[vary]", "[vary]\nnu = [0.3, 0.7]").replace("nu = 0.33\n", "")
+    with pytest.raises(SweepError, match=r"point \d+ .*nu must satisfy"):
+        Sweep(text)
+    sweep = Sweep(SMALL)
+    batch = [(0, sweep.points[0]), (1, {**sweep.points[1], "gamma0": "not a number"}), (2, sweep.points[2])]
+    out = evaluate_batch("solve", sweep.base, batch)
+    assert [i for i, _, _ in out] == [0, 1, 2]
+    assert out[1][1] is None and "gamma0" in out[1][2]
+    assert out[0][1] is not None and out[2][1] is not None and not out[0][2] and not out[2][2]
+
+
+@pytest.mark.slow
+def test_growth_sweep_stores_each_history_in_its_group(tmp_path):
+    (tmp_path / "scene.toml").write_text(CCTS)
+    text = """
+kind = "growth"
+[base]
+scene = "scene.toml"
+[vary]
+"criterion.sigma_crit" = [0.002, 0.003]
+"""
+    (tmp_path / "g.toml").write_text(text)
+    p = cli("sweep", str(tmp_path / "g.toml"), "--out", str(tmp_path / "g.h5"), "--workers", "1", "--quiet")
+    assert p.returncode == 0, p.stderr
+    # --quiet, not --verbose: the local cluster's start and stop (distributed, INFO) are not shown
+    assert "distributed" not in p.stderr, p.stderr
+    res = load_results(str(tmp_path / "g.h5"))
+    assert res["runs"] == [0, 1]
+    from propagate.drivers.levels import simulate
+    from propagate.scene import parse_scene
+    for i, sc in enumerate((0.002, 0.003)):
+        h = simulate(parse_scene(CCTS.replace("sigma_crit = 0.003", f"sigma_crit = {sc}")))
+        assert res["outputs"]["initiation_load"][i] == h.first_event("initiation").load
+        assert res["outputs"]["events"][i].split(" (")[0] == h.events[0].kind
+        with h5py.File(tmp_path / "g.h5", "r") as f:
+            assert np.array_equal(f[f"runs/{i}/steps/half_length"][...], h.steps["half_length"])
+            assert parse_scene(f[f"runs/{i}"].attrs["scene"]).sigma_crit == sc       # the point's scene
+            assert f.attrs["git_revision"] and f.attrs["numpy_version"] == np.__version__
+
+
+@pytest.mark.slow
+def test_killed_sweep_resumes_to_same_file_contents(tmp_path):
+    big = SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.01, 1.0, 40] }").replace(
+        "{ linear = [0.5, 2.0, 3] }", "{ linear = [0.5, 2.0, 30] }").replace(
+        "batch = 4", "batch = 20\nflush_seconds = 0.05")         # many writes: a kill lands between two
+    (tmp_path / "big.toml").write_text(big)
+    ref = tmp_path / "ref.h5"
+    assert cli("sweep", str(tmp_path / "big.toml"), "--out", str(ref), "--quiet").returncode == 0
+    out = tmp_path / "run.h5"
+    proc = subprocess.Popen([sys.executable, "-m", "propagate.cli", "sweep", str(tmp_path / "big.toml"),
+                             "--out", str(out), "--quiet"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 120
+    while time.time() < deadline:                       # kill once some, not all, points are stored
+        time.sleep(0.2)
+        if out.exists():
+            try:
+                done = load_results(str(out))["done"]
+            except Exception:                            # noqa: BLE001, S112 - file being replaced
+                continue
+            if 0 < done.sum() < done.size // 2:
+                break
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    partial = load_results(str(out))["done"].sum()
+    assert 0 < partial < 2400
+    p = cli("sweep", str(tmp_path / "big.toml"), "--out", str(out), "--resume", "--quiet")
+    assert p.returncode == 0, p.stderr
+    _same_file(ref, out)
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.mark.slow
+def test_sweep_on_a_real_scheduler_started_on_localhost(tmp_path):
+    port = _free_port()
+    dask = shutil.which("dask") or pytest.skip("dask command not installed")
+    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+    sched = subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                              "--no-dashboard"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                             env=env)
+    worker = subprocess.Popen([dask, "worker", f"tcp://127.0.0.1:{port}", "--nworkers", "1",
+                               "--nthreads", "1", "--no-dashboard"], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL, env=env)
+    try:
+        (tmp_path / "s.toml").write_text(SMALL)
+        p = cli("sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / "remote.h5"),
+                "--scheduler", f"tcp://127.0.0.1:{port}", "--quiet")
+        assert p.returncode == 0, p.stderr
+        local = tmp_path / "local.h5"
+        run_sweep(Sweep(SMALL), str(local), workers=1, progress=False)
+        _same_file(local, tmp_path / "remote.h5")
+    finally:
+        for proc in (worker, sched):
+            proc.terminate()
+        for proc in (worker, sched):
+            try:
+                proc.wait(30)
+            except subprocess.TimeoutExpired:       # a worker still reconnecting to a stopped scheduler
+                proc.kill()
+                proc.wait(30)
+
+
+@pytest.mark.parametrize("text,needle", [
+    ("kind = 'x'\n[base]\nmodel='lefm'\n[vary]\nsigma=[1]", "kind"),
+    ("kind = 'solve'\n[base]\nmodel='lefm'\n", "vary"),
+    ("kind = 'solve'\n[base]\nmodel='lefm'\n[vary]\npotato=[1]", "potato"),
+    ("kind = 'solve'\n[base]\nmodel='lefm'\n[vary]\nsigma={ log = [0, 1, 3] }", "log"),
+    ("kind = 'solve'\n[base]\nmodel='lefm'\n[vary]\nsigma=[]", "empty"),
+    ("kind = 'solve'\ncombine='zip'\n[base]\nmodel='curvature'\n[vary]\ngamma0=[1,2]\ngamma1=[1]", "zip"),
+    ("kind = 'growth'\n[base]\nscene='missing.toml'\n[vary]\n'crack.a0'=[1]", "scene"),
+    ("not toml [", "TOML"),
+])
+def test_bad_sweep_files_exit_2_naming_the_key(tmp_path, text, needle):
+    f = tmp_path / "bad.toml"
+    f.write_text(text)
+    out = tmp_path / "o.h5"
+    p = cli("sweep", str(f), "--out", str(out), "--quiet")
+    assert p.returncode == 2 and needle in p.stderr and "Traceback" not in p.stderr
+    assert not out.exists()
+
+
+def test_sweep_heat_map_png(tmp_path):
+    out = tmp_path / "s.h5"
+    run_sweep(Sweep(SMALL), str(out), workers=1, progress=False)
+    p = cli("plot", str(out), "--output", "min_opening", "--x", "gamma0", "--y", "gamma1", "--out",
+            str(tmp_path / "maps"))
+    assert p.returncode == 0, p.stderr
+    pngs = sorted(os.listdir(tmp_path / "maps"))
+    assert pngs == ["min_opening_formulation-consistent.png", "min_opening_formulation-printed.png"]
+    p = cli("plot", str(out), "--output", "nonsense")
+    assert p.returncode == 2 and "--output" in p.stderr
+
+
+@pytest.mark.slow
+def test_results_are_a_function_of_the_point_alone_whatever_the_batching_and_workers(tmp_path):
+    """Bit for bit on every dataset: batches of 1 on one worker against batches of 9 on two
+    (BLAS pinned to one thread: no reduction order depends on the schedule)."""
+    grid = SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.001, 10.0, 12] }").replace(
+        "{ linear = [0.5, 2.0, 3] }", "{ log = [0.001, 10.0, 10] }")
+    a, b = tmp_path / "a.h5", tmp_path / "b.h5"
+    run_sweep(Sweep(grid.replace("batch = 4", "batch = 1")), str(a), workers=1, progress=False)
+    run_sweep(Sweep(grid.replace("batch = 4", "batch = 9")), str(b), workers=2, progress=False)
+    _same_file(a, b)
+
+
+@pytest.mark.parametrize("text,needle", [
+    (SMALL.replace("nu = 0.33", "nu = 0.7"), "nu must satisfy"),
+    (SMALL.replace("nu = 0.33", 'nu = "x"'), "nu must be a real number"),
+    (SMALL.replace('model = "curvature"', 'model = "potato"'), "model must be one of"),
+    (SMALL.replace("tol = 1e-6", "tol = 1e-6\nterms = 16"), "not both"),
+    (SMALL.replace('formulation = ["consistent", "printed"]', 'formulation = ["consistent", 3]'), "mixes"),
+    (SMALL.replace('formulation = ["consistent", "printed"]', "formulation = [1979-05-27]"), "vary.formulation[0]"),
+    (SMALL.replace('formulation = ["consistent", "printed"]', "formulation = [{ a = 1 }]"), "vary.formulation[0]"),
+    (SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.01, 1.0, 100000] }"), "--max-points"),
+])
+def test_every_point_is_validated_before_the_sweep_starts(tmp_path, text, needle):
+    (tmp_path / "s.toml").write_text(text)
+    out = tmp_path / "r.h5"
+    p = cli("sweep", str(tmp_path / "s.toml"), "--out", str(out), "--quiet")
+    assert p.returncode == 2 and needle in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert "Traceback" not in p.stderr and not out.exists()
+
+
+@pytest.mark.parametrize("address", ["foo", "inproc://x", "tls://127.0.0.1:1", "ucx://127.0.0.1:1", ""])
+def test_scheduler_addresses_other_than_tcp_host_port_are_refused(tmp_path, address):
+    (tmp_path / "s.toml").write_text(SMALL)
+    p = cli("sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / "r.h5"), "--scheduler", address, "--quiet")
+    assert p.returncode == 2 and "--scheduler" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "1e9", '"soon"', "true"])
+def test_sweep_flush_seconds_is_validated(tmp_path, value):
+    (tmp_path / "s.toml").write_text(SMALL.replace("batch = 4", f"batch = 4\nflush_seconds = {value}"))
+    p = cli("sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / "r.h5"), "--quiet")
+    assert p.returncode == 2 and "flush_seconds" in p.stderr and not (tmp_path / "r.h5").exists()
+
+
+@pytest.mark.parametrize("n,size,workers", [(1600, 40, 2), (7, 4, 2), (100, 1, 3), (50, 25, 1), (0, 5, 2)])
+def test_guided_batches_cover_every_point_once_in_order_and_shrink_toward_the_end(n, size, workers):
+    from propagate.studies.sweep import guided_batches
+    todo = list(range(3, 3 + n))
+    batches = guided_batches(todo, size, workers)
+    assert [i for b in batches for i in b] == todo
+    assert all(1 <= len(b) <= size for b in batches)
+    sizes = [len(b) for b in batches]
+    assert sizes == sorted(sizes, reverse=True)
+    if n >= 2 * workers * size:
+        # full-size tasks first, down to a single point at the end
+        assert sizes[-1] == 1 and sizes[0] == size

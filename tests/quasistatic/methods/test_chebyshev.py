@@ -1,0 +1,78 @@
+"""Constant surface tension: Table 3.1 and the (3.52) erratum."""
+
+import numpy as np
+import pytest
+
+from quasistatic import solve
+from quasistatic.methods.chebyshev import galerkin_system
+from quasistatic.tables import TABLE_3_1
+
+
+@pytest.mark.parametrize("gamma,sigma", sorted(TABLE_3_1))
+def test_table_3_1_reproduced_to_printed_digits(gamma, sigma):
+    sol = solve("constant", nu=0.33, sigma=sigma, gamma0=gamma, method="chebyshev", terms=400)
+    assert round(sol.tip_slope, 4) == TABLE_3_1[gamma, sigma]
+    # the estimate from the (200, 400) pair bounds the distance to a much finer solve
+    fine = solve("constant", nu=0.33, sigma=sigma, gamma0=gamma, method="chebyshev", terms=3200)
+    assert abs(sol.tip_slope - fine.tip_slope) <= sol.error_estimate
+
+
+def test_printed_system_3_52_does_not_reproduce_table_3_1():
+    zeta = 1 / (2 * (1 - 0.33**2))
+    misses = 0
+    for (gamma, sigma), value in TABLE_3_1.items():
+        a, rhs = galerkin_system(400, gamma, zeta, sigma, printed=True)
+        misses += round(np.linalg.solve(a, rhs).sum(), 4) != value
+    assert misses == 9
+
+
+def test_tip_slope_converges_like_inverse_square_of_terms():
+    q = {k: solve("constant", nu=0.33, sigma=0.02, gamma0=0.1, method="chebyshev", terms=k).tip_slope
+         for k in (100, 200, 400, 3200)}
+    e1, e2 = abs(q[100] - q[3200]), abs(q[200] - q[3200])
+    assert 3.3 < e1 / e2 < 4.7
+
+
+def test_residual_by_independent_quadrature_falls_with_terms():
+    res = [solve("constant", nu=0.33, sigma=0.02, gamma0=0.1, method="chebyshev", terms=k).residual for k in (100, 400, 1600)]
+    assert res[0] > 8 * res[1] > 64 * res[2]
+    assert res[2] < 1e-5 * 0.02
+
+
+def test_approaches_lefm_away_from_tip_as_gamma_vanishes():
+    lefm = solve("lefm", nu=0.33, sigma=0.02)
+    x = np.linspace(-0.8, 0.8, 9)
+    errs = []
+    for g in (1e-2, 1e-3, 1e-4):
+        sol = solve("constant", nu=0.33, sigma=0.02, gamma0=g, method="chebyshev", terms=800)
+        errs.append(np.abs(sol.opening(x) - lefm.opening(x)).max() / lefm.opening_center)
+    assert errs[0] > errs[1] > errs[2]
+    assert errs[2] < 2e-3
+
+
+def test_linear_in_sigma_and_odd_with_zero_mean():
+    a = solve("constant", nu=0.3, sigma=0.01, gamma0=0.07, method="chebyshev", terms=64)
+    b = solve("constant", nu=0.3, sigma=0.03, gamma0=0.07, method="chebyshev", terms=64)
+    x = np.linspace(-0.95, 0.95, 21)
+    assert np.allclose(3 * a.slope(x), b.slope(x), rtol=1e-12, atol=1e-15)
+    assert np.allclose(a.slope(-x), -a.slope(x), atol=1e-15)
+    assert abs(a.opening(np.array(1.0))) < 1e-15 and abs(a.opening(np.array(-1.0))) < 1e-15
+
+
+def test_enriched_spectral_meets_1e10_under_200_unknowns_and_agrees_with_series_extrapolation():
+    ref = solve("constant", nu=0.33, sigma=0.02, gamma0=0.1, method="spectral", terms=256)
+    sol = solve("constant", nu=0.33, sigma=0.02, gamma0=0.1, method="spectral", terms=64)
+    assert sol.resolution + 3 < 200
+    assert abs(sol.tip_slope - ref.tip_slope) < 1e-10 * abs(ref.tip_slope)
+    # independent: the plain series with Richardson extrapolation in K^-2
+    q1, q2 = (solve("constant", nu=0.33, sigma=0.02, gamma0=0.1, method="chebyshev", terms=k).tip_slope
+              for k in (1600, 3200))
+    assert abs((4 * q2 - q1) / 3 - ref.tip_slope) < 1e-9
+
+
+def test_enriched_spectral_residual_by_quadpack_and_tol_mode():
+    sol = solve("constant", nu=0.33, sigma=0.02, gamma0=0.1, tol=1e-10)
+    assert sol.method == "spectral" and "auto picked" in sol.warnings[0]
+    ref = solve("constant", nu=0.33, sigma=0.02, gamma0=0.1, method="spectral", terms=256)
+    assert abs(sol.tip_slope - ref.tip_slope) <= sol.error_estimate <= 1e-10 * abs(sol.tip_slope)
+    assert sol.residual < 1e-9
