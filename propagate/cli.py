@@ -90,7 +90,7 @@ def _solve_and_print(args, solve) -> int:
                                  "--gamma0 and --phi0 only")
             sol = solve_perturbation(args.nu, args.sigma, args.gamma0, args.phi0 or 0.0)
         elif args.model == "steigmann-ogden":
-            from quasistatic.steigmann import solve_steigmann_ogden
+            from quasistatic.solve import solve_steigmann_ogden
             if args.gamma1 or args.nodes or args.method not in ("auto", "spectral", "galerkin"):
                 raise ValueError("--model steigmann-ogden takes --gamma0, --stretching, --bending and "
                                  "--method auto|spectral|galerkin (--terms or --tol)")

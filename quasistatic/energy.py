@@ -3,6 +3,11 @@
 Derivations in ``docs/energy.md``; everything here is scaled (2.7), ``E = 1``:
 energies per unit thickness in ``E a^2``, rates per unit extension of one tip in ``E a``.
 
+The identities themselves live with their models: Irwin's (6.4) in
+:mod:`quasistatic.models.lefm`, (E3) in :mod:`quasistatic.models.constant`, (E8) in
+:mod:`quasistatic.models.curvature` and the compliance rate (E1) in
+:mod:`quasistatic.models.compliance`; this module holds the independent check of them.
+
 Tip energy flux ``F`` (per tip): the energy that flows into the tip through a vanishing
 contour, ``F = lim J_Gamma`` (bulk) plus the configurational flux of the face
 surfaces at the tip.
@@ -23,7 +28,7 @@ Energy release rate by compliance (per tip, at fixed far-field load): the
 work-conjugate of ``sigma`` is the crack's volume change ``Delta V`` (both faces),
 and ``G = (sigma / 4) d Delta V / da``.  With ``Delta V = a^2 V*(gamma0/(E a), gamma1/(E a^2))``,
 ``G* = (sigma / 4) (2 V* + dV*/dt)`` where ``t`` runs along ``(gamma0 e^-t, gamma1 e^-2t)``
-(:func:`compliance_release_rate`); ``dV*/dt`` comes from the exact tangent of the
+(:func:`~quasistatic.models.compliance.compliance_release_rate`); ``dV*/dt`` comes from the exact tangent of the
 discrete system.  Only for a model with a stored energy (reciprocal,
 :func:`quasistatic.reciprocity.reciprocity`) is ``G`` the released energy; for
 constant tension ``G = gamma0 phi(1)^2 = F`` exactly (docs/energy.md, (E3)).
@@ -41,33 +46,6 @@ from functools import lru_cache
 import numpy as np
 
 from .fields import face_displacement
-
-
-def flux_coefficient(nu: float) -> float:
-    """``c(nu) = pi (1 + nu)(3 - 4 nu) / (2 (1 - nu))`` of (E8): ``F = -c(nu) tau^2 / E``."""
-    return math.pi * (1.0 + nu) * (3.0 - 4.0 * nu) / (2.0 * (1.0 - nu))
-
-
-def curvature_tip_flux(nu: float, tau: float) -> float:
-    """(E8): energy flux into one tip of the field with face shear ``sigma12 = tau r^(-1/2)``
-    and a smooth opening; units ``E a`` for ``tau`` in ``E sqrt(a)``."""
-    return -flux_coefficient(nu) * tau * tau
-
-
-def constant_tip_flux(gamma0: float, tip_slope: float) -> float:
-    """(E3): ``gamma0 phi(1)^2``, the strings' configurational flux (two faces); bulk part zero."""
-    return gamma0 * tip_slope * tip_slope
-
-
-def irwin_flux(nu: float, k: float) -> float:
-    """(6.4) in plane strain: ``(1 - nu^2) K^2 / E``."""
-    return (1.0 - nu * nu) * k * k
-
-
-def compliance_release_rate(sigma: float, volume: float, volume_rate: float) -> float:
-    """``G* = (sigma / 4)(2 V* + dV*/dt)`` (E1): per tip, units ``E a``; ``volume`` is ``Delta V*``
-    at load ``sigma`` and ``volume_rate`` its derivative along the growth path."""
-    return 0.25 * sigma * (2.0 * volume + volume_rate)
 
 
 # ------------------------------------------------------------------ global balance

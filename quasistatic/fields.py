@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .models import MODELS
+
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
 
 
@@ -87,19 +89,14 @@ def hilbert_outside_by_quadrature(rep, x) -> np.ndarray:
 
 
 def face_traction(model: str, params, sign: float, rep, x) -> tuple[np.ndarray, np.ndarray]:
-    """Total tractions ``(sigma12, sigma22)`` on the upper face, units of ``E``.
+    """Total tractions ``(sigma12, sigma22)`` on the upper face, units of ``E``: the model's face
+    conditions (:attr:`quasistatic.models.SurfaceModel.face_traction`).
 
     ``lefm``: traction free.  ``constant``: (3.35), ``sigma22 = -gamma u2,11``.
     ``curvature``: (3.60) with the shear sign ``s``: ``sigma12 = s gamma1 u2,111``,
     ``sigma22 = -gamma0 u2,11``.
     """
-    x = np.asarray(x, dtype=float)
-    if model == "lefm":
-        return np.zeros_like(x), np.zeros_like(x)
-    s22 = -params.gamma0 * rep.curvature(x)
-    if model == "constant":
-        return np.zeros_like(x), s22
-    return sign * params.gamma1 * rep.shear(x), s22
+    return MODELS[model].face_traction(params, sign, rep, x)
 
 
 def shear_hilbert(model: str, params, sign: float, rep, x, faces: bool = False) -> np.ndarray:
@@ -114,7 +111,7 @@ def shear_hilbert(model: str, params, sign: float, rep, x, faces: bool = False) 
     not satisfy (3.61) near the centre, nor for ``zeta2 < 1e-3`` (``nu -> 1/2``).
     """
     x = np.asarray(x, dtype=float)
-    if model != "curvature":
+    if not MODELS[model].shear_faces:
         return np.zeros_like(x)
     if faces and hasattr(rep, "hilbert_slope") and params.zeta2 >= 1e-3:
         return -(params.sigma + params.gamma0 * rep.curvature(x)
@@ -145,7 +142,7 @@ def face_strain(model: str, params, sign: float, rep, x) -> np.ndarray:
     """
     x = np.asarray(x, dtype=float)
     nu, sig = params.nu, params.sigma
-    s22 = 0.0 if model == "lefm" else -params.gamma0 * rep.curvature(x)
+    s22 = -params.gamma0 * rep.curvature(x) if MODELS[model].normal_faces else 0.0
     return (-shear_hilbert(model, params, sign, rep, x, faces=True) / params.zeta1
             + (1.0 + nu) * (1.0 - 2.0 * nu) * (s22 - sig) - nu * (1.0 + nu) * sig)
 
@@ -166,9 +163,9 @@ def face_displacement(model: str, params, sign: float, rep, x) -> np.ndarray:
     x = np.asarray(x, dtype=float)
     nu = params.nu
     out = -(1.0 - nu**2) * params.sigma * x
-    if model != "lefm":
+    if MODELS[model].normal_faces:
         out = out - (1.0 + nu) * (1.0 - 2.0 * nu) * params.gamma0 * rep.slope(x)
-    if model == "curvature":
+    if MODELS[model].shear_faces:
         out = out - sign * params.gamma1 * rep.integral_hilbert_shear(x) / params.zeta1
     return out
 

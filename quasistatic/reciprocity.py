@@ -76,7 +76,7 @@ def _as_pressure(name: str, value):
 
 def _opening(model, method, params, sign, terms, pressure):
     if method.startswith("steigmann-ogden-"):
-        from .steigmann import solve_series
+        from .methods.steigmann_series import solve_series
         return solve_series(params, terms, pressure=pressure, method=method.rsplit("-", 1)[1])[0]
     if method == "closed-form":
         return LefmPressureSeries(terms, params.zeta1, pressure)
@@ -101,7 +101,7 @@ def reciprocity(model: str, *, nu: float, gamma0: float = 0.0, gamma1: float = 0
     ----------
     model, nu, gamma0, gamma1, formulation
         As in :func:`quasistatic.solve` (scaled, ``E = 1``); ``steigmann-ogden`` takes
-        ``gamma0``, ``stretching``, ``bending`` (:mod:`quasistatic.steigmann`).
+        ``gamma0``, ``stretching``, ``bending`` (:mod:`quasistatic.models.steigmann_ogden`).
     loads : pair
         Two even face pressures: numbers (uniform) or callables ``p(x)`` on arrays.
     method : str
@@ -115,7 +115,7 @@ def reciprocity(model: str, *, nu: float, gamma0: float = 0.0, gamma1: float = 0
     Reciprocity
     """
     if model == "steigmann-ogden":
-        from .steigmann import check_parameters
+        from .models.steigmann_ogden import check_parameters
         params = check_parameters(nu, 0.0, gamma0, stretching, bending)
         sign = -1.0
     else:

@@ -6,8 +6,10 @@ instead (``scipy.integrate.quad``: the Cauchy weight on a window around ``x``,
 adaptive Gauss-Kronrod with endpoint extrapolation elsewhere), so an error in
 a closed form or in an assembly shows up as a residual.
 
-For ``curvature`` (3.61)::   R(x) = gamma0 phi' + H[zeta1 phi + s zeta2 gamma1 phi''] + sigma
-For ``constant`` (3.41)::    R(x) = gamma phi' + zeta H[phi] + sigma
+Every model's equation is ``R(x) = -sigma22 + H[zeta1 phi + zeta2 sigma12] + sigma = 0`` on the faces,
+with the face tractions of the model's face conditions (:func:`quasistatic.fields.face_traction`):
+for ``curvature`` (3.61) ``R(x) = gamma0 phi' + H[zeta1 phi + s zeta2 gamma1 phi''] + sigma``, for
+``constant`` (3.41) ``R(x) = gamma phi' + zeta H[phi] + sigma``.
 """
 
 from __future__ import annotations
@@ -15,6 +17,9 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
+
+from .fields import face_traction
+from .models import MODELS
 
 
 def _principal_value(f, x: float, points=()) -> float:
@@ -37,13 +42,13 @@ def _principal_value(f, x: float, points=()) -> float:
 
 def residual_at(model: str, params, sign: float, rep, x: float, points=()) -> float:
     """The residual ``R(x)`` of the model's equation at one point ``|x| < 1``."""
-    if model == "constant":
-        density = lambda r: params.zeta1 * float(rep.slope(r))
-    else:
+    if MODELS[model].shear_faces:
         density = lambda r: float(params.zeta1 * rep.slope(r)
-                                  + sign * params.zeta2 * params.gamma1 * rep.shear(r))
+                                  + params.zeta2 * face_traction(model, params, sign, rep, r)[0])
+    else:
+        density = lambda r: params.zeta1 * float(rep.slope(r))
     hilbert = _principal_value(density, x, points) / np.pi
-    return float(params.gamma0 * rep.curvature(x) + hilbert + params.sigma)
+    return float(-face_traction(model, params, sign, rep, x)[1] + hilbert + params.sigma)
 
 
 def max_residual(model: str, params, sign: float, rep, xs, points=()) -> float:

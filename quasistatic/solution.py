@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 from typing import NamedTuple
@@ -10,7 +11,8 @@ from typing import NamedTuple
 import numpy as np
 
 from . import fields
-from .energy import irwin_flux
+from .models import MODELS
+from .models.lefm import irwin_flux
 from .models.parameters import Parameters
 
 SQRT_2PI = float(np.sqrt(2.0 * np.pi))
@@ -79,13 +81,18 @@ class Solution:
     error_estimate : float
         A-posteriori estimate of the absolute error of the primary tip quantity
         (``tip_curvature`` for ``curvature``, ``tip_slope`` for ``constant``) from the
-        resolutions ``R/4, R/2, R`` (:func:`quasistatic.solve._estimates`);
+        resolutions ``R/4, R/2, R`` (:func:`quasistatic.numerics.estimates.estimates`);
         ``error_estimates`` holds one per tip quantity.
     condition_number : float
         1-norm condition number of the discrete system.
     warnings : list of str
         Everything a user must know before trusting the numbers: the solver's
         notes plus, computed on first access, the admissibility verdict.
+    residual_points : tuple
+        Where :attr:`residual` checks the equation: no collocation points of the method.
+    solver : callable
+        The driver that made this solution (:func:`quasistatic.solve`), which :meth:`resolve`
+        calls again.
     """
 
     model: str
@@ -100,6 +107,7 @@ class Solution:
     near_singular: bool = False
     elapsed_s: float = 0.0
     residual_points: tuple = ()
+    solver: Callable | None = field(default=None, repr=False, compare=False)
 
     # ----------------------------------------------------------------- basics
     @property
@@ -117,13 +125,13 @@ class Solution:
 
     @property
     def error_estimate(self) -> float:
-        key = {"curvature": "tip_curvature", "constant": "tip_slope"}.get(self.model)
+        key = MODELS[self.model].primary
         return float(self.error_estimates.get(key, 0.0)) if key else 0.0
 
     def resolve(self, resolution: int | None = None, **changes) -> Solution:
         """The same problem (model, formulation, method) solved again at a fixed ``resolution``
         (default: this one) with parameters ``changes`` (``nu``, ``sigma``, ``gamma0``, ``gamma1``)."""
-        from .solve import solve
+        solve = self.solver
         kw = dict(self.params.as_dict(), **changes)
         if self.model != "curvature":
             kw.pop("gamma1")
@@ -350,10 +358,8 @@ class Solution:
         if self.model == "lefm":
             return 0.0
         from .residual import max_residual
-        from .solve import _residual_points
-        points = self.residual_points or _residual_points(self.model, self.method, self.resolution)
         return max_residual(self.model, self.params, self.sign, self.representation,
-                            points, getattr(self, "_knots", ()))
+                            self.residual_points, getattr(self, "_knots", ()))
 
     @cached_property
     def centre_load(self) -> float:
@@ -438,14 +444,11 @@ class BodyForceSolution(Solution):
     def tip_energy_flux(self) -> float:
         if self.model == "lefm":
             return irwin_flux(self.params.nu, self.stress_intensity)
-        from .energy import constant_tip_flux, curvature_tip_flux
-        if self.model == "constant":
-            return constant_tip_flux(self.params.gamma0, self.tip_slope)
-        return curvature_tip_flux(self.params.nu, self.sign * self.params.gamma1 * self.b0)
+        return MODELS[self.model].tip_flux(self.params, self.sign, {"tip_slope": self.tip_slope, "b0": self.b0})
 
     def resolve(self, resolution: int | None = None, **changes) -> Solution:
         """As :meth:`Solution.resolve`, with the same body force."""
-        from .solve import solve
+        solve = self.solver
         kw = dict(self.params.as_dict(), **changes)
         if self.model != "curvature":
             kw.pop("gamma1")

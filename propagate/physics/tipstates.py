@@ -27,7 +27,7 @@ import numpy as np
 
 from quasistatic import SolutionWarning, determinant_sign, solve
 from quasistatic.fields import reference_grid
-from quasistatic.solve import RESOLUTION
+from quasistatic.solve import method_for
 
 from .criteria import TipState
 
@@ -55,7 +55,7 @@ class StaticTips:
         sc = self.scene
         p = self.scaled(a)
         if sc.model == "steigmann-ogden":
-            from quasistatic.steigmann import solve_steigmann_ogden
+            from quasistatic.solve import solve_steigmann_ogden
             self.solves += 1
             return solve_steigmann_ogden(nu=sc.nu, sigma=1.0, gamma0=p["gamma0"],
                                          stretching=sc.stretching / (sc.E * a),
@@ -125,7 +125,7 @@ class StaticTips:
         sc = self.scene
         d = sc.distance / a
         mean, err = sol.mean_stress_ahead(d)
-        cap = RESOLUTION.get(sol.method, (0, 0))[1]
+        cap = method_for(sol.model, sol.method, getattr(sol, "body_force", None)).cap if sol.resolution else 0
         while sc.tol is not None and err > sc.tol * abs(mean) and 2 * sol.resolution <= cap:
             sol, coarser = sol.resolve(2 * sol.resolution), sol
             self.solves += 1

@@ -179,19 +179,20 @@ def energy_share() -> list[dict]:
     """What the energy quantities (exact tangent, two crack volumes, flux) add to one solve:
     their median warm time at one resolution, times the three resolutions a solve evaluates,
     over the median warm time of the whole solve, in one run."""
-    from quasistatic.energy import compliance_release_rate
     from quasistatic.fields import crack_volume
+    from quasistatic.models.compliance import compliance_release_rate
     from quasistatic.models.parameters import shear_sign, validate
-    from quasistatic.solve import _discretise, scaling_tangent
+    from quasistatic.solve import method_for
     out = []
     for model, formulation, method, res in ENERGY_CASES:
         kw = _kwargs(model, formulation, method, res)
         params = validate(model, NU, SIGMA, kw.get("gamma0", 0.0), kw.get("gamma1", 0.0))
         sign = shear_sign(formulation) if model == "curvature" else -1.0
-        rep, system = _discretise(model, method, params, sign, res)
+        disc = method_for(model, method)
+        rep, system = disc.discretise(params, sign, res)
 
-        def energy(rep=rep, system=system, model=model, method=method, params=params, sign=sign):
-            tangent = scaling_tangent(model, method, params, sign, rep, system)
+        def energy(rep=rep, system=system, disc=disc, params=params, sign=sign):
+            tangent = disc.tangent(rep, system, params, sign)
             return compliance_release_rate(params.sigma, crack_volume(rep), crack_volume(tangent))
 
         t_energy = warm_median(energy)

@@ -148,3 +148,19 @@ def scaling_tangent(rep: ChebyshevSeries, system: FactoredSystem, gamma: float,
     for ``A = G + (gamma/zeta) D``."""
     _, diag = galerkin_parts(rep.resolution)
     return ChebyshevSeries(system.solve((gamma / zeta) * (diag @ rep.a)))
+
+
+# ------------------------------------------------------------- the method's interface
+#: what the solve warns of (the method's limit, not a defect of one solve)
+CAVEAT = ("constant tension: u2,11 and the face stress are log-singular at the tip; "
+          "tip_slope converges like terms^-2")
+
+
+def discretise(params, sign: float, resolution: int) -> tuple[ChebyshevSeries, FactoredSystem]:
+    """The interface of :class:`quasistatic.methods.Method`: (3.52), corrected, at ``resolution`` terms."""
+    return solve_chebyshev(resolution, params.gamma0, params.zeta1, params.sigma)
+
+
+def tangent(rep: ChebyshevSeries, system: FactoredSystem, params, sign: float) -> ChebyshevSeries:
+    """The interface of :class:`quasistatic.methods.Method`: :func:`scaling_tangent`."""
+    return scaling_tangent(rep, system, params.gamma0, params.zeta1)

@@ -227,3 +227,14 @@ def scaling_tangent(rep: EnrichedSeries, system: FactoredSystem, gamma: float) -
     p1, _, beta, scale = enriched_parts(terms)
     raw = np.concatenate([rep.a + rep.e @ beta, rep.e * scale])
     return _series(system.solve(gamma * (p1 @ raw)), terms)
+
+
+# ------------------------------------------------------------- the method's interface
+def discretise(params, sign: float, resolution: int) -> tuple[EnrichedSeries, FactoredSystem]:
+    """The interface of :class:`quasistatic.methods.Method`: (3.41) in the enriched basis."""
+    return solve_enriched(resolution, params.gamma0, params.zeta1, params.sigma)
+
+
+def tangent(rep: EnrichedSeries, system: FactoredSystem, params, sign: float) -> EnrichedSeries:
+    """The interface of :class:`quasistatic.methods.Method`: :func:`scaling_tangent`."""
+    return scaling_tangent(rep, system, params.gamma0)

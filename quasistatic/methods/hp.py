@@ -369,3 +369,43 @@ def scaling_tangent(rep: HpSeries, system: FactoredSystem, gamma: float, zeta: f
     """``d phi / dt`` along ``gamma e^-t`` at a fixed mesh: ``A c_t = gamma A1 c``."""
     a1, _, dist, dofs, _ = parts(rep.dist.size - 2, rep.p)
     return HpSeries(solve_equilibrated(system, gamma * (a1 @ rep.raw)), dist, dofs, rep.p)
+
+
+# ------------------------------------------------------------- the method's interface
+#: the estimates are never below this many times ``condition number * eps`` (relative): near that
+#: floor of rounding (``cond * eps`` = 1e-12 to 4e-12) and of the grading (at most 3e-12 against a
+#: mesh three levels deeper) the convergence in the degree slows, and the tail underestimated
+#: (6.6e-12 against 2.2e-12 at gamma0 = 0.05, p = 20; docs/hp.md)
+TAIL_FLOOR = 10.0
+
+
+def discretise(params, sign: float, resolution: int) -> tuple[HpSeries, FactoredSystem]:
+    """The interface of :class:`quasistatic.methods.Method`: (3.41) at degree ``resolution``."""
+    return solve_hp(resolution, params.gamma0, params.zeta1, params.sigma)
+
+
+def tangent(rep: HpSeries, system: FactoredSystem, params, sign: float) -> HpSeries:
+    """The interface of :class:`quasistatic.methods.Method`: :func:`scaling_tangent`."""
+    return scaling_tangent(rep, system, params.gamma0, params.zeta1)
+
+
+def start(params, sign: float, tol: float, first: int, cap: int) -> tuple[int, int | None]:
+    """The tol loop's first degree (:func:`start_degree`), and the one fixed degree where the mesh
+    floor is reached (the grading's error, which no degree shows, is not estimated there: climbing
+    in the degree would only cost time)."""
+    first = min(cap, start_degree(tol))
+    return first, (first if mesh_floor_reached(params.gamma0 / params.zeta1) else None)
+
+
+def estimate_floor(system: FactoredSystem) -> float:
+    """The relative floor of the estimates: ``TAIL_FLOOR * condition number * eps``."""
+    return TAIL_FLOOR * system.condition_number * np.finfo(float).eps
+
+
+def unestimated(params, sign: float, rep) -> str:
+    """Why no error estimate is possible (empty where it is): the mesh floor is reached."""
+    if mesh_floor_reached(params.gamma0 / params.zeta1):
+        return (f"tol not met: the mesh graded to the tips stops at elements of {SMALLEST:g} "
+                f"(below, the condition number would floor any estimate), above what gamma0/zeta1 = "
+                f"{params.gamma0 / params.zeta1:.3g} needs; its error is not estimated (README, Limits)")
+    return ""

@@ -360,3 +360,31 @@ def scaling_tangent(rep: CurvatureHpSeries, system: FactoredSystem, zeta1: float
     _, a1, a2, tensors, dist, _ = parts(levels_for(layer_width(zeta1, zeta2, gamma0, gamma1)), rep.p)
     rhs = gamma0 * (a1 @ rep.raw) + 2.0 * sign * zeta2 * gamma1 * (a2 @ rep.raw)
     return CurvatureHpSeries(solve_equilibrated(system, rhs), dist, tensors, rep.p)
+
+
+# ------------------------------------------------------------- the method's interface
+def discretise(params, sign: float, resolution: int) -> tuple[CurvatureHpSeries, FactoredSystem]:
+    """The interface of :class:`quasistatic.methods.Method`: (3.61) at degree ``resolution``."""
+    return solve_hp_curvature(resolution, params.zeta1, params.zeta2, params.gamma0, params.gamma1,
+                              params.sigma, sign)
+
+
+def tangent(rep: CurvatureHpSeries, system: FactoredSystem, params, sign: float) -> CurvatureHpSeries:
+    """The interface of :class:`quasistatic.methods.Method`: :func:`scaling_tangent`."""
+    return scaling_tangent(rep, system, params.zeta1, params.zeta2, params.gamma0, params.gamma1, sign)
+
+
+def condition_factor(params) -> float:
+    """The ratio ``zeta1 / (zeta2 gamma1)`` of the symbol's extremes in ``psi`` (``zeta1 + gamma0 k +
+    zeta2 gamma1 k^2`` over ``k^2``), which the equilibrated system inherits (docs/hp.md): a healthy
+    operator's condition number is this times ``resolution**2``."""
+    return max(1.0, params.zeta1 / (params.zeta2 * params.gamma1))
+
+
+def refuse(formulation: str) -> str:
+    """Why this method does not solve ``formulation`` (empty where it does): the consistent one only."""
+    if formulation == "consistent":
+        return ""
+    return ("method 'hp' of model 'curvature' solves formulation 'consistent' only: the printed "
+            "operator's symbol changes sign at k* (oscillations along the whole crack), which a "
+            "mesh graded to the tips does not resolve; use method 'galerkin' or 'spectral'")

@@ -53,10 +53,12 @@ decay like ``n^-3``: ``phi'(1)`` converges like ``K^-4`` and ``b0`` like ``K^-2`
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 
 import numpy as np
 
+from ..models.curvature import oscillation_wavenumber
 from ..numerics.linalg import FactoredSystem
 from ..numerics.partscache import persistent
 
@@ -341,3 +343,41 @@ def scaling_tangent(rep: WeightedChebyshev, system: FactoredSystem, zeta2: float
     parts = collocation_parts(rep.resolution) if rep.method == "spectral" else galerkin_parts(rep.resolution)
     ct = curvature_scaling_tangent(parts, system, rep.c, zeta2, gamma0, gamma1, sign)
     return WeightedChebyshev(ct, rep.method)
+
+
+# ------------------------------------------------------------- the method's interface
+def discretise(params, sign: float, resolution: int, variant: str) -> tuple[WeightedChebyshev, FactoredSystem]:
+    """The interface of :class:`quasistatic.methods.Method`: (3.61) in the weighted basis by
+    collocation (``variant = "spectral"``) or Petrov-Galerkin (``"galerkin"``)."""
+    return solve_weighted(resolution, params.zeta1, params.zeta2, params.gamma0, params.gamma1,
+                          params.sigma, sign, variant)
+
+
+def tangent(rep: WeightedChebyshev, system: FactoredSystem, params, sign: float) -> WeightedChebyshev:
+    """The interface of :class:`quasistatic.methods.Method`: :func:`scaling_tangent`."""
+    return scaling_tangent(rep, system, params.zeta2, params.gamma0, params.gamma1, sign)
+
+
+def residual_points(resolution: int) -> tuple:
+    """Midpoints (in theta) between collocation points, kept 1e-3 from the tip where QUADPACK's
+    endpoint extrapolation is still reliable (:attr:`quasistatic.Solution.residual`)."""
+    j = np.unique(np.linspace(1, resolution - 1, 8).astype(int))
+    x = np.cos(j * np.pi / (2 * resolution))
+    return tuple(x[x <= 0.999]) + (0.0, 0.999)
+
+
+def start(params, sign: float, tol: float, first: int, cap: int) -> tuple[int, None]:
+    """The tol loop's first resolution: at least the printed operator's ``k*``
+    (:func:`~quasistatic.models.curvature.oscillation_wavenumber`), which fewer terms cannot resolve."""
+    k_star = oscillation_wavenumber(params, sign)
+    return (min(cap, 2 ** math.ceil(math.log2(k_star))) if k_star > first else first), None
+
+
+def unestimated(params, sign: float, rep) -> str:
+    """Why no error estimate is possible for ``rep`` (empty where it is): fewer terms than ``k*``."""
+    k_star = oscillation_wavenumber(params, sign)
+    if rep.resolution < k_star:
+        return (f"under-resolved: the printed operator's symbol changes sign at k* = {k_star:.4g}, "
+                f"more than the {rep.resolution} terms used; the solution oscillates on that scale "
+                "and no error estimate is possible (use terms >= k* or tol)")
+    return ""

@@ -250,3 +250,29 @@ def scaling_tangent(rep: SplineSlope, system: FactoredSystem, zeta2: float, gamm
     yt = curvature_scaling_tangent(collocation_parts(rep.nodes), system, rep.y[1:rep.nodes],
                                    zeta2, gamma0, gamma1, sign)
     return SplineSlope(yt)
+
+
+# ------------------------------------------------------------- the method's interface
+#: what the solve warns of (the method's limit, not a defect of one solve)
+CAVEAT = ("spline collocation (3.72) imposes phi''(1) = 0 and skips [0, h]: it converges "
+          "to (3.61) plus a concentrated centre load (see centre_load), not to (3.61); "
+          "error_estimate measures convergence to that limit")
+
+
+def discretise(params, sign: float, resolution: int) -> tuple[SplineSlope, FactoredSystem]:
+    """The interface of :class:`quasistatic.methods.Method`: (3.72) on ``resolution`` intervals."""
+    return solve_spline(resolution, params.zeta1, params.zeta2, params.gamma0, params.gamma1,
+                        params.sigma, sign)
+
+
+def tangent(rep: SplineSlope, system: FactoredSystem, params, sign: float) -> SplineSlope:
+    """The interface of :class:`quasistatic.methods.Method`: :func:`scaling_tangent`."""
+    return scaling_tangent(rep, system, params.zeta2, params.gamma0, params.gamma1, sign)
+
+
+def residual_points(resolution: int) -> tuple:
+    """A quarter of an interval into eight of the intervals and the last: never a collocation
+    point (:attr:`quasistatic.Solution.residual`)."""
+    h = 1.0 / resolution
+    j = np.unique(np.linspace(1, resolution - 1, 8).astype(int))
+    return tuple(np.concatenate([(j + 0.25) * h, [1.0 - 0.25 * h]]))

@@ -3,12 +3,31 @@
 ``(zeta1/pi) PV int phi(r)/(r - x) dr = -sigma`` has the bounded-opening solution
 ``u2 = (sigma/zeta1) sqrt(1 - x^2)``, so ``phi = -(sigma/zeta1) x / sqrt(1 - x^2)``;
 ahead of the tip ``sigma22(x, 0) = sigma |x| / sqrt(x^2 - 1)`` and
-``K_I = sigma sqrt(pi a)`` (6.2).
+``K_I = sigma sqrt(pi a)`` (6.2).  The faces are traction free; the energy flux into a tip is
+Irwin's (6.4), :func:`irwin_flux`.
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from .surface_model import SurfaceModel
+
+
+def irwin_flux(nu: float, k: float) -> float:
+    """(6.4) in plane strain: ``(1 - nu^2) K^2 / E``."""
+    return (1.0 - nu * nu) * k * k
+
+
+def face_traction(params, sign: float, rep, x) -> tuple[np.ndarray, np.ndarray]:
+    """Traction-free faces: ``(sigma12, sigma22) = (0, 0)``."""
+    x = np.asarray(x, dtype=float)
+    return np.zeros_like(x), np.zeros_like(x)
+
+
+def tip_flux(params, sign: float, tip_values) -> float:
+    """Irwin's flux (6.4) with ``K = sigma sqrt(pi)`` (6.2), scaled."""
+    return irwin_flux(params.nu, params.sigma * float(np.sqrt(np.pi)))
 
 
 class LefmClosedForm:
@@ -79,3 +98,10 @@ class LefmPressureSeries:
     def opening(self, x) -> np.ndarray:
         th = np.arccos(np.clip(np.abs(np.asarray(x, dtype=float)), -1.0, 1.0))
         return (np.sin(np.multiply.outer(th, self.n)) / self.n) @ self.p / self.zeta1
+
+
+MODEL = SurfaceModel(
+    name="lefm", equation="(zeta1/pi) PV int phi/(r-x) dr = -sigma", primary=None,
+    methods=("auto", "closed-form"), body_force_methods=("auto", "weighted"),
+    auto_method=lambda params, formulation: ("closed-form", " (exact)"), auto_body_force="weighted",
+    face_traction=face_traction, tip_flux=tip_flux, normal_faces=False, shear_faces=False)

@@ -7,8 +7,9 @@ import pytest
 from scipy.integrate import quad
 
 from quasistatic import solve
-from quasistatic.energy import energy_balance, flux_coefficient
+from quasistatic.energy import energy_balance
 from quasistatic.fields import crack_volume
+from quasistatic.models.curvature import flux_coefficient
 from quasistatic.reciprocity import reciprocity
 
 

@@ -7,13 +7,10 @@ import pytest
 from scipy import integrate
 
 from quasistatic import solve
+from quasistatic.methods.steigmann_series import _hilbert_matrix, solve_series
+from quasistatic.models.steigmann_ogden import check_parameters
 from quasistatic.reciprocity import reciprocity
-from quasistatic.steigmann import (
-    _hilbert_matrix,
-    check_parameters,
-    solve_series,
-    solve_steigmann_ogden,
-)
+from quasistatic.solve import solve_steigmann_ogden
 
 SETS = [
     {"gamma0": 0.1, "stretching": 0.0, "bending": 0.01},

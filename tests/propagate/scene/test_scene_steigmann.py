@@ -6,7 +6,7 @@ import pytest
 
 from propagate.drivers.levels import simulate
 from propagate.scene import SceneError, parse_scene
-from quasistatic.steigmann import solve_steigmann_ogden
+from quasistatic.solve import solve_steigmann_ogden
 from tests.propagate.scenes import ENERGY
 
 SO = ENERGY.replace('model = "curvature"\ngamma0 = 0.1\ngamma1 = 1.0',

@@ -68,10 +68,9 @@ def test_the_geometric_tail_estimate_bounds_the_error_against_a_deeper_finer_sol
 
 @pytest.mark.parametrize("gamma0", [9e-2, 5e-2, 1e-2, 1e-3, 3e-5, 1e-5])
 def test_the_grading_error_lies_below_the_estimates_floor(gamma0):
-    # the premise of solve.TAIL_FLOOR: no change of the degree shows the grading's own error, which
+    # the premise of hp.TAIL_FLOOR: no change of the degree shows the grading's own error, which
     # a mesh three levels deeper measures; it stays below cond eps, a tenth of the floor
-    from quasistatic.methods.hp import levels_for
-    from quasistatic.solve import TAIL_FLOOR
+    from quasistatic.methods.hp import TAIL_FLOOR, levels_for
     rep, system = solve_hp(32, gamma0, ZETA1, SIGMA)
     deeper, _ = solve_hp(32, gamma0, ZETA1, SIGMA, levels=levels_for(gamma0 / ZETA1) + 3)
     grading = abs(rep.tip_slope - deeper.tip_slope) / abs(deeper.tip_slope)

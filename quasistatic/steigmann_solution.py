@@ -1,0 +1,164 @@
+"""The solution of the Steigmann-Ogden crack: named fields and tip quantities with their accuracy
+(docs/steigmann_ogden.md); the model is :mod:`quasistatic.models.steigmann_ogden`, the series
+:mod:`quasistatic.methods.steigmann_series`."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .fields import reference_grid
+from .methods.steigmann_series import SteigmannOgdenSeries
+from .models.steigmann_ogden import SurfaceParameters
+from .solution import CLOSING, Faces, interpenetration, profile
+
+
+@dataclass
+class SteigmannOgdenSolution:
+    """A solution of the Steigmann-Ogden crack, with its accuracy (like :class:`quasistatic.Solution`).
+
+    ``tip_values`` and ``error_estimates`` hold the tip quantities at the finest resolution and
+    their estimates from ``R/4, R/2, R``; the energy quantities are derived in docs/steigmann_ogden.md.
+    """
+
+    params: SurfaceParameters
+    representation: SteigmannOgdenSeries
+    condition_number: float
+    tip_values: dict
+    error_estimates: dict
+    notes: list = field(default_factory=list)
+    model: str = "steigmann-ogden"
+    method: str = "spectral"
+
+    @property
+    def resolution(self) -> int:
+        return self.representation.resolution
+
+    @property
+    def error_estimate(self) -> float:
+        return float(self.error_estimates.get(self.primary, 0.0))
+
+    @property
+    def primary(self) -> str:
+        return "tip_curvature" if self.params.bending > 0 else "tip_slope"
+
+    def opening(self, x):
+        return self.representation.opening(x)
+
+    def slope(self, x):
+        return self.representation.slope(x)
+
+    def curvature(self, x):
+        return self.representation.curvature(x)
+
+    @property
+    def tip_slope(self) -> float:
+        return self.tip_values["tip_slope"]
+
+    @property
+    def tip_curvature(self) -> float:
+        return self.tip_values["tip_curvature"]
+
+    @property
+    def tip_stress(self) -> float:
+        """``sigma22`` on the faces at the tip, (S2); log-singular (infinite) without bending."""
+        if not self.params.bending:
+            return -self.params.gamma0 * self.tip_curvature
+        return float(self.representation.normal_traction(1.0))
+
+    @property
+    def crack_volume(self) -> float:
+        return self.tip_values["crack_volume"]
+
+    @property
+    def energy_release_rate(self) -> float:
+        """Released energy per tip (S10): the compliance rate (E1) plus the work of the far-field
+        stretch of the faces; units ``E a``."""
+        return self.tip_values["energy_release_rate"]
+
+    @property
+    def tip_energy_flux(self) -> float:
+        """Bulk flux into one tip from the ``r^-1/2`` shear field, (E8) with ``tau0``."""
+        return self.tip_values["tip_energy_flux"]
+
+    @property
+    def surface_flux(self) -> float:
+        """The faces' configurational flux into one tip (S11): ``chi phi'(1)^2 + gamma0 phi(1)^2``."""
+        return self.tip_values["surface_flux"]
+
+    @property
+    def stress_intensity(self) -> float:
+        """``K`` ahead of the tip from the shear term: ``-zeta2 sqrt(2 pi) tau0`` (as (E6))."""
+        return float(-self.params.zeta2 * math.sqrt(2.0 * math.pi) * self.representation.shear_coefficient)
+
+    near_singular: bool = False
+
+    @property
+    def tip_face_strain(self) -> float:
+        """``u1,1`` at the tip: 0 by (S3) with ``C_s > 0``; else (S5) at the tip."""
+        rep, p = self.representation, self.params
+        if p.stretching:
+            return 0.0
+        return float(-p.m1 * (p.gamma0 * rep.curvature(1.0) - p.bending * rep.third(1.0)) - (1.0 - p.nu**2) * p.sigma)
+
+    @property
+    def b0(self) -> float:
+        return 0.0
+
+    def stress_ahead(self, x) -> np.ndarray:
+        return self.representation.stress_ahead(x)
+
+    def faces(self, n: int = 201):
+        """Current faces ``(X1, x1, x2_upper, x2_lower)`` on ``n`` tip-clustered points (3.3)."""
+        big = reference_grid(n)
+        rep = self.representation
+        if self.params.stretching:
+            u1 = rep.face_displacement(big)
+        else:
+            # u1 = int_0^x w by 64-point Gauss-Legendre on [0, x] (w is a polynomial here)
+            g, w = np.polynomial.legendre.leggauss(64)
+            pts = 0.5 * np.multiply.outer(big, g + 1.0)
+            u1 = 0.5 * big * (self._strain(pts) @ w)
+        u2 = self.opening(big)
+        return Faces(big, big + u1, u2, -u2)
+
+    def _strain(self, x):
+        rep, p = self.representation, self.params
+        if p.stretching:
+            return rep.face_strain(x)
+        return -p.m1 * (p.gamma0 * rep.curvature(x) - p.bending * rep.third(x)) - (1.0 - p.nu**2) * p.sigma
+
+    @property
+    def _profile(self):
+        return profile(self.opening)
+
+    @property
+    def min_opening(self) -> float:
+        return float(self._profile[1].min())
+
+    @property
+    def admissibility_reason(self) -> str:
+        reason = interpenetration(*self._profile, self.params.sigma)
+        return reason or (CLOSING if self.params.sigma < 0 else "")
+
+    @property
+    def admissible(self) -> bool:
+        return not self.admissibility_reason
+
+    @property
+    def warnings(self) -> list:
+        reason = self.admissibility_reason
+        return list(self.notes) + ([reason] if reason else [])
+
+    def summary(self) -> dict:
+        p = self.params
+        return {"model": self.model, "method": self.method, "resolution": self.resolution,
+                "nu": p.nu, "sigma": p.sigma, "gamma0": p.gamma0, "stretching": p.stretching,
+                "bending": p.bending, "tip_slope": self.tip_slope, "tip_curvature": self.tip_curvature,
+                "tip_stress": self.tip_stress, "opening_center": float(self.opening(0.0)),
+                "error_estimate": self.error_estimate, "condition_number": self.condition_number,
+                "energy_release_rate": self.energy_release_rate, "tip_energy_flux": self.tip_energy_flux,
+                "surface_flux": self.surface_flux, "stress_intensity": self.stress_intensity,
+                "crack_volume": self.crack_volume, "warnings": self.warnings}
