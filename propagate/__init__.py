@@ -16,8 +16,8 @@ __version__ = "0.1.0"
 
 
 def simulate(scene, **kwargs) -> History:
-    """Run a scene (a :class:`propagate.scene.Scene` or a scene file); see :func:`propagate.drivers.levels.simulate`."""
-    from .drivers.levels import simulate as _simulate
+    """Run a scene (a :class:`propagate.scene.Scene` or a scene file); see :func:`propagate.drivers.run.simulate`."""
+    from .drivers.run import simulate as _simulate
     return _simulate(scene, **kwargs)
 
 

@@ -329,7 +329,7 @@ def cmd_bench(args) -> int:
 def cmd_run(args) -> int:
     import os
 
-    from .drivers.levels import resume, simulate
+    from .drivers.run import resume, simulate
     from .files.history import HistoryError
     from .files.locking import FileLocked
     from .files.shadowfile import WriteError

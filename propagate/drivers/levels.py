@@ -21,65 +21,19 @@ of sign of the determinant of the collocated operator, located by bisection).
 
 from __future__ import annotations
 
-import contextlib
 import logging
 import math
-import os
-import signal
-import threading
 from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
 
-from ..files.history import Event, HDF5Writer, History, MemoryWriter, load
+from ..files.history import Event, History, MemoryWriter
 from ..physics.criteria import TipState, make_criterion
 from ..physics.tipstates import AHEAD_R, StaticTips
-from ..views.replay import TeeWriter
+from .stepping import stepping
 
 log = logging.getLogger(__name__)
-
-
-@contextlib.contextmanager
-def _stop_requests():
-    """A list that becomes non-empty when SIGINT or SIGTERM arrives (main thread only)."""
-    requests: list[int] = []
-    if threading.current_thread() is not threading.main_thread():
-        yield requests
-        return
-    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
-    for sig in previous:
-        signal.signal(sig, lambda signum, frame: requests.append(signum))
-    try:
-        yield requests
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
-
-
-@contextlib.contextmanager
-def stepping(progress: bool, total: int, initial: int, unit: str):
-    """The loop around the steps of either driver: a progress bar (tqdm, off when stderr is not a
-    terminal) and the stop requests of :func:`_stop_requests`.  Yields ``tick(postfix, finished)``,
-    called after each step: it advances the bar (``postfix()`` is evaluated only when a bar is
-    shown) and raises ``KeyboardInterrupt`` between steps, never inside a write, when a stop was
-    requested and the run is not finished."""
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=total, initial=initial, unit=unit, leave=True, dynamic_ncols=True, disable=None)
-    with _stop_requests() as stop:
-        def tick(postfix, finished: bool) -> None:
-            if bar is not None:
-                bar.update(1)
-                bar.set_postfix_str(postfix())
-            if stop and not finished:
-                raise KeyboardInterrupt
-        try:
-            yield tick
-        finally:
-            if bar is not None:
-                bar.close()
 
 
 @dataclass
@@ -97,8 +51,8 @@ class LoopState:
     done: bool = False
 
 
-class Simulation:
-    """One scene's growth run; observers receive each step and event as it happens."""
+class QuasiStaticSimulation:
+    """One quasi-static scene's growth run (the load-level loop); observers receive each step and event as it happens."""
 
     def __init__(self, scene, writer=None):
         self.scene = scene
@@ -283,60 +237,6 @@ class Simulation:
         hist.final_half_length = self.half_length(st.advances)
 
 
-def simulate(scene, *, progress: bool = False, out: str | None = None, force: bool = False,
-             observers=(), flush: tuple | None = None) -> History:
-    """Run ``scene`` (a :class:`propagate.scene.Scene`, or the path of a scene file); return
-    its :class:`History`.  A scene with ``dynamics.mode = "dynamic"`` runs the time-dependent
-    driver (:mod:`propagate.drivers.dynamic`), otherwise this module's quasi-static loop.
-
-    With ``out`` the history is written to that HDF5 file as the run goes
-    (:class:`propagate.files.history.HDF5Writer`; ``force`` to replace an existing file)
-    and read back from it at the end.  ``observers`` (e.g. a
-    :class:`propagate.views.replay.RerunLogger`) receive every step and event too.
-    """
-    if isinstance(scene, (str, os.PathLike)):
-        from ..scene import load_scene
-        scene = load_scene(os.fspath(scene))
-    if scene.mode == "dynamic":
-        from .dynamic import DynamicSimulation
-        return drive(DynamicSimulation, scene, out=out, force=force, progress=progress, observers=observers,
-                     flush=flush)
-    return drive(Simulation, scene, out=out, force=force, progress=progress, observers=observers, flush=flush)
-
-
-def drive(driver, scene, *, out: str | None = None, force: bool = False, resumed: History | None = None,
-          progress: bool = False, observers=(), flush: tuple | None = None) -> History:
-    """Run ``driver(scene, writer)`` (:class:`Simulation` or
-    :class:`propagate.drivers.dynamic.DynamicSimulation`) to its end, writing to ``out`` (or memory) and
-    to ``observers``; with ``resumed`` (the history stored in ``out``) continue it from its last
-    complete row.  Both drivers offer ``check``, ``axes``, ``state_from``, ``resume_from``,
-    ``run`` and ``finish``.  ``flush = (steps, seconds)`` overrides the scene's write batching
-    (``output.flush_steps``, ``output.flush_seconds``)."""
-    from ..scene import check_text
-    check_text(scene)
-    for note in scene.notes:
-        log.info(note)
-    steps, seconds = flush or (None, None)
-    base = HDF5Writer(out, force=force, resume=resumed is not None,
-                      flush_steps=steps or scene.flush_steps,
-                      flush_seconds=seconds or scene.flush_seconds) if out else MemoryWriter()
-    writer = TeeWriter(base, *observers) if observers else base
-    sim = driver(scene, writer)
-    sim.check()
-    st = sim.state_from(resumed) if resumed is not None else None
-    writer.start(scene, sim.axes())
-    if resumed is not None:
-        sim.resume_from(resumed)
-    try:
-        if st is None or not st.done:
-            st = sim.run(st, progress=progress)
-    finally:
-        writer.close()
-    hist = load(out) if out else base.history(scene.text)
-    sim.finish(hist, st)
-    return hist
-
-
 def state_from_history(hist: History, scene) -> LoopState:
     """The loop state after the last complete step of ``hist`` (the run resumes from it)."""
     s = hist.steps
@@ -361,40 +261,3 @@ def state_from_history(hist: History, scene) -> LoopState:
     if st.k >= len(scene.loads):
         st.done = True
     return st
-
-
-def _check_rows(hist: History, scene, path: str) -> None:
-    """The stored rows must be those of the stored scene (a crafted or mixed-up file is refused)."""
-    from ..files.history import HistoryError
-    s, n = hist.steps, len(hist)
-    if not n:
-        return
-    problems = []
-    if s["half_length"][0] != scene.a0:
-        problems.append(f"the first half-length {s['half_length'][0]!r} is not crack.a0 = {scene.a0!r}")
-    if scene.mode == "quasi-static":
-        k = s["load_index"]
-        if np.any((k < 0) | (k >= len(scene.loads))) or not np.array_equal(s["load"], scene.loads[np.clip(k, 0, None)
-                                                                                                  % len(scene.loads)]):
-            problems.append("the stored loads are not the scene's load levels")
-        if not np.array_equal(s["half_length"], scene.a0 + s["advances"] * scene.da):
-            problems.append("the stored half-lengths are not a0 + advances da")
-    elif s["time"][0] != scene.load_history.start:
-        problems.append("the first time is not the start of the load history")
-    if not np.array_equal(s["step"], np.arange(n)):
-        problems.append("the step numbers are not 0, 1, 2, ...")
-    if problems:
-        raise HistoryError(f"{path}: its rows disagree with its scene ({problems[0]}); nothing was changed")
-
-
-def resume(path: str, *, progress: bool = False, observers=(), flush: tuple | None = None) -> History:
-    """Continue the run stored in ``path`` from its last complete step."""
-    from ..scene import parse_scene
-    hist = load(path)
-    scene = parse_scene(hist.scene_text, source=path)
-    _check_rows(hist, scene, path)
-    if scene.mode == "dynamic":
-        from .dynamic import DynamicSimulation
-        return drive(DynamicSimulation, scene, out=path, resumed=hist, progress=progress, observers=observers,
-                     flush=flush)
-    return drive(Simulation, scene, out=path, resumed=hist, progress=progress, observers=observers, flush=flush)

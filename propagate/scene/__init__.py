@@ -1,10 +1,14 @@
 """Scenes: the TOML description of one growth simulation, checked before anything runs.
 
-The package's face: :class:`Scene` and its parts, :func:`parse_scene` and :func:`load_scene`
-(section by section, :mod:`propagate.scene.sections`), the key table :data:`SCHEMA`
-(:mod:`propagate.scene.schema`) and the load factor's history (:mod:`propagate.scene.loading`).
+The package's face: :class:`Scene`, :func:`parse_scene` and :func:`load_scene`
+(:mod:`propagate.scene.scene`), which check the sections one at a time
+(:mod:`propagate.scene.sections`) against the key table :data:`SCHEMA`
+(:mod:`propagate.scene.schema`); the load factor's history is :mod:`propagate.scene.loading`.
 """
 
-from .parse import STORES_ENERGY, Scene, SceneError, check_text, dump_toml, load_scene, parse_scene
+from .scene import Scene, check_text, dump_toml, load_scene, parse_scene
+from .schema import SCHEMA, STORES_ENERGY, SceneError
+from .sections import Dynamics
 
-__all__ = ["STORES_ENERGY", "Scene", "SceneError", "check_text", "dump_toml", "load_scene", "parse_scene"]
+__all__ = ["SCHEMA", "STORES_ENERGY", "Dynamics", "Scene", "SceneError", "check_text", "dump_toml", "load_scene",
+           "parse_scene"]

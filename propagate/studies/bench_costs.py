@@ -38,7 +38,7 @@ def history_writes(repeats: int = 3) -> dict:
     and the file's size against a copy rewritten in one pass (``h5py`` ``copy``)."""
     import h5py
 
-    from ..drivers.levels import simulate
+    from ..drivers.run import simulate
     from ..scene import load_scene
     scene = load_scene(os.path.join(RUNS, "nano_ccts.toml"))
     simulate(scene)                                   # warm: caches, numba, imports

@@ -213,7 +213,7 @@ def evaluate_solve(base: dict, point: dict) -> dict:
 
 
 def evaluate_growth(scene_text: str, point: dict) -> dict:
-    from ..drivers.levels import simulate
+    from ..drivers.run import simulate
     scene = point_scene(scene_text, point)
     hist = simulate(scene)
     s = hist.summary()

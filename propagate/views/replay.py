@@ -117,33 +117,6 @@ class RerunLogger:
         self.rec.disconnect()
 
 
-class TeeWriter:
-    """Sends the loop's steps and events to several observers."""
-
-    def __init__(self, *writers):
-        self.writers = writers
-
-    @property
-    def events(self):
-        return self.writers[0].events
-
-    def start(self, scene, axes):
-        for w in self.writers:
-            w.start(scene, axes)
-
-    def step(self, row, profile):
-        for w in self.writers:
-            w.step(row, profile)
-
-    def event(self, ev):
-        for w in self.writers:
-            w.event(ev)
-
-    def close(self):
-        for w in self.writers:
-            w.close()
-
-
 def replay(history, path: str, exaggeration: float = 1.0) -> str:
     """Write the recording of a stored ``history`` to ``path``; events go in at their steps (no
     wall-clock timeline: a replay's time is the run's)."""

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from propagate.cli import main
-from propagate.drivers.levels import resume, simulate
+from propagate.drivers.run import resume, simulate
 from propagate.files.history import load
 from propagate.scene import SceneError, parse_scene
 from tests.propagate.scenes import CCTS, SINGULAR

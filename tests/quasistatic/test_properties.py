@@ -38,7 +38,7 @@ def test_odd_slope_even_opening_zero_at_tips(nu, g0, g1, s, f):
        E=st.floats(1.0, 1e3), s=st.floats(1e-4, 0.05))
 def test_dimensional_growth_solve_equals_scaled_solve(a, g0, g1, E, s):
     """The growth loop's solve at half-length a (dimensional) is the scaled solve (README, Scaling)."""
-    from propagate.drivers.levels import Simulation
+    from propagate.drivers.levels import QuasiStaticSimulation
     from propagate.scene import parse_scene
     text = f"""
 [material]
@@ -61,7 +61,7 @@ max_half_length = {2 * a!r}
 [numerics]
 terms = 32
 """
-    sim = Simulation(parse_scene(text))
+    sim = QuasiStaticSimulation(parse_scene(text))
     ts, _ = sim._tip(0)
     direct = solve("curvature", nu=0.3, sigma=1.0, gamma0=g0, gamma1=g1, terms=32)
     assert np.isclose(ts.t1, direct.tip_stress, rtol=1e-7)

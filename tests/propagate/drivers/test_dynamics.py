@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from propagate.cli import main
-from propagate.drivers.levels import resume, simulate
+from propagate.drivers.run import resume, simulate
 from propagate.files.history import PROFILE_FIELDS, load
 from propagate.physics.kinetics import TipMotion
 from propagate.physics.tipstates import StaticTips, TipStateInterpolant

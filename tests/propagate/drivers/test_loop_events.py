@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from propagate.cli import main
-from propagate.drivers.levels import MemoryWriter, Simulation
-from propagate.files.history import load
+from propagate.drivers.levels import QuasiStaticSimulation
+from propagate.files.history import MemoryWriter, load
 from propagate.physics.criteria import CriticalTipStress
 from propagate.scene import parse_scene
 from tests.propagate.scenes import CCTS, LONG, SINGULAR
@@ -30,7 +30,7 @@ class RCurve(CriticalTipStress):
 def test_stable_growth_and_arrest_at_closed_form_lengths():
     text = CCTS.replace("start = 0.0\nstop = 0.02\nsteps = 21", "values = [0.005, 0.0125, 0.015]") \
         .replace("max_half_length = 1.1", "max_half_length = 2.0")
-    sim = Simulation(parse_scene(text), MemoryWriter())
+    sim = QuasiStaticSimulation(parse_scene(text), MemoryWriter())
     sim.criterion = RCurve(sim.scene)
     sim.writer.start(sim.scene, sim.axes())
     sim.run()
@@ -50,7 +50,7 @@ def test_stable_growth_and_arrest_at_closed_form_lengths():
 
 def test_growth_with_negative_excess_under_ccts_is_an_entropy_violation():
     text = CCTS.replace("rho_Gc = 0.09", "rho_Gc = 5.0")
-    from propagate.drivers.levels import simulate
+    from propagate.drivers.run import simulate
     h = simulate(parse_scene(text))
     viol = [e for e in h.events if e.kind == "entropy_violation"]
     assert viol and all(h.steps["dissipation"][e.step] < 0 for e in viol)
@@ -107,7 +107,7 @@ def test_growth_over_decades_records_inaccurate_steps_where_tol_is_missed():
     text = SINGULAR.replace('formulation = "printed"\n', "").replace("gamma0 = 1.0", "gamma0 = 0.1") \
         .replace("da = 0.01", "da = 600.0").replace("max_half_length = 1.6", "max_half_length = 10000.0") \
         .replace("terms = 64", "tol = 1e-8")
-    from propagate.drivers.levels import simulate
+    from propagate.drivers.run import simulate
     h = simulate(parse_scene(text))
     a = h.steps["half_length"]
     assert a[-1] > 9000

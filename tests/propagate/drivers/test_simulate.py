@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from propagate.drivers.levels import simulate
+from propagate.drivers.run import simulate
 from propagate.scene import parse_scene
 from quasistatic import singular_points, solve
 from tests.propagate.scenes import (

@@ -10,7 +10,7 @@ import h5py
 import numpy as np
 import pytest
 
-from propagate.drivers.levels import resume, simulate
+from propagate.drivers.run import resume, simulate
 from propagate.files.history import PROFILE_FIELDS, STEP_FIELDS, HistoryError, load
 from propagate.scene import parse_scene
 from tests.propagate.scenes import CCTS, LONG
@@ -198,7 +198,7 @@ _NO_SPACE_CHECK = """
 import os, sys
 import propagate.files.shadowfile as sf
 sf.ShadowedFile._check_space = lambda self, reserve: None      # let HDF5 itself hit ENOSPC
-from propagate.drivers.levels import simulate
+from propagate.drivers.run import simulate
 from propagate.scene import load_scene
 try:
     simulate(load_scene(sys.argv[1]), out=sys.argv[2], flush=(4, 1e6))

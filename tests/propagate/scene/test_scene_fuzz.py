@@ -125,7 +125,7 @@ def test_existing_history_survives_a_bad_rerun_path(tmp_path, capsys):
 
 @pytest.mark.parametrize("seed", range(20))
 def test_corrupted_history_bytes_give_clean_answer(tmp_path, capsys, seed):
-    from propagate.drivers.levels import simulate
+    from propagate.drivers.run import simulate
     from propagate.scene import parse_scene
     good = tmp_path / "h.h5"
     simulate(parse_scene(CCTS), out=str(good))

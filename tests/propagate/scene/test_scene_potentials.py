@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from propagate.drivers.levels import simulate
+from propagate.drivers.run import simulate
 from propagate.scene import SceneError, parse_scene
 from quasistatic import solve
 from quasistatic.models import bodyforce as bf

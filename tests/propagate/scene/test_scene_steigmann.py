@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from propagate.drivers.levels import simulate
+from propagate.drivers.run import simulate
 from propagate.scene import SceneError, parse_scene
 from quasistatic.solve import solve_steigmann_ogden
 from tests.propagate.scenes import ENERGY

@@ -110,7 +110,7 @@ scene = "scene.toml"
     assert "distributed" not in p.stderr, p.stderr
     res = load_results(str(tmp_path / "g.h5"))
     assert res["runs"] == [0, 1]
-    from propagate.drivers.levels import simulate
+    from propagate.drivers.run import simulate
     from propagate.scene import parse_scene
     for i, sc in enumerate((0.002, 0.003)):
         h = simulate(parse_scene(CCTS.replace("sigma_crit = 0.003", f"sigma_crit = {sc}")))

@@ -6,7 +6,7 @@ import sys
 import numpy as np
 import pytest
 
-from propagate.drivers.levels import simulate
+from propagate.drivers.run import simulate
 from propagate.files.history import load
 from propagate.scene import parse_scene
 from tests.propagate.scenes import CCTS, GRIFFITH
@@ -168,7 +168,7 @@ def test_dynamic_recording_has_a_time_timeline_speed_and_energy_series(tmp_path)
     ``v / c_R`` per output and every finite budget term; its plots include time.png and energy.png."""
     import rerun.chunk as rc
 
-    from propagate.drivers.levels import simulate as run
+    from propagate.drivers.run import simulate as run
     from tests.propagate.drivers.test_dynamics import NANO
     h5 = tmp_path / "d.h5"
     hist = run(parse_scene(NANO.replace("outputs = 201", "outputs = 21")), out=str(h5))

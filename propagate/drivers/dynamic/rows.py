@@ -1,0 +1,118 @@
+"""The dynamic driver's output rows: the state, the criterion's quantities and the energy budget
+of the body at one output time, and the admissibility events a row raises.
+
+Energy budget of the body (both tips, per unit thickness; docs/dynamics.md (D11)-(D13))::
+
+    work - stored = surface + kinetic + kinetic_surface + radiated + dissipated      (D13)
+
+with ``work = sigma Delta V - int Delta V dsigma`` and ``stored = sigma Delta V / 2`` from the
+crack-volume interpolant, the right-hand side from the equation of motion and the ``G``
+interpolant: two independent routes.  The curvature model stores no energy, so there the
+left-hand side is ``released`` (``int 2 F v dt``) and ``stored`` is NaN.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .events import TipEvents
+from .state import DynState
+
+
+class Rows:
+    """The rows of one dynamic run; ``sim`` is its :class:`~propagate.drivers.dynamic.DynamicSimulation`."""
+
+    def __init__(self, sim, events: TipEvents, volume):
+        self.sim, self.events, self.volume = sim, events, volume
+        self.inaccurate = False          # an inaccurate event was recorded (once per run)
+        self.start_judged = False        # the start was judged at the first output with a load
+
+    def budget(self, st: DynState, ts, sigma: float) -> dict:
+        """The energy budget (D11)-(D13) at ``st`` and its error estimate."""
+        sim = self.sim
+        sc, mo = sim.scene, sim.motion
+        s = sigma / sc.E
+        dv = self.volume(ts, sigma)
+        work = sigma * dv - st.q
+        stored = 0.5 * sigma * dv if sim.stores_energy else math.nan
+        surface = 2.0 * mo.resistance * (st.a - sc.a0)
+        kinetic = mo.tip_mass * st.v * st.v
+        spent = surface + kinetic + st.kinetic_surface + st.radiated + st.dissipated
+        supplied = work - stored if sim.stores_energy else st.released
+        rel_g = ts.g_error / abs(ts.g1) if ts.g1 else 0.0
+        err = (10.0 * sim.dyn.rtol * (abs(work) + abs(supplied) + spent)
+               + abs(st.released) * rel_g + 1.5 * abs(sigma * s) * st.a * st.a * ts.volume_error)
+        return {"work": work, "stored": stored, "surface_energy": surface, "kinetic_energy": kinetic,
+                "budget_residual": supplied - spent, "budget_error": err}
+
+    def row(self, st: DynState) -> tuple[dict, dict]:
+        """The output row at ``st`` and its profiles."""
+        sim = self.sim
+        sc, crit, mo, it = sim.scene, sim.criterion, sim.motion, sim.interp
+        ts = it.tip_state(st.a)
+        sigma = sim.load(st.t)
+        s = sigma / sc.E
+        f = crit.driving_force(ts, sigma)
+        if mo.massless:
+            st.v = mo.speed(f) if st.moving else 0.0
+        budget = self.budget(st, ts, sigma)
+        total = 0.5 * (st.released - budget["surface_energy"])
+        row = {
+            "step": st.row, "load_index": st.row, "load": sigma, "half_length": st.a, "advances": 0,
+            "tip_stress": crit.tip_stress(ts, sigma), "critical_load": crit.critical_load(ts),
+            "driving_force": f, "dissipation": total - st.total, "dissipation_total": total,
+            "dissipation_body_total": 2.0 * total, "tip_energy_flux": crit.energy_flux(ts, sigma),
+            "energy_release_rate": crit.release_rate(ts, sigma), "tip_strain": crit.tip_strain(ts, sigma),
+            "stress_intensity_ratio": crit.intensity_ratio(ts),
+            "tip_curvature": s * ts.kappa1 / st.a, "grew": int(st.moving), "admissible": int(ts.admissible),
+            "relative_error_estimate": crit.relative_error(ts, sigma), "condition_number": ts.condition_number,
+            "resolution": ts.resolution, "ended": int(st.done),
+            "time": st.t, "speed": st.v, "moving": int(st.moving), "complementary_work": st.q,
+            "released": st.released, "radiated": st.radiated, "kinetic_surface": st.kinetic_surface,
+            "dissipated": st.dissipated, "next_step": st.h, "load_rate": sim.load.rate(st.t),
+            "speed_ratio": st.v / sim.speeds.c_R, "work": budget["work"], "stored": budget["stored"],
+            "surface_energy": budget["surface_energy"], "kinetic_energy": budget["kinetic_energy"],
+            "dissipation_rate": 2.0 * mo.dissipation(st.v), "budget_residual": budget["budget_residual"],
+            "budget_error": budget["budget_error"],
+        }
+        return row, self.profile(st, s)
+
+    def profile(self, st: DynState, s: float) -> dict:
+        """The faces and the stress ahead at ``st``, at the scaled load ``s = sigma / E``."""
+        sim = self.sim
+        prof = sim.interp.profile(st.a)
+        a = st.a
+        return {"opening": a * s * prof["u2"], "face_x1": a * (sim.x + s * prof["u1"]),
+                "stress_ahead": s * sim.scene.E * prof["ahead"],
+                "curvature": s * prof["curv"] / a if s else np.zeros_like(prof["curv"])}
+
+    def admissibility(self, st: DynState, row: dict) -> None:
+        """Admissibility events of a row: an inadmissible start, a static error estimate above
+        ``tol`` (also when the interpolants did not converge), once each."""
+        sim = self.sim
+        sc = sim.scene
+        problems = []
+        sigma = sim.load(st.t)
+        if not self.start_judged and sigma > 0.0:
+            # the start is judged at the first output with a load (a zero load opens nothing)
+            self.start_judged = True
+            for a, kind, msg in sim.barriers:
+                if a <= sc.a0 and kind == "interpenetration":
+                    msg = sim.interp.tip_state(sc.a0).inadmissibility(sigma, sc.E) or msg
+                if a <= sc.a0:
+                    problems.append((kind, msg))
+        if st.row == 0 and not sim.interp.converged:
+            problems.append(("inaccurate", ("the tip-state interpolants did not reach "
+                             f"dynamics.interpolation_tol = {sim.dyn.interpolation_tol:g}")))
+        if sc.tol is not None and row["relative_error_estimate"] > sc.tol and not self.inaccurate:
+            self.inaccurate = True
+            problems.append(("inaccurate", (f"relative error estimate {row['relative_error_estimate']:.2e} of the "
+                             f"criterion's quantity is above tol {sc.tol:g}")))
+        for kind, msg in problems:
+            self.events.emit(st, kind, st.t, st.a, msg)
+        if problems and sc.on_inadmissible == "stop":
+            sim.stopped_by_admissibility = True
+            st.done = True
+            row["ended"] = 1

@@ -1,0 +1,155 @@
+"""The dynamic driver: crack growth in time by the tip equation of motion (Chapter V).
+
+One run is a :class:`DynamicSimulation`: it builds the tip-state interpolants in ``a``
+(:class:`propagate.physics.tipstates.TipStateInterpolant`, once per run), then steps from output
+time to output time.  Between them :mod:`~propagate.drivers.dynamic.integration` integrates the
+equation of motion and the energy integrals, :mod:`~propagate.drivers.dynamic.events` locates and
+records the events, and at each output time :mod:`~propagate.drivers.dynamic.rows` writes the row,
+with the energy budget (D11)-(D13).
+
+Every output row holds the integrator's whole state (time, half-length, speed, phase,
+the energy integrals, the next step size), and each output interval starts a fresh
+``solve_ivp`` from that state: an uninterrupted run and one resumed from its file perform
+the same floating-point operations, so ``--resume`` continues bit for bit
+(:func:`~propagate.drivers.dynamic.state.state_from_history`).
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+
+from ...files.history import History, MemoryWriter
+from ...physics.criteria import make_criterion
+from ...physics.kinetics import TipMotion
+from ...physics.tipstates import AHEAD_R, StaticTips, TipStateInterpolant
+from ...physics.waves import wave_speeds
+from ..stepping import stepping
+from .events import TipEvents
+from .integration import Integrator
+from .rows import Rows
+from .state import DynState, state_from_history
+
+log = logging.getLogger(__name__)
+
+
+class DynamicSimulation:
+    """One dynamic scene's run; observers receive each output row and event."""
+
+    def __init__(self, scene, writer=None):
+        if scene.dynamics is None:
+            raise ValueError("DynamicSimulation needs a scene with dynamics.mode = \"dynamic\"")
+        self.scene = scene
+        self.dyn = scene.dynamics
+        self.criterion = make_criterion(scene)
+        self.writer = writer if writer is not None else MemoryWriter()
+        self.static = StaticTips(scene)
+        self.x = self.static.x
+        self.speeds = wave_speeds(scene.E, scene.nu, self.dyn.density)
+        self.motion = TipMotion(resistance=self.criterion.resistance, tip_mass=self.dyn.tip_mass,
+                                surface_density=self.dyn.surface_density, mobility=self.dyn.mobility,
+                                c_R=self.speeds.c_R, freund=self.dyn.bulk_inertia == "freund")
+        self.load = scene.load_history
+        self.times = np.linspace(self.load.start, self.load.end, self.dyn.outputs)
+        # Clapeyron's stored = sigma Delta V / 2 holds where sigma is the only load: LEFM and constant
+        # tension.  Steigmann-Ogden also stores energy, but the far field stretches its faces (a second
+        # load, docs/steigmann_ogden.md (S10)), so its budget uses the released energy int 2 G v dt
+        self.stores_energy = scene.model in ("lefm", "constant")
+        self.stopped_by_admissibility = False
+        self.interp: TipStateInterpolant | None = None
+        self.events = TipEvents(self)
+        self.integrator = Integrator(self, self.events)
+        self.rows = Rows(self, self.events, self.integrator.volume)
+
+    # ------------------------------------------------------------ static part
+    def check(self) -> None:
+        """Build the interpolants before anything is written; a static problem the solver
+        refuses is a bad scene (:class:`~propagate.scene.SceneError`)."""
+        from ...scene import SceneError
+        try:
+            self.build()
+        except ValueError as exc:
+            raise SceneError(f"the scene's static problem is refused by the solver: {exc}") from None
+
+    def build(self) -> TipStateInterpolant:
+        if self.interp is None:
+            sc = self.scene
+            # the driving force has a pole where the path crosses the singular set of Theorem 2:
+            # no integration passes it, so the interpolants end there (and so does the run)
+            self.crossing = self.static.first_crossing(sc.a0, sc.max_half_length)
+            a_end = self.crossing if self.crossing is not None else sc.max_half_length
+            self.interp = TipStateInterpolant(self.static, sc.a0, a_end, self.dyn.interpolation_tol)
+            self.barriers = [b for b in self.interp.barriers() if b[1] != "singular_crossing"]
+            if self.crossing is not None:
+                self.barriers.append((self.crossing, "singular_crossing",
+                                      self.static.crossing_message(self.crossing)))
+            for note in self.notes():
+                log.info(note)
+        return self.interp
+
+    def axes(self) -> dict:
+        return {"x": self.x, "ahead_r": AHEAD_R}
+
+    def notes(self) -> list[str]:
+        it, sp = self.build(), self.speeds
+        rel = {k: self._rel(k) for k in it.errors}
+        worst = max(rel, key=rel.get)
+        u = self.scene.units
+        speed = f"{u['length']}/{u['time']}" if u["length"] != "1" or u["time"] != "1" else "length/time"
+        out = [(f"wave speeds: c_d = {sp.c_d:.6g}, c_s = {sp.c_s:.6g}, c_R = {sp.c_R:.6g} {speed} "
+                f"(c_R/c_s = {sp.rayleigh_ratio:.6f})"),
+               f"tip-state interpolants: {it.points} static solves on [{self.scene.a0:g}, "
+               f"{self.scene.max_half_length:g}], largest relative error estimate {rel[worst]:.2e} "
+               f"({worst})" + ("" if it.converged else "; NOT converged to dynamics.interpolation_tol")]
+        return out
+
+    def _rel(self, name: str) -> float:
+        it = self.interp
+        col = list(it.errors).index(name)
+        scale = float(np.max(np.abs(it.values[:, col])))
+        return it.error(name) / scale if scale else 0.0
+
+    def _write(self, st: DynState, last: bool) -> None:
+        if last:
+            st.done = True
+        row, profile = self.rows.row(st)
+        self.rows.admissibility(st, row)
+        self.writer.step(row, profile)
+        st.total = row["dissipation_total"]
+        st.row += 1
+
+    def state_from(self, hist: History) -> DynState:
+        return state_from_history(hist, self)
+
+    def resume_from(self, hist: History) -> None:
+        self.stopped_by_admissibility = hist.stopped_by_admissibility
+        self.rows.inaccurate = any(e.kind == "inaccurate" for e in hist.events)
+        self.rows.start_judged = bool(np.any(hist.steps["load"] > 0))
+
+    def finish(self, hist: History, st: DynState) -> None:
+        hist.notes = list(self.scene.notes) + self.notes()
+        hist.stopped_by_admissibility = self.stopped_by_admissibility
+        hist.final_half_length = st.a
+
+    def initial_state(self) -> DynState:
+        """At the first load time, as if loaded from zero at ``a0`` (so ``work = stored`` then)."""
+        s0 = self.load(self.load.start)
+        q0 = 0.5 * s0 * self.integrator.volume(self.build().tip_state(self.scene.a0), s0)
+        return DynState(row=0, t=self.load.start, a=self.scene.a0, q=q0)
+
+    def run(self, state: DynState | None = None, progress: bool = False) -> DynState:
+        """Integrate to the end of the load history (or a terminal event), one row per output time.
+        Ctrl-C (SIGINT) or SIGTERM stop the run after the row in hand."""
+        self.build()
+        st = state or self.initial_state()
+        n = self.times.size
+        with stepping(progress, n, st.row, "output") as tick:
+            if st.row == 0:
+                self.integrator.stuck(st, st.t, st.t)     # the criterion may already hold at the start
+                self._write(st, last=False)
+            while not st.done and st.row < n:
+                self.integrator.advance(st, float(self.times[st.row]))
+                self._write(st, last=st.done or st.row == n - 1)
+                tick(lambda: f"t={st.t:.4g} a={st.a:.5g} v/c_R={st.v / self.speeds.c_R:.3g}", st.done)
+        return st

@@ -1,0 +1,109 @@
+"""Run a scene to a history: pick the driver for the scene's mode, write where asked, resume.
+
+:data:`DRIVERS` is the one table of the drivers by ``dynamics.mode``: the load-level loop
+(:class:`~propagate.drivers.levels.QuasiStaticSimulation`) and the time integrator
+(:class:`~propagate.drivers.dynamic.DynamicSimulation`).  Both offer ``check``, ``axes``,
+``state_from``, ``resume_from``, ``run`` and ``finish``, which :func:`drive` asks for.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+
+import numpy as np
+
+from ..files.history import HDF5Writer, History, HistoryError, MemoryWriter, load
+from ..files.tee import TeeWriter
+from .dynamic import DynamicSimulation
+from .levels import QuasiStaticSimulation
+
+log = logging.getLogger(__name__)
+
+#: the driver of each ``dynamics.mode``
+DRIVERS = {"quasi-static": QuasiStaticSimulation, "dynamic": DynamicSimulation}
+
+
+def simulate(scene, *, progress: bool = False, out: str | None = None, force: bool = False,
+             observers=(), flush: tuple | None = None) -> History:
+    """Run ``scene`` (a :class:`propagate.scene.Scene`, or the path of a scene file); return
+    its :class:`History`.  A scene with ``dynamics.mode = "dynamic"`` runs the time-dependent
+    driver (:mod:`propagate.drivers.dynamic`), otherwise the quasi-static loop
+    (:mod:`propagate.drivers.levels`): :data:`DRIVERS`.
+
+    With ``out`` the history is written to that HDF5 file as the run goes
+    (:class:`propagate.files.history.HDF5Writer`; ``force`` to replace an existing file)
+    and read back from it at the end.  ``observers`` (e.g. a
+    :class:`propagate.views.replay.RerunLogger`) receive every step and event too.
+    """
+    if isinstance(scene, (str, os.PathLike)):
+        from ..scene import load_scene
+        scene = load_scene(os.fspath(scene))
+    return drive(DRIVERS[scene.mode], scene, out=out, force=force, progress=progress, observers=observers,
+                 flush=flush)
+
+
+def drive(driver, scene, *, out: str | None = None, force: bool = False, resumed: History | None = None,
+          progress: bool = False, observers=(), flush: tuple | None = None) -> History:
+    """Run ``driver(scene, writer)`` (:class:`~propagate.drivers.levels.QuasiStaticSimulation` or
+    :class:`propagate.drivers.dynamic.DynamicSimulation`) to its end, writing to ``out`` (or memory) and
+    to ``observers``; with ``resumed`` (the history stored in ``out``) continue it from its last
+    complete row.  Both drivers offer ``check``, ``axes``, ``state_from``, ``resume_from``,
+    ``run`` and ``finish``.  ``flush = (steps, seconds)`` overrides the scene's write batching
+    (``output.flush_steps``, ``output.flush_seconds``)."""
+    from ..scene import check_text
+    check_text(scene)
+    for note in scene.notes:
+        log.info(note)
+    steps, seconds = flush or (None, None)
+    base = HDF5Writer(out, force=force, resume=resumed is not None,
+                      flush_steps=steps or scene.flush_steps,
+                      flush_seconds=seconds or scene.flush_seconds) if out else MemoryWriter()
+    writer = TeeWriter(base, *observers) if observers else base
+    sim = driver(scene, writer)
+    sim.check()
+    st = sim.state_from(resumed) if resumed is not None else None
+    writer.start(scene, sim.axes())
+    if resumed is not None:
+        sim.resume_from(resumed)
+    try:
+        if st is None or not st.done:
+            st = sim.run(st, progress=progress)
+    finally:
+        writer.close()
+    hist = load(out) if out else base.history(scene.text)
+    sim.finish(hist, st)
+    return hist
+
+
+def _check_rows(hist: History, scene, path: str) -> None:
+    """The stored rows must be those of the stored scene (a crafted or mixed-up file is refused)."""
+    s, n = hist.steps, len(hist)
+    if not n:
+        return
+    problems = []
+    if s["half_length"][0] != scene.a0:
+        problems.append(f"the first half-length {s['half_length'][0]!r} is not crack.a0 = {scene.a0!r}")
+    if scene.mode == "quasi-static":
+        k = s["load_index"]
+        if np.any((k < 0) | (k >= len(scene.loads))) or not np.array_equal(s["load"], scene.loads[np.clip(k, 0, None)
+                                                                                                  % len(scene.loads)]):
+            problems.append("the stored loads are not the scene's load levels")
+        if not np.array_equal(s["half_length"], scene.a0 + s["advances"] * scene.da):
+            problems.append("the stored half-lengths are not a0 + advances da")
+    elif s["time"][0] != scene.load_history.start:
+        problems.append("the first time is not the start of the load history")
+    if not np.array_equal(s["step"], np.arange(n)):
+        problems.append("the step numbers are not 0, 1, 2, ...")
+    if problems:
+        raise HistoryError(f"{path}: its rows disagree with its scene ({problems[0]}); nothing was changed")
+
+
+def resume(path: str, *, progress: bool = False, observers=(), flush: tuple | None = None) -> History:
+    """Continue the run stored in ``path`` from its last complete step."""
+    from ..scene import parse_scene
+    hist = load(path)
+    scene = parse_scene(hist.scene_text, source=path)
+    _check_rows(hist, scene, path)
+    return drive(DRIVERS[scene.mode], scene, out=path, resumed=hist, progress=progress, observers=observers,
+                 flush=flush)
