@@ -461,7 +461,7 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="exit codes: 0 success; 1 a run stopped by an admissibility event; 2 bad input (the "
                "message names the flag or key; nothing is written); 3 internal error; 4 the history could "
                "not be written (full disk; --resume continues); 130 interrupted")
-    from . import __version__
+    from .version import __version__
     parser.add_argument("--version", action="version", version=f"propagate (nanofracture) {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true",
                         help="log what the program chooses and does (logging, INFO), and on an internal "

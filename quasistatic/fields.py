@@ -90,7 +90,7 @@ def hilbert_outside_by_quadrature(rep, x) -> np.ndarray:
 
 def face_traction(model: str, params, sign: float, rep, x) -> tuple[np.ndarray, np.ndarray]:
     """Total tractions ``(sigma12, sigma22)`` on the upper face, units of ``E``: the model's face
-    conditions (:attr:`quasistatic.models.SurfaceModel.face_traction`).
+    conditions (``face_traction`` of its :class:`~quasistatic.models.surface_model.SurfaceModel`).
 
     ``lefm``: traction free.  ``constant``: (3.35), ``sigma22 = -gamma u2,11``.
     ``curvature``: (3.60) with the shear sign ``s``: ``sigma12 = s gamma1 u2,111``,

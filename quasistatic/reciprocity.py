@@ -17,16 +17,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from .fields import opening
-from .methods.chebyshev import ChebyshevSeries, galerkin_system
-from .methods.enriched import pressure_rhs, solve_enriched
-from .methods.spectral import solve_weighted
-from .models.lefm import LefmPressureSeries
+from .methods import METHODS
+from .models import MODELS
 from .models.parameters import check_choice, check_finite, shear_sign, validate
-from .numerics.linalg import FactoredSystem
 
-#: default resolution per method
-TERMS = {"closed-form": 64, "spectral": 128, "galerkin": 128, "chebyshev": 400, "enriched": 64,
-         "steigmann-ogden-spectral": 64, "steigmann-ogden-galerkin": 64}
+#: default resolution per (model, method)
+TERMS = {("lefm", "closed-form"): 64, ("constant", "spectral"): 64, ("constant", "chebyshev"): 400,
+         ("curvature", "spectral"): 128, ("curvature", "galerkin"): 128,
+         ("steigmann-ogden", "spectral"): 64, ("steigmann-ogden", "galerkin"): 64}
+#: the method ``auto`` picks: the cheapest series that takes a face pressure
+AUTO = {"lefm": "closed-form", "constant": "spectral", "curvature": "galerkin", "steigmann-ogden": "spectral"}
 _GX, _GW = np.polynomial.legendre.leggauss(256)
 _THETA = 0.5 * np.pi * (_GX + 1.0)
 _DX = 0.5 * np.pi * _GW * np.sin(_THETA)         # int_{-1}^{1} f dx = sum _DX f(cos theta)
@@ -75,20 +75,17 @@ def _as_pressure(name: str, value):
 
 
 def _opening(model, method, params, sign, terms, pressure):
-    if method.startswith("steigmann-ogden-"):
+    if model == "steigmann-ogden":
         from .methods.steigmann_series import solve_series
-        return solve_series(params, terms, pressure=pressure, method=method.rsplit("-", 1)[1])[0]
-    if method == "closed-form":
-        return LefmPressureSeries(terms, params.zeta1, pressure)
-    if method == "enriched":
-        return solve_enriched(terms, params.gamma0, params.zeta1, 0.0, pressure=pressure)[0]
-    if method == "chebyshev":
-        # the corrected (3.52) with -(1/zeta) <U_{n-1} sqrt(1-x^2), p> in place of -pi sigma/(2 zeta)
-        matrix, _ = galerkin_system(terms, params.gamma0, params.zeta1, 0.0)
-        rhs = pressure_rhs(terms, pressure) / params.zeta1
-        return ChebyshevSeries(FactoredSystem(matrix).solve(rhs))
-    return solve_weighted(terms, params.zeta1, params.zeta2, params.gamma0, params.gamma1, 0.0,
-                          sign, method, pressure=pressure)[0]
+        return solve_series(params, terms, pressure=pressure, method=method)[0]
+    return METHODS[(model, method)].under_pressure(params, sign, terms, pressure)
+
+
+def _methods(model: str) -> tuple[str, ...]:
+    """The methods of ``model`` that take a face pressure, ``auto`` first."""
+    if model == "steigmann-ogden":
+        return ("auto", "spectral", "galerkin")
+    return ("auto",) + tuple(m for m in MODELS[model].methods[1:] if METHODS[(model, m)].hook("under_pressure"))
 
 
 def reciprocity(model: str, *, nu: float, gamma0: float = 0.0, gamma1: float = 0.0,
@@ -121,28 +118,21 @@ def reciprocity(model: str, *, nu: float, gamma0: float = 0.0, gamma1: float = 0
     else:
         params = validate(model, nu, 1.0, gamma0, gamma1)
         sign = shear_sign(formulation) if model == "curvature" else -1.0
-    allowed = {"lefm": ("auto", "closed-form"), "constant": ("auto", "spectral", "chebyshev"),
-               "curvature": ("auto", "spectral", "galerkin"),
-               "steigmann-ogden": ("auto", "spectral", "galerkin")}[model]
-    check_choice("method", method, allowed)
+    check_choice("method", method, _methods(model))
     if method == "auto":
-        method = {"lefm": "closed-form", "constant": "spectral", "curvature": "galerkin",
-                  "steigmann-ogden": "spectral"}[model]
-    kind = "enriched" if model == "constant" and method == "spectral" else method
-    if model == "steigmann-ogden":
-        kind = "steigmann-ogden-" + method
+        method = AUTO[model]
     if isinstance(loads, (str, bytes)) or not hasattr(loads, "__len__") or len(loads) != 2:
         raise ValueError(f"loads must be a pair (p_A, p_B) of face pressures, got {loads!r}")
     p_a, p_b = _as_pressure("loads[0]", loads[0]), _as_pressure("loads[1]", loads[1])
     if terms is None:
-        terms = TERMS[kind]
+        terms = TERMS[(model, method)]
     if isinstance(terms, bool) or not isinstance(terms, (int, np.integer)) or not 4 <= terms <= 2048:
         raise ValueError(f"terms must be an integer in 4..2048, got {terms!r}")
     x = np.cos(_THETA)
 
     def works(k):
-        u_a = opening(_opening(model, kind, params, sign, k, p_a), x)
-        u_b = opening(_opening(model, kind, params, sign, k, p_b), x)
+        u_a = opening(_opening(model, method, params, sign, k, p_a), x)
+        u_b = opening(_opening(model, method, params, sign, k, p_b), x)
         return float(np.dot(_DX, p_a(x) * u_b)), float(np.dot(_DX, p_b(x) * u_a))
 
     def asym(w):

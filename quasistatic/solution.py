@@ -414,7 +414,7 @@ class BodyForceSolution(Solution):
 
     The profile, slope, tip slope and curvature, ``b0`` and the tip stress are those of the
     representation, as for :class:`Solution`; for ``lefm`` the stress intensity comes from the
-    strength of the square-root term (:class:`quasistatic.models.bodyforce.SingularSeries`).  The local
+    strength of the square-root term (:class:`quasistatic.methods.bodyforce.SingularSeries`).  The local
     tip flux is Irwin's ``(1 - nu^2) K^2`` for ``lefm`` (the body force is bounded at the tip) and
     as for :class:`Solution` otherwise.  Not derived with a body force (``NotImplementedError``):
     the compliance energy release rate, the stress ahead of the tip, the face strain, the

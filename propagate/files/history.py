@@ -426,7 +426,7 @@ def provenance() -> dict:
     import h5py
     import scipy
 
-    from .. import __version__
+    from ..version import __version__
     out = {"software_version": __version__, "python_version": platform.python_version(),
            "numpy_version": np.__version__, "scipy_version": scipy.__version__, "h5py_version": h5py.__version__,
            "platform": platform.platform(), "command_line": " ".join(sys.argv)}

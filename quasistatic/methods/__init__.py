@@ -19,7 +19,8 @@ Each such module offers
 - ``tangent(rep, system, params, sign) -> representation``: the exact derivative of the discrete
   solution along the growth path (2.7), for the compliance ``G``;
 
-and, where it has them, ``residual_points(resolution)`` (where the residual is checked),
+and, where it has them, ``under_pressure(params, sign, resolution, pressure[, variant])`` (an even
+face pressure in place of the far field), ``residual_points(resolution)`` (where the residual is checked),
 ``condition_factor(params)``, ``start(params, sign, tol, first, cap) -> (first, fixed)`` (the tol
 loop's first resolution, or one fixed resolution), ``estimate_floor(system)``,
 ``unestimated(params, sign, rep)`` (why no estimate is possible), ``refuse(formulation)`` (why it
@@ -97,6 +98,15 @@ class Method:
         """One solve at ``resolution``: ``(representation, system)``."""
         args = (() if self.variant is None else (self.variant,)) + ((body,) if self.body_force else ())
         return self.solver().discretise(params, sign, resolution, *args)
+
+    def under_pressure(self, params, sign: float, resolution: int, pressure):
+        """The representation under an even face pressure ``p(x)`` in place of the far field (the
+        problem is linear in the face tractions; Betti reciprocity, :mod:`quasistatic.reciprocity`);
+        ``NotImplementedError`` for a method without it."""
+        solve = self.hook("under_pressure")
+        if solve is None:
+            raise NotImplementedError(f"method {self.name!r} of model {self.model!r} takes no face pressure")
+        return solve(params, sign, resolution, pressure, *(() if self.variant is None else (self.variant,)))
 
     def tangent(self, rep, system, params, sign: float):
         """``d phi / dt`` along the growth path (2.7), exact for the discrete system."""

@@ -188,6 +188,11 @@ def discretise(params, sign: float, resolution: int, variant: str, body: BodyFor
                                params.sigma, sign, variant, body)
 
 
+def tangent(rep, system, params, sign: float):
+    """Not derived: the energy quantities of the body-force model are not (README, Limits)."""
+    raise NotImplementedError("the energy quantities are not derived for the body-force model (Section 3.5)")
+
+
 def start(params, sign: float, tol: float, first: int, cap: int) -> tuple[int, None]:
     """As the weighted basis's :func:`quasistatic.methods.spectral.start`: the printed operator's
     ``k*`` (0 for every other model and sign) bounds the first resolution from below."""

@@ -134,6 +134,16 @@ class ChebyshevSeries:
         return -np.inf if self.tip_slope < 0 else np.inf
 
 
+def pressure_rhs(size: int, pressure) -> np.ndarray:
+    """``-<U_{n-1} sqrt(1-x^2), p>`` for odd ``n``, ``size`` rows, by Gauss-Chebyshev (2nd kind)."""
+    q = 4 * size + 64
+    theta = np.arange(1, q + 1) * np.pi / (q + 1)
+    w = np.pi / (q + 1) * np.sin(theta) ** 2
+    n = 2 * np.arange(size) + 1
+    test = np.sin(np.multiply.outer(theta, n)) / np.sin(theta)[:, None]
+    return -(test * w[:, None]).T @ np.asarray(pressure(np.cos(theta)), dtype=float)
+
+
 def solve_chebyshev(terms: int, gamma: float, zeta: float,
                     sigma: float) -> tuple[ChebyshevSeries, FactoredSystem]:
     """Solve the corrected Galerkin system; return ``(series, factored system)``."""
@@ -164,3 +174,11 @@ def discretise(params, sign: float, resolution: int) -> tuple[ChebyshevSeries, F
 def tangent(rep: ChebyshevSeries, system: FactoredSystem, params, sign: float) -> ChebyshevSeries:
     """The interface of :class:`quasistatic.methods.Method`: :func:`scaling_tangent`."""
     return scaling_tangent(rep, system, params.gamma0, params.zeta1)
+
+
+def under_pressure(params, sign: float, resolution: int, pressure) -> ChebyshevSeries:
+    """The optional interface of :class:`quasistatic.methods.Method`: the corrected (3.52) with
+    ``-(1/zeta) <U_{n-1} sqrt(1-x^2), p>`` in place of ``-pi sigma/(2 zeta)``: an even face pressure."""
+    matrix, _ = galerkin_system(resolution, params.gamma0, params.zeta1, 0.0)
+    rhs = pressure_rhs(resolution, pressure) / params.zeta1
+    return ChebyshevSeries(FactoredSystem(matrix).solve(rhs))

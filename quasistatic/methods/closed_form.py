@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..models.lefm import LefmClosedForm
+from ..models.lefm import LefmClosedForm, LefmPressureSeries
 
 
 def discretise(params, sign: float, resolution: int) -> tuple[LefmClosedForm, None]:
@@ -13,3 +13,10 @@ def discretise(params, sign: float, resolution: int) -> tuple[LefmClosedForm, No
 def tangent(rep: LefmClosedForm, system, params, sign: float) -> LefmClosedForm:
     """Not needed: the LEFM energy quantities are closed form (Irwin, (6.4))."""
     raise NotImplementedError("the LEFM energy quantities are closed form")
+
+
+def under_pressure(params, sign: float, resolution: int, pressure):
+    """The optional interface of :class:`quasistatic.methods.Method`: LEFM under an even face pressure
+    ``p(x)`` in place of the far field, as a series of ``resolution`` terms
+    (:class:`~quasistatic.models.lefm.LefmPressureSeries`)."""
+    return LefmPressureSeries(resolution, params.zeta1, pressure)

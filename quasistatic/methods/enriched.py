@@ -37,7 +37,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..numerics.linalg import FactoredSystem
-from .chebyshev import ChebyshevSeries, galerkin_parts
+from .chebyshev import ChebyshevSeries, galerkin_parts, pressure_rhs
 
 #: exponents (k, j) of the enrichment functions t^k ln^j t
 ENRICHMENT = ((1, 1), (2, 1), (2, 2))
@@ -195,16 +195,6 @@ def _series(raw: np.ndarray, terms: int) -> EnrichedSeries:
     return EnrichedSeries(raw[:terms] - b @ beta, b, terms)
 
 
-def pressure_rhs(size: int, pressure) -> np.ndarray:
-    """``-<U_{n-1} sqrt(1-x^2), p>`` for odd ``n``, ``size`` rows, by Gauss-Chebyshev (2nd kind)."""
-    q = 4 * size + 64
-    theta = np.arange(1, q + 1) * np.pi / (q + 1)
-    w = np.pi / (q + 1) * np.sin(theta) ** 2
-    n = 2 * np.arange(size) + 1
-    test = np.sin(np.multiply.outer(theta, n)) / np.sin(theta)[:, None]
-    return -(test * w[:, None]).T @ np.asarray(pressure(np.cos(theta)), dtype=float)
-
-
 def solve_enriched(terms: int, gamma: float, zeta: float, sigma: float,
                    pressure=None) -> tuple[EnrichedSeries, FactoredSystem]:
     """Assemble and solve the enriched Petrov-Galerkin system; return ``(series, system)``.
@@ -238,3 +228,9 @@ def discretise(params, sign: float, resolution: int) -> tuple[EnrichedSeries, Fa
 def tangent(rep: EnrichedSeries, system: FactoredSystem, params, sign: float) -> EnrichedSeries:
     """The interface of :class:`quasistatic.methods.Method`: :func:`scaling_tangent`."""
     return scaling_tangent(rep, system, params.gamma0)
+
+
+def under_pressure(params, sign: float, resolution: int, pressure) -> EnrichedSeries:
+    """The optional interface of :class:`quasistatic.methods.Method`: (3.41) under an even face
+    pressure ``p(x)`` in place of the far field."""
+    return solve_enriched(resolution, params.gamma0, params.zeta1, 0.0, pressure=pressure)[0]

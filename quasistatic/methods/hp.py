@@ -54,7 +54,7 @@ DEPTH = 1e-3
 #: about ``1e-21 / q^L`` on ``phi(1)`` and stopped the grading at 1e-10).  What limits it now is the
 #: condition number, which grows like ``(zeta/gamma)^(1/2)`` (the tip slope's size): 4e4 at
 #: ``gamma0 = 1e-8``, 2e6 at ``1e-11`` (measured), so the estimate's floor of 10 cond eps
-#: (:data:`quasistatic.solve.TAIL_FLOOR`) passes 1e-10 near ``gamma0 = 3e-9`` and is 4e-9 at
+#: (:data:`TAIL_FLOOR`) passes 1e-10 near ``gamma0 = 3e-9`` and is 4e-9 at
 #: ``1e-11``, though the error against a deeper mesh stays near 3e-12 to ``1e-10``; deeper grading
 #: would buy estimates no better than that floor (README, Limits)
 SMALLEST = 1e-14

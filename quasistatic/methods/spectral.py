@@ -381,3 +381,10 @@ def unestimated(params, sign: float, rep) -> str:
                 f"more than the {rep.resolution} terms used; the solution oscillates on that scale "
                 "and no error estimate is possible (use terms >= k* or tol)")
     return ""
+
+
+def under_pressure(params, sign: float, resolution: int, pressure, variant: str) -> WeightedChebyshev:
+    """The optional interface of :class:`quasistatic.methods.Method`: (3.61) under an even face
+    pressure ``p(x)`` in place of the far field."""
+    return solve_weighted(resolution, params.zeta1, params.zeta2, params.gamma0, params.gamma1, 0.0,
+                          sign, variant, pressure=pressure)[0]
