@@ -89,7 +89,11 @@ class Solution:
         Everything a user must know before trusting the numbers: the solver's
         notes plus, computed on first access, the admissibility verdict.
     residual_points : tuple
-        Where :attr:`residual` checks the equation: no collocation points of the method.
+        Where :attr:`residual` checks the equation (no collocation points of the method); empty: the
+        points the method names (:meth:`quasistatic.methods.Method.residual_points`).
+    discretisation : quasistatic.methods.Method
+        The method's row of :data:`quasistatic.methods.METHODS` that solved (its order of
+        convergence, resolutions, conditioning).
     solver : callable
         The driver that made this solution (:func:`quasistatic.solve`), which :meth:`resolve`
         calls again.
@@ -107,6 +111,7 @@ class Solution:
     near_singular: bool = False
     elapsed_s: float = 0.0
     residual_points: tuple = ()
+    discretisation: object = field(default=None, repr=False, compare=False)
     solver: Callable | None = field(default=None, repr=False, compare=False)
 
     # ----------------------------------------------------------------- basics
@@ -358,8 +363,10 @@ class Solution:
         if self.model == "lefm":
             return 0.0
         from .residual import max_residual
+        points = self.residual_points or (self.discretisation.residual_points(self.resolution)
+                                          if self.discretisation is not None else ())
         return max_residual(self.model, self.params, self.sign, self.representation,
-                            self.residual_points, getattr(self, "_knots", ()))
+                            points, getattr(self, "_knots", ()))
 
     @cached_property
     def centre_load(self) -> float:

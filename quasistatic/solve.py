@@ -289,15 +289,14 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         warnings.append(disc.caveat)
     _check_finite_values(model, rep, now, cond)
     kw = {"condition_number": cond, "error_estimates": est, "tip_values": now, "notes": warnings,
-          "near_singular": near, "solver": solve}
+          "near_singular": near, "solver": solve, "discretisation": disc}
     if body_force is not None:
         from .solution import BodyForceSolution
         warnings.append(f"mutual body force ({body_force.description}; Section 3.5): the energy "
                         "quantities, the stress ahead and the face strain are not derived for it")
         sol = BodyForceSolution(model, formulation, method, params, rep, body_force=body_force, **kw)
     else:
-        sol = Solution(model, formulation, method, params, rep,
-                       residual_points=disc.residual_points(rep.resolution), **kw)
+        sol = Solution(model, formulation, method, params, rep, **kw)
     if near or params.sigma < 0:
         import warnings as _warnings
         _warnings.warn(("operator near-singular (Theorem 2): " if near else "closing load sigma < 0: ")

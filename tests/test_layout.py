@@ -88,7 +88,7 @@ def test_every_model_method_is_in_the_table_with_its_interface():
             assert methods[0] == "auto"
             for m in methods[1:]:
                 method = table[(name, m)]
-                module = method.solver()
+                module = method.solver
                 assert callable(module.discretise) and callable(module.tangent), (name, m)
     assert {k[0] for k in METHODS} == set(MODELS)
 

@@ -151,12 +151,12 @@ def dynamic_trade(rtols=(1e-4, 1e-6, 1e-8), repeats: int = 3) -> list[dict]:
         sc = parse_scene(text.replace("outputs = 201", f"outputs = 201\nrtol = {rtol}"))
         sim = DynamicSimulation(sc)
         calls = [0]
-        rhs = sim._rhs
+        rhs = sim.integrator.rhs
 
         def counted(t, y, rate):
             calls[0] += 1
             return rhs(t, y, rate)
-        sim._rhs = counted
+        sim.integrator.rhs = counted
         t0 = time.perf_counter()
         st = sim.run()
         return st.a, sim.static.solves, calls[0], time.perf_counter() - t0

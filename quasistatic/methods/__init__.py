@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import importlib
 from dataclasses import dataclass
+from functools import cached_property
 
 from ..numerics.estimates import TAIL, Ladder
 
@@ -90,14 +91,21 @@ class Method:
     variant: str | None = None
     body_force: bool = False
 
+    @cached_property
     def solver(self):
-        """The module that solves."""
+        """The module that solves (imported on first use, then kept)."""
         return importlib.import_module(f"{__name__}.{self.module}")
+
+    def __getstate__(self) -> dict:
+        """Pickled without the imported module (a worker imports it again)."""
+        state = dict(self.__dict__)
+        state.pop("solver", None)
+        return state
 
     def discretise(self, params, sign: float, resolution: int, body=None) -> tuple:
         """One solve at ``resolution``: ``(representation, system)``."""
         args = (() if self.variant is None else (self.variant,)) + ((body,) if self.body_force else ())
-        return self.solver().discretise(params, sign, resolution, *args)
+        return self.solver.discretise(params, sign, resolution, *args)
 
     def under_pressure(self, params, sign: float, resolution: int, pressure):
         """The representation under an even face pressure ``p(x)`` in place of the far field (the
@@ -110,11 +118,11 @@ class Method:
 
     def tangent(self, rep, system, params, sign: float):
         """``d phi / dt`` along the growth path (2.7), exact for the discrete system."""
-        return self.solver().tangent(rep, system, params, sign)
+        return self.solver.tangent(rep, system, params, sign)
 
     def hook(self, name: str):
         """The module's optional part of the interface ``name``, or None."""
-        return getattr(self.solver(), name, None)
+        return getattr(self.solver, name, None)
 
     @property
     def ladder(self) -> Ladder:
