@@ -133,9 +133,15 @@ def _check_output(flag: str, path: str, suffix: str | tuple, force: bool | None 
     """One policy for every file a command writes: the suffix names the format, the directory
     exists and is writable, and an existing file is replaced only with ``--force``."""
     import os
+
+    from .files.sidefiles import SideFileError, check_side_file
     suffixes = (suffix,) if isinstance(suffix, str) else suffix
     if not path.endswith(suffixes):
         raise InputError(f"{flag} {path}: the file name must end in {' or '.join(suffixes)}")
+    try:
+        check_side_file(path)            # a link or a foreign file is not written through, even with --force
+    except SideFileError as exc:
+        raise InputError(f"{flag} {exc}") from None
     if force is not None and os.path.exists(path) and not force:
         raise InputError(f"{flag} {path} exists; nothing was overwritten (use --force to replace it)")
     parent = os.path.dirname(os.path.abspath(path))
@@ -174,7 +180,7 @@ def _rerun_observers(args, scene):
     if not args.rerun:
         return ()
     from .views.replay import RerunLogger, scene_exaggeration
-    _check_output("--rerun", args.rerun, ".rrd")
+    _check_output("--rerun", args.rerun, ".rrd", force=args.force)
     _probe_writable("--rerun", args.rerun)
     _check_exaggeration(args.exaggeration)
     factor = args.exaggeration or (scene_exaggeration(scene) if scene is not None else 1.0)
@@ -245,15 +251,20 @@ def cmd_plot(args) -> int:
         numeric = [k for k, v in res["outputs"].items() if not isinstance(v, list)]
         if output not in numeric:
             raise InputError(f"--output must be one of {', '.join(numeric)}; got {output!r}")
+        from .files.sidefiles import SideFileError
         from .views.plots import PlotError
         try:
             paths = plot_sweep(res, out, output, x, y)
-        except PlotError as exc:
+        except (PlotError, SideFileError) as exc:
             raise InputError(str(exc)) from None
     else:
+        from .files.sidefiles import SideFileError
         hist = _load_history(src)
         scene = parse_scene(hist.scene_text)
-        paths = plot_history(hist, out, gamma1=scene.gamma1, title=scene.name)
+        try:
+            paths = plot_history(hist, out, gamma1=scene.gamma1, title=scene.name)
+        except SideFileError as exc:
+            raise InputError(f"--out {exc}") from None
     for path in paths:
         print(path)
     return 0
@@ -264,6 +275,7 @@ def cmd_sweep(args) -> int:
 
     from .files.locking import FileLocked
     from .files.shadowfile import WriteError
+    from .files.sidefiles import SideFileError
     from .studies.sweep import SweepError, load_sweep, run_sweep
 
     if args.workers is not None and not 1 <= args.workers <= 256:
@@ -295,7 +307,7 @@ def cmd_sweep(args) -> int:
         res = run_sweep(sweep, args.out, scheduler=args.scheduler, workers=args.workers,
                         resume=args.resume, force=args.force, progress=not args.quiet,
                         connect_timeout=args.connect_timeout)
-    except (SweepError, FileLocked) as exc:
+    except (SweepError, FileLocked, SideFileError) as exc:
         raise InputError(str(exc)) from None
     except WriteError as exc:
         _write_failed(f"propagate sweep: could not write the results: {exc} (free space, then continue "
@@ -333,6 +345,7 @@ def cmd_run(args) -> int:
     from .files.history import HistoryError
     from .files.locking import FileLocked
     from .files.shadowfile import WriteError
+    from .files.sidefiles import SideFileError
     from .scene import SceneError, load_scene
 
     progress = not (args.quiet or args.json)
@@ -370,7 +383,7 @@ def cmd_run(args) -> int:
                 _probe_writable("--out", out)
             hist = simulate(scene, progress=progress, out=out, force=args.force, observers=observers,
                             flush=flush)
-    except (SceneError, HistoryError, FileLocked) as exc:
+    except (SceneError, HistoryError, FileLocked, SideFileError) as exc:
         raise InputError(str(exc)) from None
     except FileExistsError:
         raise InputError(f"--out {args.out} exists (another run created it meanwhile); nothing was "

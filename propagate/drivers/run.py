@@ -44,13 +44,14 @@ def simulate(scene, *, progress: bool = False, out: str | None = None, force: bo
 
 
 def drive(driver, scene, *, out: str | None = None, force: bool = False, resumed: History | None = None,
-          progress: bool = False, observers=(), flush: tuple | None = None) -> History:
+          progress: bool = False, observers=(), flush: tuple | None = None, lock=None) -> History:
     """Run ``driver(scene, writer)`` (:class:`~propagate.drivers.levels.QuasiStaticSimulation` or
     :class:`propagate.drivers.dynamic.DynamicSimulation`) to its end, writing to ``out`` (or memory) and
     to ``observers``; with ``resumed`` (the history stored in ``out``) continue it from its last
     complete row.  Both drivers offer ``check``, ``axes``, ``state_from``, ``resume_from``,
     ``run`` and ``finish``.  ``flush = (steps, seconds)`` overrides the scene's write batching
-    (``output.flush_steps``, ``output.flush_seconds``)."""
+    (``output.flush_steps``, ``output.flush_seconds``).  ``lock``: the writer lock of ``out``, held
+    by the caller (a resume takes it before it reads the file)."""
     from ..scene import check_text
     check_text(scene)
     for note in scene.notes:
@@ -58,7 +59,7 @@ def drive(driver, scene, *, out: str | None = None, force: bool = False, resumed
     steps, seconds = flush or (None, None)
     base = HDF5Writer(out, force=force, resume=resumed is not None,
                       flush_steps=steps or scene.flush_steps,
-                      flush_seconds=seconds or scene.flush_seconds) if out else MemoryWriter()
+                      flush_seconds=seconds or scene.flush_seconds, lock=lock) if out else MemoryWriter()
     writer = TeeWriter(base, *observers) if observers else base
     sim = driver(scene, writer)
     sim.check()
@@ -100,10 +101,22 @@ def _check_rows(hist: History, scene, path: str) -> None:
 
 
 def resume(path: str, *, progress: bool = False, observers=(), flush: tuple | None = None) -> History:
-    """Continue the run stored in ``path`` from its last complete step."""
+    """Continue the run stored in ``path`` from its last complete step.
+
+    The writer lock is taken before the file is read and held to the end: a resume started while
+    the run on ``path`` is live is refused (:class:`~propagate.files.locking.FileLocked`), and one
+    that starts as that run finishes reads the finished file, not the state before its last rows."""
+    from ..files.locking import WriterLock
     from ..scene import parse_scene
-    hist = load(path)
-    scene = parse_scene(hist.scene_text, source=path)
-    _check_rows(hist, scene, path)
-    return drive(DRIVERS[scene.mode], scene, out=path, resumed=hist, progress=progress, observers=observers,
-                 flush=flush)
+    if not os.path.isfile(path):
+        load(path)                        # the HistoryError that names what is wrong with the path
+    lock = WriterLock(path)
+    lock.acquire()
+    try:
+        hist = load(path)
+        scene = parse_scene(hist.scene_text, source=path)
+        _check_rows(hist, scene, path)
+        return drive(DRIVERS[scene.mode], scene, out=path, resumed=hist, progress=progress, observers=observers,
+                     flush=flush, lock=lock)
+    finally:
+        lock.release()

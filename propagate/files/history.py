@@ -317,9 +317,12 @@ class HDF5Writer:
     bit for bit.  ``close`` (also on an interrupt or an error) flushes what is buffered."""
 
     def __init__(self, path: str, force: bool = False, resume: bool = False,
-                 flush_steps: int = FLUSH_STEPS, flush_seconds: float = FLUSH_SECONDS):
+                 flush_steps: int = FLUSH_STEPS, flush_seconds: float = FLUSH_SECONDS, lock=None):
         from .shadowfile import ShadowedFile
         self.path, self.force, self.resume = path, force, resume
+        #: a :class:`~propagate.files.locking.WriterLock` the caller holds already (a resume reads
+        #: the file under it); otherwise the writer takes its own in :meth:`start`
+        self.held_lock = lock
         self.flush_steps, self.flush_seconds = int(flush_steps), float(flush_seconds)
         self.file = ShadowedFile(path)
         self.n = 0                      # steps stored in the file
@@ -332,9 +335,11 @@ class HDF5Writer:
         self.failed = False           # a transaction failed: the run stops, nothing more is written
 
     def start(self, scene, axes: dict) -> None:
-
         from .locking import WriterLock
         _ensure_parent(self.path)
+        if self.held_lock is not None:
+            self._open(scene, axes)
+            return
         self._lock = WriterLock(self.path)
         self._lock.acquire()              # FileLocked if a live process writes this history
         try:

@@ -27,6 +27,8 @@ from collections.abc import Callable
 
 import h5py
 
+from .sidefiles import check_side_files
+
 
 @contextlib.contextmanager
 def _interrupts_deferred():
@@ -93,6 +95,7 @@ class ShadowedFile:
         self.prev = path + ".prev"
 
     def _clean(self) -> None:
+        check_side_files(self.path)           # no link or foreign file is followed, removed or written
         for stale in (self.shadow, self.prev, self.path + ".new"):
             if os.path.exists(stale):
                 os.remove(stale)

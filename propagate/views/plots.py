@@ -176,7 +176,9 @@ def _plot_dynamic(plt, history, out_dir: str, title: str) -> list[str]:
 
 
 def _save(fig, out_dir: str, name: str) -> str:
+    from ..files.sidefiles import check_side_file
     path = os.path.join(out_dir, name)
+    check_side_file(path)                # a figure is never written through a planted link
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     import matplotlib.pyplot as plt
