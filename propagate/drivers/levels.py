@@ -224,6 +224,16 @@ class QuasiStaticSimulation:
         return {"x": self.x, "ahead_r": AHEAD_R}
 
     def state_from(self, hist: History) -> LoopState:
+        """The state after ``hist``'s last row, once that row is what this scene gives there."""
+        from ..files.history import check_last_row
+        if len(hist):
+            s, crit = hist.steps, self.criterion
+            ts, _ = self._tip(int(s["advances"][-1]))
+            load = float(s["load"][-1])
+            check_last_row(hist.path, {k: float(s[k][-1]) for k in ("critical_load", "tip_stress", "driving_force")},
+                           {"critical_load": crit.critical_load(ts), "tip_stress": crit.tip_stress(ts, load),
+                            "driving_force": crit.driving_force(ts, load)},
+                           "a key of [material], [surface], [criterion] or [numerics]")
         return state_from_history(hist, self.scene)
 
     def resume_from(self, hist: History) -> None:

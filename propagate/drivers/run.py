@@ -92,10 +92,21 @@ def _check_rows(hist: History, scene, path: str) -> None:
             problems.append("the stored loads are not the scene's load levels")
         if not np.array_equal(s["half_length"], scene.a0 + s["advances"] * scene.da):
             problems.append("the stored half-lengths are not a0 + advances da")
-    elif s["time"][0] != scene.load_history.start:
-        problems.append("the first time is not the start of the load history")
+    else:
+        # every row but an ended run's last is at an output time of the scene (dynamics.outputs and
+        # the load history's span set them), bit for bit
+        times = np.linspace(scene.load_history.start, scene.load_history.end, scene.dynamics.outputs)
+        on_grid = n - 1 if bool(s["ended"][-1]) else n
+        if s["time"][0] != scene.load_history.start:
+            problems.append("the first time is not the start of the load history")
+        elif n > scene.dynamics.outputs or not np.array_equal(s["time"][:on_grid], times[:on_grid]):
+            problems.append("the stored times are not the scene's output times (dynamics.outputs, load.times, "
+                            "load.duration)")
     if not np.array_equal(s["step"], np.arange(n)):
         problems.append("the step numbers are not 0, 1, 2, ...")
+    if hist.profiles["x"].size != scene.profile_points:
+        problems.append(f"the stored profiles have {hist.profiles['x'].size} points, output.profile_points = "
+                        f"{scene.profile_points}")
     if problems:
         raise HistoryError(f"{path}: its rows disagree with its scene ({problems[0]}); nothing was changed")
 

@@ -152,6 +152,8 @@ class History:
     complete: bool = True
     final_half_length: float | None = None
     meta: dict = field(default_factory=dict)
+    #: the file it was read from ("" for a run in memory)
+    path: str = ""
 
     def __len__(self) -> int:
         return len(self.steps.get("step", ()))
@@ -566,14 +568,28 @@ def _event_from_row(r) -> Event:
                  time)
 
 
+#: the step columns every history has: what the readers, the drivers and ``--resume`` read
+REQUIRED_STEPS = ("step", "load_index", "load", "half_length", "advances", "grew", "ended", "dissipation_total")
+#: a dataset may declare at most this many times the file's size (plus :data:`DECLARED_SLACK`) in
+#: bytes: this writer stores every row it declares (gzip shrinks a profile of zeros a few hundred
+#: times, while the file holds at least one incompressible column as long), so more is a crafted
+#: file whose reading would allocate what the file never held
+DECLARED_PER_BYTE = 64
+DECLARED_SLACK = 2**26
+
+
 def _validate_layout(f, path: str) -> None:
-    """Accept only the layout this program writes: no external or soft links and no external
-    storage anywhere (a crafted file could make ``--resume`` write into another file), 1-D numeric
-    chunked step arrays, 2-D chunked profiles as wide as their axis, a text ``scene``."""
+    """Accept only the layout this program writes: no external or soft links, no virtual datasets
+    and no external storage anywhere (a crafted file could make ``--resume`` write into another
+    file, or a reader read one), 1-D numeric chunked step arrays with every required column, 2-D
+    chunked profiles as wide as their axis, a resizable event table, a text ``scene``, and no
+    dataset declaring far more than the file holds (:data:`DECLARED_PER_BYTE`)."""
     import h5py
 
     def bad(msg: str):
         raise HistoryError(f"{path}: not a history this program wrote ({msg}); nothing was changed")
+
+    budget = DECLARED_PER_BYTE * os.path.getsize(path) + DECLARED_SLACK
 
     def walk(group, where):
         for name in group:
@@ -583,8 +599,15 @@ def _validate_layout(f, path: str) -> None:
             obj = group[name]
             if isinstance(obj, h5py.Group):
                 walk(obj, f"{where}{name}/")
+            elif not isinstance(obj, h5py.Dataset):
+                bad(f"{where}{name} is not a dataset")
             elif obj.external:
                 bad(f"{where}{name} keeps its data in external files")
+            elif obj.is_virtual:
+                bad(f"{where}{name} is a virtual dataset (it maps other files)")
+            elif math.prod(obj.shape) * obj.dtype.itemsize > budget:
+                bad(f"{where}{name} declares shape {obj.shape}, implausible for a file of "
+                    f"{os.path.getsize(path)} bytes")
     walk(f, "/")
     scene = f.attrs.get("scene")
     if not isinstance(scene, (str, bytes)):
@@ -598,8 +621,9 @@ def _validate_layout(f, path: str) -> None:
             bad(f"/steps/{name} is not a 1-D chunked numeric array")
         if name not in known:
             bad(f"/steps/{name} is not a quantity of a history")
-    if "step" not in f["steps"]:
-        bad("/steps/step is missing")
+    missing = [name for name in REQUIRED_STEPS if name not in f["steps"]]
+    if missing:
+        bad(f"/steps/{missing[0]} is missing")
     for name, (axis, _, _) in PROFILE_FIELDS.items():
         if name not in f["profiles"] or axis not in f["profiles"]:
             bad(f"/profiles/{name} or its axis /profiles/{axis} is missing")
@@ -610,6 +634,23 @@ def _validate_layout(f, path: str) -> None:
     ev = f.get("events")
     if not isinstance(ev, h5py.Dataset) or ev.dtype.names is None or "step" not in ev.dtype.names:
         bad("/events is not the event table")
+    if ev.ndim != 1 or ev.chunks is None or ev.maxshape != (None,):
+        bad("/events is not a resizable 1-D table")
+    wall = f.attrs.get("wall_time_s", 0.0)
+    if isinstance(wall, (bool, np.bool_)) or not isinstance(wall, (int, float, np.integer, np.floating)) \
+            or not math.isfinite(float(wall)):
+        bad("the root attribute wall_time_s is not a finite number")
+
+
+def _format_version(value, path: str) -> int:
+    """The ``format_version`` attribute as an integer; :class:`HistoryError` unless it is a finite
+    whole number (a crafted ``inf`` or ``2.5`` is refused, not rounded)."""
+    if isinstance(value, np.ndarray) and value.size == 1:
+        value = value.item()
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) \
+            or not math.isfinite(float(value)) or float(value) != int(value):
+        raise HistoryError(f"{path}: the format_version attribute {value!r} is not a whole number")
+    return int(value)
 
 
 def _read(f, path: str) -> tuple:
@@ -620,7 +661,7 @@ def _read(f, path: str) -> tuple:
     if fmt != FORMAT:
         raise HistoryError(f"{path}: HDF5 file but not a propagate history "
                            f"(root attribute format = {fmt!r}, expected {FORMAT!r})")
-    version = int(f.attrs.get("format_version", -1))
+    version = _format_version(f.attrs.get("format_version", -1), path)
     if version > FORMAT_VERSION:
         raise HistoryError(f"{path}: history format_version {version} is newer than this "
                            f"program reads ({FORMAT_VERSION}); upgrade nanofracture")
@@ -649,11 +690,15 @@ def load(path: str) -> History:
 
     Safe while a run is writing the file (:func:`propagate.files.shadowfile.read_consistent`).
     """
+    import stat
+
     from .shadowfile import read_consistent
     if not os.path.exists(path):
         raise HistoryError(f"history file not found: {path}")
     if os.path.isdir(path):
         raise HistoryError(f"history path is a directory: {path}")
+    if not stat.S_ISREG(os.stat(path).st_mode):
+        raise HistoryError(f"{path} is not a regular file (a FIFO or a device is never opened)")
     with open(path, "rb") as fh:
         if fh.read(8) != b"\x89HDF\r\n\x1a\n":
             raise HistoryError(f"{path}: not an HDF5 file")
@@ -666,6 +711,7 @@ def load(path: str) -> History:
         raise HistoryError(f"{path}: corrupt or truncated history ({exc})") from None
     scene_text = meta["scene"]
     hist = History(scene_text, steps, prof, events)
+    hist.path = path
     hist.meta = meta
     hist.notes = [n for n in str(meta.get("notes", "")).split("\n") if n]
     ended = bool(n and steps["ended"][-1])
@@ -682,6 +728,19 @@ def load(path: str) -> History:
     hist.stopped_by_admissibility = (ended and scene.on_inadmissible == "stop"
                                      and any(e.kind in ADMISSIBILITY_KINDS for e in events))
     return hist
+
+
+def check_last_row(path: str, stored: dict, recomputed: dict, keys: str) -> None:
+    """The last stored row's quantities against the same quantities recomputed from the stored
+    scene, bit for bit (a resumed run performs the same operations): a scene edited after its rows
+    were written would continue them with other parameters.  ``keys`` names the scene keys that
+    shape these quantities, for the message."""
+    for name, value in recomputed.items():
+        old = stored[name]
+        if not (old == value or (np.isnan(old) and np.isnan(value))):
+            raise HistoryError(f"{path}: its rows disagree with its scene (the last row's {name} is {old!r}, its "
+                               f"scene gives {value!r}: {keys} changed after the rows were written); nothing was "
+                               "changed")
 
 
 ADMISSIBILITY_KINDS = ("interpenetration", "inaccurate", "near_singular", "singular_crossing")

@@ -6,9 +6,9 @@ The package's face: :class:`Scene`, :func:`parse_scene` and :func:`load_scene`
 (:mod:`propagate.scene.schema`); the load factor's history is :mod:`propagate.scene.loading`.
 """
 
-from .scene import Scene, check_text, dump_toml, load_scene, parse_scene
+from .scene import Scene, check_text, dump_toml, load_scene, parse_scene, read_text
 from .schema import SCHEMA, STORES_ENERGY, SceneError
 from .sections import Dynamics
 
 __all__ = ["SCHEMA", "STORES_ENERGY", "Dynamics", "Scene", "SceneError", "check_text", "dump_toml", "load_scene",
-           "parse_scene"]
+           "parse_scene", "read_text"]

@@ -234,19 +234,40 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
         excess=derived)
 
 
-def load_scene(path: str) -> Scene:
-    """Read and validate a scene file; :class:`SceneError` on any problem."""
+#: the largest scene or sweep file read: they are text of a few kilobytes
+MAX_TEXT_BYTES = 2**20
+
+
+def read_text(path: str, what: str = "scene") -> str:
+    """The UTF-8 text of a scene (or sweep) file; :class:`SceneError` naming what is wrong.  Only a
+    regular file of at most :data:`MAX_TEXT_BYTES` is read (a FIFO, a device or ``/dev/zero`` in
+    its place is refused before it is opened)."""
+    import os
+    import stat
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise SceneError(f"{what} file not found: {path}") from None
+    except OSError as exc:
+        raise SceneError(f"{what} file not readable: {path} ({exc.strerror})") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise SceneError(f"{what} path is a directory, not a file: {path}")
+    if not stat.S_ISREG(st.st_mode):
+        raise SceneError(f"{what} path is not a regular file: {path}")
+    if st.st_size > MAX_TEXT_BYTES:
+        raise SceneError(f"{what} file {path} holds {st.st_size} bytes: a {what} is text of at most "
+                         f"{MAX_TEXT_BYTES} bytes")
     try:
         with open(path, "rb") as fh:
-            data = fh.read()
-    except FileNotFoundError:
-        raise SceneError(f"scene file not found: {path}") from None
-    except IsADirectoryError:
-        raise SceneError(f"scene path is a directory, not a file: {path}") from None
+            data = fh.read(MAX_TEXT_BYTES + 1)
     except PermissionError:
-        raise SceneError(f"scene file not readable: {path}") from None
+        raise SceneError(f"{what} file not readable: {path}") from None
     try:
-        text = data.decode("utf-8")
+        return data.decode("utf-8")
     except UnicodeDecodeError:
         raise SceneError(f"{path}: not a UTF-8 text file") from None
-    return parse_scene(text, source=path)
+
+
+def load_scene(path: str) -> Scene:
+    """Read and validate a scene file; :class:`SceneError` on any problem."""
+    return parse_scene(read_text(path), source=path)

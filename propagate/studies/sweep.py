@@ -165,13 +165,12 @@ class Sweep:
             if not isinstance(scene, str) or set(self.base) - {"scene"}:
                 raise SweepError("a growth sweep's [base] holds only scene = \"FILE.toml\"")
             path = scene if os.path.isabs(scene) else os.path.join(base_dir, scene)
-            from ..scene import SceneError, load_scene
+            from ..scene import SceneError, parse_scene, read_text
             try:
-                load_scene(path)
+                self.scene_text = read_text(path)
+                parse_scene(self.scene_text, source=path)
             except SceneError as exc:
                 raise SweepError(f"base.scene: {exc}") from None
-            with open(path) as fh:
-                self.scene_text = fh.read()
             for k in self.names:
                 if k.count(".") != 1:
                     raise SweepError(f"vary.{k}: growth sweeps vary dotted scene keys like 'surface.gamma0'")
@@ -494,13 +493,11 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
 
 
 def load_sweep(path: str, max_points: int = MAX_POINTS) -> Sweep:
+    from ..scene import SceneError, read_text
     try:
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-    except FileNotFoundError:
-        raise SweepError(f"sweep file not found: {path}") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
-        raise SweepError(f"sweep file not readable: {path} ({type(exc).__name__})") from None
+        text = read_text(path, "sweep")
+    except SceneError as exc:
+        raise SweepError(str(exc)) from None
     return Sweep(text, source=path, base_dir=os.path.dirname(os.path.abspath(path)), max_points=max_points)
 
 

@@ -120,6 +120,16 @@ class DynamicSimulation:
         st.row += 1
 
     def state_from(self, hist: History) -> DynState:
+        """The state after ``hist``'s last row, once that row is what this scene gives there."""
+        from ...files.history import check_last_row
+        if len(hist):
+            s, crit, mo = hist.steps, self.criterion, self.motion
+            ts = self.build().tip_state(float(s["half_length"][-1]))
+            v = float(s["speed"][-1])
+            check_last_row(hist.path, {k: float(s[k][-1]) for k in ("critical_load", "speed_ratio", "dissipation_rate")},
+                           {"critical_load": crit.critical_load(ts), "speed_ratio": v / self.speeds.c_R,
+                            "dissipation_rate": 2.0 * mo.dissipation(v)},
+                           "a key of [material], [surface], [criterion], [numerics] or [dynamics]")
         return state_from_history(hist, self)
 
     def resume_from(self, hist: History) -> None:

@@ -307,11 +307,34 @@ def _craft(path, how, other):
             f.attrs["scene"] = np.arange(3)
         elif how == "rows not the scene's":
             f["steps/half_length"][0] = 7.0
+        elif how == "virtual dataset":
+            with h5py.File(other, "w") as g:
+                g.create_dataset("load", data=np.zeros(f["steps/load"].shape[0]))
+            n = f["steps/load"].shape[0]
+            layout = h5py.VirtualLayout(shape=(n,), dtype="f8")
+            layout[:] = h5py.VirtualSource(str(other), "load", shape=(n,))
+            del f["steps/load"]
+            f.create_virtual_dataset("steps/load", layout)
+        elif how == "missing column":
+            del f["steps/ended"]
+        elif how in ("format_version inf", "format_version 2.5"):
+            f.attrs["format_version"] = float("inf") if how.endswith("inf") else 2.5
+        elif how == "wall_time_s text":
+            f.attrs["wall_time_s"] = "yesterday"
+        elif how == "fixed-size events":
+            ev = f["events"][...]
+            del f["events"]
+            f.create_dataset("events", data=ev)
+        elif how == "declared 1e9 rows":
+            del f["steps/radiated" if "steps/radiated" in f else "steps/load"]
+            f.create_dataset("steps/load" if "steps/load" not in f else "steps/tip_stress_x", shape=(10**9,),
+                             maxshape=(None,), chunks=(256,), dtype="f8")
 
 
 @pytest.mark.parametrize("how", ["external link", "soft link", "external storage", "2-D step array", "string data",
                                  "unchunked", "profile width", "missing scene", "scene not text",
-                                 "rows not the scene's"])
+                                 "rows not the scene's", "virtual dataset", "missing column", "format_version inf",
+                                 "format_version 2.5", "wall_time_s text", "fixed-size events", "declared 1e9 rows"])
 def test_crafted_histories_are_refused_by_readers_and_resume_and_nothing_is_written(tmp_path, how):
     path = tmp_path / "h.h5"
     simulate(parse_scene(CCTS.replace("stop = 0.02\nsteps = 21", "stop = 0.02\nsteps = 61")), out=str(path))
@@ -357,3 +380,15 @@ def test_a_format_2_history_resumes_to_the_same_steps(tmp_path):
     for k in STEP_FIELDS:
         assert np.array_equal(got.steps[k], ref.steps[k]), k
     assert [(e.kind, e.step) for e in got.events] == [(e.kind, e.step) for e in ref.events]
+
+
+@pytest.mark.parametrize("command", [["info"], ["export", "--csv", "OUT.csv"], ["plot"], ["replay", "--rrd", "OUT.rrd"],
+                                     ["run", "--resume"]])
+def test_a_fifo_in_place_of_a_history_is_refused_without_blocking(tmp_path, command):
+    fifo = tmp_path / "h.h5"
+    os.mkfifo(fifo)
+    args = [a.replace("OUT", str(tmp_path / "out")) for a in command]
+    p = cli(*args[:1], *((["--resume", str(fifo)] + args[2:]) if args[0] == "run" else [str(fifo), *args[1:]]),
+            timeout=60)
+    assert p.returncode == 2, p.stderr
+    assert "not a regular file" in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr

@@ -89,15 +89,35 @@ def test_bad_scene_exit_2_names_problem_writes_nothing(tmp_path, capsys, name, t
     assert not out.exists() and os.listdir(tmp_path) == ["scene.toml"]
 
 
-@pytest.mark.parametrize("kind", ["missing", "directory", "binary"])
+@pytest.mark.parametrize("kind", ["missing", "directory", "binary", "fifo", "device", "huge"])
 def test_unreadable_scene_files(tmp_path, capsys, kind):
     path = tmp_path / "s.toml"
     if kind == "directory":
         path.mkdir()
     elif kind == "binary":
         path.write_bytes(b"\xff\xfe\x00\x81")
+    elif kind == "fifo":
+        os.mkfifo(path)                 # never opened: a read would block
+    elif kind == "device":
+        path = "/dev/zero"              # never read: it would fill the memory
+    elif kind == "huge":
+        path.write_text(CCTS + "#" * 2**20)
     assert main(["run", str(path), "--quiet"]) == 2
-    assert "scene" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "scene" in err and len(err.strip().splitlines()) == 1, err
+
+
+@pytest.mark.parametrize("where", ["sweep file", "base scene"])
+def test_a_fifo_or_device_as_a_sweep_or_its_scene_exits_2(tmp_path, capsys, where):
+    sweep = tmp_path / "g.toml"
+    if where == "sweep file":
+        os.mkfifo(sweep)
+    else:
+        sweep.write_text('kind = "growth"\n[base]\nscene = "/dev/zero"\n[vary]\n"criterion.sigma_crit" = [0.002]\n')
+    assert main(["sweep", str(sweep), "--out", str(tmp_path / "r.h5"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "not a regular file" in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "r.h5").exists()
 
 
 @pytest.mark.parametrize("out,needle", [
