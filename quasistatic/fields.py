@@ -79,13 +79,19 @@ def hilbert_outside_by_quadrature(rep, x) -> np.ndarray:
     """``H[phi](x)`` for ``|x| > 1``, by parts: ``(phi(1) ln(x^2-1) - int phi'(r) ln|r-x| dr)/pi``.
 
     The remaining integral is taken in ``theta`` (``phi'(cos t) sin t`` is bounded);
-    ``H[phi]`` is even in ``x`` for odd ``phi``.
+    ``H[phi]`` is even in ``x`` for odd ``phi``.  With ``ln|x - r| = ln x + ln|1 - r/x|`` and the
+    exact ``int phi' = 2 phi(1)`` (odd ``phi``) the two ``ln x`` terms cancel in closed form::
+
+        H[phi](x) = (phi(1) ln(1 - 1/x^2) - int phi'(r) ln|1 - r/x| dr) / pi,
+
+    so that far from the crack the quadrature's error in ``int phi'`` is not multiplied by ``ln x``
+    (it made ``sigma22`` drift by 4e-8 relative at ``x = 1e8`` for the constant model).
     """
     x = np.abs(np.asarray(x, dtype=float))
     dphi = rep.curvature(np.cos(_OUT_NODES)) * np.sin(_OUT_NODES) * _OUT_WEIGHTS
-    logs = np.log(np.abs(x[..., None] - np.cos(_OUT_NODES)))
+    logs = np.log(np.abs(1.0 - np.cos(_OUT_NODES) / x[..., None]))
     tip = float(rep.slope(np.array(1.0)))
-    return (tip * np.log(x**2 - 1.0) - logs @ dphi) / np.pi
+    return (tip * np.log1p(-1.0 / (x * x)) - logs @ dphi) / np.pi
 
 
 def face_traction(model: str, params, sign: float, rep, x) -> tuple[np.ndarray, np.ndarray]:

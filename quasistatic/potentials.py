@@ -156,13 +156,24 @@ class PairPotential:
         return Moment(total, err)
 
 
+#: the range of a potential's constants: their products and powers in the moments (2.61), (2.65)
+#: and in the kernel (3.105) stay far from overflow and underflow
+CONSTANT_RANGE = (1e-60, 1e60)
+
+
 def _positive(key: str, value, where: str) -> float:
+    if isinstance(value, bool):
+        raise ValueError(f"{where}.{key} must be a number, got {value!r}")  # noqa: TRY004 - exit 2, as all bad input
     try:
         v = float(value)
     except (TypeError, ValueError):
         raise ValueError(f"{where}.{key} must be a number, got {value!r}") from None
     if not (math.isfinite(v) and v > 0.0):
         raise ValueError(f"{where}.{key} must be a finite number > 0, got {value!r}")
+    lo, hi = CONSTANT_RANGE
+    if not lo <= v <= hi:
+        raise ValueError(f"{where}.{key} = {value!r} is outside [{lo:g}, {hi:g}] (the moments of the potential "
+                         "would overflow; give its constants in the scene's units)")
     return v
 
 

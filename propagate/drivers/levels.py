@@ -29,7 +29,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..files.history import Event, History, MemoryWriter
-from ..physics.criteria import TipState, make_criterion
+from ..physics.criteria import TipState, make_criterion, not_a_number
 from ..physics.tipstates import AHEAD_R, StaticTips
 from .stepping import stepping
 
@@ -103,8 +103,13 @@ class QuasiStaticSimulation:
         if ts.near_singular:
             problems.append(("near_singular", ts.a, (f"condition number {ts.condition_number:.3e}: "
                                                      "the operator is near-singular (Theorem 2)")))
-        rel = self.criterion.relative_error(ts, load)
-        if sc.tol is not None and rel > sc.tol:
+        crit = self.criterion
+        rel = crit.relative_error(ts, load)
+        nan = not_a_number({"critical load": crit.critical_load(ts), "tip stress": crit.tip_stress(ts, load),
+                            "driving force": crit.driving_force(ts, load), "error estimate": rel})
+        if nan:
+            problems.append(("inaccurate", ts.a, nan))
+        elif sc.tol is not None and not rel <= sc.tol:
             problems.append(("inaccurate", ts.a, (f"relative error estimate {rel:.2e} of the criterion's "
                                                   f"quantity is above tol {sc.tol:g}")))
         if sc.formulation == "printed" and st.advances > 0:
@@ -114,7 +119,7 @@ class QuasiStaticSimulation:
                 problems.append(("singular_crossing", a_s, self.static.crossing_message(a_s)))
         for kind, a_ev, msg in problems:
             self._event(st, kind, a_ev, load, msg)
-        if problems and sc.on_inadmissible == "stop":
+        if problems and (sc.on_inadmissible == "stop" or nan):
             self.stopped_by_admissibility = True
             return False
         return True

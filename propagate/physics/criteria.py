@@ -261,5 +261,16 @@ class Griffith(Criterion):
         return float(math.sqrt(2.0 * sc.gamma_s * sc.E / ((1.0 - sc.nu**2) * ts.k1**2 * ts.a)))
 
 
+def not_a_number(values: dict) -> str:
+    """The message of an ``inaccurate`` event that ends a run where a criterion's quantity is NaN
+    (the static solution is not a number there: parameters beyond what the solver represents, such
+    as a length in metres in a nanometre scene); empty where every value is a number."""
+    bad = [name for name, v in values.items() if math.isnan(v)]
+    if not bad:
+        return ""
+    return (f"{', '.join(bad)} not a number (NaN) here: the static solution at this length is not a number "
+            "(are the lengths in the scene's units?); the run stops")
+
+
 def make_criterion(scene) -> Criterion:
     return {"ccts": CriticalTipStress, "energy": EnergyInequality, "griffith": Griffith}[scene.criterion](scene)

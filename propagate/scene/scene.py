@@ -171,6 +171,8 @@ def parse_scene(text: str, source: str = "scene") -> Scene:
         raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise SceneError(f"{source}: not valid TOML: {exc}") from None
+    except RecursionError:
+        raise SceneError(f"{source}: not a scene: its tables or arrays are nested too deeply") from None
     values: dict[str, dict] = {}
     for key, data in raw.items():
         if key in SCHEMA and key:
@@ -211,6 +213,7 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
     sections.numerics(v["numerics"], model, surf)
     dynamics = sections.dynamics(v["dynamics"], model, kind) if dynamic else None
     sections.stop(v, loads, dynamic, notes)
+    sections.scaled_range(v, surf, model)
     tol = sections.tolerance(v["numerics"], raw)
     crit, num = v["criterion"], v["numerics"]
     return Scene(

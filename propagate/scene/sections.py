@@ -172,7 +172,14 @@ def surface_potential(surf: dict, raw: dict, units: dict, notes: list) -> tuple[
             pot = make_potential(surf["potential"], "surface.potential")
         except ValueError as exc:
             raise SceneError(str(exc)) from None
-        derived = excess_properties(pot)
+        try:
+            derived = excess_properties(pot)
+        except (OverflowError, ZeroDivisionError, FloatingPointError) as exc:
+            raise SceneError(f"surface.potential: its constants overflow the moments (2.61), (2.65) ({exc}); "
+                             "give them in the scene's units") from None
+        if not all(math.isfinite(getattr(derived, k).value) for k in ("gamma0", "gamma1", "phi0")):
+            raise SceneError("surface.potential: its moments (2.61), (2.65) are not finite; give its constants "
+                             "in the scene's units")
         surf = dict(surf, gamma0=derived.gamma0.value, gamma1=derived.gamma1.value)
         for k in ("gamma0", "gamma1"):
             m = getattr(derived, k)
@@ -345,6 +352,30 @@ def stop(v: dict, loads: np.ndarray, dynamic: bool, notes: list) -> None:
                          f"{v['stop']['max_steps']}: it may end at max_steps")
     if v["stop"]["max_half_length"] < v["crack"]["a0"]:
         raise SceneError("stop.max_half_length must be >= crack.a0")
+
+
+def scaled_range(v: dict, surf: dict, model: str) -> None:
+    """The scaled parameters (2.7) at ``crack.a0`` and at ``stop.max_half_length`` within the range
+    the static solver represents (:data:`quasistatic.models.parameters.SCALED_MAX`): a length typed
+    in metres into a nanometre scene, say, would give no numbers, only overflow or NaN."""
+    from quasistatic.models.parameters import SCALED_MAX, SCALED_MIN
+    E = float(v["material"]["E"])
+    powers = {"gamma0": 1, "gamma1": 2}
+    if model == "steigmann-ogden":
+        powers = {"gamma0": 1, "stretching": 1, "bending": 3}
+    for key, a in (("crack.a0", v["crack"]["a0"]), ("stop.max_half_length", v["stop"]["max_half_length"])):
+        for name, k in powers.items():
+            value = float(surf[name])
+            if not value:
+                continue
+            try:
+                scaled = value / (E * float(a) ** k)
+            except (OverflowError, ZeroDivisionError):
+                scaled = math.inf
+            if not SCALED_MIN <= abs(scaled) <= SCALED_MAX:
+                raise SceneError(f"{key} = {a!r} makes the scaled surface.{name} / (E a^{k}) = {scaled:.3g}, beyond "
+                                 f"[{SCALED_MIN:g}, {SCALED_MAX:g}] where the static solver gives numbers (is the "
+                                 f"length in units.length = {v['units']['length']!r}?)")
 
 
 def tolerance(num: dict, raw: dict) -> float | None:

@@ -199,17 +199,20 @@ class WeightedChebyshev:
         """``H[phi](x)`` for ``|x| > 1`` in closed form (even in ``x``).
 
         By parts (``phi(+-1) = 0``), ``H[phi](x) = -(1/pi) int_0^pi phi'(cos t) sin t ln(x - cos t) dt``.
-        With ``rho = x - sqrt(x^2 - 1)``, ``ln(x - cos t) = -ln(2 rho) - 2 sum_m rho^m cos(m t) / m``, so
+        With ``rho = x - sqrt(x^2 - 1) = 1 / (x + sqrt(x^2 - 1))``, ``ln(x - cos t) = -ln(2 rho) - 2 sum_m rho^m cos(m t) / m``, so
         ``I_m = int_0^pi cos(m t) ln(x - cos t) dt = -pi rho^m / m`` (``I_0 = -pi ln(2 rho)``),
         ``int_0^pi sin t ln(x - cos t) dt = (x+1) ln(x+1) - (x-1) ln(x-1) - 2``, and
         ``sin(n t) sin t = (cos((n-1) t) - cos((n+1) t)) / 2`` with (S2).
         """
         ax = np.abs(np.asarray(x, dtype=float))
         root = np.sqrt(np.maximum(ax * ax - 1.0, 0.0))
-        rho = ax - root
+        rho = 1.0 / (ax + root)          # = ax - root, without its cancellation far from the crack
         with np.errstate(divide="ignore", invalid="ignore"):
             xm = np.where(ax > 1.0, (ax - 1.0) * np.log(ax - 1.0), 0.0)
-        const = (ax + 1.0) * np.log(ax + 1.0) - xm - 2.0
+            # (x+1) ln(x+1) - (x-1) ln(x-1) = x ln1p(2/(x-1)) + ln(x^2 - 1): the first form cancels
+            # far from the crack (x ln x against x ln x), the second near the tip
+            far = ax * np.log1p(2.0 / (ax - 1.0)) + np.log((ax - 1.0) * (ax + 1.0))
+        const = np.where(ax < 2.0, (ax + 1.0) * np.log(ax + 1.0) - xm, far) - 2.0
 
         def moment(m):
             """``I_m`` at every ``x`` (``m`` an array of non-negative integers)."""
@@ -249,7 +252,7 @@ class WeightedChebyshev:
             u = np.where(np.isfinite(u), u, self.n.astype(float))   # U_{n-1}(+-1) = n
             ax = np.abs(x)
             root = np.sqrt(np.maximum(ax**2 - 1.0, 0.0))
-            out = -np.power.outer(ax - root, self.n) / root[..., None]
+            out = -np.power.outer(1.0 / (ax + root), self.n) / root[..., None]     # (ax - root)^n
         return np.where(ax <= 1.0, u @ self.c, out @ self.c)
 
     @property

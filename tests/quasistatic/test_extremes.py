@@ -143,3 +143,16 @@ def test_near_singular_and_closing_solutions_raise_a_solution_warning_and_repr_i
     assert faces.X1.shape == (11,) and faces.x2_lower[5] == -faces.x2_upper[5]
     t = solve("constant", nu=0.3, sigma=0.1, gamma0=0.1).face_traction([0.5])
     assert t.sigma12[0] == 0.0 and t.sigma22 is t[1]
+
+
+@pytest.mark.parametrize("model,kw", [("curvature", {"gamma0": 0.1, "gamma1": 1.0}), ("constant", {"gamma0": 0.1})])
+def test_mean_stress_far_ahead_tends_to_the_far_field_without_warnings(model, kw):
+    # sigma22 -> sigma far from the crack; rho = x - sqrt(x^2 - 1) cancelled to 0 at x = 1e8 (log 0)
+    import warnings
+    sol = solve(model, nu=0.33, sigma=0.02, **kw)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mean, err = sol.mean_stress_ahead(1e8)
+        far = sol.stress_ahead([1e8, 1e12])
+    assert np.isfinite(mean) and np.isfinite(err)
+    assert abs(mean - 0.02) < 1e-5 and np.allclose(far, 0.02, rtol=1e-9, atol=0)

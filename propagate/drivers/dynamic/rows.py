@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from ...physics.criteria import not_a_number
 from .events import TipEvents
 from .state import DynState
 
@@ -106,13 +107,17 @@ class Rows:
         if st.row == 0 and not sim.interp.converged:
             problems.append(("inaccurate", ("the tip-state interpolants did not reach "
                              f"dynamics.interpolation_tol = {sim.dyn.interpolation_tol:g}")))
-        if sc.tol is not None and row["relative_error_estimate"] > sc.tol and not self.inaccurate:
+        nan = not_a_number({"critical load": row["critical_load"], "driving force": row["driving_force"],
+                            "error estimate": row["relative_error_estimate"]})
+        if nan:
+            problems.append(("inaccurate", nan))
+        elif sc.tol is not None and not row["relative_error_estimate"] <= sc.tol and not self.inaccurate:
             self.inaccurate = True
             problems.append(("inaccurate", (f"relative error estimate {row['relative_error_estimate']:.2e} of the "
                              f"criterion's quantity is above tol {sc.tol:g}")))
         for kind, msg in problems:
             self.events.emit(st, kind, st.t, st.a, msg)
-        if problems and sc.on_inadmissible == "stop":
+        if problems and (sc.on_inadmissible == "stop" or nan):
             sim.stopped_by_admissibility = True
             st.done = True
             row["ended"] = 1

@@ -90,3 +90,20 @@ def test_a_dynamic_history_whose_scene_was_edited_is_not_resumed(tmp_path, old, 
     assert p.returncode == 2, p.stderr
     assert needle in p.stderr and "nothing was changed" in p.stderr and len(p.stderr.strip().splitlines()) == 1
     assert path.read_bytes() == before
+
+
+@pytest.mark.parametrize("mode", ["quasi-static", "dynamic"])
+def test_a_nan_in_the_criterion_stops_the_run_with_an_inaccurate_event(tmp_path, monkeypatch, mode):
+    # NaN compares false with every tolerance: it must not pass the check "estimate > tol" unseen
+    from propagate.physics import criteria
+    text = QUASI_STATIC if mode == "quasi-static" else (RUNS / "nano_dynamic.toml").read_text()
+    real = criteria.Criterion.relative_error
+
+    def nan_beyond(self, ts, sigma):
+        return float("nan") if ts.a > (1.02 if mode == "quasi-static" else 1.0001) else real(self, ts, sigma)
+    monkeypatch.setattr(criteria.Criterion, "relative_error", nan_beyond)
+    monkeypatch.setattr(criteria.CriticalTipStress, "relative_error", nan_beyond)
+    hist = simulate(parse_scene(text.replace('on_inadmissible = "stop"', "")))
+    last = hist.events[-1]
+    assert last.kind == "inaccurate" and "not a number" in last.message, [e.kind for e in hist.events]
+    assert hist.stopped_by_admissibility and hist.steps["ended"][-1] == 1

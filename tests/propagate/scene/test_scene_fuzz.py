@@ -74,6 +74,18 @@ CASES = [
      "stop.large_strain"),
     ("negative strain threshold", mutate("max_half_length = 1.1", "max_half_length = 1.1\nlarge_strain = -0.1"),
      "stop.large_strain"),
+    # issue 25: inputs that ended in internal errors
+    ("a length beyond the solver's range", mutate("a0 = 1.0", "a0 = 1e-200").replace(
+        "da = 0.01", "da = 1e-202").replace("max_half_length = 1.1", "max_half_length = 1.1e-200"), "crack.a0"),
+    ("nested 5000 deep", "a = " + "[" * 5000 + "]" * 5000 + "\n" + CCTS, "nested too deeply"),
+    ("nested tables", "a = " + "{x = " * 3000 + "1" + "}" * 3000 + "\n" + CCTS, "nested too deeply"),
+    ("LJ constants that overflow", mutate("gamma0 = 0.1\ngamma1 = 1.0", 'potential = {kind = "lennard-jones", '
+                                          "epsilon = 1e300, sigma = 1e-300, density = 1.0}"), "surface.potential.epsilon"),
+    ("exponential length that overflows", mutate("gamma0 = 0.1\ngamma1 = 1.0", 'potential = {kind = "exponential", '
+                                                 "epsilon = 1.0, length = 1e300, density = 1.0}"),
+     "surface.potential.length"),
+    ("a boolean density", mutate("gamma0 = 0.1\ngamma1 = 1.0", 'potential = {kind = "lennard-jones", '
+                                 "epsilon = 1e-3, sigma = 0.34, density = true}"), "surface.potential.density"),
 ]
 
 
