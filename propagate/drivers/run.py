@@ -13,7 +13,15 @@ import os
 
 import numpy as np
 
-from ..files.history import HDF5Writer, History, HistoryError, MemoryWriter, load
+from ..files.history import (
+    DYNAMIC_DISSIPATION_FROM,
+    FORMAT_VERSION,
+    HDF5Writer,
+    History,
+    HistoryError,
+    MemoryWriter,
+    load,
+)
 from ..files.tee import TeeWriter
 from .dynamic import DynamicSimulation
 from .levels import QuasiStaticSimulation
@@ -126,6 +134,11 @@ def resume(path: str, *, progress: bool = False, observers=(), flush: tuple | No
     try:
         hist = load(path)
         scene = parse_scene(hist.scene_text, source=path)
+        version = int(hist.meta.get("format_version", FORMAT_VERSION))
+        if scene.mode == "dynamic" and len(hist) and version < DYNAMIC_DISSIPATION_FROM:
+            raise HistoryError(f"{path}: a dynamic history of format_version {version}, whose dissipation columns "
+                               "held (released - surface) / 2; these now hold the (5.10) dissipation: run the "
+                               "scene again (nothing was changed)")
         _check_rows(hist, scene, path)
         return drive(DRIVERS[scene.mode], scene, out=path, resumed=hist, progress=progress, observers=observers,
                      flush=flush, lock=lock)

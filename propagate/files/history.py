@@ -27,8 +27,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 FORMAT = "propagate-history"
-FORMAT_VERSION = 3      # 3: events carry their time; dynamic histories (/steps/time, ... DYNAMIC_FIELDS)
-READABLE_VERSIONS = (2, 3)
+FORMAT_VERSION = 4      # 3: events carry their time; dynamic histories (/steps/time, ... DYNAMIC_FIELDS)
+                        # 4: a dynamic history's dissipation columns are the (5.10) dissipation
+READABLE_VERSIONS = (2, 3, 4)
+#: the first version whose dynamic histories hold the (5.10) dissipation in ``dissipation_total``
+#: (before, ``(released - surface) / 2``, which holds the kinetic and radiated energy too): an older
+#: dynamic history is read but not continued
+DYNAMIC_DISSIPATION_FROM = 4
 
 #: per-step quantity -> (dtype, kind of unit, long_name); :func:`cf_units` turns the kind into
 #: the CF ``units`` string of the scene's unit system

@@ -59,7 +59,7 @@ class Rows:
         if mo.massless:
             st.v = mo.speed(f) if st.moving else 0.0
         budget = self.budget(st, ts, sigma)
-        total = 0.5 * (st.released - budget["surface_energy"])
+        total = 0.5 * st.dissipated          # per tip, the (5.10) dissipation: never decreases
         row = {
             "step": st.row, "load_index": st.row, "load": sigma, "half_length": st.a, "advances": 0,
             "tip_stress": crit.tip_stress(ts, sigma), "critical_load": crit.critical_load(ts),

@@ -107,3 +107,30 @@ def test_a_nan_in_the_criterion_stops_the_run_with_an_inaccurate_event(tmp_path,
     last = hist.events[-1]
     assert last.kind == "inaccurate" and "not a number" in last.message, [e.kind for e in hist.events]
     assert hist.stopped_by_admissibility and hist.steps["ended"][-1] == 1
+
+
+def test_the_dynamic_dissipation_is_the_5_10_dissipation_and_never_decreases():
+    # the massive tip of nano_dynamic decelerates after the load peak: (released - surface) / 2 fell
+    # there by up to 5e-7; the (5.10) dissipation int D dt cannot
+    import numpy as np
+    h = simulate(parse_scene((RUNS / "nano_dynamic.toml").read_text()))
+    s = h.steps
+    assert np.array_equal(s["dissipation_total"], 0.5 * s["dissipated"])
+    assert np.all(np.diff(s["dissipation_total"]) >= 0.0) and np.all(s["dissipation"] >= 0.0)
+    beyond = 0.5 * (s["released"] - s["surface_energy"])
+    assert np.any(np.diff(beyond) < 0.0)           # what the column held before: not a dissipation
+    assert np.allclose(np.diff(s["dissipation_total"]), s["dissipation"][1:], rtol=1e-12, atol=1e-18)
+
+
+def test_a_dynamic_history_of_format_3_is_read_but_not_continued(tmp_path):
+    from propagate.files.history import load
+    path = tmp_path / "d.h5"
+    simulate(parse_scene((RUNS / "nano_dynamic.toml").read_text()), out=str(path))
+    _cut(path, 50)
+    with h5py.File(path, "r+") as f:
+        f.attrs["format_version"] = 3
+    assert len(load(str(path))) == 50
+    before = path.read_bytes()
+    p = _resume(path)
+    assert p.returncode == 2 and "format_version 3" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert path.read_bytes() == before

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from propagate.drivers.run import resume, simulate
-from propagate.files.history import PROFILE_FIELDS, STEP_FIELDS, HistoryError, load
+from propagate.files.history import FORMAT_VERSION, PROFILE_FIELDS, STEP_FIELDS, HistoryError, load
 from propagate.scene import parse_scene
 from tests.propagate.scenes import CCTS, LONG
 
@@ -154,7 +154,7 @@ def test_info_json_summary(tmp_path):
     p = cli("info", str(out), "--json")
     assert p.returncode == 0
     s = json.loads(p.stdout)
-    assert s["complete"] is True and s["format_version"] == 3 and s["steps"] == len(load(str(out)))
+    assert s["complete"] is True and s["format_version"] == FORMAT_VERSION and s["steps"] == len(load(str(out)))
 
 
 def _as_format_2(f, steps: int | None = None) -> None:
