@@ -138,6 +138,7 @@ def _check_output(flag: str, path: str, suffix: str | tuple, force: bool | None 
     suffixes = (suffix,) if isinstance(suffix, str) else suffix
     if not path.endswith(suffixes):
         raise InputError(f"{flag} {path}: the file name must end in {' or '.join(suffixes)}")
+    _check_name_length(flag, path)
     try:
         check_side_file(path)            # a link or a foreign file is not written through, even with --force
     except SideFileError as exc:
@@ -149,6 +150,24 @@ def _check_output(flag: str, path: str, suffix: str | tuple, force: bool | None 
         raise InputError(f"{flag} {path}: directory {parent} does not exist")
     if not os.access(parent, os.W_OK):
         raise InputError(f"{flag} {path}: directory {parent} is not writable")
+
+
+#: the longest suffix of a file written beside an output (propagate.files.sidefiles.SUFFIXES)
+SIDE_SUFFIX = max(len(s) for s in (".lock", ".shadow", ".prev", ".new"))
+
+
+def _check_name_length(flag: str, path: str) -> None:
+    """The file name, with the longest companion suffix, within the file system's limit."""
+    import os
+    parent = os.path.dirname(os.path.abspath(path)) or "."
+    try:
+        limit = os.pathconf(parent, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        limit = 255
+    name = len(os.fsencode(os.path.basename(path)))
+    if name + SIDE_SUFFIX > limit:
+        raise InputError(f"{flag}: the file name is {name} bytes; with the {SIDE_SUFFIX}-byte suffix of the files "
+                         f"written beside it the file system here takes at most {limit - SIDE_SUFFIX}")
 
 
 def _probe_writable(flag: str, path: str) -> None:
@@ -289,6 +308,11 @@ def cmd_sweep(args) -> int:
         if not re.fullmatch(r"tcp://[A-Za-z0-9.\-\[\]:]+:\d{1,5}", args.scheduler):
             raise InputError(f"--scheduler must be tcp://HOST:PORT (a running dask scheduler), got "
                              f"{args.scheduler!r}")
+        host = args.scheduler[len("tcp://"):].rsplit(":", 1)[0]
+        if not host.startswith("[") and (len(host) > 253 or any(not 1 <= len(label) <= 63
+                                                                for label in host.split("."))):
+            raise InputError(f"--scheduler {args.scheduler}: the host name is not one (labels of 1 to 63 "
+                             "characters, at most 253 in all)")
     if not 1 <= args.max_points <= 10**9:
         raise InputError(f"--max-points must be in 1..10^9, got {args.max_points}")
     try:
@@ -370,6 +394,7 @@ def cmd_run(args) -> int:
                     raise InputError(f"--out {out} is a directory; give a file name ending in .h5")
                 if not out.endswith(HDF5_SUFFIXES):
                     raise InputError(f"--out {out}: a history is HDF5, the file name must end in .h5 or .hdf5")
+                _check_name_length("--out", out)
                 if os.path.exists(out) and not args.force:
                     raise InputError(f"--out {out} exists; nothing was overwritten (use --force to "
                                      "replace it, or --resume to continue it)")
@@ -394,7 +419,10 @@ def cmd_run(args) -> int:
                       f"with: propagate run --resume {where})")
     except KeyboardInterrupt:
         where = args.resume or args.out
-        if where:
+        if where and not os.path.exists(where):
+            print(f"propagate run: interrupted before the first step was written; nothing was written "
+                  f"({where} does not exist)", file=sys.stderr)
+        elif where:
             print(f"propagate run: interrupted; {where} holds every completed step "
                   f"(continue with: propagate run --resume {where})", file=sys.stderr)
         else:

@@ -212,6 +212,8 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
     model = sections.model(surf, kind, v["criterion"], raw, v["numerics"], body, notes)
     sections.numerics(v["numerics"], model, surf)
     dynamics = sections.dynamics(v["dynamics"], model, kind) if dynamic else None
+    if dynamic:
+        sections.time_scales(v, history)
     sections.stop(v, loads, dynamic, notes)
     sections.scaled_range(v, surf, model)
     tol = sections.tolerance(v["numerics"], raw)

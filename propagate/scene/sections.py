@@ -338,6 +338,28 @@ def dynamics(dyn: dict, model: str, kind: str) -> Dynamics:
         outputs=int(dyn["outputs"]), interpolation_tol=float(dyn["interpolation_tol"]))
 
 
+#: the range of ``c_s T / a0`` (shear wave speed, load history's duration, initial half-length) in
+#: which the tip's equation of motion and the load history can be integrated together
+WAVE_CROSSINGS = (1e-8, 1e15)
+
+
+def time_scales(v: dict, history: LoadHistory) -> None:
+    """A dynamic scene's wave speed, load duration and length within :data:`WAVE_CROSSINGS` of each
+    other: outside it the integration in time cannot resolve both (``dynamics.density = 1e300``
+    made every step smaller than the spacing of the numbers)."""
+    E, nu, rho = float(v["material"]["E"]), float(v["material"]["nu"]), float(v["dynamics"]["density"])
+    duration, a0 = history.end - history.start, float(v["crack"]["a0"])
+    try:
+        crossings = math.sqrt(E / (2.0 * (1.0 + nu) * rho)) * duration / a0
+    except (OverflowError, ZeroDivisionError):
+        crossings = math.inf
+    lo, hi = WAVE_CROSSINGS
+    if duration > 0 and not lo <= crossings <= hi:
+        raise SceneError(f"dynamics.density = {rho!r}: a shear wave crosses crack.a0 {crossings:.3g} times during the "
+                         f"load history, outside [{lo:g}, {hi:g}] where the run can be integrated in time (are the "
+                         "density, the times and the lengths in the scene's units?)")
+
+
 def stop(v: dict, loads: np.ndarray, dynamic: bool, notes: list) -> None:
     """``[stop]``: a run of at most 10^7 steps, and ``max_half_length >= a0``."""
     if not dynamic:

@@ -192,3 +192,27 @@ def test_bench_and_sweep_bad_flags_exit_2_and_write_nothing(tmp_path, capsys, ar
     assert code == 2 and needle in err and len(err.strip().splitlines()) == 1
     assert existing.read_bytes() == b"keep"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["old.h5", "s.toml"]
+
+
+@pytest.mark.parametrize("case", ["out name too long", "rerun name too long", "scheduler label too long",
+                                  "density 1e300"])
+def test_inputs_that_ended_in_internal_errors_exit_2_in_one_line(tmp_path, capsys, case):
+    from pathlib import Path
+    scene = tmp_path / "s.toml"
+    scene.write_text(CCTS)
+    long = str(tmp_path / ("x" * 300))
+    args = {"out name too long": ["run", str(scene), "--out", long + ".h5"],
+            "rerun name too long": ["run", str(scene), "--out", str(tmp_path / "h.h5"), "--rerun", long + ".rrd"],
+            "scheduler label too long": ["sweep", str(Path(__file__).resolve().parents[3] / "runs" / "admissibility.toml"),
+                                         "--out", str(tmp_path / "r.h5"), "--scheduler", "tcp://" + "a" * 70 + ".com:8786"],
+            "density 1e300": ["run", str(tmp_path / "d.toml")]}[case]
+    if case == "density 1e300":
+        text = (Path(__file__).resolve().parents[3] / "runs" / "nano_dynamic.toml").read_text()
+        (tmp_path / "d.toml").write_text(text.replace("density = 1.0 ", "density = 1e300 "))
+    before = sorted(p.name for p in tmp_path.iterdir())
+    assert main([*args, "--quiet"]) == 2
+    err = capsys.readouterr().err
+    needle = {"out name too long": "--out", "rerun name too long": "--rerun", "scheduler label too long": "--scheduler",
+              "density 1e300": "dynamics.density"}[case]
+    assert needle in err and len(err.strip().splitlines()) == 1, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
