@@ -360,6 +360,11 @@ def solve_steigmann_ogden(*, nu: float, sigma: float, gamma0: float = 0.0, stret
     else:
         adapted = refine(prob, ladder, tol, series.ORDER, stagnation=False)
     now, notes = adapted.values, list(adapted.notes)
+    if params.sigma > 0 and now["energy_release_rate"] <= 0.0:
+        notes.append(f"G = {now['energy_release_rate']:.3e} <= 0 under tension: the stored stretching energy of the "
+                     "new faces, which the far field pre-strains, outweighs the compliance part (S10) "
+                     f"({now['compliance_release_rate']:.3e}); growth releases no energy here "
+                     "(docs/steigmann_ogden.md)")
     if params.stretching > 0:
         notes.append("with C_s > 0 the tip conditions (S3) leave a square-root shear traction at the tip "
                      f"(tau0 = {now['shear_coefficient']:.3e}): bounded strains, r^-1/2 stresses "

@@ -133,3 +133,24 @@ def test_gurtin_murdoch_energy_identity_holds_within_the_estimates(nu):
     gap = abs(sol.energy_release_rate - sol.tip_energy_flux - sol.surface_flux)
     assert gap <= e["energy_release_rate"] + e["tip_energy_flux"] + e["surface_flux"]
     assert gap < 1e-3 * sol.energy_release_rate
+
+
+def test_large_stretching_moduli_make_g_negative_under_tension_by_finite_differences_and_say_so():
+    # G of (S10) against a central difference of the dimensional energy terms in a (as above), at the
+    # parameters of issue 25 where the new faces' pre-strain energy outweighs the compliance part
+    nu, sigma, g0, cs, chi, k = 0.45, 1.0, 1.0, 10.0, 0.1, 64
+    sol = solve_steigmann_ogden(nu=nu, sigma=sigma, gamma0=g0, stretching=cs, bending=chi, terms=k)
+
+    def terms(a):
+        rep = solve_series(check_parameters(nu, sigma, g0 / a, cs / a, chi / a**3), k)[0]
+        return a * a * rep.crack_volume, a * math.pi * rep.d[0] / 2.0
+
+    h = 1e-5
+    (v1, j1), (v0, j0) = terms(1 + h), terms(1 - h)
+    fd = sigma / 4 * (v1 - v0) / (2 * h) - 0.5 * cs * (-nu * (1 + nu) * sigma) * (j1 - j0) / (2 * h)
+    assert sol.energy_release_rate == pytest.approx(fd, rel=1e-7)
+    assert sol.energy_release_rate == pytest.approx(-0.0271, abs=5e-5)
+    assert sol.tip_values["compliance_release_rate"] > 0.3
+    assert any("G = " in w and "<= 0 under tension" in w for w in sol.warnings)
+    assert not any("<= 0 under tension" in w for w in solve_steigmann_ogden(nu=0.3, sigma=0.01, gamma0=0.1,
+                                                                             stretching=0.1, bending=0.01).warnings)
