@@ -47,7 +47,9 @@ KEYS = {
                       "core": "hard-sphere radius (length; default sigma)"},
     "morse": {"depth": "well depth D (energy)", "alpha": "inverse width (1/length)",
               "r_e": "equilibrium distance (length)", "density": "number density n (1/length^3)",
-              "cutoff": "cut-off radius, > r_e (length; default none)"},
+              "cutoff": "cut-off radius, > r_e (length; default none)",
+              "core": "hard-sphere radius (length; default none: the Morse wall is soft, and with "
+                      "alpha r_e > ln 32 its repulsion alone makes gamma0 < 0; a core near r_e cuts it)"},
     "exponential": {"epsilon": "strength (energy): w = -epsilon exp(-r/length)",
                     "length": "decay length (length)", "density": "number density n (1/length^3)",
                     "cutoff": "cut-off radius (length; default none)"},
@@ -214,7 +216,7 @@ def make_potential(spec: dict, where: str = "potential") -> PairPotential:
             raise ValueError(f"{where}.cutoff = {cutoff:g} is at or below the minimum of the "
                              f"Lennard-Jones potential, 2^(1/6) sigma = {minimum:g}: it must be larger")
     elif kind == "morse":
-        core = 0.0
+        core = 0.0 if core is None else core
         if cutoff is not None and cutoff <= params["r_e"]:
             raise ValueError(f"{where}.cutoff = {cutoff:g} is at or below the minimum of the Morse "
                              f"potential, r_e = {params['r_e']:g}: it must be larger")

@@ -184,8 +184,13 @@ def surface_potential(surf: dict, raw: dict, units: dict, notes: list) -> tuple[
         for k in ("gamma0", "gamma1"):
             m = getattr(derived, k)
             if not m.value > 0:
-                raise SceneError(f"surface.potential gives {k} = {m.value:.4g} <= 0 ((2.61), (2.65)): "
-                                 "this potential has no positive surface tension; check its constants")
+                why = "this potential has no positive surface tension; check its constants"
+                if pot.kind == "morse" and pot.core == 0.0:
+                    ar = pot.params["alpha"] * pot.params["r_e"]
+                    why = (f"a Morse potential without a hard core has gamma0 < 0 once alpha r_e > ln 32 = 3.466 (its "
+                           f"soft repulsion outweighs the attraction); here alpha r_e = {ar:.4g}: give "
+                           "surface.potential.core, a hard-sphere radius near r_e, as Lennard-Jones has sigma")
+                raise SceneError(f"surface.potential gives {k} = {m.value:.4g} <= 0 ((2.61), (2.65)): {why}")
         notes.append(f"surface.potential ({pot.kind}): gamma0 = {derived.gamma0.value:.6g} "
                      f"(+- {derived.gamma0.error:.1e}) by (2.61), gamma1 = {derived.gamma1.value:.6g} "
                      f"(+- {derived.gamma1.error:.1e}) by (2.65), Phi0 = {derived.phi0.value:.6g} by (2.51) "

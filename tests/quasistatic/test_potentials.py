@@ -93,3 +93,27 @@ def test_tilted_gamma0_by_its_integral_has_the_sqrt_factor_of_2_61(expo):
 def test_bad_potential_names_the_key(spec, key):
     with pytest.raises(ValueError, match=key.replace(".", r"\.")):
         make_potential(spec)
+
+
+COPPER = {"kind": "morse", "depth": 0.3429, "alpha": 1.3588, "r_e": 2.866, "density": 0.0847}   # Girifalco-Weizer
+
+
+def test_a_morse_hard_core_near_zero_is_no_core_and_one_near_r_e_makes_copper_s_gamma0_positive():
+    from quasistatic.potentials import excess_properties, make_potential
+    bare = excess_properties(make_potential(COPPER))
+    assert bare.gamma0.value < 0 < COPPER["alpha"] * COPPER["r_e"] - math.log(32.0)
+    tiny = excess_properties(make_potential(dict(COPPER, core=1e-6)))
+    assert tiny.gamma0.value == pytest.approx(bare.gamma0.value, rel=1e-9)
+    cored = excess_properties(make_potential(dict(COPPER, core=COPPER["r_e"])))
+    assert cored.gamma0.value > 0 and cored.gamma1.value > 0
+
+
+def test_a_scene_with_a_bare_morse_copper_names_the_hard_core(tmp_path, capsys):
+    from propagate.cli import main
+    from tests.propagate.scenes import CCTS
+    text = CCTS.replace("gamma0 = 0.1\ngamma1 = 1.0", 'potential = {kind = "morse", depth = 0.3429, alpha = 1.3588, '
+                        "r_e = 2.866, density = 0.0847}")
+    (tmp_path / "s.toml").write_text(text)
+    assert main(["run", str(tmp_path / "s.toml"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "surface.potential.core" in err and "ln 32" in err and len(err.strip().splitlines()) == 1
