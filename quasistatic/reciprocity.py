@@ -25,6 +25,8 @@ from .models.parameters import check_choice, check_finite, shear_sign, validate
 TERMS = {("lefm", "closed-form"): 64, ("constant", "spectral"): 64, ("constant", "chebyshev"): 400,
          ("curvature", "spectral"): 128, ("curvature", "galerkin"): 128,
          ("steigmann-ogden", "spectral"): 64, ("steigmann-ogden", "galerkin"): 64}
+#: the largest resolution the tol loop climbs to
+MAX_TERMS = 2048
 #: the method ``auto`` picks: the cheapest series that takes a face pressure
 AUTO = {"lefm": "closed-form", "constant": "spectral", "curvature": "galerkin", "steigmann-ogden": "spectral"}
 _GX, _GW = np.polynomial.legendre.leggauss(256)
@@ -37,7 +39,8 @@ class Reciprocity:
     """Works of two face pressures on each other's openings (per face, units ``E a^2``).
 
     ``asymmetry = |W_AB - W_BA| / max(|W_AB|, |W_BA|)``; ``error_estimate`` bounds its error
-    (difference from the half resolution, plus the rounding floor).
+    (difference from the half resolution, plus the rounding floor).  ``notes`` says where the
+    resolution stopped short of ``tol``.
     """
 
     work_ab: float
@@ -46,6 +49,7 @@ class Reciprocity:
     error_estimate: float
     method: str
     resolution: int
+    notes: tuple = ()
 
 
 def _as_pressure(name: str, value):
@@ -91,7 +95,7 @@ def _methods(model: str) -> tuple[str, ...]:
 def reciprocity(model: str, *, nu: float, gamma0: float = 0.0, gamma1: float = 0.0,
                 formulation: str = "consistent", loads=(1.0, lambda x: x * x),
                 method: str = "auto", terms: int | None = None, stretching: float = 0.0,
-                bending: float = 0.0) -> Reciprocity:
+                bending: float = 0.0, tol: float = 1e-6) -> Reciprocity:
     """Betti asymmetry of ``model`` for the face pressures ``loads = (p_A, p_B)``.
 
     Parameters
@@ -105,7 +109,13 @@ def reciprocity(model: str, *, nu: float, gamma0: float = 0.0, gamma1: float = 0
         ``auto`` (closed-form series, enriched series, Petrov-Galerkin), or ``chebyshev``
         (constant), ``spectral``/``galerkin`` (curvature).
     terms : int, optional
-        Series resolution (default per method, :data:`TERMS`).
+        A fixed series resolution.  Without it the resolution doubles from :data:`TERMS` (per
+        method) until the error estimate of the asymmetry is at most ``tol`` times it (or ``tol``
+        where it is below 1), up to :data:`MAX_TERMS`; the notes say where it stops short (the printed
+        formulation needs more terms than its ``k*``: at ``gamma1 = 0.001`` the default 128 gave
+        0.237 +- 0.15, converged 0.417).
+    tol : float
+        Relative tolerance of the asymmetry when ``terms`` is not given.
 
     Returns
     -------
@@ -124,10 +134,13 @@ def reciprocity(model: str, *, nu: float, gamma0: float = 0.0, gamma1: float = 0
     if isinstance(loads, (str, bytes)) or not hasattr(loads, "__len__") or len(loads) != 2:
         raise ValueError(f"loads must be a pair (p_A, p_B) of face pressures, got {loads!r}")
     p_a, p_b = _as_pressure("loads[0]", loads[0]), _as_pressure("loads[1]", loads[1])
-    if terms is None:
+    fixed = terms is not None
+    if not fixed:
         terms = TERMS[(model, method)]
-    if isinstance(terms, bool) or not isinstance(terms, (int, np.integer)) or not 4 <= terms <= 2048:
-        raise ValueError(f"terms must be an integer in 4..2048, got {terms!r}")
+    if isinstance(terms, bool) or not isinstance(terms, (int, np.integer)) or not 4 <= terms <= MAX_TERMS:
+        raise ValueError(f"terms must be an integer in 4..{MAX_TERMS}, got {terms!r}")
+    if not (isinstance(tol, (int, float)) and not isinstance(tol, bool) and 0.0 < tol < 1.0):
+        raise ValueError(f"tol must satisfy 0 < tol < 1, got {tol!r}")
     x = np.cos(_THETA)
 
     def works(k):
@@ -139,6 +152,17 @@ def reciprocity(model: str, *, nu: float, gamma0: float = 0.0, gamma1: float = 0
         scale = max(abs(w[0]), abs(w[1]), 1e-300)
         return abs(w[0] - w[1]) / scale
 
-    fine, coarse = works(int(terms)), works(int(terms) // 2)
-    err = abs(asym(fine) - asym(coarse)) + 1e-13
-    return Reciprocity(fine[0], fine[1], asym(fine), err, method, int(terms))
+    k = int(terms)
+    coarse, fine = works(k // 2), works(k)
+    notes = ()
+    while True:
+        err = abs(asym(fine) - asym(coarse)) + 1e-13
+        if fixed or err <= tol * min(1.0, max(asym(fine), 1e-300)) or err <= 1e-12:
+            break
+        if 2 * k > MAX_TERMS:
+            why = (f"tol={tol:g} not met at the largest resolution {k} (error estimate {err:.2e} of the "
+                   f"asymmetry {asym(fine):.4g})")
+            notes = (why,)
+            break
+        k, coarse, fine = 2 * k, fine, works(2 * k)
+    return Reciprocity(fine[0], fine[1], asym(fine), err, method, k, notes)

@@ -175,3 +175,15 @@ def test_closed_form_crack_volume_equals_quadrature_of_the_opening(model, kw):
     from quasistatic.fields import crack_volume_by_quadrature
     rep = solve(model, nu=0.33, sigma=1.0, **kw).representation
     assert math.isclose(crack_volume(rep), crack_volume_by_quadrature(rep), rel_tol=1e-8)
+
+
+def test_the_reciprocity_default_meets_its_tolerance_where_the_printed_k_star_needs_more_terms():
+    # printed, gamma1 = 0.001: 128 terms (the old default) gave 0.2366 +- 0.15; converged 0.4172
+    from quasistatic.reciprocity import reciprocity
+    r = reciprocity("curvature", nu=0.33, gamma0=0.1, gamma1=0.001, formulation="printed")
+    assert r.resolution > 128 and not r.notes
+    assert r.error_estimate <= 1e-6 * r.asymmetry
+    fine = reciprocity("curvature", nu=0.33, gamma0=0.1, gamma1=0.001, formulation="printed", terms=2048)
+    assert abs(r.asymmetry - fine.asymmetry) <= r.error_estimate
+    fixed = reciprocity("curvature", nu=0.33, gamma0=0.1, gamma1=0.001, formulation="printed", terms=128)
+    assert fixed.resolution == 128 and fixed.error_estimate > 0.1      # a fixed resolution is kept, and says so
