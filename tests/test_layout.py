@@ -100,3 +100,16 @@ def test_the_lower_layers_import_without_the_upper_ones(module):
             "print(bad)\n")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=ROOT)
     assert p.stdout.strip() == "[]"
+
+
+def test_every_folder_of_the_packages_is_in_the_distribution():
+    # a regular (not editable) install takes the packages setuptools finds with pyproject's rule
+    import tomllib
+
+    from setuptools import find_packages
+    with open(ROOT / "pyproject.toml", "rb") as fh:
+        rule = tomllib.load(fh)["tool"]["setuptools"]["packages"]["find"]
+    found = set(find_packages(str(ROOT), include=rule["include"]))
+    folders = {".".join(p.relative_to(ROOT).parent.parts) for pkg in ("quasistatic", "propagate")
+               for p in (ROOT / pkg).rglob("__init__.py")}
+    assert found == folders and "quasistatic.methods" in found and "propagate.drivers.dynamic" in found
