@@ -137,7 +137,7 @@ def check_value(where: str, value, types, check):
         if not value.strip() or any(c in value for c in "\n\r\t") or len(value) > 40:
             raise SceneError(f"{where} must be a unit string such as \"m\", \"Pa\", \"s\" or \"1\", "
                              f"got {value!r}")
-        return value.strip()
+        return check_unit(where, value.strip())
     if isinstance(check, tuple):
         if value not in check:
             raise SceneError(f"{where} must be one of {', '.join(check)}; got {value!r}")
@@ -163,4 +163,51 @@ def check_value(where: str, value, types, check):
                        "resolution": "in 1..4096", "points": "in 3..10001", "fraction": "in (0, 1]",
                        "outputs": "in 2..100000", "count": "in 1..100000"}[check]
             raise SceneError(f"{where} must be {allowed}, got {value!r}")
+    return value
+
+
+#: a unit of the dimension each unit key must have, and the units every scene in runs/ and the usual
+#: SI prefixes use, known without loading pint's registry (about 0.5 s); a test checks each of them
+#: against pint
+REFERENCE_UNITS = {"length": "m", "stress": "Pa", "time": "s"}
+KNOWN_UNITS = {
+    "length": ("m", "cm", "mm", "um", "nm", "pm", "angstrom", "km"),
+    "stress": ("Pa", "kPa", "MPa", "GPa", "TPa", "bar", "psi"),
+    "time": ("s", "ms", "us", "ns", "ps", "fs", "min", "h"),
+}
+
+
+def check_unit(where: str, value: str) -> str:
+    """``value`` as the unit of ``units.length``, ``units.stress`` or ``units.time``: ``1`` (scaled)
+    or a unit of that dimension, as the pint library reads it; :class:`SceneError` naming the key
+    otherwise (``stress = "kg"`` or ``length = "nmx"`` were taken as they were)."""
+    key = where.rsplit(".", 1)[-1]
+    if value == "1" or value in KNOWN_UNITS.get(key, ()):
+        return value
+    return _checked_by_pint(where, key, value)
+
+
+_REGISTRY = None
+
+
+def unit_registry():
+    """pint's unit registry, made once per process."""
+    global _REGISTRY
+    if _REGISTRY is None:
+        import pint
+        _REGISTRY = pint.UnitRegistry()
+    return _REGISTRY
+
+
+def _checked_by_pint(where: str, key: str, value: str) -> str:
+    ureg = unit_registry()
+    try:
+        unit = ureg.parse_units(value)
+    except Exception:                                    # noqa: BLE001 - pint raises several kinds
+        raise SceneError(f"{where} = {value!r} is not a unit (pint does not know it); give e.g. "
+                         f"{', '.join(KNOWN_UNITS[key][:3])} or 1") from None
+    wanted = ureg.parse_units(REFERENCE_UNITS[key]).dimensionality
+    if unit.dimensionality != wanted:
+        raise SceneError(f"{where} = {value!r} is a unit of {unit.dimensionality}, not of {wanted} (give e.g. "
+                         f"{', '.join(KNOWN_UNITS[key][:3])} or 1)")
     return value

@@ -216,3 +216,28 @@ def test_inputs_that_ended_in_internal_errors_exit_2_in_one_line(tmp_path, capsy
               "density 1e300": "dynamics.density"}[case]
     assert needle in err and len(err.strip().splitlines()) == 1, err
     assert sorted(p.name for p in tmp_path.iterdir()) == before
+
+
+def test_every_unit_known_without_pint_is_a_unit_of_its_key_for_pint():
+    from propagate.scene.schema import KNOWN_UNITS, REFERENCE_UNITS, unit_registry
+    ureg = unit_registry()
+    for key, units in KNOWN_UNITS.items():
+        wanted = ureg.parse_units(REFERENCE_UNITS[key]).dimensionality
+        for u in units:
+            assert ureg.parse_units(u).dimensionality == wanted, (key, u)
+
+
+@pytest.mark.parametrize("key,value,needle", [("stress", "kg", "not of"), ("length", "nmx", "not a unit"),
+                                              ("length", "s", "not of"), ("time", "Pa", "not of")])
+def test_unit_strings_of_the_wrong_dimension_or_none_are_refused(tmp_path, capsys, key, value, needle):
+    scene = tmp_path / "s.toml"
+    scene.write_text(CCTS + f'\n[units]\n{key} = "{value}"\n')
+    assert main(["run", str(scene), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert f"units.{key}" in err and needle in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_unit_strings_that_pint_reads_are_kept_as_given():
+    from propagate.scene import parse_scene
+    sc = parse_scene(CCTS + '\n[units]\nlength = "nm"\nstress = "N/m**2"\ntime = "year"\n')
+    assert sc.units == {"length": "nm", "stress": "N/m**2", "time": "year"}
