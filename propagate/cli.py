@@ -9,6 +9,7 @@ step before, and ``--resume`` continues); 130 interrupted.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import sys
@@ -289,6 +290,25 @@ def cmd_plot(args) -> int:
     return 0
 
 
+@contextlib.contextmanager
+def _terminate_as_interrupt():
+    """SIGTERM handled as Ctrl-C (main thread only): the command's own interrupt handling then
+    ends it with its message and exit code 130, not a silent death by the signal."""
+    import signal
+    import threading
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def cmd_sweep(args) -> int:
     import os
 
@@ -328,9 +348,18 @@ def cmd_sweep(args) -> int:
             print(f"{len(sweep.points)} points; about {estimate_seconds(sweep, workers):.0f} s on "
                   f"{'the scheduler' if args.scheduler else f'{workers} local workers'} (a rough estimate)",
                   file=sys.stderr)
-        res = run_sweep(sweep, args.out, scheduler=args.scheduler, workers=args.workers,
-                        resume=args.resume, force=args.force, progress=not args.quiet,
-                        connect_timeout=args.connect_timeout)
+        with _terminate_as_interrupt():
+            res = run_sweep(sweep, args.out, scheduler=args.scheduler, workers=args.workers,
+                            resume=args.resume, force=args.force, progress=not args.quiet,
+                            connect_timeout=args.connect_timeout)
+    except KeyboardInterrupt:
+        if os.path.exists(args.out):
+            print(f"propagate sweep: interrupted; {args.out} holds every finished point (continue with: "
+                  f"propagate sweep {args.sweep} --out {args.out} --resume)", file=sys.stderr)
+        else:
+            print("propagate sweep: interrupted before the results file was written; nothing was written",
+                  file=sys.stderr)
+        return 130
     except (SweepError, FileLocked, SideFileError) as exc:
         raise InputError(str(exc)) from None
     except WriteError as exc:

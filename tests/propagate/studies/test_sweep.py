@@ -153,6 +153,30 @@ def test_killed_sweep_resumes_to_same_file_contents(tmp_path):
     _same_file(ref, out)
 
 
+@pytest.mark.slow
+def test_sigterm_ends_a_sweep_with_one_line_naming_the_resume_and_exit_130(tmp_path):
+    big = SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.01, 1.0, 40] }").replace(
+        "{ linear = [0.5, 2.0, 3] }", "{ linear = [0.5, 2.0, 30] }").replace(
+        "batch = 4", "batch = 20\nflush_seconds = 0.05")
+    (tmp_path / "big.toml").write_text(big)
+    out = tmp_path / "run.h5"
+    proc = subprocess.Popen([sys.executable, "-m", "propagate.cli", "sweep", str(tmp_path / "big.toml"),
+                             "--out", str(out), "--quiet", "--workers", "1"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and not out.exists():
+        time.sleep(0.05)
+    time.sleep(0.3)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    last = err.strip().splitlines()[-1]
+    assert last.startswith("propagate sweep: interrupted") and "--resume" in last and "Traceback" not in err
+    p = cli("sweep", str(tmp_path / "big.toml"), "--out", str(out), "--resume", "--quiet")
+    assert p.returncode == 0, p.stderr
+    assert load_results(str(out))["done"].all()
+
+
 def _free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
