@@ -50,20 +50,23 @@ def test_release_rate_equals_bulk_flux_plus_surface_flux_S11(nu, kw):
         assert abs(sol.tip_values["compliance_release_rate"] - total) > 1e-4 * total
 
 
-def test_release_rate_tangent_equals_finite_differences_of_resolved_problems():
-    nu, sigma, g0, cs, chi, k = 0.3, 0.01, 0.1, 0.1, 0.01, 64
-    sol = solve_steigmann_ogden(nu=nu, sigma=sigma, gamma0=g0, stretching=cs, bending=chi, terms=k)
-
+def _release_rate_by_finite_differences(nu, sigma, g0, cs, chi, k, h=1e-5) -> float:
+    """(S10) by a central difference in ``a`` of the potential's ``a``-dependent parts, dimensional:
+    ``Delta V(a)`` and ``int w`` over the faces of problems resolved at ``a (1 +- h)``."""
     def released_energy_terms(a):
-        # Delta V(a) and int w over the faces, dimensional in a (the potential's a-dependent parts, S10)
         rep = solve_series(check_parameters(nu, sigma, g0 / a, cs / a, chi / a**3), k)[0]
         return a * a * rep.crack_volume, a * math.pi * rep.d[0] / 2.0
 
-    h = 1e-5
     (v1, j1), (v0, j0) = released_energy_terms(1 + h), released_energy_terms(1 - h)
     w_far = -nu * (1 + nu) * sigma
-    fd = sigma / 4 * (v1 - v0) / (2 * h) - 0.5 * cs * w_far * (j1 - j0) / (2 * h)
-    assert sol.energy_release_rate == pytest.approx(fd, rel=1e-8)
+    return sigma / 4 * (v1 - v0) / (2 * h) - 0.5 * cs * w_far * (j1 - j0) / (2 * h)
+
+
+def test_release_rate_tangent_equals_finite_differences_of_resolved_problems():
+    nu, sigma, g0, cs, chi, k = 0.3, 0.01, 0.1, 0.1, 0.01, 64
+    sol = solve_steigmann_ogden(nu=nu, sigma=sigma, gamma0=g0, stretching=cs, bending=chi, terms=k)
+    assert sol.energy_release_rate == pytest.approx(_release_rate_by_finite_differences(nu, sigma, g0, cs, chi, k),
+                                                    rel=1e-8)
 
 
 def test_without_stretching_and_bending_it_is_the_constant_tension_model():
@@ -140,14 +143,7 @@ def test_large_stretching_moduli_make_g_negative_under_tension_by_finite_differe
     # parameters of issue 25 where the new faces' pre-strain energy outweighs the compliance part
     nu, sigma, g0, cs, chi, k = 0.45, 1.0, 1.0, 10.0, 0.1, 64
     sol = solve_steigmann_ogden(nu=nu, sigma=sigma, gamma0=g0, stretching=cs, bending=chi, terms=k)
-
-    def terms(a):
-        rep = solve_series(check_parameters(nu, sigma, g0 / a, cs / a, chi / a**3), k)[0]
-        return a * a * rep.crack_volume, a * math.pi * rep.d[0] / 2.0
-
-    h = 1e-5
-    (v1, j1), (v0, j0) = terms(1 + h), terms(1 - h)
-    fd = sigma / 4 * (v1 - v0) / (2 * h) - 0.5 * cs * (-nu * (1 + nu) * sigma) * (j1 - j0) / (2 * h)
+    fd = _release_rate_by_finite_differences(nu, sigma, g0, cs, chi, k)
     assert sol.energy_release_rate == pytest.approx(fd, rel=1e-7)
     assert sol.energy_release_rate == pytest.approx(-0.0271, abs=5e-5)
     assert sol.tip_values["compliance_release_rate"] > 0.3

@@ -42,6 +42,16 @@ def _resume(path):
                           capture_output=True, text=True, check=False, timeout=300)
 
 
+def _assert_edit_refused(path, old: str, new: str, needle: str) -> None:
+    """Edit the stored scene; --resume must refuse in one line naming ``needle``, the file unchanged."""
+    _edit_scene(path, old, new)
+    before = path.read_bytes()
+    p = _resume(path)
+    assert p.returncode == 2, p.stderr
+    assert needle in p.stderr and "nothing was changed" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert path.read_bytes() == before
+
+
 QUASI_STATIC = CCTS.replace("stop = 0.02\nsteps = 21", "stop = 0.02\nsteps = 61")
 
 
@@ -56,12 +66,7 @@ def test_a_quasi_static_history_whose_scene_was_edited_is_not_resumed(tmp_path, 
     path = tmp_path / "h.h5"
     simulate(parse_scene(QUASI_STATIC), out=str(path))
     _cut(path, 38)                            # the tips have grown since row 33: da shows in the rows
-    _edit_scene(path, old, new)
-    before = path.read_bytes()
-    p = _resume(path)
-    assert p.returncode == 2, p.stderr
-    assert needle in p.stderr and "nothing was changed" in p.stderr and len(p.stderr.strip().splitlines()) == 1
-    assert path.read_bytes() == before
+    _assert_edit_refused(path, old, new, needle)
 
 
 def test_an_unedited_history_still_resumes_to_the_uninterrupted_run(tmp_path):
@@ -84,12 +89,7 @@ def test_a_dynamic_history_whose_scene_was_edited_is_not_resumed(tmp_path, old, 
     path = tmp_path / "d.h5"
     simulate(parse_scene((RUNS / "nano_dynamic.toml").read_text()), out=str(path))
     _cut(path, 120)                           # the tip moves at row 119: speed and dissipation > 0
-    _edit_scene(path, old, new)
-    before = path.read_bytes()
-    p = _resume(path)
-    assert p.returncode == 2, p.stderr
-    assert needle in p.stderr and "nothing was changed" in p.stderr and len(p.stderr.strip().splitlines()) == 1
-    assert path.read_bytes() == before
+    _assert_edit_refused(path, old, new, needle)
 
 
 @pytest.mark.parametrize("mode", ["quasi-static", "dynamic"])
