@@ -49,10 +49,20 @@ class InputError(Exception):
 
 
 def _json_value(v):
-    """JSON has no infinity or NaN: they are written as ``null``."""
+    """JSON has no infinity or NaN: they are written as ``null``; numpy scalars and arrays (a
+    history's attributes) as the numbers and lists they hold, bytes as text, anything else by name."""
+    import numpy as np
+    if isinstance(v, np.generic):
+        v = v.item()
+    elif isinstance(v, np.ndarray):
+        return [_json_value(x) for x in v.tolist()]
+    elif isinstance(v, bytes):
+        return v.decode("utf-8", "replace")
     if isinstance(v, float) and not math.isfinite(v):
         return None
-    return v
+    if v is None or isinstance(v, (bool, int, float, str, list, dict, tuple)):
+        return v
+    return str(v)
 
 
 def _print_table(rows: dict) -> None:

@@ -15,7 +15,9 @@ import numpy as np
 
 from ..files.history import (
     DYNAMIC_DISSIPATION_FROM,
+    DYNAMIC_FIELDS,
     FORMAT_VERSION,
+    STEP_FIELDS,
     HDF5Writer,
     History,
     HistoryError,
@@ -139,6 +141,11 @@ def resume(path: str, *, progress: bool = False, observers=(), flush: tuple | No
             raise HistoryError(f"{path}: a dynamic history of format_version {version}, whose dissipation columns "
                                "held (released - surface) / 2; these now hold the (5.10) dissipation: run the "
                                "scene again (nothing was changed)")
+        columns = {**STEP_FIELDS, **(DYNAMIC_FIELDS if scene.mode == "dynamic" else {})}
+        missing = [k for k in columns if k not in hist.steps]
+        if missing:
+            raise HistoryError(f"{path}: the column /steps/{missing[0]} is missing, so the rows cannot be "
+                               "continued (nothing was changed)")
         _check_rows(hist, scene, path)
         return drive(DRIVERS[scene.mode], scene, out=path, resumed=hist, progress=progress, observers=observers,
                      flush=flush, lock=lock)

@@ -583,7 +583,7 @@ DECLARED_PER_BYTE = 64
 DECLARED_SLACK = 2**26
 
 
-def _validate_layout(f, path: str) -> None:
+def _validate_layout(f, path: str, version: int) -> None:
     """Accept only the layout this program writes: no external or soft links, no virtual datasets
     and no external storage anywhere (a crafted file could make ``--resume`` write into another
     file, or a reader read one), 1-D numeric chunked step arrays with every required column, 2-D
@@ -626,7 +626,14 @@ def _validate_layout(f, path: str) -> None:
             bad(f"/steps/{name} is not a 1-D chunked numeric array")
         if name not in known:
             bad(f"/steps/{name} is not a quantity of a history")
-    missing = [name for name in REQUIRED_STEPS if name not in f["steps"]]
+    # every column this program writes (version 3 on; a dynamic history's too), and the summary's of
+    # version 2 (its relative error estimate under the old name)
+    required = [*REQUIRED_STEPS, "resolution", "tip_energy_flux"] if version < 3 else list(STEP_FIELDS)
+    if "time" in f["steps"] or f.attrs.get("mode") in ("dynamic", b"dynamic"):
+        required += list(DYNAMIC_FIELDS)
+    missing = [name for name in required if name not in f["steps"]]
+    if not any(k in f["steps"] for k in ("relative_error_estimate", *RENAMED)):
+        missing.append("relative_error_estimate")
     if missing:
         bad(f"/steps/{missing[0]} is missing")
     for name, (axis, _, _) in PROFILE_FIELDS.items():
@@ -645,6 +652,16 @@ def _validate_layout(f, path: str) -> None:
     if isinstance(wall, (bool, np.bool_)) or not isinstance(wall, (int, float, np.integer, np.floating)) \
             or not math.isfinite(float(wall)):
         bad("the root attribute wall_time_s is not a finite number")
+
+
+def _text(value):
+    """An attribute as stored, with text made printable: bytes and strings that hold bytes which are
+    no UTF-8 (h5py keeps them as surrogates) get U+FFFD in their place."""
+    if isinstance(value, bytes):
+        return value.decode("utf-8", "replace")
+    if isinstance(value, str):
+        return value.encode("utf-8", "surrogateescape").decode("utf-8", "replace")
+    return value
 
 
 def _format_version(value, path: str) -> int:
@@ -672,7 +689,7 @@ def _read(f, path: str) -> tuple:
                            f"program reads ({FORMAT_VERSION}); upgrade nanofracture")
     if version < 1:
         raise HistoryError(f"{path}: missing or invalid format_version attribute")
-    _validate_layout(f, path)
+    _validate_layout(f, path, version)
     if version not in READABLE_VERSIONS:
         raise HistoryError(f"{path}: history format_version {version} predates the energy fields of "
                            f"version {READABLE_VERSIONS[0]} (its tip_energy_flux is Irwin's value, wrong for the "
@@ -686,7 +703,10 @@ def _read(f, path: str) -> tuple:
     for k in PROFILE_FIELDS:
         prof[k] = f["profiles"][k][:n]
     events = [_event_from_row(r) for r in f["events"][...] if int(r["step"]) < n]
-    meta = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
+    meta = {k: _text(v) for k, v in f.attrs.items()}
+    if "\ufffd" in meta.get("scene", ""):
+        raise HistoryError(f"{path}: not a history this program wrote (the root attribute scene is not UTF-8 "
+                           "text); nothing was changed")
     return n, steps, prof, events, meta
 
 
