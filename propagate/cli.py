@@ -163,22 +163,22 @@ def _check_output(flag: str, path: str, suffix: str | tuple, force: bool | None 
         raise InputError(f"{flag} {path}: directory {parent} is not writable")
 
 
-#: the longest suffix of a file written beside an output (propagate.files.sidefiles.SUFFIXES)
-SIDE_SUFFIX = max(len(s) for s in (".lock", ".shadow", ".prev", ".new"))
-
-
 def _check_name_length(flag: str, path: str) -> None:
-    """The file name, with the longest companion suffix, within the file system's limit."""
+    """The file name, with the longest companion suffix (:data:`propagate.files.sidefiles.SUFFIXES`),
+    within the file system's limit."""
     import os
+
+    from .files.sidefiles import SUFFIXES
+    side = max(len(s) for s in SUFFIXES)
     parent = os.path.dirname(os.path.abspath(path)) or "."
     try:
         limit = os.pathconf(parent, "PC_NAME_MAX")
     except (OSError, ValueError):
         limit = 255
     name = len(os.fsencode(os.path.basename(path)))
-    if name + SIDE_SUFFIX > limit:
-        raise InputError(f"{flag}: the file name is {name} bytes; with the {SIDE_SUFFIX}-byte suffix of the files "
-                         f"written beside it the file system here takes at most {limit - SIDE_SUFFIX}")
+    if name + side > limit:
+        raise InputError(f"{flag}: the file name is {name} bytes; with the {side}-byte suffix of the files "
+                         f"written beside it the file system here takes at most {limit - side}")
 
 
 def _probe_writable(flag: str, path: str) -> None:
