@@ -182,9 +182,7 @@ def read_consistent(path: str, read: Callable[[h5py.File], object], tries: int =
     for _ in range(tries):
         before = _signature(path)
         try:
-            with _open_for_reading(path) as f:
-                if os.fstat(f.id.get_vfd_handle()).st_ino != before[0]:
-                    raise _Changed
+            with _open_for_reading(path, before[0]) as f:
                 result = read(f)
         except _Changed:
             result = _Changed
@@ -198,15 +196,43 @@ def read_consistent(path: str, read: Callable[[h5py.File], object], tries: int =
     raise OSError(f"{path} kept changing while it was read ({tries} attempts)") from last
 
 
-def _open_for_reading(path: str) -> h5py.File:
-    """Without HDF5 file locks (the writer uses none); if this process already has the file open
-    with locks (an xarray dataset, say), HDF5 insists on the same flags: then with them."""
+def _open_in_this_process(inode: int) -> bool:
+    """Whether this process holds the inode open through h5py already (an xarray dataset, a
+    ``h5py.File`` of the user's, say)."""
+    for fid in h5py.h5f.get_obj_ids(types=h5py.h5f.OBJ_FILE):
+        try:
+            if os.fstat(fid.get_vfd_handle()).st_ino == inode:
+                return True
+        except (OSError, ValueError, TypeError):
+            continue
+    return False
+
+
+def _open_for_reading(path: str, inode: int) -> h5py.File:
+    """``path`` for reading, with ``inode`` the inode it named just before (:class:`_Changed` if it
+    names another one now).  Without HDF5 file locks (the writer uses none).
+
+    The writer's transactions alternate ``path`` between two inodes, and change the one it does
+    not name.  A handle this process kept open on an inode (an xarray dataset, say) keeps HDF5's
+    cached metadata of it, which HDF5 shares with a new open of the same inode: a read then mixes
+    the old metadata with the new data ("corrupt or truncated").  So where this process holds the
+    inode open already, the file is read from a copy of its bytes in memory instead."""
+    import io
+    if _open_in_this_process(inode):
+        with open(path, "rb") as fh:
+            if os.fstat(fh.fileno()).st_ino != inode:
+                raise _Changed
+            return h5py.File(io.BytesIO(fh.read()), "r")
     try:
-        return h5py.File(path, "r", locking=False)
+        f = h5py.File(path, "r", locking=False)
     except OSError as exc:
         if "locking flag" not in str(exc):
             raise
-        return h5py.File(path, "r")
+        f = h5py.File(path, "r")
+    if os.fstat(f.id.get_vfd_handle()).st_ino != inode:
+        f.close()
+        raise _Changed
+    return f
 
 
 class _Changed(Exception):

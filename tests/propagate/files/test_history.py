@@ -392,3 +392,34 @@ def test_a_fifo_in_place_of_a_history_is_refused_without_blocking(tmp_path, comm
             timeout=60)
     assert p.returncode == 2, p.stderr
     assert "not a regular file" in p.stderr and len(p.stderr.strip().splitlines()) == 1, p.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("handle", ["h5py", "xarray"])
+def test_a_reader_holding_the_live_history_open_in_its_process_still_reads_it_whole(tmp_path, handle):
+    # the writer alternates the path between two inodes; HDF5 shares the metadata of an inode this
+    # process already has open, so a load through the path mixed old metadata with new data
+    import h5py
+    scene = tmp_path / "long.toml"
+    scene.write_text(LONG)
+    out = tmp_path / "live.h5"
+    proc = subprocess.Popen([sys.executable, "-m", "propagate.cli", "run", str(scene), "--out", str(out),
+                             "--quiet", "--flush-steps", "1"], stdout=subprocess.DEVNULL)
+    while not out.exists() and proc.poll() is None:
+        time.sleep(0.01)
+    if handle == "h5py":
+        held = h5py.File(out, "r", locking=False)
+    else:
+        import xarray as xr
+        held = xr.open_dataset(out, group="steps", engine="h5netcdf", phony_dims="sort")
+    reads = 0
+    try:
+        while proc.poll() is None or reads == 0:
+            hist = load(str(out))                    # a HistoryError here is the defect
+            assert np.array_equal(hist.steps["step"], np.arange(len(hist)))
+            reads += 1
+            time.sleep(0.02)
+    finally:
+        held.close()
+        proc.wait(timeout=300)
+    assert proc.returncode == 0 and reads >= 1
