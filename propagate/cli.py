@@ -246,9 +246,10 @@ def cmd_plot(args) -> int:
 
     import h5py
 
+    from .files.sidefiles import SideFileError
     from .scene import parse_scene
     from .studies.sweep import SweepError, load_results
-    from .views.plots import plot_history, plot_sweep
+    from .views.plots import PlotError, plot_history, plot_sweep
 
     src = args.history
     fmt = None
@@ -281,14 +282,11 @@ def cmd_plot(args) -> int:
         numeric = [k for k, v in res["outputs"].items() if not isinstance(v, list)]
         if output not in numeric:
             raise InputError(f"--output must be one of {', '.join(numeric)}; got {output!r}")
-        from .files.sidefiles import SideFileError
-        from .views.plots import PlotError
         try:
             paths = plot_sweep(res, out, output, x, y)
         except (PlotError, SideFileError) as exc:
             raise InputError(str(exc)) from None
     else:
-        from .files.sidefiles import SideFileError
         hist = _load_history(src)
         scene = parse_scene(hist.scene_text)
         try:

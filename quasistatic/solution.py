@@ -432,8 +432,7 @@ class BodyForceSolution(Solution):
 
     @property
     def error_estimate(self) -> float:
-        key = {"curvature": "tip_curvature", "constant": "tip_slope",
-               "lefm": "stress_intensity_ratio"}[self.model]
+        key = MODELS[self.model].primary or "stress_intensity_ratio"
         return float(self.error_estimates.get(key, 0.0))
 
     @property

@@ -19,6 +19,7 @@ estimate is then ``inf``.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 
@@ -69,17 +70,15 @@ def _tip_values(model, params, sign, rep, system, body=None) -> dict:
     With a body force: the tip quantities, ``b0``, the crack volume and (``lefm``) the
     stress-intensity ratio; the energy quantities are not derived for it."""
     out = {"tip_slope": float(rep.tip_slope), "tip_curvature": float(rep.tip_curvature)}
-    if body is not None:
-        if hasattr(rep, "b0_from_equation") and params.zeta2 >= 1e-3:
-            out["b0"] = rep.b0_from_equation(params.sigma, params.gamma0, params.zeta2, params.gamma1, sign)
-        out["crack_volume"] = crack_volume(rep)
-        if model == "lefm":
-            out["stress_intensity_ratio"] = rep.intensity * params.zeta1 / params.sigma if params.sigma else 0.0
-        return out
     if hasattr(rep, "b0_from_equation") and params.zeta2 >= 1e-3:
         out["b0"] = rep.b0_from_equation(params.sigma, params.gamma0, params.zeta2, params.gamma1, sign)
-    elif hasattr(rep, "b0"):
+    elif hasattr(rep, "b0") and body is None:
         out["b0"] = float(rep.b0)
+    if body is not None:
+        out["crack_volume"] = crack_volume(rep)
+        if model == "lefm":
+            out["stress_intensity_ratio"] = _intensity_ratio(params, rep)
+        return out
     if MODELS[model].shear_faces:
         out["tip_face_strain"] = float(face_strain(model, params, sign, rep, np.array(1.0)))
     tangent = DISCRETISATIONS[(model, rep.method)].tangent(rep, system, params, sign)
@@ -97,10 +96,15 @@ def _primary(model: str, body=None) -> str:
     return MODELS[model].primary or "tip_slope"
 
 
+def _intensity_ratio(params, rep) -> float:
+    """``K / (sigma sqrt(pi))`` of LEFM with a body force, from the square-root term's strength."""
+    return rep.intensity * params.zeta1 / params.sigma if params.sigma else 0.0
+
+
 def _primary_value(model: str, params, rep, body=None) -> float:
     """The primary tip quantity of :func:`_primary` straight from the representation."""
     if body is not None and model == "lefm":
-        return rep.intensity * params.zeta1 / params.sigma if params.sigma else 0.0
+        return _intensity_ratio(params, rep)
     return float(getattr(rep, _primary(model)))
 
 
@@ -176,23 +180,21 @@ def check_arguments(model: str, *, nu: float, sigma: float, gamma0: float = 0.0,
 
 
 def _adapt(model, disc: Method, params, sign, fixed, tol, body_force) -> tuple:
-    """Solve at the fixed resolution, or climb the method's resolutions to ``tol``; the method's
-    own limits of the estimate applied: ``(adapted, warnings)``."""
-    first, cap = disc.first, disc.cap
+    """Solve at the fixed resolution, or climb the method's resolutions to ``tol``, with the
+    method's own limits of the estimate applied (:class:`~quasistatic.numerics.estimates.Adapted`)."""
+    first = disc.first
     start = disc.hook("start")
     if fixed is None and start is not None:
-        first, fixed = start(params, sign, tol, first, cap)
+        first, fixed = start(params, sign, tol, first, disc.cap)
     floor = disc.hook("estimate_floor")
     prob = problem(model, disc, params, sign, body_force)
     ladder = disc.ladder
     if fixed is not None:
         adapted = at_fixed(prob, ladder, fixed, disc.order, floor)
     else:
-        also = ("energy_release_rate",) if model == "constant" and body_force is None else ()
-        # constant tension: the energy criterion compares G = gamma0 phi(1)^2 (E3), whose
-        # relative error is about twice the tip slope's, so G must meet tol too
-        adapted = refine(prob, type(ladder)(first, cap, ladder.minimum, ladder.step), tol, disc.order,
-                         also=also, rounding=floor)
+        also = MODELS[model].tol_also if body_force is None else ()
+        adapted = refine(prob, dataclasses.replace(ladder, first=first), tol, disc.order, also=also,
+                         rounding=floor)
     unestimated = disc.hook("unestimated")
     why = unestimated(params, sign, adapted.rep) if unestimated is not None else ""
     if why:

@@ -54,4 +54,7 @@ MODEL = SurfaceModel(
     name="constant", equation="(3.41) gamma0 phi' + (zeta1/pi) PV int phi/(r-x) dr = -sigma",
     primary="tip_slope", methods=("auto", "spectral", "chebyshev", "hp"),
     body_force_methods=("auto", "spectral", "chebyshev"), auto_method=auto_method, auto_body_force="spectral",
-    face_traction=face_traction, tip_flux=tip_flux, normal_faces=True, shear_faces=False)
+    face_traction=face_traction, tip_flux=tip_flux, normal_faces=True, shear_faces=False,
+    # the energy criterion compares G = gamma0 phi(1)^2 (E3), whose relative error is about twice
+    # the tip slope's, so G must meet tol too
+    tol_also=("energy_release_rate",))

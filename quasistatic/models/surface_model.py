@@ -41,6 +41,8 @@ class SurfaceModel:
         the tip quantities ``tip_slope`` and ``b0``.
     normal_faces, shear_faces : bool
         Whether the faces carry a normal (``-gamma0 u2,11``) or a shear traction.
+    tol_also : tuple of str
+        Tip quantities besides the primary one that ``tol`` must also hold (without a body force).
     """
 
     name: str
@@ -54,3 +56,4 @@ class SurfaceModel:
     tip_flux: Callable[[object, float, Mapping], float]
     normal_faces: bool
     shear_faces: bool
+    tol_also: tuple[str, ...] = ()
