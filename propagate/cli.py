@@ -44,6 +44,30 @@ def _write_failed(message: str) -> None:
     os._exit(WRITE_FAILED)
 
 
+def _no_room(exc: BaseException) -> bool:
+    """Whether ``exc`` (or what it was raised from) is a write that found no room."""
+    import errno
+    codes = {errno.ENOSPC, errno.EFBIG, getattr(errno, "EDQUOT", 122)}
+    while exc is not None:
+        if isinstance(exc, OSError) and exc.errno in codes or "No space left" in str(exc):
+            return True
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
+def _quiet_unraisable() -> None:
+    """HDF5 objects that h5py releases after a write found no room report it by printing
+    "Exception ignored in ..." (the write itself has failed and is reported as one line): those
+    reports are dropped; any other goes to Python's own hook."""
+    default = sys.unraisablehook
+
+    def hook(unraisable):
+        if unraisable.exc_value is not None and _no_room(unraisable.exc_value):
+            return
+        default(unraisable)
+    sys.unraisablehook = hook
+
+
 class InputError(Exception):
     """Bad input from the user: printed as one line, exit code 2."""
 
@@ -246,6 +270,7 @@ def cmd_plot(args) -> int:
 
     import h5py
 
+    from .files.outputs import all_or_none
     from .files.sidefiles import SideFileError
     from .scene import parse_scene
     from .studies.sweep import SweepError, load_results
@@ -283,14 +308,16 @@ def cmd_plot(args) -> int:
         if output not in numeric:
             raise InputError(f"--output must be one of {', '.join(numeric)}; got {output!r}")
         try:
-            paths = plot_sweep(res, out, output, x, y)
+            with all_or_none(out):
+                paths = plot_sweep(res, out, output, x, y)
         except (PlotError, SideFileError) as exc:
             raise InputError(str(exc)) from None
     else:
         hist = _load_history(src)
         scene = parse_scene(hist.scene_text)
         try:
-            paths = plot_history(hist, out, gamma1=scene.gamma1, title=scene.name)
+            with all_or_none(out):
+                paths = plot_history(hist, out, gamma1=scene.gamma1, title=scene.name)
         except SideFileError as exc:
             raise InputError(f"--out {exc}") from None
     for path in paths:
@@ -371,14 +398,21 @@ def cmd_sweep(args) -> int:
     except (SweepError, FileLocked, SideFileError) as exc:
         raise InputError(str(exc)) from None
     except WriteError as exc:
-        _write_failed(f"propagate sweep: could not write the results: {exc} (free space, then continue "
-                      "with --resume)")
+        if os.path.exists(args.out):
+            _write_failed(f"propagate sweep: could not write the results: {exc} (free space, then continue "
+                          "with --resume)")
+        _write_failed(f"propagate sweep: could not write the results: {exc} (free space, then run it again)")
     except OSError as exc:
         if args.scheduler:
             raise InputError(f"--scheduler {args.scheduler}: cannot connect ({exc})") from None
         raise
     failed = sum(1 for e in res["error"] if e)
-    print(f"{args.out}: {int(res['done'].sum())} of {res['done'].size} points done, {failed} failed")
+    done = int(res["done"].sum())
+    print(f"{args.out}: {done} of {res['done'].size} points done, {failed} failed")
+    if done < res["done"].size:
+        print(f"propagate sweep: {res['done'].size - done} points were not evaluated (continue with: propagate "
+              f"sweep {args.sweep} --out {args.out} --resume)", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -452,8 +486,20 @@ def cmd_run(args) -> int:
                          "overwritten") from None
     except WriteError as exc:
         where = args.resume or args.out
-        _write_failed(f"propagate run: could not write the history: {exc} (free space, then continue "
-                      f"with: propagate run --resume {where})")
+        if os.path.exists(where):
+            _write_failed(f"propagate run: could not write the history: {exc} (free space, then continue "
+                          f"with: propagate run --resume {where})")
+        _write_failed(f"propagate run: could not write the history: {exc} (free space, then run it again)")
+    except OSError as exc:
+        where = args.resume or args.out
+        if not (args.rerun and exc.filename == args.rerun and _no_room(exc)):
+            raise
+        if where and os.path.exists(where):
+            _write_failed(f"propagate run: could not write the recording {args.rerun}: no space left on the "
+                          f"device (the partial recording was removed); {where} holds the run: write the "
+                          f"recording again with: propagate replay {where} --rrd {args.rerun}")
+        _write_failed(f"propagate run: could not write the recording {args.rerun}: {exc.strerror}; nothing "
+                      "was written: free space and run it again")
     except KeyboardInterrupt:
         where = args.resume or args.out
         if where and not os.path.exists(where):
@@ -479,6 +525,7 @@ def cmd_run(args) -> int:
 
 
 def cmd_export(args) -> int:
+    from .files.outputs import write_bytes_whole, written_whole
     hist = _load_history(args.history)
     if bool(args.csv) == bool(args.netcdf):
         raise InputError("give one of --csv OUT.csv (the per-step table) or --netcdf OUT.nc (steps and profiles)")
@@ -487,7 +534,8 @@ def cmd_export(args) -> int:
         df = hist.to_dataframe()
         units = df.attrs["units"]
         df.columns = [f"{c} [{units[c]}]" for c in df.columns]
-        df.to_csv(args.csv)
+        with written_whole(args.csv) as tmp:
+            df.to_csv(tmp)
         print(f"wrote {args.csv} ({len(df)} steps x {len(df.columns)} columns; units in the header)")
     else:
         _check_output("--netcdf", args.netcdf, (".nc", ".nc4"), force=args.force)
@@ -495,7 +543,8 @@ def cmd_export(args) -> int:
             ds = hist.to_xarray()
         except ImportError as exc:
             raise InputError(f"--netcdf needs xarray and h5netcdf ({exc}); pip install xarray h5netcdf") from None
-        ds.to_netcdf(args.netcdf, engine="h5netcdf")
+        # encoded in memory, then written whole: HDF5 never meets a full disk itself
+        write_bytes_whole(args.netcdf, [ds.to_netcdf(engine="h5netcdf")])
         print(f"wrote {args.netcdf} ({len(hist)} steps; open with xarray.open_dataset)")
     return 0
 
@@ -682,6 +731,7 @@ def main(argv=None) -> int:
     handler.setLevel(level)
     handler.setFormatter(logging.Formatter("propagate: %(name)s: %(message)s"))
     logging.basicConfig(level=level, handlers=[handler])
+    _quiet_unraisable()
     try:
         return args.func(args)
     except InputError as exc:
@@ -700,6 +750,10 @@ def main(argv=None) -> int:
             pass
         return 141
     except Exception as exc:                                # noqa: BLE001 - the top-level guard
+        if _no_room(exc):
+            what = getattr(exc, "filename", None) or "its output"
+            _write_failed(f"propagate {args.command}: could not write {what}: no space left on the device; "
+                          "nothing partial was left behind: free space and run it again")
         if args.verbose:
             import traceback
             traceback.print_exc()

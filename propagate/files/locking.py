@@ -16,6 +16,7 @@ opened with ``O_NOFOLLOW`` and must be a regular file of this user
 
 from __future__ import annotations
 
+import contextlib
 import datetime
 import errno
 import fcntl
@@ -79,9 +80,17 @@ class WriterLock:
         else:
             raise FileLocked(f"{self.path}: its lock file {self.lock_path} kept being replaced "
                              f"({RETRIES} tries); nothing was changed")
-        os.ftruncate(fd, 0)
         started = datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
-        os.write(fd, f"process {os.getpid()} (since {started})".encode())
+        try:
+            os.ftruncate(fd, 0)
+            os.write(fd, f"process {os.getpid()} (since {started})".encode())
+        except OSError as exc:              # a full disk: let go, leaving no lock file behind
+            with contextlib.suppress(OSError):
+                os.unlink(self.lock_path)
+            os.close(fd)
+            from .shadowfile import WriteError
+            raise WriteError(f"cannot write the lock file {self.lock_path} ({exc.strerror}); "
+                             "nothing was changed") from None
         self._fd = fd
 
     def _still_named(self, fd: int) -> bool:

@@ -14,11 +14,22 @@ open while the run goes on must not make the next transaction fail.  The inode a
 reader opened is modified only after ``NAME.h5`` points elsewhere, so a reader that
 copies the file and finds the same inode, size and modification time afterwards
 holds a consistent copy (:func:`read_consistent`).
+
+A full disk is met before HDF5 writes anything: HDF5 that runs out of space while it closes a
+file can crash the process (a segmentation fault in ``H5Fclose``).  So the space a transaction
+may take is first reserved beyond the end of both files (``fallocate`` with
+``FALLOC_FL_KEEP_SIZE``, :func:`_reserve`): HDF5's writes then land in blocks the file owns
+already, and a disk that cannot hold the reservation fails cleanly, as :class:`WriteError`,
+with nothing changed.  What is left of the reservation is given back afterwards.  A new file
+is built in memory and written with plain writes (:func:`_write_new`), and copies are plain
+copies, so every other write failure is an ordinary ``OSError`` too; each removes its partial
+file.
 """
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import shutil
 import signal
@@ -46,6 +57,92 @@ def _interrupts_deferred():
 
 class WriteError(OSError):
     """A transaction that could not be written (full disk, I/O error); the file is unchanged."""
+
+
+#: ``fallocate`` mode bits (linux/falloc.h)
+FALLOC_FL_KEEP_SIZE = 0x01
+FALLOC_FL_PUNCH_HOLE = 0x02
+
+
+def _fallocate():
+    """libc's ``fallocate(fd, mode, offset, len)``, or None where there is none (not Linux)."""
+    import ctypes
+    import ctypes.util
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
+        fn = libc.fallocate
+    except (OSError, AttributeError):
+        return None
+    fn.argtypes = [ctypes.c_int, ctypes.c_int, ctypes.c_int64, ctypes.c_int64]
+    fn.restype = ctypes.c_int
+    return fn
+
+
+_FALLOCATE = _fallocate()
+
+
+def _reserve(path: str, nbytes: int) -> bool:
+    """Own ``nbytes`` more disk blocks beyond the end of ``path`` without changing its size, so that
+    the next writes past the end cannot meet a full disk.  ``OSError`` (ENOSPC) if the disk cannot
+    hold them; False if the file system cannot reserve (the space check alone then guards)."""
+    import ctypes
+    if _FALLOCATE is None:
+        return False
+    fd = os.open(path, os.O_RDWR | os.O_NOFOLLOW | os.O_CLOEXEC)
+    try:
+        if _FALLOCATE(fd, FALLOC_FL_KEEP_SIZE, os.fstat(fd).st_size, int(nbytes)) == 0:
+            return True
+        err = ctypes.get_errno()
+    finally:
+        os.close(fd)
+    if err in (errno.EOPNOTSUPP, errno.ENOSYS, errno.EINVAL):
+        return False
+    raise OSError(err, os.strerror(err), path)
+
+
+def _release(path: str, nbytes: int) -> None:
+    """Give back what is left of a reservation: the blocks beyond the end of ``path``."""
+    if _FALLOCATE is None:
+        return
+    with contextlib.suppress(OSError):
+        fd = os.open(path, os.O_RDWR | os.O_NOFOLLOW | os.O_CLOEXEC)
+        try:
+            _FALLOCATE(fd, FALLOC_FL_PUNCH_HOLE | FALLOC_FL_KEEP_SIZE, os.fstat(fd).st_size, int(nbytes))
+        finally:
+            os.close(fd)
+
+
+def _write_new(path: str, data) -> None:
+    """Write ``data`` (bytes, or an open binary file to copy) to a new file ``path``, never through
+    a link and never over a file; a failure removes what was written and raises ``OSError``."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC, 0o644)
+    try:
+        for block in ([data] if isinstance(data, bytes) else iter(lambda: data.read(2**22), b"")):
+            view = memoryview(block)
+            while view:
+                view = view[os.write(fd, view):]
+    except BaseException:
+        os.close(fd)
+        with contextlib.suppress(OSError):
+            os.remove(path)
+        raise
+    os.close(fd)
+
+
+def _copy_new(src: str, dst: str) -> None:
+    """Copy ``src`` to a new file ``dst`` (plain reads and writes: a full disk is an ``OSError``,
+    and the partial copy is removed)."""
+    with open(src, "rb") as fh:
+        _write_new(dst, fh)
+
+
+def _image(build: Callable[[h5py.File], None]) -> bytes:
+    """The bytes of the HDF5 file ``build(f)`` makes, built in memory (HDF5 never meets the disk)."""
+    import uuid
+    with h5py.File(f"in-memory-{uuid.uuid4().hex}.h5", "w", driver="core", backing_store=False) as f:
+        build(f)
+        f.flush()
+        return f.id.get_file_image()
 
 
 def _reason(exc: BaseException) -> str:
@@ -101,44 +198,79 @@ class ShadowedFile:
                 os.remove(stale)
 
     def create(self, build: Callable[[h5py.File], None]) -> None:
-        """Write a new file with ``build(f)`` (replacing ``path`` only once it is complete)."""
+        """Write a new file with ``build(f)`` (replacing ``path`` only once it is complete).  A
+        failure to write raises :class:`WriteError` and leaves no shadow or partial copy."""
         self._clean()
-        with h5py.File(self.shadow, "w", locking=False) as f:
-            build(f)
-        shutil.copyfile(self.shadow, self.path + ".new")
-        os.replace(self.path + ".new", self.path)
+        data = _image(build)
+        try:
+            _write_new(self.shadow, data)
+            _write_new(self.path + ".new", data)
+            os.replace(self.path + ".new", self.path)
+        except OSError as exc:
+            self._discard(self.shadow)
+            self._discard(self.path + ".new")
+            raise WriteError(f"creating {self.path} failed ({_reason(exc)}; {self._free()} bytes of free "
+                             "space left); nothing was written") from None
 
     def reopen(self, repair: Callable[[h5py.File], None] | None = None) -> None:
-        """Continue an existing file; ``repair(f)`` may first drop incomplete records."""
+        """Continue an existing file; ``repair(f)`` may first drop incomplete records.  A failure to
+        write raises :class:`WriteError` and leaves ``path`` as it was (or repaired) and no shadow."""
         self._clean()
-        if repair is not None:
-            with h5py.File(self.path, "r+", locking=False) as f:
-                repair(f)
-        shutil.copyfile(self.path, self.shadow)
+        try:
+            if repair is not None:
+                reserved = self._reserve_or_refuse(self.path, 2**16)
+                failure = _apply(self.path, repair, None)
+                _release(self.path, reserved)
+                if failure is not None:
+                    raise OSError(failure)
+            _copy_new(self.path, self.shadow)
+        except OSError as exc:
+            self._discard(self.shadow)
+            raise WriteError(f"preparing {self.path} to continue failed ({_reason(exc)}; {self._free()} "
+                             f"bytes of free space left); {self.path} keeps everything written before") from None
 
     def transaction(self, change: Callable[[h5py.File], None],
                     verify: Callable[[h5py.File], None] | None = None, reserve: int = 2**20) -> None:
         """Apply ``change(f)`` to the file, atomically; Ctrl-C waits until it is done.
 
-        Before anything is touched the free space must hold twice ``reserve`` bytes (the growth of
-        the shadow and of the old file, which are both changed); the changed shadow is closed (HDF5 reports write errors
-        there) and, with ``verify``, read back before it replaces the file.  Any failure leaves
-        ``path`` as it was and raises :class:`WriteError`; the half-written copy is removed."""
+        Before anything is touched, ``reserve`` bytes (what the change may add) are reserved beyond
+        the end of both copies, the shadow and the file, which are both changed; the changed shadow
+        is closed (HDF5 reports write errors there) and, with ``verify``, read back before it
+        replaces the file.  Any failure leaves ``path`` as it was and raises :class:`WriteError`;
+        the half-written copy is removed."""
         with _interrupts_deferred():
             self._check_space(reserve)
+            self._reserve_or_refuse(self.shadow, reserve)
+            try:
+                self._reserve_or_refuse(self.path, reserve)
+            except WriteError:
+                _release(self.shadow, reserve)
+                raise
             failure = _apply(self.shadow, change, verify)
+            _release(self.shadow, reserve)
             if failure is not None:
+                _release(self.path, reserve)
                 self._discard(self.shadow)
                 raise WriteError(f"writing {self.shadow} failed ({failure}; {self._free()} bytes of free space "
-                                 f"left); {self.path} keeps every step written before")
+                                 f"left); {self.path} keeps everything written before")
             os.link(self.path, self.prev)
             os.replace(self.shadow, self.path)
             failure = _apply(self.prev, change, None)
+            _release(self.prev, reserve)
             if failure is not None:
                 self._discard(self.prev)
                 raise WriteError(f"updating the spare copy {self.prev} failed ({failure}; {self._free()} bytes "
-                                 f"of free space left); {self.path} holds every step including the last batch")
+                                 f"of free space left); {self.path} holds everything including the last batch")
             os.replace(self.prev, self.shadow)
+
+    def _reserve_or_refuse(self, path: str, nbytes: int) -> int:
+        """:func:`_reserve`, with a full disk as :class:`WriteError` (nothing changed); the bytes reserved."""
+        try:
+            return nbytes if _reserve(path, nbytes) else 0
+        except OSError as exc:
+            raise WriteError(f"cannot reserve {nbytes} bytes beside {self.path} ({_reason(exc)}; "
+                             f"{self._free()} bytes of free space left); {self.path} keeps everything "
+                             "written before") from None
 
     def _check_space(self, reserve: int) -> None:
         """Refuse a transaction that could fill the disk: ``2 reserve`` bytes must be free."""
@@ -146,7 +278,7 @@ class ShadowedFile:
         free = shutil.disk_usage(os.path.dirname(os.path.abspath(self.path))).free
         if free < need:
             raise WriteError(f"only {free} bytes free beside {self.path} (a write needs about {need}): "
-                             f"{self.path} keeps every step written before")
+                             f"{self.path} keeps everything written before")
 
     def _free(self) -> int:
         return shutil.disk_usage(os.path.dirname(os.path.abspath(self.path))).free

@@ -27,5 +27,12 @@ class TeeWriter:
             w.event(ev)
 
     def close(self):
+        """Close every writer, even after one of them fails (the first failure is raised)."""
+        failure = None
         for w in self.writers:
-            w.close()
+            try:
+                w.close()
+            except Exception as exc:  # noqa: BLE001 - passed on below, after the others are closed
+                failure = failure or exc
+        if failure is not None:
+            raise failure

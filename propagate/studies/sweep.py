@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import logging
 import math
 import os
 import time
@@ -235,6 +236,30 @@ def warm_worker() -> None:
     solve("constant", nu=0.3, sigma=0.01, gamma0=1e-3, terms=4, method="hp")
 
 
+def _start_workers(client, timeout: float) -> None:
+    """Wait for a worker and warm every one (:func:`warm_worker`); a worker that does not come,
+    or fails as it starts, is :class:`SweepError`: nothing is evaluated, and the sweep says so."""
+    try:
+        client.wait_for_workers(1, timeout=timeout)
+    except TimeoutError:
+        raise SweepError(f"no worker started within {timeout:g} s; nothing was evaluated") from None
+    failures = [why for why in client.run(_failure_of, warm_worker).values() if why]
+    if failures:
+        n = len(failures)
+        raise SweepError(f"{n} worker{'s' if n > 1 else ''} failed as {'they' if n > 1 else 'it'} started "
+                         f"({failures[0]}); nothing was evaluated")
+
+
+def _failure_of(start) -> str | None:
+    """Run ``start()`` on a worker: what it raised, as text, or None (returned, not raised, so
+    that the worker does not also log it as a failed run)."""
+    try:
+        start()
+    except Exception as exc:  # noqa: BLE001 - whatever a worker raised, named in the message
+        return f"{type(exc).__name__}: {exc}"
+    return None
+
+
 def guided_batches(todo: list, size: int, workers: int) -> list[list]:
     """Consecutive runs of ``todo`` as Dask tasks: ``size`` points each (the sweep's ``batch``) until
     the points left, divided over twice the workers, are fewer; then that share (guided
@@ -343,7 +368,17 @@ def _storer(sweep: Sweep, rows: list):
                 g.create_dataset("events", data=np.array(
                     [(e["step"], e["kind"], e["half_length"], e["load"], e["message"])
                      for e in result["events"]], dtype=dt))
-    return change
+    return change, _room(hi - lo, len(sweep.outputs), texts, errors, ok)
+
+
+def _room(span: int, outputs: int, texts, errors, ok) -> int:
+    """What a store of these points may add to the file, in bytes: the raw slabs and texts, and
+    each growth point's arrays, three times over (chunk allocation, metadata), plus 256 KiB."""
+    raw = 8 * span * (outputs + 3) + sum(len(str(t)) + len(str(e)) for t, e in zip(texts, errors, strict=False))
+    for _, result, _ in ok:
+        raw += sum(np.asarray(v).nbytes for v in result.get("steps", {}).values())
+        raw += sum(len(e["message"]) + 64 for e in result.get("events", ()))
+    return 3 * raw + 2**18
 
 
 def load_results(path: str) -> dict:
@@ -446,8 +481,9 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
                 cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                                        processes=True, dashboard_address="127.0.0.1:0")
             client = Client(cluster)
-        # the results file is created (or reopened) only once the cluster answers: a sweep that
-        # cannot start leaves nothing behind, and its retry is not refused
+        # the results file is created (or reopened) only once the cluster answers and its workers
+        # have started: a sweep that cannot start leaves nothing behind, and its retry is not refused
+        _start_workers(client, connect_timeout)
         if resume:
             file.reopen()
         else:
@@ -455,7 +491,6 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
         if progress:
             from tqdm import tqdm
             bar = tqdm(total=len(sweep.points), initial=len(sweep.points) - len(todo), unit="point", disable=None)
-        client.run(warm_worker)
         batches = [[(i, sweep.points[i]) for i in chunk]
                    for chunk in guided_batches(todo, sweep.batch, len(client.scheduler_info()["workers"]))]
         t_ready = time.perf_counter()
@@ -474,12 +509,23 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
                     if bar is not None:
                         bar.update(len(done))
                     if time.monotonic() - last >= sweep.flush_seconds:
-                        file.transaction(_storer(sweep, pending))
-                        pending, last = [], time.monotonic()
+                        change, room = _storer(sweep, pending)
+                        pending = []                # a store that fails is not tried again
+                        file.transaction(change, reserve=room)
+                        last = time.monotonic()
+            except BaseException:
+                client.cancel(futures)
+                raise
             finally:
                 if pending:                 # an interrupt or an error still stores what finished
-                    file.transaction(_storer(sweep, pending))
+                    change, room = _storer(sweep, pending)
+                    file.transaction(change, reserve=room)
         t_done = time.perf_counter()
+    except BaseException:
+        # a failed sweep is reported as one line: the cluster's complaints about the tasks cut
+        # short as it closes are not
+        logging.getLogger("distributed").setLevel(logging.CRITICAL)
+        raise
     finally:
         if bar is not None:
             bar.close()

@@ -176,13 +176,17 @@ def _plot_dynamic(plt, history, out_dir: str, title: str) -> list[str]:
 
 
 def _save(fig, out_dir: str, name: str) -> str:
-    from ..files.sidefiles import check_side_file
-    path = os.path.join(out_dir, name)
-    check_side_file(path)                # a figure is never written through a planted link
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    """``fig`` as ``out_dir/name``, whole or not at all (never through a planted link)."""
     import matplotlib.pyplot as plt
-    plt.close(fig)
+
+    from ..files.outputs import written_whole
+    path = os.path.join(out_dir, name)
+    fig.tight_layout()
+    try:
+        with written_whole(path) as tmp:
+            fig.savefig(tmp, dpi=120)
+    finally:
+        plt.close(fig)
     return path
 
 

@@ -57,17 +57,33 @@ def blueprint(exaggeration: float, dynamic: bool = False) -> rrb.Blueprint:
 
 
 class RerunLogger:
-    """Logs steps and events to a rerun recording saved at ``path`` (an observer of the loop)."""
+    """Logs steps and events to a rerun recording saved at ``path`` (an observer of the loop).
+
+    ``live``: the recording streams into ``path`` as the run goes (a viewer can follow it).
+    Otherwise (a replay) it is encoded in memory and written at :meth:`close`, whole or not at
+    all (:func:`propagate.files.outputs.write_bytes_whole`): a full disk leaves no partial file.
+    """
 
     def __init__(self, path: str, exaggeration: float = 1.0, application_id: str = "nanofracture",
-                 dynamic: bool = False, wall_clock: bool = True):
+                 dynamic: bool = False, wall_clock: bool = True, live: bool = True):
+        import os
+        # rerun's file writer reports a failed write by logging (to the terminal) and then by
+        # raising at the flush: the failure is reported once, as one line, by close()
+        os.environ.setdefault("RUST_LOG", "off")
         import rerun as rr
         self.rr = rr
         self.path = path
         self.exaggeration = float(exaggeration)
         self.rec = rr.RecordingStream(application_id)
         self.rec.set_log_time_enabled(wall_clock)
-        self.rec.save(path, default_blueprint=blueprint(self.exaggeration, dynamic))
+        layout = blueprint(self.exaggeration, dynamic)
+        if live:
+            self.stream = None
+            _check_room(path)
+            self.rec.save(path, default_blueprint=layout)
+        else:
+            self.stream = self.rec.binary_stream()
+            self.rec.send_blueprint(layout, make_active=False, make_default=True)
         self.axes = None
 
     def start(self, scene, axes: dict) -> None:
@@ -113,15 +129,56 @@ class RerunLogger:
                                                f"{ev.message}"))
 
     def close(self) -> None:
-        self.rec.flush()
-        self.rec.disconnect()
+        if self.stream is not None:
+            self.rec.flush()
+            # one read of the whole stream (reads in pieces do not concatenate to a valid file)
+            from ..files.outputs import write_bytes_whole
+            data = self.stream.read() or b""
+            self.rec.disconnect()
+            write_bytes_whole(self.path, [data, self.stream.read(flush=False) or b""])
+            return
+        try:
+            self.rec.flush()
+            self.rec.disconnect()
+        except RuntimeError as exc:          # the file writer stopped: a full disk, mostly
+            _discard_partial(self.path, exc)
+
+
+#: free space a live recording needs before rerun's file writer starts: rerun-sdk 0.41's ``save``
+#: never returns when its first write fails (measured on a tmpfs with 4 KiB and 40 KiB free)
+LIVE_START_ROOM = 2**22
+
+
+def _check_room(path: str) -> None:
+    """Refuse (ENOSPC) to start a live recording where the disk is nearly full."""
+    import errno
+    import os
+    import shutil
+    free = shutil.disk_usage(os.path.dirname(os.path.abspath(path))).free
+    if free < LIVE_START_ROOM:
+        raise OSError(errno.ENOSPC, f"only {free} bytes free (a live recording starts with at least "
+                      f"{LIVE_START_ROOM})", path)
+
+
+def _discard_partial(path: str, exc: Exception) -> None:
+    """A live recording whose writer failed: the partial file is removed, and the failure raised as
+    ``OSError`` (ENOSPC where the disk beside it is full, so the command exits 4)."""
+    import contextlib
+    import errno
+    import os
+    import shutil
+    with contextlib.suppress(OSError):
+        os.remove(path)
+    full = shutil.disk_usage(os.path.dirname(os.path.abspath(path))).free < 2**20
+    raise OSError(errno.ENOSPC if full else errno.EIO,
+                  f"rerun's file writer stopped ({exc}); the partial recording was removed", path) from None
 
 
 def replay(history, path: str, exaggeration: float = 1.0) -> str:
     """Write the recording of a stored ``history`` to ``path``; events go in at their steps (no
     wall-clock timeline: a replay's time is the run's)."""
     from ..scene import parse_scene
-    log = RerunLogger(path, exaggeration, dynamic="time" in history.steps, wall_clock=False)
+    log = RerunLogger(path, exaggeration, dynamic="time" in history.steps, wall_clock=False, live=False)
     log.start(parse_scene(history.scene_text), history.profiles)
     by_step: dict[int, list] = {}
     for ev in history.events:

@@ -181,19 +181,6 @@ def test_format_version_2_history_still_reads_with_event_times_nan(tmp_path):
     assert all(np.isnan(e.time) for e in h2.events) and len(h2) == len(h3)
 
 
-@pytest.fixture
-def small_fs(tmp_path):
-    """A 2 MiB tmpfs (needs root; skipped elsewhere)."""
-    mnt = tmp_path / "small"
-    mnt.mkdir()
-    p = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=2M", "tmpfs", str(mnt)], capture_output=True,
-                       check=False)
-    if p.returncode != 0:
-        pytest.skip("cannot mount a size-limited tmpfs here (not root)")
-    yield mnt
-    subprocess.run(["umount", "-l", str(mnt)], check=False)
-
-
 _NO_SPACE_CHECK = """
 import os, sys
 import propagate.files.shadowfile as sf

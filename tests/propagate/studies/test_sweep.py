@@ -300,3 +300,29 @@ def test_guided_batches_cover_every_point_once_in_order_and_shrink_toward_the_en
     if n >= 2 * workers * size:
         # full-size tasks first, down to a single point at the end
         assert sizes[-1] == 1 and sizes[0] == size
+
+
+_BROKEN_WORKERS = """
+import sys
+import propagate.studies.sweep as sw
+
+def broken_start():
+    raise ImportError("numba could not be loaded in the worker")
+
+sw.warm_worker = broken_start           # pickled by value: the workers run this one
+from propagate.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+@pytest.mark.slow
+def test_a_sweep_whose_workers_fail_to_start_says_so_and_writes_nothing(tmp_path):
+    (tmp_path / "s.toml").write_text(SMALL)
+    out = tmp_path / "s.h5"
+    p = subprocess.run([sys.executable, "-c", _BROKEN_WORKERS, "sweep", str(tmp_path / "s.toml"), "--out", str(out),
+                        "--workers", "1", "--quiet"], capture_output=True, text=True, check=False, timeout=300)
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "1 worker failed as it started" in lines[0] and "numba" in lines[0], p.stderr
+    assert "0 failed" not in p.stdout + p.stderr
+    assert sorted(os.listdir(tmp_path)) == ["s.toml"]
