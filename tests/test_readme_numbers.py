@@ -44,3 +44,65 @@ def test_the_dynamic_examples_budget_residual_is_below_what_the_readme_says(scen
     s = simulate(str(ROOT / "runs" / f"{scene}.toml")).steps
     assert np.all(np.abs(s["budget_residual"]) < bound)
     assert np.all(np.abs(s["budget_residual"]) <= s["budget_error"])
+
+
+def _fmt_like(quoted: str, value: float) -> str:
+    """``value`` printed with the digits the README gives ``quoted`` (fixed or exponent form)."""
+    if "e" in quoted:
+        mantissa = quoted.split("e")[0]
+        digits = len(mantissa.split(".")[1]) if "." in mantissa else 0
+        return f"{value:.{digits}e}".replace("e-0", "e-").replace("e+0", "e+")
+    digits = len(quoted.split(".")[1]) if "." in quoted else 0
+    return f"{value:.{digits}f}"
+
+
+def _cell_number(cell: str) -> str | None:
+    m = re.match(r"\s*(-?[\d.]+(?:e[-+]?\d+)?)", cell)
+    return m.group(1) if m else None
+
+
+def test_the_model_comparison_table_is_what_model_comparison_gives():
+    # README, "Comparison on one crack": one row per model, tip fields at sigma = 0.02 E
+    from propagate.views.plots import model_comparison
+    rows = {r["label"].replace("-", "–"): r for r in model_comparison(0.02)}
+    keys = ("tip_slope", "tip_curvature", "tip_stress", "K", "driving_force", "critical_load")
+    checked = 0
+    for label, row in rows.items():
+        readme_label = "Gurtin–Murdoch (`chi = 0`)" if label == "Gurtin–Murdoch" else label
+        line = next(ln for ln in README.splitlines() if ln.startswith(f"| {readme_label} |"))
+        cells = [c.strip() for c in line.strip("|").split("|")][1:]
+        for key, cell in zip(keys, cells, strict=True):
+            quoted = _cell_number(cell)
+            if quoted is None or not np.isfinite(row[key]):
+                continue
+            assert _fmt_like(quoted, row[key]) == quoted, (label, key, row[key], cell)
+            checked += 1
+    assert checked >= 20
+
+
+@pytest.mark.slow
+def test_the_argon_example_gives_the_surface_parameters_and_growth_load_the_readme_quotes():
+    # README: "It gives gamma0 = 0.0255 GPa nm ... gamma1 = 0.00428 GPa nm², and the crack grows at 0.0579 GPa."
+    from propagate.drivers.run import simulate
+    from propagate.scene import load_scene
+    m = re.search(r"It gives `gamma0 = ([\d.]+) GPa nm`.*?`gamma1 = ([\d.]+) GPa nm²`,\s*and the crack grows at "
+                  r"([\d.]+) GPa", README, re.DOTALL)
+    assert m
+    scene = load_scene(str(ROOT / "runs" / "argon_lj.toml"))
+    assert _fmt_like(m.group(1), scene.gamma0) == m.group(1)
+    assert _fmt_like(m.group(2), scene.gamma1) == m.group(2)
+    hist = simulate(scene)
+    assert _fmt_like(m.group(3), hist.first_event("initiation").load) == m.group(3)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["nano_so", "nano_energy"])
+def test_the_growth_examples_initiate_at_the_loads_the_readme_quotes(name):
+    # README: "runs/nano_so.toml ... initiates at `0.0507 E`, against `0.0432 E` for ... runs/nano_energy.toml"
+    from propagate.drivers.run import simulate
+    from propagate.scene import load_scene
+    m = re.search(r"initiates at `([\d.]+) E`, against `([\d.]+) E` for the constant tension", README)
+    assert m
+    quoted = m.group(1) if name == "nano_so" else m.group(2)
+    hist = simulate(load_scene(str(ROOT / "runs" / f"{name}.toml")))
+    assert _fmt_like(quoted, hist.first_event("initiation").load) == quoted

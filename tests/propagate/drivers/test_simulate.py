@@ -130,6 +130,45 @@ def test_singular_crossing_reported_at_half_length_from_singular_points():
         assert abs(ev.half_length - a_s) < 1e-7 * a_s
 
 
+ISSUE_25_POLE = """
+[material]
+E = 1.0
+nu = 0.41
+[surface]
+model = "curvature"
+formulation = "printed"
+gamma0 = 0.3
+gamma1 = 0.05
+[crack]
+a0 = 1.0
+da = 0.003
+[load]
+values = [0.02]
+[criterion]
+kind = "ccts"
+sigma_crit = 1e-9
+[stop]
+max_half_length = 1.012
+on_inadmissible = "continue"
+large_strain = 1e9
+"""
+
+
+def test_a_step_of_0_003_a_over_the_pole_near_1_004_fires_singular_crossing_at_the_root():
+    """Issue 25's case: at a = 1 the operator is not flagged near-singular (condition 8.7e3), and
+    one growth step 1.003 -> 1.006 passes the pole of the crack volume.  The crossing is reported
+    there, at the root of gamma0/a = singular point of (gamma1/a^2, nu) found independently."""
+    h = simulate(parse_scene(ISSUE_25_POLE))
+    crossings = [e for e in h.events if e.kind == "singular_crossing"]
+    assert len(crossings) == 1, [e.kind for e in h.events]
+
+    def gap(a):
+        return 0.3 / a - min(singular_points(0.05 / a**2, 0.41, (0.25, 0.35)), key=lambda g: abs(g - 0.3 / a))
+    a_s = brentq(gap, 1.003, 1.006, xtol=1e-13)
+    assert 1.003 < crossings[0].half_length < 1.006
+    assert abs(crossings[0].half_length - a_s) < 1e-7 * a_s
+
+
 def test_printed_interpenetration_stops_run_by_default():
     text = SINGULAR.replace('on_inadmissible = "continue"', 'on_inadmissible = "stop"')
     h = simulate(parse_scene(text))
