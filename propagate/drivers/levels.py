@@ -105,8 +105,7 @@ class QuasiStaticSimulation:
                                                      "the operator is near-singular (Theorem 2)")))
         crit = self.criterion
         rel = crit.relative_error(ts, load)
-        nan = not_a_number({"critical load": crit.critical_load(ts), "tip stress": crit.tip_stress(ts, load),
-                            "driving force": crit.driving_force(ts, load), "error estimate": rel})
+        nan = not_a_number(crit.rests_on(ts, load))
         if nan:
             problems.append(("inaccurate", ts.a, nan))
         elif sc.tol is not None and not rel <= sc.tol:

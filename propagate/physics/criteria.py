@@ -140,6 +140,12 @@ class Criterion:
             f = f + self.energy_flux(ts, sigma)
         return float(f) if np.ndim(f) == 0 else f
 
+    def rests_on(self, ts: TipState, sigma: float) -> dict[str, float]:
+        """The quantities the decision to grow rests on, by name (a NaN among them ends the run,
+        :func:`not_a_number`): the critical load, the driving force and the error estimate."""
+        return {"critical load": self.critical_load(ts), "driving force": self.driving_force(ts, sigma),
+                "error estimate": self.relative_error(ts, sigma)}
+
     def excess(self, ts: TipState, sigma) -> float | np.ndarray:
         """Driving force minus resistance, per tip per unit extension."""
         return self.driving_force(ts, sigma) - self.resistance
@@ -206,6 +212,12 @@ class CriticalTipStress(Criterion):
 
     def holds(self, ts: TipState, sigma: float) -> bool:
         return self.compared_stress(ts, sigma) >= self.scene.sigma_crit
+
+    def rests_on(self, ts: TipState, sigma: float) -> dict[str, float]:
+        """The critical load, the compared stress and its error estimate; not the driving force,
+        which the body-force model does not derive (NaN there, by design)."""
+        return {"critical load": self.critical_load(ts), "tip stress": self.compared_stress(ts, sigma),
+                "error estimate": self.relative_error(ts, sigma)}
 
     def critical_load(self, ts: TipState) -> float:
         unit = self.compared_stress(ts, 1.0)

@@ -128,10 +128,21 @@ class _PanelInterpolant:
         self.coef = coef
         self.error = float(np.abs(coef[:, -4:]).max())
 
+    #: points evaluated together: the gathered coefficients of a block take ``BLOCK * degree * 8``
+    #: bytes (12 MiB), however many points the quadrature asks for (a 512 x 8192 operator would
+    #: otherwise gather 0.8 GB at once)
+    BLOCK = 2**16
+
     def __call__(self, s) -> np.ndarray:
         s = np.abs(np.asarray(s, float))
         shape = s.shape
         s = s.ravel()
+        out = np.empty_like(s)
+        for start in range(0, s.size, self.BLOCK):
+            out[start:start + self.BLOCK] = self._block(s[start:start + self.BLOCK])
+        return out.reshape(shape)
+
+    def _block(self, s: np.ndarray) -> np.ndarray:
         j = np.clip(np.searchsorted(self.edges, s, side="right") - 1, 0, len(self.edges) - 2)
         lo, hi = self.edges[j], self.edges[j + 1]
         t = np.clip((2.0 * s - lo - hi) / (hi - lo), -1.0, 1.0)
@@ -141,7 +152,7 @@ class _PanelInterpolant:
         c = self.coef[j]
         for k in range(c.shape[1] - 1, 0, -1):
             b1, b2 = 2.0 * t * b1 - b2 + c[:, k], b1
-        return (t * b1 - b2 + c[:, 0]).reshape(shape)
+        return t * b1 - b2 + c[:, 0]
 
 
 def from_potential(potential, nu: float, E: float, a: float) -> BodyForce:

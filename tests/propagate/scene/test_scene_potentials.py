@@ -41,6 +41,10 @@ def test_body_force_growth_uses_the_body_force_static_solution(tmp_path):
     body = bf.from_potential(make_potential(eval_table(EXPO)), 0.33, 1.0, 1.0)
     ref = solve("curvature", nu=0.33, sigma=1.0, gamma0=0.1, gamma1=1.0, tol=1e-6, body_force=body)
     steps = hist.steps
+    # every load level is run: the body-force model's underived energy quantities (NaN by design)
+    # are not quantities the ccts criterion rests on, so they raise no inaccurate event
+    assert len(steps["load"]) == 3 and steps["load"][-1] == pytest.approx(0.004)
+    assert not [e for e in hist.events if e.kind == "inaccurate"], [e.message for e in hist.events]
     last = len(steps["load"]) - 1
     assert steps["tip_stress"][last] == pytest.approx(steps["load"][last] * ref.tip_stress, rel=1e-6)
     assert np.isnan(steps["energy_release_rate"][last])

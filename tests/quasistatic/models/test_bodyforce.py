@@ -120,3 +120,15 @@ def test_observed_convergence_orders_with_the_body_force_match_the_models_withou
     d = np.abs(np.diff(vals))
     observed = np.log2(d[:-1] / d[1:])
     assert np.all(np.abs(observed - order) < 0.5), observed
+
+
+def test_the_kernel_evaluated_in_blocks_equals_the_kernel_at_each_point_alone(body, monkeypatch):
+    """The interpolant is evaluated in blocks of points (bounded memory); the blocks change nothing:
+    the same values, bit for bit, as one point at a time."""
+    s = np.linspace(-1.9, 1.9, 1001)
+    whole = body.kernel(s)
+    one_by_one = np.array([body.kernel(np.array([v]))[0] for v in s[::50]])
+    monkeypatch.setattr(type(body.kernel), "BLOCK", 7)
+    assert np.array_equal(body.kernel(s), whole)
+    assert np.array_equal(whole[::50], one_by_one)
+    assert np.array_equal(body.kernel(s.reshape(7, 143)), whole.reshape(7, 143))
