@@ -141,6 +141,8 @@ class StaticTips:
         """The :class:`TipState` at ``a`` and the unit-load profiles ``u2``, ``u1`` (on the reference
         grid, units of ``a``), ``ahead`` (``sigma22 / E`` at ``1 + AHEAD_R``) and ``curv``."""
         sc = self.scene
+        if sc.face_load is not None and sc.face_load.kind != "remote":
+            return self.under_face_load(a)
         sol = self.solve_unit(a)
         mean, mean_err = 0.0, 0.0
         if sc.stress == "averaged":
@@ -168,6 +170,33 @@ class StaticTips:
         ahead = np.full(AHEAD_R.shape, np.nan) if body else sol.stress_ahead(1.0 + AHEAD_R)
         curv = sol.curvature(self.x) if sol.model != "lefm" else np.full(self.x.shape, np.nan)
         return ts, {"u2": u2, "u1": x1 - self.x, "ahead": ahead, "curv": curv}
+
+
+    def under_face_load(self, a: float) -> tuple[TipState, dict]:
+        """:meth:`state` for LEFM under a face load fixed in the body (``scene.face_load``, issue 26),
+        per unit load factor, in closed form (:mod:`quasistatic.loads`, docs/loads.md):
+        ``K = F k1 sqrt(a)``, ``G = (1 - nu^2) K^2 / E`` per tip (Irwin, (6.4)), so ``g1 = f1 =
+        (1 - nu^2) k1^2``; the opening by (L6)-(L7), admissible where it is nowhere negative."""
+        sc, fl = self.scene, self.scene.face_load
+        self.solves += 1
+        k1 = fl.k1(a)
+        g1 = (1.0 - sc.nu**2) * k1 * k1
+        u2 = fl.opening(a, self.x, sc.nu)
+        u2 = np.where(np.isfinite(u2), u2, np.nan)          # log-infinite under a point force
+        inner = np.abs(self.x) < 1.0
+        i_min = int(np.nanargmin(np.where(inner, u2, np.inf)))
+        admissible = bool(k1 >= 0.0 and u2[i_min] >= 0.0)
+        reason = "" if admissible else (
+            f"faces interpenetrate: u2 = {u2[i_min]:.3e} < 0 at X1/a = {self.x[i_min]:+.4f}" if u2[i_min] < 0.0
+            else f"faces close at the tips: K = {k1:.3e} F sqrt(a) < 0")
+        ts = TipState(a=a, t1=math.inf if k1 > 0 else (-math.inf if k1 < 0 else 0.0), kappa1=0.0, strain1=0.0,
+                      slope1=0.0, k1=k1, kappa_error=0.0, strain_error=0.0, condition_number=1.0, resolution=0,
+                      method="closed-form", admissible=admissible, reason=reason, near_singular=False,
+                      g1=g1, f1=g1, volume1=fl.volume(a, sc.nu), min_opening1=float(u2[i_min]),
+                      min_opening_x=float(self.x[i_min]))
+        profiles = {"u2": u2, "u1": fl.face_u1(a, self.x, sc.nu), "ahead": fl.stress_ahead(a, 1.0 + AHEAD_R),
+                    "curv": np.full(self.x.shape, np.nan)}
+        return ts, profiles
 
 
 def lobatto(n: int) -> np.ndarray:

@@ -71,6 +71,8 @@ class Scene:
     body_force: object = None
     #: the excess properties derived from surface.potential (quasistatic.potentials) or None
     excess: object = None
+    #: what the load factor multiplies (:mod:`quasistatic.loads`): the far field unless load.pattern says
+    face_load: object = None
 
     @classmethod
     def from_dict(cls, data: dict, source: str = "scene dict") -> Scene:
@@ -211,6 +213,7 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
     body = sections.body_force(v, kind, notes)
     model = sections.model(surf, kind, v["criterion"], raw, v["numerics"], body, notes)
     sections.numerics(v["numerics"], model, surf)
+    pattern = sections.face_load(v, model, kind, dynamic)
     dynamics = sections.dynamics(v["dynamics"], model, kind) if dynamic else None
     if dynamic:
         sections.time_scales(v, history)
@@ -236,7 +239,7 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
         profile_points=int(v["output"]["profile_points"]), flush_steps=int(v["output"]["flush_steps"]),
         flush_seconds=float(v["output"]["flush_seconds"]), notes=tuple(notes),
         dynamics=dynamics, load_history=history, units=dict(v["units"]), body_force=body,
-        excess=derived)
+        excess=derived, face_load=pattern)
 
 
 #: the largest scene or sweep file read: they are text of a few kilobytes

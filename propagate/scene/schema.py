@@ -59,6 +59,15 @@ SCHEMA: dict[str, dict[str, tuple]] = {
         "times": ((list,), None, None, "dynamic: strictly increasing times of load.values (time unit)"),
         "rate": ((int, float), None, "finite", "dynamic: sigma = start + rate t for 0 <= t <= duration"),
         "duration": ((int, float), None, "positive", "dynamic: length of the load.rate history"),
+        "pattern": ((str,), "remote", ("remote", "wedge", "pressure", "profile"),
+                    ("what the load factor multiplies: the far field (remote), opposite point forces on "
+                     "the faces (wedge; the factor is a force per unit thickness on each face), a "
+                     "pressure on |x| < extent, or a tabulated face pressure x, p (docs/loads.md)")),
+        "position": ((int, float), None, "nonnegative",
+                     "wedge: the forces act at x = +-position (a length fixed in the body, < crack.a0)"),
+        "extent": ((int, float), None, "positive", "pressure: the pressure acts on |x| < extent (fixed in the body)"),
+        "x": ((list,), None, None, "profile: increasing positions from 0 (lengths fixed in the body)"),
+        "p": ((list,), None, None, "profile: the pressure per unit factor at x (piecewise linear, 0 beyond)"),
     },
     "criterion": {
         "kind": ((str,), REQUIRED, ("ccts", "energy", "griffith"), "growth criterion"),

@@ -414,3 +414,57 @@ def tolerance(num: dict, raw: dict) -> float | None:
     if fixed and "tol" in raw.get("numerics", {}):
         raise SceneError(f"numerics: give tol or {fixed[0]}, not both")
     return tol
+
+
+#: the keys each load pattern takes (load.pattern); the others are refused for it
+PATTERN_KEYS = {"remote": (), "wedge": ("position",), "pressure": ("extent",), "profile": ("x", "p")}
+
+
+def face_load(v: dict, model: str, kind: str, dynamic: bool):
+    """``load.pattern`` and its keys: the :class:`quasistatic.loads.FaceLoad` the load factor
+    multiplies.  Patterns other than the far field are solved for LEFM in the quasi-static loop
+    (issue 26; the surface models and the dynamic driver take the far field)."""
+    from quasistatic.loads import make_load
+    load = v["load"]
+    pattern = load["pattern"]
+    for other, keys in PATTERN_KEYS.items():
+        for k in keys:
+            if other != pattern and load[k] is not None:
+                raise SceneError(f"load.{k} is a key of load.pattern = \"{other}\"; this scene's pattern is "
+                                 f"\"{pattern}\"")
+    for k in PATTERN_KEYS[pattern]:
+        if load[k] is None:
+            raise SceneError(f"missing key load.{k} (load.pattern = \"{pattern}\" needs "
+                             f"{' and '.join('load.' + n for n in PATTERN_KEYS[pattern])})")
+    if pattern == "profile":
+        _check_profile(load["x"], load["p"])
+    if pattern != "remote":
+        if model != "lefm":
+            raise SceneError(f"load.pattern = \"{pattern}\" is solved for surface.model = \"lefm\" so far "
+                             f"(this scene's model is {model!r}); the surface models take the far field")
+        if dynamic:
+            raise SceneError(f"load.pattern = \"{pattern}\" runs in the quasi-static loop so far; "
+                             "dynamics.mode = \"dynamic\" takes the far field")
+        if kind == "ccts":
+            raise SceneError(f"load.pattern = \"{pattern}\" goes with criterion.kind = \"griffith\" or "
+                             "\"energy\" (LEFM's tip stress is infinite)")
+    fl = make_load(load)
+    try:
+        fl.check(float(v["crack"]["a0"]))
+    except ValueError as exc:
+        raise SceneError(str(exc)) from None
+    return fl
+
+
+def _check_profile(xs, ps) -> None:
+    """``load.x``, ``load.p``: at least two finite points, ``x`` strictly increasing from 0."""
+    for name, vals in (("x", xs), ("p", ps)):
+        if not all(isinstance(u, (int, float)) and not isinstance(u, bool) for u in vals):
+            raise SceneError(f"load.{name} must be a list of numbers")
+        if not all(math.isfinite(u) for u in vals):
+            raise SceneError(f"load.{name} must hold finite numbers")
+    if len(xs) < 2 or len(xs) != len(ps):
+        raise SceneError(f"load.x and load.p must have the same length, at least 2 (got {len(xs)} and {len(ps)})")
+    if xs[0] != 0 or any(b <= a for a, b in zip(xs[:-1], xs[1:], strict=True)):
+        raise SceneError("load.x must start at 0 and be strictly increasing (the profile is even in x)")
+

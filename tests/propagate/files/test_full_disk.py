@@ -159,7 +159,9 @@ def test_every_output_on_a_full_disk_exits_4_and_leaves_nothing_partial(inputs, 
         else:                    # the recording fills the disk while the run goes on elsewhere
             args = ["run", str(inputs / "long.toml"), "--out", str(mnt.parent / f"live{leave}.h5"), "--quiet",
                     "--rerun", str(mnt / "x.rrd")]
-            env = {"LIVE_START_ROOM": "0"} if leave else {}
+            # the start check off where rerun's writer can start (it never returns when its first
+            # write fails, rerun-sdk 0.41): the recording then fills the disk mid-run
+            env = {"LIVE_START_ROOM": "0"} if leave >= 300_000 else {}
         p = run_cli(*args, env=env)
         if assert_exit_4_or_done(p):
             failures += 1
