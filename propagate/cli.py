@@ -64,8 +64,16 @@ def _quiet_unraisable() -> None:
     def hook(unraisable):
         if unraisable.exc_value is not None and _no_room(unraisable.exc_value):
             return
+        if isinstance(unraisable.exc_value, KeyboardInterrupt):
+            SWALLOWED_INTERRUPTS.append(unraisable.exc_value)      # main() ends the command with 130
+            return
         default(unraisable)
     sys.unraisablehook = hook
+
+
+#: Ctrl-C or SIGTERM that arrived while Python ran a callback it cannot raise from (a weakref's
+#: during garbage collection): Python only prints those; the command is ended as interrupted instead
+SWALLOWED_INTERRUPTS: list = []
 
 
 class InputError(Exception):
@@ -335,11 +343,18 @@ def _terminate_as_interrupt():
         yield
         return
 
+    received = []
+
     def interrupt(signum, frame):
+        received.append(signum)
         raise KeyboardInterrupt
     previous = signal.signal(signal.SIGTERM, interrupt)
     try:
         yield
+        # a KeyboardInterrupt raised while Python ran a callback it cannot propagate from (a
+        # weakref's, during garbage collection) is only printed: the request still ends the command
+        if received:
+            raise KeyboardInterrupt
     finally:
         signal.signal(signal.SIGTERM, previous)
 
@@ -733,7 +748,10 @@ def main(argv=None) -> int:
     logging.basicConfig(level=level, handlers=[handler])
     _quiet_unraisable()
     try:
-        return args.func(args)
+        rc = args.func(args)
+        if SWALLOWED_INTERRUPTS and rc == 0:
+            raise KeyboardInterrupt
+        return rc
     except InputError as exc:
         print(f"propagate {args.command}: error: {exc}", file=sys.stderr)
         return 2

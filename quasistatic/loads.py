@@ -154,7 +154,7 @@ class FaceLoad:
         for i, xi in np.ndenumerate(np.asarray(x, dtype=float)):
             total = 0.0
             for lo, hi, p_lo, p_hi in self.pieces(a):
-                total += integrate.quad(lambda t, lo=lo, hi=hi, p_lo=p_lo, p_hi=p_hi:
+                total += integrate.quad(lambda t, lo=lo, hi=hi, p_lo=p_lo, p_hi=p_hi, xi=xi:
                                         float(_along(t, lo, hi, p_lo, p_hi)) * math.sqrt(max(1.0 - t * t, 0.0))
                                         / (xi * xi - t * t), lo, hi, epsrel=OPENING_RTOL, epsabs=OPENING_ATOL,
                                         limit=200)[0]

@@ -112,6 +112,21 @@ _POWERS = {"1": (0, 0, 0), "bool": (0, 0, 0), "stress": (1, 0, 0), "length": (0,
            "length/time": (0, 1, -1), "stress/time": (1, 0, -1), "energy/(thickness time)": (1, 2, -1)}
 
 
+def step_fields(scene) -> dict[str, tuple[str, str, str]]:
+    """:data:`STEP_FIELDS` (with :data:`DYNAMIC_FIELDS` in dynamic runs) as they describe this
+    scene's rows: under a wedge (``load.pattern``) the load factor is a force per unit thickness
+    (stress times length), not a stress."""
+    fields = {**DYNAMIC_FIELDS, **STEP_FIELDS} if scene.mode == "dynamic" else dict(STEP_FIELDS)
+    fl = scene.face_load
+    if fl is not None and fl.factor_unit == "force":
+        fields["load"] = ("f8", "energy/area", f"load factor: force per unit thickness on each face ({fl.describe()})")
+        fields["critical_load"] = ("f8", "energy/area", "load factor at which the criterion holds at this length")
+    elif fl is not None and fl.kind != "remote":
+        fields["load"] = ("f8", "stress", f"load factor: face pressure ({fl.describe()})")
+        fields["critical_load"] = ("f8", "stress", "load factor at which the criterion holds at this length")
+    return fields
+
+
 def cf_units(kind: str, units: dict) -> str:
     """The CF/UDUNITS ``units`` string of a kind of quantity in a scene's unit system
     (``units = {"stress": "Pa", "length": "m", "time": "s"}``; ``"1"`` for dimensionless
@@ -203,8 +218,10 @@ class History:
         """The per-step arrays as a ``pandas.DataFrame`` indexed by ``step``; column attributes
         (``df.attrs["units"]``) give each column's CF units."""
         import pandas as pd
+
+        from ..scene import parse_scene
         units = self.units()
-        known = {**STEP_FIELDS, **DYNAMIC_FIELDS}
+        known = {**DYNAMIC_FIELDS, **step_fields(parse_scene(self.scene_text))}
         df = pd.DataFrame({k: (v.astype(bool) if known[k][1] == "bool" else v)
                            for k, v in self.steps.items() if k != "step"},
                           index=pd.Index(self.steps["step"], name="step"))
@@ -218,8 +235,10 @@ class History:
         import json
 
         import xarray as xr
+
+        from ..scene import parse_scene
         units = self.units()
-        known = {**STEP_FIELDS, **DYNAMIC_FIELDS}
+        known = {**DYNAMIC_FIELDS, **step_fields(parse_scene(self.scene_text))}
         data = {}
         for k, v in self.steps.items():
             if k == "step":
@@ -482,8 +501,7 @@ def _build(f, scene, axes: dict) -> None:
                    units_length=units["length"], units_stress=units["stress"], units_time=units["time"],
                    wall_time_s=0.0, **provenance())
     g = f.create_group("steps")
-    columns = {**DYNAMIC_FIELDS, **STEP_FIELDS} if scene.mode == "dynamic" else STEP_FIELDS
-    for name, (dt, kind, long_name) in columns.items():
+    for name, (dt, kind, long_name) in step_fields(scene).items():
         d = g.create_dataset(name, shape=(0,), maxshape=(None,), dtype=dt, chunks=(256,),
                              fillvalue=-1 if name == "step" else 0)
         _describe(d, kind, long_name, units)

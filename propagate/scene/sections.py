@@ -6,6 +6,7 @@ checked (:func:`propagate.scene.schema.check_value`) and the raw table, raises
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -465,6 +466,6 @@ def _check_profile(xs, ps) -> None:
             raise SceneError(f"load.{name} must hold finite numbers")
     if len(xs) < 2 or len(xs) != len(ps):
         raise SceneError(f"load.x and load.p must have the same length, at least 2 (got {len(xs)} and {len(ps)})")
-    if xs[0] != 0 or any(b <= a for a, b in zip(xs[:-1], xs[1:], strict=True)):
+    if xs[0] != 0 or any(b <= a for a, b in itertools.pairwise(xs)):
         raise SceneError("load.x must start at 0 and be strictly increasing (the profile is even in x)")
 

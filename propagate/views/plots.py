@@ -95,7 +95,11 @@ def plot_history(history, out_dir: str, gamma1: float = 0.0, title: str = "") ->
     axes[0, 0].set_title(title or "crack opening profiles (steps at the events)")
     paths.append(_save(fig, out_dir, "profiles.png"))
 
-    L, S = ("half-length a", "length"), ("far-field load", "stress")
+    fl = scene.face_load
+    S = ("far-field load", "stress") if fl is None or fl.kind == "remote" else (
+        (f"load factor: force per thickness ({fl.describe()})", "energy/area") if fl.factor_unit == "force"
+        else (f"load factor ({fl.describe()})", "stress"))
+    L = ("half-length a", "length")
     figures = {
         "r_curve.png": ([(s["half_length"], s["critical_load"], "critical load at this length"),
                          (s["half_length"], s["load"], "the run's path (load, a)")], L, S),
