@@ -106,3 +106,23 @@ def test_the_growth_examples_initiate_at_the_loads_the_readme_quotes(name):
     quoted = m.group(1) if name == "nano_so" else m.group(2)
     hist = simulate(load_scene(str(ROOT / "runs" / f"{name}.toml")))
     assert _fmt_like(quoted, hist.first_event("initiation").load) == quoted
+
+
+def test_the_face_load_examples_arrest_where_the_readme_says():
+    # README, "Loads fixed in the body": the wedge's initiation load and arrest lengths, and the
+    # residual-stress example's first arrest after its unstable start
+    from propagate.drivers.run import simulate
+    from propagate.scene import load_scene
+    section = README[README.index("## Loads fixed in the body"):README.index("## Dynamic growth in time")]
+    init = re.search(r"= ([\d.]+)`\nand arrests at `a = ([\d., ]+)` for", section)
+    assert init
+    wedge = simulate(load_scene(str(ROOT / "runs" / "wedge_lefm.toml")))
+    assert _fmt_like(init.group(1), wedge.first_event("initiation").load) == init.group(1)
+    quoted = [q.strip() for q in init.group(2).split(",")]
+    got = [e.half_length for e in wedge.events if e.kind == "arrest"]
+    assert [_fmt_like(q, a) for q, a in zip(quoted, got, strict=True)] == quoted
+    first = re.search(r"then `arrest` at `a = ([\d.]+)`", section).group(1)
+    res = simulate(load_scene(str(ROOT / "runs" / "residual_arrest.toml")))
+    kinds = [e.kind for e in res.events]
+    assert kinds.index("unstable_growth") < kinds.index("arrest")
+    assert _fmt_like(first, next(e.half_length for e in res.events if e.kind == "arrest")) == first
