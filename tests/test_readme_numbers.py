@@ -126,3 +126,20 @@ def test_the_face_load_examples_arrest_where_the_readme_says():
     kinds = [e.kind for e in res.events]
     assert kinds.index("unstable_growth") < kinds.index("arrest")
     assert _fmt_like(first, next(e.half_length for e in res.events if e.kind == "arrest")) == first
+
+
+def test_the_spline_centre_load_sequence_and_the_printed_exact_tip_value_are_what_the_readme_says():
+    # README, "The spline method solves another problem": centre_load for N = 30...480 at
+    # gamma0 = 0.1, gamma1 = 1, sigma = 0.02 (printed), and the exact printed solution's phi'(1)
+    from quasistatic import SolutionWarning, solve
+    m = re.search(r"converges\s*\(([\d., ]+) for N = 30…480 at `gamma0 = 0.1`", README)
+    assert m
+    quoted = [q.strip() for q in m.group(1).split(",")]
+    kw = {"nu": 0.33, "sigma": 0.02, "gamma0": 0.1, "gamma1": 1.0, "formulation": "printed"}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SolutionWarning)
+        got = [solve("curvature", method="spline", nodes=n, **kw).centre_load for n in (30, 60, 120, 240, 480)]
+        exact = solve("curvature", tol=1e-10, **kw)
+    assert [_fmt_like(q, v) for q, v in zip(quoted, got, strict=True)] == quoted
+    tip = re.search(r"`phi'\(1\) = (-?[\d.]+)` \(the faces interpenetrate\)", README).group(1)
+    assert _fmt_like(tip, exact.tip_curvature) == tip
