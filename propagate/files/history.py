@@ -410,8 +410,10 @@ class HDF5Writer:
         events = [e for e in self._pending if e.step <= last]
         wall = self._wall + time.monotonic() - self._started
 
+        batch = _batch(rows, profiles, events)
+
         def change(f):
-            _append(f, n, rows, profiles, events)
+            _append(f, n, batch)
             f.attrs["wall_time_s"] = wall
 
         def verify(f):
@@ -530,35 +532,49 @@ def _build(f, scene, axes: dict) -> None:
     f.create_dataset("events", shape=(0,), maxshape=(None,), dtype=_event_dtype(), chunks=(64,))
 
 
-def _append(f, n: int, rows: list, profiles: list, events: list) -> None:
-    """Append steps ``n, n+1, ...`` (and their events) to an open history file: one resize and
-    one slab write per dataset, ``/steps/step`` last."""
-    m = len(rows)
-    if events:
+def _batch(rows: list, profiles: list, events: list) -> dict:
+    """The arrays of one batch, built once (a transaction applies them to two copies):
+    ``{"steps": {name: 1-D}, "profiles": {name: 2-D}, "step": 1-D, "events": records or None}``."""
+    steps = {name: np.array([r[name] for r in rows]) for name in rows[0]}
+    prof = {name: np.array([q[name] for q in profiles], dtype=float) for name in PROFILE_FIELDS}
+    ev = np.array([(e.step, e.kind, e.half_length, e.load, e.message, e.time) for e in events],
+                  dtype=_event_dtype()) if events else None
+    return {"steps": steps, "profiles": prof, "step": np.asarray(steps["step"]), "events": ev}
+
+
+def _put(group_id, name: str, n: int, values: np.ndarray) -> None:
+    """Extend the dataset ``name`` of a group to ``n + len(values)`` rows and write ``values`` at
+    row ``n``: h5py's low-level calls, one of each (its high-level indexing costs about 0.1 ms a
+    dataset in building selections, and a transaction writes some 45 datasets twice)."""
+    import h5py
+    d = h5py.h5d.open(group_id, name.encode())
+    shape = d.shape
+    m = values.shape[0]
+    d.set_extent((n + m, *shape[1:]))
+    values = np.ascontiguousarray(values, dtype=d.dtype)
+    fspace = d.get_space()
+    fspace.select_hyperslab((n, *([0] * (len(shape) - 1))), values.shape)
+    d.write(h5py.h5s.create_simple(values.shape), fspace, values)
+
+
+def _append(f, n: int, batch: dict) -> None:
+    """Append steps ``n, n+1, ...`` of ``batch`` (:func:`_batch`) and its events to an open history
+    file: one extension and one slab write per dataset, ``/steps/step`` last."""
+    if batch["events"] is not None:
         d = f["events"]
-        k = d.shape[0]
-        d.resize((k + len(events),))
-        full = np.array([(e.step, e.kind, e.half_length, e.load, e.message, e.time) for e in events],
-                        dtype=_event_dtype())
+        full = batch["events"]
         names = d.dtype.names                  # a format-2 file, resumed, has no time column
-        d[k:] = full if names == full.dtype.names else full[list(names)]
+        _put(f.id, "events", d.shape[0], full if names == full.dtype.names else full[list(names)])
     g = f["steps"]
     for name in g:
         if name != "step":
-            d = g[name]
-            d.resize((n + m,))
-            d[n:] = np.array([r[name] for r in rows], dtype=d.dtype)
+            _put(g.id, name, n, batch["steps"][name])
+    p = f["profiles"]
     for name in PROFILE_FIELDS:
-        d = f["profiles"][name]
-        d.resize((n + m, d.shape[1]))
-        d[n:] = np.array([p[name] for p in profiles], dtype=float)
-    if "step" in f["profiles"]:
-        d = f["profiles"]["step"]
-        d.resize((n + m,))
-        d[n:] = np.array([r["step"] for r in rows], dtype=d.dtype)
-    d = g["step"]
-    d.resize((n + m,))
-    d[n:] = np.array([r["step"] for r in rows], dtype=d.dtype)
+        _put(p.id, name, n, batch["profiles"][name])
+    if "step" in p:
+        _put(p.id, "step", n, batch["step"])
+    _put(g.id, "step", n, batch["step"])
 
 
 def _truncate(f, n: int) -> None:
