@@ -143,3 +143,19 @@ def test_the_spline_centre_load_sequence_and_the_printed_exact_tip_value_are_wha
     assert [_fmt_like(q, v) for q, v in zip(quoted, got, strict=True)] == quoted
     tip = re.search(r"`phi'\(1\) = (-?[\d.]+)` \(the faces interpenetrate\)", README).group(1)
     assert _fmt_like(tip, exact.tip_curvature) == tip
+
+
+@pytest.mark.slow
+def test_the_conjecture_numbers_are_what_plot_conjectures_measures(tmp_path):
+    # README, "Conjecture 1" and "Conjecture 2": the range of K_I ratios and the tip values phi'(1)
+    from propagate.views.plots import plot_conjectures
+    data = plot_conjectures(str(tmp_path / "c1.png"), str(tmp_path / "c2.png"))
+    lo, hi = re.search(r"- by ([\d.]+)–([\d.]+) for Winkler stiffnesses", README).groups()
+    ratios = np.concatenate([np.asarray(v) for v in data["ratio"].values()])
+    assert _fmt_like(lo, ratios.min()) == lo and _fmt_like(hi, ratios.max()) == hi
+    errors = np.concatenate([np.asarray(v) for v in data["error"].values()])
+    assert errors.max() <= 1e-8
+    quoted = re.search(r"converges \(([\d.]+) without the body force, ([\d.]+) and ([\d.]+) with two strengths",
+                       README).groups()
+    values = [v for _, (v, _) in sorted(data["tip_curvature"].items())]
+    assert [_fmt_like(q, v) for q, v in zip(quoted, values, strict=True)] == list(quoted)

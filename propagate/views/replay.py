@@ -138,11 +138,16 @@ class RerunLogger:
             write_bytes_whole(self.path, [data, self.stream.read(flush=False) or b""])
             return
         try:
-            self.rec.flush()
-            self.rec.disconnect()
+            # rerun-sdk 0.41's flush waits for ever once its file writer has died (a full disk):
+            # bounded, and a writer that does not answer counts as failed
+            self.rec.flush(timeout_sec=FLUSH_TIMEOUT)
         except RuntimeError as exc:          # the file writer stopped: a full disk, mostly
             _discard_partial(self.path, exc)
+        self.rec.disconnect()
 
+
+#: seconds a live recording's final flush may take before its writer counts as failed
+FLUSH_TIMEOUT = 30.0
 
 #: free space a live recording needs before rerun's file writer starts: rerun-sdk 0.41's ``save``
 #: never returns when its first write fails (measured on a tmpfs with 4 KiB and 40 KiB free)
