@@ -476,19 +476,11 @@ def cmd_run(args) -> int:
             scene = load_scene(args.scene)
             out = args.out
             if out:
-                if os.path.isdir(out):
-                    raise InputError(f"--out {out} is a directory; give a file name ending in .h5")
-                if not out.endswith(HDF5_SUFFIXES):
-                    raise InputError(f"--out {out}: a history is HDF5, the file name must end in .h5 or .hdf5")
+                from .files.outputs import history_output_problem
+                problem = history_output_problem(out, args.force, label="--out", force_hint="--force")
+                if problem:
+                    raise InputError(problem.replace("or resume it", "or --resume to continue it"))
                 _check_name_length("--out", out)
-                if os.path.exists(out) and not args.force:
-                    raise InputError(f"--out {out} exists; nothing was overwritten (use --force to "
-                                     "replace it, or --resume to continue it)")
-                parent = os.path.dirname(os.path.abspath(out))
-                if not os.path.isdir(parent):
-                    raise InputError(f"--out {out}: directory {parent} does not exist")
-                if not os.access(parent, os.W_OK):
-                    raise InputError(f"--out {out}: directory {parent} is not writable")
             observers = _rerun_observers(args, scene)
             if out:
                 _probe_writable("--out", out)

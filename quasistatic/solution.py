@@ -88,6 +88,8 @@ class Solution:
     warnings : list of str
         Everything a user must know before trusting the numbers: the solver's
         notes plus, computed on first access, the admissibility verdict.
+    choices : list of str
+        What the solver chose and why (``auto``'s method): information, not warnings.
     residual_points : tuple
         Where :attr:`residual` checks the equation (no collocation points of the method); empty: the
         points the method names (:meth:`quasistatic.methods.Method.residual_points`).
@@ -109,6 +111,7 @@ class Solution:
     tip_values: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
     near_singular: bool = False
+    choices: list = field(default_factory=list)
     elapsed_s: float = 0.0
     residual_points: tuple = ()
     discretisation: object = field(default=None, repr=False, compare=False)
@@ -403,7 +406,7 @@ class Solution:
             "tip_stress": self.tip_stress, "opening_center": self.opening_center,
             "min_opening": self.min_opening, "error_estimate": self.error_estimate,
             "condition_number": self.condition_number,
-            "elapsed_s": self.elapsed_s, "warnings": list(self.warnings),
+            "elapsed_s": self.elapsed_s, "warnings": list(self.warnings), "choices": list(self.choices),
             "admissible": self.admissible, "b0": self.b0,
             "stress_intensity": self.stress_intensity, "tip_energy_flux": self.tip_energy_flux,
             "energy_release_rate": self.energy_release_rate,

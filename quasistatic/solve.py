@@ -267,7 +267,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
 
     if not disc.resolution_name:              # a closed form: exact, no system
         rep, _ = disc.discretise(params, sign, 0)
-        sol = Solution(model, formulation, method, params, rep, notes=notes, solver=solve)
+        sol = Solution(model, formulation, method, params, rep, choices=list(notes), solver=solve)
         sol.elapsed_s = time.perf_counter() - start
         return sol
 
@@ -280,7 +280,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         tol = DEFAULT_TOL
     adapted = _adapt(model, disc, params, sign, fixed, tol, body_force)
     rep, system, now, est = adapted.rep, adapted.system, adapted.values, adapted.estimates
-    warnings = list(notes) + adapted.notes
+    warnings = list(adapted.notes)
     cond = system.condition_number
     near = cond > NEAR_SINGULAR_FACTOR * disc.condition_scale(params, rep.resolution)
     if near:
@@ -290,7 +290,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     if disc.caveat:
         warnings.append(disc.caveat)
     _check_finite_values(model, rep, now, cond)
-    kw = {"condition_number": cond, "error_estimates": est, "tip_values": now, "notes": warnings,
+    kw = {"condition_number": cond, "error_estimates": est, "tip_values": now, "notes": warnings, "choices": list(notes),
           "near_singular": near, "solver": solve, "discretisation": disc}
     if body_force is not None:
         from .solution import BodyForceSolution

@@ -159,7 +159,7 @@ class Event:
         return out
 
 
-@dataclass
+@dataclass(repr=False)
 class History:
     """Per-step arrays and events of a run (what :func:`propagate.simulate` returns)."""
 
@@ -180,6 +180,18 @@ class History:
 
     def first_event(self, kind: str) -> Event | None:
         return next((e for e in self.events if e.kind == kind), None)
+
+    def __repr__(self) -> str:
+        import collections
+        kinds = collections.Counter(e.kind for e in self.events)
+        events = ", ".join(f"{k} x{n}" if n > 1 else k for k, n in kinds.items()) or "none"
+        where = f", path={self.path!r}" if self.path else ""
+        name = ""
+        for line in self.scene_text.splitlines():
+            if line.strip().startswith("name"):
+                name = line.split("=", 1)[1].strip().strip('"')
+                break
+        return f"History({name or 'unnamed'!r}, {len(self)} steps, events: {events}{where})"
 
     def summary(self) -> dict:
         n = len(self)

@@ -74,3 +74,27 @@ def all_or_none(directory: str) -> Iterator[None]:
             if made:
                 os.rmdir(directory)
         raise
+
+
+#: file names a history may have: HDF5
+HISTORY_SUFFIXES = (".h5", ".hdf5")
+
+
+def history_output_problem(path: str, force: bool, label: str = "out", force_hint: str = "force=True") -> str:
+    """What keeps ``path`` from taking a new history, as one line starting with ``label`` (the
+    flag or argument that named it), or ``""``: a directory, a name that is not HDF5's, an
+    existing file without ``force``, a missing or read-only directory.  One policy for
+    ``propagate run --out`` and :meth:`propagate.Simulation.run`."""
+    if os.path.isdir(path):
+        return f"{label} {path} is a directory; give a file name ending in .h5"
+    if not path.endswith(HISTORY_SUFFIXES):
+        return f"{label} {path}: a history is HDF5, the file name must end in .h5 or .hdf5"
+    if os.path.exists(path) and not force:
+        return (f"{label} {path} exists; nothing was overwritten (use {force_hint} to replace it, or "
+                "resume it)")
+    parent = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(parent):
+        return f"{label} {path}: directory {parent} does not exist"
+    if not os.access(parent, os.W_OK):
+        return f"{label} {path}: directory {parent} is not writable"
+    return ""

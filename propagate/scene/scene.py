@@ -80,7 +80,12 @@ class Scene:
         ``text`` is generated from the dict."""
         if not isinstance(data, dict):
             raise SceneError(f"{source}: a scene dict maps section names to tables, got {type(data).__name__}")
-        return parse_scene(dump_toml(data), source=source)
+        return parse_scene(dump_toml(_plain_tree(data)), source=source)
+
+    def __repr__(self) -> str:
+        return (f"Scene({self.name or 'unnamed'!r}, mode={self.mode!r}, model={self.model!r}, "
+                f"criterion={self.criterion!r}, a0={self.a0:g}, {len(self.loads)} load values, E={self.E:g}, "
+                f"nu={self.nu:g})")
 
     def replace(self, changes: dict | None = None, /, **sections) -> Scene:
         """A validated copy with some keys changed: ``scene.replace({"surface.gamma0": 0.2})`` or
@@ -121,6 +126,15 @@ def _plain(value):
     if isinstance(value, np.ndarray):
         return value.tolist()
     return value
+
+
+def _plain_tree(value):
+    """:func:`_plain` through nested dicts and lists (numpy numbers anywhere in a scene dict)."""
+    if isinstance(value, dict):
+        return {k: _plain_tree(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain_tree(v) for v in value]
+    return _plain(value)
 
 
 def dump_toml(raw: dict) -> str:

@@ -208,7 +208,7 @@ def evaluate_solve(base: dict, point: dict) -> dict:
     out = {k: getattr(sol, k) for k in SOLVE_OUTPUTS if k not in ("min_opening", "admissible")}
     out["min_opening"] = sol.min_opening
     out["admissible"] = sol.admissible
-    text = "; ".join(w for w in sol.warnings if not w.startswith("auto picked"))
+    text = "; ".join(sol.warnings)
     return {"outputs": {k: float(v) for k, v in out.items()}, "text": text}
 
 

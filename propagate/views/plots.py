@@ -65,15 +65,17 @@ def _mark_events(ax, history, by: str) -> None:
             ax.annotate(ev.kind, (xv, ax.get_ylim()[1]), fontsize=7, rotation=90, va="top")
 
 
-def plot_history(history, out_dir: str, gamma1: float = 0.0, title: str = "") -> list[str]:
-    """Write the figures of a run to ``out_dir`` and return their paths: the profiles (at the
+def plot_history(history, out_dir: str | None, gamma1: float = 0.0, title: str = "") -> list:
+    """Write the figures of a run to ``out_dir`` and return their paths (``out_dir = None``: keep
+    them open and return ``(name, figure)`` pairs, :func:`history_figures`): the profiles (at the
     events), the R-curve view (critical load against length with the run's path), half-length
     against load, and by criterion the driving force against the resistance (energy, griffith)
     or the tip stress against its threshold (ccts); the energy release rate and tip flux against
     length, the dissipation; dynamic runs add time.png and energy.png."""
     from ..scene import parse_scene
     plt = _pyplot()
-    os.makedirs(out_dir, exist_ok=True)
+    if out_dir is not None:
+        os.makedirs(out_dir, exist_ok=True)
     s, p = history.steps, history.profiles
     scene = parse_scene(history.scene_text)
     units = _units(history)
@@ -148,7 +150,7 @@ def plot_history(history, out_dir: str, gamma1: float = 0.0, title: str = "") ->
     return paths
 
 
-def _plot_dynamic(plt, history, out_dir: str, title: str) -> list[str]:
+def _plot_dynamic(plt, history, out_dir: str | None, title: str) -> list:
     s = history.steps
     t = s["time"]
     unit = history.summary().get("time_unit") or "scene time unit"
@@ -179,11 +181,22 @@ def _plot_dynamic(plt, history, out_dir: str, title: str) -> list[str]:
     return paths
 
 
-def _save(fig, out_dir: str, name: str) -> str:
-    """``fig`` as ``out_dir/name``, whole or not at all (never through a planted link)."""
+def history_figures(history, gamma1: float = 0.0, title: str = "") -> dict:
+    """The figures :func:`plot_history` draws, as open matplotlib figures by name (``"r_curve"``,
+    ``"profiles"``, ...), for :meth:`propagate.Simulation.plot`: the same code path as the files."""
+    return dict(plot_history(history, None, gamma1=gamma1, title=title))
+
+
+def _save(fig, out_dir: str | None, name: str):
+    """``fig`` as ``out_dir/name``, whole or not at all (never through a planted link); its path.
+    With ``out_dir = None`` the figure is kept open and ``(stem, fig)`` returned."""
     import matplotlib.pyplot as plt
 
     from ..files.outputs import written_whole
+    if out_dir is None:
+        fig.tight_layout()
+        plt.close(fig)            # let go of pyplot's reference: the figure stays usable, and is freed with it
+        return os.path.splitext(name)[0], fig
     path = os.path.join(out_dir, name)
     fig.tight_layout()
     try:

@@ -11,7 +11,7 @@ from quasistatic.numerics import linalg
 
 JSON_KEYS = {"model", "formulation", "method", "resolution", "nu", "sigma", "gamma0", "gamma1",
              "tip_slope", "tip_curvature", "tip_stress", "opening_center", "min_opening",
-             "error_estimate", "condition_number", "elapsed_s", "warnings", "admissible", "b0",
+             "error_estimate", "condition_number", "elapsed_s", "warnings", "choices", "admissible", "b0",
              "stress_intensity", "tip_energy_flux", "energy_release_rate", "tip_energy_flux_error",
              "energy_release_rate_error"}
 

@@ -61,8 +61,7 @@ def test_sweep_results_equal_points_solved_one_by_one(tmp_path):
         sol = solve("curvature", nu=0.33, sigma=0.02, tol=1e-6, **p)
         for k in SOLVE_OUTPUTS:
             assert res["outputs"][k][i] == float(getattr(sol, k)), (k, p)
-        assert res["outputs"]["warnings"][i] == "; ".join(w for w in sol.warnings
-                                                           if not w.startswith("auto picked"))
+        assert res["outputs"]["warnings"][i] == "; ".join(sol.warnings)
 
 
 def test_resume_refuses_a_sweep_file_of_an_older_format_and_changes_nothing(tmp_path):

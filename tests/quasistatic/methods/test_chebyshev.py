@@ -72,7 +72,8 @@ def test_enriched_spectral_meets_1e10_under_200_unknowns_and_agrees_with_series_
 
 def test_enriched_spectral_residual_by_quadpack_and_tol_mode():
     sol = solve("constant", nu=0.33, sigma=0.02, gamma0=0.1, tol=1e-10)
-    assert sol.method == "spectral" and "auto picked" in sol.warnings[0]
+    # the auto pick is a choice, not a warning (issue 30: a clean solve has no warnings)
+    assert sol.method == "spectral" and "auto picked" in sol.choices[0] and not sol.warnings
     ref = solve("constant", nu=0.33, sigma=0.02, gamma0=0.1, method="spectral", terms=256)
     assert abs(sol.tip_slope - ref.tip_slope) <= sol.error_estimate <= 1e-10 * abs(sol.tip_slope)
     assert sol.residual < 1e-9
