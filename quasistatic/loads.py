@@ -45,12 +45,20 @@ def _along(t, lo: float, hi: float, p_lo: float, p_hi: float):
     return p_lo + (p_hi - p_lo) * s
 
 
+def _at(t: float, lo: float, hi: float, p_lo: float, p_hi: float) -> float:
+    """:func:`_along` at one point, in plain floats (the integrands QUADPACK calls point by point)."""
+    if hi <= lo:
+        return p_lo
+    s = (t - lo) / (hi - lo)
+    return p_lo + (p_hi - p_lo) * (0.0 if s < 0.0 else (min(s, 1.0)))
+
+
 def _linear_log_integral(p_lo: float, p_hi: float, lo: float, hi: float, c: float) -> float:
     """``int_lo^hi p(t) log|t - c| dt`` for the linear piece ``p`` and ``lo <= c <= hi``, exactly
     (L9): with ``u = t - c``, ``p = A + beta u`` (``A = p(c)``, ``|beta u| <= |p_hi - p_lo|``), the
     antiderivative is ``A (u log|u| - u) + beta (u^2 log|u| / 2 - u^2 / 4)``."""
     beta = (p_hi - p_lo) / (hi - lo)
-    big_a = float(_along(c, lo, hi, p_lo, p_hi))
+    big_a = _at(c, lo, hi, p_lo, p_hi)
 
     def anti(u: float) -> float:
         ulog = u * math.log(abs(u)) if u != 0.0 else 0.0
@@ -118,15 +126,14 @@ class FaceLoad:
 
             def smooth(t, lo=lo, hi=hi, p_lo=p_lo, p_hi=p_hi):
                 root = math.sqrt(max((1.0 - x * x) * (1.0 - t * t), 0.0))
-                return float(_along(t, lo, hi, p_lo, p_hi)) * (math.log(1.0 - x * t + root)
-                                                                + math.log(1.0 + x * t + root))
+                return _at(t, lo, hi, p_lo, p_hi) * (math.log(1.0 - x * t + root) + math.log(1.0 + x * t + root))
             total += integrate.quad(smooth, lo, hi, epsrel=OPENING_RTOL, epsabs=OPENING_ATOL, limit=200)[0]
             for c in (x, -x):
                 if lo <= c <= hi:
                     total -= _linear_log_integral(p_lo, p_hi, lo, hi, c)
                 else:
                     total -= integrate.quad(lambda t, c=c, lo=lo, hi=hi, p_lo=p_lo, p_hi=p_hi:
-                                            float(_along(t, lo, hi, p_lo, p_hi)) * math.log(abs(t - c)),
+                                            _at(t, lo, hi, p_lo, p_hi) * math.log(abs(t - c)),
                                             lo, hi, epsrel=OPENING_RTOL, epsabs=OPENING_ATOL, limit=200)[0]
         return total
 
@@ -155,7 +162,7 @@ class FaceLoad:
             total = 0.0
             for lo, hi, p_lo, p_hi in self.pieces(a):
                 total += integrate.quad(lambda t, lo=lo, hi=hi, p_lo=p_lo, p_hi=p_hi, xi=xi:
-                                        float(_along(t, lo, hi, p_lo, p_hi)) * math.sqrt(max(1.0 - t * t, 0.0))
+                                        _at(t, lo, hi, p_lo, p_hi) * math.sqrt(max(1.0 - t * t, 0.0))
                                         / (xi * xi - t * t), lo, hi, epsrel=OPENING_RTOL, epsabs=OPENING_ATOL,
                                         limit=200)[0]
             out[i] = 2.0 * xi / (math.pi * math.sqrt(xi * xi - 1.0)) * total
