@@ -672,6 +672,9 @@ def _validate_layout(f, path: str, version: int) -> None:
             bad(f"/steps/{name} is not a 1-D chunked numeric array")
         if name not in known:
             bad(f"/steps/{name} is not a quantity of a history")
+        spec = known[name]
+        if spec is not None and spec[0].startswith("i") and d.dtype.kind not in "iub":
+            bad(f"/steps/{name} holds {d.dtype} where a history stores integers ({spec[0]})")
     # every column this program writes (version 3 on; a dynamic history's too), and the summary's of
     # version 2 (its relative error estimate under the old name)
     required = [*REQUIRED_STEPS, "resolution", "tip_energy_flux"] if version < 3 else list(STEP_FIELDS)

@@ -275,6 +275,10 @@ def _craft(path, how, other):
             v = f["steps/load"][...]
             del f["steps/load"]
             f.create_dataset("steps/load", data=np.c_[v, v], maxshape=(None, 2), chunks=True)
+        elif how == "float step counter":          # found by the hypothesis fuzz: used as an index
+            v = f["steps/load_index"][...]
+            del f["steps/load_index"]
+            f.create_dataset("steps/load_index", data=v.astype("f4"), maxshape=(None,), chunks=True)
         elif how == "string data":
             n = f["steps/load"].shape[0]
             del f["steps/load"]
@@ -321,7 +325,8 @@ def _craft(path, how, other):
 @pytest.mark.parametrize("how", ["external link", "soft link", "external storage", "2-D step array", "string data",
                                  "unchunked", "profile width", "missing scene", "scene not text",
                                  "rows not the scene's", "virtual dataset", "missing column", "format_version inf",
-                                 "format_version 2.5", "wall_time_s text", "fixed-size events", "declared 1e9 rows"])
+                                 "format_version 2.5", "wall_time_s text", "fixed-size events", "declared 1e9 rows",
+                                 "float step counter"])
 def test_crafted_histories_are_refused_by_readers_and_resume_and_nothing_is_written(tmp_path, how):
     path = tmp_path / "h.h5"
     simulate(parse_scene(CCTS.replace("stop = 0.02\nsteps = 21", "stop = 0.02\nsteps = 61")), out=str(path))
