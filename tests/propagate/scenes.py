@@ -83,3 +83,18 @@ profile_points = 11
 LONG = (CCTS.replace('name = "t_ccts"\n', "").replace("da = 0.01", "da = 0.004")
         .replace("steps = 21", "steps = 101").replace("max_half_length = 1.1", "max_half_length = 1.6")
         .replace("profile_points = 21", "profile_points = 41"))
+
+#: a small solve sweep (24 points) for the sweep tests
+SWEEP_SMALL = """
+kind = "solve"
+batch = 4
+[base]
+model = "curvature"
+nu = 0.33
+sigma = 0.02
+tol = 1e-6
+[vary]
+gamma0 = { log = [0.01, 1.0, 4] }
+gamma1 = { linear = [0.5, 2.0, 3] }
+formulation = ["consistent", "printed"]
+"""

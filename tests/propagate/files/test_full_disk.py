@@ -19,20 +19,9 @@ import pytest
 from propagate.files import outputs, shadowfile
 from propagate.files.history import STEP_FIELDS, _truncate, load
 from tests.propagate.files.conftest import mount_tmpfs
-from tests.propagate.scenes import LONG
+from tests.propagate.scenes import LONG, SWEEP_SMALL
 
-SWEEP = """
-kind = "solve"
-batch = 4
-[base]
-model = "curvature"
-nu = 0.33
-sigma = 0.02
-tol = 1e-6
-[vary]
-gamma0 = { log = [0.01, 1.0, 8] }
-gamma1 = { linear = [0.5, 2.0, 4] }
-"""
+SWEEP = SWEEP_SMALL
 
 #: the CLI, with the space check optionally off (the reservation and HDF5 then meet the full disk)
 WRAP = """

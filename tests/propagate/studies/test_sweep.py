@@ -14,21 +14,9 @@ import pytest
 
 from propagate.studies.sweep import SOLVE_OUTPUTS, Sweep, load_results, run_sweep
 from quasistatic import solve
-from tests.propagate.scenes import CCTS
+from tests.propagate.scenes import CCTS, SWEEP_SMALL
 
-SMALL = """
-kind = "solve"
-batch = 4
-[base]
-model = "curvature"
-nu = 0.33
-sigma = 0.02
-tol = 1e-6
-[vary]
-gamma0 = { log = [0.01, 1.0, 4] }
-gamma1 = { linear = [0.5, 2.0, 3] }
-formulation = ["consistent", "printed"]
-"""
+SMALL = SWEEP_SMALL
 
 
 def cli(*args, timeout=600):
