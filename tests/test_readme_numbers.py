@@ -159,3 +159,29 @@ def test_the_conjecture_numbers_are_what_plot_conjectures_measures(tmp_path):
                        README).groups()
     values = [v for _, (v, _) in sorted(data["tip_curvature"].items())]
     assert [_fmt_like(q, v) for q, v in zip(quoted, values, strict=True)] == list(quoted)
+
+
+@pytest.mark.slow
+def test_the_growth_table_is_the_ranges_of_the_example_runs_over_their_growth_steps():
+    # README, "Along the example runs (growth steps, units E nm)": min - max of G, F, the driving
+    # force, the dissipation rate (dissipation / da) and the tip strain over the steps that grew
+    from propagate.drivers.run import simulate
+    from propagate.scene import load_scene
+    columns = ("energy_release_rate", "tip_energy_flux", "driving_force", "dissipation", "tip_strain")
+    checked = 0
+    for line in README.splitlines():
+        m = re.match(r"\| `(\w+)\.toml` .*?\|(.*)\|$", line)
+        if not m or m.group(1) not in ("nano_ccts", "nano_energy", "lefm_griffith"):
+            continue
+        scene = load_scene(str(ROOT / "runs" / f"{m.group(1)}.toml"))
+        hist = simulate(scene)
+        grew = hist.steps["grew"].astype(bool)
+        cells = [c.strip() for c in m.group(2).split("|")]
+        for key, cell in zip(columns, cells, strict=True):
+            q = re.match(r"(-?[\d.e-]+) – (-?[\d.e-]+)", cell)
+            if q is None:                                  # "= `G`" or "—"
+                continue
+            v = hist.steps[key][grew] / (scene.da if key == "dissipation" else 1.0)
+            assert (_fmt_like(q.group(1), v.min()), _fmt_like(q.group(2), v.max())) == q.groups(), (m.group(1), key)
+            checked += 1
+    assert checked >= 9
