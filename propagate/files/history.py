@@ -243,7 +243,8 @@ class History:
     def to_xarray(self):
         """An ``xarray.Dataset``: the per-step quantities on ``step``, the profiles on
         ``(step, x)`` and ``(step, ahead_r)``, each with CF ``units`` and ``long_name``; the scene,
-        notes and events in ``attrs``."""
+        notes and events in ``attrs``.  In dynamic runs ``time`` is a coordinate along ``step``
+        (``ds.swap_dims(step="time")`` indexes by time)."""
         import json
 
         import xarray as xr
@@ -263,6 +264,8 @@ class History:
         coords = {"step": self.steps["step"],
                   "x": ("x", self.profiles["x"], {"units": "1", "long_name": AXES["x"]}),
                   "ahead_r": ("ahead_r", self.profiles["ahead_r"], {"units": "1", "long_name": AXES["ahead_r"]})}
+        if "time" in data:                 # a dynamic run: time is a coordinate along step (ds.swap_dims)
+            coords["time"] = data.pop("time")
         attrs = {"scene": self.scene_text, "notes": "\n".join(self.notes),
                  "events": json.dumps([e.as_dict() for e in self.events])}
         attrs.update({k: v for k, v in self.meta.items() if isinstance(v, (str, int, float)) and k != "scene"})

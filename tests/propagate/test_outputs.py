@@ -156,6 +156,11 @@ def test_xarray_opens_steps_and_profiles_with_named_shared_dimensions_and_cf_uni
     assert np.array_equal(prof["opening"].values, hist.profiles["opening"])
     ds = load(str(out)).to_xarray()
     assert np.array_equal(ds["opening"].values, prof["opening"].values)
+    # time is a coordinate of a dynamic run (issue 30), with its units: the profiles index by it
+    assert "time" in ds.coords and ds["time"].attrs["units"] == "s"
+    by_time = ds.swap_dims(step="time")
+    assert np.array_equal(by_time["half_length"].values, hist.steps["half_length"])
+    assert by_time["opening"].dims == ("time", "x")
     assert ds["load"].attrs["units"] == "Pa" and "scene" in ds.attrs
     nc = tmp_path / "g.nc"
     assert main(["export", str(out), "--netcdf", str(nc)]) == 0
