@@ -2,8 +2,8 @@
 
 Exit codes: 0 success; 1 a run stopped by an admissibility event; 2 bad input
 (the message names the flag or key); 3 an internal error (one line; ``-v`` for the
-traceback); 4 the history could not be written (full disk, I/O error: the file keeps every
-step before, and ``--resume`` continues); 130 interrupted.
+traceback); 4 a file could not be written (full disk, I/O error: a history keeps every step
+before, and ``--resume`` continues; no partial output is left); 130 interrupted.
 """
 
 from __future__ import annotations
@@ -44,6 +44,14 @@ def _write_failed(message: str) -> None:
     os._exit(WRITE_FAILED)
 
 
+def _write_failed_of(command: str, what: str, exc: BaseException, path: str, resume: str) -> None:
+    """:func:`_write_failed` for a history or results file: how to go on depends on whether
+    ``path`` holds anything yet (continue with ``resume``) or not (run it again)."""
+    import os
+    then = f"continue with: {resume}" if os.path.exists(path) else "run it again"
+    _write_failed(f"propagate {command}: could not write {what}: {exc} (free space, then {then})")
+
+
 def _no_room(exc: BaseException) -> bool:
     """Whether ``exc`` (or what it was raised from) is a write that found no room."""
     import errno
@@ -59,6 +67,8 @@ def _quiet_unraisable() -> None:
     """HDF5 objects that h5py releases after a write found no room report it by printing
     "Exception ignored in ..." (the write itself has failed and is reported as one line): those
     reports are dropped; any other goes to Python's own hook."""
+    if getattr(sys.unraisablehook, "propagate_quiet", False):
+        return                                  # installed already (main called again in-process)
     default = sys.unraisablehook
 
     def hook(unraisable):
@@ -68,6 +78,7 @@ def _quiet_unraisable() -> None:
             SWALLOWED_INTERRUPTS.append(unraisable.exc_value)      # main() ends the command with 130
             return
         default(unraisable)
+    hook.propagate_quiet = True
     sys.unraisablehook = hook
 
 
@@ -169,7 +180,6 @@ def _print_history(summary: dict, as_json: bool) -> None:
               f"load = {ev['load']:.8g}  {ev['message']}")
 
 
-HDF5_SUFFIXES = (".h5", ".hdf5")
 
 
 def _check_output(flag: str, path: str, suffix: str | tuple, force: bool | None = None) -> None:
@@ -391,7 +401,8 @@ def cmd_sweep(args) -> int:
             if os.path.exists(args.out) and not args.force:
                 raise InputError(f"--out {args.out} exists; nothing was overwritten (use --force to "
                                  "replace it, or --resume to continue it)")
-            _check_output("--out", args.out, HDF5_SUFFIXES)
+            from .files.outputs import HISTORY_SUFFIXES
+            _check_output("--out", args.out, HISTORY_SUFFIXES)
         if not args.quiet and not args.resume:
             from .studies.sweep import estimate_seconds
             workers = args.workers or (os.cpu_count() or 1)
@@ -413,10 +424,7 @@ def cmd_sweep(args) -> int:
     except (SweepError, FileLocked, SideFileError) as exc:
         raise InputError(str(exc)) from None
     except WriteError as exc:
-        if os.path.exists(args.out):
-            _write_failed(f"propagate sweep: could not write the results: {exc} (free space, then continue "
-                          "with --resume)")
-        _write_failed(f"propagate sweep: could not write the results: {exc} (free space, then run it again)")
+        _write_failed_of("sweep", "the results", exc, args.out, "--resume")
     except OSError as exc:
         if args.scheduler:
             raise InputError(f"--scheduler {args.scheduler}: cannot connect ({exc})") from None
@@ -477,9 +485,10 @@ def cmd_run(args) -> int:
             out = args.out
             if out:
                 from .files.outputs import history_output_problem
-                problem = history_output_problem(out, args.force, label="--out", force_hint="--force")
+                problem = history_output_problem(out, args.force, label="--out", force_hint="--force",
+                                                 resume_hint="--resume to continue it")
                 if problem:
-                    raise InputError(problem.replace("or resume it", "or --resume to continue it"))
+                    raise InputError(problem)
                 _check_name_length("--out", out)
             observers = _rerun_observers(args, scene)
             if out:
@@ -493,10 +502,7 @@ def cmd_run(args) -> int:
                          "overwritten") from None
     except WriteError as exc:
         where = args.resume or args.out
-        if os.path.exists(where):
-            _write_failed(f"propagate run: could not write the history: {exc} (free space, then continue "
-                          f"with: propagate run --resume {where})")
-        _write_failed(f"propagate run: could not write the history: {exc} (free space, then run it again)")
+        _write_failed_of("run", "the history", exc, where, f"propagate run --resume {where}")
     except OSError as exc:
         where = args.resume or args.out
         if not (args.rerun and exc.filename == args.rerun and _no_room(exc)):
@@ -593,8 +599,9 @@ def build_parser() -> argparse.ArgumentParser:
         prog="propagate",
         description="Mode-I crack growth with nanoscale surface tension (Sendova 2008).",
         epilog="exit codes: 0 success; 1 a run stopped by an admissibility event; 2 bad input (the "
-               "message names the flag or key; nothing is written); 3 internal error; 4 the history could "
-               "not be written (full disk; --resume continues); 130 interrupted")
+               "message names the flag or key; nothing is written); 3 internal error; 4 a file could not be "
+               "written (full disk; a history keeps its last good state and --resume continues; no partial "
+               "output is left); 130 interrupted")
     from .version import __version__
     parser.add_argument("--version", action="version", version=f"propagate (nanofracture) {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true",
@@ -739,6 +746,7 @@ def main(argv=None) -> int:
     handler.setFormatter(logging.Formatter("propagate: %(name)s: %(message)s"))
     logging.basicConfig(level=level, handlers=[handler])
     _quiet_unraisable()
+    SWALLOWED_INTERRUPTS.clear()
     try:
         rc = args.func(args)
         if SWALLOWED_INTERRUPTS and rc == 0:

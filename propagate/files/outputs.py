@@ -43,17 +43,28 @@ def written_whole(path: str) -> Iterator[str]:
         raise
 
 
+def write_new(path: str, chunks) -> None:
+    """Write ``chunks`` (bytes-like objects, in order) to a new file ``path`` with plain writes (a
+    full disk is an ``OSError``), never through a link and never over a file; a failure removes
+    what was written."""
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC, 0o644)
+    try:
+        for chunk in chunks:
+            view = memoryview(chunk).cast("B")
+            while view:
+                view = view[os.write(fd, view):]
+    except BaseException:
+        os.close(fd)
+        with contextlib.suppress(OSError):
+            os.remove(path)
+        raise
+    os.close(fd)
+
+
 def write_bytes_whole(path: str, chunks) -> None:
     """Write ``chunks`` (bytes-like objects, in order) to ``path``, whole or not at all."""
     with written_whole(path) as tmp:
-        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC, 0o644)
-        try:
-            for chunk in chunks:
-                view = memoryview(chunk).cast("B")
-                while view:
-                    view = view[os.write(fd, view):]
-        finally:
-            os.close(fd)
+        write_new(tmp, chunks)
 
 
 @contextlib.contextmanager
@@ -80,7 +91,8 @@ def all_or_none(directory: str) -> Iterator[None]:
 HISTORY_SUFFIXES = (".h5", ".hdf5")
 
 
-def history_output_problem(path: str, force: bool, label: str = "out", force_hint: str = "force=True") -> str:
+def history_output_problem(path: str, force: bool, label: str = "out", force_hint: str = "force=True",
+                           resume_hint: str = "resume it") -> str:
     """What keeps ``path`` from taking a new history, as one line starting with ``label`` (the
     flag or argument that named it), or ``""``: a directory, a name that is not HDF5's, an
     existing file without ``force``, a missing or read-only directory.  One policy for
@@ -90,8 +102,7 @@ def history_output_problem(path: str, force: bool, label: str = "out", force_hin
     if not path.endswith(HISTORY_SUFFIXES):
         return f"{label} {path}: a history is HDF5, the file name must end in .h5 or .hdf5"
     if os.path.exists(path) and not force:
-        return (f"{label} {path} exists; nothing was overwritten (use {force_hint} to replace it, or "
-                "resume it)")
+        return f"{label} {path} exists; nothing was overwritten (use {force_hint} to replace it, or {resume_hint})"
     parent = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(parent):
         return f"{label} {path}: directory {parent} does not exist"

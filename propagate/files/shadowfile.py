@@ -21,7 +21,7 @@ may take is first reserved beyond the end of both files (``fallocate`` with
 ``FALLOC_FL_KEEP_SIZE``, :func:`_reserve`): HDF5's writes then land in blocks the file owns
 already, and a disk that cannot hold the reservation fails cleanly, as :class:`WriteError`,
 with nothing changed.  What is left of the reservation is given back afterwards.  A new file
-is built in memory and written with plain writes (:func:`_write_new`), and copies are plain
+is built in memory and written with plain writes (:func:`propagate.files.outputs.write_new`), and copies are plain
 copies, so every other write failure is an ordinary ``OSError`` too; each removes its partial
 file.
 """
@@ -38,6 +38,7 @@ from collections.abc import Callable
 
 import h5py
 
+from .outputs import write_new
 from .sidefiles import check_side_files
 
 
@@ -112,28 +113,11 @@ def _release(path: str, nbytes: int) -> None:
             os.close(fd)
 
 
-def _write_new(path: str, data) -> None:
-    """Write ``data`` (bytes, or an open binary file to copy) to a new file ``path``, never through
-    a link and never over a file; a failure removes what was written and raises ``OSError``."""
-    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC, 0o644)
-    try:
-        for block in ([data] if isinstance(data, bytes) else iter(lambda: data.read(2**22), b"")):
-            view = memoryview(block)
-            while view:
-                view = view[os.write(fd, view):]
-    except BaseException:
-        os.close(fd)
-        with contextlib.suppress(OSError):
-            os.remove(path)
-        raise
-    os.close(fd)
-
-
 def _copy_new(src: str, dst: str) -> None:
     """Copy ``src`` to a new file ``dst`` (plain reads and writes: a full disk is an ``OSError``,
     and the partial copy is removed)."""
     with open(src, "rb") as fh:
-        _write_new(dst, fh)
+        write_new(dst, iter(lambda: fh.read(2**22), b""))
 
 
 def _image(build: Callable[[h5py.File], None]) -> bytes:
@@ -203,8 +187,8 @@ class ShadowedFile:
         self._clean()
         data = _image(build)
         try:
-            _write_new(self.shadow, data)
-            _write_new(self.path + ".new", data)
+            write_new(self.shadow, [data])
+            write_new(self.path + ".new", [data])
             os.replace(self.path + ".new", self.path)
         except OSError as exc:
             self._discard(self.shadow)

@@ -371,6 +371,12 @@ def _storer(sweep: Sweep, rows: list):
     return change, _room(hi - lo, len(sweep.outputs), texts, errors, ok)
 
 
+def _store(file, sweep: Sweep, rows: list) -> None:
+    """One transaction that stores finished points, reserving the room it may take."""
+    change, room = _storer(sweep, rows)
+    file.transaction(change, reserve=room)
+
+
 def _room(span: int, outputs: int, texts, errors, ok) -> int:
     """What a store of these points may add to the file, in bytes: the raw slabs and texts, and
     each growth point's arrays, three times over (chunk allocation, metadata), plus 256 KiB."""
@@ -509,17 +515,15 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
                     if bar is not None:
                         bar.update(len(done))
                     if time.monotonic() - last >= sweep.flush_seconds:
-                        change, room = _storer(sweep, pending)
-                        pending = []                # a store that fails is not tried again
-                        file.transaction(change, reserve=room)
+                        batch, pending = pending, []   # a store that fails is not tried again
+                        _store(file, sweep, batch)
                         last = time.monotonic()
             except BaseException:
                 client.cancel(futures)
                 raise
             finally:
                 if pending:                 # an interrupt or an error still stores what finished
-                    change, room = _storer(sweep, pending)
-                    file.transaction(change, reserve=room)
+                    _store(file, sweep, pending)
         t_done = time.perf_counter()
     except BaseException:
         # a failed sweep is reported as one line: the cluster's complaints about the tasks cut
