@@ -84,6 +84,16 @@ class FaceLoad:
         (end values, not slope and intercept: a steep ramp then loses no digits)."""
         raise NotImplementedError
 
+    def point_forces(self, a: float) -> tuple[tuple[float, float], ...]:
+        """The point forces per unit factor as ``(t, P)``: ``P`` per face at ``x = +-a t`` (at
+        ``t = 0``, all of it at the centre), in units of ``F / a`` (scaled (2.7)); none here."""
+        return ()
+
+    def scaled(self, a: float) -> tuple[FaceLoad, float]:
+        """The pattern on the scaled crack (``a = 1``: positions over ``a``) and the scaled load per
+        unit factor: ``sigma* = scale F / E`` (``scale = 1`` for a pressure, ``1/a`` for a force)."""
+        raise NotImplementedError
+
     def pressure(self, a: float, t: np.ndarray) -> np.ndarray:
         """The face pressure per unit factor at ``x = a t`` (from :meth:`pieces`)."""
         t = np.abs(np.asarray(t, dtype=float))
@@ -187,6 +197,9 @@ class Remote(FaceLoad):
     def pieces(self, a: float) -> list[tuple[float, float, float, float]]:
         return [(0.0, 1.0, 1.0, 1.0)]
 
+    def scaled(self, a: float) -> tuple[FaceLoad, float]:
+        return self, 1.0
+
     def opening(self, a: float, x: np.ndarray, nu: float) -> np.ndarray:
         """(6.2): ``u2 / a = 2 (1 - nu^2) sqrt(1 - x^2)`` per unit ``sigma / E``."""
         x = np.asarray(x, dtype=float)
@@ -229,6 +242,14 @@ class Wedge(FaceLoad):
 
     def pieces(self, a: float) -> list[tuple[float, float, float, float]]:
         raise TypeError("point forces have no piecewise-linear pressure: the wedge gives its own forms")
+
+    def point_forces(self, a: float) -> tuple[tuple[float, float], ...]:
+        """``F/2`` per face at ``x = +-b``, or ``F`` at the centre: ``(b/a, 1/(2a))`` or ``(0, 1/a)``."""
+        b = self.position / a
+        return ((b, 0.5 / a),) if b > 0.0 else ((0.0, 1.0 / a),)
+
+    def scaled(self, a: float) -> tuple[FaceLoad, float]:
+        return Wedge(position=self.position / a), 1.0 / a
 
     def volume(self, a: float, nu: float) -> float:
         """(L10) with ``p = (delta(x - b) + delta(x + b)) / 2``: ``(4 (1 - nu^2) / a) sqrt(1 - b*^2)``."""
@@ -276,6 +297,9 @@ class Patch(FaceLoad):
     def pieces(self, a: float) -> list[tuple[float, float, float, float]]:
         return [(0.0, min(self.extent / a, 1.0), 1.0, 1.0)]
 
+    def scaled(self, a: float) -> tuple[FaceLoad, float]:
+        return Patch(extent=self.extent / a), 1.0
+
     def describe(self) -> str:
         return f"pressure on |x| < {self.extent:g}"
 
@@ -298,6 +322,9 @@ class Profile(FaceLoad):
             p_hi = p1 if x1 <= a else p0 + (p1 - p0) * (hi - x0) / (x1 - x0)
             out.append((x0 / a, hi / a, float(p0), float(p_hi)))
         return out
+
+    def scaled(self, a: float) -> tuple[FaceLoad, float]:
+        return Profile(x=tuple(v / a for v in self.x), p=self.p), 1.0
 
     def k1(self, a: float) -> float:
         """(L4): ``K = 2 sqrt(a/pi) int_0^a p(x) / sqrt(a^2 - x^2) dx``, in ``x = a sin(theta)``."""

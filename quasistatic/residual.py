@@ -40,17 +40,26 @@ def _principal_value(f, x: float, points=()) -> float:
     return left + mid + right
 
 
-def residual_at(model: str, params, sign: float, rep, x: float, points=()) -> float:
-    """The residual ``R(x)`` of the model's equation at one point ``|x| < 1``."""
+def residual_at(model: str, params, sign: float, rep, x: float, points=(), load=None) -> float:
+    """The residual ``R(x)`` of the model's equation at one point ``|x| < 1``; under a face
+    ``load`` (:mod:`quasistatic.loads`, at ``a = 1``, ``params.sigma`` its factor) the far field
+    ``sigma`` is replaced by the face pressure ``sigma p(x)`` (docs/loads.md): ``R(x) = gamma phi' +
+    zeta H[phi] + sigma p(x)``, point forces excluded (their jump conditions are not residuals)."""
     if MODELS[model].shear_faces:
         density = lambda r: float(params.zeta1 * rep.slope(r)
                                   + params.zeta2 * face_traction(model, params, sign, rep, r)[0])
     else:
         density = lambda r: params.zeta1 * float(rep.slope(r))
     hilbert = _principal_value(density, x, points) / np.pi
-    return float(-face_traction(model, params, sign, rep, x)[1] + hilbert + params.sigma)
+    if load is None:
+        load_term = params.sigma
+    elif load.point_forces(1.0):
+        load_term = 0.0
+    else:
+        load_term = params.sigma * float(load.pressure(1.0, np.array(x)))
+    return float(-face_traction(model, params, sign, rep, x)[1] + hilbert + load_term)
 
 
-def max_residual(model: str, params, sign: float, rep, xs, points=()) -> float:
+def max_residual(model: str, params, sign: float, rep, xs, points=(), load=None) -> float:
     """``max |R(x)|`` over the points ``xs``."""
-    return float(max(abs(residual_at(model, params, sign, rep, float(x), points)) for x in xs))
+    return float(max(abs(residual_at(model, params, sign, rep, float(x), points, load)) for x in xs))

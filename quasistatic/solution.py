@@ -507,3 +507,72 @@ class BodyForceSolution(Solution):
             "stress_intensity": self.stress_intensity, "tip_energy_flux": self.tip_energy_flux,
             "crack_volume": self.crack_volume,
         }
+
+
+@dataclass(repr=False)
+class FaceLoadSolution(Solution):
+    """A solution of the constant-tension model (3.41) under a face load fixed in the body
+    (:mod:`quasistatic.loads`, issue 26; docs/loads_constant.md), in place of the far field.
+
+    ``load`` is the pattern on the scaled crack (``a = 1``) and ``params.sigma`` its factor (a
+    pressure over ``E``; a force over ``E a``).  There is no far field: the face traction is
+    ``sigma22 = -sigma p(x) - gamma0 u2,11`` (C0), the stress ahead ``zeta1 H[phi]`` and the face
+    strain ``-(1 + nu)(1 - 2 nu)(sigma p + gamma0 u2,11)`` (3.33) with the pressure in place of
+    the far field.  The energy release rate per tip is ``gamma0 phi(1)^2`` (E3), which the tests
+    check against the compliance ``G`` at fixed body loads, ``(1/4) dW/da`` with ``W`` the work
+    of the face loads (docs/loads_constant.md, (C5)).
+    """
+
+    load: object = None
+
+    def _pressure(self, x) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        if self.load.point_forces(1.0):
+            return np.zeros(x.shape)
+        return self.params.sigma * self.load.pressure(1.0, x)
+
+    def resolve(self, resolution: int | None = None, **changes) -> Solution:
+        """As :meth:`Solution.resolve`, under the same load."""
+        kw = dict(self.params.as_dict(), **changes)
+        kw.pop("gamma1")
+        return self.solver(self.model, method=self.method, terms=resolution or self.resolution,
+                           load=self.load, **kw)
+
+    @property
+    def tip_stress(self) -> float:
+        """``sigma22(1, 0)`` from the face side: ``-gamma0 u2,11``, log-infinite with the sign of the
+        opening at the tip (``-phi(1)``); 0 where the tip does not open."""
+        slope = self.tip_slope
+        return 0.0 if slope == 0.0 else math.copysign(math.inf, -slope)
+
+    def face_traction(self, x) -> FaceTraction:
+        """(C0): ``(0, -sigma p(x) - gamma0 u2,11)`` on the upper face (point forces not included)."""
+        s12, s22 = fields.face_traction(self.model, self.params, self.sign, self.representation, x)
+        return FaceTraction(s12, s22 - self._pressure(x))
+
+    def stress_ahead(self, x) -> np.ndarray:
+        """``sigma22(x, 0) = zeta1 H[phi](x)`` for ``|x| > 1`` (3.34): no far field."""
+        x = np.asarray(x, dtype=float)
+        if np.any(np.abs(x) <= 1.0):
+            raise ValueError("stress_ahead is defined on the line ahead of the tips, |x| > 1")
+        return self.params.zeta1 * fields.hilbert_outside(self.representation, x)
+
+    def face_strain(self, x) -> np.ndarray:
+        """``u1,1`` on the faces (3.33), no far field: ``(1 + nu)(1 - 2 nu) sigma22`` of (C0)."""
+        nu = self.params.nu
+        return (1.0 + nu) * (1.0 - 2.0 * nu) * self.face_traction(x).sigma22
+
+    @cached_property
+    def residual(self) -> float:
+        """Max residual of (3.41) with the load on its right, by QUADPACK (:mod:`quasistatic.residual`)
+        at points off the breakpoints."""
+        from .residual import max_residual
+        rep = self.representation
+        nodes = tuple(np.concatenate([-(1.0 - rep.dist), 1.0 - rep.dist]))
+        points = [x for x in (0.05, 0.33, 0.61, 0.87, 0.97) if np.min(np.abs(1.0 - rep.dist - x)) > 1e-3]
+        return max_residual(self.model, self.params, self.sign, rep, points, nodes, load=self.load)
+
+    def summary(self, residual: bool = False) -> dict:
+        out = super().summary(residual)
+        out["load"] = self.load.describe()
+        return out

@@ -206,7 +206,7 @@ def _adapt(model, disc: Method, params, sign, fixed, tol, body_force) -> tuple:
 def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: float = 0.0,
           formulation: str = "consistent", method: str = "auto", nodes: int | None = None,
           terms: int | None = None, tol: float | None = None, body_force=None,
-          stretching: float = 0.0, bending: float = 0.0) -> Solution:
+          stretching: float = 0.0, bending: float = 0.0, load=None) -> Solution:
     """Solve the static crack problem at a fixed (scaled) crack length.
 
     Parameters
@@ -243,6 +243,12 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     body_force : quasistatic.models.bodyforce.BodyForce, optional
         The mutual body force of Section 3.5 ((3.108)-(3.110)); methods ``weighted`` (``lefm``),
         ``chebyshev`` (``constant``), ``spectral``/``galerkin`` (``curvature``).
+    load : quasistatic.loads.FaceLoad, optional
+        A face load in place of the far field (issue 26), on the scaled crack (``a = 1``, its
+        positions over ``a``); ``sigma`` is then its factor (a pressure over ``E``, or a force per
+        unit thickness over ``E a``).  Model ``constant`` by method ``hp`` on a mesh graded to the
+        load's breakpoints (:mod:`quasistatic.methods.hpload`); LEFM's closed forms are in
+        :mod:`quasistatic.loads`.  Returns a :class:`~quasistatic.solution.FaceLoadSolution`.
 
     Returns
     -------
@@ -256,6 +262,9 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
                                      terms=terms, tol=tol, method="spectral" if method == "auto" else method)
     if stretching or bending:
         raise ValueError("stretching and bending are parameters of model 'steigmann-ogden'")
+    if load is not None and load.kind != "remote":
+        return solve_under_load(model, load, nu=nu, sigma=sigma, gamma0=gamma0, gamma1=gamma1, method=method,
+                                nodes=nodes, terms=terms, tol=tol, body_force=body_force)
     start = time.perf_counter()
     params, method, tol, notes = check_arguments(model, nu=nu, sigma=sigma, gamma0=gamma0, gamma1=gamma1,
                                                  formulation=formulation, method=method, nodes=nodes,
@@ -304,6 +313,64 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
         _warnings.warn(("operator near-singular (Theorem 2): " if near else "closing load sigma < 0: ")
                        + f"{model} at nu = {params.nu:g}, gamma0 = {params.gamma0:g}, gamma1 = {params.gamma1:g}; "
                        "see Solution.warnings", SolutionWarning, stacklevel=2)
+    sol.elapsed_s = time.perf_counter() - start
+    return sol
+
+
+def solve_under_load(model: str, load, *, nu: float, sigma: float, gamma0: float, gamma1: float = 0.0,
+                     method: str = "auto", nodes: int | None = None, terms: int | None = None,
+                     tol: float | None = None, body_force=None) -> Solution:
+    """:func:`solve` under a face load (its ``load`` argument): the constant-tension model by hp
+    collocation graded to the load's breakpoints (:mod:`quasistatic.methods.hpload`), with the
+    far field's ladder of degrees, estimates and limits (:mod:`quasistatic.methods.hp`)."""
+    from .methods import hpload
+    from .solution import FaceLoadSolution
+    if model != "constant":
+        raise ValueError(f"load (a face load) is solved for model 'constant' so far, not {model!r}; LEFM's "
+                         "closed forms are quasistatic.loads")
+    if body_force is not None or gamma1 or nodes is not None:
+        raise ValueError("under a face load, model 'constant' takes nu, sigma, gamma0, method 'hp', terms or tol")
+    check_choice("method (under a face load)", method, ("auto", "hp"))
+    start = time.perf_counter()
+    params, _, tol, _ = check_arguments(model, nu=nu, sigma=sigma, gamma0=gamma0, method="hp", terms=terms, tol=tol)
+    notes = [(f"method 'hp' on a mesh graded to the tips and to the breakpoints of the load ({load.describe()}; "
+              "docs/loads_constant.md)")] if method == "auto" else []
+    disc = DISCRETISATIONS[("constant", "hp")]
+    if tol is None and terms is None:
+        tol = DEFAULT_TOL
+
+    def discretise(p, sign=-1.0, body=None):
+        return hpload.solve_under_load(p, params.gamma0, params.zeta1, load, factor=params.sigma)
+
+    def tip_values(rep, system) -> dict:
+        out = {"tip_slope": float(rep.tip_slope), "tip_curvature": float(rep.tip_curvature),
+               "crack_volume": crack_volume(rep)}
+        out["energy_release_rate"] = MODELS[model].tip_flux(params, -1.0, out)
+        out["tip_energy_flux"] = out["energy_release_rate"]
+        return out
+    prob = Problem(lambda r: discretise(r), tip_values, lambda rep: float(rep.tip_slope), "tip_slope")
+    if terms is not None:
+        fixed = _check_resolution("terms", terms, disc.minimum, disc.maximum, "hp")
+        adapted = at_fixed(prob, disc.ladder, fixed, disc.order, hpload.estimate_floor)
+    else:
+        first, fixed = hpload.start(params, -1.0, tol, disc.first, disc.cap)
+        adapted = (at_fixed(prob, disc.ladder, fixed, disc.order, hpload.estimate_floor) if fixed is not None
+                   else refine(prob, dataclasses.replace(disc.ladder, first=first), tol, disc.order,
+                               also=MODELS[model].tol_also, rounding=hpload.estimate_floor))
+    why = hpload.unestimated(params, -1.0, adapted.rep)
+    if why:
+        adapted.estimates = {k: math.inf for k in adapted.estimates}
+        adapted.notes.append(why)
+    rep, system = adapted.rep, adapted.system
+    _check_finite_values(model, rep, adapted.values, system.condition_number)
+    near = system.condition_number > NEAR_SINGULAR_FACTOR * disc.condition_scale(params, rep.resolution)
+    warnings = list(adapted.notes)
+    if near:
+        warnings.append(f"operator near-singular: condition number {system.condition_number:.2e} at degree "
+                        f"{rep.resolution}; tip quantities are not reliable")
+    sol = FaceLoadSolution(model, "n/a", "hp", params, rep, condition_number=system.condition_number,
+                           error_estimates=adapted.estimates, tip_values=adapted.values, notes=warnings,
+                           choices=notes, near_singular=near, solver=solve, discretisation=disc, load=load)
     sol.elapsed_s = time.perf_counter() - start
     return sol
 

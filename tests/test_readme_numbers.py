@@ -128,6 +128,24 @@ def test_the_face_load_examples_arrest_where_the_readme_says():
     assert _fmt_like(first, next(e.half_length for e in res.events if e.kind == "arrest")) == first
 
 
+def test_the_constant_model_under_a_pressure_patch_arrests_where_the_readme_says_and_beyond_lefm():
+    # README, "Loads fixed in the body": runs/patch_constant.toml and the same scene in LEFM
+    from propagate.drivers.run import simulate
+    from propagate.scene import load_scene, parse_scene
+    section = README[README.index("## Loads fixed in the body"):README.index("## Dynamic growth in time")]
+    m = re.search(r"arrests at\n`a = ([\d., ]+)` for `F = 0.05 ... 0.08`, where the same scene in LEFM arrests at\n"
+                  r"`a = ([\d., ]+)`", section)
+    assert m
+    text = (ROOT / "runs" / "patch_constant.toml").read_text()
+    lefm = (text.replace('model = "constant"', 'model = "lefm"').replace("gamma0 = 0.05\n", "")
+            .replace('kind = "energy"', 'kind = "griffith"').replace("rho_Gc = 0.0\n", ""))
+    for quoted, hist in ((m.group(1), simulate(load_scene(str(ROOT / "runs" / "patch_constant.toml")))),
+                         (m.group(2), simulate(parse_scene(lefm)))):
+        quoted = [q.strip() for q in quoted.split(",")]
+        got = [e.half_length for e in hist.events if e.kind == "arrest"][:len(quoted)]
+        assert [_fmt_like(q, a) for q, a in zip(quoted, got, strict=True)] == quoted
+
+
 def test_the_spline_centre_load_sequence_and_the_printed_exact_tip_value_are_what_the_readme_says():
     # README, "The spline method solves another problem": centre_load for N = 30...480 at
     # gamma0 = 0.1, gamma1 = 1, sigma = 0.02 (printed), and the exact printed solution's phi'(1)

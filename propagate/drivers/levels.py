@@ -154,9 +154,13 @@ class QuasiStaticSimulation:
                    "stress_ahead": s * sc.E * prof["ahead"],
                    # 0 at zero load, also where u2,11 is infinite (the tips of the constant model)
                    "curvature": s * prof["curv"] / a if s else np.zeros_like(prof["curv"])}
-        if not st.strained and row["tip_strain"] > sc.large_strain:
+        kink = crit.face_slope(ts, load)
+        strained = max(row["tip_strain"], kink) > sc.large_strain
+        if not st.strained and strained:
+            what = (f"tip strain {row['tip_strain']:.3g}" if row["tip_strain"] >= kink else
+                    f"face slope {kink:.3g} at the wedge forces (the faces' kink, docs/loads_constant.md (C1))")
             self._event(st, "large_strain", a, load, (
-                f"tip strain {row['tip_strain']:.3g} exceeds stop.large_strain = {sc.large_strain:g}: "
+                f"{what} exceeds stop.large_strain = {sc.large_strain:g}: "
                 "outside the small-strain theory the static solution rests on"))
         if grow and not st.initiated:
             prev = float(sc.loads[st.k - 1]) if st.k > 0 else -math.inf
@@ -170,7 +174,7 @@ class QuasiStaticSimulation:
             self._event(st, "entropy_violation", a, load,
                         f"growth with negative dissipation {diss:.3e} violates (5.11)")
         nxt = replace(st, step=st.step + 1, total=total, initiated=st.initiated or grow,
-                      strained=st.strained or row["tip_strain"] > sc.large_strain)
+                      strained=st.strained or strained)
         if grow and st.grown_here >= 1 and not st.unstable_here:
             prev_ts, _ = self._tip(st.advances - 1)
             prev_c = crit.critical_load(prev_ts)

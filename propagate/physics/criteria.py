@@ -85,6 +85,9 @@ class TipState:
     volume_error: float = 0.0
     min_opening1: float = 0.0
     min_opening_x: float = 0.0
+    #: the largest ``|u2,1|`` on the faces away from the tip at unit load: the kink of the faces at a
+    #: wedge force of the constant model (``F / (2 gamma0)`` at the centre, (C3)); 0 where the tip's is the largest
+    face_slope1: float = 0.0
 
     def inadmissibility(self, sigma: float, E: float) -> str:
         """Why the state is not physical *at the far-field load* ``sigma`` (dimensional), or ``""``:
@@ -187,6 +190,10 @@ class Criterion:
         """``K / (sigma sqrt(pi a))`` (load-independent: the problem is linear): ``k1 / sqrt(pi)``
         with ``k1 = K / (E sqrt(a))`` at unit load; 1 for LEFM."""
         return float(ts.k1 / math.sqrt(math.pi))
+
+    def face_slope(self, ts: TipState, sigma: float) -> float:
+        """The largest ``|u2,1|`` on the faces at ``sigma`` where it is not the tip's (a wedge force's kink)."""
+        return float(abs(sigma / self.scene.E) * ts.face_slope1)
 
     def tip_strain(self, ts: TipState, sigma: float) -> float:
         """Largest finite tip strain, ``max(|u1,1(1)|, |u2,1(1)|)`` at ``sigma``."""

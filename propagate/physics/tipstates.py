@@ -142,7 +142,7 @@ class StaticTips:
         grid, units of ``a``), ``ahead`` (``sigma22 / E`` at ``1 + AHEAD_R``) and ``curv``."""
         sc = self.scene
         if sc.face_load is not None and sc.face_load.kind != "remote":
-            return self.under_face_load(a)
+            return self.under_face_load(a) if sc.model == "lefm" else self.surface_under_face_load(a)
         sol = self.solve_unit(a)
         mean, mean_err = 0.0, 0.0
         if sc.stress == "averaged":
@@ -196,6 +196,53 @@ class StaticTips:
                       min_opening_x=float(self.x[i_min]))
         profiles = {"u2": u2, "u1": fl.face_u1(a, self.x, sc.nu), "ahead": fl.stress_ahead(a, 1.0 + AHEAD_R),
                     "curv": np.full(self.x.shape, np.nan)}
+        return ts, profiles
+
+
+    @staticmethod
+    def _kink(sol, unit) -> float:
+        """The largest ``|phi|`` at the point forces of ``unit`` (both one-sided limits), or 0."""
+        rep, out = sol.representation, 0.0
+        for t, _ in unit.point_forces(1.0):
+            j = int(np.argmin(np.abs(rep.dist - (1.0 - t))))
+            e_left, e_right = max(j - 1, 0), min(j, rep.dist.size - 2)
+            limits = [rep.coef[:, e_right] @ ((-1.0) ** np.arange(rep.p + 1))]          # s = -1: x = t+
+            if j > 0:
+                limits.append(rep.coef[:, e_left].sum())                                  # s = +1: x = t-
+            out = max(out, *(abs(float(v)) for v in limits))
+        return out
+
+    def surface_under_face_load(self, a: float) -> tuple[TipState, dict]:
+        """:meth:`state` for the constant-tension model under a face load fixed in the body, per unit
+        load factor: the scaled pattern and factor (:meth:`quasistatic.loads.FaceLoad.scaled`),
+        solved by :func:`quasistatic.solve` (``load=``, method ``hp`` graded to the breakpoints).
+        ``G = gamma0 phi(1)^2`` (E3) per tip, which equals the compliance ``G`` at fixed body loads
+        (docs/loads_constant.md, (C5)); ``u1`` of the faces by (C6): the load's own part (L11) and
+        ``-(1 + nu)(1 - 2 nu) gamma0 (phi(x) - phi(0+))``."""
+        sc, fl = self.scene, self.scene.face_load
+        unit, scale = fl.scaled(a)
+        gamma0 = self.scaled(a)["gamma0"]
+        self.solves += 1
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", SolutionWarning)
+            sol = solve("constant", nu=sc.nu, sigma=scale, gamma0=gamma0, load=unit, tol=sc.tol, terms=sc.terms)
+        est = sol.error_estimates
+        ts = TipState(a=a, t1=sol.tip_stress, kappa1=0.0, strain1=0.0, slope1=sol.tip_slope, k1=0.0,
+                      kappa_error=0.0, strain_error=0.0, condition_number=sol.condition_number,
+                      resolution=sol.resolution, method=sol.method, admissible=sol.admissible,
+                      reason=sol.admissibility_reason, near_singular=sol.near_singular,
+                      g1=sol.energy_release_rate, g_error=est.get("energy_release_rate", 0.0),
+                      f1=sol.tip_energy_flux, f_error=est.get("tip_energy_flux", 0.0),
+                      volume1=sol.crack_volume, volume_error=est.get("crack_volume", 0.0),
+                      min_opening1=sol.min_opening, min_opening_x=self._min_opening_x(sol),
+                      face_slope1=self._kink(sol, unit))
+        centre = sum(force for t, force in unit.point_forces(1.0) if t == 0.0) * scale
+        phi0 = -centre / (2.0 * gamma0)                                      # (C3)
+        ax = np.abs(self.x)
+        u1 = (fl.face_u1(a, self.x, sc.nu) - (1.0 + sc.nu) * (1.0 - 2.0 * sc.nu) * gamma0 * np.sign(self.x)
+              * np.where(ax < 1.0, sol.slope(np.minimum(ax, 1.0)) - phi0, sol.tip_slope - phi0))
+        profiles = {"u2": sol.opening(self.x), "u1": u1, "ahead": sol.stress_ahead(1.0 + AHEAD_R),
+                    "curv": sol.curvature(self.x)}
         return ts, profiles
 
 

@@ -417,14 +417,17 @@ def tolerance(num: dict, raw: dict) -> float | None:
     return tol
 
 
+#: the models solved under load patterns other than the far field (issue 26)
+FACE_LOAD_MODELS = ("lefm", "constant")
 #: the keys each load pattern takes (load.pattern); the others are refused for it
 PATTERN_KEYS = {"remote": (), "wedge": ("position",), "pressure": ("extent",), "profile": ("x", "p")}
 
 
 def face_load(v: dict, model: str, kind: str, dynamic: bool):
     """``load.pattern`` and its keys: the :class:`quasistatic.loads.FaceLoad` the load factor
-    multiplies.  Patterns other than the far field are solved for LEFM in the quasi-static loop
-    (issue 26; the surface models and the dynamic driver take the far field)."""
+    multiplies.  Patterns other than the far field are solved for LEFM (closed forms) and the
+    constant-tension model (:mod:`quasistatic.methods.hpload`) in the quasi-static loop (issue 26;
+    the other models and the dynamic driver take the far field)."""
     from quasistatic.loads import make_load
     load = v["load"]
     pattern = load["pattern"]
@@ -440,9 +443,13 @@ def face_load(v: dict, model: str, kind: str, dynamic: bool):
     if pattern == "profile":
         _check_profile(load["x"], load["p"])
     if pattern != "remote":
-        if model != "lefm":
-            raise SceneError(f"load.pattern = \"{pattern}\" is solved for surface.model = \"lefm\" so far "
-                             f"(this scene's model is {model!r}); the surface models take the far field")
+        if model not in FACE_LOAD_MODELS:
+            raise SceneError(f"load.pattern = \"{pattern}\" is solved for surface.model = \"lefm\" or \"constant\" "
+                             f"so far (this scene's model is {model!r}); the other models take the far field")
+        if model == "constant" and v["numerics"]["method"] not in ("auto", "hp"):
+            raise SceneError(f"numerics.method = {v['numerics']['method']!r}: under load.pattern = \"{pattern}\" "
+                             "the constant model is solved by \"hp\" (graded to the load's breakpoints), so "
+                             "numerics.method must be \"auto\" or \"hp\"")
         if dynamic:
             raise SceneError(f"load.pattern = \"{pattern}\" runs in the quasi-static loop so far; "
                              "dynamics.mode = \"dynamic\" takes the far field")

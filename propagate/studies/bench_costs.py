@@ -212,6 +212,35 @@ def small_surface(tol: float = 1e-10) -> list[dict]:
     return rows
 
 
+def face_load_solves(tol: float = 1e-10) -> list[dict]:
+    """The constant model under face loads (issue 26, :mod:`quasistatic.methods.hpload`) against the
+    far field at the same ``tol`` (``gamma0 = 0.05``, ``nu = 0.3``, warm medians): the degree and the
+    unknowns ``solve`` settles on, the time ratio, and the convergence in the degree, as the tip
+    slope's relative error at ``p = 8, 12, 16, 20`` against ``p = 28`` on a tip grading four levels
+    deeper (exponential: each step of 4 should divide it by 10 or more, down to about 1e-11)."""
+    from quasistatic import solve
+    from quasistatic.loads import Patch, Profile, Remote, Wedge
+    from quasistatic.methods import hp, hpload
+    nu, gamma0 = 0.3, 0.05
+    zeta = 1.0 / (2.0 * (1.0 - nu * nu))
+    far = {"nu": nu, "sigma": 1.0, "gamma0": gamma0, "tol": tol}
+    base = _median_time(lambda: solve("constant", method="hp", **far), 5)
+    rows = []
+    for name, load in (("far field (pressure on the whole crack)", Remote()), ("wedge forces at x = +-0.4", Wedge(position=0.4)),
+                       ("wedge force at the centre", Wedge(position=0.0)), ("pressure on |x| < 0.5", Patch(extent=0.5)),
+                       ("tabulated pressure (3 points)", Profile(x=(0.0, 0.3, 0.8), p=(1.0, -0.5, 0.2)))):
+        kw = dict(far, load=load) if load.kind != "remote" else dict(far, method="hp")
+        sol = solve("constant", **kw)
+        warm = _median_time(lambda kw=kw: solve("constant", **kw), 3)
+        ref = hpload.solve_under_load(28, gamma0, zeta, load, levels=hp.levels_for(gamma0 / zeta) + 4)[0].tip_slope
+        errors = [abs(hpload.solve_under_load(p, gamma0, zeta, load)[0].tip_slope - ref) / abs(ref)
+                  for p in (8, 12, 16, 20)]
+        rows.append({"load": name, "degree": sol.resolution, "unknowns": int(sol.representation.raw.size),
+                     "warm_s": warm, "ratio": warm / base, "errors": errors,
+                     "estimate": sol.error_estimate / abs(sol.tip_slope), "tol": tol})
+    return rows
+
+
 def numba_gains(repeats: int = 5) -> list[dict]:
     """What numba buys, warm (compiled on a first call), as medians in this run: the body-force
     kernel of a Lennard-Jones potential at the 800 points its interpolant needs, against the same
@@ -247,7 +276,8 @@ def run_costs() -> dict:
     # the short, sensitive timings first: the sweep's cluster and the busy-core spinner of the
     # BLAS rows leave the machine noisier for a while after them
     solve_rows, small = solve_overhead(), small_surface()
-    return {"solve_overhead": solve_rows, "small_surface": small, "numba": numba_gains(),
+    return {"solve_overhead": solve_rows, "small_surface": small, "face_loads": face_load_solves(),
+            "numba": numba_gains(),
             "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
             "cli": cli_solve_wall()}
 
@@ -285,6 +315,11 @@ def markdown(c: dict) -> str:
                      f"{'met' if r['met'] else 'NOT met'} (estimate {r['relative_estimate']:.1e}), "
                      f"method {r['method']} at resolution {r['resolution']}, cold {1e3 * r['cold_s']:.0f} ms, "
                      f"warm {1e3 * r['warm_s']:.1f} ms |")
+    for r in c.get("face_loads", []):
+        errs = ", ".join(f"{e:.0e}" for e in r["errors"])
+        lines.append(f"| constant model under {r['load']}, tol {r['tol']:g}: time / the far field's | "
+                     f"{r['ratio']:.1f}x ({1e3 * r['warm_s']:.1f} ms, degree {r['degree']}, {r['unknowns']} unknowns; "
+                     f"error at p = 8, 12, 16, 20: {errs}; estimate {r['estimate']:.0e}) |")
     for r in c.get("numba", []):
         lines.append(f"| numba: {r['what']}, compiled / Python+numpy | {r['gain']:.1f}x faster "
                      f"({1e3 * r['numba_s']:.3f} ms / {1e3 * r['numpy_s']:.3f} ms) |")

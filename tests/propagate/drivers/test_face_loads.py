@@ -140,17 +140,81 @@ def test_bad_pattern_keys_are_refused_naming_the_key(keys, key):
 
 
 @pytest.mark.parametrize("change, key", [
-    ([("[crack]", "[surface]\nmodel = \"constant\"\ngamma0 = 0.01\n[crack]"),
-      ('kind = "griffith"\ngamma_s = 0.001', 'kind = "energy"\nrho_Gc = 0.001\ngamma_s = 0.001')], "lefm"),
+    ([("[crack]", "[surface]\nmodel = \"curvature\"\ngamma0 = 0.01\ngamma1 = 0.001\n[crack]"),
+      ('kind = "griffith"\ngamma_s = 0.001', 'kind = "energy"\nrho_Gc = 0.001\ngamma_s = 0.001')], "constant"),
+    ([("[crack]", "[surface]\nmodel = \"constant\"\ngamma0 = 0.01\n[numerics]\nmethod = \"spectral\"\n[crack]"),
+      ('kind = "griffith"\ngamma_s = 0.001', 'kind = "energy"\nrho_Gc = 0.001\ngamma_s = 0.001')], "hp"),
     ([("[crack]", "[dynamics]\nmode = \"dynamic\"\n[crack]"), ("da = 0.01\n", ""),
       ("start = 0.0\nstop = 0.14\nsteps = 15", "rate = 1.0\nduration = 0.1")], "quasi-static"),
 ])
-def test_patterns_beyond_lefm_and_the_quasi_static_loop_are_refused_for_now(change, key):
+def test_patterns_beyond_lefm_constant_and_the_quasi_static_loop_are_refused_for_now(change, key):
     text = WEDGE
     for old, new in change:
         text = text.replace(old, new)
-    with pytest.raises(SceneError, match=f"load.pattern.*{key}"):
+    with pytest.raises(SceneError, match=f"load.pattern.*{key}|numerics.method.*{key}"):
         parse_scene(text)
+
+
+CONSTANT_PATCH = WEDGE.replace('pattern = "wedge"\nposition = 0.0', 'pattern = "pressure"\nextent = 0.8').replace(
+    "[crack]", "[surface]\nmodel = \"constant\"\ngamma0 = 0.05\n[crack]").replace(
+    'kind = "griffith"\ngamma_s = 0.001', 'kind = "energy"\nrho_Gc = 0.0\ngamma_s = 0.001').replace(
+    "stop = 0.14\nsteps = 15", "stop = 0.1\nsteps = 11")
+
+
+def constant_patch_release_rate(a, F, c=0.8, gamma0=0.05, nu=0.25):
+    """``G = (F/E)^2 E a gamma0* phi*(1)^2`` (E3) from a direct solve on the scaled crack (E = 1)."""
+    from quasistatic import solve
+    from quasistatic.loads import Patch
+    sol = solve("constant", nu=nu, sigma=1.0, gamma0=gamma0 / a, load=Patch(extent=c / a), tol=1e-11)
+    return F * F * a * sol.energy_release_rate
+
+
+def test_surface_tension_arrests_a_patch_loaded_crack_where_its_release_rate_meets_the_resistance():
+    """The constant model under a pressure on ``|x| < 0.8`` (issue 26): stable growth and arrest at
+    each load, at the root of ``G(a) = 2 gamma_s`` found by brentq on direct solves.  The arrest
+    lengths lie beyond LEFM's: the tensioned faces carry the central pressure toward the tips
+    (G is 4-9 % above LEFM's here, docs/loads_constant.md), where under the far field they shield."""
+    from scipy.optimize import brentq
+    hist = simulate(parse_scene(CONSTANT_PATCH))
+    arrests = [e for e in hist.events if e.kind == "arrest"]
+    assert len(arrests) >= 2 and hist.steps["admissible"].all()
+    for ev in arrests:
+        a_star = brentq(lambda a, F=ev.load: constant_patch_release_rate(a, F) - 0.002, ev.half_length - 0.02,
+                        ev.half_length + 0.02, xtol=1e-12)
+        assert a_star <= ev.half_length < a_star + 0.01 + 1e-9
+        lefm = brentq(lambda a, F=ev.load: (1 - 0.25**2) * (2 * F * math.sqrt(a / math.pi)
+                                                             * math.asin(min(0.8 / a, 1.0))) ** 2 - 0.002, 0.8, 20.0)
+        assert ev.half_length > lefm + 0.01
+
+
+def test_the_face_u1_of_the_constant_model_under_a_load_is_the_integral_of_its_face_strain():
+    """(C6) against a QUADPACK integral of :meth:`FaceLoadSolution.face_strain` from the centre (both
+    at unit load factor, units of ``a``)."""
+    from scipy import integrate
+
+    from propagate.physics.tipstates import StaticTips
+    from quasistatic import solve
+    scene = parse_scene(CONSTANT_PATCH)
+    a = 1.3
+    _, prof = StaticTips(scene).state(a)
+    unit, scale = scene.face_load.scaled(a)
+    sol = solve("constant", nu=0.25, sigma=scale, gamma0=0.05 / a, load=unit, tol=1e-11)
+    x = StaticTips(scene).x
+    for i in (len(x) // 2 + 7, len(x) // 2 + 40, len(x) - 20):
+        want = integrate.quad(lambda t: float(sol.face_strain(np.array(t))), 0.0, x[i], points=[0.8 / a],
+                              epsabs=1e-12, limit=200)[0]
+        assert prof["u1"][i] == pytest.approx(want, rel=1e-7, abs=1e-10)
+
+
+def test_a_wedge_force_on_a_tensioned_face_is_reported_as_a_large_strain_where_its_kink_exceeds_the_limit():
+    """(C3): at centre forces the faces kink by ``F / (2 gamma0)``; with ``gamma0 = 0.01`` that is
+    0.5 at the first load 0.01, beyond ``stop.large_strain = 0.05``: the run says so."""
+    text = WEDGE.replace("[crack]", "[surface]\nmodel = \"constant\"\ngamma0 = 0.01\n[crack]").replace(
+        'kind = "griffith"\ngamma_s = 0.001', 'kind = "energy"\nrho_Gc = 0.0\ngamma_s = 0.001').replace(
+        "stop = 0.14\nsteps = 15", "stop = 0.02\nsteps = 3")
+    hist = simulate(parse_scene(text))
+    strained = [e for e in hist.events if e.kind == "large_strain"]
+    assert strained and "face slope 0.5 at the wedge forces" in strained[0].message
 
 
 def test_the_command_line_refuses_a_negative_position_with_one_line_and_exit_2(tmp_path):
