@@ -484,8 +484,13 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
                      "distributed.scheduler.work-stealing": False,
                      "distributed.worker.memory.monitor-interval": "1s"}
             with dask.config.set(quiet):
+                # the workers' own logs (their complaints about a scheduler that went away as an
+                # interrupted sweep closes) would reach the terminal past the one-line report:
+                # shown only with --verbose
+                verbose = logging.getLogger().getEffectiveLevel() <= logging.INFO
                 cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                                       processes=True, dashboard_address="127.0.0.1:0")
+                                       processes=True, dashboard_address="127.0.0.1:0",
+                                       silence_logs=logging.WARNING if verbose else logging.CRITICAL)
             client = Client(cluster)
         # the results file is created (or reopened) only once the cluster answers and its workers
         # have started: a sweep that cannot start leaves nothing behind, and its retry is not refused
