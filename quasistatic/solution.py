@@ -175,8 +175,21 @@ class Solution:
         return FaceTraction(*fields.face_traction(self.model, self.params, self.sign, self.representation, x))
 
     def stress_ahead(self, x) -> np.ndarray:
-        """``sigma22(x, 0)`` for ``|x| > 1`` with the far field added back (3.34), (3.36)."""
+        """``sigma22(x, 0)`` for ``|x| > 1`` with the far field added back (3.34), (3.36); for an hp
+        representation of the constant model the exact Cauchy integral ``sigma + Re Z(x)`` of
+        :mod:`quasistatic.planefield` (the angle quadrature of :func:`quasistatic.fields.hilbert_outside`
+        is off by about 1e-7 relative there: the tip's ``phi'`` is log-singular)."""
+        if self.model == "constant" and hasattr(self.representation, "c_tip"):
+            return self._line_stress(x) + self.params.sigma
         return fields.stress_ahead(self.model, self.params, self.sign, self.representation, x)
+
+    def _line_stress(self, x) -> np.ndarray:
+        """``Re Z(x)`` ahead of the tips (the cracked body's ``sigma22``), hp representations only."""
+        from .planefield import hp_potentials
+        x = np.asarray(x, dtype=float)
+        if np.any(np.abs(x) <= 1.0):
+            raise ValueError("stress_ahead is defined on the line ahead of the tips, |x| > 1")
+        return hp_potentials(self.representation, self.params.zeta1, x.astype(complex))[0].real.reshape(x.shape)
 
     def face_strain(self, x) -> np.ndarray:
         """``u1,1`` on the faces including the far field (3.33), (3.37)."""
@@ -185,6 +198,59 @@ class Solution:
     def faces(self, n: int = 201) -> Faces:
         """Current faces ``(X1, x1, x2_upper, x2_lower)`` on ``n`` reference points (3.3)."""
         return Faces(*fields.faces(self.model, self.params, self.sign, self.representation, n))
+
+    def field(self, x, y, estimate: bool = True):
+        """Displacement and stress anywhere in the plane (issue 28, :mod:`quasistatic.planefield`).
+
+        Parameters
+        ----------
+        x, y : array_like
+            Points in the reference configuration, scaled by ``a`` (broadcast together).  A point on
+            a face (``y = 0``, ``|x| < 1``) gives the upper face's limit; a tip gives NaN.
+        estimate : bool
+            Also estimate the field's error: the difference from the same field at the method's
+            next coarser degree (one more solve; the convergence in the degree is exponential).
+
+        Returns
+        -------
+        quasistatic.planefield.PlaneField
+            ``u`` shape ``S + (2,)`` (units of ``a``), ``sigma`` shape ``S + (2, 2)`` (units of
+            ``E``), ``deformed`` (the current positions), and, with ``estimate``, ``u_error`` and
+            ``sigma_error`` (largest absolute error estimate per point).  The far field is uniaxial,
+            ``sigma22 = sigma``, ``sigma11 = sigma12 = 0``, and the body at infinity is stretched by
+            it; under a face load there is none.  Models ``lefm`` (closed form) and ``constant``
+            (from its hp representation; another method's solution is solved again by hp at the
+            same tolerance); the curvature and Steigmann-Ogden models put a shear traction on the
+            faces, which one Westergaard function does not carry (not done yet).
+        """
+        from . import planefield
+        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        z = planefield.points(x, y)
+        far = self.params.sigma if getattr(self, "load", None) is None else 0.0
+        if self.model == "lefm":
+            out = planefield.field_from_potentials(x, y, planefield.griffith_potentials(self.params.sigma, z),
+                                                   self.params.nu, far)
+            return planefield.with_error(out, None)
+        if self.model != "constant":
+            raise NotImplementedError(f"the plane field of model {self.model!r}: its faces carry a shear traction, "
+                                      "which one Westergaard function does not carry (issue 28, not done yet)")
+        sol = self if self.method == "hp" else self._as_hp()
+        rep = sol.representation
+        out = planefield.field_from_potentials(x, y, planefield.hp_potentials(rep, self.params.zeta1, z),
+                                               self.params.nu, far)
+        if not estimate:
+            return planefield.with_error(out, None)
+        coarser = sol.resolve(max(rep.p - 4, 2))
+        other = planefield.field_from_potentials(x, y, planefield.hp_potentials(coarser.representation,
+                                                                                self.params.zeta1, z),
+                                                 self.params.nu, far)
+        return planefield.with_error(out, other)
+
+    def _as_hp(self) -> Solution:
+        """The same problem solved by hp collocation at this solution's tolerance (its estimate)."""
+        tol = max(self.error_estimate / max(abs(self.tip_slope), 1e-300), 1e-12)
+        return self.solver(self.model, nu=self.params.nu, sigma=self.params.sigma, gamma0=self.params.gamma0,
+                           method="hp", tol=min(tol, 1e-6))
 
     def __repr__(self) -> str:
         q = "tip_curvature" if self.model == "curvature" else ("tip_slope" if self.model == "constant" else "tip_stress")
@@ -551,11 +617,8 @@ class FaceLoadSolution(Solution):
         return FaceTraction(s12, s22 - self._pressure(x))
 
     def stress_ahead(self, x) -> np.ndarray:
-        """``sigma22(x, 0) = zeta1 H[phi](x)`` for ``|x| > 1`` (3.34): no far field."""
-        x = np.asarray(x, dtype=float)
-        if np.any(np.abs(x) <= 1.0):
-            raise ValueError("stress_ahead is defined on the line ahead of the tips, |x| > 1")
-        return self.params.zeta1 * fields.hilbert_outside(self.representation, x)
+        """``sigma22(x, 0) = zeta1 H[phi](x) = Re Z(x)`` for ``|x| > 1`` (3.34): no far field."""
+        return self._line_stress(x)
 
     def face_strain(self, x) -> np.ndarray:
         """``u1,1`` on the faces (3.33), no far field: ``(1 + nu)(1 - 2 nu) sigma22`` of (C0)."""

@@ -241,6 +241,26 @@ def face_load_solves(tol: float = 1e-10) -> list[dict]:
     return rows
 
 
+def field_grid(n: int = 400, repeats: int = 3) -> list[dict]:
+    """``Solution.field`` on an ``n x n`` grid over ``[-2, 2]^2`` (issue 28, :mod:`quasistatic.planefield`),
+    warm medians: LEFM (closed form) and the constant model (hp, ``gamma0 = 0.05``, ``tol = 1e-10``),
+    without and with the error estimate (which solves and evaluates once more at a coarser degree);
+    and the cost per point over a grid a quarter the size, to see it grow with the points alone."""
+    from quasistatic import solve
+    x, y = np.meshgrid(np.linspace(-2.0, 2.0, n), np.linspace(-2.0, 2.0, n))
+    xs, ys = x[: n // 2, : n // 2], y[: n // 2, : n // 2]
+    rows = []
+    for name, sol in (("lefm", solve("lefm", nu=0.3, sigma=1.0)),
+                      ("constant (hp)", solve("constant", nu=0.3, sigma=1.0, gamma0=0.05, method="hp", tol=1e-10))):
+        sol.field(xs, ys, estimate=False)
+        t = _median_time(lambda s=sol: s.field(x, y, estimate=False), repeats)
+        small = _median_time(lambda s=sol: s.field(xs, ys, estimate=False), repeats)
+        with_est = _median_time(lambda s=sol: s.field(x, y), repeats) if name != "lefm" else t
+        rows.append({"model": name, "n": n, "warm_s": t, "with_estimate_s": with_est,
+                     "per_point_ratio": (t / x.size) / (small / xs.size)})
+    return rows
+
+
 def numba_gains(repeats: int = 5) -> list[dict]:
     """What numba buys, warm (compiled on a first call), as medians in this run: the body-force
     kernel of a Lennard-Jones potential at the 800 points its interpolant needs, against the same
@@ -277,6 +297,7 @@ def run_costs() -> dict:
     # BLAS rows leave the machine noisier for a while after them
     solve_rows, small = solve_overhead(), small_surface()
     return {"solve_overhead": solve_rows, "small_surface": small, "face_loads": face_load_solves(),
+            "field": field_grid(),
             "numba": numba_gains(),
             "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
             "cli": cli_solve_wall()}
@@ -320,6 +341,10 @@ def markdown(c: dict) -> str:
         lines.append(f"| constant model under {r['load']}, tol {r['tol']:g}: time / the far field's | "
                      f"{r['ratio']:.1f}x ({1e3 * r['warm_s']:.1f} ms, degree {r['degree']}, {r['unknowns']} unknowns; "
                      f"error at p = 8, 12, 16, 20: {errs}; estimate {r['estimate']:.0e}) |")
+    for r in c.get("field", []):
+        lines.append(f"| `Solution.field` on a {r['n']} x {r['n']} grid, {r['model']} (target 0.5 s) | "
+                     f"{r['warm_s']:.2f} s warm ({r['with_estimate_s']:.2f} s with the error estimate); per point "
+                     f"{r['per_point_ratio']:.2f}x that of a grid a quarter the size |")
     for r in c.get("numba", []):
         lines.append(f"| numba: {r['what']}, compiled / Python+numpy | {r['gain']:.1f}x faster "
                      f"({1e3 * r['numba_s']:.3f} ms / {1e3 * r['numpy_s']:.3f} ms) |")

@@ -13,6 +13,7 @@ where numba's start-up would cost more than the recurrences).  They agree to rou
 
 from __future__ import annotations
 
+import cmath
 import math
 
 import numpy as np
@@ -76,6 +77,73 @@ def _loops(y, kmax, forward):
 
 
 _compiled_loops = None
+_compiled_complex = None
+
+#: complex arguments: forward recurrence where its error growth rho^(2 kmax) stays below this
+#: (``rho = |w + sqrt(w^2 - 1)|``); Miller beyond, from ``kmax + EXTRA + DIGITS / ln(rho)`` (the
+#: minimal solution falls like ``rho^-k``: the seed's error is then ``e^-DIGITS``, about 1e-16)
+FORWARD_GROWTH = 1e3
+_COMPLEX_EXTRA, _COMPLEX_DIGITS = 10.0, 37.0
+
+
+def legendre_q_complex(w, kmax: int) -> tuple[np.ndarray, np.ndarray]:
+    """``Q_k(w)`` and ``Q_k'(w)``, ``k = 0..kmax`` (last axis), for complex ``w`` off ``[-1, 1]``
+    (the Cauchy integrals of the plane field, :mod:`quasistatic.planefield`):
+    ``Q_0 = log((w + 1)/(w - 1))/2 = atanh(1/w)``, ``(k + 1) Q_{k+1} = (2k + 1) w Q_k - k Q_{k-1}``
+    forward where it is stable enough (:data:`FORWARD_GROWTH`), Miller's backward recurrence beyond;
+    ``(w^2 - 1) Q_k' = k (w Q_k - Q_{k-1})``, ``Q_0' = 1/(1 - w^2)``.  Compiled loops or numpy, as
+    :func:`legendre_q` (they agree to rounding, tested)."""
+    w = np.ascontiguousarray(np.asarray(w, dtype=complex).ravel())
+    if compiled():
+        return _complex_compiled()(w, int(kmax), math.log(FORWARD_GROWTH), _COMPLEX_EXTRA, _COMPLEX_DIGITS)
+    return _complex_vectorised(w, int(kmax))
+
+
+def _complex_loops(w, kmax, growth_log, extra, digits):
+    """:func:`legendre_q_complex` as loops per point (compiled by :func:`_complex_compiled`)."""
+    n = w.size
+    q = np.empty((n, kmax + 1), dtype=np.complex128)
+    dq = np.empty((n, kmax + 1), dtype=np.complex128)
+    for i in range(n):
+        wi = w[i]
+        q0 = cmath.atanh(1.0 / wi)
+        rho = abs(wi + cmath.sqrt(wi - 1.0) * cmath.sqrt(wi + 1.0))
+        if 2.0 * kmax * math.log(max(rho, 1.0)) < growth_log:
+            qa, qb = q0, wi * q0 - 1.0
+            q[i, 0] = qa
+            if kmax >= 1:
+                q[i, 1] = qb
+            for k in range(1, kmax):
+                qa, qb = qb, ((2 * k + 1) * wi * qb - k * qa) / (k + 1)
+                q[i, k + 1] = qb
+        else:
+            start = kmax + math.ceil(extra + digits / math.log(rho))
+            nxt, cur = 0.0 + 0.0j, 1e-300 + 0.0j
+            for k in range(start, 0, -1):
+                prev = ((2 * k + 1) * wi * cur - (k + 1) * nxt) / k
+                nxt, cur = cur, prev
+                if k - 1 <= kmax:
+                    q[i, k - 1] = cur
+                if abs(cur) > _RESCALE:
+                    cur *= _SHRINK
+                    nxt *= _SHRINK
+                    for j in range(max(k - 1, 0), kmax + 1):
+                        q[i, j] *= _SHRINK
+            scale = q0 / q[i, 0]
+            for j in range(kmax + 1):
+                q[i, j] *= scale
+        dq[i, 0] = 1.0 / (1.0 - wi * wi)
+        for k in range(1, kmax + 1):
+            dq[i, k] = k * (wi * q[i, k] - q[i, k - 1]) / (wi * wi - 1.0)
+    return q, dq
+
+
+def _complex_compiled():
+    global _compiled_complex
+    if _compiled_complex is None:
+        from numba import njit
+        _compiled_complex = njit(cache=True)(_complex_loops)
+    return _compiled_complex
 
 
 def _compiled():
@@ -138,3 +206,141 @@ def _vectorised(y: np.ndarray, kmax: int, forward: float) -> np.ndarray:
                 block[big, k - 1:] *= _SHRINK
         out[far] = block * (q0[far] / block[:, 0])[:, None]
     return out
+
+
+def _complex_vectorised(w: np.ndarray, kmax: int) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`legendre_q_complex` vectorised over the points (Miller's starts grouped)."""
+    q = np.empty((w.size, kmax + 1), dtype=complex)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        q0 = np.arctanh(1.0 / w)                   # = log((w + 1)/(w - 1))/2, with all digits far away
+    rho = np.abs(w + np.sqrt(w - 1.0) * np.sqrt(w + 1.0))
+    near = 2.0 * kmax * np.log(np.maximum(rho, 1.0)) < math.log(FORWARD_GROWTH)
+    if near.any():
+        wn = w[near]
+        qa, qb = q0[near], wn * q0[near] - 1.0
+        q[near, 0] = qa
+        if kmax >= 1:
+            q[near, 1] = qb
+        for k in range(1, kmax):
+            qa, qb = qb, ((2 * k + 1) * wn * qb - k * qa) / (k + 1)
+            q[near, k + 1] = qb
+    far = np.flatnonzero(~near)
+    if far.size:
+        start = kmax + np.ceil(_COMPLEX_EXTRA + _COMPLEX_DIGITS / np.log(rho[far])).astype(int)
+        for s in np.unique(start):
+            idx = far[start == s]
+            wf = w[idx]
+            nxt, cur = np.zeros(idx.size, complex), np.full(idx.size, 1e-300 + 0j)
+            block = np.empty((idx.size, kmax + 1), dtype=complex)
+            for k in range(int(s), 0, -1):
+                prev = ((2 * k + 1) * wf * cur - (k + 1) * nxt) / k
+                nxt, cur = cur, prev
+                if k - 1 <= kmax:
+                    block[:, k - 1] = cur
+                big = np.abs(cur) > 1e250
+                if big.any():
+                    cur[big] *= 1e-250
+                    nxt[big] *= 1e-250
+                    block[big, max(k - 1, 0):] *= 1e-250
+            q[idx] = block * (q0[idx] / block[:, 0])[:, None]
+    dq = np.empty_like(q)
+    dq[:, 0] = 1.0 / (1.0 - w * w)
+    k = np.arange(1, kmax + 1)
+    dq[:, 1:] = k * (w[:, None] * q[:, 1:] - q[:, :-1]) / (w * w - 1.0)[:, None]
+    return q, dq
+
+
+
+
+#: ``|w|`` beyond which :func:`cauchy_sums` takes an element's far expansion instead of ``Q_k``
+FAR = 8.0
+#: terms of the far expansion kept per element (enough for ``|w| > FAR``: ``FAR^-FAR_TERMS < 1e-18``)
+FAR_TERMS = 20
+
+
+def cauchy_sums(w, h, pcoef, ucoef, mu_p, mu_u):
+    """``sum_e int_e f/(t - z) dt`` for piecewise Legendre series, compiled (:mod:`quasistatic.planefield`):
+    at the points of ``w[e, j] = (z_j - m_e)/h_e`` add, per element ``e``, near it (``|w| <= FAR``)
+    ``-2 sum_k c_k Q_k(w)`` and the derivative ``-2 sum c_k Q_k'(w) / h`` by the recurrences of
+    :func:`legendre_q_complex`; far from it ``-sum_n mu_n w^-(n+1)`` and
+    ``sum_n (n + 1) mu_n w^-(n+2) / h`` by Horner, with ``ceil(39 / ln|w|) + 1`` terms (``mu_n`` the
+    moments ``int f(s) s^n ds``, :data:`FAR_TERMS` of them).  ``pcoef``, ``ucoef``: ``(degree + 1,
+    elements)``, ``mu_p``, ``mu_u``: ``(FAR_TERMS, elements)``.  Returns ``(3, points)``: the sums
+    for ``pcoef``, their ``z``-derivatives, the sums for ``ucoef``."""
+    return _cauchy_compiled()(np.ascontiguousarray(w), np.ascontiguousarray(h), np.ascontiguousarray(pcoef),
+                              np.ascontiguousarray(ucoef), np.ascontiguousarray(mu_p), np.ascontiguousarray(mu_u),
+                              math.log(FORWARD_GROWTH), _COMPLEX_EXTRA, _COMPLEX_DIGITS, FAR)
+
+
+def _cauchy_loops(w, h, pcoef, ucoef, mu_p, mu_u, growth_log, extra, digits, far):
+    kmax = pcoef.shape[0] - 1
+    elements, points = w.shape
+    out = np.zeros((3, points), dtype=np.complex128)
+    q = np.empty(kmax + 1, dtype=np.complex128)
+    for e in range(elements):
+        inv_h = 1.0 / h[e]
+        for j in range(points):
+            wi = w[e, j]
+            aw = abs(wi)
+            if aw > far:
+                terms = min(mu_p.shape[0], math.ceil(39.0 / math.log(aw)) + 1)
+                v = 1.0 / wi
+                sp = mu_p[terms - 1, e] + 0j
+                sd = terms * mu_p[terms - 1, e] + 0j
+                su = mu_u[terms - 1, e] + 0j
+                for n in range(terms - 2, -1, -1):
+                    sp = sp * v + mu_p[n, e]
+                    sd = sd * v + (n + 1) * mu_p[n, e]
+                    su = su * v + mu_u[n, e]
+                out[0, j] += -v * sp
+                out[1, j] += v * v * sd * inv_h
+                out[2, j] += -v * su
+                continue
+            q0 = cmath.atanh(1.0 / wi)
+            rho = abs(wi + cmath.sqrt(wi - 1.0) * cmath.sqrt(wi + 1.0))
+            if 2.0 * kmax * math.log(max(rho, 1.0)) < growth_log:
+                qa, qb = q0, wi * q0 - 1.0
+                q[0] = qa
+                if kmax >= 1:
+                    q[1] = qb
+                for k in range(1, kmax):
+                    qa, qb = qb, ((2 * k + 1) * wi * qb - k * qa) / (k + 1)
+                    q[k + 1] = qb
+            else:
+                start = kmax + math.ceil(extra + digits / math.log(rho))
+                nxt, cur = 0.0 + 0.0j, 1e-300 + 0.0j
+                for k in range(start, 0, -1):
+                    prev = ((2 * k + 1) * wi * cur - (k + 1) * nxt) / k
+                    nxt, cur = cur, prev
+                    if k - 1 <= kmax:
+                        q[k - 1] = cur
+                    if abs(cur.real) + abs(cur.imag) > _RESCALE:
+                        cur *= _SHRINK
+                        nxt *= _SHRINK
+                        for i in range(max(k - 1, 0), kmax + 1):
+                            q[i] *= _SHRINK
+                scale = q0 / q[0]
+                for i in range(kmax + 1):
+                    q[i] *= scale
+            sp = pcoef[0, e] * q[0]
+            su = ucoef[0, e] * q[0]
+            sd = pcoef[0, e] / (1.0 - wi * wi)
+            for k in range(1, kmax + 1):
+                sp += pcoef[k, e] * q[k]
+                su += ucoef[k, e] * q[k]
+                sd += pcoef[k, e] * k * (wi * q[k] - q[k - 1]) / (wi * wi - 1.0)
+            out[0, j] += -2.0 * sp
+            out[1, j] += -2.0 * sd * inv_h
+            out[2, j] += -2.0 * su
+    return out
+
+
+_compiled_cauchy = None
+
+
+def _cauchy_compiled():
+    global _compiled_cauchy
+    if _compiled_cauchy is None:
+        from numba import njit
+        _compiled_cauchy = njit(cache=True)(_cauchy_loops)
+    return _compiled_cauchy

@@ -1,0 +1,246 @@
+"""The field in the whole plane, from the solution on the crack line (issue 28; docs/planefield.md).
+
+Models whose faces carry no shear traction (``lefm``, ``constant``) leave ``sigma12 = 0`` on the
+whole line ``y = 0`` (the problem is symmetric), so one Westergaard function ``Z(z)``, analytic off
+the crack, gives the cracked body's part of the field (plane strain, ``E = 1``, ``kappa = 3 - 4 nu``,
+``mu = 1 / (2 (1 + nu))``)::
+
+    sigma11 = Re Z - y Im Z',   sigma22 = Re Z + y Im Z',   sigma12 = -y Re Z'                 (F1)
+    2 mu u1 = (1 - 2 nu) Re W - y Im Z,   2 mu u2 = 2 (1 - nu) Im W - y Re Z,   W' = Z       (F2)
+
+and the Cauchy integrals of the face data give them (docs/planefield.md, (F3)-(F5))::
+
+    Z(z) = (zeta1/pi) int_{-1}^{1} phi(r)/(r - z) dr,   W(z) = (zeta1/pi) int_{-1}^{1} u2(r)/(r - z) dr.
+
+On the faces Plemelj's formula gives ``Re Z = zeta1 H[phi]`` (the normal stress (3.32)) and
+``Im Z = zeta1 phi`` with ``2 (1 - nu^2) zeta1 = 1``, so ``u2`` is the solution's opening: the
+field is the solution's, with nothing fitted.  The far field adds ``sigma22 = sigma``,
+``u1 = -nu (1 + nu) sigma x``, ``u2 = (1 - nu^2) sigma y``; a face load (:mod:`quasistatic.loads`)
+has none.
+
+The integrals.  LEFM's in closed form (Griffith: ``Z = sigma (z / sqrt(z^2 - 1) - 1)``).  For the
+constant model, the hp representation (:mod:`quasistatic.methods.hp`,
+:mod:`quasistatic.methods.hpload`) is piecewise Legendre: on an element ``t = m + h s``,
+``int P_k(s)/(t - z) dt = -2 Q_k(w)``, ``w = (z - m)/h``, with the Legendre functions of the second
+kind at complex ``w`` (:func:`legendre_q_complex`), and the tip enrichment's integrals in closed form
+with the dilogarithm.  They are exact for the representation up to rounding, however near the
+faces or the tips the point lies.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from functools import lru_cache
+from typing import NamedTuple
+
+import numpy as np
+from numpy.polynomial import legendre as leg
+from scipy.special import spence
+
+from .numerics.legendre import FAR_TERMS, cauchy_sums, legendre_q_complex
+from .numerics.linalg import compiled
+
+#: a point on a face (``y = 0``, ``|x| < 1``) is evaluated this far above it: the upper face's limit
+ABOVE = 1e-150
+
+
+def points(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``z = x + i y``; on the faces ``y = +ABOVE`` (the upper face), at a tip NaN."""
+    y = np.where((y == 0.0) & (np.abs(x) < 1.0), ABOVE, y)
+    z = x + 1j * y
+    return np.where((y == 0.0) & (np.abs(x) == 1.0), np.nan + 0j, z)
+
+
+class PlaneField(NamedTuple):
+    """The field at points ``z = x + i y`` (shape ``S``), scaled (2.7): lengths by ``a``, stresses by ``E``.
+
+    Attributes
+    ----------
+    x, y : ndarray
+        The points (reference configuration), shape ``S``.
+    u : ndarray
+        Displacement ``(u1, u2)``, shape ``S + (2,)``, units of ``a``.
+    sigma : ndarray
+        Stress ``[[s11, s12], [s12, s22]]``, shape ``S + (2, 2)``, units of ``E``.
+    deformed : ndarray
+        The current positions ``(x + u1, y + u2)``, shape ``S + (2,)``.
+    nu : float
+        Poisson's ratio (for ``sigma33 = nu (sigma11 + sigma22)`` in plane strain).
+    u_error, sigma_error : ndarray or None
+        The largest absolute error estimate of ``u`` and of ``sigma`` per point, shape ``S``.
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    u: np.ndarray
+    sigma: np.ndarray
+    deformed: np.ndarray
+    nu: float
+    u_error: np.ndarray | None = None
+    sigma_error: np.ndarray | None = None
+
+    @property
+    def von_mises(self) -> np.ndarray:
+        """Plane-strain von Mises stress (:func:`von_mises`)."""
+        return von_mises(self.sigma, self.nu)
+
+    @property
+    def hydrostatic(self) -> np.ndarray:
+        """``(sigma11 + sigma22 + sigma33) / 3``, ``sigma33 = nu (sigma11 + sigma22)``."""
+        return (1.0 + self.nu) * (self.sigma[..., 0, 0] + self.sigma[..., 1, 1]) / 3.0
+
+
+def von_mises(sigma: np.ndarray, nu: float) -> np.ndarray:
+    """``sqrt(((s11 - s22)^2 + (s22 - s33)^2 + (s33 - s11)^2)/2 + 3 s12^2)``, ``s33 = nu (s11 + s22)``."""
+    s11, s22, s12 = sigma[..., 0, 0], sigma[..., 1, 1], sigma[..., 0, 1]
+    s33 = nu * (s11 + s22)
+    return np.sqrt(0.5 * ((s11 - s22) ** 2 + (s22 - s33) ** 2 + (s33 - s11) ** 2) + 3.0 * s12 * s12)
+
+
+def _dilog_j(y: np.ndarray) -> np.ndarray:
+    """``J(y) = int_0^1 ln u / (u - y) du = Li2(1/y)`` (analytic off ``[0, 1]``)."""
+    return spence(1.0 - 1.0 / y)
+
+
+def _log_moment(y: np.ndarray) -> np.ndarray:
+    """``int_0^1 du / (u - y) = log((y - 1)/y)``."""
+    return np.log((y - 1.0) / y)
+
+
+#: element-point pairs with ``|w| > FAR`` take the far expansion of :func:`_element_sums`, in bins of
+#: ``|w|`` whose lower ends set the number of terms (``|w|^-(N+1) < 1e-17``)
+FAR_BINS = (8.0, 30.0, 200.0, 1e4)
+
+
+@lru_cache(maxsize=8)
+def _power_moments(kmax: int, terms: int) -> np.ndarray:
+    """``M[k, n] = int_{-1}^{1} P_k(s) s^n ds`` (``k <= kmax``, ``n < terms``), by Gauss-Legendre (exact)."""
+    g, wts = leg.leggauss((kmax + terms) // 2 + 2)
+    return (leg.legvander(g, kmax) * wts[:, None]).T @ (g[:, None] ** np.arange(terms))
+
+
+def _element_sums(w: np.ndarray, h: np.ndarray, pcoef: np.ndarray, ucoef: np.ndarray, points: int) -> tuple:
+    """``sum_e int_e f/(t - z) dt`` for the Legendre series ``pcoef`` (and its ``z``-derivative) and
+    ``ucoef`` (columns per element) at the points of ``w = (z - m_e)/h_e`` (elements, points):
+    ``-2 sum_k c_k Q_k(w)`` (F6) near an element, and far from it (``|w| > FAR_BINS[0]``) the
+    expansion ``-sum_n mu_n w^-(n+1)``, ``mu_n = int f(s) s^n ds``, by Horner (the pairs far from the
+    small elements by the tip are most of them, and need a few terms)."""
+    kmax = pcoef.shape[0] - 1
+    if compiled():
+        mom = _power_moments(kmax, FAR_TERMS)
+        return tuple(cauchy_sums(w, h, pcoef, ucoef, mom.T @ pcoef, mom.T @ ucoef))
+    out = np.zeros((3, points), dtype=complex)
+    aw = np.abs(w)
+    near = ~(aw > FAR_BINS[0])
+    e, i = np.nonzero(near)
+    if e.size:
+        q, dq = legendre_q_complex(w[e, i], kmax)
+        vals = (-2.0 * np.einsum("jk,kj->j", q, pcoef[:, e]), -2.0 * np.einsum("jk,kj->j", dq, pcoef[:, e]) / h[e],
+                -2.0 * np.einsum("jk,kj->j", q, ucoef[:, e]))
+        for row, v in enumerate(vals):
+            out[row] += np.bincount(i, v.real, points) + 1j * np.bincount(i, v.imag, points)
+    edges = (*FAR_BINS, np.inf)
+    for lo, hi in itertools.pairwise(edges):
+        e, i = np.nonzero((aw > lo) & (aw <= hi))
+        if not e.size:
+            continue
+        terms = math.ceil(39.0 / math.log(lo)) + 1
+        mom = _power_moments(kmax, terms)
+        mu_p, mu_u = (mom.T @ pcoef)[:, e], (mom.T @ ucoef)[:, e]          # (terms, pairs)
+        v = 1.0 / w[e, i]
+        sp, sd, su = mu_p[-1] + 0j, terms * mu_p[-1] + 0j, mu_u[-1] + 0j
+        for n in range(terms - 2, -1, -1):
+            sp, sd, su = sp * v + mu_p[n], sd * v + (n + 1) * mu_p[n], su * v + mu_u[n]
+        vals = (-v * sp, v * v * sd / h[e], -v * su)
+        for row, val in enumerate(vals):
+            out[row] += np.bincount(i, val.real, points) + 1j * np.bincount(i, val.imag, points)
+    return out[0], out[1], out[2]
+
+
+def _half_integrals(rep, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``int_0^1 f(t)/(t - z) dt`` for ``f = phi`` and ``f = u2`` of an hp representation, and the
+    first of them differentiated in ``z`` (:class:`quasistatic.methods.hp.HpSeries`)."""
+    coef = rep.coef
+    dm, h = rep._dm, rep._h
+    m = 1.0 - dm                                                  # element midpoints in t
+    zz = z.ravel()
+    w = (zz[None, :] - m[:, None]) / h[:, None]                   # (elements, points)
+    # u2 = -int_t^1 phi: per element h * legint(coef) minus the integral from the element's right end
+    integ = leg.legint(coef, axis=0, lbnd=-1.0) * h[None, :]       # (p + 2, elements)
+    whole = leg.legval(1.0, integ)                                 # each element's integral of phi
+    tail = np.concatenate([np.cumsum(whole[::-1])[::-1], [0.0]])   # int from node e to 1
+    ucoef = integ.copy()
+    ucoef[0] -= tail[:-1]
+    pcoef = np.vstack([coef, np.zeros((1, coef.shape[1]))])       # phi's, padded to degree p + 1
+    i_phi, d_phi, i_u = _element_sums(w, h, pcoef, ucoef, zz.size)
+    # the tip enrichment: phi += c v(s), v = s ln(s/rho) for s = 1 - t < rho; its opening part is
+    # +c rho^2/4 on t < 1 - rho and -c F(s), F = s^2 ln(s/rho)/2 - s^2/4, on the last element
+    c, rho = rep.c_tip, rep.rho
+    y = (1.0 - zz) / rho
+    j = _dilog_j(y)
+    lm = _log_moment(y)
+    k1 = -1.0 + y * j                                              # int_0^1 u ln u/(u - y)
+    k2 = -0.25 - y + y * y * j                                     # int_0^1 u^2 ln u/(u - y)
+    m2 = 0.5 + y + y * y * lm                                      # int_0^1 u^2/(u - y)
+    i_phi = i_phi - c * rho * k1
+    d_phi = d_phi + c * (j + np.log(1.0 - 1.0 / y))
+    i_u = i_u + c * rho * rho / 4.0 * (np.log((1.0 - rho - zz) / (-zz))) + c * rho * rho * (0.5 * k2 - 0.25 * m2)
+    return i_phi, d_phi, i_u
+
+
+#: points per block of the hp integrals: the Legendre functions of a block take
+#: ``elements x BLOCK x (degree + 2)`` complex numbers (about 20 MB at 6 elements and degree 20)
+BLOCK = 8192
+
+
+def hp_potentials(rep, zeta1: float, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(Z, Z', W)`` of an odd ``phi`` in an hp representation at ``z`` (flattened): (F3)-(F5),
+    in blocks of :data:`BLOCK` points."""
+    zz = np.asarray(z, dtype=complex).ravel()
+    out = np.empty((3, zz.size), dtype=complex)
+    scale = zeta1 / math.pi
+    for lo in range(0, zz.size, BLOCK):
+        part = zz[lo:lo + BLOCK]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):       # NaN at the tips
+            ip, dp, iu = _half_integrals(rep, part)
+            im, dm_, ium = _half_integrals(rep, -part)
+        # phi odd: int_{-1}^0 phi/(r - z) = int_0^1 phi/(t + z); u2 even: int_{-1}^0 u2/(r - z) = -int_0^1 u2/(t + z)
+        out[:, lo:lo + BLOCK] = scale * np.stack([ip + im, dp - dm_, iu - ium])
+    return out[0], out[1], out[2]
+
+
+def griffith_potentials(sigma: float, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """LEFM under the far field ``sigma`` (6.2): ``Z = sigma (z / sqrt(z^2 - 1) - 1)``,
+    ``Z' = -sigma / (z^2 - 1)^(3/2)``, ``W = sigma (sqrt(z^2 - 1) - z)`` (the branch ``~ z``)."""
+    zz = np.asarray(z, dtype=complex).ravel()
+    root = np.sqrt(zz - 1.0) * np.sqrt(zz + 1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):          # the tips: NaN
+        return sigma * (zz / root - 1.0), -sigma / root**3, sigma * (root - zz)
+
+
+def field_from_potentials(x, y, potentials, nu: float, far_sigma: float) -> PlaneField:
+    """(F1)-(F2) from ``(Z, Z', W)`` at ``z = x + i y``, plus the far field ``sigma22 = far_sigma``."""
+    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    shape = x.shape
+    zv, dz, wv = (np.asarray(v).reshape(shape) for v in potentials)
+    mu = 1.0 / (2.0 * (1.0 + nu))
+    s11 = zv.real - y * dz.imag
+    s22 = zv.real + y * dz.imag + far_sigma
+    s12 = -y * dz.real
+    u1 = ((1.0 - 2.0 * nu) * wv.real - y * zv.imag) / (2.0 * mu) - nu * (1.0 + nu) * far_sigma * x
+    u2 = (2.0 * (1.0 - nu) * wv.imag - y * zv.real) / (2.0 * mu) + (1.0 - nu * nu) * far_sigma * y
+    u = np.stack([u1, u2], axis=-1)
+    sigma = np.stack([np.stack([s11, s12], axis=-1), np.stack([s12, s22], axis=-1)], axis=-2)
+    return PlaneField(x=x, y=y, u=u, sigma=sigma, deformed=np.stack([x + u1, y + u2], axis=-1), nu=nu)
+
+
+def with_error(field: PlaneField, coarser: PlaneField | None) -> PlaneField:
+    """``field`` with its error estimates: the largest difference from ``coarser`` per point (zero
+    for a closed form, ``coarser = None``)."""
+    if coarser is None:
+        zero = np.zeros(field.x.shape)
+        return field._replace(u_error=zero, sigma_error=zero.copy())
+    du = np.abs(field.u - coarser.u).max(axis=-1)
+    ds = np.abs(field.sigma - coarser.sigma).max(axis=(-2, -1))
+    return field._replace(u_error=du, sigma_error=ds)
