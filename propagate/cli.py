@@ -23,6 +23,9 @@ EXAMPLES = {
     "replay": "example:\n  propagate replay runs/nano_ccts.h5 --rrd runs/nano_ccts.rrd --spawn",
     "sweep": "example:\n  propagate sweep runs/admissibility.toml --out runs/admissibility.h5",
     "bench": "example:\n  propagate bench --out bench-out",
+    "field": "examples:\n  propagate run runs/patch_constant.toml --out patch.h5\n"
+             "  propagate field patch.h5 --step 30 --vtk field.vtu\n"
+             "  propagate field patch.h5 --step 30 --netcdf field.nc --extent 2 --points 300\n",
     "export": "examples:\n  propagate export runs/nano_ccts.h5 --csv runs/nano_ccts.csv\n"
               "  propagate export runs/nano_ccts.h5 --netcdf runs/nano_ccts.nc",
     "plot": "examples:\n  propagate plot runs/nano_ccts.h5 --out runs/nano_ccts_plots\n"
@@ -562,6 +565,66 @@ def cmd_export(args) -> int:
     return 0
 
 
+def cmd_field(args) -> int:
+    """``propagate field``: the field of a stored step on a grid, to VTK or NetCDF (:mod:`propagate.views.bodyfield`)."""
+    import numpy as np
+
+    from .files.outputs import write_bytes_whole, written_whole
+    from .scene import parse_scene
+    from .views import bodyfield
+    if bool(args.vtk) == bool(args.netcdf):
+        raise InputError("give one of --vtk OUT.vtu (ParaView) or --netcdf OUT.nc (xarray)")
+    if (args.step is None) == (args.time is None):
+        raise InputError("give one of --step N (a stored step) or --time T (the stored step nearest T, dynamic runs)")
+    if args.vtk:
+        _check_output("--vtk", args.vtk, ".vtu", force=args.force)
+    else:
+        _check_output("--netcdf", args.netcdf, (".nc", ".nc4"), force=args.force)
+    hist = _load_history(args.history)
+    if not len(hist):
+        raise InputError(f"{args.history} holds no step")
+    steps = hist.steps
+    if args.time is not None:
+        if "time" not in steps:
+            raise InputError("--time is for dynamic histories; this one is quasi-static (use --step N)")
+        row = int(np.argmin(np.abs(np.asarray(steps["time"]) - args.time)))
+    else:
+        if not 0 <= args.step < len(hist):
+            raise InputError(f"--step {args.step}: this history holds steps 0..{len(hist) - 1}")
+        row = args.step
+    scene = parse_scene(hist.scene_text, source=args.history)
+    a, load = float(steps["half_length"][row]), float(steps["load"][row])
+    try:
+        values = bodyfield.evaluate(scene, a, load, args.extent, args.points)
+    except bodyfield.FieldError as exc:
+        raise InputError(str(exc)) from None
+    units = {"length": hist.meta.get("units_length", "1"), "stress": hist.meta.get("units_stress", "1")}
+    what = f"step {row} (a = {a:.8g}, load = {load:.8g}" + (f", t = {float(steps['time'][row]):.8g})"
+                                                             if "time" in steps else ")")
+    sol = values["solution"]
+    attrs = {"history": args.history, "step": row, "half_length": a, "load": load, "model": scene.model,
+             "method": sol.method, "resolution": sol.resolution, "source": "propagate field"}
+    if args.vtk:
+        try:
+            mesh = bodyfield.vtk_mesh(values)
+        except ImportError as exc:
+            raise InputError(f"--vtk needs meshio ({exc}); pip install meshio (the analysis extra)") from None
+        with written_whole(args.vtk) as tmp:
+            mesh.write(tmp, file_format="vtu")
+        out = args.vtk
+    else:
+        try:
+            ds = bodyfield.to_xarray(values, units, attrs)
+        except ImportError as exc:
+            raise InputError(f"--netcdf needs xarray and h5netcdf ({exc}); pip install xarray h5netcdf") from None
+        write_bytes_whole(args.netcdf, [ds.to_netcdf(engine="h5netcdf")])
+        out = args.netcdf
+    err = float(np.nanmax(values["sigma_error"]))
+    print(f"wrote {out}: the field of {what}, {values['x'].size} x {values['y'].size} points, "
+          f"{scene.model} by {sol.method} at resolution {sol.resolution}; largest stress error estimate {err:.2e}")
+    return 0
+
+
 def cmd_info(args) -> int:
     hist = _load_history(args.history)
     summary = hist.summary()
@@ -716,6 +779,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--netcdf", metavar="OUT.nc", help="steps and profiles with named dimensions")
     p.add_argument("--force", action="store_true", help="replace an existing output file")
     p.set_defaults(func=cmd_export)
+
+    p = _command(sub, "field", help="write the displacement and stress field of a stored step (VTK, NetCDF)",
+                       description="Solve the static problem of one stored step again and write its field on a "
+                                   "grid around the crack, refined toward the tips: VTK for ParaView (u, sigma, von "
+                                   "Mises, hydrostatic stress, error estimates) or NetCDF with x, y dimensions and "
+                                   "units.  LEFM and the constant model (docs/planefield.md).")
+    p.add_argument("history", help="history file (HDF5)")
+    p.add_argument("--step", type=int, help="the stored step (0-based row)")
+    p.add_argument("--time", type=float, help="dynamic runs: the stored step nearest this time")
+    p.add_argument("--vtk", metavar="OUT.vtu", help="VTK unstructured grid for ParaView")
+    p.add_argument("--netcdf", metavar="OUT.nc", help="NetCDF with named x, y dimensions")
+    p.add_argument("--extent", type=float, default=3.0, help="half-width of the grid over the half-length (default 3)")
+    p.add_argument("--points", type=int, default=200, help="grid points per side (default 200, at most 1500)")
+    p.add_argument("--force", action="store_true", help="replace an existing output file")
+    p.set_defaults(func=cmd_field)
 
     p = _command(sub, "info", help="summarise a history file",
                        description="Print the summary of a history file written by propagate run.")

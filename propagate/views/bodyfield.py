@@ -1,0 +1,148 @@
+"""The field of a stored step on a grid around the crack, for ParaView (VTK) and xarray (NetCDF):
+``propagate field`` (issue 28; docs/planefield.md).
+
+A history stores the half-length and the load of every step, not the field.  The static problem at
+that configuration is solved again (:func:`step_solution`, the scene's model, method and ``tol``),
+and :meth:`quasistatic.Solution.field` evaluates it on a grid refined toward the tips and the
+crack line (:func:`grid_axes`).  Everything written is dimensional, in the scene's units: lengths
+``x a``, displacements ``u a``, stresses ``sigma E``.  The upper half is evaluated and the lower
+half is its mirror image (mode I: ``u1``, ``sigma11``, ``sigma22`` even in ``y``; ``u2``,
+``sigma12`` odd); on ``y = 0`` behind the tips the upper face's values.  A dynamic step gets the
+static field at its half-length and load (the bulk's inertia is not in the field).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: the largest grid (points per side): beyond, the evaluation's arrays pass a few GB
+MAX_POINTS = 1500
+#: how close to the tips and the line the grid is refined (scaled by a)
+NEAREST = 1e-3
+
+
+class FieldError(ValueError):
+    """A step or a scene whose field is not available, or a grid outside the limits; names the flag."""
+
+
+def step_solution(scene, a: float, load: float):
+    """The static solution (scaled) at half-length ``a`` under the load factor ``load``: what
+    :class:`~propagate.physics.tipstates.StaticTips` solves, at the actual load."""
+    from quasistatic import solve
+    fl = scene.face_load
+    remote = fl is None or fl.kind == "remote"
+    if scene.model not in ("lefm", "constant") or scene.body_force is not None:
+        raise FieldError(f"the field of model {scene.model!r}"
+                         + (" with a body force" if scene.body_force is not None else "")
+                         + " is not derived yet (LEFM and the constant model are: docs/planefield.md)")
+    if scene.model == "lefm":
+        if not remote:
+            raise FieldError("the field of LEFM under a face load is not derived yet (its closed forms are "
+                             "docs/loads.md); the constant model's is")
+        return solve("lefm", nu=scene.nu, sigma=load / scene.E)
+    gamma0 = scene.gamma0 / (scene.E * a)
+    kw = {"nu": scene.nu, "gamma0": gamma0, "tol": scene.tol, "terms": scene.terms}
+    if remote:
+        return solve("constant", sigma=load / scene.E, method="hp", **kw)
+    unit, scale = fl.scaled(a)
+    return solve("constant", sigma=scale * load / scene.E, load=unit, **kw)
+
+
+def grid_axes(extent: float, points: int) -> tuple[np.ndarray, np.ndarray]:
+    """Scaled axes: ``x`` on ``[-extent, extent]`` with nodes graded geometrically toward both tips
+    (down to :data:`NEAREST`), ``y`` on ``[0, extent]`` graded toward the line; about ``points``
+    each, sorted, no node exactly at a tip."""
+    grade = np.geomspace(NEAREST, extent - 1.0, max(points // 4, 2))
+    base = np.linspace(-extent, extent, max(points - 4 * grade.size, 2))
+    x = np.unique(np.concatenate([base, 1.0 + grade, 1.0 - np.clip(grade, None, 1.0 - NEAREST),
+                                  -1.0 - grade, -1.0 + np.clip(grade, None, 1.0 - NEAREST)]))
+    x = x[np.abs(np.abs(x) - 1.0) > 0.5 * NEAREST]
+    y = np.concatenate([[0.0], np.geomspace(NEAREST, extent, points - 1)])
+    return x, y
+
+
+def evaluate(scene, a: float, load: float, extent: float, points: int) -> dict:
+    """The dimensional field of one configuration on the full grid: ``x``, ``y`` (1-D axes,
+    ``y`` from ``-extent a`` to ``extent a`` with the line once, the upper face's limit there) and
+    ``(y, x)`` arrays ``u1``, ``u2``, ``sigma11``, ``sigma22``, ``sigma12``, ``sigma33``, ``von_mises``,
+    ``hydrostatic``, ``sigma_error``, ``u_error``; and ``solution``."""
+    if not 1.0 < extent <= 1e3:
+        raise FieldError(f"--extent {extent:g}: must be above 1 (the grid reaches beyond the tips) and at most 1000")
+    if not 10 <= points <= MAX_POINTS:
+        raise FieldError(f"--points {points}: must be in 10..{MAX_POINTS} per side (larger grids need more memory "
+                         "than the evaluation should take)")
+    sol = step_solution(scene, a, load)
+    xs, ys = grid_axes(extent, points)
+    gx, gy = np.meshgrid(xs, ys)
+    f = sol.field(gx, gy)
+    E = scene.E
+    upper = {"u1": f.u[..., 0] * a, "u2": f.u[..., 1] * a, "sigma11": f.sigma[..., 0, 0] * E,
+             "sigma22": f.sigma[..., 1, 1] * E, "sigma12": f.sigma[..., 0, 1] * E,
+             "sigma33": scene.nu * (f.sigma[..., 0, 0] + f.sigma[..., 1, 1]) * E, "von_mises": f.von_mises * E,
+             "hydrostatic": f.hydrostatic * E, "sigma_error": f.sigma_error * E, "u_error": f.u_error * a}
+    odd = {"u2", "sigma12"}
+    out = {}
+    for name, v in upper.items():
+        lower = (-v[:0:-1] if name in odd else v[:0:-1])
+        out[name] = np.concatenate([lower, v], axis=0)
+    out["x"], out["y"] = xs * a, np.concatenate([-ys[:0:-1], ys]) * a
+    out["solution"] = sol
+    return out
+
+
+UNITS = {"u1": "length", "u2": "length", "sigma11": "stress", "sigma22": "stress", "sigma12": "stress",
+         "sigma33": "stress", "von_mises": "stress", "hydrostatic": "stress", "sigma_error": "stress", "u_error": "length"}
+LONG_NAMES = {"u1": "u1", "u2": "u2", "sigma11": "sigma11", "sigma22": "sigma22", "sigma12": "sigma12",
+              "sigma33": "sigma33", "von_mises": "von Mises stress", "hydrostatic": "hydrostatic stress",
+              "sigma_error": "stress error estimate", "u_error": "displacement error estimate"}
+COMMENTS = {"sigma33": "plane strain: sigma33 = nu (sigma11 + sigma22)",
+            "von_mises": "with sigma33 = nu (sigma11 + sigma22) (plane strain)",
+            "hydrostatic": "(sigma11 + sigma22 + sigma33) / 3",
+            "sigma_error": "largest component; the difference from the next coarser degree",
+            "u_error": "largest component; the difference from the next coarser degree"}
+
+
+def to_xarray(values: dict, units: dict, attrs: dict):
+    """An ``xarray.Dataset`` with dimensions ``y``, ``x``, units and long names."""
+    import xarray as xr
+    data = {k: (("y", "x"), values[k], {"units": units[UNITS[k]], "long_name": LONG_NAMES[k],
+                                        **({"comment": COMMENTS[k]} if k in COMMENTS else {})}) for k in UNITS}
+    coords = {"x": ("x", values["x"], {"units": units["length"], "long_name": "X1",
+                                       "comment": "reference configuration"}),
+              "y": ("y", values["y"], {"units": units["length"], "long_name": "X2",
+                                       "comment": "reference configuration; y = 0 behind the tips holds the upper face"})}
+    return xr.Dataset(data, coords=coords, attrs=dict(attrs, Conventions="CF-1.8"))
+
+
+def vtk_mesh(values: dict):
+    """A ``meshio.Mesh`` of quads in two blocks, the halves above and below the line (the faces
+    part where the crack opens), with point data ``u`` (3 components, ``u3 = 0``), ``sigma`` (the
+    3 x 3 tensor of plane strain), von Mises, hydrostatic stress and the error estimates."""
+    import meshio
+    x, y = values["x"], values["y"]
+    ny, nx = y.size, x.size
+    middle = ny // 2                                       # the row y = 0
+    blocks = [slice(0, middle + 1), slice(middle, ny)]      # lower half with the line, upper half with it
+    points, cells, data = [], [], {k: [] for k in ("u", "sigma", "von_mises", "hydrostatic", "sigma_error", "u_error")}
+    offset = 0
+    for rows in blocks:
+        gx, gy = np.meshgrid(x, y[rows])
+        m = gx.shape[0]
+        points.append(np.stack([gx.ravel(), gy.ravel(), np.zeros(gx.size)], axis=-1))
+        idx = offset + np.arange(m * nx).reshape(m, nx)
+        cells.append(np.stack([idx[:-1, :-1], idx[:-1, 1:], idx[1:, 1:], idx[1:, :-1]], axis=-1).reshape(-1, 4))
+        pick = {k: values[k][rows].ravel() for k in UNITS}
+        if rows.start == 0:                                 # the lower block's line row: the lower face
+            line = (m - 1) * nx + np.arange(nx)
+            for k in ("u2", "sigma12"):
+                pick[k] = pick[k].copy()
+                pick[k][line] = -values[k][middle]
+        zeros = np.zeros(pick["u1"].size)
+        data["u"].append(np.stack([pick["u1"], pick["u2"], zeros], axis=-1))
+        data["sigma"].append(np.stack([pick["sigma11"], pick["sigma12"], zeros, pick["sigma12"], pick["sigma22"],
+                                       zeros, zeros, zeros, pick["sigma33"]], axis=-1))
+        for k in ("von_mises", "hydrostatic", "sigma_error", "u_error"):
+            data[k].append(pick[k])
+        offset += gx.size
+    return meshio.Mesh(np.concatenate(points), [("quad", np.concatenate(cells))],
+                       point_data={k: np.concatenate(v) for k, v in data.items()})

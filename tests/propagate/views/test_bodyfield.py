@@ -1,0 +1,103 @@
+"""``propagate field`` (issue 28): the field of a stored step on a grid, to NetCDF and VTK, against
+Griffith's dimensional closed form, its symmetries, and bad input answered in one line."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from propagate.drivers.run import simulate
+from propagate.scene import load_scene
+
+ROOT = Path(__file__).resolve().parents[3]
+
+
+def cli(*args):
+    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, text=True,
+                          check=False, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def griffith(tmp_path_factory):
+    out = tmp_path_factory.mktemp("field") / "lefm.h5"
+    simulate(load_scene(str(ROOT / "runs" / "lefm_griffith.toml")), out=str(out))
+    return out
+
+
+def griffith_field(x, y, a, sigma):
+    """Dimensional Griffith crack, E = 1: ``Z = sigma z / sqrt(z^2 - a^2)`` with the far field in it,
+    ``sigma22 = Re Z + y Im Z'``, ``sigma11 = Re Z - y Im Z' - sigma``, ``sigma12 = -y Re Z'``."""
+    z = x + 1j * np.where(y == 0.0, 1e-300, y)
+    root = np.sqrt(z - a) * np.sqrt(z + a)
+    zf = sigma * z / root
+    dz = -sigma * a * a / root**3
+    return zf.real - y * dz.imag - sigma, zf.real + y * dz.imag, -y * dz.real
+
+
+def test_the_netcdf_field_of_a_lefm_step_is_griffiths_in_the_scenes_units(griffith, tmp_path):
+    import xarray as xr
+    out = tmp_path / "f.nc"
+    p = cli("field", str(griffith), "--step", "40", "--netcdf", str(out), "--points", "60")
+    assert p.returncode == 0, p.stderr
+    ds = xr.open_dataset(out, engine="h5netcdf")
+    a, load = float(ds.attrs["half_length"]), float(ds.attrs["load"])
+    assert ds.x.attrs["units"] == "nm" and ds.sigma22.dims == ("y", "x")
+    gx, gy = np.meshgrid(ds.x.values, ds.y.values)
+    s11, s22, s12 = griffith_field(gx, gy, a, load)
+    finite = np.isfinite(ds.sigma22.values)
+    assert finite.mean() > 0.99
+    for got, want in ((ds.sigma11, s11), (ds.sigma22, s22), (ds.sigma12, s12)):
+        assert np.allclose(got.values[finite], want[finite], rtol=1e-9, atol=1e-12 * load)
+    # mode I: u2 and sigma12 odd in y, the rest even (the line's row once, in the middle)
+    mid = ds.y.size // 2
+    assert ds.y.values[mid] == 0.0
+    assert np.allclose(ds.u2.values[mid + 1:], -ds.u2.values[mid - 1::-1]) and np.allclose(
+        ds.sigma22.values[mid + 1:], ds.sigma22.values[mid - 1::-1])
+
+
+def test_the_vtk_field_parts_the_faces_where_the_crack_opens(tmp_path):
+    import meshio
+    hist = tmp_path / "patch.h5"
+    simulate(load_scene(str(ROOT / "runs" / "patch_constant.toml")), out=str(hist))
+    out = tmp_path / "f.vtu"
+    p = cli("field", str(hist), "--step", "30", "--vtk", str(out), "--points", "40")
+    assert p.returncode == 0, p.stderr
+    assert "constant by hp" in p.stdout
+    mesh = meshio.read(out)
+    assert set(mesh.point_data) >= {"u", "sigma", "von_mises", "hydrostatic", "sigma_error"}
+    pts, u = mesh.points, mesh.point_data["u"]
+    on_line = (pts[:, 1] == 0.0) & (np.abs(pts[:, 0]) < 0.5)
+    upper = u[on_line][u[on_line][:, 1] > 0]
+    lower = u[on_line][u[on_line][:, 1] < 0]
+    assert upper.size and lower.size and np.allclose(np.sort(upper[:, 1]), np.sort(-lower[:, 1]))
+
+
+@pytest.mark.parametrize("args, flag", [
+    (["--step", "9999", "--vtk", "x.vtu"], "--step"),
+    (["--step", "1"], "--vtk"),
+    (["--step", "1", "--vtk", "x.vtu", "--netcdf", "x.nc"], "--vtk"),
+    (["--vtk", "x.vtu"], "--step"),
+    (["--time", "1.0", "--vtk", "x.vtu"], "--time"),
+    (["--step", "1", "--vtk", "x.vtu", "--points", "100000"], "--points"),
+    (["--step", "1", "--vtk", "x.vtu", "--extent", "0.5"], "--extent"),
+    (["--step", "1", "--vtk", "x.txt"], "--vtk"),
+])
+def test_bad_field_arguments_exit_2_with_one_line_naming_the_flag(griffith, tmp_path, args, flag):
+    args = [str(tmp_path / a) if a.endswith((".vtu", ".nc", ".txt")) else a for a in args]
+    p = cli("field", str(griffith), *args)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and flag in p.stderr, p.stderr
+    assert not list(tmp_path.iterdir())
+
+
+def test_an_existing_output_is_kept_without_force_and_a_curvature_history_is_refused(griffith, tmp_path):
+    out = tmp_path / "f.nc"
+    out.write_text("keep")
+    p = cli("field", str(griffith), "--step", "1", "--netcdf", str(out))
+    assert p.returncode == 2 and "--force" in p.stderr and out.read_text() == "keep"
+    hist = tmp_path / "curv.h5"
+    scene = load_scene(str(ROOT / "runs" / "nano_ccts.toml")).replace({"load.steps": 3, "load.stop": 0.001})
+    simulate(scene, out=str(hist))
+    p = cli("field", str(hist), "--step", "1", "--netcdf", str(tmp_path / "g.nc"))
+    assert p.returncode == 2 and "curvature" in p.stderr and len(p.stderr.strip().splitlines()) == 1
