@@ -244,3 +244,25 @@ def with_error(field: PlaneField, coarser: PlaneField | None) -> PlaneField:
     du = np.abs(field.u - coarser.u).max(axis=-1)
     ds = np.abs(field.sigma - coarser.sigma).max(axis=(-2, -1))
     return field._replace(u_error=du, sigma_error=ds)
+
+
+def contour_j(potentials_at, nu: float, far_sigma: float, radius: float, points: int = 800) -> float:
+    """Rice's ``J = int_Gamma (w n1 - t . u,1) ds`` on the circle of ``radius`` about the tip
+    ``x = 1``, from the lower face to the upper (docs/planefield.md, (F8)): ``w`` the strain energy
+    density of plane strain, ``t = sigma n``, ``u,1`` from (F2) differentiated,
+    ``2 mu u1,1 = (1 - 2 nu) Re Z - y Im Z'``, ``2 mu u2,1 = 2 (1 - nu) Im Z - y Re Z'`` (and the far
+    field's ``-nu (1 + nu) sigma``); Gauss-Legendre in the angle.  ``potentials_at(z) -> (Z, Z', W)``."""
+    g, wts = np.polynomial.legendre.leggauss(points)
+    theta, wts = math.pi * g, math.pi * wts
+    z = 1.0 + radius * np.exp(1j * theta)
+    zv, dz, _ = potentials_at(z)
+    y = z.imag
+    mu = 1.0 / (2.0 * (1.0 + nu))
+    s11, s22, s12 = zv.real - y * dz.imag, zv.real + y * dz.imag + far_sigma, -y * dz.real
+    u11 = ((1.0 - 2.0 * nu) * zv.real - y * dz.imag) / (2.0 * mu) - nu * (1.0 + nu) * far_sigma
+    u21 = (2.0 * (1.0 - nu) * zv.imag - y * dz.real) / (2.0 * mu)
+    e22 = (1.0 - nu * nu) * s22 - nu * (1.0 + nu) * s11
+    density = 0.5 * (s11 * u11 + s22 * e22 + 2.0 * s12 * (1.0 + nu) * s12)
+    n1, n2 = np.cos(theta), np.sin(theta)
+    t1, t2 = s11 * n1 + s12 * n2, s12 * n1 + s22 * n2
+    return float(np.sum(wts * (density * n1 - (t1 * u11 + t2 * u21))) * radius)

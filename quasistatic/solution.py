@@ -246,6 +246,42 @@ class Solution:
                                                  self.params.nu, far)
         return planefield.with_error(out, other)
 
+    def j_integral(self, radius: float, points: int = 800) -> dict:
+        """Rice's J on the circle of ``radius`` (units of ``a``) about the tip ``x = 1``, from the
+        field (:func:`quasistatic.planefield.contour_j`), and the faces' part (docs/planefield.md, (F8)).
+
+        Path independence in the bulk with the faces' tractions between the contour and the tip
+        gives ``J_bulk(r) + (face part) = flux into the tip``.  LEFM: traction-free faces, ``J = G``.
+        The constant model: the strings' traction ``-gamma0 u2,11`` does work ``(gamma0/2) d(phi^2)``
+        per face along the segment, and the bulk flux at the tip is zero, so
+        ``J_bulk(r) + gamma0 phi(1 - r)^2 = gamma0 phi(1)^2`` (E3), for every ``r`` inside the
+        unloaded stretch by the tip.  Returns ``{"bulk", "faces", "total"}`` in units of ``E a``.
+        """
+        from . import planefield
+        if not 0.0 < radius < 1.0:
+            raise ValueError(f"radius must be in (0, 1) (the circle about the tip, inside the crack), got {radius!r}")
+        load = getattr(self, "load", None)
+        far = self.params.sigma if load is None else 0.0
+        if load is not None:
+            if load.point_forces(1.0):
+                reach = max(t for t, _ in load.point_forces(1.0))
+            else:
+                reach = max((hi for lo, hi, p_lo, p_hi in load.pieces(1.0) if p_lo or p_hi), default=0.0)
+            if radius >= 1.0 - reach:
+                raise ValueError(f"radius {radius!r} reaches the load (it acts up to x = {reach:g}); take radius < "
+                                 f"{1.0 - reach:g}")
+        if self.model == "lefm":
+            bulk = planefield.contour_j(lambda z: planefield.griffith_potentials(self.params.sigma, z),
+                                        self.params.nu, far, radius, points)
+            return {"bulk": bulk, "faces": 0.0, "total": bulk}
+        if self.model != "constant":
+            raise NotImplementedError(f"J of model {self.model!r}: its plane field is not derived yet")
+        sol = self if self.method == "hp" else self._as_hp()
+        bulk = planefield.contour_j(lambda z: planefield.hp_potentials(sol.representation, self.params.zeta1, z),
+                                    self.params.nu, far, radius, points)
+        faces = self.params.gamma0 * float(sol.slope(np.array(1.0 - radius))) ** 2
+        return {"bulk": bulk, "faces": faces, "total": bulk + faces}
+
     def _as_hp(self) -> Solution:
         """The same problem solved by hp collocation at this solution's tolerance (its estimate)."""
         tol = max(self.error_estimate / max(abs(self.tip_slope), 1e-300), 1e-12)

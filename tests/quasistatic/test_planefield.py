@@ -162,3 +162,25 @@ def test_the_compiled_and_numpy_fields_agree_to_rounding(constant, monkeypatch):
     q_c, dq_c = legendre.legendre_q_complex(w, 14)
     q_v, dq_v = legendre._complex_vectorised(w, 14)
     assert np.allclose(q_c, q_v, rtol=1e-12, atol=0) and np.allclose(dq_c, dq_v, rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("case", ["lefm", "constant-hp", "constant-spectral", "wedge", "patch"])
+def test_j_on_contours_of_every_radius_is_the_release_rate_with_the_strings_part_on_the_faces(case):
+    """(F8): LEFM's ``J = G = (1 - nu^2) K^2`` on circles of radius 0.01 to 0.9; the constant model's
+    bulk J plus the strings' ``gamma0 phi(1 - r)^2`` is ``gamma0 phi(1)^2`` (E3), which is the
+    compliance G (issue 11; under face loads docs/loads_constant.md (C5)), while the bulk J alone
+    grows from below G/2 with the contour: path independence holds only with the faces."""
+    sol = {"lefm": lambda: solve("lefm", nu=NU, sigma=1.0),
+           "constant-hp": lambda: solve("constant", nu=NU, sigma=1.0, gamma0=0.05, method="hp", tol=1e-11),
+           "constant-spectral": lambda: solve("constant", nu=NU, sigma=1.0, gamma0=0.2, tol=1e-11),
+           "wedge": lambda: solve("constant", nu=NU, sigma=1.0, gamma0=0.05, load=Wedge(position=0.4), tol=1e-11),
+           "patch": lambda: solve("constant", nu=NU, sigma=1.0, gamma0=0.05, load=Patch(extent=0.5), tol=1e-11)}[case]()
+    radii = (0.01, 0.1, 0.45) if case in ("wedge", "patch") else (0.01, 0.1, 0.5, 0.9)
+    g = sol.energy_release_rate
+    js = [sol.j_integral(r) for r in radii]
+    for j in js:
+        assert j["total"] == pytest.approx(g, rel=1e-10)
+    if case != "lefm":
+        assert js[0]["bulk"] < 0.5 * g and js[-1]["bulk"] - js[0]["bulk"] > 0.1 * g
+    with pytest.raises(ValueError, match="radius"):
+        sol.j_integral(0.7 if case in ("wedge", "patch") else 1.2)
