@@ -63,6 +63,7 @@ class QuasiStaticSimulation:
         self.stopped_by_admissibility = False
         self._checked: set[int] = set()
         self._tip = lru_cache(maxsize=4)(self._tip_uncached)
+        self._interp = None
 
     # ------------------------------------------------------------------ static
     def half_length(self, advances: int) -> float:
@@ -73,6 +74,9 @@ class QuasiStaticSimulation:
 
     def _tip_uncached(self, advances: int):
         a = self.half_length(advances)
+        if self.scene.tip_states == "interpolated":
+            interp = self.interpolant()
+            return interp.tip_state(a), interp.profile(a)
         try:
             return self.static.state(a)
         except ValueError as exc:
@@ -80,9 +84,31 @@ class QuasiStaticSimulation:
             raise SceneError(f"the solver refuses the static problem at a = {a:.10g} ({exc}); the history "
                              "holds every step before") from None
 
+    def interpolant(self):
+        """The tip states in ``a`` on ``[a0, max_half_length]`` (``numerics.tip_states = "interpolated"``,
+        :class:`~propagate.physics.tipstates.TipStateInterpolant`): built on first use, tens of
+        static solves whatever the number of steps; every interpolated quantity's error estimate
+        carries the interpolation error (measured against fresh solves at the new points), and the
+        stored profiles are interpolated to the same relative accuracy (checked too)."""
+        if self._interp is None:
+            from ..physics.tipstates import TipStateInterpolant
+            sc = self.scene
+            top = max(sc.a0, min(sc.max_half_length, sc.a0 + sc.max_steps * sc.da))
+            self._interp = TipStateInterpolant(self.static, sc.a0, top, sc.interpolation_tol, check_profiles=True)
+            if not self._interp.converged:
+                from ..scene import SceneError
+                worst = max(self._interp.profile_errors.items(), key=lambda kv: kv[1], default=("", 0.0))
+                raise SceneError(f"numerics.tip_states = \"interpolated\": the interpolants in a on [{sc.a0:g}, "
+                                 f"{top:g}] did not reach interpolation_tol {sc.interpolation_tol:g} within "
+                                 f"{self._interp.points} solves (worst profile: {worst[0]} {worst[1]:.1e}); "
+                                 "use \"direct\"")
+        return self._interp
+
     def check(self) -> None:
         """Solve at ``a0`` before anything is written: a scene whose static problem the solver
         refuses is a bad scene (:class:`~propagate.scene.SceneError`), not a crash mid-run."""
+        if self.scene.tip_states == "interpolated":
+            self.interpolant()    # SceneError naming numerics.tip_states if the interpolants do not converge
         self._tip(0)          # SceneError naming a0 if the solver refuses it
 
     # -------------------------------------------------------------------- loop

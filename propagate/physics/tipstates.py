@@ -289,8 +289,12 @@ class TipStateInterpolant:
     """
 
     def __init__(self, static: StaticTips, a_lo: float, a_hi: float, tol: float = 1e-9,
-                 max_points: int = 257, first: int = 9):
+                 max_points: int = 257, first: int = 9, check_profiles: bool = False):
         self.static, self.a_lo, self.a_hi, self.tol = static, float(a_lo), float(a_hi), float(tol)
+        #: also require the profiles' interpolation error (relative to each profile's largest value)
+        #: below ``max(tol, 10 numerics.tol)``; measured in ``profile_errors``
+        self.check_profiles = check_profiles
+        self.profile_errors: dict[str, float] = {}
         self._cache: dict[float, tuple[TipState, dict]] = {}
         if a_hi <= a_lo:
             self._single = True
@@ -317,9 +321,14 @@ class TipStateInterpolant:
             err, scale = np.zeros(fin.size), np.zeros(fin.size)
             err[fin] = np.max(np.abs(exact[:, fin] - approx[:, fin]), axis=0)
             scale[fin] = np.max(np.abs(both[:, fin]), axis=0)
+            if self.check_profiles:
+                self.profile_errors = self._profile_errors(new, samples)
             self._set(fine)
             noise = self._solver_errors(self._states_desc, scale)
             ok = np.all(err <= np.maximum(self.tol * scale, 10.0 * noise))
+            if self.check_profiles:
+                floor = max(self.tol, 10.0 * (self.static.scene.tol or 0.0))
+                ok = ok and all(e <= floor for e in self.profile_errors.values())
             if ok or 2 * fine - 1 > max_points:
                 self.errors = {k: float(e) for k, e in zip(INTERPOLATED, err)}
                 self.converged = bool(ok)
@@ -328,6 +337,21 @@ class TipStateInterpolant:
         self._finish()
 
     # ---------------------------------------------------------------- build
+    def _profile_errors(self, new: np.ndarray, samples: list) -> dict:
+        """Largest interpolation error of each profile at the points ``new`` against their fresh
+        solves, relative to the profile's largest finite value."""
+        out = {}
+        rows = np.array([self._row(a) for a in new])
+        for k, v in self.profiles.items():
+            exact = np.array([p[k] for _, p in samples])
+            cols = np.all(np.isfinite(v), axis=0)
+            approx = np.full(exact.shape, np.nan)
+            approx[:, cols] = rows @ v[:, cols]
+            fin = np.isfinite(exact) & np.isfinite(approx)
+            scale = float(np.max(np.abs(exact[fin]))) if fin.any() else 0.0
+            out[k] = float(np.max(np.abs(exact[fin] - approx[fin])) / scale) if scale > 0 else 0.0
+        return out
+
     def _solver_errors(self, states: list, scale: np.ndarray) -> np.ndarray:
         """Largest solver error estimate per field over ``states``; a field without its own
         estimate carries the solve's tolerance ``tol * scale`` (what the solver promises)."""

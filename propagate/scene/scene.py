@@ -58,6 +58,9 @@ class Scene:
     terms: int | None
     nodes: int | None
     profile_points: int
+    #: numerics.tip_states: "direct" (a solve per half-length) or "interpolated" (in a, issue 29)
+    tip_states: str = "direct"
+    interpolation_tol: float = 1e-9
     flush_steps: int = 64
     flush_seconds: float = 2.0
     notes: tuple = field(default_factory=tuple)
@@ -250,6 +253,8 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
         on_unstable=v["stop"]["on_unstable"], on_inadmissible=v["stop"]["on_inadmissible"],
         large_strain=float(v["stop"]["large_strain"]),
         method=num["method"], tol=tol, terms=num["terms"], nodes=num["nodes"],
+        tip_states=sections.tip_states(v, model, dynamic, pattern),
+        interpolation_tol=float(num["interpolation_tol"]),
         profile_points=int(v["output"]["profile_points"]), flush_steps=int(v["output"]["flush_steps"]),
         flush_seconds=float(v["output"]["flush_seconds"]), notes=tuple(notes),
         dynamics=dynamics, load_history=history, units=dict(v["units"]), body_force=body,

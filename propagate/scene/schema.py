@@ -127,6 +127,11 @@ SCHEMA: dict[str, dict[str, tuple]] = {
         "tol": ((int, float), 1e-8, "tol", "relative tolerance on the tip quantity"),
         "terms": ((int,), None, "resolution", "fixed series resolution instead of tol"),
         "nodes": ((int,), None, "resolution", "fixed spline resolution instead of tol"),
+        "tip_states": ((str,), "direct", ("direct", "interpolated"),
+                       ("quasi-static: a static solve at every half-length, or Chebyshev interpolants in a "
+                        "(tens of solves per run, with their error in the estimates)")),
+        "interpolation_tol": ((int, float), 1e-9, "tol",
+                              "quasi-static, tip_states = interpolated: relative accuracy of the interpolants"),
     },
     "output": {
         "profile_points": ((int,), 101, "points", "reference points per stored face profile (3..10001)"),

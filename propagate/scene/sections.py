@@ -315,6 +315,41 @@ def numerics(num: dict, model: str, surf: dict) -> None:
         raise SceneError(f"numerics.nodes must be >= 4, got {num['nodes']}")
 
 
+def tip_states(v: dict, model: str, dynamic: bool, pattern) -> str:
+    """``numerics.tip_states``: ``interpolated`` where the tip state is smooth in ``a`` over the run:
+    not for the printed formulation (the singular set of Theorem 2 is crossed between solves, each
+    located by its own bisection), the body force, the averaged stress ahead (its resolution adapts
+    per solve), and a load pattern with a breakpoint on the crack other than its centre (fixed in
+    the body, it moves along the scaled faces: the stored profiles, interpolated at fixed scaled
+    points, are not smooth in ``a``, and the interpolant's check of them would fail); the dynamic
+    driver interpolates always (dynamics.interpolation_tol)."""
+    choice = v["numerics"]["tip_states"]
+    if choice == "direct":
+        return choice
+    if dynamic:
+        raise SceneError("numerics.tip_states is a key of the quasi-static loop; the dynamic driver always "
+                         "interpolates (dynamics.interpolation_tol)")
+    why = ""
+    if v["surface"].get("formulation", "consistent") == "printed" and model == "curvature":
+        why = "surface.formulation = \"printed\" (the singular set of Theorem 2 lies between the solves)"
+    elif v["body_force"]["potential"] is not None:
+        why = "body_force.potential"
+    elif v["criterion"].get("stress") == "averaged":
+        why = "criterion.stress = \"averaged\" (its resolution adapts per solve)"
+    elif pattern is not None and pattern.kind != "remote":
+        top = float(v["stop"]["max_half_length"])
+        ends = {"pressure": lambda: [pattern.extent], "profile": lambda: list(pattern.x[1:]),
+                "wedge": lambda: [pattern.position] if pattern.position > 0 else []}[pattern.kind]()
+        inside = [e for e in ends if 0.0 < e < top]
+        if inside:
+            why = (f"load.pattern = \"{pattern.kind}\" with a breakpoint at x = {inside[0]:g} on the crack (fixed in "
+                   "the body, it moves along the scaled faces, and the stored profiles' kink with it: they are "
+                   "not smooth in a)")
+    if why:
+        raise SceneError(f"numerics.tip_states = \"interpolated\" is not available with {why}; use \"direct\"")
+    return choice
+
+
 def dynamics(dyn: dict, model: str, kind: str) -> Dynamics:
     """``[dynamics]`` of a dynamic scene, checked against the model and the criterion."""
     if dyn["density"] is None:

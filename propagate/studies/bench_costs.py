@@ -261,6 +261,43 @@ def field_grid(n: int = 400, repeats: int = 3) -> list[dict]:
     return rows
 
 
+def interpolated_growth(increments=(100, 1000, 10000)) -> list[dict]:
+    """A quasi-static growth run (runs/nano_energy.toml, the constant model) with its tip states
+    solved at every half-length (``numerics.tip_states = "direct"``) and interpolated in ``a``
+    (``"interpolated"``, issue 29), for growth paths of about 100, 1,000 and 10,000 increments
+    (``crack.da`` chosen so): static solves per run, run time, and the largest relative difference
+    of the energy release rate between the two loops."""
+    from propagate.drivers.run import simulate
+    from propagate.physics.tipstates import StaticTips
+    from propagate.scene import load_scene
+    original = StaticTips.state
+    calls = [0]
+
+    def counted(self, a):
+        calls[0] += 1
+        return original(self, a)
+    base = load_scene(os.path.join(RUNS, "nano_energy.toml"))
+    rows = []
+    for n in increments:
+        da = (base.max_half_length - base.a0) / n
+        out = {}
+        for mode in ("direct", "interpolated"):
+            scene = base.replace({"numerics.tip_states": mode, "crack.da": da, "stop.max_steps": 4 * n + 1000})
+            calls[0] = 0
+            with mock.patch.object(StaticTips, "state", counted):
+                t = time.perf_counter()
+                hist = simulate(scene)
+                out[mode] = (time.perf_counter() - t, calls[0], hist)
+        g_d, g_i = (out[m][2].steps["energy_release_rate"] for m in ("direct", "interpolated"))
+        k = min(g_d.size, g_i.size)
+        diff = float(np.max(np.abs(g_d[:k] - g_i[:k]) / np.maximum(np.abs(g_d[:k]), 1e-300)))
+        rows.append({"increments": n, "steps": int(g_i.size), "direct_s": out["direct"][0],
+                     "interpolated_s": out["interpolated"][0], "direct_solves": out["direct"][1],
+                     "interpolated_solves": out["interpolated"][1], "largest_relative_difference": diff,
+                     "same_length": bool(g_d.size == g_i.size)})
+    return rows
+
+
 def numba_gains(repeats: int = 5) -> list[dict]:
     """What numba buys, warm (compiled on a first call), as medians in this run: the body-force
     kernel of a Lennard-Jones potential at the 800 points its interpolant needs, against the same
@@ -297,7 +334,7 @@ def run_costs() -> dict:
     # BLAS rows leave the machine noisier for a while after them
     solve_rows, small = solve_overhead(), small_surface()
     return {"solve_overhead": solve_rows, "small_surface": small, "face_loads": face_load_solves(),
-            "field": field_grid(),
+            "field": field_grid(), "interpolated_growth": interpolated_growth(),
             "numba": numba_gains(),
             "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
             "cli": cli_solve_wall()}
@@ -345,6 +382,11 @@ def markdown(c: dict) -> str:
         lines.append(f"| `Solution.field` on a {r['n']} x {r['n']} grid, {r['model']} (target 0.5 s) | "
                      f"{r['warm_s']:.2f} s warm ({r['with_estimate_s']:.2f} s with the error estimate); per point "
                      f"{r['per_point_ratio']:.2f}x that of a grid a quarter the size |")
+    for r in c.get("interpolated_growth", []):
+        lines.append(f"| quasi-static run of {r['steps']} steps (runs/nano_energy.toml, {r['increments']} increments): "
+                     f"tip states interpolated in a / solved at every a | {r['interpolated_s']:.2f} s / "
+                     f"{r['direct_s']:.2f} s, {r['interpolated_solves']} / {r['direct_solves']} static solves; "
+                     f"G differs by at most {r['largest_relative_difference']:.1e} relative |")
     for r in c.get("numba", []):
         lines.append(f"| numba: {r['what']}, compiled / Python+numpy | {r['gain']:.1f}x faster "
                      f"({1e3 * r['numba_s']:.3f} ms / {1e3 * r['numpy_s']:.3f} ms) |")
