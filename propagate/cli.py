@@ -26,7 +26,7 @@ EXAMPLES = {
     "field": "examples:\n  propagate run runs/patch_constant.toml --out patch.h5\n"
              "  propagate field patch.h5 --step 30 --vtk field.vtu\n"
              "  propagate field patch.h5 --step 30 --netcdf field.nc --extent 2 --points 300\n",
-    "export": "examples:\n  propagate export runs/nano_ccts.h5 --csv runs/nano_ccts.csv\n"
+    "export": "examples:\n  propagate export sweep.h5 --netcdf sweep.nc --grid\n  propagate export runs/nano_ccts.h5 --csv runs/nano_ccts.csv\n"
               "  propagate export runs/nano_ccts.h5 --netcdf runs/nano_ccts.nc",
     "plot": "examples:\n  propagate plot runs/nano_ccts.h5 --out runs/nano_ccts_plots\n"
             "  propagate plot runs/admissibility.h5 --output min_opening --x gamma0 --y gamma1",
@@ -295,7 +295,13 @@ def cmd_plot(args) -> int:
     from .files.sidefiles import SideFileError
     from .scene import parse_scene
     from .studies.sweep import SweepError, load_results
-    from .views.plots import PlotError, plot_history, plot_sweep
+    from .views.plots import (
+        HISTORY_FIGURES,
+        PlotError,
+        plot_history,
+        plot_sweep,
+        sweep_figure_names,
+    )
 
     src = args.history
     fmt = None
@@ -306,14 +312,19 @@ def cmd_plot(args) -> int:
         except OSError:
             fmt = None
     out = args.out or os.path.splitext(src)[0] + "_plots"
-    if os.path.exists(out) and not os.path.isdir(out):
-        raise InputError(f"--out {out} exists and is not a directory")
-    if os.path.isdir(out) and any(n.endswith(".png") for n in os.listdir(out)) and not args.force:
-        raise InputError(f"--out {out} already holds figures; nothing was overwritten (use --force to "
-                         "replace them)")
-    parent = os.path.dirname(os.path.abspath(out))
-    if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
-        raise InputError(f"--out {out}: directory {parent} is missing or not writable")
+
+    def check_out(names) -> None:
+        """After the arguments: the directory, and only the figures this command would write."""
+        if os.path.exists(out) and not os.path.isdir(out):
+            raise InputError(f"--out {out} exists and is not a directory")
+        if os.path.isdir(out) and not args.force:
+            taken = [n for n in names if os.path.exists(os.path.join(out, n))]
+            if taken:
+                raise InputError(f"--out {out} already holds {taken[0]}" + (f" and {len(taken) - 1} more" if len(taken) > 1
+                                 else "") + " of these figures; nothing was overwritten (use --force to replace them)")
+        parent = os.path.dirname(os.path.abspath(out))
+        if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
+            raise InputError(f"--out {out}: directory {parent} is missing or not writable")
     if fmt == "propagate-sweep":
         try:
             res = load_results(src)
@@ -328,6 +339,7 @@ def cmd_plot(args) -> int:
         numeric = [k for k, v in res["outputs"].items() if not isinstance(v, list)]
         if output not in numeric:
             raise InputError(f"--output must be one of {', '.join(numeric)}; got {output!r}")
+        check_out(sweep_figure_names(res, output, x, y))
         try:
             with all_or_none(out):
                 paths = plot_sweep(res, out, output, x, y)
@@ -336,6 +348,7 @@ def cmd_plot(args) -> int:
     else:
         hist = _load_history(src)
         scene = parse_scene(hist.scene_text)
+        check_out(HISTORY_FIGURES)
         try:
             with all_or_none(out):
                 paths = plot_history(hist, out, gamma1=scene.gamma1, title=scene.name)
@@ -540,11 +553,55 @@ def cmd_run(args) -> int:
     return 0
 
 
+def _is_sweep(path: str) -> bool:
+    import os
+
+    import h5py
+    if not os.path.isfile(path):
+        return False
+    try:
+        with h5py.File(path, "r") as f:
+            return f.attrs.get("format") == "propagate-sweep"
+    except OSError:
+        return False
+
+
+def _export_sweep(args) -> int:
+    """``propagate export SWEEP``: one row per point (CSV), or an xarray Dataset on ``point`` (or
+    unstacked to the grid's axes with ``--grid``) in NetCDF."""
+    from .files.outputs import write_bytes_whole, written_whole
+    from .studies.sweep import SweepError, load_results, sweep_dataset
+    flag, path = ("--csv", args.csv) if args.csv else ("--netcdf", args.netcdf)
+    _check_output(flag, path, ".csv" if args.csv else (".nc", ".nc4"), force=args.force)
+    try:
+        res = load_results(args.history)
+        ds = sweep_dataset(res, grid=args.grid and not args.csv)
+    except SweepError as exc:
+        raise InputError(str(exc) + (" (--grid)" if args.grid else "")) from None
+    except ImportError as exc:
+        raise InputError(f"exporting a sweep needs xarray ({exc}); pip install xarray h5netcdf") from None
+    if args.csv:
+        df = ds.to_dataframe()
+        df.columns = [f"{c} [{ds[c].attrs['units']}]" if ds[c].attrs.get("units") else c for c in df.columns]
+        with written_whole(path) as tmp:
+            df.to_csv(tmp)
+        print(f"wrote {path} ({len(df)} points x {len(df.columns)} columns; units in the header)")
+    else:
+        write_bytes_whole(path, [ds.to_netcdf(engine="h5netcdf")])
+        dims = ", ".join(f"{k} {v}" for k, v in ds.sizes.items())
+        print(f"wrote {path} ({dims}; open with xarray.open_dataset)")
+    return 0
+
+
 def cmd_export(args) -> int:
     from .files.outputs import write_bytes_whole, written_whole
-    hist = _load_history(args.history)
     if bool(args.csv) == bool(args.netcdf):
         raise InputError("give one of --csv OUT.csv (the per-step table) or --netcdf OUT.nc (steps and profiles)")
+    if _is_sweep(args.history):
+        return _export_sweep(args)
+    if args.grid:
+        raise InputError("--grid unstacks a sweep's points to its varied axes; this is a history")
+    hist = _load_history(args.history)
     if args.csv:
         _check_output("--csv", args.csv, ".csv", force=args.force)
         df = hist.to_dataframe()
@@ -771,12 +828,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_bench)
 
-    p = _command(sub, "export", help="export a history to CSV or NetCDF",
+    p = _command(sub, "export", help="export a history or a sweep to CSV or NetCDF (one of them)",
                        description="Write a history's per-step table to CSV (units in the header) or the "
-                                   "whole history (steps, profiles, scene, events) to NetCDF for xarray.")
-    p.add_argument("history", help="history file (HDF5)")
-    p.add_argument("--csv", metavar="OUT.csv", help="the per-step table")
-    p.add_argument("--netcdf", metavar="OUT.nc", help="steps and profiles with named dimensions")
+                                   "whole history (steps, profiles, scene, events) to NetCDF for xarray; or a "
+                                   "sweep's points (inputs and outputs on one point dimension, units and "
+                                   "long names) to CSV or NetCDF.  Give one of --csv and --netcdf.")
+    p.add_argument("history", help="history file or sweep results file (HDF5)")
+    p.add_argument("--csv", metavar="OUT.csv", help="the per-step table (a sweep: one row per point)")
+    p.add_argument("--netcdf", metavar="OUT.nc", help="steps and profiles with named dimensions (a sweep: on point)")
+    p.add_argument("--grid", action="store_true", help="a product sweep's NetCDF unstacked to its varied axes")
     p.add_argument("--force", action="store_true", help="replace an existing output file")
     p.set_defaults(func=cmd_export)
 

@@ -199,6 +199,40 @@ class Solution:
         """Current faces ``(X1, x1, x2_upper, x2_lower)`` on ``n`` reference points (3.3)."""
         return Faces(*fields.faces(self.model, self.params, self.sign, self.representation, n))
 
+    def plot(self, points: int = 401):
+        """A matplotlib figure of the solution (issue 30): the opening ``u2 / a``, the face tractions
+        ``sigma22 / E`` (and ``sigma12 / E`` where the faces carry shear), and ``sigma22 / E`` ahead of
+        the tip against the distance ``(x - a) / a`` (log axis), titled with the model, method,
+        resolution and error estimate.  Not saved: ``fig.savefig(...)``."""
+        import matplotlib.pyplot as plt
+        fig, (left, mid, right) = plt.subplots(1, 3, figsize=(11, 3.4), constrained_layout=True)
+        x = np.cos(np.linspace(np.pi, 0.0, points))[1:-1]
+        left.plot(x, self.opening(x), "k")
+        left.set_xlabel("x / a")
+        left.set_ylabel("opening u2 / a (upper face)")
+        if self.model != "lefm":
+            tr = self.face_traction(x)
+            mid.plot(x, tr.sigma22, label="sigma22 / E")
+            if MODELS[self.model].shear_faces:
+                mid.plot(x, tr.sigma12, label="sigma12 / E")
+                mid.set_yscale("symlog", linthresh=max(float(np.percentile(np.abs(tr.sigma22), 90)), 1e-12))
+            mid.legend(frameon=False, fontsize=8)
+        else:
+            mid.axhline(0.0, color="k")
+            mid.text(0.5, 0.55, "traction-free faces (LEFM)", transform=mid.transAxes, ha="center", fontsize=8)
+        mid.set_xlabel("x / a")
+        mid.set_ylabel("face traction / E")
+        r = np.geomspace(1e-4, 10.0, 120)
+        right.loglog(r, np.abs(self.stress_ahead(1.0 + r)), "k", label="|sigma22| / E")
+        right.set_xlabel("distance ahead of the tip, (x - a) / a")
+        right.set_ylabel("|sigma22| / E ahead")
+        key = MODELS[self.model].primary
+        what = (f", error estimate of {key} {self.error_estimate:.1e}" if key and self.resolution else " (closed form)")
+        fig.suptitle(f"{self.model}" + (f" ({self.formulation})" if self.model == "curvature" else "")
+                     + f": {self.method}, resolution {self.resolution}{what}", fontsize=9)
+        plt.close(fig)                 # kept by the caller, not by pyplot's list of open figures
+        return fig
+
     def field(self, x, y, estimate: bool = True):
         """Displacement and stress anywhere in the plane (issue 28, :mod:`quasistatic.planefield`).
 

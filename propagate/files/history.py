@@ -266,7 +266,7 @@ class History:
                   "ahead_r": ("ahead_r", self.profiles["ahead_r"], {"units": "1", "long_name": AXES["ahead_r"]})}
         if "time" in data:                 # a dynamic run: time is a coordinate along step (ds.swap_dims)
             coords["time"] = data.pop("time")
-        attrs = {"scene": self.scene_text, "notes": "\n".join(self.notes),
+        attrs = {"scene": self.scene_text, "notes": "\n".join(self.notes), "Conventions": "CF-1.8",
                  "events": json.dumps([e.as_dict() for e in self.events])}
         attrs.update({k: v for k, v in self.meta.items() if isinstance(v, (str, int, float)) and k != "scene"})
         return xr.Dataset(data, coords=coords, attrs=attrs)
@@ -512,7 +512,7 @@ def _build(f, scene, axes: dict) -> None:
     ``xarray.open_dataset(path, group="steps", engine="h5netcdf")`` sees named dimensions."""
     import datetime
     units = scene.units
-    f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION,
+    f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, Conventions="CF-1.8",
                    created=datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
                    scene=scene.text, mode=scene.mode, notes="\n".join(scene.notes),
                    units_length=units["length"], units_stress=units["stress"], units_time=units["time"],

@@ -59,6 +59,34 @@ GROWTH_OUTPUTS = ("initiation_load", "instability_load", "final_half_length", "d
                   "max_tip_energy_flux", "stopped_by_admissibility", "steps")
 #: the per-point text column of each kind of sweep
 TEXT_OUTPUT = {"solve": "warnings", "growth": "events"}
+#: (long_name, units) of every dataset of a sweep file (issue 30).  Solve sweeps are scaled (2.7):
+#: lengths by a, stresses by E; growth sweeps are in the base scene's units (load: stress, ...)
+DESCRIPTIONS = {
+    "model": ("surface model", ""), "formulation": ("shear face condition (curvature model)", ""),
+    "method": ("static method", ""), "nu": ("Poisson's ratio", "1"), "sigma": ("far-field tension sigma / E", "1"),
+    "gamma0": ("surface tension gamma0 / (E a)", "1"), "gamma1": ("curvature coefficient gamma1 / (E a^2)", "1"),
+    "tol": ("relative tolerance", "1"), "terms": ("series resolution", "1"), "nodes": ("spline resolution", "1"),
+    "tip_slope": ("tip slope u2,1(a)", "1"), "tip_curvature": ("tip curvature a u2,11(a)", "1"),
+    "tip_stress": ("face-side tip stress (6.5) / E", "1"), "b0": ("coefficient b0 of a^2 u2,111 ~ b0 (1 - x)^-1/2", "1"),
+    "stress_intensity": ("K_I / (E sqrt(a))", "1"), "tip_energy_flux": ("energy flux into one tip / (E a)", "1"),
+    "energy_release_rate": ("compliance G per tip / (E a) (E1)", "1"),
+    "min_opening": ("smallest opening u2 / a", "1"), "admissible": ("the faces do not interpenetrate", "1"),
+    "near_singular": ("the operator is near-singular (Theorem 2)", "1"), "condition_number": ("condition number", "1"),
+    "error_estimate": ("error estimate of the primary tip quantity (absolute)", "1"),
+    "resolution": ("resolution chosen", "1"),
+    "initiation_load": ("load at initiation", "stress"), "instability_load": ("load at the first unstable growth", "stress"),
+    "final_half_length": ("half-length at the end of the run", "length"),
+    "dissipation_total": ("dissipation per tip, running total", "energy/thickness"),
+    "max_tip_energy_flux": ("largest energy flux into a tip", "energy/area"),
+    "stopped_by_admissibility": ("the run was stopped by an admissibility event", "1"), "steps": ("steps", "1"),
+    "warnings": ("the solve's warnings", ""), "events": ("the run's events", ""),
+    "done": ("the point was evaluated", "1"), "error": ("why the point failed (empty: it did not)", ""),
+}
+
+
+def describe(name: str) -> tuple[str, str]:
+    """``(long_name, units)`` of a sweep dataset; a growth sweep's scene key is its own name."""
+    return DESCRIPTIONS.get(name, (name, ""))
 MAX_POINTS = 100_000     #: points a sweep may have unless --max-points raises it
 FLUSH_SECONDS = 1.0      #: finished batches are written together at most this often
 SOLVE_KEYS = ("model", "nu", "sigma", "gamma0", "gamma1", "formulation", "method", "nodes", "terms", "tol")
@@ -307,21 +335,34 @@ def _build(f, sweep: Sweep) -> None:
     f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, sweep=sweep.text, kind=sweep.kind,
                    varied=json.dumps(sweep.names),
                    created=datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"), **provenance())
+    f.attrs["Conventions"] = "CF-1.8"
+    n = len(sweep.points)
+    # one dimension for every dataset of both groups: xarray (h5netcdf) opens the inputs and the
+    # outputs on the same `point`, not on two phony dimensions
+    point = f.create_dataset("point", data=np.arange(n, dtype="i8"))
+    point.make_scale("point")
+    point.attrs["long_name"] = "sweep point (row of the grid)"
+
+    def made(ds, name):
+        ds.dims[0].attach_scale(point)
+        long_name, units = describe(name)
+        ds.attrs["long_name"] = long_name
+        if units:
+            ds.attrs["units"] = units
     g = f.create_group("inputs")
     for name in sweep.names:
         vals = [p[name] for p in sweep.points]
         if all(isinstance(v, str) for v in vals):
-            g.create_dataset(name, data=np.array(vals, dtype=object), dtype=h5py.string_dtype())
+            made(g.create_dataset(name, data=np.array(vals, dtype=object), dtype=h5py.string_dtype()), name)
         else:
-            g.create_dataset(name, data=np.array(vals, dtype=float))
+            made(g.create_dataset(name, data=np.array(vals, dtype=float)), name)
     o = f.create_group("outputs")
-    n = len(sweep.points)
     for name in sweep.outputs:
-        o.create_dataset(name, data=np.full(n, np.nan))
-    o.create_dataset(TEXT_OUTPUT[sweep.kind], data=np.array([""] * n, dtype=object),
-                     dtype=h5py.string_dtype())
-    o.create_dataset("done", data=np.zeros(n, dtype="i1"))
-    o.create_dataset("error", data=np.array([""] * n, dtype=object), dtype=h5py.string_dtype())
+        made(o.create_dataset(name, data=np.full(n, np.nan)), name)
+    made(o.create_dataset(TEXT_OUTPUT[sweep.kind], data=np.array([""] * n, dtype=object),
+                          dtype=h5py.string_dtype()), TEXT_OUTPUT[sweep.kind])
+    made(o.create_dataset("done", data=np.zeros(n, dtype="i1")), "done")
+    made(o.create_dataset("error", data=np.array([""] * n, dtype=object), dtype=h5py.string_dtype()), "error")
     f.create_group("runs")
 
 
@@ -424,6 +465,37 @@ def load_results(path: str) -> dict:
         raise
     except (OSError, KeyError, ValueError, TypeError, RuntimeError) as exc:
         raise SweepError(f"{path}: not a readable sweep results file ({exc})") from None
+
+
+def sweep_dataset(results: dict, grid: bool = False):
+    """A sweep's results (:func:`load_results`) as an ``xarray.Dataset`` on one ``point`` dimension:
+    the varied inputs as coordinates, the outputs, ``done`` and ``error`` as variables, each with
+    ``long_name`` and ``units`` (:data:`DESCRIPTIONS`).  With ``grid`` a product sweep is unstacked to
+    its varied axes (``ds.sel(gamma0=..., formulation=...)``); a zip sweep has no grid to unstack."""
+    import tomllib
+
+    import xarray as xr
+    n = len(results["done"])
+    coords, data = {}, {}
+    for name, v in results["inputs"].items():
+        long_name, units = describe(name)
+        coords[name] = ("point", np.asarray(v), {"long_name": long_name, **({"units": units} if units else {})})
+    outputs = dict(results["outputs"], done=results["done"].astype(bool), error=results["error"])
+    for name, v in outputs.items():
+        long_name, units = describe(name)
+        arr = np.asarray(v, dtype=object if isinstance(v, list) else None)
+        if arr.dtype == object:
+            arr = arr.astype(str)
+        data[name] = ("point", arr, {"long_name": long_name, **({"units": units} if units else {})})
+    meta = tomllib.loads(results["sweep"])
+    ds = xr.Dataset(data, coords=dict(coords, point=("point", np.arange(n))),
+                    attrs={"kind": results["kind"], "sweep": results["sweep"], "Conventions": "CF-1.8",
+                           "combine": meta.get("combine", "product")})
+    if grid:
+        if meta.get("combine", "product") != "product":
+            raise SweepError("a zip sweep has no grid to unstack (combine = 'zip'); its points are the rows")
+        ds = ds.drop_vars("point").set_index(point=list(results["inputs"])).unstack("point")
+    return ds
 
 
 def run_sweep(sweep: Sweep, out: str, *, scheduler: str | None = None, workers: int | None = None,

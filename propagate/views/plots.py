@@ -215,6 +215,27 @@ class PlotError(ValueError):
     """A figure that cannot be drawn as asked; the message says why."""
 
 
+#: every figure :func:`plot_history` may write (a run writes those its kind has)
+HISTORY_FIGURES = ("profiles.png", "r_curve.png", "half_length.png", "dissipation.png", "release_rate.png",
+                   "stress_intensity.png", "tip_stress.png", "driving_force.png", "time.png", "energy.png")
+
+
+def _combinations(results: dict, x: str, y: str) -> tuple[list, list]:
+    """The swept parameters other than ``x`` and ``y``, and their value combinations (one figure each)."""
+    inputs = results["inputs"]
+    others = [k for k in inputs if k not in (x, y)]
+    size = len(next(iter(inputs.values())))
+    return others, sorted({tuple(inputs[k][i] for k in others) for i in range(size)}, key=str)
+
+
+def sweep_figure_names(results: dict, output: str, x: str, y: str) -> list[str]:
+    """The file names :func:`plot_sweep` writes: ``output``, then ``name-value`` of each other swept
+    parameter (so a map of another output, or of another slice, replaces nothing)."""
+    others, combos = _combinations(results, x, y)
+    return [("_".join([output] + [f"{k}-{v}" for k, v in zip(others, combo, strict=True)]) + ".png").replace("/", "-")
+            for combo in combos]
+
+
 def plot_sweep(results: dict, out_dir: str, output: str, x: str, y: str) -> list[str]:
     """Heat maps of ``output`` over the swept parameters ``x`` and ``y`` (log axes for log
     ranges, with log tick labels); one PNG per value combination of the other swept parameters.
@@ -235,10 +256,9 @@ def plot_sweep(results: dict, out_dir: str, output: str, x: str, y: str) -> list
         val = np.log10(val)
     kind = results.get("kind", "solve")
     names = SCALED_NAMES if kind == "solve" else {}
-    others = [k for k in inputs if k not in (x, y)]
-    combos = sorted({tuple(inputs[k][i] for k in others) for i in range(val.size)}, key=str)
+    others, combos = _combinations(results, x, y)
     paths = []
-    for combo in combos:
+    for combo, name in zip(combos, sweep_figure_names(results, output, x, y), strict=True):
         mask = np.ones(val.size, bool)
         for k, v in zip(others, combo, strict=True):
             mask &= inputs[k] == v
@@ -271,8 +291,7 @@ def plot_sweep(results: dict, out_dir: str, output: str, x: str, y: str) -> list
         ax.set_ylabel(names.get(y, y))
         tag = ", ".join(f"{k} = {v}" for k, v in zip(others, combo, strict=True))
         ax.set_title(plain(f"{label}" + (f" ({tag})" if tag else "")))
-        name = "_".join([output] + [f"{k}-{v}" for k, v in zip(others, combo, strict=True)]) + ".png"
-        paths.append(_save(fig, out_dir, name.replace("/", "-")))
+        paths.append(_save(fig, out_dir, name))
     return paths
 
 

@@ -231,6 +231,24 @@ def test_sweep_heat_map_png(tmp_path):
     assert p.returncode == 2 and "--output" in p.stderr
 
 
+def test_a_second_map_of_a_sweep_needs_no_force_and_argument_errors_come_before_file_checks(tmp_path):
+    """Issue 30: another output's maps replace nothing, so no --force; the same maps again do, and
+    are refused without it, naming the file; a bad --output is named first, even where figures exist."""
+    out = tmp_path / "s.h5"
+    run_sweep(Sweep(SMALL), str(out), workers=1, progress=False)
+    maps = str(tmp_path / "maps")
+    assert cli("plot", str(out), "--output", "min_opening", "--out", maps).returncode == 0
+    p = cli("plot", str(out), "--output", "tip_slope", "--out", maps)
+    assert p.returncode == 0, p.stderr
+    assert len(os.listdir(maps)) == 4
+    before = {n: os.path.getmtime(os.path.join(maps, n)) for n in os.listdir(maps)}
+    p = cli("plot", str(out), "--output", "tip_slope", "--out", maps)
+    assert p.returncode == 2 and "tip_slope_formulation" in p.stderr and "--force" in p.stderr
+    assert before == {n: os.path.getmtime(os.path.join(maps, n)) for n in os.listdir(maps)}
+    p = cli("plot", str(out), "--output", "nonsense", "--out", maps)
+    assert p.returncode == 2 and "--output must be one of" in p.stderr
+
+
 @pytest.mark.slow
 def test_results_are_a_function_of_the_point_alone_whatever_the_batching_and_workers(tmp_path):
     """Bit for bit on every dataset: batches of 1 on one worker against batches of 9 on two
@@ -313,3 +331,47 @@ def test_a_sweep_whose_workers_fail_to_start_says_so_and_writes_nothing(tmp_path
     assert len(lines) == 1 and "1 worker failed as it started" in lines[0] and "numba" in lines[0], p.stderr
     assert "0 failed" not in p.stdout + p.stderr
     assert sorted(os.listdir(tmp_path)) == ["s.toml"]
+
+
+def test_a_sweep_file_opens_in_xarray_on_one_point_dimension_with_units_and_exports(tmp_path):
+    """Issue 30: the raw file's inputs and outputs share `point` (HDF5 dimension scales), every
+    dataset has long_name (and units where it has a unit), and `propagate export` writes the points
+    to CSV, to NetCDF on `point`, and with --grid unstacked to the product grid's varied axes, each
+    value the one load_results reads."""
+    import xarray as xr
+    out = tmp_path / "s.h5"
+    run_sweep(Sweep(SMALL), str(out), workers=1, progress=False)
+    res = load_results(str(out))
+    ins = xr.open_dataset(out, group="inputs", engine="h5netcdf")
+    outs = xr.open_dataset(out, group="outputs", engine="h5netcdf")
+    assert ins.gamma0.dims == outs.tip_slope.dims == ("point",)
+    assert all("long_name" in v.attrs for v in (*ins.data_vars.values(), *outs.data_vars.values()))
+    assert outs.energy_release_rate.attrs["units"] == "1" and "E a" in outs.energy_release_rate.attrs["long_name"]
+    flat, grid, csv = tmp_path / "p.nc", tmp_path / "g.nc", tmp_path / "p.csv"
+    assert cli("export", str(out), "--netcdf", str(flat)).returncode == 0
+    p = cli("export", str(out), "--netcdf", str(grid), "--grid")
+    assert p.returncode == 0, p.stderr
+    assert cli("export", str(out), "--csv", str(csv)).returncode == 0
+    ds = xr.open_dataset(flat, engine="h5netcdf")
+    assert ds.sizes["point"] == len(res["done"]) and np.array_equal(ds.tip_slope.values, res["outputs"]["tip_slope"],
+                                                                      equal_nan=True)
+    assert ds.attrs["Conventions"] == "CF-1.8"
+    g = xr.open_dataset(grid, engine="h5netcdf")
+    assert dict(g.sizes) == {"gamma0": 4, "gamma1": 3, "formulation": 2}
+    i = 5
+    pick = g.tip_slope.sel(gamma0=res["inputs"]["gamma0"][i], gamma1=res["inputs"]["gamma1"][i],
+                           formulation=res["inputs"]["formulation"][i])
+    assert float(pick) == res["outputs"]["tip_slope"][i]
+    header = csv.read_text().splitlines()[0]
+    assert "tip_slope [1]" in header and len(csv.read_text().splitlines()) == len(res["done"]) + 1
+
+
+def test_a_zip_sweep_has_no_grid_to_unstack(tmp_path):
+    text = SMALL.replace('kind = "solve"', 'kind = "solve"\ncombine = "zip"').replace(
+        "gamma0 = { log = [0.01, 1.0, 4] }\ngamma1 = { linear = [0.5, 2.0, 3] }\nformulation = [\"consistent\", \"printed\"]",
+        "gamma0 = [0.01, 0.1]\ngamma1 = [0.5, 1.0]")
+    out = tmp_path / "z.h5"
+    run_sweep(Sweep(text), str(out), workers=1, progress=False)
+    p = cli("export", str(out), "--netcdf", str(tmp_path / "z.nc"), "--grid")
+    assert p.returncode == 2 and "zip" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "z.nc").exists()
