@@ -75,8 +75,9 @@ def sweep_scaling(repeats: int = 3) -> dict:
     """1600 curvature solves: a bare in-process loop, then the sweep on 1 and on 2 local workers,
     ``repeats`` times in alternation (1, 2, 1, 2, ...): on this noisy 2-core machine one pair's
     ratio moves by +-10 %, so the medians of the pairs' ratios are reported, with their range."""
-    from .sweep import Sweep, evaluate_solve
+    from .sweep import Sweep, estimate_seconds, evaluate_solve
     sweep = Sweep(_SWEEP)
+    estimate = estimate_seconds(sweep, 2)
     for point in sweep.points[:20]:
         evaluate_solve(sweep.base, point)
     t0 = time.perf_counter()
@@ -99,6 +100,8 @@ def sweep_scaling(repeats: int = 3) -> dict:
         ratios = [a[col] / b[col] for a, b in zip(runs[1], runs[2])]
         out[name] = statistics.median(ratios)
         out[name + "_range"] = (min(ratios), max(ratios))
+    out["estimate_2_s"] = estimate
+    out["estimate_over_actual"] = estimate / out["workers_2_s"]
     out["long"] = long_sweep_scaling()
     return out
 
@@ -115,12 +118,14 @@ def long_sweep_scaling() -> dict:
     """runs/admissibility.toml (5000 solves, about 15 s on one worker) on 1 and on 2 workers, one
     pair: the fixed costs of a sweep (start-up, each worker's first solves at every resolution)
     weigh less than in :func:`sweep_scaling`'s 1600 solves."""
-    from .sweep import load_sweep
+    from .sweep import estimate_seconds, load_sweep
     sweep = load_sweep(os.path.join(RUNS, "admissibility.toml"))
+    estimate = {workers: estimate_seconds(sweep, workers) for workers in (1, 2)}
     with tempfile.TemporaryDirectory() as tmp:
         t = {workers: _timed_sweep(sweep, os.path.join(tmp, f"a{workers}.h5"), workers) for workers in (1, 2)}
     return {"points": len(sweep.points), "workers_1_s": t[1][0], "workers_2_s": t[2][0],
-            "speedup": t[1][0] / t[2][0], "evaluate_speedup": t[1][1] / t[2][1]}
+            "speedup": t[1][0] / t[2][0], "evaluate_speedup": t[1][1] / t[2][1],
+            "estimate_over_actual": {w: estimate[w] / t[w][0] for w in (1, 2)}}
 
 
 @contextlib.contextmanager
@@ -355,6 +360,13 @@ def markdown(c: dict) -> str:
               f"({s['two_workers_speedup_range'][0]:.2f}-{s['two_workers_speedup_range'][1]:.2f}) / "
               f"{s['two_workers_evaluate_speedup']:.2f}x ({s['two_workers_evaluate_speedup_range'][0]:.2f}-"
               f"{s['two_workers_evaluate_speedup_range'][1]:.2f}) |")]
+    if "estimate_over_actual" in s:
+        lines.append(f"| the sweep's printed time estimate / its wall time, {s['points']} solves on 2 workers "
+                     f"(issue 29: within 2x) | {s['estimate_over_actual']:.2f} |")
+    if "long" in s and "estimate_over_actual" in s["long"]:
+        e = s["long"]["estimate_over_actual"]
+        lines.append(f"| the same for runs/admissibility.toml ({s['long']['points']} solves), 1 / 2 workers | "
+                     f"{e[1]:.2f} / {e[2]:.2f} |")
     if "long" in s:
         g = s["long"]
         lines.append(f"| sweep of {g['points']} solves (runs/admissibility.toml, {g['workers_1_s']:.0f} s on 1 worker): "

@@ -628,11 +628,33 @@ def load_sweep(path: str, max_points: int = MAX_POINTS) -> Sweep:
     return Sweep(text, source=path, base_dir=os.path.dirname(os.path.abspath(path)), max_points=max_points)
 
 
-def estimate_seconds(sweep: Sweep, workers: int, sample: int = 3) -> float:
-    """A rough wall time: a few points evaluated here, times the count, over the workers."""
+#: what a sweep pays before its first point: the local cluster's start and each worker's imports
+#: (measured with propagate bench: 2-4 s here)
+STARTUP_S = 3.0
+#: the share of a core a local worker spends solving (the client, the scheduler and the stores take
+#: the rest: measured in the bench's sweep rows, 0.7-0.85 on two workers)
+WORKER_SHARE = 0.8
+
+
+def estimate_seconds(sweep: Sweep, workers: int, sample: int | None = None) -> float:
+    """The sweep's wall time, printed before it starts (issue 29): one point evaluated here first,
+    untimed (imports, compiled kernels: what every worker pays once, added to :data:`STARTUP_S`),
+    then ``sample`` points spread over the grid (8 for solves, 2 for growth runs), solves once to
+    fill the parts cache with their resolutions (a worker meets each resolution once and then reuses
+    it for thousands of points), and timed; their mean per point, times the points, over the workers
+    at :data:`WORKER_SHARE` of a core each.  (It timed the first, cold points before, and was 10 to 40
+    times too high.)"""
     import time
-    points = sweep.points[:: max(1, len(sweep.points) // sample)][:sample]
+    sample = sample or (8 if sweep.kind == "solve" else 2)
+    step = max(1, len(sweep.points) // sample)
+    points = sweep.points[step // 2::step][:sample] or sweep.points[:1]
     payload = sweep.base if sweep.kind == "solve" else sweep.scene_text
     t0 = time.perf_counter()
+    _evaluate(sweep.kind, payload, [(0, points[0])])
+    cold = time.perf_counter() - t0
+    if sweep.kind == "solve":
+        _evaluate(sweep.kind, payload, list(enumerate(points)))     # each point's own parts, cached
+    t1 = time.perf_counter()
     _evaluate(sweep.kind, payload, list(enumerate(points)))
-    return (time.perf_counter() - t0) / max(len(points), 1) * len(sweep.points) / max(workers, 1)
+    warm = (time.perf_counter() - t1) / len(points)
+    return STARTUP_S + cold + warm * len(sweep.points) / (max(workers, 1) * WORKER_SHARE)
