@@ -103,6 +103,40 @@ def _dilog_j(y: np.ndarray) -> np.ndarray:
     return spence(1.0 - 1.0 / y)
 
 
+#: the tip moments' far series are used where |y| exceeds this (terms: |y|^-(N+1) < 1e-17)
+TIP_FAR, TIP_TERMS = 8.0, 20
+
+
+def _tip_moments(y: np.ndarray) -> tuple:
+    """``K1 = int_0^1 u ln u/(u - y)``, ``K1' = J + ln(1 - 1/y)``, ``K2 = int_0^1 u^2 ln u/(u - y)``,
+    ``M2 = int_0^1 u^2/(u - y)`` (F7): by the dilogarithm ``J = Li2(1/y)`` near the tip's element, and
+    where ``|y| > TIP_FAR`` (most points: the element is small) by their series in ``1/y``,
+    ``K1 = sum y^-m/(m+1)^2``, ``K1' = sum y^-m (1/m^2 - 1/m)``, ``K2 = sum y^-m/(m+2)^2``,
+    ``M2 = -sum y^-m/(m+2)`` (``m >= 1``), from ``Li2(1/y) = sum y^-n/n^2`` and ``ln(1 - 1/y) = -sum y^-n/n``."""
+    y = np.asarray(y, dtype=complex)
+    k1, dk1, k2, m2 = (np.empty_like(y) for _ in range(4))
+    far = np.abs(y) > TIP_FAR
+    near = ~far
+    if near.any():
+        yn = y[near]
+        j = _dilog_j(yn)
+        k1[near] = -1.0 + yn * j
+        dk1[near] = j + np.log(1.0 - 1.0 / yn)
+        k2[near] = -0.25 - yn + yn * yn * j
+        m2[near] = 0.5 + yn + yn * yn * _log_moment(yn)
+    if far.any():
+        v = 1.0 / y[far]
+        m = np.arange(TIP_TERMS, 0, -1, dtype=float)
+        acc = [np.zeros(v.shape, complex) for _ in range(4)]
+        for mm in m:                                    # Horner from the highest power down
+            acc[0] = (acc[0] + 1.0 / (mm + 1.0) ** 2) * v
+            acc[1] = (acc[1] + (1.0 / mm**2 - 1.0 / mm)) * v
+            acc[2] = (acc[2] + 1.0 / (mm + 2.0) ** 2) * v
+            acc[3] = (acc[3] - 1.0 / (mm + 2.0)) * v
+        k1[far], dk1[far], k2[far], m2[far] = acc
+    return k1, dk1, k2, m2
+
+
 def _log_moment(y: np.ndarray) -> np.ndarray:
     """``int_0^1 du / (u - y) = log((y - 1)/y)``."""
     return np.log((y - 1.0) / y)
@@ -178,13 +212,9 @@ def _half_integrals(rep, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndar
     # +c rho^2/4 on t < 1 - rho and -c F(s), F = s^2 ln(s/rho)/2 - s^2/4, on the last element
     c, rho = rep.c_tip, rep.rho
     y = (1.0 - zz) / rho
-    j = _dilog_j(y)
-    lm = _log_moment(y)
-    k1 = -1.0 + y * j                                              # int_0^1 u ln u/(u - y)
-    k2 = -0.25 - y + y * y * j                                     # int_0^1 u^2 ln u/(u - y)
-    m2 = 0.5 + y + y * y * lm                                      # int_0^1 u^2/(u - y)
+    k1, dk1, k2, m2 = _tip_moments(y)
     i_phi = i_phi - c * rho * k1
-    d_phi = d_phi + c * (j + np.log(1.0 - 1.0 / y))
+    d_phi = d_phi + c * dk1
     i_u = i_u + c * rho * rho / 4.0 * (np.log((1.0 - rho - zz) / (-zz))) + c * rho * rho * (0.5 * k2 - 0.25 * m2)
     return i_phi, d_phi, i_u
 
