@@ -810,14 +810,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_sweep)
 
     p = _command(sub, "plot", help="write PNG figures of a history or heat maps of a sweep",
-                       description="Write PNG figures: opening and gamma1 u2,11 profiles at selected steps, "
-                                   "half-length and tip stress against load, dissipation against half-length.")
+                       description="Write PNG figures of a history:\n"
+                                   "  profiles.png        the opening and the faces' curvature term at selected steps\n"
+                                   "  r_curve.png         the critical load against length, the run's path, LEFM's\n"
+                                   "  half_length.png     half-length against load (not for one held load)\n"
+                                   "  dissipation.png     the running dissipation against half-length\n"
+                                   "  release_rate.png    G and the energy flux into the tip\n"
+                                   "  stress_intensity.png  K / (sigma sqrt(pi a)), where it varies\n"
+                                   "  driving_force.png   against the resistance (energy, griffith), or\n"
+                                   "  tip_stress.png      against its threshold (ccts)\n"
+                                   "  time.png, energy.png  dynamic runs: a, v/c_R, load and the energy budget in time\n"
+                                   "Of a sweep: one heat map of --output over --x and --y per value of the other\n"
+                                   "swept parameters.  Only figures that would be replaced need --force.")
     p.add_argument("history", help="history or sweep results file (HDF5)")
     p.add_argument("--out", help="directory for the PNGs (default: NAME_plots beside the file)")
     p.add_argument("--output", help="sweep: the output to map (default admissible)")
     p.add_argument("--x", help="sweep: swept parameter on the horizontal axis (default: the first)")
     p.add_argument("--y", help="sweep: swept parameter on the vertical axis (default: the second)")
-    p.add_argument("--force", action="store_true", help="replace figures already in --out")
+    p.add_argument("--force", action="store_true", help="replace the figures of the same names already in --out")
     p.set_defaults(func=cmd_plot)
 
     p = _command(sub, "bench", help="measure speed and accuracy of every static method",

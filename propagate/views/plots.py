@@ -50,19 +50,85 @@ def _units(history) -> dict:
         return {"length": "1", "stress": "1", "time": "1"}
 
 
+def display_units(kind: str, units: dict) -> str:
+    """The unit of a kind of quantity for an axis label (issue 30): the scene's units, with a
+    stress unit ``"1"`` (scaled, ``E = 1``) shown as ``E`` and powers as ``^2``; ``""`` for a pure
+    number.  Energy per area in (E, nm) is ``E nm``, per thickness ``E nm^2``."""
+    from ..files.history import _POWERS
+    parts = []
+    for base, power in zip(("stress", "length", "time"), _POWERS[kind], strict=True):
+        u = units.get(base, "1")
+        if power == 0:
+            continue
+        if u == "1":
+            if base != "stress":
+                continue
+            u = "E"
+        parts.append(u if power == 1 else f"{u}^{power}")
+    return " ".join(parts)
+
+
 def _label(name: str, kind: str, units: dict) -> str:
-    from ..files.history import cf_units
-    u = cf_units(kind, units)
-    return f"{name} [{u}]" if u != "1" else name
+    """``name [unit]``, or ``name / E``, ``name / (E nm)`` where the stress is scaled by ``E``."""
+    u = display_units(kind, units)
+    if not u:
+        return name
+    if "E" in u.split():
+        return f"{name} / {u}" if " " not in u else f"{name} / ({u})"
+    return f"{name} [{u}]"
 
 
-def _mark_events(ax, history, by: str) -> None:
-    """Dashed lines at the growth events, against ``load`` or ``half_length``."""
+def _mark_events(ax, history, by: str, kinds=EVENT_MARKS) -> None:
+    """Dashed lines at the growth events, against ``load``, ``half_length`` or ``time``, one per
+    place with the kinds that happened there joined in one label, and labels of neighbouring
+    places (within 3 % of the axis) staggered down the axis so that none prints over another."""
+    places: dict[float, list[str]] = {}
     for ev in history.events:
-        if ev.kind in EVENT_MARKS:
-            xv = ev.load if by == "load" else ev.half_length
-            ax.axvline(xv, color="0.6", lw=0.8, ls="--")
-            ax.annotate(ev.kind, (xv, ax.get_ylim()[1]), fontsize=7, rotation=90, va="top")
+        if ev.kind in kinds:
+            xv = {"load": ev.load, "half_length": ev.half_length, "time": ev.time}[by]
+            if np.isfinite(xv):
+                places.setdefault(float(xv), [])
+                if ev.kind not in places[float(xv)]:
+                    places[float(xv)].append(ev.kind)
+    if not places:
+        return
+    lo, hi = ax.get_xlim()
+    span = (hi - lo) or 1.0
+    top = ax.get_ylim()[1]
+    last, level = -math.inf, 0
+    for xv in sorted(places):
+        level = level + 1 if (xv - last) < 0.03 * span else 0
+        last = xv
+        ax.axvline(xv, color="0.6", lw=0.8, ls="--")
+        ax.annotate(" + ".join(places[xv]), (xv, top), xytext=(2, -4 - 60 * (level % 4)), textcoords="offset points",
+                    fontsize=7, rotation=90, va="top", color="0.3")
+
+
+def _flat(series: list, name: str) -> bool:
+    """A figure with nothing to show (issue 30): every curve constant (the stress-intensity ratio
+    is 0 for the constant model and 1 for LEFM under the far field), or, for ``half_length.png``,
+    the abscissa constant (growth at one held load draws a vertical line)."""
+    def constant(v):
+        v = np.asarray(v, dtype=float)
+        v = v[np.isfinite(v)]
+        return v.size == 0 or np.ptp(v) <= 1e-12 * max(np.max(np.abs(v)), 1e-300)
+    if name == "half_length.png":
+        return all(constant(x) for x, _, _ in series)
+    return name == "stress_intensity.png" and all(constant(y) for _, y, _ in series)
+
+
+def _lefm_critical_load(scene, a: np.ndarray):
+    """The reference R-curve (issue 30): the load at which LEFM's ``G = (1 - nu^2) (F k1)^2 a / E``
+    (docs/loads.md (L1)-(L4)) meets the scene's resistance, at each half-length; None where there is
+    no such closed form (LEFM itself, the tip-stress criterion, a body force, the dynamic driver)."""
+    from quasistatic.loads import Remote
+    if scene.model == "lefm" or scene.criterion == "ccts" or scene.body_force is not None or scene.mode != "quasi-static":
+        return None
+    fl = scene.face_load or Remote()
+    resistance = 2.0 * (scene.gamma_s if scene.criterion == "griffith" else scene.resistance)
+    k1 = np.array([fl.k1(float(v)) for v in a])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.sqrt(resistance * scene.E / ((1.0 - scene.nu**2) * k1 * k1 * a))
 
 
 def plot_history(history, out_dir: str | None, gamma1: float = 0.0, title: str = "") -> list:
@@ -82,16 +148,24 @@ def plot_history(history, out_dir: str | None, gamma1: float = 0.0, title: str =
     title = plain(title)
     paths = []
 
-    curv = scene.model != "lefm"                    # LEFM has no finite face curvature to draw
+    # the second panel: what the faces' curvature does, in the model's own terms (issue 30: not a
+    # flat zero); LEFM has no finite face curvature to draw
+    if scene.model == "curvature":
+        factor, what, kind = scene.gamma1, "gamma1 u2,11 (change of the face tension)", "energy/area"
+    else:
+        factor, what, kind = scene.gamma0, "gamma0 u2,11 (the faces' normal stress, -sigma22)", "stress"
+    curv = scene.model != "lefm" and factor != 0.0
     fig, axes = plt.subplots(2 if curv else 1, 1, figsize=(7, 7 if curv else 4), sharex=True, squeeze=False)
     for i in selected_steps(history):
         label = f"step {int(s['step'][i])}: load {s['load'][i]:.4g}, a {s['half_length'][i]:.4g}"
         axes[0, 0].plot(p["face_x1"][i], p["opening"][i], label=label)      # dimensional, current faces
         if curv:
-            axes[1, 0].plot(p["face_x1"][i], gamma1 * p["curvature"][i])
+            k = p["curvature"][i]
+            shown = np.where(np.isfinite(k), k, np.nan)                    # log-infinite at the tips (constant)
+            axes[1, 0].plot(p["face_x1"][i], factor * shown)
     axes[0, 0].set_ylabel(_label("opening u2", "length", units))
     if curv:
-        axes[1, 0].set_ylabel(_label("gamma1 u2,11 (face stress scale)", "stress", units))
+        axes[1, 0].set_ylabel(_label(what, kind, units))
     axes[-1, 0].set_xlabel(_label("x1 = X1 + u1 (current configuration)", "length", units))
     axes[0, 0].legend(fontsize=7)
     axes[0, 0].set_title(title or "crack opening profiles (steps at the events)")
@@ -109,11 +183,16 @@ def plot_history(history, out_dir: str | None, gamma1: float = 0.0, title: str =
         "dissipation.png": ([(s["half_length"], s["dissipation_total"], "")], L,
                             ("dissipation, running total per tip", "energy/thickness")),
         "release_rate.png": ([(s["half_length"], s["energy_release_rate"], "G (compliance, per tip)"),
-                              (s["half_length"], s["tip_energy_flux"], "energy flux into the tip")], L,
-                             ("energy per area", "energy/area")),
+                              (s["half_length"], s["tip_energy_flux"],
+                               "energy flux into the tip" if scene.model in ("lefm", "constant") else
+                               "bulk flux into the tip (E8): not the released energy, which the faces store and carry")],
+                             L, ("energy per area", "energy/area")),
         "stress_intensity.png": ([(s["half_length"], s.get("stress_intensity_ratio", np.full(len(history), np.nan)),
                                    "K / (sigma sqrt(pi a))")], L, ("stress intensity over Griffith's", "1")),
     }
+    lefm = _lefm_critical_load(scene, s["half_length"])
+    if lefm is not None:
+        figures["r_curve.png"][0].append((s["half_length"], lefm, "LEFM, the same load and resistance (closed form)"))
     if scene.criterion == "ccts":
         # the stress the criterion compares is linear in the load: sigma_crit load / critical_load
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -128,14 +207,22 @@ def plot_history(history, out_dir: str | None, gamma1: float = 0.0, title: str =
         figures["driving_force.png"] = ([(s["half_length"], s["driving_force"], "driving force per tip")], L,
                                         ("driving force / resistance per tip", "energy/area"))
     for name, (series, (xl, xk), (yl, yk)) in figures.items():
+        if _flat(series, name):
+            continue
         fig, ax = plt.subplots(figsize=(6, 4))
         for x, y, lab in series:
             finite = np.isfinite(y)
             if np.any(finite):
                 ax.plot(x[finite], y[finite], ".-", ms=3, label=lab or None)
         if name == "driving_force.png":
-            resistance = 2 * scene.gamma_s if scene.criterion == "griffith" else 2 * scene.resistance
-            ax.axhline(resistance, color="C3", lw=1, label="resistance 2 (rho_Gc + gamma_s)")
+            griffith = scene.criterion == "griffith"
+            resistance = 2 * scene.gamma_s if griffith else 2 * scene.resistance
+            ax.axhline(resistance, color="C3", lw=1,
+                       label="resistance 2 gamma_s" if griffith else "resistance 2 (rho_Gc + gamma_s)")
+            if "speed_ratio" in s and scene.dynamics is not None and scene.dynamics.bulk_inertia == "freund":
+                g = np.clip(1.0 - s["speed_ratio"], 0.0, None)
+                ax.plot(s["half_length"], g * s["driving_force"], ".-", ms=3,
+                        label="g(v) G, g = 1 - v/c_R: the dynamic driving force (Freund)")
         if name == "tip_stress.png":
             ax.axhline(scene.sigma_crit, color="C3", lw=1, label="threshold sigma_crit")
         _mark_events(ax, history, "load" if xk == "stress" else "half_length")
@@ -155,16 +242,16 @@ def _plot_dynamic(plt, history, out_dir: str | None, title: str) -> list:
     t = s["time"]
     unit = history.summary().get("time_unit") or "scene time unit"
     fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
-    for ax, (k, label) in zip(axes, (("half_length", "half-length a"), ("speed_ratio", "v / c_R"),
-                                     ("load", "far-field load")), strict=True):
+    units = _units(history)
+    dynamic_marks = ("initiation", "restart", "arrest", "fast_crack", "max_half_length")
+    for ax, (k, label, kind) in zip(axes, (("half_length", "half-length a", "length"), ("speed_ratio", "v / c_R", "1"),
+                                           ("load", "far-field load", "stress")), strict=True):
         ax.plot(t, s[k], ".-", ms=2)
-        ax.set_ylabel(label)
+        ax.set_ylabel(_label(label, kind, units))
         for ev in history.events:
-            if ev.kind in ("initiation", "restart", "arrest", "fast_crack", "max_half_length"):
+            if ev.kind in dynamic_marks:
                 ax.axvline(ev.time, color="0.6", lw=0.8, ls="--")
-    for ev in history.events:
-        if ev.kind in ("initiation", "restart", "arrest", "fast_crack", "max_half_length"):
-            axes[0].annotate(ev.kind, (ev.time, axes[0].get_ylim()[1]), fontsize=7, rotation=90, va="top")
+    _mark_events(axes[0], history, "time", dynamic_marks)
     axes[-1].set_xlabel(f"time ({unit})")
     axes[0].set_title(title or "crack length, speed and load")
     paths = [_save(fig, out_dir, "time.png")]
@@ -174,7 +261,7 @@ def _plot_dynamic(plt, history, out_dir: str | None, title: str) -> list:
             ax.plot(t, s[k], label=k)
     ax.plot(t, s["budget_residual"], "k:", label="budget residual (D13)")
     ax.set_xlabel(f"time ({unit})")
-    ax.set_ylabel("energy per thickness (body)")
+    ax.set_ylabel(_label("energy per thickness (body)", "energy/thickness", units))
     ax.legend(fontsize=7)
     ax.set_title(title or "energy budget")
     paths.append(_save(fig, out_dir, "energy.png"))

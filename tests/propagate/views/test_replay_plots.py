@@ -106,8 +106,7 @@ def test_plots_exist_are_nontrivial_and_differ_between_runs(history, tmp_path):
         p = cli("plot", str(src), "--out", str(d))
         assert p.returncode == 0, p.stderr
         outs.append(d)
-    for name in ("profiles.png", "half_length.png", "r_curve.png", "release_rate.png", "stress_intensity.png",
-                 "dissipation.png"):
+    for name in ("profiles.png", "half_length.png", "r_curve.png", "release_rate.png", "dissipation.png"):
         a, b = _pixels(outs[0] / name), _pixels(outs[1] / name)
         assert a.std() > 0.01 and b.std() > 0.01, name          # not blank
         assert a.shape != b.shape or not np.array_equal(a, b), name
@@ -116,6 +115,8 @@ def test_plots_exist_are_nontrivial_and_differ_between_runs(history, tmp_path):
     assert (outs[0] / "tip_stress.png").exists() and not (outs[0] / "driving_force.png").exists()
     assert (outs[1] / "driving_force.png").exists() and not (outs[1] / "tip_stress.png").exists()
     assert _pixels(outs[1] / "profiles.png").shape[0] < _pixels(outs[0] / "profiles.png").shape[0]
+    # no flat figure (issue 30): LEFM's K / (sigma sqrt(pi a)) is identically 1, the curvature model's varies
+    assert (outs[0] / "stress_intensity.png").exists() and not (outs[1] / "stress_intensity.png").exists()
 
 
 def test_profiles_are_drawn_at_the_events_and_titles_are_plain_text(tmp_path):
