@@ -77,7 +77,6 @@ def _loops(y, kmax, forward):
 
 
 _compiled_loops = None
-_compiled_complex = None
 
 #: complex arguments: forward recurrence where its error growth rho^(2 kmax) stays below this
 #: (``rho = |w + sqrt(w^2 - 1)|``); Miller beyond, from ``kmax + EXTRA + DIGITS / ln(rho)`` (the
@@ -95,55 +94,76 @@ def legendre_q_complex(w, kmax: int) -> tuple[np.ndarray, np.ndarray]:
     :func:`legendre_q` (they agree to rounding, tested)."""
     w = np.ascontiguousarray(np.asarray(w, dtype=complex).ravel())
     if compiled():
-        return _complex_compiled()(w, int(kmax), math.log(FORWARD_GROWTH), _COMPLEX_EXTRA, _COMPLEX_DIGITS)
+        return _jitted(_complex_loops)(w, int(kmax), math.log(FORWARD_GROWTH), _COMPLEX_EXTRA, _COMPLEX_DIGITS)
     return _complex_vectorised(w, int(kmax))
 
 
+def _q_point(wi, kmax, growth_log, extra, digits, q):
+    """``Q_0..Q_kmax`` at one complex ``wi`` into ``q``: forward, or Miller from
+    ``kmax + extra + digits / ln(rho)`` (:func:`legendre_q_complex`); compiled with its callers."""
+    q0 = cmath.atanh(1.0 / wi)
+    rho = abs(wi + cmath.sqrt(wi - 1.0) * cmath.sqrt(wi + 1.0))
+    if 2.0 * kmax * math.log(max(rho, 1.0)) < growth_log:
+        qa, qb = q0, wi * q0 - 1.0
+        q[0] = qa
+        if kmax >= 1:
+            q[1] = qb
+        for k in range(1, kmax):
+            qa, qb = qb, ((2 * k + 1) * wi * qb - k * qa) / (k + 1)
+            q[k + 1] = qb
+        return
+    start = kmax + math.ceil(extra + digits / math.log(rho))
+    nxt, cur = 0.0 + 0.0j, 1e-300 + 0.0j
+    for k in range(start, 0, -1):
+        prev = ((2 * k + 1) * wi * cur - (k + 1) * nxt) / k
+        nxt, cur = cur, prev
+        if k - 1 <= kmax:
+            q[k - 1] = cur
+        if abs(cur.real) + abs(cur.imag) > _RESCALE:
+            cur *= _SHRINK
+            nxt *= _SHRINK
+            for j in range(max(k - 1, 0), kmax + 1):
+                q[j] *= _SHRINK
+    scale = q0 / q[0]
+    for j in range(kmax + 1):
+        q[j] *= scale
+
+
 def _complex_loops(w, kmax, growth_log, extra, digits):
-    """:func:`legendre_q_complex` as loops per point (compiled by :func:`_complex_compiled`)."""
+    """:func:`legendre_q_complex` as loops per point (compiled by :func:`_jitted`)."""
     n = w.size
     q = np.empty((n, kmax + 1), dtype=np.complex128)
     dq = np.empty((n, kmax + 1), dtype=np.complex128)
     for i in range(n):
         wi = w[i]
-        q0 = cmath.atanh(1.0 / wi)
-        rho = abs(wi + cmath.sqrt(wi - 1.0) * cmath.sqrt(wi + 1.0))
-        if 2.0 * kmax * math.log(max(rho, 1.0)) < growth_log:
-            qa, qb = q0, wi * q0 - 1.0
-            q[i, 0] = qa
-            if kmax >= 1:
-                q[i, 1] = qb
-            for k in range(1, kmax):
-                qa, qb = qb, ((2 * k + 1) * wi * qb - k * qa) / (k + 1)
-                q[i, k + 1] = qb
-        else:
-            start = kmax + math.ceil(extra + digits / math.log(rho))
-            nxt, cur = 0.0 + 0.0j, 1e-300 + 0.0j
-            for k in range(start, 0, -1):
-                prev = ((2 * k + 1) * wi * cur - (k + 1) * nxt) / k
-                nxt, cur = cur, prev
-                if k - 1 <= kmax:
-                    q[i, k - 1] = cur
-                if abs(cur) > _RESCALE:
-                    cur *= _SHRINK
-                    nxt *= _SHRINK
-                    for j in range(max(k - 1, 0), kmax + 1):
-                        q[i, j] *= _SHRINK
-            scale = q0 / q[i, 0]
-            for j in range(kmax + 1):
-                q[i, j] *= scale
+        _q_point(wi, kmax, growth_log, extra, digits, q[i])
         dq[i, 0] = 1.0 / (1.0 - wi * wi)
         for k in range(1, kmax + 1):
             dq[i, k] = k * (wi * q[i, k] - q[i, k - 1]) / (wi * wi - 1.0)
     return q, dq
 
 
-def _complex_compiled():
-    global _compiled_complex
-    if _compiled_complex is None:
+def _jit_point():
+    """Make the module's :func:`_q_point` the compiled one, so that its compiled callers call it."""
+    global _q_point
+    from numba import njit
+    from numba.core.registry import CPUDispatcher
+    if not isinstance(_q_point, CPUDispatcher):
+        _q_point = njit(cache=True)(_q_point)
+
+
+#: the compiled forms of the complex loops, by function name (:func:`_jitted`)
+_JITTED: dict = {}
+
+
+def _jitted(func):
+    """``func`` compiled by numba (cached on disk) on first use, :func:`_q_point` compiled first so
+    that it calls the compiled one."""
+    if func.__name__ not in _JITTED:
         from numba import njit
-        _compiled_complex = njit(cache=True)(_complex_loops)
-    return _compiled_complex
+        _jit_point()
+        _JITTED[func.__name__] = njit(cache=True)(func)
+    return _JITTED[func.__name__]
 
 
 def _compiled():
@@ -267,7 +287,7 @@ def cauchy_sums(w, h, pcoef, ucoef, mu_p, mu_u):
     moments ``int f(s) s^n ds``, :data:`FAR_TERMS` of them).  ``pcoef``, ``ucoef``: ``(degree + 1,
     elements)``, ``mu_p``, ``mu_u``: ``(FAR_TERMS, elements)``.  Returns ``(3, points)``: the sums
     for ``pcoef``, their ``z``-derivatives, the sums for ``ucoef``."""
-    return _cauchy_compiled()(np.ascontiguousarray(w), np.ascontiguousarray(h), np.ascontiguousarray(pcoef),
+    return _jitted(_cauchy_loops)(np.ascontiguousarray(w), np.ascontiguousarray(h), np.ascontiguousarray(pcoef),
                               np.ascontiguousarray(ucoef), np.ascontiguousarray(mu_p), np.ascontiguousarray(mu_u),
                               math.log(FORWARD_GROWTH), _COMPLEX_EXTRA, _COMPLEX_DIGITS, FAR)
 
@@ -296,32 +316,7 @@ def _cauchy_loops(w, h, pcoef, ucoef, mu_p, mu_u, growth_log, extra, digits, far
                 out[1, j] += v * v * sd * inv_h
                 out[2, j] += -v * su
                 continue
-            q0 = cmath.atanh(1.0 / wi)
-            rho = abs(wi + cmath.sqrt(wi - 1.0) * cmath.sqrt(wi + 1.0))
-            if 2.0 * kmax * math.log(max(rho, 1.0)) < growth_log:
-                qa, qb = q0, wi * q0 - 1.0
-                q[0] = qa
-                if kmax >= 1:
-                    q[1] = qb
-                for k in range(1, kmax):
-                    qa, qb = qb, ((2 * k + 1) * wi * qb - k * qa) / (k + 1)
-                    q[k + 1] = qb
-            else:
-                start = kmax + math.ceil(extra + digits / math.log(rho))
-                nxt, cur = 0.0 + 0.0j, 1e-300 + 0.0j
-                for k in range(start, 0, -1):
-                    prev = ((2 * k + 1) * wi * cur - (k + 1) * nxt) / k
-                    nxt, cur = cur, prev
-                    if k - 1 <= kmax:
-                        q[k - 1] = cur
-                    if abs(cur.real) + abs(cur.imag) > _RESCALE:
-                        cur *= _SHRINK
-                        nxt *= _SHRINK
-                        for i in range(max(k - 1, 0), kmax + 1):
-                            q[i] *= _SHRINK
-                scale = q0 / q[0]
-                for i in range(kmax + 1):
-                    q[i] *= scale
+            _q_point(wi, kmax, growth_log, extra, digits, q)
             sp = pcoef[0, e] * q[0]
             su = ucoef[0, e] * q[0]
             sd = pcoef[0, e] / (1.0 - wi * wi)
@@ -335,12 +330,3 @@ def _cauchy_loops(w, h, pcoef, ucoef, mu_p, mu_u, growth_log, extra, digits, far
     return out
 
 
-_compiled_cauchy = None
-
-
-def _cauchy_compiled():
-    global _compiled_cauchy
-    if _compiled_cauchy is None:
-        from numba import njit
-        _compiled_cauchy = njit(cache=True)(_cauchy_loops)
-    return _compiled_cauchy
