@@ -303,6 +303,48 @@ def interpolated_growth(increments=(100, 1000, 10000)) -> list[dict]:
     return rows
 
 
+def long_run_memory(rows=(1000, 10000, 100000)) -> list[dict]:
+    """Resident memory of a quasi-static run written to a history file (issue 29, item 2):
+    runs/nano_energy.toml on interpolated tip states with ``crack.da`` chosen for about 10^3, 10^4
+    and 10^5 rows (21 profile points), the peak RSS sampled every 20 ms while the run writes (up to
+    the read-back of the finished file, which holds every row by design), and the time."""
+    import threading
+
+    import psutil
+
+    from propagate.drivers import run as run_module
+    from propagate.scene import load_scene
+    base = load_scene(os.path.join(RUNS, "nano_energy.toml"))
+    proc = psutil.Process()
+    out = []
+    for n in rows:
+        scene = base.replace({"numerics.tip_states": "interpolated", "crack.da": (base.max_half_length - base.a0) / n,
+                              "stop.max_steps": 2 * n + 1000, "output.profile_points": 21})
+        peak, running = [proc.memory_info().rss], [True]
+        start_rss = peak[0]
+
+        def watch(peak=peak, running=running):
+            while running[0]:
+                peak[0] = max(peak[0], proc.memory_info().rss)
+                time.sleep(0.02)
+        original = run_module.load
+
+        def stop_then_load(path, original=original, running=running):
+            running[0] = False
+            return original(path)
+        thread = threading.Thread(target=watch, daemon=True)
+        thread.start()
+        with tempfile.TemporaryDirectory() as tmp, mock.patch.object(run_module, "load", stop_then_load):
+            t = time.perf_counter()
+            hist = run_module.simulate(scene, out=os.path.join(tmp, "h.h5"))
+            wall = time.perf_counter() - t
+        running[0] = False
+        thread.join()
+        out.append({"rows": len(hist), "wall_s": wall, "peak_rss_mib": peak[0] / 2**20,
+                    "growth_mib": (peak[0] - start_rss) / 2**20})
+    return out
+
+
 def numba_gains(repeats: int = 5) -> list[dict]:
     """What numba buys, warm (compiled on a first call), as medians in this run: the body-force
     kernel of a Lennard-Jones potential at the 800 points its interpolant needs, against the same
@@ -339,7 +381,7 @@ def run_costs() -> dict:
     # BLAS rows leave the machine noisier for a while after them
     solve_rows, small = solve_overhead(), small_surface()
     return {"solve_overhead": solve_rows, "small_surface": small, "face_loads": face_load_solves(),
-            "field": field_grid(), "interpolated_growth": interpolated_growth(),
+            "field": field_grid(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(),
             "numba": numba_gains(),
             "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
             "cli": cli_solve_wall()}
@@ -399,6 +441,9 @@ def markdown(c: dict) -> str:
                      f"tip states interpolated in a / solved at every a | {r['interpolated_s']:.2f} s / "
                      f"{r['direct_s']:.2f} s, {r['interpolated_solves']} / {r['direct_solves']} static solves; "
                      f"G differs by at most {r['largest_relative_difference']:.1e} relative |")
+    for r in c.get("memory", []):
+        lines.append(f"| quasi-static run of {r['rows']} rows to a history file: peak RSS while it writes | "
+                     f"{r['peak_rss_mib']:.0f} MiB (+{r['growth_mib']:.0f} MiB over the start), {r['wall_s']:.1f} s |")
     for r in c.get("numba", []):
         lines.append(f"| numba: {r['what']}, compiled / Python+numpy | {r['gain']:.1f}x faster "
                      f"({1e3 * r['numba_s']:.3f} ms / {1e3 * r['numpy_s']:.3f} ms) |")
