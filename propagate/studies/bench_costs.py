@@ -317,6 +317,8 @@ def long_run_memory(rows=(1000, 10000, 100000)) -> list[dict]:
     base = load_scene(os.path.join(RUNS, "nano_energy.toml"))
     proc = psutil.Process()
     out = []
+    with tempfile.TemporaryDirectory() as tmp:          # warm: the imports and compiled kernels first
+        run_module.simulate(base.replace({"numerics.tip_states": "interpolated"}), out=os.path.join(tmp, "w.h5"))
     for n in rows:
         scene = base.replace({"numerics.tip_states": "interpolated", "crack.da": (base.max_half_length - base.a0) / n,
                               "stop.max_steps": 2 * n + 1000, "output.profile_points": 21})
