@@ -240,7 +240,6 @@ def plot_history(history, out_dir: str | None, gamma1: float = 0.0, title: str =
 def _plot_dynamic(plt, history, out_dir: str | None, title: str) -> list:
     s = history.steps
     t = s["time"]
-    unit = history.summary().get("time_unit") or "scene time unit"
     fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
     units = _units(history)
     dynamic_marks = ("initiation", "restart", "arrest", "fast_crack", "max_half_length")
@@ -252,7 +251,7 @@ def _plot_dynamic(plt, history, out_dir: str | None, title: str) -> list:
             if ev.kind in dynamic_marks:
                 ax.axvline(ev.time, color="0.6", lw=0.8, ls="--")
     _mark_events(axes[0], history, "time", dynamic_marks)
-    axes[-1].set_xlabel(f"time ({unit})")
+    axes[-1].set_xlabel(_label("time", "time", units))
     axes[0].set_title(title or "crack length, speed and load")
     paths = [_save(fig, out_dir, "time.png")]
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -260,7 +259,7 @@ def _plot_dynamic(plt, history, out_dir: str | None, title: str) -> list:
         if np.any(np.isfinite(s[k])) and np.any(s[k] != 0):
             ax.plot(t, s[k], label=k)
     ax.plot(t, s["budget_residual"], "k:", label="budget residual (D13)")
-    ax.set_xlabel(f"time ({unit})")
+    ax.set_xlabel(_label("time", "time", units))
     ax.set_ylabel(_label("energy per thickness (body)", "energy/thickness", units))
     ax.legend(fontsize=7)
     ax.set_title(title or "energy budget")
