@@ -180,7 +180,10 @@ def plot_history(history, out_dir: str | None, gamma1: float = 0.0, title: str =
         "r_curve.png": ([(s["half_length"], s["critical_load"], "critical load at this length"),
                          (s["half_length"], s["load"], "the run's path (load, a)")], L, S),
         "half_length.png": ([(s["load"], s["half_length"], "")], S, L),
-        "dissipation.png": ([(s["half_length"], s["dissipation_total"], "")], L,
+        "dissipation.png": ([(s["half_length"], s["dissipation_total"], "dissipated (5.10), running total per tip"
+                              if "radiated" in s else "")]
+                            + ([(s["half_length"], 0.5 * s["radiated"], "radiated into the bulk (D13), per tip")]
+                               if "radiated" in s and np.any(s["radiated"] != 0) else []), L,
                             ("dissipation, running total per tip", "energy/thickness")),
         "release_rate.png": ([(s["half_length"], s["energy_release_rate"], "G (compliance, per tip)"),
                               (s["half_length"], s["tip_energy_flux"],
@@ -237,6 +240,35 @@ def plot_history(history, out_dir: str | None, gamma1: float = 0.0, title: str =
     return paths
 
 
+def _freund_reference(history):
+    """``(a, t)`` of Freund's closed form (docs/dynamics.md; Freund 1990) where it holds: LEFM with
+    ``g = 1 - v/c_R``, a massless tip without surface mass or kinetic drag, and one held load::
+
+        t(a) = t_i + [a - a_i + a_c ln((a - a_c)/(a_i - a_c))] / c_R,   a_c = R E / ((1 - nu^2) pi sigma^2),
+
+    from the initiation ``(t_i, a_i)``; None otherwise."""
+    from ..physics.waves import wave_speeds
+    from ..scene import parse_scene
+    scene = parse_scene(history.scene_text)
+    d, s = scene.dynamics, history.steps
+    if (d is None or scene.model != "lefm" or d.bulk_inertia != "freund" or d.kinetics != "rate-independent"
+            or d.tip_mass or d.surface_density or not len(history)):
+        return None
+    grew = np.nonzero(s["moving"])[0]
+    if not grew.size or np.ptp(s["load"][grew[0]:]) != 0.0:
+        return None
+    sigma = float(s["load"][grew[0]])
+    resistance = 2.0 * (scene.gamma_s if scene.criterion == "griffith" else scene.resistance)
+    a_c = resistance * scene.E / ((1.0 - scene.nu**2) * math.pi * sigma**2)
+    c_r = wave_speeds(scene.E, scene.nu, d.density).c_R
+    start = max(grew[0] - 1, 0)
+    a_i, t_i = float(s["half_length"][start]), float(s["time"][start])
+    a = np.linspace(a_i, float(s["half_length"][-1]), 200)
+    if a_i <= a_c:
+        return None
+    return a, t_i + (a - a_i + a_c * np.log((a - a_c) / (a_i - a_c))) / c_r
+
+
 def _plot_dynamic(plt, history, out_dir: str | None, title: str) -> list:
     s = history.steps
     t = s["time"]
@@ -251,6 +283,10 @@ def _plot_dynamic(plt, history, out_dir: str | None, title: str) -> list:
             if ev.kind in dynamic_marks:
                 ax.axvline(ev.time, color="0.6", lw=0.8, ls="--")
     _mark_events(axes[0], history, "time", dynamic_marks)
+    reference = _freund_reference(history)
+    if reference is not None:
+        axes[0].plot(reference[1], reference[0], "k--", lw=1, label="Freund's closed form t(a)")
+        axes[0].legend(fontsize=7, loc="lower right")
     axes[-1].set_xlabel(_label("time", "time", units))
     axes[0].set_title(title or "crack length, speed and load")
     paths = [_save(fig, out_dir, "time.png")]

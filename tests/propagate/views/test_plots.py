@@ -64,3 +64,19 @@ def test_plot_help_lists_every_figure_plot_history_may_write(capsys):
         main(["plot", "--help"])
     text = capsys.readouterr().out
     assert all(name in text for name in HISTORY_FIGURES)
+
+
+def test_the_time_figure_of_a_freund_run_carries_the_closed_form_through_the_runs_last_point():
+    """Freund's t(a) (a massless LEFM tip, 1 - v/c_R, a held load) drawn on time.png ends on the
+    run's last output, to rounding (the run matches it to 5e-16, tests/propagate/drivers/test_dynamics.py);
+    the dissipation figure shows the radiated energy beside the (zero) dissipated."""
+    from propagate import Simulation
+    sim = Simulation(str(ROOT / "runs" / "glass_freund.toml"))
+    hist = sim.run()
+    ax = sim.plot("time").axes[0]
+    (line,) = [ln for ln in ax.lines if ln.get_label().startswith("Freund")]
+    a, t = line.get_data()
+    assert a[-1] == hist.steps["half_length"][-1]
+    assert t[-1] == pytest.approx(hist.steps["time"][-1], rel=1e-12)
+    labels = [ln.get_label() for ln in sim.plot("dissipation").axes[0].lines]
+    assert any("radiated" in lab for lab in labels) and any("dissipated" in lab for lab in labels)
