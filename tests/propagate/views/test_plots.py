@@ -75,7 +75,7 @@ def test_the_time_figure_of_a_freund_run_carries_the_closed_form_through_the_run
     hist = sim.run()
     ax = sim.plot("time").axes[0]
     (line,) = [ln for ln in ax.lines if ln.get_label().startswith("Freund")]
-    a, t = line.get_data()
+    t, a = line.get_data()                                  # time on the abscissa
     assert a[-1] == hist.steps["half_length"][-1]
     assert t[-1] == pytest.approx(hist.steps["time"][-1], rel=1e-12)
     labels = [ln.get_label() for ln in sim.plot("dissipation").axes[0].lines]
