@@ -272,7 +272,11 @@ def cmd_replay(args) -> int:
     _check_output("--rrd", rrd, ".rrd", force=args.force)
     _check_exaggeration(args.exaggeration)
     factor = args.exaggeration or default_exaggeration(hist)
-    replay(hist, rrd, factor)
+    from .views.bodyfield import FieldError
+    try:
+        replay(hist, rrd, factor, stress_map=args.stress_map)
+    except FieldError as exc:
+        raise InputError(f"--stress-map: {exc}") from None
     print(f"wrote {rrd} ({len(hist)} steps, vertical exaggeration x{factor:g})")
     if args.spawn:
         import shutil
@@ -790,6 +794,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="replace an existing recording")
     p.add_argument("--exaggeration", type=float,
                    help="vertical exaggeration of the faces (default: a power of ten from the data)")
+    p.add_argument("--stress-map", action="store_true",
+                   help="also the sigma22 map of each step, as an image (LEFM and the constant model; each "
+                        "step is solved again)")
     p.set_defaults(func=cmd_replay)
 
     p = _command(sub, "sweep", help="run a parameter sweep on Dask",

@@ -35,8 +35,9 @@ DYNAMIC_SCALARS = ("speed_ratio", "work", "stored", "surface_energy", "kinetic_e
                    "budget_residual")
 
 
-def blueprint(exaggeration: float, dynamic: bool = False) -> rrb.Blueprint:
-    """The crack view beside the scalar plots, events below (dynamic runs: speed and energy too)."""
+def blueprint(exaggeration: float, dynamic: bool = False, stress_map: bool = False) -> rrb.Blueprint:
+    """The crack view beside the scalar plots, events below (dynamic runs: speed and energy too;
+    with ``stress_map`` the sigma22 map of each step beside the faces)."""
     import rerun.blueprint as rrb
     views = [rrb.TimeSeriesView(origin=f"history/{k}", name=k) for k in SCALARS]
     if dynamic:
@@ -46,8 +47,10 @@ def blueprint(exaggeration: float, dynamic: bool = False) -> rrb.Blueprint:
         rrb.Vertical(
             rrb.Horizontal(
                 rrb.Spatial2DView(origin="crack", name=f"crack faces (vertical x{exaggeration:g})"),
+                *([rrb.Spatial2DView(origin="field", name="sigma22 about the crack (colour scale of the run)")]
+                  if stress_map else []),
                 rrb.Vertical(*views),
-                column_shares=[3, 2]),
+                column_shares=[3, 3, 2] if stress_map else [3, 2]),
             rrb.Horizontal(rrb.BarChartView(origin="stress", name="sigma22 against the distance ahead of the tip"),
                            rrb.TextLogView(origin="events", name="events"),
                            rrb.TextDocumentView(origin="scene", name="scene")),
@@ -65,7 +68,7 @@ class RerunLogger:
     """
 
     def __init__(self, path: str, exaggeration: float = 1.0, application_id: str = "nanofracture",
-                 dynamic: bool = False, wall_clock: bool = True, live: bool = True):
+                 dynamic: bool = False, wall_clock: bool = True, live: bool = True, stress_map: bool = False):
         import os
         # rerun's file writer reports a failed write by logging (to the terminal) and then by
         # raising at the flush: the failure is reported once, as one line, by close()
@@ -76,7 +79,7 @@ class RerunLogger:
         self.exaggeration = float(exaggeration)
         self.rec = rr.RecordingStream(application_id)
         self.rec.set_log_time_enabled(wall_clock)
-        layout = blueprint(self.exaggeration, dynamic)
+        layout = blueprint(self.exaggeration, dynamic, stress_map)
         if live:
             self.stream = None
             _check_room(path)
@@ -179,12 +182,44 @@ def _discard_partial(path: str, exc: Exception) -> None:
                   f"rerun's file writer stopped ({exc}); the partial recording was removed", path) from None
 
 
-def replay(history, path: str, exaggeration: float = 1.0) -> str:
+#: points per side of a step's stress map (the upper half; the lower is its mirror image)
+MAP_POINTS = 81
+
+
+def stress_maps(history, scene, points: int = MAP_POINTS) -> np.ndarray:
+    """``sigma22`` of every stored step as RGB images (issue 28), on one grid in units of each step's
+    half-length (``x`` in [-2, 2], ``y`` in [-1, 1]), one colour scale for the whole run (its 1st to
+    99th percentile, viridis): the static field of the step solved again (:mod:`propagate.views.bodyfield`;
+    LEFM and the constant model).  Shape ``(steps, points, 2 points, 3)``, uint8."""
+    from matplotlib import colormaps
+
+    from .bodyfield import step_solution
+    x = np.linspace(-2.0, 2.0, 2 * points)
+    y = np.linspace(0.0, 1.0, points)
+    gx, gy = np.meshgrid(x, y)
+    s = history.steps
+    maps = np.empty((len(history), 2 * points - 1, 2 * points))
+    for i in range(len(history)):
+        a, load = float(s["half_length"][i]), float(s["load"][i])
+        upper = step_solution(scene, a, load).field(gx, gy, estimate=False).sigma[..., 1, 1] * scene.E
+        maps[i] = np.concatenate([upper[:0:-1], upper])[::-1]          # rows from the top: y from 1 to -1
+    finite = maps[np.isfinite(maps)]
+    lo, hi = (np.percentile(finite, [1, 99]) if finite.size else (0.0, 1.0))
+    scaled = np.clip((maps - lo) / ((hi - lo) or 1.0), 0.0, 1.0)
+    rgb = colormaps["viridis"](np.where(np.isfinite(scaled), scaled, 0.0))[..., :3]
+    return (255 * rgb).astype(np.uint8)
+
+
+def replay(history, path: str, exaggeration: float = 1.0, stress_map: bool = False) -> str:
     """Write the recording of a stored ``history`` to ``path``; events go in at their steps (no
-    wall-clock timeline: a replay's time is the run's)."""
+    wall-clock timeline: a replay's time is the run's).  With ``stress_map`` each step also logs
+    its sigma22 map as an image at ``field/sigma22`` (:func:`stress_maps`)."""
     from ..scene import parse_scene
-    log = RerunLogger(path, exaggeration, dynamic="time" in history.steps, wall_clock=False, live=False)
-    log.start(parse_scene(history.scene_text), history.profiles)
+    scene = parse_scene(history.scene_text)
+    maps = stress_maps(history, scene) if stress_map else None
+    log = RerunLogger(path, exaggeration, dynamic="time" in history.steps, wall_clock=False, live=False,
+                      stress_map=stress_map)
+    log.start(scene, history.profiles)
     by_step: dict[int, list] = {}
     for ev in history.events:
         by_step.setdefault(ev.step, []).append(ev)
@@ -194,6 +229,8 @@ def replay(history, path: str, exaggeration: float = 1.0) -> str:
         for ev in by_step.get(i, ()):
             log.event(ev)
         log.step(row, {k: history.profiles[k][i] for k in ("opening", "face_x1", "stress_ahead")})
+        if maps is not None:
+            log.rec.log("field/sigma22", log.rr.Image(maps[i]))
     log.close()
     return path
 

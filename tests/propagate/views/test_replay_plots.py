@@ -215,3 +215,24 @@ def test_replay_has_no_wall_clock_the_scene_document_and_the_live_default_exagge
     assert cli("run", str(scene), "--rerun", str(live), "--quiet").returncode == 0
     factor = read_rrd(live)["/crack/exaggeration"]["TextDocument:text"][0][0]
     assert factor == data["/crack/exaggeration"]["TextDocument:text"][0][0]
+
+
+def test_replay_with_stress_maps_logs_one_image_per_step_on_the_runs_colour_scale(tmp_path, history):
+    """Issue 28: ``--stress-map`` logs the sigma22 map of every step (LEFM here) at field/sigma22, one
+    image per step, the maps changing with the load; a model without a plane field is refused."""
+    from propagate.views.replay import MAP_POINTS, stress_maps
+    h5 = tmp_path / "g.h5"
+    hist = simulate(parse_scene(GRIFFITH), out=str(h5))
+    rrd = tmp_path / "m.rrd"
+    p = cli("replay", str(h5), "--rrd", str(rrd), "--stress-map")
+    assert p.returncode == 0, p.stderr
+    entry = read_rrd(rrd)["/field/sigma22"]
+    assert sorted(entry["step"]) == list(range(len(hist)))
+    maps = stress_maps(hist, parse_scene(hist.scene_text))
+    assert maps.shape == (len(hist), 2 * MAP_POINTS - 1, 2 * MAP_POINTS, 3) and maps.dtype == np.uint8
+    assert len({maps[i].tobytes() for i in range(len(hist))}) > 1          # the maps change with the load
+    # a model without a plane field is refused in one line, naming the flag
+    h5c, _ = history
+    p = cli("replay", str(h5c), "--rrd", str(tmp_path / "c.rrd"), "--stress-map")
+    assert p.returncode == 2 and "--stress-map" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "c.rrd").exists()
