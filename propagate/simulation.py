@@ -61,6 +61,23 @@ class Simulation:
             raise RuntimeError("this Simulation has not been run yet: call .run() first")
         return self._history
 
+    def field(self, step: int = -1, extent: float = 3.0, points: int = 200):
+        """The displacement and stress of stored step ``step`` on a grid around the crack, as an
+        ``xarray.Dataset`` in the scene's units with ``x``, ``y`` dimensions (what ``propagate field
+        --netcdf`` writes): the static problem of that step solved again and its plane field
+        (:mod:`propagate.views.bodyfield`, docs/planefield.md); LEFM and the constant model."""
+        from .views import bodyfield
+        hist = self.history
+        if not -len(hist) <= step < len(hist):
+            raise IndexError(f"step {step}: the history holds steps 0..{len(hist) - 1}")
+        row = step % len(hist)
+        a, load = float(hist.steps["half_length"][row]), float(hist.steps["load"][row])
+        values = bodyfield.evaluate(self.scene, a, load, extent, points)
+        sol = values["solution"]
+        units = {"length": self.scene.units["length"], "stress": self.scene.units["stress"]}
+        return bodyfield.to_xarray(values, units, {"step": row, "half_length": a, "load": load, "model": self.scene.model,
+                                                   "method": sol.method, "resolution": sol.resolution})
+
     def plot(self, kind: str | None = None):
         """The run's figures as matplotlib figures (the ones ``propagate plot`` writes), a dict by
         name; with ``kind`` (e.g. ``"r_curve"``, ``"half_length"``, ``"profiles"``) that one figure."""

@@ -2,6 +2,7 @@
 run as the command line's, its figures as matplotlib objects, short reprs and out= rules."""
 
 import tomllib
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,6 +13,8 @@ from propagate.drivers.run import simulate
 from propagate.files.history import STEP_FIELDS, load
 from propagate.scene import parse_scene
 from tests.propagate.scenes import GRIFFITH
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_a_dict_with_numpy_numbers_gives_the_scene_of_the_same_plain_numbers():
@@ -76,3 +79,22 @@ def test_reprs_are_one_short_line():
         text = repr(obj)
         assert "\n" not in text and len(text) < 200, text
     assert "initiation" in repr(sim.history) and "steps" in repr(sim.history)
+
+
+def test_field_of_a_step_is_the_static_solutions_field_in_the_scenes_units():
+    """Simulation.field(step): the grid Dataset of ``propagate field``; at a point off the crack its
+    sigma22 is Solution.field's, scaled by E, at the point scaled by the step's half-length."""
+    from quasistatic import solve
+    from quasistatic.loads import Patch
+    sim = Simulation(str(ROOT / "runs" / "patch_constant.toml"), load={"steps": 7, "stop": 0.06})
+    hist = sim.run()
+    ds = sim.field(step=-1, points=40)
+    row = len(hist) - 1
+    a, load = float(hist.steps["half_length"][row]), float(hist.steps["load"][row])
+    assert ds.attrs["step"] == row and ds.sigma22.dims == ("y", "x")
+    x, y = float(ds.x[5]), float(ds.y[-3])
+    sol = solve("constant", nu=0.25, sigma=load, gamma0=0.05 / a, load=Patch(extent=0.8 / a), tol=1e-8)
+    want = sol.field(np.array(x / a), np.array(y / a), estimate=False).sigma[1, 1] * sim.scene.E
+    assert float(ds.sigma22.sel(x=x, y=y)) == pytest.approx(float(want), rel=1e-6)
+    with pytest.raises(IndexError, match="step"):
+        sim.field(step=len(hist))
