@@ -403,8 +403,9 @@ def plot_sweep(results: dict, out_dir: str, output: str, x: str, y: str) -> list
             clipped = finite.size and (hi - lo) > 10 * max(p99 - p1, 1e-300)
             norm = Normalize(p1, p99) if clipped else Normalize(lo, hi)
             m = ax.pcolormesh(xs, ys, grid, shading="nearest", norm=norm, cmap="viridis")
+            # the clipping note on lines of its own: one long label ran off the figure (issue 30)
             fig.colorbar(m, ax=ax, extend="both" if clipped else "neither",
-                         label=label + (f" (colours clipped to the 1st-99th percentile; range {lo:.3g} to "
+                         label=label + (f"\n(colours clipped to the 1st-99th percentile;\nrange {lo:.3g} to "
                                         f"{hi:.3g})" if clipped else ""))
         for axis, vals, setter in ((x, xs, ax.set_xscale), (y, ys, ax.set_yscale)):
             if vals.size > 2 and np.all(vals > 0) and np.allclose(np.diff(np.log(vals)), np.log(vals[1] / vals[0])):
