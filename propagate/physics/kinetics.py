@@ -50,14 +50,18 @@ class TipMotion:
         drag = v / self.mobility if math.isfinite(self.mobility) else 0.0
         return self.bulk_factor(v) * driving - self.resistance - drag - self.surface_density * v * v
 
-    def speed(self, driving: float) -> float:
+    def speed(self, driving: float, continued: bool = False) -> float:
         """The massless speed (D7): the root ``v >= 0`` of ``net_force(F, v) = 0``, 0 if ``F <= R``.
 
         ``rho_s v^2 + b v - (F - R) = 0`` with ``b = F/c_R (Freund) + 1/M``; the positive root in
         the cancellation-free form ``2 (F - R) / (b + sqrt(b^2 + 4 rho_s (F - R)))``.
+        ``continued``: the same root continued smoothly below ``F = R`` (negative), where the
+        integrator's last step before an arrest evaluates it: the right-hand side then has no kink
+        inside that step, and the arrest (a terminal event at ``F = R``) is located on a smooth
+        dense output (issue 26); no state past the event is kept.
         """
         excess = driving - self.resistance
-        if excess <= 0.0:
+        if excess <= 0.0 and not (continued and excess > -self.resistance):
             return 0.0
         drag = 1.0 / self.mobility if math.isfinite(self.mobility) else 0.0
         if self.freund and self.surface_density == 0.0:
@@ -66,5 +70,7 @@ class TipMotion:
         b = (driving / self.c_R if self.freund else 0.0) + drag
         if self.surface_density == 0.0:
             return excess / b if b > 0.0 else math.inf
-        v = 2.0 * excess / (b + math.sqrt(b * b + 4.0 * self.surface_density * excess))
+        # continued below F = R the discriminant stays positive near the arrest; far below (never
+        # reached by a step that ends at the arrest event) it is held at 0
+        v = 2.0 * excess / (b + math.sqrt(max(b * b + 4.0 * self.surface_density * excess, 0.0)))
         return min(v, self.c_R) if self.freund else v

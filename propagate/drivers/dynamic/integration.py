@@ -38,7 +38,7 @@ class Integrator:
         sigma = sim.load(t)
         f = crit.driving_force(ts, sigma)
         massless = mo.massless
-        v = mo.speed(f) if massless else max(y[1], 0.0)
+        v = mo.speed(f, continued=True) if massless else max(y[1], 0.0)
         g = mo.bulk_factor(v)
         out = [v] if massless else [v, mo.net_force(f, v) / mo.tip_mass]
         out += [self.volume(ts, sigma) * rate, 2.0 * f * v, 2.0 * (1.0 - g) * f * v,

@@ -350,3 +350,21 @@ def test_sigkill_mid_dynamic_run_then_resume_is_bit_for_bit(tmp_path):
     for k in PROFILE_FIELDS:
         assert np.array_equal(got.profiles[k], ref.profiles[k]), k
     assert [e.as_dict() for e in got.events] == [e.as_dict() for e in ref.events]
+
+
+@pytest.mark.parametrize("changes", [{"dynamics.tip_mass": 0.0, "dynamics.surface_density": 0.0},
+                                     {"dynamics.tip_mass": 0.0}], ids=["massless", "massless-surface-mass"])
+def test_a_massless_tips_arrest_is_located_to_rounding_at_the_default_rtol(changes):
+    """Issue 26: the speed is continued smoothly below F = R inside the step that brackets the arrest
+    (TipMotion.speed(continued=True)), so the terminal event F = R sits on a smooth dense output:
+    the arrest length at rtol 1e-8 (and 1e-6) agrees with rtol 1e-13 to 1e-12 relative.  With the
+    speed clamped at zero there, it was off by 5e-9 (9e-10 with surface mass) at 1e-8."""
+    from propagate.scene import load_scene
+    base = load_scene(str(Path(__file__).resolve().parents[3] / "runs" / "nano_dynamic.toml")).replace(changes)
+
+    def arrest(rtol):
+        ev = simulate(base.replace({"dynamics.rtol": rtol})).first_event("arrest")
+        return ev.half_length
+    ref = arrest(1e-13)
+    for rtol in (1e-6, 1e-8):
+        assert arrest(rtol) == pytest.approx(ref, rel=1e-12)
