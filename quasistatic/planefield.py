@@ -79,6 +79,8 @@ class PlaneField(NamedTuple):
     nu: float
     u_error: np.ndarray | None = None
     sigma_error: np.ndarray | None = None
+    #: what the caller should know of some points (on a face: the upper face's limit; at a tip: NaN)
+    notes: tuple = ()
 
     @property
     def von_mises(self) -> np.ndarray:
@@ -265,15 +267,29 @@ def field_from_potentials(x, y, potentials, nu: float, far_sigma: float) -> Plan
     return PlaneField(x=x, y=y, u=u, sigma=sigma, deformed=np.stack([x + u1, y + u2], axis=-1), nu=nu)
 
 
+def point_notes(x: np.ndarray, y: np.ndarray) -> tuple:
+    """The notes of :class:`PlaneField` for points on the faces or at a tip."""
+    on_line = y == 0.0
+    faces = int(np.count_nonzero(on_line & (np.abs(x) < 1.0)))
+    tips = int(np.count_nonzero(on_line & (np.abs(x) == 1.0)))
+    out = []
+    if faces:
+        out.append(f"{faces} point(s) on the faces (y = 0, |x| < 1): the upper face's limit")
+    if tips:
+        out.append(f"{tips} point(s) at a tip: NaN (the stress is singular there)")
+    return tuple(out)
+
+
 def with_error(field: PlaneField, coarser: PlaneField | None) -> PlaneField:
     """``field`` with its error estimates: the largest difference from ``coarser`` per point (zero
     for a closed form, ``coarser = None``)."""
+    notes = point_notes(field.x, field.y)
     if coarser is None:
         zero = np.zeros(field.x.shape)
-        return field._replace(u_error=zero, sigma_error=zero.copy())
+        return field._replace(u_error=zero, sigma_error=zero.copy(), notes=notes)
     du = np.abs(field.u - coarser.u).max(axis=-1)
     ds = np.abs(field.sigma - coarser.sigma).max(axis=(-2, -1))
-    return field._replace(u_error=du, sigma_error=ds)
+    return field._replace(u_error=du, sigma_error=ds, notes=notes)
 
 
 def contour_j(potentials_at, nu: float, far_sigma: float, radius: float, points: int = 800) -> float:

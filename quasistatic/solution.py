@@ -240,7 +240,8 @@ class Solution:
         ----------
         x, y : array_like
             Points in the reference configuration, scaled by ``a`` (broadcast together).  A point on
-            a face (``y = 0``, ``|x| < 1``) gives the upper face's limit; a tip gives NaN.
+            a face (``y = 0``, ``|x| < 1``) gives the upper face's limit; a tip gives NaN; both are
+            said in the result's ``notes``.
         estimate : bool
             Also estimate the field's error: the difference from the same field at the method's
             next coarser degree (one more solve; the convergence in the degree is exponential).

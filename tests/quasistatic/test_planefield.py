@@ -140,7 +140,10 @@ def test_the_field_estimate_bounds_the_error_against_a_finer_solve(constant):
 
 def test_points_at_a_tip_are_nan_and_models_with_shear_faces_are_refused():
     sol = solve("lefm", nu=NU, sigma=1.0)
-    assert np.isnan(sol.field(np.array([1.0]), np.array([0.0])).sigma).all()
+    f = sol.field(np.array([1.0, 0.5, 2.0]), np.array([0.0, 0.0, 0.0]))
+    assert np.isnan(f.sigma[0]).all() and np.isfinite(f.sigma[1:]).all()
+    assert any("at a tip: NaN" in n for n in f.notes) and any("upper face" in n for n in f.notes)
+    assert not sol.field(np.array([0.5]), np.array([0.3])).notes
     curv = solve("curvature", nu=NU, sigma=1.0, gamma0=0.1, gamma1=0.01, tol=1e-8)
     with pytest.raises(NotImplementedError, match="shear"):
         curv.field(np.array([0.5]), np.array([0.5]))
