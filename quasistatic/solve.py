@@ -179,15 +179,16 @@ def check_arguments(model: str, *, nu: float, sigma: float, gamma0: float = 0.0,
     return params, method, tol, notes
 
 
-def _adapt(model, disc: Method, params, sign, fixed, tol, body_force) -> tuple:
+def _adapt(model, disc: Method, params, sign, fixed, tol, body_force, prob: Problem | None = None) -> tuple:
     """Solve at the fixed resolution, or climb the method's resolutions to ``tol``, with the
-    method's own limits of the estimate applied (:class:`~quasistatic.numerics.estimates.Adapted`)."""
+    method's own limits of the estimate applied (:class:`~quasistatic.numerics.estimates.Adapted`);
+    ``prob``: another discretised problem on the method's ladder (a face load, :func:`solve_under_load`)."""
     first = disc.first
     start = disc.hook("start")
     if fixed is None and start is not None:
         first, fixed = start(params, sign, tol, first, disc.cap)
     floor = disc.hook("estimate_floor")
-    prob = problem(model, disc, params, sign, body_force)
+    prob = prob or problem(model, disc, params, sign, body_force)
     ladder = disc.ladder
     if fixed is not None:
         adapted = at_fixed(prob, ladder, fixed, disc.order, floor)
@@ -339,28 +340,17 @@ def solve_under_load(model: str, load, *, nu: float, sigma: float, gamma0: float
     if tol is None and terms is None:
         tol = DEFAULT_TOL
 
-    def discretise(p, sign=-1.0, body=None):
-        return hpload.solve_under_load(p, params.gamma0, params.zeta1, load, factor=params.sigma)
-
     def tip_values(rep, system) -> dict:
         out = {"tip_slope": float(rep.tip_slope), "tip_curvature": float(rep.tip_curvature),
                "crack_volume": crack_volume(rep)}
         out["energy_release_rate"] = MODELS[model].tip_flux(params, -1.0, out)
         out["tip_energy_flux"] = out["energy_release_rate"]
         return out
-    prob = Problem(lambda r: discretise(r), tip_values, lambda rep: float(rep.tip_slope), "tip_slope")
-    if terms is not None:
-        fixed = _check_resolution("terms", terms, disc.minimum, disc.maximum, "hp")
-        adapted = at_fixed(prob, disc.ladder, fixed, disc.order, hpload.estimate_floor)
-    else:
-        first, fixed = hpload.start(params, -1.0, tol, disc.first, disc.cap)
-        adapted = (at_fixed(prob, disc.ladder, fixed, disc.order, hpload.estimate_floor) if fixed is not None
-                   else refine(prob, dataclasses.replace(disc.ladder, first=first), tol, disc.order,
-                               also=MODELS[model].tol_also, rounding=hpload.estimate_floor))
-    why = hpload.unestimated(params, -1.0, adapted.rep)
-    if why:
-        adapted.estimates = {k: math.inf for k in adapted.estimates}
-        adapted.notes.append(why)
+    prob = Problem(lambda p: hpload.solve_under_load(p, params.gamma0, params.zeta1, load, factor=params.sigma),
+                   tip_values, lambda rep: float(rep.tip_slope), "tip_slope")
+    fixed = None if terms is None else _check_resolution("terms", terms, disc.minimum, disc.maximum, "hp")
+    # the far field's hp ladder, start, estimate floor and limits (the hooks of quasistatic.methods.hp)
+    adapted = _adapt(model, disc, params, -1.0, fixed, tol, None, prob)
     rep, system = adapted.rep, adapted.system
     _check_finite_values(model, rep, adapted.values, system.condition_number)
     near = system.condition_number > NEAR_SINGULAR_FACTOR * disc.condition_scale(params, rep.resolution)

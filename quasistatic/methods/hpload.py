@@ -36,17 +36,14 @@ from numpy.polynomial import legendre as leg
 
 from ..loads import FaceLoad
 from ..numerics.linalg import FactoredSystem, equilibrated, solve_equilibrated
-from .hp import (  # noqa: F401  (the method's interface, as hp's)
+from .hp import (
     RATIO,
     HpSeries,
     TipMesh,
     _enrichment,
     _shape_coefficients,
     element_moments,
-    estimate_floor,
     levels_for,
-    start,
-    unestimated,
 )
 
 #: how far the grading toward a breakpoint goes, relative to the half-gap it starts from: a point

@@ -375,3 +375,16 @@ def test_a_zip_sweep_has_no_grid_to_unstack(tmp_path):
     p = cli("export", str(out), "--netcdf", str(tmp_path / "z.nc"), "--grid")
     assert p.returncode == 2 and "zip" in p.stderr and len(p.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "z.nc").exists()
+
+
+def test_export_grid_of_a_history_is_refused_in_one_line_naming_the_flag(tmp_path):
+    from propagate.drivers.run import simulate
+    from propagate.scene import parse_scene
+    from tests.propagate.scenes import GRIFFITH
+    h5 = tmp_path / "h.h5"
+    simulate(parse_scene(GRIFFITH), out=str(h5))
+    out = tmp_path / "h.nc"
+    out.write_text("keep")
+    p = cli("export", str(h5), "--netcdf", str(out), "--grid", "--force")
+    assert p.returncode == 2 and "--grid" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert out.read_text() == "keep"
