@@ -24,20 +24,35 @@ from .models import MODELS
 
 def _principal_value(f, x: float, points=()) -> float:
     """``PV int_{-1}^{1} f(r)/(r - x) dr`` by QUADPACK."""
+    return principal_value(f, x, -1.0, 1.0, points)
+
+
+def principal_value(f, x: float, lo: float, hi: float, points=()) -> float:
+    """``PV int_lo^hi f(r)/(r - x) dr`` by QUADPACK (``x`` inside): the Cauchy weight on a window
+    around ``x``, adaptive Gauss-Kronrod on either side; ``points`` are breakpoints of ``f``."""
     from scipy import integrate
-    delta = 0.5 * min(1.0 - abs(x), 0.05)
-    lo, hi = x - delta, x + delta
+    half = 0.5 * (hi - lo)
+    delta = 0.5 * min(min(x - lo, hi - x), 0.05 * half)
+    a, b = x - delta, x + delta
     opts = {"limit": max(400, 2 * len(points) + 50), "epsabs": 1e-14, "epsrel": 1e-12}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", integrate.IntegrationWarning)
-        mid = integrate.quad(f, lo, hi, weight="cauchy", wvar=x, **opts)[0]
-        left_pts = [p for p in points if -1.0 < p < lo]
-        right_pts = [p for p in points if hi < p < 1.0]
-        left = integrate.quad(lambda r: f(r) / (r - x), -1.0, lo,
-                              points=left_pts or None, **opts)[0]
-        right = integrate.quad(lambda r: f(r) / (r - x), hi, 1.0,
-                               points=right_pts or None, **opts)[0]
+        mid = integrate.quad(f, a, b, weight="cauchy", wvar=x, **opts)[0]
+        left_pts = [p for p in points if lo < p < a]
+        right_pts = [p for p in points if b < p < hi]
+        left = integrate.quad(lambda r: f(r) / (r - x), lo, a, points=left_pts or None, **opts)[0]
+        right = integrate.quad(lambda r: f(r) / (r - x), b, hi, points=right_pts or None, **opts)[0]
     return left + mid + right
+
+
+def off_interval(f, x: float, lo: float, hi: float, points=()) -> float:
+    """``int_lo^hi f(r)/(r - x) dr`` for ``x`` outside ``[lo, hi]``, by QUADPACK."""
+    from scipy import integrate
+    pts = sorted({p for p in points if lo < p < hi})
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", integrate.IntegrationWarning)
+        return integrate.quad(lambda r: f(r) / (r - x), lo, hi, points=pts or None,
+                              limit=max(400, 2 * len(pts) + 50), epsabs=1e-14, epsrel=1e-12)[0]
 
 
 def residual_at(model: str, params, sign: float, rep, x: float, points=(), load=None) -> float:

@@ -1,0 +1,194 @@
+"""The result of a static solve with several cracks on one line: per-crack fields, per-tip
+quantities and their accuracy (issue 27, docs/collinear.md).
+
+Lengths are in units of the reference length ``L`` (:mod:`quasistatic.models.cracks`), stresses in
+units of ``E``; ``K`` in ``E sqrt(L)``, ``G`` in ``E L``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+from .models.cracks import Collinear
+from .models.lefm import irwin_flux
+from .residual import off_interval, principal_value
+
+SIDES = ("left", "right")
+
+
+def tip_key(quantity: str, crack: int, side: int) -> str:
+    """The name of one tip's quantity in ``tip_values`` and ``error_estimates``: ``G[0,right]``."""
+    return f"{quantity}[{crack},{SIDES[side]}]"
+
+
+class Tip(NamedTuple):
+    """One tip's quantities: where it is, the ligament ahead of it (``inf`` where none), ``G`` with
+    its error estimate, and ``K`` (LEFM) or the tip slope ``phi`` (constant tension), NaN where the
+    model has none."""
+
+    crack: int
+    side: str
+    x: float
+    gap_ahead: float
+    energy_release_rate: float
+    energy_release_rate_error: float
+    stress_intensity: float
+    tip_slope: float
+
+
+@dataclass
+class CollinearSolution:
+    """Cracks ``cracks`` under uniform face pressures ``pressures`` (the far field ``sigma`` is the
+    pressure ``sigma`` on every face), solved by ``method`` at ``resolution``.
+
+    ``tip_values`` and ``error_estimates`` are keyed by :func:`tip_key`; ``notes`` say what is not
+    to be trusted (tol not met, near-singular, interpenetration) and ``choices`` what was picked.
+    """
+
+    model: str
+    method: str
+    nu: float
+    gamma0: float
+    cracks: Collinear
+    pressures: tuple
+    rep: object
+    condition_number: float
+    tip_values: dict
+    error_estimates: dict
+    notes: list = field(default_factory=list)
+    choices: list = field(default_factory=list)
+    elapsed_s: float = 0.0
+
+    @property
+    def zeta1(self) -> float:
+        return 1.0 / (2.0 * (1.0 - self.nu**2))
+
+    @property
+    def resolution(self) -> int:
+        return self.rep.resolution
+
+    @property
+    def warnings(self) -> list:
+        return list(self.notes)
+
+    def slope(self, crack: int, x) -> np.ndarray:
+        """``phi = u2,1`` of the upper face of ``crack`` at ``x`` (inside it)."""
+        return self.rep.slope(crack, x)
+
+    def opening(self, crack: int, x) -> np.ndarray:
+        """``u2`` of the upper face of ``crack`` at ``x`` (0 outside it)."""
+        return self.rep.opening(crack, x)
+
+    def crack_volume(self, crack: int) -> float:
+        """``Delta V = int [u2] dx`` of one crack (both faces), units of ``L^2``."""
+        return self.rep.crack_volume(crack)
+
+    def profile(self, crack: int, points: int = 201) -> tuple[np.ndarray, np.ndarray]:
+        """``(x, u2)`` of one crack on points clustered toward both tips (``x = c + a cos theta``)."""
+        c = self.cracks.cracks[crack]
+        theta = np.linspace(math.pi, 0.0, points)
+        x = c.centre + c.half_length * np.cos(theta)
+        x[0], x[-1] = c.left, c.right
+        return x, self.opening(crack, x)
+
+    @property
+    def tips(self) -> list[Tip]:
+        """Every tip, crack by crack, left tip first (:meth:`Collinear.tips`)."""
+        out = []
+        for k, side, x in self.cracks.tips():
+            g = self.tip_values[tip_key("G", k, side)]
+            out.append(Tip(k, SIDES[side], x, self.cracks.tip_gaps(k)[side], g,
+                           self.error_estimates.get(tip_key("G", k, side), math.nan),
+                           self.tip_values.get(tip_key("K", k, side), math.nan),
+                           self.tip_values.get(tip_key("phi", k, side), math.nan)))
+        return out
+
+    def energy_release_rate(self, crack: int, side: int) -> float:
+        """``G`` of one tip (``side`` 0 left, 1 right), units of ``E L``: Irwin's (6.4) from its ``K``
+        (LEFM) or ``gamma0 phi_tip^2`` (E3) (constant tension); equal to ``(1/2) sum_p p dDelta V/dl``
+        at fixed loads, ``l`` that tip's advance alone (Q6, tested)."""
+        return float(self.tip_values[tip_key("G", crack, side)])
+
+    def residual(self, points: int = 5) -> float:
+        """``max |gamma0 phi' + zeta1 sum_m H_m[phi_m] + p_k|`` at ``points`` points of every crack that
+        are no collocation points, over the largest pressure.  The transforms by QUADPACK
+        (:mod:`quasistatic.residual`): for a row with the cotangent kernel itself, split on the own
+        crack into ``1/d`` (the Cauchy weight) and ``(pi/W) cot(pi d/W) - 1/d`` evaluated as it stands,
+        independent of the method's images and series (Q3)."""
+        scale = max(max(abs(p) for p in self.pressures), 1e-300)
+        period = self.cracks.period
+        worst = 0.0
+        for k, ck in enumerate(self.cracks.cracks):
+            for frac in np.linspace(-0.9, 0.9, points) + 0.0123:
+                x = ck.centre + frac * ck.half_length
+                h = 0.0
+                for m, cm in enumerate(self.cracks.cracks):
+                    f = lambda t, m=m: float(self.slope(m, t))
+                    if m == k:
+                        h += principal_value(f, x, cm.left, cm.right)
+                    if period is None:
+                        if m != k:
+                            h += off_interval(f, x, cm.left, cm.right)
+                        continue
+                    own = 1.0 if m == k else 0.0
+                    kernel = lambda t, x=x, own=own: (math.pi / period) / math.tan(math.pi * (t - x) / period) - own / (t - x)
+                    h += _regular(lambda t, f=f, kernel=kernel: f(t) * kernel(t), cm.left, cm.right)
+                r = self.zeta1 * h / math.pi + self.pressures[k]
+                if self.gamma0:
+                    r += self.gamma0 * float(self.rep.curvature(k, x))
+                worst = max(worst, abs(r))
+        return worst / scale
+
+    def interpenetration(self) -> str:
+        """Why an opening under tension is not physical (``u2 < 0`` somewhere), or ``""``."""
+        for k in range(self.cracks.count):
+            if self.pressures[k] <= 0.0:
+                continue
+            x, u = self.profile(k)
+            scale = max(float(np.abs(u).max()), 1e-300)
+            if u.min() < -1e-9 * scale:
+                return (f"faces of crack {k} interpenetrate: u2 = {u.min():.3e} < 0 at x = "
+                        f"{x[np.argmin(u)]:+.4f}")
+        return ""
+
+    def __repr__(self) -> str:
+        worst = max((t.energy_release_rate_error / max(abs(t.energy_release_rate), 1e-300) for t in self.tips),
+                    default=0.0)
+        return (f"<CollinearSolution {self.model} by {self.method}: {self.cracks.count} crack(s)"
+                f"{'' if self.cracks.period is None else f' per period {self.cracks.period:g}'}, "
+                f"resolution {self.resolution}, G to {worst:.1e} (relative), cond {self.condition_number:.1e}>")
+
+
+def _regular(f, lo: float, hi: float) -> float:
+    """``int_lo^hi f`` by QUADPACK (an integrable integrand)."""
+    import warnings
+
+    from scipy import integrate
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", integrate.IntegrationWarning)
+        return integrate.quad(f, lo, hi, limit=400, epsabs=1e-14, epsrel=1e-12)[0]
+
+
+def lefm_tip_values(rep, nu: float) -> dict:
+    """``K`` and ``G`` (6.4) of every tip of a :class:`~quasistatic.methods.collinear_lefm.ChebyshevCracks`."""
+    out = {}
+    for k, side, _ in rep.cracks.tips():
+        kk = rep.stress_intensity(k, side)
+        out[tip_key("K", k, side)] = kk
+        out[tip_key("G", k, side)] = irwin_flux(nu, kk)
+    return out
+
+
+def constant_tip_values(rep, gamma0: float) -> dict:
+    """``phi_tip`` and ``G = gamma0 phi_tip^2`` (E3) of every tip of a
+    :class:`~quasistatic.methods.collinear_hp.HpCracks`."""
+    out = {}
+    for k, side, _ in rep.cracks.tips():
+        phi = rep.tip_slope(k, side)
+        out[tip_key("phi", k, side)] = phi
+        out[tip_key("G", k, side)] = gamma0 * phi * phi
+    return out

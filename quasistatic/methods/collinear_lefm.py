@@ -1,0 +1,169 @@
+"""LEFM for cracks on one line by weighted Chebyshev collocation per crack (docs/collinear.md).
+
+On crack ``k`` (``t = c_k + a_k s``, ``s = cos theta``) the opening slope is
+``phi = F_k(s) / sqrt(1 - s^2)`` with ``F_k = sum_{j=1}^N c_kj T_j(s)``: the inverse square root is
+LEFM's tip singularity, and ``c_k0 = 0`` is the crack's closure ``int phi dt = pi a_k c_k0 = 0``
+(Q1).  The equation is (3.41) with ``gamma0 = 0`` on the union of the cracks,
+
+    zeta1 sum_m H_m[phi_m](x) = -p_k(x),   x on crack k,        H_m[f](x) = (1/pi) PV int_m f(t)/(t - x) dt,
+
+with ``p_k`` the load on crack ``k`` (the far field's ``sigma`` is a uniform pressure on every
+face).  The transforms are closed form (Q2): on the crack itself
+``H[T_j/w] = U_{j-1}(s)``, and at ``y = (x - c_m)/a_m`` off it
+``H[T_j/w] = -sgn(y)^(j+1) rho^j / sqrt(y^2 - 1)``, ``rho = 1/(|y| + sqrt(y^2 - 1))``.  ``|y| - 1`` is
+formed from tip distances (the ligament plus the point's distance from its own tip), so that the
+transform of a neighbour is exact however small the gap.  It is the neighbour's own tip
+singularity, seen across the ligament: as the gap ``g`` closes, ``F_k`` becomes nearly singular at
+``s = 1 + g/a_k`` and the Chebyshev coefficients fall like ``(1 + sqrt(2 g/a_k))^-j``, which the
+estimate of the tol loop sees (the resolution climbs like ``sqrt(a_k/g)``).
+
+The periodic row (period ``W``) adds the images of the cell's cracks: those at ``+-W, +-2W`` by the
+same closed forms, and the rest through the remainder of ``(pi/W) cot(pi d/W)`` (Q3),
+``R(d) = -(2/W) sum_j zeta(2j + 2, 3) (d/W)^(2j+1)``, analytic for ``|d| < 3W`` and integrated by
+Gauss-Chebyshev quadrature.
+
+Collocation at the ``N`` points ``s_i = cos(i pi/(N + 1))`` of every crack (Erdogan-Gupta); the
+resolution is ``N``, the terms per crack.  Tip quantities (Q4): ``K = -zeta1 F_k(1) sqrt(pi a_k)``
+at the right tip, ``zeta1 F_k(-1) sqrt(pi a_k)`` at the left one, in units of ``E sqrt(L)``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.special import zeta as hurwitz
+
+from ..models.cracks import Collinear
+from ..numerics.linalg import FactoredSystem, equilibrated, solve_equilibrated
+
+#: images of the row taken exactly on each side; the rest is the remainder (Q3)
+IMAGES = 2
+_REMAINDER_TERMS = 40
+
+
+def periodic_remainder(d: np.ndarray, period: float) -> np.ndarray:
+    """``R(d) = (pi/W) cot(pi d/W) - sum_{|m| <= IMAGES} 1/(d - m W)`` by its Taylor series (Q3),
+    ``-(2/W) sum_j zeta(2j + 2, IMAGES + 1) z^(2j+1)``, ``z = d/W``; for ``|z| < 1`` the terms fall
+    at least like ``(1/3)^(2j)``."""
+    z = np.asarray(d, float) / period
+    j = np.arange(_REMAINDER_TERMS)
+    coef = hurwitz(2.0 * j + 2.0, IMAGES + 1.0)
+    return -(2.0 / period) * np.polynomial.polynomial.polyval(z * z, coef) * z
+
+
+def points(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The collocation points ``s_i = cos(theta_i)`` and their distances from the left and right
+    ends in units of the half-length, ``1 + s = 2 cos^2(theta/2)``, ``1 - s = 2 sin^2(theta/2)``
+    (exact near the ends, where ``1 +- s`` would cancel)."""
+    theta = np.arange(1, terms + 1) * math.pi / (terms + 1)
+    return np.cos(theta), 2.0 * np.cos(0.5 * theta) ** 2, 2.0 * np.sin(0.5 * theta) ** 2
+
+
+def _off_interval(gap_plus: np.ndarray, half: float, right_of_point: bool, terms: int) -> np.ndarray:
+    """``H[T_j/w]`` (``j = 1..terms``, columns) of an interval of half-length ``half`` at points whose
+    distance from its nearer end is ``gap_plus`` (rows); ``right_of_point``: the interval lies to
+    the right of the points (``y < -1``)."""
+    delta = gap_plus / half                                   # |y| - 1, from distances
+    root = np.sqrt(delta * (2.0 + delta))                     # sqrt(y^2 - 1)
+    rho = 1.0 / (1.0 + delta + root)
+    j = np.arange(1, terms + 1)
+    sign = -1.0 if right_of_point else 1.0                    # sgn(y)
+    return -(sign ** (j + 1))[None, :] * rho[:, None] ** j[None, :] / root[:, None]
+
+
+def _shifted(cracks: Collinear):
+    """Every interval whose transform enters a cell's equations: ``(m, shift)`` for the cell's
+    cracks and, for a row, their images at ``shift = +-W, +-2W``."""
+    shifts = [0.0] if cracks.period is None else [i * cracks.period for i in range(-IMAGES, IMAGES + 1)]
+    return [(m, sh) for sh in shifts for m in range(cracks.count)]
+
+
+def assemble(cracks: Collinear, terms: int) -> np.ndarray:
+    """The matrix of ``sum_m H_m[phi_m]`` at every crack's points (rows crack by crack) on the
+    coefficients ``c_mj`` (columns crack by crack), without the factor ``zeta1``."""
+    n, N = cracks.count, terms
+    s, from_left, from_right = points(N)
+    theta = np.arange(1, N + 1) * math.pi / (N + 1)
+    own = np.sin(np.outer(theta, np.arange(1, N + 1))) / np.sin(theta)[:, None]   # U_{j-1}(s_i)
+    a = np.zeros((n * N, n * N))
+    for k, ck in enumerate(cracks.cracks):
+        rows = slice(k * N, (k + 1) * N)
+        dl, dr = from_left * ck.half_length, from_right * ck.half_length
+        for m, shift in _shifted(cracks):
+            cols = slice(m * N, (m + 1) * N)
+            cm = cracks.cracks[m]
+            if m == k and shift == 0.0:
+                a[rows, cols] += own
+            elif cm.left + shift > ck.centre:                  # to the right of crack k
+                a[rows, cols] += _off_interval((cm.left + shift - ck.right) + dr, cm.half_length, True, N)
+            else:
+                a[rows, cols] += _off_interval((ck.left - (cm.right + shift)) + dl, cm.half_length, False, N)
+    if cracks.period is not None:
+        a += _remainder_block(cracks, N, s)
+    return a
+
+
+def _remainder_block(cracks: Collinear, terms: int, s: np.ndarray) -> np.ndarray:
+    """``(1/pi) int_m (T_j/w) R(t - x) dt`` by ``terms + 24``-point Gauss-Chebyshev quadrature."""
+    n, N = cracks.count, terms
+    q = N + 24
+    sq = np.cos((2.0 * np.arange(1, q + 1) - 1.0) * math.pi / (2.0 * q))
+    tj = np.cos(np.outer(np.arccos(sq), np.arange(1, N + 1)))            # T_j(s_q)
+    out = np.zeros((n * N, n * N))
+    for k, ck in enumerate(cracks.cracks):
+        x = ck.centre + ck.half_length * s
+        for m, cm in enumerate(cracks.cracks):
+            t = cm.centre + cm.half_length * sq
+            r = periodic_remainder(t[None, :] - x[:, None], cracks.period)   # (points, nodes)
+            out[k * N:(k + 1) * N, m * N:(m + 1) * N] = (cm.half_length / q) * (r @ tj)
+    return out
+
+
+class ChebyshevCracks:
+    """The opening slopes of every crack (module docstring): ``coef[k, j - 1] = c_kj``."""
+
+    method = "chebyshev"
+
+    def __init__(self, cracks: Collinear, coef: np.ndarray, zeta1: float):
+        self.cracks, self.coef, self.zeta1 = cracks, np.asarray(coef, float), zeta1
+        self.resolution = self.coef.shape[1]
+        self._j = np.arange(1, self.resolution + 1)
+
+    def _local(self, k: int, x) -> np.ndarray:
+        c = self.cracks.cracks[k]
+        return (np.asarray(x, float) - c.centre) / c.half_length
+
+    def slope(self, k: int, x) -> np.ndarray:
+        """``phi`` on crack ``k`` at ``x`` (inside it)."""
+        s = np.clip(self._local(k, x), -1.0, 1.0)
+        theta = np.arccos(s)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.cos(np.multiply.outer(theta, self._j)) @ self.coef[k] / np.sin(theta)
+
+    def opening(self, k: int, x) -> np.ndarray:
+        """``u2 = int_left^x phi = -a_k sum_j c_kj sin(j theta)/j`` (0 outside the crack)."""
+        s = self._local(k, x)
+        theta = np.arccos(np.clip(s, -1.0, 1.0))
+        u = -self.cracks.cracks[k].half_length * (np.sin(np.multiply.outer(theta, self._j)) / self._j) @ self.coef[k]
+        return np.where(np.abs(s) <= 1.0, u, 0.0)
+
+    def crack_volume(self, k: int) -> float:
+        """``Delta V_k = 2 int u2 = -pi a_k^2 c_k1`` (both faces)."""
+        return float(-math.pi * self.cracks.cracks[k].half_length ** 2 * self.coef[k, 0])
+
+    def stress_intensity(self, k: int, side: int) -> float:
+        """(Q4): the tip's K in units of ``E sqrt(L)``."""
+        a = self.cracks.cracks[k].half_length
+        ends = self.coef[k].sum() if side == 1 else (self.coef[k] * (-1.0) ** self._j).sum()
+        return float((-1.0 if side == 1 else 1.0) * self.zeta1 * ends * math.sqrt(math.pi * a))
+
+
+def solve(cracks: Collinear, terms: int, zeta1: float, pressures) -> tuple[ChebyshevCracks, FactoredSystem]:
+    """(3.41) with ``gamma0 = 0`` at ``terms`` per crack; ``pressures[k]`` the uniform pressure on
+    crack ``k``'s faces (the far field's ``sigma`` on every crack)."""
+    n, N = cracks.count, terms
+    system = equilibrated(zeta1 * assemble(cracks, N))
+    rhs = -np.repeat(np.asarray(pressures, float), N)
+    coef = solve_equilibrated(system, rhs).reshape(n, N)
+    return ChebyshevCracks(cracks, coef, zeta1), system
