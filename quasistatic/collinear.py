@@ -90,14 +90,18 @@ def solve_collinear(model: str, *, centres=None, half_lengths=None, cracks: Coll
     keys = [tip_key("G", k, s) for k, s, _ in cracks.tips()]
     problem = Problem(discretise, values, lambda rep: values(rep, None)[keys[0]], keys[0])
     notes = []
+    if resolution is None:
+        tol = DEFAULT_TOL if tol is None else tol
+        if not 0.0 < tol < 1.0:
+            raise ValueError(f"tol must be in (0, 1), got {tol!r}")
+    if model == "constant" and tol is not None:
+        # where the single crack's measured convergence puts tol (docs/hp.md): the same elements
+        ladder = Ladder(min(ladder.cap, hp.start_degree(tol)), ladder.cap, ladder.minimum, ladder.step)
     if resolution is not None:
         if not isinstance(resolution, int) or not ladder.minimum <= resolution <= ladder.cap:
             raise ValueError(f"resolution must be an integer in [{ladder.minimum}, {ladder.cap}], got {resolution!r}")
         adapted = at_fixed(problem, ladder, resolution, order, rounding)
     else:
-        tol = DEFAULT_TOL if tol is None else tol
-        if not 0.0 < tol < 1.0:
-            raise ValueError(f"tol must be in (0, 1), got {tol!r}")
         adapted = refine(problem, ladder, tol, order, also=tuple(keys[1:]), rounding=rounding)
         notes += adapted.notes
     est = {k: adapted.estimates[k] for k in adapted.values}

@@ -153,6 +153,13 @@ def _enrichment_values(sigma: np.ndarray, rho: float) -> tuple[np.ndarray, np.nd
     return np.where(inside, sigma * logs, 0.0), np.where(inside, logs + 1.0, 0.0)
 
 
+def _log_integral(s, rho: float) -> np.ndarray:
+    """``F(s) = int_0^s sigma ln(sigma/rho) dsigma = s^2 ln(s/rho)/2 - s^2/4`` (``0 <= s <= rho``)."""
+    s = np.asarray(s, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(s > 0.0, 0.5 * s * s * np.log(s / rho) - 0.25 * s * s, 0.0)
+
+
 def _tip_rho(mesh: CrackMesh) -> float:
     return float(2.0 * mesh.h[0])
 
@@ -291,27 +298,22 @@ class HpCracks:
         return vals.reshape(x.shape)
 
     def opening(self, k: int, x) -> np.ndarray:
-        """``u2(x) = int_left^x phi`` by Gauss-Legendre on each element (closed form per piece)."""
+        """``u2(x) = int_left^x phi``, exact: each element's Legendre series integrated
+        (``legint``), the elements before ``x`` summed, and the enrichments' integrals in closed form,
+        ``F(s) = s^2 ln(s/rho)/2 - s^2/4`` (``int_0^s sigma ln(sigma/rho)``); 0 outside the crack."""
         x = np.asarray(x, float)
         flat = x.ravel()
-        c = self.cracks.cracks[k]
-        g, w = leg.leggauss(self.p + 12)
-        out = np.empty(flat.size)
-        for i, xi in enumerate(flat):
-            if not c.left < xi < c.right:
-                out[i] = 0.0
-                continue
-            # int_left^xi phi = (xi - left)/2 sum w phi(mid) on pieces split at the mesh nodes
-            nodes = np.unique(np.concatenate([[c.left], self._nodes(k), [xi]]))
-            nodes = nodes[(nodes >= c.left) & (nodes <= xi)]
-            lo, hi = nodes[:-1], nodes[1:]
-            t = 0.5 * (lo + hi)[:, None] + 0.5 * (hi - lo)[:, None] * g[None, :]
-            out[i] = float(np.sum(0.5 * (hi - lo)[:, None] * w[None, :] * self.slope(k, t)))
-        return out.reshape(x.shape)
-
-    def _nodes(self, k: int) -> np.ndarray:
-        mesh = self._meshes[k]
-        return np.concatenate([mesh.middle - mesh.h, [mesh.middle[-1] + mesh.h[-1]]])
+        c, mesh = self.cracks.cracks[k], self._meshes[k]
+        e, s, _, _ = self._locate(k, flat)
+        integ = leg.legint(self._coef[k], axis=0, lbnd=-1.0)              # int_{-1}^{s} per element
+        whole = leg.legval(1.0, integ) * mesh.h
+        before = np.concatenate([[0.0], np.cumsum(whole)])[e]             # the elements left of e
+        inside = np.einsum("ik,ki->i", leg.legvander(np.clip(s, -1.0, 1.0), self.p + 1), integ[:, e]) * mesh.h[e]
+        rho = _tip_rho(mesh)
+        left_part = _log_integral(np.clip(flat - c.left, 0.0, rho), rho)
+        right_part = _log_integral(rho, rho) - _log_integral(np.clip(c.right - flat, 0.0, rho), rho)
+        u = before + inside + self._enr[k][0] * left_part + self._enr[k][1] * right_part
+        return np.where((flat > c.left) & (flat < c.right), u, 0.0).reshape(x.shape)
 
     def tip_slope(self, k: int, side: int) -> float:
         """``phi`` at the tip: the first (left) or last (right) nodal value."""

@@ -156,6 +156,29 @@ def element_moments(r: np.ndarray, dm, h, kmax: int) -> np.ndarray:
 _SERIES = np.arange(60)
 
 
+#: the far series' bands: beyond |y| = bound, this many terms reach rounding (|y|^-terms < 1e-17)
+_BANDS = ((1e4, 5), (64.0, 10), (16.0, 15), (2.0, 58))
+
+
+def _far_series(y: np.ndarray) -> np.ndarray:
+    """``sum_j y^-(j+1) / (j+2)^2`` by Horner's rule in ``w = 1/y``, with as many terms as the band
+    of ``|y|`` needs (:data:`_BANDS`); the terms of ``|y| > 2`` fall at least like ``2^-j``."""
+    out = np.empty_like(y)
+    ay = np.abs(y)
+    done = np.zeros(y.shape, dtype=bool)
+    for bound, terms in _BANDS:
+        sel = (ay > bound) & ~done
+        if not sel.any():
+            continue
+        w = 1.0 / y[sel]
+        acc = np.zeros_like(w)
+        for j in range(terms - 1, -1, -1):
+            acc = acc * w + 1.0 / (j + 2.0) ** 2
+        out[sel] = acc * w
+        done |= sel
+    return out
+
+
 def tip_log_moment(y: np.ndarray) -> np.ndarray:
     """``K(y) = int_0^1 u ln u / (u - y) du`` (principal value for ``0 < y < 1``): ``-1 + y J(y)``
     with ``J(y) = PV int_0^1 ln u/(u - y) du = ln y ln|1/y - 1| + pi^2/6 - spence(1/y)`` (``y > 0``),
@@ -165,7 +188,7 @@ def tip_log_moment(y: np.ndarray) -> np.ndarray:
     y = np.asarray(y, float)
     out = np.empty_like(y)
     big = np.abs(y) > 2.0
-    out[big] = (y[big, None] ** -(_SERIES + 1.0) / (_SERIES + 2.0) ** 2).sum(axis=1)
+    out[big] = _far_series(y[big])
     pos = ~big & (y > 0.0)
     yp = y[pos]
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -14,7 +14,7 @@ import math
 import mpmath
 import numpy as np
 import pytest
-from scipy.special import ellipe, ellipk
+from scipy.special import ellipe, ellipkm1
 
 from quasistatic import solve
 from quasistatic.collinear import solve_collinear
@@ -32,7 +32,7 @@ def two_equal_cracks(b: float, c: float) -> tuple[float, float]:
     ``b < |x| < c`` (Tada, Paris and Irwin 5.2; the Westergaard function
     ``sigma (z^2 - lambda^2)/sqrt((z^2 - b^2)(z^2 - c^2))``, ``lambda^2 = c^2 E(k)/K(k)``)."""
     k2 = 1.0 - (b / c) ** 2
-    ratio = ellipe(k2) / ellipk(k2)
+    ratio = ellipe(k2) / ellipkm1((b / c) ** 2)      # K(k2) from 1 - k2, exact as b -> 0
     k = math.sqrt(k2)
     outer = SIGMA * math.sqrt(math.pi * c) * (1.0 - ratio) / k
     inner = SIGMA * math.sqrt(math.pi * c) * (ratio - (b / c) ** 2) / (k * math.sqrt(b / c))
