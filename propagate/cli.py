@@ -827,6 +827,8 @@ def build_parser() -> argparse.ArgumentParser:
                                    "  driving_force.png   against the resistance (energy, griffith), or\n"
                                    "  tip_stress.png      against its threshold (ccts)\n"
                                    "  time.png, energy.png  dynamic runs: a, v/c_R, load and the energy budget in time\n"
+                                   "Several cracks: profiles.png (every crack), dissipation.png, and per tip\n"
+                                   "  tip_positions.png, tip_release_rates.png, tip_critical_loads.png\n"
                                    "Of a sweep: one heat map of --output over --x and --y per value of the other\n"
                                    "swept parameters.  Only figures that would be replaced need --force.")
     p.add_argument("history", help="history or sweep results file (HDF5)")

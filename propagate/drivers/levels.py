@@ -31,7 +31,7 @@ import numpy as np
 from ..files.history import Event, History, MemoryWriter
 from ..physics.criteria import TipState, make_criterion, not_a_number
 from ..physics.tipstates import AHEAD_R, StaticTips
-from .stepping import stepping
+from .stepping import step_until_done
 
 log = logging.getLogger(__name__)
 
@@ -250,12 +250,7 @@ class QuasiStaticSimulation:
             return (f"level {min(k + 1, len(sc.loads))}/{len(sc.loads)} load={load:.4g} "
                     f"a={self.half_length(st.advances):.5g}" + (f" {last[-1].kind}" if last else ""))
 
-        with stepping(progress, min(bound, sc.max_steps), st.step, "step") as tick:
-            while not st.done:
-                k = st.k
-                st = self.step(st)
-                tick(lambda k=k, st=st: postfix(k, st), st.done)
-        return st
+        return step_until_done(self.step, st, progress, min(bound, sc.max_steps), postfix)
 
     def axes(self) -> dict:
         return {"x": self.x, "ahead_r": AHEAD_R}

@@ -15,16 +15,16 @@ import numpy as np
 
 from ..files.history import (
     DYNAMIC_DISSIPATION_FROM,
-    DYNAMIC_FIELDS,
     FORMAT_VERSION,
-    STEP_FIELDS,
     HDF5Writer,
     History,
     HistoryError,
     MemoryWriter,
     load,
+    step_fields,
 )
 from ..files.tee import TeeWriter
+from .collinear import CollinearSimulation
 from .dynamic import DynamicSimulation
 from .levels import QuasiStaticSimulation
 
@@ -32,6 +32,12 @@ log = logging.getLogger(__name__)
 
 #: the driver of each ``dynamics.mode``
 DRIVERS = {"quasi-static": QuasiStaticSimulation, "dynamic": DynamicSimulation}
+
+
+def driver_for(scene):
+    """The driver of ``scene``: :data:`DRIVERS` by its mode, or the several-crack loop
+    (:class:`~propagate.drivers.collinear.CollinearSimulation`) for a ``[[crack]]`` list or a row."""
+    return CollinearSimulation if scene.layout is not None else DRIVERS[scene.mode]
 
 
 def simulate(scene, *, progress: bool = False, out: str | None = None, force: bool = False,
@@ -49,7 +55,7 @@ def simulate(scene, *, progress: bool = False, out: str | None = None, force: bo
     if isinstance(scene, (str, os.PathLike)):
         from ..scene import load_scene
         scene = load_scene(os.fspath(scene))
-    return drive(DRIVERS[scene.mode], scene, out=out, force=force, progress=progress, observers=observers,
+    return drive(driver_for(scene), scene, out=out, force=force, progress=progress, observers=observers,
                  flush=flush)
 
 
@@ -87,22 +93,39 @@ def drive(driver, scene, *, out: str | None = None, force: bool = False, resumed
     return hist
 
 
+def _check_levels(s: dict, scene, problems: list) -> None:
+    k = s["load_index"]
+    if np.any((k < 0) | (k >= len(scene.loads))) or not np.array_equal(s["load"], scene.loads[np.clip(k, 0, None)
+                                                                                              % len(scene.loads)]):
+        problems.append("the stored loads are not the scene's load levels")
+
+
+def _check_collinear_rows(hist: History, scene, problems: list) -> None:
+    """Several cracks: the load levels, and the tips where ``X0 -+ advances da`` puts them."""
+    s = hist.steps
+    _check_levels(s, scene, problems)
+    lay = scene.layout
+    if s["tip_position"].shape[1] != 2 * lay.count:
+        problems.append(f"the stored rows hold {s['tip_position'].shape[1]} tips, the scene's layout {2 * lay.count}")
+        return
+    x0 = np.array([c + side * a for c, a in zip(lay.centres, lay.a0s, strict=True) for side in (-1.0, 1.0)])
+    pos = x0 + np.tile([-1.0, 1.0], lay.count) * s["tip_advances"] * np.repeat(np.asarray(lay.das, float), 2)
+    stored = s["tip_position"]
+    if not np.array_equal(np.where(s["tip_active"] == 1, pos, np.nan), stored, equal_nan=True):
+        problems.append("the stored tip positions are not X0 -+ advances da of the scene's cracks")
+
+
 def _check_rows(hist: History, scene, path: str) -> None:
     """The stored rows must be those of the stored scene (a crafted or mixed-up file is refused)."""
     s, n = hist.steps, len(hist)
     if not n:
         return
     problems = []
-    if s["half_length"][0] != scene.a0:
+    if scene.layout is not None:
+        _check_collinear_rows(hist, scene, problems)
+    elif s["half_length"][0] != scene.a0:
         problems.append(f"the first half-length {s['half_length'][0]!r} is not crack.a0 = {scene.a0!r}")
-    if scene.mode == "quasi-static":
-        k = s["load_index"]
-        if np.any((k < 0) | (k >= len(scene.loads))) or not np.array_equal(s["load"], scene.loads[np.clip(k, 0, None)
-                                                                                                  % len(scene.loads)]):
-            problems.append("the stored loads are not the scene's load levels")
-        if not np.array_equal(s["half_length"], scene.a0 + s["advances"] * scene.da):
-            problems.append("the stored half-lengths are not a0 + advances da")
-    else:
+    if scene.mode == "dynamic":
         # every row but an ended run's last is at an output time of the scene (dynamics.outputs and
         # the load history's span set them), bit for bit
         times = np.linspace(scene.load_history.start, scene.load_history.end, scene.dynamics.outputs)
@@ -112,6 +135,10 @@ def _check_rows(hist: History, scene, path: str) -> None:
         elif n > scene.dynamics.outputs or not np.array_equal(s["time"][:on_grid], times[:on_grid]):
             problems.append("the stored times are not the scene's output times (dynamics.outputs, load.times, "
                             "load.duration)")
+    elif scene.layout is None:
+        _check_levels(s, scene, problems)
+        if not np.array_equal(s["half_length"], scene.a0 + s["advances"] * scene.da):
+            problems.append("the stored half-lengths are not a0 + advances da")
     if not np.array_equal(s["step"], np.arange(n)):
         problems.append("the step numbers are not 0, 1, 2, ...")
     if hist.profiles["x"].size != scene.profile_points:
@@ -141,13 +168,13 @@ def resume(path: str, *, progress: bool = False, observers=(), flush: tuple | No
             raise HistoryError(f"{path}: a dynamic history of format_version {version}, whose dissipation columns "
                                "held (released - surface) / 2; these now hold the (5.10) dissipation: run the "
                                "scene again (nothing was changed)")
-        columns = {**STEP_FIELDS, **(DYNAMIC_FIELDS if scene.mode == "dynamic" else {})}
+        columns = step_fields(scene)
         missing = [k for k in columns if k not in hist.steps]
         if missing:
             raise HistoryError(f"{path}: the column /steps/{missing[0]} is missing, so the rows cannot be "
                                "continued (nothing was changed)")
         _check_rows(hist, scene, path)
-        return drive(DRIVERS[scene.mode], scene, out=path, resumed=hist, progress=progress, observers=observers,
+        return drive(driver_for(scene), scene, out=path, resumed=hist, progress=progress, observers=observers,
                      flush=flush, lock=lock)
     finally:
         lock.release()

@@ -52,3 +52,15 @@ def stepping(progress: bool, total: int, initial: int, unit: str):
         finally:
             if bar is not None:
                 bar.close()
+
+
+def step_until_done(step, state, progress: bool, total: int, postfix):
+    """``state = step(state)`` until ``state.done``, through :func:`stepping` (progress bar, stop
+    requests between steps); ``postfix(k, state)`` describes the bar after a step at level ``k``.
+    The load-level loops of one crack and of several share it."""
+    with stepping(progress, total, state.step, "step") as tick:
+        while not state.done:
+            k = state.k
+            state = step(state)
+            tick(lambda k=k, st=state: postfix(k, st), state.done)
+    return state

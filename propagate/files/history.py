@@ -13,6 +13,15 @@ The HDF5 layout (``format = "propagate-history"``):
   (:data:`PROFILE_FIELDS`);
 * ``/events``: a compound table of step, kind, half_length, load, message.
 
+Several cracks (``layout = "collinear"`` at the root, format version 5, issue 27): ``/steps`` holds
+the run's columns (:data:`COLLINEAR_STEP_FIELDS`: the load, the largest half-length, the largest
+``G`` and the smallest critical load over the tips, ...), per-tip columns ``(step, tip)``
+(:data:`TIP_FIELDS`) and per-crack columns ``(step, crack)`` (:data:`CRACK_FIELDS`) on the
+dimension scales ``/steps/tip`` and ``/steps/crack``; ``/profiles/crack_opening`` and
+``/profiles/crack_x1`` are ``(step, crack, x)``.  Tips and cracks keep the slots of the initial
+layout (crack ``k``'s tips are ``2k`` and ``2k + 1``); a coalescence leaves the two meeting tips and
+the right crack's slot inactive (``*_active = 0``, NaN values).
+
 ``/steps/step`` is written last in each step, and a step counts only once all
 datasets hold it: a file killed between two writes is read back up to its last
 complete step.
@@ -29,7 +38,9 @@ import numpy as np
 FORMAT = "propagate-history"
 FORMAT_VERSION = 4      # 3: events carry their time; dynamic histories (/steps/time, ... DYNAMIC_FIELDS)
                         # 4: a dynamic history's dissipation columns are the (5.10) dissipation
-READABLE_VERSIONS = (2, 3, 4)
+#: several cracks (the ``collinear`` layout) are version 5; one crack's files stay version 4
+COLLINEAR_VERSION = 5
+READABLE_VERSIONS = (2, 3, 4, 5)
 #: the first version whose dynamic histories hold the (5.10) dissipation in ``dissipation_total``
 #: (before, ``(released - surface) / 2``, which holds the kinetic and radiated energy too): an older
 #: dynamic history is read but not continued
@@ -106,9 +117,67 @@ PROFILE_FIELDS: dict[str, tuple[str, str, str]] = {
 AXES = {"x": "X1 / a on the faces, reference configuration (Chebyshev-Lobatto)",
         "ahead_r": "(x1 - a) / a ahead of the right tip"}
 
+#: the run's columns of a history of several cracks (``layout = "collinear"``)
+COLLINEAR_STEP_FIELDS: dict[str, tuple[str, str, str]] = {
+    "load_index": STEP_FIELDS["load_index"],
+    "load": STEP_FIELDS["load"],
+    "half_length": ("f8", "length", "the largest crack half-length (reference configuration)"),
+    "advances": ("i8", "1", "increments so far, summed over the tips"),
+    "critical_load": ("f8", "stress", "the smallest far-field load at which a tip's criterion holds"),
+    "driving_force": ("f8", "energy/area", "the largest G over the tips"),
+    "energy_release_rate": ("f8", "energy/area", "the largest G over the tips"),
+    "tip_energy_flux": ("f8", "energy/area", "the largest G over the tips (these models' tip flux)"),
+    "dissipation": ("f8", "energy/thickness", "of this step's increments, summed over the tips (trapezoidal)"),
+    "dissipation_total": ("f8", "energy/thickness", "running total over the tips"),
+    "dissipation_body_total": ("f8", "energy/thickness", "running total over the tips (the whole body)"),
+    "cracks": ("i8", "1", "cracks in the layout (fewer after coalescences)"),
+    "grew": ("i1", "bool", "some tip advanced after this step"),
+    "admissible": STEP_FIELDS["admissible"],
+    "relative_error_estimate": ("f8", "1", "the largest relative error estimate of a tip's G"),
+    "condition_number": STEP_FIELDS["condition_number"],
+    "resolution": ("i8", "1", "Chebyshev terms per crack (lefm) or hp degree (constant)"),
+    "ended": STEP_FIELDS["ended"],
+    "step": STEP_FIELDS["step"],
+}
+#: per-tip columns ``(step, tip)``: tip ``2k`` is crack ``k``'s left tip, ``2k + 1`` its right one
+TIP_FIELDS: dict[str, tuple[str, str, str]] = {
+    "tip_position": ("f8", "length", "the tip's position X1 on the line (reference configuration)"),
+    "tip_advances": ("i8", "1", "increments of this tip so far"),
+    "tip_release_rate": ("f8", "energy/area", "G of this tip at this load (compliance of its own advance)"),
+    "tip_error": ("f8", "1", "relative error estimate of this tip's G"),
+    "tip_critical_load": ("f8", "stress", "far-field load at which this tip's criterion holds"),
+    "tip_gap": ("f8", "length", "the ligament ahead of this tip (inf: none)"),
+    "tip_grew": ("i1", "bool", "this tip advanced after this step"),
+    "tip_active": ("i1", "bool", "the tip exists (0 once it met another in a coalescence)"),
+}
+#: per-crack columns ``(step, crack)``
+CRACK_FIELDS: dict[str, tuple[str, str, str]] = {
+    "crack_centre": ("f8", "length", "the crack's centre (reference configuration)"),
+    "crack_half_length": ("f8", "length", "the crack's half-length (reference configuration)"),
+    "crack_volume": ("f8", "area", "Delta V = int [u2] dx of this crack at this load"),
+    "crack_active": ("i1", "bool", "the crack exists (0 once merged into its left neighbour)"),
+}
+#: per-step profiles of several cracks: ``(step, crack, x)``
+COLLINEAR_PROFILE_FIELDS: dict[str, tuple[str, str, str]] = {
+    "crack_opening": ("x", "length", "u2 on the upper face of each crack"),
+    "crack_x1": ("x", "length", "X1 of each crack's profile points (reference configuration)"),
+}
+#: the extra dimension of each 2-D step column and of the collinear profiles
+DIMS = {**{k: "tip" for k in TIP_FIELDS}, **{k: "crack" for k in CRACK_FIELDS}}
+SCALES = ("tip", "crack")
+
+
+def collinear(scene) -> bool:
+    """Whether a scene runs several cracks (or a row) and writes the collinear layout."""
+    return getattr(scene, "layout", None) is not None
+
+
+def profile_fields(scene) -> dict[str, tuple[str, str, str]]:
+    return COLLINEAR_PROFILE_FIELDS if collinear(scene) else PROFILE_FIELDS
+
 #: kind of unit -> its powers of (stress, length, time)
 _POWERS = {"1": (0, 0, 0), "bool": (0, 0, 0), "stress": (1, 0, 0), "length": (0, 1, 0), "time": (0, 0, 1),
-           "1/length": (0, -1, 0), "energy/area": (1, 1, 0), "energy/thickness": (1, 2, 0),
+           "1/length": (0, -1, 0), "area": (0, 2, 0), "energy/area": (1, 1, 0), "energy/thickness": (1, 2, 0),
            "length/time": (0, 1, -1), "stress/time": (1, 0, -1), "energy/(thickness time)": (1, 2, -1)}
 
 
@@ -116,6 +185,8 @@ def step_fields(scene) -> dict[str, tuple[str, str, str]]:
     """:data:`STEP_FIELDS` (with :data:`DYNAMIC_FIELDS` in dynamic runs) as they describe this
     scene's rows: under a wedge (``load.pattern``) the load factor is a force per unit thickness
     (stress times length), not a stress."""
+    if collinear(scene):
+        return {**COLLINEAR_STEP_FIELDS, **TIP_FIELDS, **CRACK_FIELDS}
     fields = {**DYNAMIC_FIELDS, **STEP_FIELDS} if scene.mode == "dynamic" else dict(STEP_FIELDS)
     fl = scene.face_load
     if fl is not None and fl.factor_unit == "force":
@@ -217,6 +288,7 @@ class History:
             if n else 0.0,
             "stopped_by_admissibility": self.stopped_by_admissibility,
             **(self._dynamic_summary() if "time" in s else {}),
+            **(self._collinear_summary() if "tip_position" in s else {}),
             "notes": list(self.notes),
             "events": [e.as_dict() for e in self.events],
         }
@@ -234,9 +306,17 @@ class History:
         from ..scene import parse_scene
         units = self.units()
         known = {**DYNAMIC_FIELDS, **step_fields(parse_scene(self.scene_text))}
-        df = pd.DataFrame({k: (v.astype(bool) if known[k][1] == "bool" else v)
-                           for k, v in self.steps.items() if k != "step"},
-                          index=pd.Index(self.steps["step"], name="step"))
+        columns = {}
+        for k, v in self.steps.items():
+            if k == "step":
+                continue
+            v = v.astype(bool) if known[k][1] == "bool" else v
+            if v.ndim == 2:              # several cracks: one column per tip or crack slot, k[i]
+                columns.update({f"{k}[{i}]": v[:, i] for i in range(v.shape[1])})
+            else:
+                columns[k] = v
+        df = pd.DataFrame(columns, index=pd.Index(self.steps["step"], name="step"))
+        known.update({c: known[c.split("[")[0]] for c in columns if "[" in c})
         df.attrs["units"] = {k: cf_units(known[k][1], units) for k in df.columns}
         return df
 
@@ -257,19 +337,35 @@ class History:
             if k == "step":
                 continue
             _, kind, long_name = known[k]
-            data[k] = ("step", v.astype(bool) if kind == "bool" else v,
+            data[k] = (("step", DIMS[k]) if k in DIMS else "step", v.astype(bool) if kind == "bool" else v,
                        {"units": cf_units(kind, units), "long_name": long_name})
-        for k, (axis, kind, long_name) in PROFILE_FIELDS.items():
-            data[k] = (("step", axis), self.profiles[k], {"units": cf_units(kind, units), "long_name": long_name})
+        several = "crack_opening" in self.profiles
+        for k, (axis, kind, long_name) in (COLLINEAR_PROFILE_FIELDS if several else PROFILE_FIELDS).items():
+            dims = ("step", "crack", axis) if several else ("step", axis)
+            data[k] = (dims, self.profiles[k], {"units": cf_units(kind, units), "long_name": long_name})
         coords = {"step": self.steps["step"],
-                  "x": ("x", self.profiles["x"], {"units": "1", "long_name": AXES["x"]}),
-                  "ahead_r": ("ahead_r", self.profiles["ahead_r"], {"units": "1", "long_name": AXES["ahead_r"]})}
+                  **{a: (a, self.profiles[a], {"units": "1", "long_name": AXES[a]}) for a in AXES if a in self.profiles}}
+        if several:
+            coords["tip"] = ("tip", np.arange(self.steps["tip_position"].shape[1]),
+                             {"long_name": "tip slot of the initial layout: 2k left, 2k + 1 right tip of crack k"})
+            coords["crack"] = ("crack", np.arange(self.steps["crack_centre"].shape[1]),
+                               {"long_name": "crack slot of the initial layout"})
         if "time" in data:                 # a dynamic run: time is a coordinate along step (ds.swap_dims)
             coords["time"] = data.pop("time")
         attrs = {"scene": self.scene_text, "notes": "\n".join(self.notes), "Conventions": "CF-1.8",
                  "events": json.dumps([e.as_dict() for e in self.events])}
         attrs.update({k: v for k, v in self.meta.items() if isinstance(v, (str, int, float)) and k != "scene"})
         return xr.Dataset(data, coords=coords, attrs=attrs)
+
+    def _collinear_summary(self) -> dict:
+        """Several cracks: how many at the start and the end, and where the tips ended."""
+        s, n = self.steps, len(self)
+        if not n:
+            return {}
+        last = s["tip_position"][-1]
+        return {"cracks": f"{int(s['cracks'][0])} at the start, {int(s['cracks'][-1])} at the end",
+                "final_tips": ", ".join(f"{x:.6g}" for x in last[np.isfinite(last)]),
+                "coalescences": sum(e.kind == "coalescence" for e in self.events)}
 
     def _dynamic_summary(self) -> dict:
         """Time, speed and the closed energy budget of a dynamic run (docs/dynamics.md)."""
@@ -319,12 +415,20 @@ class MemoryWriter:
         pass
 
     def history(self, scene_text: str) -> History:
-        known = {**STEP_FIELDS, **DYNAMIC_FIELDS}
-        keys = [k for k in known if k in STEP_FIELDS or (self.rows and k in self.rows[0])]
-        steps = {k: np.array([r[k] for r in self.rows], dtype=known[k][0]) for k in keys}
-        prof = dict(self.profile_axes)
-        for k, (axis, _, _) in PROFILE_FIELDS.items():
-            prof[k] = np.array([p[k] for p in self.profile_rows]).reshape(-1, self.profile_axes[axis].size)
+        if "crack" in self.profile_axes:                   # several cracks: the collinear layout
+            known, fields = {**COLLINEAR_STEP_FIELDS, **TIP_FIELDS, **CRACK_FIELDS}, COLLINEAR_PROFILE_FIELDS
+            keys = list(known)
+        else:
+            known, fields = {**STEP_FIELDS, **DYNAMIC_FIELDS}, PROFILE_FIELDS
+            keys = [k for k in known if k in STEP_FIELDS or (self.rows and k in self.rows[0])]
+        extra = {DIMS[k]: int(self.profile_axes[DIMS[k]]) for k in keys if k in DIMS}
+        steps = {k: np.array([r[k] for r in self.rows], dtype=known[k][0]).reshape(
+            -1, *((extra[DIMS[k]],) if k in DIMS else ())) for k in keys}
+        prof = {k: v for k, v in self.profile_axes.items() if k not in SCALES}
+        for k, (axis, _, _) in fields.items():
+            width = self.profile_axes[axis].size
+            shape = (-1, int(self.profile_axes["crack"]), width) if "crack" in self.profile_axes else (-1, width)
+            prof[k] = np.array([p[k] for p in self.profile_rows]).reshape(shape)
         return History(scene_text, steps, prof, list(self.events))
 
 
@@ -436,7 +540,7 @@ class HDF5Writer:
             got = f["steps/step"][n:]
             if not np.array_equal(got, [r["step"] for r in rows]):
                 raise OSError("the batch's step numbers did not read back")
-            for name in PROFILE_FIELDS:
+            for name in profiles[0]:
                 if not np.array_equal(f["profiles"][name][n:], np.array([p[name] for p in profiles]),
                                       equal_nan=True):
                     raise OSError(f"the batch's {name} profiles did not read back")
@@ -508,25 +612,38 @@ def _describe(d, kind: str, long_name: str, units: dict) -> None:
 
 def _build(f, scene, axes: dict) -> None:
     """The empty history layout (module docstring), with CF attributes and HDF5 dimension scales
-    (``/steps/step``, ``/profiles/step``, ``/profiles/x``, ``/profiles/ahead_r``) so that
-    ``xarray.open_dataset(path, group="steps", engine="h5netcdf")`` sees named dimensions."""
+    (``/steps/step``, ``/profiles/step``, ``/profiles/x``, ``/profiles/ahead_r``; for several cracks
+    ``/steps/tip`` and ``/steps/crack``) so that ``xarray.open_dataset(path, group="steps",
+    engine="h5netcdf")`` sees named dimensions."""
     import datetime
     units = scene.units
-    f.attrs.update(format=FORMAT, format_version=FORMAT_VERSION, Conventions="CF-1.8",
+    several = collinear(scene)
+    f.attrs.update(format=FORMAT, format_version=COLLINEAR_VERSION if several else FORMAT_VERSION,
+                   Conventions="CF-1.8",
                    created=datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
                    scene=scene.text, mode=scene.mode, notes="\n".join(scene.notes),
                    units_length=units["length"], units_stress=units["stress"], units_time=units["time"],
                    wall_time_s=0.0, **provenance())
+    if several:
+        f.attrs["layout"] = "collinear"
     g = f.create_group("steps")
+    widths = {name: int(axes[name]) for name in SCALES if name in axes}
     for name, (dt, kind, long_name) in step_fields(scene).items():
-        d = g.create_dataset(name, shape=(0,), maxshape=(None,), dtype=dt, chunks=(256,),
-                             fillvalue=-1 if name == "step" else 0)
+        extra = (widths[DIMS[name]],) if name in DIMS else ()
+        d = g.create_dataset(name, shape=(0, *extra), maxshape=(None, *extra), dtype=dt,
+                             chunks=(256, *extra), fillvalue=-1 if name == "step" else 0)
         _describe(d, kind, long_name, units)
     step = g["step"]
     step.make_scale("step")
+    for name, width in widths.items():
+        d = g.create_dataset(name, data=np.arange(width), chunks=(max(width, 1),))
+        _describe(d, "1", f"{name} slot of the initial layout", units)
+        d.make_scale(name)
     for name, d in g.items():
-        if name != "step":
+        if name != "step" and name not in SCALES:
             d.dims[0].attach_scale(step)
+            if name in DIMS:
+                d.dims[1].attach_scale(g[DIMS[name]])
             if scene.mode == "dynamic" and name != "time":
                 d.attrs["coordinates"] = "time"        # CF: xarray reads time as a coordinate
     p = f.create_group("profiles")
@@ -534,16 +651,25 @@ def _build(f, scene, axes: dict) -> None:
     _describe(pstep, "1", "step number of each profile row", units)
     pstep.make_scale("step")
     for name in ("x", "ahead_r"):
+        if name not in axes:
+            continue
         d = p.create_dataset(name, data=axes[name])
         _describe(d, "1", AXES[name], units)
         d.make_scale(name)
-    for name, (axis, kind, long_name) in PROFILE_FIELDS.items():
+    if several:
+        d = p.create_dataset("crack", data=np.arange(widths["crack"]))
+        _describe(d, "1", "crack slot of the initial layout", units)
+        d.make_scale("crack")
+    for name, (axis, kind, long_name) in profile_fields(scene).items():
         width = axes[axis].size
-        d = p.create_dataset(name, shape=(0, width), maxshape=(None, width), dtype="f8",
-                             chunks=(16, width), compression="gzip", compression_opts=4, shuffle=True)
+        extra = (widths["crack"],) if several else ()
+        d = p.create_dataset(name, shape=(0, *extra, width), maxshape=(None, *extra, width), dtype="f8",
+                             chunks=(16, *extra, width), compression="gzip", compression_opts=4, shuffle=True)
         _describe(d, kind, long_name, units)
         d.dims[0].attach_scale(pstep)
-        d.dims[1].attach_scale(p[axis])
+        if several:
+            d.dims[1].attach_scale(p["crack"])
+        d.dims[d.ndim - 1].attach_scale(p[axis])
     f.create_dataset("events", shape=(0,), maxshape=(None,), dtype=_event_dtype(), chunks=(64,))
 
 
@@ -551,7 +677,7 @@ def _batch(rows: list, profiles: list, events: list) -> dict:
     """The arrays of one batch, built once (a transaction applies them to two copies):
     ``{"steps": {name: 1-D}, "profiles": {name: 2-D}, "step": 1-D, "events": records or None}``."""
     steps = {name: np.array([r[name] for r in rows]) for name in rows[0]}
-    prof = {name: np.array([q[name] for q in profiles], dtype=float) for name in PROFILE_FIELDS}
+    prof = {name: np.array([q[name] for q in profiles], dtype=float) for name in profiles[0]}
     ev = np.array([(e.step, e.kind, e.half_length, e.load, e.message, e.time) for e in events],
                   dtype=_event_dtype()) if events else None
     return {"steps": steps, "profiles": prof, "step": np.asarray(steps["step"]), "events": ev}
@@ -582,10 +708,10 @@ def _append(f, n: int, batch: dict) -> None:
         _put(f.id, "events", d.shape[0], full if names == full.dtype.names else full[list(names)])
     g = f["steps"]
     for name in g:
-        if name != "step":
+        if name != "step" and name not in SCALES:
             _put(g.id, name, n, batch["steps"][name])
     p = f["profiles"]
-    for name in PROFILE_FIELDS:
+    for name in batch["profiles"]:
         _put(p.id, name, n, batch["profiles"][name])
     if "step" in p:
         _put(p.id, "step", n, batch["step"])
@@ -593,15 +719,25 @@ def _append(f, n: int, batch: dict) -> None:
 
 
 def _truncate(f, n: int) -> None:
-    for d in f["steps"].values():
-        d.resize((n,))
-    for name in PROFILE_FIELDS:
+    for name, d in f["steps"].items():
+        if name not in SCALES:
+            d.resize((n, *d.shape[1:]))
+    for name in _stored_profiles(f):
         d = f["profiles"][name]
-        d.resize((n, d.shape[1]))
+        d.resize((n, *d.shape[1:]))
     if "step" in f["profiles"]:
         f["profiles"]["step"].resize((n,))
     ev = f["events"][...]
     f["events"].resize((int(np.count_nonzero(ev["step"] < n)) if ev.size else 0,))
+
+
+def _is_collinear(f) -> bool:
+    return f.attrs.get("layout") in ("collinear", b"collinear")
+
+
+def _stored_profiles(f) -> dict:
+    """The profile fields of an open history file's layout."""
+    return COLLINEAR_PROFILE_FIELDS if _is_collinear(f) else PROFILE_FIELDS
 
 
 def _complete_steps(f) -> int:
@@ -609,8 +745,8 @@ def _complete_steps(f) -> int:
     step = f["steps/step"][...]
     ok = step == np.arange(step.size)
     n = int(np.argmin(ok)) if not ok.all() else int(step.size)
-    sizes = [d.shape[0] for d in f["steps"].values()]
-    sizes += [f["profiles"][k].shape[0] for k in PROFILE_FIELDS]
+    sizes = [d.shape[0] for name, d in f["steps"].items() if name not in SCALES]
+    sizes += [f["profiles"][k].shape[0] for k in _stored_profiles(f)]
     return min([n] + sizes)
 
 
@@ -669,32 +805,44 @@ def _validate_layout(f, path: str, version: int) -> None:
     for group in ("steps", "profiles"):
         if group not in f or not isinstance(f[group], h5py.Group):
             bad(f"/{group} is missing")
+    several = _is_collinear(f)
     known = {**STEP_FIELDS, **DYNAMIC_FIELDS, **{k: None for k in RENAMED}}
+    if several:
+        known = {**COLLINEAR_STEP_FIELDS, **TIP_FIELDS, **CRACK_FIELDS, **{k: ("i8",) for k in SCALES}}
     for name, d in f["steps"].items():
-        if not isinstance(d, h5py.Dataset) or d.ndim != 1 or d.dtype.kind not in "fiub" or d.chunks is None:
-            bad(f"/steps/{name} is not a 1-D chunked numeric array")
+        ndim = 2 if several and name in DIMS else 1
+        if not isinstance(d, h5py.Dataset) or d.ndim != ndim or d.dtype.kind not in "fiub" or d.chunks is None:
+            bad(f"/steps/{name} is not a {ndim}-D chunked numeric array")
         if name not in known:
             bad(f"/steps/{name} is not a quantity of a history")
+        if ndim == 2 and (DIMS[name] not in f["steps"] or d.shape[1] != f["steps"][DIMS[name]].shape[0]):
+            bad(f"/steps/{name} is not as wide as /steps/{DIMS[name]}")
         spec = known[name]
         if spec is not None and spec[0].startswith("i") and d.dtype.kind not in "iub":
             bad(f"/steps/{name} holds {d.dtype} where a history stores integers ({spec[0]})")
     # every column this program writes (version 3 on; a dynamic history's too), and the summary's of
     # version 2 (its relative error estimate under the old name)
     required = [*REQUIRED_STEPS, "resolution", "tip_energy_flux"] if version < 3 else list(STEP_FIELDS)
-    if "time" in f["steps"] or f.attrs.get("mode") in ("dynamic", b"dynamic"):
+    if several:
+        required = [*COLLINEAR_STEP_FIELDS, *TIP_FIELDS, *CRACK_FIELDS, *SCALES]
+    elif "time" in f["steps"] or f.attrs.get("mode") in ("dynamic", b"dynamic"):
         required += list(DYNAMIC_FIELDS)
     missing = [name for name in required if name not in f["steps"]]
     if not any(k in f["steps"] for k in ("relative_error_estimate", *RENAMED)):
         missing.append("relative_error_estimate")
     if missing:
         bad(f"/steps/{missing[0]} is missing")
-    for name, (axis, _, _) in PROFILE_FIELDS.items():
+    for name, (axis, _, _) in _stored_profiles(f).items():
         if name not in f["profiles"] or axis not in f["profiles"]:
             bad(f"/profiles/{name} or its axis /profiles/{axis} is missing")
         d, ax = f["profiles"][name], f["profiles"][axis]
-        if (not isinstance(d, h5py.Dataset) or d.ndim != 2 or d.dtype.kind != "f" or d.chunks is None
-                or ax.ndim != 1 or d.shape[1] != ax.shape[0]):
-            bad(f"/profiles/{name} is not a chunked (steps x {axis}) float array as wide as /profiles/{axis}")
+        ndim = 3 if several else 2
+        if (not isinstance(d, h5py.Dataset) or d.ndim != ndim or d.dtype.kind != "f" or d.chunks is None
+                or ax.ndim != 1 or d.shape[-1] != ax.shape[0]):
+            bad(f"/profiles/{name} is not a chunked ({'steps x crack' if several else 'steps'} x {axis}) float "
+                f"array as wide as /profiles/{axis}")
+        if several and d.shape[1] != f["steps"]["crack"].shape[0]:
+            bad(f"/profiles/{name} is not as wide as /steps/crack")
     ev = f.get("events")
     if not isinstance(ev, h5py.Dataset) or ev.dtype.names is None or "step" not in ev.dtype.names:
         bad("/events is not the event table")
@@ -736,9 +884,9 @@ def _read(f, path: str) -> tuple:
         raise HistoryError(f"{path}: HDF5 file but not a propagate history "
                            f"(root attribute format = {fmt!r}, expected {FORMAT!r})")
     version = _format_version(f.attrs.get("format_version", -1), path)
-    if version > FORMAT_VERSION:
+    if version > max(READABLE_VERSIONS):
         raise HistoryError(f"{path}: history format_version {version} is newer than this "
-                           f"program reads ({FORMAT_VERSION}); upgrade nanofracture")
+                           f"program reads ({max(READABLE_VERSIONS)}); upgrade nanofracture")
     if version < 1:
         raise HistoryError(f"{path}: missing or invalid format_version attribute")
     _validate_layout(f, path, version)
@@ -747,12 +895,13 @@ def _read(f, path: str) -> tuple:
                            f"version {READABLE_VERSIONS[0]} (its tip_energy_flux is Irwin's value, wrong for the "
                            "surface models, and its dissipation a left-point sum): run the scene again")
     n = _complete_steps(f)
-    steps = {k: f["steps"][k][:n] for k in {**STEP_FIELDS, **DYNAMIC_FIELDS} if k in f["steps"]}
+    columns = {**STEP_FIELDS, **DYNAMIC_FIELDS, **COLLINEAR_STEP_FIELDS, **TIP_FIELDS, **CRACK_FIELDS}
+    steps = {k: f["steps"][k][:n] for k in columns if k in f["steps"]}
     for old, new in RENAMED.items():                 # files written before a column was renamed
         if new not in steps and old in f["steps"]:
             steps[new] = f["steps"][old][:n]
-    prof = {k: f["profiles"][k][...] for k in ("x", "ahead_r")}
-    for k in PROFILE_FIELDS:
+    prof = {k: f["profiles"][k][...] for k in ("x", "ahead_r") if k in f["profiles"]}
+    for k in _stored_profiles(f):
         prof[k] = f["profiles"][k][:n]
     events = [_event_from_row(r) for r in f["events"][...] if int(r["step"]) < n]
     meta = {k: _text(v) for k, v in f.attrs.items()}
@@ -798,7 +947,7 @@ def load(path: str) -> History:
         scene = parse_scene(scene_text, source=f"{path}: scene attribute")
     except SceneError as exc:
         raise HistoryError(f"{path}: corrupt history, its scene does not parse ({exc})") from None
-    if n and scene.mode == "dynamic":
+    if n and (scene.mode == "dynamic" or scene.layout is not None):
         hist.final_half_length = float(steps["half_length"][-1])
     elif n:
         hist.final_half_length = scene.a0 + (int(steps["advances"][-1]) + int(steps["grew"][-1])) * scene.da

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from . import sections
+from . import layout, sections
 from .loading import LoadHistory
 from .schema import REQUIRED, SCHEMA, STORES_ENERGY, SceneError, check_value
 from .sections import Dynamics
@@ -76,6 +76,9 @@ class Scene:
     excess: object = None
     #: what the load factor multiplies (:mod:`quasistatic.loads`): the far field unless load.pattern says
     face_load: object = None
+    #: several cracks on one line or a periodic row (:class:`propagate.scene.layout.CrackLayout`);
+    #: None for the one crack of a [crack] table
+    layout: object = None
 
     @classmethod
     def from_dict(cls, data: dict, source: str = "scene dict") -> Scene:
@@ -98,7 +101,7 @@ class Scene:
         raw = tomllib.loads(self.text)
         for key, value in (changes or {}).items():
             section, _, name = key.rpartition(".")
-            (raw.setdefault(section, {}) if section else raw)[name] = _plain(value)
+            _table(raw, section, key)[name] = _plain(value)
         for section, table in sections.items():
             if not isinstance(table, dict):
                 raise SceneError(f"replace: {section}= must be a dict of keys of [{section}]")
@@ -120,6 +123,23 @@ class Scene:
         """``energy`` on a model with a stored energy (LEFM, constant, Steigmann-Ogden):
         ``G >= 2 (rho G_c + gamma_s)``."""
         return self.criterion == "energy" and self.model in STORES_ENERGY
+
+
+def _table(raw: dict, section: str, key: str) -> dict:
+    """The table a dotted key of :meth:`Scene.replace` names: the top level, a section, or one
+    ``[[crack]]`` entry (``crack[1].a0``)."""
+    import re
+    entry = re.fullmatch(r"crack\[(\d+)\]", section)
+    cracks = raw.get("crack")
+    if entry:
+        i = int(entry.group(1))
+        if not isinstance(cracks, list) or i >= len(cracks):
+            raise SceneError(f"replace: {key} names [[crack]] entry {i}, which this scene does not have")
+        return cracks[i]
+    if section == "crack" and isinstance(cracks, list):
+        raise SceneError(f"replace: {key}: this scene has [[crack]] entries; name one, e.g. crack[0]."
+                         f"{key.rpartition('.')[2]}")
+    return raw.setdefault(section, {}) if section else raw
 
 
 def _plain(value):
@@ -192,6 +212,7 @@ def parse_scene(text: str, source: str = "scene") -> Scene:
         raise SceneError(f"{source}: not valid TOML: {exc}") from None
     except RecursionError:
         raise SceneError(f"{source}: not a scene: its tables or arrays are nested too deeply") from None
+    raw, entries = layout.unfold(raw)
     values: dict[str, dict] = {}
     for key, data in raw.items():
         if key in SCHEMA and key:
@@ -218,10 +239,10 @@ def parse_scene(text: str, source: str = "scene") -> Scene:
             else:
                 out[k] = default
         values[section] = out
-    return _assemble(text, raw, values)
+    return _assemble(text, raw, values, entries)
 
 
-def _assemble(text: str, raw: dict, v: dict) -> Scene:
+def _assemble(text: str, raw: dict, v: dict, entries: list | None = None) -> Scene:
     """The scene from the schema-checked values ``v``, section by section (:mod:`propagate.scene.sections`)."""
     notes = []
     dynamic, loads, history = sections.mode_and_loads(v, raw)
@@ -231,6 +252,8 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
     model = sections.model(surf, kind, v["criterion"], raw, v["numerics"], body, notes)
     sections.numerics(v["numerics"], model, surf)
     pattern = sections.face_load(v, model, kind, dynamic)
+    cracks = layout.layout(v, entries)
+    layout.check_supported(cracks, v, model, kind, dynamic, pattern, body)
     dynamics = sections.dynamics(v["dynamics"], model, kind) if dynamic else None
     if dynamic:
         sections.time_scales(v, history)
@@ -258,7 +281,7 @@ def _assemble(text: str, raw: dict, v: dict) -> Scene:
         profile_points=int(v["output"]["profile_points"]), flush_steps=int(v["output"]["flush_steps"]),
         flush_seconds=float(v["output"]["flush_seconds"]), notes=tuple(notes),
         dynamics=dynamics, load_history=history, units=dict(v["units"]), body_force=body,
-        excess=derived, face_load=pattern)
+        excess=derived, face_load=pattern, layout=cracks)
 
 
 #: the largest scene or sweep file read: they are text of a few kilobytes

@@ -49,6 +49,20 @@ SCHEMA: dict[str, dict[str, tuple]] = {
         "a0": ((int, float), REQUIRED, "positive", "initial half-length"),
         "da": ((int, float), None, "positive",
                "quasi-static: tip advance per growth increment (each tip); required there"),
+        "centre": ((int, float), 0.0, "finite",
+                   "[[crack]] entries: the crack's centre on the line (a length); one [crack]: 0"),
+        "row": ((str,), "single", ("single", "periodic"),
+                "one crack, or an infinite periodic row of it with period crack.period (docs/collinear.md)"),
+        "period": ((int, float), None, "positive", "row = \"periodic\": the period W, > 2 a0"),
+    },
+    "cracks": {
+        "da": ((int, float), None, "positive",
+               "several cracks ([[crack]] entries): the tip advance of every crack without its own da"),
+        "coalescence_gap": ((int, float), None, "positive",
+                            ("several cracks: two facing tips merge when their ligament is at most this "
+                             "(default: the smallest da)")),
+        "period": ((int, float), None, "positive",
+                   "several cracks: repeat the [[crack]] entries with this period (a periodic row)"),
     },
     "load": {
         "start": ((int, float), None, "finite", "first far-field stress of a ramp"),

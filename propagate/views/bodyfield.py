@@ -31,6 +31,9 @@ def step_solution(scene, a: float, load: float):
     from quasistatic import solve
     fl = scene.face_load
     remote = fl is None or fl.kind == "remote"
+    if scene.layout is not None:
+        raise FieldError("the field of several cracks or a periodic row is not derived yet (one crack's is: "
+                         "docs/planefield.md; docs/collinear.md)")
     if scene.model not in ("lefm", "constant") or scene.body_force is not None:
         raise FieldError(f"the field of model {scene.model!r}"
                          + (" with a body force" if scene.body_force is not None else "")

@@ -5,6 +5,8 @@ Entities (rerun-sdk 0.41):
 * ``crack/upper``, ``crack/lower`` — ``LineStrips2D`` of the current faces
   ``(x1, +-u2 * exaggeration)``, dimensional;
 * ``crack/tips`` — ``Points2D`` at the current tips;
+* several cracks (issue 27): ``crack/upper``, ``crack/lower`` hold one strip per crack, ``crack/tips``
+  every tip, and ``history/tip_release_rate/<slot>`` each tip's ``G``;
 * ``stress/ahead`` — ``BarChart`` of ``sigma22`` against the distance ahead of the right
   tip (dimensional abscissa and bar widths), shown in a bar-chart view with axes;
 * ``history/<quantity>`` — ``Scalars`` of :data:`SCALARS` (the load among them, as a series);
@@ -103,9 +105,31 @@ class RerunLogger:
         if "time" in row:
             self.rec.set_time("time", duration=float(row["time"]))
 
+    def _cracks(self, row: dict, profile: dict) -> None:
+        """Several cracks (issue 27): every active crack's faces in one strip set, all active tips,
+        and each tip's ``G`` as ``history/tip_release_rate/<slot>``."""
+        rr = self.rr
+        x1, u2 = np.asarray(profile["crack_x1"]), np.asarray(profile["crack_opening"]) * self.exaggeration
+        live = [c for c in range(x1.shape[0]) if np.all(np.isfinite(x1[c]))]
+        self.rec.log("crack/upper", rr.LineStrips2D([np.c_[x1[c], u2[c]] for c in live], colors=[[66, 135, 245]]))
+        self.rec.log("crack/lower", rr.LineStrips2D([np.c_[x1[c], -u2[c]] for c in live], colors=[[245, 100, 66]]))
+        tips = np.asarray(row["tip_position"], float)
+        tips = tips[np.isfinite(tips)]
+        span = float(np.ptp(tips)) if tips.size > 1 else 1.0
+        self.rec.log("crack/tips", rr.Points2D(np.c_[tips, np.zeros_like(tips)], radii=[0.004 * span]))
+        for i, g in enumerate(np.asarray(row["tip_release_rate"], float)):
+            if np.isfinite(g):
+                self.rec.log(f"history/tip_release_rate/{i}", rr.Scalars(float(g)))
+        for k in SCALARS:
+            if k in row:
+                self.rec.log(f"history/{k}", rr.Scalars(float(row[k])))
+
     def step(self, row: dict, profile: dict) -> None:
         rr = self.rr
         self._time(row)
+        if "crack_opening" in profile:
+            self._cracks(row, profile)
+            return
         x1 = np.asarray(profile["face_x1"])
         u2 = np.asarray(profile["opening"]) * self.exaggeration
         self.rec.log("crack/upper", rr.LineStrips2D([np.c_[x1, u2]], colors=[[66, 135, 245]]))
@@ -228,7 +252,9 @@ def replay(history, path: str, exaggeration: float = 1.0, stress_map: bool = Fal
         row = {k: history.steps[k][i] for k in names}
         for ev in by_step.get(i, ()):
             log.event(ev)
-        log.step(row, {k: history.profiles[k][i] for k in ("opening", "face_x1", "stress_ahead")})
+        kept = ("crack_opening", "crack_x1") if "crack_opening" in history.profiles else (
+            "opening", "face_x1", "stress_ahead")
+        log.step(row, {k: history.profiles[k][i] for k in kept})
         if maps is not None:
             log.rec.log("field/sigma22", log.rr.Image(maps[i]))
     log.close()

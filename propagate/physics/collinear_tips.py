@@ -1,0 +1,81 @@
+"""The static states of several cracks on one line along a growth path (issue 27, docs/collinear.md).
+
+A configuration is the list of the cracks' tips ``(left, right)`` in the scene's length unit.  Each
+is solved once at unit load (``sigma / E = 1``: the problem is linear in the load) by
+:func:`quasistatic.collinear.solve_collinear`, lengths scaled by one reference length ``L`` (the
+largest initial half-length, fixed for the run), so that ``gamma0* = gamma0 / (E L)``.  At load
+``sigma`` a tip's release rate is ``G = (sigma/E)^2 g1 E L`` with ``g1`` its scaled unit-load ``G``,
+and the opening ``u2 = (sigma/E) L u2*(x/L)``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class CollinearState:
+    """Unit-load tip quantities of one configuration: per crack (left to right) the two tips'
+    scaled ``G`` (``g1``) and relative error estimates, and the solution itself (for profiles and
+    volumes); the solve's condition number, resolution and notes."""
+
+    cracks: tuple
+    g1: np.ndarray
+    g_error: np.ndarray
+    volume1: np.ndarray
+    gaps: np.ndarray
+    condition_number: float
+    resolution: int
+    notes: tuple
+    solution: object
+    length: float
+
+    def release_rates(self, load: float, E: float) -> np.ndarray:
+        """``G`` of every tip (crack by crack, left then right) at far-field ``load``."""
+        s = load / E
+        return s * s * self.g1 * E * self.length
+
+    def critical_loads(self, resistance: float, E: float) -> np.ndarray:
+        """The load at which each tip's ``G`` reaches ``resistance`` (0 for no resistance)."""
+        with np.errstate(divide="ignore"):
+            return np.where(self.g1 > 0.0, E * np.sqrt(resistance / (self.g1 * E * self.length)), math.inf)
+
+    def opening(self, k: int, x: np.ndarray, load: float, E: float) -> np.ndarray:
+        """``u2`` of crack ``k`` at the points ``x`` (scene units) under ``load``."""
+        return (load / E) * self.length * self.solution.opening(k, np.asarray(x) / self.length)
+
+    def volumes(self, load: float, E: float) -> np.ndarray:
+        return (load / E) * self.volume1
+
+
+class CollinearTips:
+    """Solves configurations of ``scene``'s cracks (its model, ``numerics.tol`` or ``terms``)."""
+
+    def __init__(self, scene):
+        self.scene = scene
+        lay = scene.layout
+        self.length = float(max(lay.a0s))
+        self.solves = 0
+
+    def state(self, cracks) -> CollinearState:
+        """The unit-load state of the cracks ``[(left, right), ...]`` (scene units, left to right)."""
+        from quasistatic.collinear import solve_collinear
+        sc, L = self.scene, self.length
+        period = None if sc.layout.period is None else sc.layout.period / L
+        centres = [0.5 * (lo + hi) / L for lo, hi in cracks]
+        halves = [0.5 * (hi - lo) / L for lo, hi in cracks]
+        sol = solve_collinear(sc.model, centres=centres, half_lengths=halves, period=period, nu=sc.nu, sigma=1.0,
+                              gamma0=sc.gamma0 / (sc.E * L), tol=sc.tol if sc.terms is None else None,
+                              resolution=sc.terms)
+        self.solves += 1
+        tips = sol.tips
+        g1 = np.array([t.energy_release_rate for t in tips])
+        err = np.array([t.energy_release_rate_error / t.energy_release_rate if t.energy_release_rate else 0.0
+                        for t in tips])
+        gaps = np.array([t.gap_ahead * L for t in tips])
+        volume1 = np.array([sol.crack_volume(k) * L * L for k in range(len(cracks))])
+        return CollinearState(tuple(cracks), g1, err, volume1, gaps, sol.condition_number, sol.resolution,
+                              tuple(sol.notes), sol, L)
