@@ -81,6 +81,13 @@ def _docs_script(name: str):
     return draw
 
 
+def _collinear(figure: str):
+    def draw(path: Path) -> None:
+        _script("collinear_figures").figure(path)
+    draw.what = f"docs/scripts/collinear_figures.py {figure}"
+    return draw
+
+
 def _bench(path: Path) -> None:
     from propagate.studies.bench import run_bench, write
     write(run_bench(progress=False), str(DOCS))
@@ -104,6 +111,9 @@ FIGURES = {
     "residual_r_curve.png": _history_figure("residual_arrest.toml", "r_curve"),
     "size_effect.png": _docs_script("size_effect"),
     "field_maps.png": _docs_script("field_maps"),
+    "coalescence.png": _collinear("coalescence.png"),
+    "row_strip.png": _collinear("row_strip.png"),
+    "asymmetric_pair.png": _collinear("asymmetric_pair.png"),
     "bench.png": _bench,
 }
 

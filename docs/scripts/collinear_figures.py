@@ -1,0 +1,143 @@
+"""Figures of several cracks on one line (issue 27; docs/collinear.md), from the example runs.
+
+* ``coalescence.png``: ``runs/pair_coalescence.toml`` with and without surface tension (the tip
+  positions along each run), and the pair's coalescence load against ``gamma0 / (E a)`` beside the
+  single crack's initiation load (the growth is unstable at fixed load, so the pair coalesces at
+  its initiation load);
+* ``row_strip.png``: the critical load of a periodic row (``runs/row_strip.toml``) and of one crack
+  against the half-length, LEFM in closed form (Q8) and with surface tension;
+* ``asymmetric_pair.png``: each tip's ``G`` along ``runs/pair_asymmetric.toml``.
+
+Run ``python3 docs/scripts/collinear_figures.py`` (about half a minute); it writes the three files.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+DOCS = Path(__file__).resolve().parents[1]
+RUNS = DOCS.parent / "runs"
+NU = 0.33
+RESISTANCE = 0.004          # 2 (rho_Gc + gamma_s) of the example scenes, E nm
+GAMMAS = (0.0, 0.01, 0.03, 0.1, 0.3, 1.0)
+
+
+def _run(name: str):
+    from propagate import simulate
+    return simulate(str(RUNS / name))
+
+
+def coalescence_loads(gammas=GAMMAS) -> list[tuple[float, float, float]]:
+    """``(gamma0/(E a), coalescence load of the pair, initiation load of one crack)`` over ``E``, for
+    the pair of runs/pair_coalescence.toml (``a = 1``, centres ``+-1.3``): the inner tips' critical
+    load ``sqrt(R / g1)``."""
+    from quasistatic.collinear import solve_collinear
+    out = []
+    for g0 in gammas:
+        model = "lefm" if g0 == 0.0 else "constant"
+        pair = solve_collinear(model, centres=[-1.3, 1.3], half_lengths=[1.0, 1.0], nu=NU, sigma=1.0, gamma0=g0)
+        one = solve_collinear(model, centres=[0.0], half_lengths=[1.0], nu=NU, sigma=1.0, gamma0=g0)
+        out.append((g0, math.sqrt(RESISTANCE / pair.tips[1].energy_release_rate),
+                    math.sqrt(RESISTANCE / one.tips[1].energy_release_rate)))
+    return out
+
+
+def coalescence(path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for name, colour, label in (("pair_coalescence.toml", "C0", "gamma0 = 0.1 E nm"),
+                                ("pair_coalescence_lefm.toml", "C3", "LEFM")):
+        h = _run(name)
+        s = h.steps
+        for t, style in ((0, "--"), (1, "-"), (2, "-"), (3, "--")):
+            y = np.where(s["tip_active"][:, t] == 1, s["tip_position"][:, t], np.nan)
+            ax.plot(s["load"], y, style, color=colour, lw=1.2, label=label if t == 1 else None)
+        ev = h.first_event("coalescence")
+        ax.plot([ev.load], [0.0], "o", color=colour, ms=5)
+    ax.set_xlabel("far-field load sigma / E")
+    ax.set_ylabel("tip position X1 / nm (inner solid, outer dashed)")
+    ax.set_title("two nanocracks: the tips along the run (dot: coalescence)", fontsize=9)
+    ax.legend(fontsize=8)
+    rows = np.array(coalescence_loads())
+    bx.semilogx(rows[1:, 0], rows[1:, 1], "o-", label="the pair coalesces")
+    bx.semilogx(rows[1:, 0], rows[1:, 2], "s--", label="one crack initiates")
+    bx.axhline(rows[0, 1], color="C0", lw=0.8, ls=":", label=f"LEFM pair {rows[0, 1]:.4f}")
+    bx.axhline(rows[0, 2], color="C1", lw=0.8, ls=":", label=f"LEFM one crack {rows[0, 2]:.4f}")
+    bx.set_xlabel("gamma0 / (E a)")
+    bx.set_ylabel("load / E")
+    bx.set_title("surface tension delays coalescence (a = 1, ligament 0.6 a)", fontsize=9)
+    bx.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def row_curves(halves) -> dict:
+    """Critical loads over ``E`` of the row (period 4) and of one crack against the half-length:
+    LEFM closed forms and the constant model at ``gamma0 = 0.1`` (solved)."""
+    from quasistatic.collinear import solve_collinear
+    w = 4.0
+    out = {"row LEFM (Q8)": [], "one crack LEFM": [], "row, gamma0 = 0.1": [], "one crack, gamma0 = 0.1": []}
+    for a in halves:
+        out["row LEFM (Q8)"].append(math.sqrt(RESISTANCE / ((1 - NU**2) * w * math.tan(math.pi * a / w))))
+        out["one crack LEFM"].append(math.sqrt(RESISTANCE / ((1 - NU**2) * math.pi * a)))
+        for key, period in (("row, gamma0 = 0.1", w), ("one crack, gamma0 = 0.1", None)):
+            sol = solve_collinear("constant", centres=[0.0], half_lengths=[a], period=period, nu=NU, sigma=1.0,
+                                  gamma0=0.1)
+            out[key].append(math.sqrt(RESISTANCE / sol.tips[1].energy_release_rate))
+    return out
+
+
+def row_strip(path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    halves = np.linspace(0.5, 1.9, 15)
+    curves = row_curves(halves)
+    h = _run("row_strip.toml")
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    for (label, ys), style in zip(curves.items(), (":", ":", "-", "-"), strict=True):
+        ax.plot(halves, ys, style, label=label)
+    s = h.steps
+    ax.plot(s["half_length"], s["load"], "k.", ms=2, label="runs/row_strip.toml: (a, load)")
+    sep = h.first_event("separation")
+    ax.axvline(2.0, color="0.6", lw=0.8, ls="--")
+    ax.annotate(sep.kind if sep else "", (2.0, 0.9), xycoords=("data", "axes fraction"), fontsize=7, rotation=90,
+                ha="right")
+    ax.set_xlabel("half-length a / nm (period W = 4 nm)")
+    ax.set_ylabel("critical load / E")
+    ax.set_title("a periodic row against one crack: the strip's width correction", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def asymmetric_pair(path: Path) -> None:
+    import shutil
+    import tempfile
+
+    from propagate.views.collinear_plots import plot_collinear
+    h = _run("pair_asymmetric.toml")
+    with tempfile.TemporaryDirectory() as tmp:
+        made = [p for p in plot_collinear(h, tmp, "runs/pair_asymmetric.toml") if p.endswith("tip_release_rates.png")]
+        shutil.copyfile(made[0], path)
+
+
+FIGURES = {"coalescence.png": coalescence, "row_strip.png": row_strip, "asymmetric_pair.png": asymmetric_pair}
+
+
+def figure(path: Path) -> None:
+    FIGURES[Path(path).name](Path(path))
+
+
+if __name__ == "__main__":
+    for name in sys.argv[1:] or FIGURES:
+        FIGURES[name](DOCS / name)
+        print(f"wrote docs/{name}")
