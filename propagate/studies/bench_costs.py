@@ -11,6 +11,7 @@ whether ``tol`` is met).
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import statistics
 import subprocess
@@ -266,6 +267,35 @@ def field_grid(n: int = 400, repeats: int = 3) -> list[dict]:
     return rows
 
 
+def collinear_solves(counts=(1, 2, 4, 8), tol: float = 1e-8) -> list[dict]:
+    """``n`` equal cracks on one line (issue 27, :mod:`quasistatic.collinear`; half-length 1, centres
+    3 apart, ``nu = 0.3``) against one crack by the same method at the same ``tol``, warm medians,
+    for LEFM (weighted Chebyshev) and the constant model (hp, ``gamma0 = 0.05``): the time ratio and
+    that ratio over ``n^2`` (the target: at most about 1, dense coupling); and the periodic row
+    (period 3) against one crack."""
+    from quasistatic import solve
+    from quasistatic.collinear import solve_collinear
+    rows = []
+    for model, gamma0 in (("lefm", 0.0), ("constant", 0.05)):
+        kw = {"nu": 0.3, "sigma": 1.0, "gamma0": gamma0, "tol": tol}
+        base = _median_time(lambda kw=kw, m=model: solve_collinear(m, centres=[0.0], half_lengths=[1.0], **kw), 5)
+        one = ({"method": "hp", "gamma0": gamma0, "tol": tol} if model == "constant" else {})
+        single = _median_time(lambda one=one, m=model: solve(m, nu=0.3, sigma=1.0, **one), 5)
+        for n in counts:
+            centres = [3.0 * i for i in range(n)]
+            call = (lambda c=centres, kw=kw, m=model: solve_collinear(m, centres=c, half_lengths=[1.0] * len(c), **kw))
+            sol = call()
+            t = _median_time(call, 3)
+            rows.append({"model": model, "cracks": n, "warm_s": t, "ratio": t / base, "over_n2": t / base / n**2,
+                         "resolution": sol.resolution, "tol": tol, "over_solve": t / single})
+        row = (lambda kw=kw, m=model: solve_collinear(m, centres=[0.0], half_lengths=[1.0], period=3.0, **kw))
+        sol = row()
+        t = _median_time(row, 3)
+        rows.append({"model": model, "cracks": "row", "warm_s": t, "ratio": t / base, "over_n2": math.nan,
+                     "resolution": sol.resolution, "tol": tol, "over_solve": t / single})
+    return rows
+
+
 def interpolated_growth(increments=(100, 1000, 10000)) -> list[dict]:
     """A quasi-static growth run (runs/nano_energy.toml, the constant model) with its tip states
     solved at every half-length (``numerics.tip_states = "direct"``) and interpolated in ``a``
@@ -383,7 +413,7 @@ def run_costs() -> dict:
     # BLAS rows leave the machine noisier for a while after them
     solve_rows, small = solve_overhead(), small_surface()
     return {"solve_overhead": solve_rows, "small_surface": small, "face_loads": face_load_solves(),
-            "field": field_grid(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(),
+            "field": field_grid(), "collinear": collinear_solves(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(),
             "numba": numba_gains(),
             "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
             "cli": cli_solve_wall()}
@@ -438,6 +468,13 @@ def markdown(c: dict) -> str:
         lines.append(f"| `Solution.field` on a {r['n']} x {r['n']} grid, {r['model']} (target 0.5 s) | "
                      f"{r['warm_s']:.2f} s warm ({r['with_estimate_s']:.2f} s with the error estimate); per point "
                      f"{r['per_point_ratio']:.2f}x that of a grid a quarter the size |")
+    for r in c.get("collinear", []):
+        what = ("a periodic row (period 3)" if r["cracks"] == "row" else
+                f"{r['cracks']} crack{'s' if r['cracks'] != 1 else ''} on one line")
+        tail = "" if r["cracks"] == "row" else f", {r['over_n2']:.2f} n^2 (target <= about 1)"
+        lines.append(f"| {r['model']}, {what}, tol {r['tol']:g}: time / one crack's by the same method | "
+                     f"{r['ratio']:.1f}x{tail}; {r['over_solve']:.1f}x the symmetric single-crack `solve` "
+                     f"({1e3 * r['warm_s']:.1f} ms, resolution {r['resolution']}) |")
     for r in c.get("interpolated_growth", []):
         lines.append(f"| quasi-static run of {r['steps']} steps (runs/nano_energy.toml, {r['increments']} increments): "
                      f"tip states interpolated in a / solved at every a | {r['interpolated_s']:.2f} s / "

@@ -20,3 +20,22 @@ def test_energy_share_is_a_fraction_of_the_solve():
     for row in energy_share():
         assert row["energy_ms"] > 0 and row["solve_ms"] > 0
         assert 0.0 < row["share"] < 1.5, row
+
+
+def test_the_collinear_rows_measure_each_count_and_the_row_and_render():
+    """The rows of `propagate bench` for several cracks (issue 27): one per count and the periodic
+    row, each solved to its tol (what it reports is measured, not asserted: timings are not tests)."""
+    from propagate.studies.bench_costs import collinear_solves, markdown
+    rows = collinear_solves(counts=(1, 2), tol=1e-6)
+    assert [(r["model"], r["cracks"]) for r in rows] == [("lefm", 1), ("lefm", 2), ("lefm", "row"),
+                                                          ("constant", 1), ("constant", 2), ("constant", "row")]
+    assert all(r["warm_s"] > 0 and r["resolution"] > 0 for r in rows)
+    base = {"history_writes": {"steps": 1, "ratio": 1, "with_file_s": 1, "in_memory_s": 1, "size_ratio": 1},
+            "sweep": {"points": 1, "one_worker_over_bare": 1, "one_worker_evaluate_over_bare": 1,
+                      "workers_2_startup_s": 1, "repeats": 1, "two_workers_speedup": 1,
+                      "two_workers_speedup_range": (1, 1), "two_workers_evaluate_speedup": 1,
+                      "two_workers_evaluate_speedup_range": (1, 1)},
+            "cli": {"solve_json_s": 1, "import_quasistatic_s": 1}, "solve_overhead": [], "blas": [],
+            "small_surface": [], "collinear": rows}
+    text = markdown(base)
+    assert "constant, 2 cracks on one line" in text and "a periodic row (period 3)" in text
