@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numpy.polynomial import legendre as leg
@@ -100,6 +101,9 @@ class Points:
     @property
     def x(self) -> np.ndarray:
         return self.anchor + self.toward * self.r
+
+    def take(self, rows: np.ndarray) -> Points:
+        return Points(*(getattr(self, f)[rows] for f in ("anchor", "toward", "r", "crack", "element", "local")))
 
 
 def _collocation(meshes: list[CrackMesh], p: int) -> Points:
@@ -194,13 +198,90 @@ class Assembly:
     points: Points
 
 
-def assemble(cracks: Collinear, p: int, eps: float) -> Assembly:
-    """``A = gamma0 A1 + zeta1 A0``: ``phi'`` (A1) and the transforms (A0) at every crack's
-    collocation points, then the closures (in A0), crack by crack."""
-    meshes = []
+def _meshes(cracks: Collinear, eps: float) -> list[CrackMesh]:
+    """Each crack graded to ``min(gamma0/zeta1, its ligaments) * DEPTH`` (module docstring)."""
+    out = []
     for k, c in enumerate(cracks.cracks):
         near = min(eps, *cracks.tip_gaps(k))
-        meshes.append(crack_mesh(c.left, c.right, levels_for(near / c.half_length)))
+        out.append(crack_mesh(c.left, c.right, levels_for(near / c.half_length)))
+    return out
+
+
+def _own(a1, a0, mesh: CrackMesh, pts: Points, rows: np.ndarray, closure: int, o: int, size: int, p: int) -> None:
+    """Crack ``mesh``'s equations on itself: ``phi'`` at its points (``rows``), its transforms there,
+    and its closure row ``closure``; its unknowns start at ``o``."""
+    dofs = _dofs(mesh.elements, p) + o
+    rho = _tip_rho(mesh)
+    own = pts.take(rows)
+    dshape = leg.legder(_shape_coefficients(p), axis=0)
+    for e in range(mesh.elements):
+        sel = rows[own.element == e]
+        a1[np.ix_(sel, dofs[e])] += leg.legvander(pts.local[sel], p - 1) @ dshape / mesh.h[e]
+    for side, e in ((0, 0), (1, mesh.elements - 1)):
+        sel = rows[own.element == e]
+        _, dv = _enrichment_values(pts.r[sel], rho)
+        a1[sel, o + size - 2 + side] += dv if side == 0 else -dv
+    _transforms(a0, mesh, own, rows, 0.0, o, size, p)
+    # the closure int phi = 0: hats integrate to h, the first bubble (P_2 - P_0) to -2h,
+    # each enrichment to -rho^2/4
+    for e in range(mesh.elements):
+        a0[closure, dofs[e][0]] += mesh.h[e]
+        a0[closure, dofs[e][1]] += mesh.h[e]
+        if p >= 2:
+            a0[closure, dofs[e][2]] += -2.0 * mesh.h[e]
+    a0[closure, o + size - 2:o + size] += -0.25 * rho * rho
+
+
+def _transforms(a0, mesh: CrackMesh, pts: Points, rows: np.ndarray, shift: float, o: int, size: int, p: int) -> None:
+    """The transforms of ``mesh`` (shifted by ``shift``) at the points ``pts`` (matrix ``rows``)."""
+    dofs = _dofs(mesh.elements, p) + o
+    block = _transform_block(pts, mesh, shift, p)
+    for e in range(mesh.elements):
+        a0[np.ix_(rows, dofs[e])] += block[:, e, :]
+    rho = _tip_rho(mesh)
+    for side in (0, 1):
+        tip = (mesh.anchor[0] if side == 0 else mesh.anchor[-1]) + shift
+        a0[rows, o + size - 2 + side] += _enrichment_transform(pts, tip, side, rho)
+
+
+@lru_cache(maxsize=32)
+def _unit_parts(levels: int, p: int) -> tuple[np.ndarray, np.ndarray]:
+    """A crack's equations on itself for the crack ``[-1, 1]``: ``(A1, A0)`` on its own unknowns,
+    rows its points then its closure.  Scaled to half-length ``a`` (:func:`_place_own`): ``phi'`` of
+    the polynomial unknowns by ``1/a``, the enrichment's transform by ``a``, the closure by ``a`` and
+    ``a^2``; the rest is scale-free."""
+    mesh = crack_mesh(-1.0, 1.0, levels)
+    pts = _collocation([mesh], p)
+    size = unknowns(mesh.elements, p)
+    a1, a0 = np.zeros((size, size)), np.zeros((size, size))
+    _own(a1, a0, mesh, pts, np.arange(pts.r.size), size - 1, 0, size, p)
+    for arr in (a1, a0):
+        arr.flags.writeable = False
+    return a1, a0
+
+
+def _place_own(a1, a0, mesh: CrackMesh, rows: np.ndarray, closure: int, o: int, size: int, p: int) -> None:
+    """:func:`_unit_parts` scaled to this crack's half-length and placed at its rows and unknowns."""
+    u1, u0 = _unit_parts(mesh.levels, p)
+    a = 0.5 * float(mesh.anchor[-1] - mesh.anchor[0])
+    cols = np.arange(o, o + size)
+    enr = slice(size - 2, size)
+    allrows = np.concatenate([rows, [closure]])
+    s1, s0 = u1.copy(), u0.copy()
+    s1[:, :size - 2] /= a
+    s0[:-1, enr] *= a
+    s0[-1, :size - 2] *= a
+    s0[-1, enr] *= a * a
+    a1[np.ix_(allrows, cols)] += s1
+    a0[np.ix_(allrows, cols)] += s0
+
+
+def assemble(cracks: Collinear, p: int, eps: float) -> Assembly:
+    """``A = gamma0 A1 + zeta1 A0``: ``phi'`` (A1) and the transforms (A0) at every crack's
+    collocation points, then the closures (in A0), crack by crack.  Each crack's equations on itself
+    come scaled from :func:`_unit_parts` (cached per grading and degree); only the neighbours', the
+    images' and a row's remainder are computed for the geometry at hand."""
+    meshes = _meshes(cracks, eps)
     dofs_of = [_dofs(m.elements, p) for m in meshes]
     sizes = [unknowns(m.elements, p) for m in meshes]
     offsets = np.concatenate([[0], np.cumsum(sizes)])
@@ -209,41 +290,20 @@ def assemble(cracks: Collinear, p: int, eps: float) -> Assembly:
     nc = pts.r.size
     a1, a0 = np.zeros((n, n)), np.zeros((n, n))
     shifts = [0.0] if cracks.period is None else [i * cracks.period for i in range(-IMAGES, IMAGES + 1)]
-    dshape = leg.legder(_shape_coefficients(p), axis=0)
+    everywhere = np.arange(nc)
     for m, mesh in enumerate(meshes):
-        o, dofs = offsets[m], dofs_of[m] + offsets[m]
-        rho = _tip_rho(mesh)
-        mine = pts.crack == m
-        # phi' at the points of its own element, and the enrichments' slopes on the tip elements
-        for e in range(mesh.elements):
-            rows = np.nonzero(mine & (pts.element == e))[0]
-            dv = leg.legvander(pts.local[rows], p - 1) @ dshape / mesh.h[e]
-            a1[np.ix_(rows, dofs[e])] += dv
-        for side, e in ((0, 0), (1, mesh.elements - 1)):
-            rows = np.nonzero(mine & (pts.element == e))[0]
-            _, dv = _enrichment_values(pts.r[rows], rho)
-            a1[rows, o + sizes[m] - 2 + side] += dv if side == 0 else -dv
+        o, size = int(offsets[m]), sizes[m]
+        mine = np.nonzero(pts.crack == m)[0]
+        _place_own(a1, a0, mesh, mine, nc + m, o, size, p)
         for shift in shifts:
-            block = _transform_block(pts, mesh, shift, p)
-            for e in range(mesh.elements):
-                a0[:nc, dofs[e]] += block[:, e, :]
-            for side in (0, 1):
-                tip = (mesh.anchor[0] if side == 0 else mesh.anchor[-1]) + shift
-                a0[:nc, o + sizes[m] - 2 + side] += _enrichment_transform(pts, tip, side, rho)
+            rows = everywhere[pts.crack != m] if shift == 0.0 else everywhere
+            if rows.size:
+                _transforms(a0, mesh, pts.take(rows), rows, shift, o, size, p)
         if cracks.period is not None:
             block, enr = _remainder_block(pts, mesh, cracks.period, p)
             for e in range(mesh.elements):
-                a0[:nc, dofs[e]] += block[:, e, :]
-            a0[:nc, o + sizes[m] - 2:o + sizes[m]] += enr
-        # the closure int phi = 0: hats integrate to h, the first bubble (P_2 - P_0) to -2h,
-        # each enrichment to -rho^2/4
-        row = nc + m
-        for e in range(mesh.elements):
-            a0[row, dofs[e][0]] += mesh.h[e]
-            a0[row, dofs[e][1]] += mesh.h[e]
-            if p >= 2:
-                a0[row, dofs[e][2]] += -2.0 * mesh.h[e]
-        a0[row, o + sizes[m] - 2:o + sizes[m]] += -0.25 * rho * rho
+                a0[:nc, dofs_of[m][e] + o] += block[:, e, :]
+            a0[:nc, o + size - 2:o + size] += enr
     return Assembly(a1, a0, meshes, offsets, dofs_of, pts)
 
 
