@@ -29,7 +29,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..files.history import Event, History, MemoryWriter
-from ..physics.collinear_tips import CollinearTips
+from ..physics.collinear_tips import CollinearTips, cracks_of
 from ..physics.criteria import make_criterion
 from ..physics.tipstates import reference_grid
 from .stepping import step_until_done
@@ -273,6 +273,7 @@ class CollinearSimulation:
             "relative_error_estimate": float(state.g_error.max()), "condition_number": state.condition_number,
             "resolution": state.resolution,
             "tip_position": np.where(active == 1, pos, np.nan), "tip_advances": np.asarray(st.advances, dtype=np.int64),
+            "tip_travel": np.asarray(st.advances) * self.da, "tip_speed": np.zeros(n),
             **per_tip, "tip_grew": tip_grew, "tip_active": active,
             "crack_centre": centre, "crack_half_length": half, "crack_volume": volume, "crack_active": crack_active,
         }
@@ -311,16 +312,7 @@ class CollinearSimulation:
         if n == 0:
             return st
         adv = tuple(int(a) for a in s["tip_advances"][-1])
-        tip_active = s["tip_active"][-1]
-        cracks, open_left = [], None
-        for slot in range(2 * self.layout.count):
-            if not tip_active[slot]:
-                continue
-            if slot % 2 == 0:
-                open_left = slot
-            else:
-                cracks.append((open_left, slot))
-        st = RowState(step=n, advances=adv, cracks=tuple(cracks), total=float(s["dissipation_total"][-1]),
+        st = RowState(step=n, advances=adv, cracks=cracks_of(s["tip_active"][-1]), total=float(s["dissipation_total"][-1]),
                       initiated=bool(s["grew"].any()), done=bool(s["ended"][-1]))
         k = int(s["load_index"][-1])
         if bool(s["grew"][-1]):

@@ -25,6 +25,7 @@ from ..files.history import (
 )
 from ..files.tee import TeeWriter
 from .collinear import CollinearSimulation
+from .collinear_dynamic import CollinearDynamicSimulation
 from .dynamic import DynamicSimulation
 from .levels import QuasiStaticSimulation
 
@@ -36,8 +37,12 @@ DRIVERS = {"quasi-static": QuasiStaticSimulation, "dynamic": DynamicSimulation}
 
 def driver_for(scene):
     """The driver of ``scene``: :data:`DRIVERS` by its mode, or the several-crack loop
-    (:class:`~propagate.drivers.collinear.CollinearSimulation`) for a ``[[crack]]`` list or a row."""
-    return CollinearSimulation if scene.layout is not None else DRIVERS[scene.mode]
+    (:class:`~propagate.drivers.collinear.CollinearSimulation`, in time
+    :class:`~propagate.drivers.collinear_dynamic.CollinearDynamicSimulation`) for a ``[[crack]]`` list
+    or a row."""
+    if scene.layout is not None:
+        return CollinearDynamicSimulation if scene.mode == "dynamic" else CollinearSimulation
+    return DRIVERS[scene.mode]
 
 
 def simulate(scene, *, progress: bool = False, out: str | None = None, force: bool = False,
@@ -103,6 +108,8 @@ def _check_levels(s: dict, scene, problems: list) -> None:
 def _check_collinear_rows(hist: History, scene, problems: list) -> None:
     """Several cracks: the load levels, and the tips where ``X0 -+ advances da`` puts them."""
     s = hist.steps
+    if scene.mode == "dynamic":
+        return                               # the times are checked as for one crack; no da here
     _check_levels(s, scene, problems)
     lay = scene.layout
     if s["tip_position"].shape[1] != 2 * lay.count:

@@ -147,8 +147,32 @@ TIP_FIELDS: dict[str, tuple[str, str, str]] = {
     "tip_error": ("f8", "1", "relative error estimate of this tip's G"),
     "tip_critical_load": ("f8", "stress", "far-field load at which this tip's criterion holds"),
     "tip_gap": ("f8", "length", "the ligament ahead of this tip (inf: none)"),
-    "tip_grew": ("i1", "bool", "this tip advanced after this step"),
+    "tip_travel": ("f8", "length", "how far this tip has moved from its initial position"),
+    "tip_speed": ("f8", "length/time", "dynamic: this tip's speed (0 in quasi-static runs)"),
+    "tip_grew": ("i1", "bool", "this tip advanced after this step (dynamic: it is moving)"),
     "tip_active": ("i1", "bool", "the tip exists (0 once it met another in a coalescence)"),
+}
+#: the run's columns a dynamic run of several cracks adds (docs/collinear.md, "Dynamics"): the
+#: integrator's state (time, the energy integrals, the next step) and the energy budget of the body
+COLLINEAR_DYNAMIC_FIELDS: dict[str, tuple[str, str, str]] = {
+    "time": DYNAMIC_FIELDS["time"],
+    "speed_ratio": ("f8", "1", "the largest tip speed over c_R"),
+    "load_rate": DYNAMIC_FIELDS["load_rate"],
+    "complementary_work": DYNAMIC_FIELDS["complementary_work"],
+    "released": ("f8", "energy/thickness", "int sum_tips F v dt, F each tip's static driving force"),
+    "radiated": ("f8", "energy/thickness", "int sum_tips (1 - g(v)) F v dt (Freund's factor)"),
+    "kinetic_surface": ("f8", "energy/thickness", "int sum_tips rho_s v^3 dt"),
+    "dissipated": ("f8", "energy/thickness", "int sum_tips v^2 / M dt, the fracture dissipation (5.10)"),
+    "next_step": DYNAMIC_FIELDS["next_step"],
+    "work": DYNAMIC_FIELDS["work"],
+    "stored": ("f8", "energy/thickness", "stored elastic energy sigma Delta V / 2, all cracks"),
+    "surface_energy": ("f8", "energy/thickness", "R times the tips' travel, R = 2 (rho_Gc + gamma_s) per tip"),
+    "coalescence_energy": ("f8", "energy/thickness", ("released by cutting the ligaments at the merges, "
+                                                      "(sigma/2) d(Delta V) at fixed load, running total")),
+    "budget_residual": ("f8", "energy/thickness", ("(work - stored) - surface - kinetic_surface - radiated - "
+                                                  "dissipated - coalescence_energy: the per-tip G (Q6) against "
+                                                  "the volumes")),
+    "budget_error": DYNAMIC_FIELDS["budget_error"],
 }
 #: per-crack columns ``(step, crack)``
 CRACK_FIELDS: dict[str, tuple[str, str, str]] = {
@@ -186,7 +210,8 @@ def step_fields(scene) -> dict[str, tuple[str, str, str]]:
     scene's rows: under a wedge (``load.pattern``) the load factor is a force per unit thickness
     (stress times length), not a stress."""
     if collinear(scene):
-        return {**COLLINEAR_STEP_FIELDS, **TIP_FIELDS, **CRACK_FIELDS}
+        extra = COLLINEAR_DYNAMIC_FIELDS if scene.mode == "dynamic" else {}
+        return {**COLLINEAR_STEP_FIELDS, **extra, **TIP_FIELDS, **CRACK_FIELDS}
     fields = {**DYNAMIC_FIELDS, **STEP_FIELDS} if scene.mode == "dynamic" else dict(STEP_FIELDS)
     fl = scene.face_load
     if fl is not None and fl.factor_unit == "force":
@@ -384,7 +409,10 @@ class History:
             "max_speed_ratio": float(np.max(s["speed_ratio"])),
             "arrest_time": arrest.time if arrest else None,
             "work": float(s["work"][-1]), "stored": float(s["stored"][-1]),
-            "surface_energy": float(s["surface_energy"][-1]), "kinetic_energy": float(s["kinetic_energy"][-1]),
+            "surface_energy": float(s["surface_energy"][-1]),
+            # several cracks have massless tips (no kinetic energy) and a merge term instead
+            **({"kinetic_energy": float(s["kinetic_energy"][-1])} if "kinetic_energy" in s else
+               {"coalescence_energy": float(s["coalescence_energy"][-1])}),
             "kinetic_surface": float(s["kinetic_surface"][-1]), "radiated": float(s["radiated"][-1]),
             "dissipated": float(s["dissipated"][-1]),
             "max_budget_residual": float(np.max(np.abs(s["budget_residual"]))),
@@ -416,8 +444,9 @@ class MemoryWriter:
 
     def history(self, scene_text: str) -> History:
         if "crack" in self.profile_axes:                   # several cracks: the collinear layout
-            known, fields = {**COLLINEAR_STEP_FIELDS, **TIP_FIELDS, **CRACK_FIELDS}, COLLINEAR_PROFILE_FIELDS
-            keys = list(known)
+            known = {**COLLINEAR_STEP_FIELDS, **COLLINEAR_DYNAMIC_FIELDS, **TIP_FIELDS, **CRACK_FIELDS}
+            fields = COLLINEAR_PROFILE_FIELDS
+            keys = [k for k in known if not self.rows or k in self.rows[0]]
         else:
             known, fields = {**STEP_FIELDS, **DYNAMIC_FIELDS}, PROFILE_FIELDS
             keys = [k for k in known if k in STEP_FIELDS or (self.rows and k in self.rows[0])]
@@ -808,7 +837,8 @@ def _validate_layout(f, path: str, version: int) -> None:
     several = _is_collinear(f)
     known = {**STEP_FIELDS, **DYNAMIC_FIELDS, **{k: None for k in RENAMED}}
     if several:
-        known = {**COLLINEAR_STEP_FIELDS, **TIP_FIELDS, **CRACK_FIELDS, **{k: ("i8",) for k in SCALES}}
+        known = {**COLLINEAR_STEP_FIELDS, **COLLINEAR_DYNAMIC_FIELDS, **TIP_FIELDS, **CRACK_FIELDS,
+                 **{k: ("i8",) for k in SCALES}}
     for name, d in f["steps"].items():
         ndim = 2 if several and name in DIMS else 1
         if not isinstance(d, h5py.Dataset) or d.ndim != ndim or d.dtype.kind not in "fiub" or d.chunks is None:
@@ -825,6 +855,8 @@ def _validate_layout(f, path: str, version: int) -> None:
     required = [*REQUIRED_STEPS, "resolution", "tip_energy_flux"] if version < 3 else list(STEP_FIELDS)
     if several:
         required = [*COLLINEAR_STEP_FIELDS, *TIP_FIELDS, *CRACK_FIELDS, *SCALES]
+        if f.attrs.get("mode") in ("dynamic", b"dynamic"):
+            required += list(COLLINEAR_DYNAMIC_FIELDS)
     elif "time" in f["steps"] or f.attrs.get("mode") in ("dynamic", b"dynamic"):
         required += list(DYNAMIC_FIELDS)
     missing = [name for name in required if name not in f["steps"]]
@@ -895,7 +927,8 @@ def _read(f, path: str) -> tuple:
                            f"version {READABLE_VERSIONS[0]} (its tip_energy_flux is Irwin's value, wrong for the "
                            "surface models, and its dissipation a left-point sum): run the scene again")
     n = _complete_steps(f)
-    columns = {**STEP_FIELDS, **DYNAMIC_FIELDS, **COLLINEAR_STEP_FIELDS, **TIP_FIELDS, **CRACK_FIELDS}
+    columns = {**STEP_FIELDS, **DYNAMIC_FIELDS, **COLLINEAR_STEP_FIELDS, **COLLINEAR_DYNAMIC_FIELDS, **TIP_FIELDS,
+               **CRACK_FIELDS}
     steps = {k: f["steps"][k][:n] for k in columns if k in f["steps"]}
     for old, new in RENAMED.items():                 # files written before a column was renamed
         if new not in steps and old in f["steps"]:

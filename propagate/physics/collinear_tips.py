@@ -51,6 +51,21 @@ class CollinearState:
         return (load / E) * self.volume1
 
 
+def cracks_of(tip_active) -> tuple:
+    """The cracks as pairs of tip slots ``(left, right)`` from a row's ``tip_active`` flags: the active
+    slots, left to right, pair up (a merged crack keeps its left crack's left tip and its right
+    crack's right tip)."""
+    cracks, left = [], None
+    for slot, active in enumerate(tip_active):
+        if not active:
+            continue
+        if slot % 2 == 0:
+            left = slot
+        else:
+            cracks.append((left, slot))
+    return tuple(cracks)
+
+
 class CollinearTips:
     """Solves configurations of ``scene``'s cracks (its model, ``numerics.tol`` or ``terms``)."""
 
@@ -79,3 +94,29 @@ class CollinearTips:
         volume1 = np.array([sol.crack_volume(k) * L * L for k in range(len(cracks))])
         return CollinearState(tuple(cracks), g1, err, volume1, gaps, sol.condition_number, sol.resolution,
                               tuple(sol.notes), sol, L)
+
+    def rates(self, cracks, resolution: int) -> tuple[np.ndarray, np.ndarray]:
+        """``(g1 per tip, volume1 per crack)`` of the cracks ``[(left, right), ...]`` at one fixed
+        ``resolution`` (one solve, no estimate): what the equations of motion evaluate between two
+        output times, at the resolution the full solve at the interval's start settled on (whose
+        estimate the row reports).  The geometry is not re-checked: the integrator's trial stages may
+        bring two tips closer than any state it keeps (the coalescence event stops it first)."""
+        from quasistatic.collinear_solution import constant_tip_values, lefm_tip_values
+        from quasistatic.methods import collinear_hp, collinear_lefm
+        from quasistatic.models.cracks import Collinear, Crack
+        sc, L = self.scene, self.length
+        period = None if sc.layout.period is None else sc.layout.period / L
+        geometry = Collinear(tuple(Crack(0.5 * (lo + hi) / L, 0.5 * (hi - lo) / L) for lo, hi in cracks), period)
+        zeta1 = 1.0 / (2.0 * (1.0 - sc.nu * sc.nu))
+        ones = [1.0] * geometry.count
+        if sc.model == "lefm":
+            rep, _ = collinear_lefm.solve(geometry, resolution, zeta1, ones)
+            values = lefm_tip_values(rep, sc.nu)
+        else:
+            gamma0 = sc.gamma0 / (sc.E * L)
+            rep, _ = collinear_hp.solve(geometry, resolution, gamma0, zeta1, ones)
+            values = constant_tip_values(rep, gamma0)
+        self.solves += 1
+        g1 = np.array([values[k] for k in values if k.startswith("G[")])
+        volume1 = np.array([rep.crack_volume(k) * L * L for k in range(geometry.count)])
+        return g1, volume1

@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 from .schema import SCHEMA, SceneError, check_value
 
+#: the default coalescence gap of a dynamic run, as a fraction of the smallest initial half-length
+DYNAMIC_GAP = 1e-2
 #: the keys of a [[crack]] entry
 ENTRY_KEYS = ("centre", "a0", "da")
 
@@ -80,6 +82,10 @@ def unfold(raw: dict) -> tuple[dict, list | None]:
     for i, e in enumerate(entries):
         if "da" not in e and default is None and not _dynamic(raw):
             raise SceneError(f"missing key crack[{i}].da (or [cracks] da, the default of every crack)")
+        if _dynamic(raw) and ("da" in e or default is not None):
+            where = f"crack[{i}].da" if "da" in e else "cracks.da"
+            raise SceneError(f"{where} is the increment of the quasi-static loop; the dynamic mode integrates "
+                             "each tip's equation of motion in time")
     out["crack"] = {"a0": max(e["a0"] for e in entries)}
     das = [e.get("da", default) for e in entries]
     if all(d is not None for d in das) and not _dynamic(raw):
@@ -120,7 +126,8 @@ def layout(v: dict, entries: list | None) -> CrackLayout | None:
     finite = [d for d in das if not math.isnan(d)]
     gap = cracks["coalescence_gap"]
     if gap is None:
-        gap = min(finite) if finite else 0.0
+        # quasi-static: the resolution of growth; dynamic: a thousandth of the smallest crack
+        gap = min(finite) if finite else DYNAMIC_GAP * min(e["a0"] for e in entries)
     smallest = min(geometry.gaps(), default=math.inf)
     if gap and smallest <= gap:
         raise SceneError(f"cracks.coalescence_gap = {gap:g} is not below the smallest initial ligament "
@@ -143,8 +150,11 @@ def check_supported(lay: CrackLayout | None, v: dict, model: str, kind: str, dyn
         return
     what = "several cracks" if lay.count > 1 else "a periodic row"
     if dynamic:
-        raise SceneError(f"dynamics.mode = \"dynamic\" is not available for {what} (the quasi-static loop "
-                         "runs them; docs/collinear.md)")
+        dyn = v["dynamics"]
+        for key in ("tip_mass",):
+            if dyn[key]:
+                raise SceneError(f"dynamics.{key} is not available for {what}: their tips are massless "
+                                 "(docs/collinear.md, \"Dynamics\")")
     if model not in MODELS:
         raise SceneError(f"surface.model {model!r} is not available for {what}: use one of {', '.join(MODELS)}")
     if kind not in CRITERIA:

@@ -247,3 +247,25 @@ def test_the_inner_tips_are_amplified_in_both_models():
 def test_bad_geometry_is_refused_naming_the_key(kw, key):
     with pytest.raises(ValueError, match=key):
         solve_collinear("lefm", nu=NU, sigma=SIGMA, **kw)
+
+
+def test_the_volume_a_merge_adds_falls_like_one_over_log_gap_in_lefm_and_stays_finite_with_tension():
+    """Two equal cracks with a ligament ``g`` against the crack they merge into (outer tips at
+    ``+-c``): LEFM's ``V_merged - V_pair`` times ``ln(16 c/g)`` is nearly constant (it vanishes only
+    like ``1/ln(a/g)``: (Q7)'s ``lambda^2 = c^2 E/K`` with ``K ~ ln(4c/b)``); with tension it tends to a
+    finite jump (the strings hold the touching tips shut), the same at ``g = 1e-3`` and ``1e-4``."""
+    c = 2.2
+    jumps = {}
+    for model, gamma0 in (("lefm", 0.0), ("constant", 0.05)):
+        kw = {"nu": 0.25, "sigma": 1.0, "gamma0": gamma0, "tol": 1e-9}
+        merged = solve_collinear(model, centres=[0.0], half_lengths=[c], **kw).crack_volume(0)
+        rows = []
+        for g in (1e-2, 1e-3, 1e-4):
+            b = g / 2
+            pair = solve_collinear(model, centres=[-(b + c) / 2, (b + c) / 2], half_lengths=[(c - b) / 2] * 2, **kw)
+            rows.append((merged - pair.crack_volume(0) - pair.crack_volume(1)) / merged)
+        jumps[model] = rows
+    lefm = np.array(jumps["lefm"]) * np.log(16 * c / np.array([1e-2, 1e-3, 1e-4]))
+    assert np.ptp(lefm) / lefm.mean() < 0.05 and jumps["lefm"][2] < jumps["lefm"][0]
+    tension = jumps["constant"]
+    assert abs(tension[2] / tension[1] - 1.0) < 2e-3 and tension[2] > 0.4

@@ -207,11 +207,11 @@ def test_bad_layouts_are_refused_naming_the_key(cracks, key):
         parse_scene(scene(cracks))
 
 
-def test_no_crack_and_what_several_cracks_do_not_run_are_refused_in_one_line(tmp_path):
+def test_no_crack_and_a_model_several_cracks_do_not_run_are_refused_in_one_line(tmp_path):
     (tmp_path / "none.toml").write_text("crack = []\n" + scene("").replace('name = "pair"', ""))
-    dyn = scene(PAIR) + "[dynamics]\nmode = \"dynamic\"\ndensity = 1.0\nmobility = 1.0\n"
-    (tmp_path / "dyn.toml").write_text(dyn.replace("[cracks]\nda = 0.02\n", ""))
-    for name, needle in (("none.toml", "at least one crack"), ("dyn.toml", "dynamics.mode")):
+    curved = scene(PAIR).replace("[criterion]", "[surface]\nmodel = \"curvature\"\ngamma1 = 0.1\n[criterion]")
+    (tmp_path / "curved.toml").write_text(curved.replace('kind = "griffith"', 'kind = "energy"\nrho_Gc = 0.0'))
+    for name, needle in (("none.toml", "at least one crack"), ("curved.toml", "surface.model 'curvature'")):
         out = tmp_path / (name + ".h5")
         p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", str(tmp_path / name), "--out", str(out)],
                            capture_output=True, text=True, check=False, timeout=120)

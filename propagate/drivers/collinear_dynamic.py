@@ -1,0 +1,375 @@
+"""Several cracks on one line in time: one equation of motion per tip (issue 27; docs/collinear.md,
+"Dynamics").
+
+Each tip is massless and moves at the speed (D7) of its own static driving force,
+``v_i = speed(G_i)`` (:class:`propagate.physics.kinetics.TipMotion`: the root of
+``g(v) G - R - v/M - rho_s v^2 = 0``, 0 where ``G_i <= R``), outward from its crack; ``G_i`` is tip
+``i``'s release rate of the current configuration at the load ``sigma(t)`` (Q6).  Beside the tip
+positions the integrator carries the energy integrals of docs/dynamics.md, summed over the tips.
+
+Between two output times ``solve_ivp`` integrates each linear piece of the load history.  The
+configuration is solved with ``numerics.tol`` at the interval's start (its estimate is the row's),
+and at that resolution, one solve per evaluation, inside the interval.  While no tip moves the
+configuration is frozen and every ``G_i`` grows like ``sigma^2``: the time at which the first tip
+starts (``initiation``, or ``restart`` after an ``arrest``) is exact, ``load.first_reaching``.
+Terminal events: a ligament falling to ``coalescence_gap`` (the cracks merge, as in the
+quasi-static loop, and the integration goes on), a row's ligament across its period
+(``separation``) and ``stop.max_half_length``.  Every row holds the whole state, and each interval
+starts afresh from it, so ``--resume`` continues bit for bit.
+
+Energy budget of the body: ``work - stored = surface + kinetic_surface + radiated + dissipated +
+coalescence`` with ``work = sigma Delta V - int Delta V dsigma`` and ``stored = sigma Delta V / 2`` from the
+cracks' volumes, the right-hand side from the tips' motion and their ``G``: the residual checks
+each tip's ``G`` (Q6) against the volumes along the run.  ``coalescence`` is what cutting the
+ligaments released at fixed load, ``(sigma/2) d(Delta V)`` at each merge: for LEFM it falls only like
+``1/ln(a/g)`` with the coalescence gap ``g`` (docs/collinear.md, "Coalescence").
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..files.history import Event, History, MemoryWriter
+from ..physics.collinear_tips import CollinearTips, cracks_of
+from ..physics.criteria import make_criterion
+from ..physics.kinetics import TipMotion
+from ..physics.tipstates import reference_grid
+from ..physics.waves import wave_speeds
+from .stepping import stepping
+
+#: the energy integrals beside the positions, and their history columns
+INTEGRALS = ("q", "released", "radiated", "kinetic_surface", "dissipated")
+COLUMNS = ("complementary_work", "released", "radiated", "kinetic_surface", "dissipated")
+
+
+@dataclass
+class TipsState:
+    """The state at output row ``row - 1``: time, every tip slot's position (NaN once merged away)
+    and travel, the cracks as pairs of slots, the integrals, the next first step."""
+
+    row: int
+    t: float
+    pos: np.ndarray
+    travel: np.ndarray
+    cracks: tuple
+    q: float = 0.0
+    released: float = 0.0
+    radiated: float = 0.0
+    kinetic_surface: float = 0.0
+    dissipated: float = 0.0
+    merged: float = 0.0
+    h: float = 0.0
+    moving: bool = False
+    initiated: bool = False
+    done: bool = False
+    total: float = 0.0
+
+
+class CollinearDynamicSimulation:
+    """One dynamic scene of several cracks (or a row): the module docstring's integration."""
+
+    def __init__(self, scene, writer=None):
+        self.scene, self.dyn = scene, scene.dynamics
+        self.writer = writer if writer is not None else MemoryWriter()
+        self.layout = lay = scene.layout
+        self.tips = CollinearTips(scene)
+        self.resistance = make_criterion(scene).resistance
+        self.speeds_of = wave_speeds(scene.E, scene.nu, self.dyn.density)
+        self.motion = TipMotion(resistance=self.resistance, surface_density=self.dyn.surface_density,
+                                mobility=self.dyn.mobility, c_R=self.speeds_of.c_R,
+                                freund=self.dyn.bulk_inertia == "freund")
+        self.load = scene.load_history
+        self.times = np.linspace(self.load.start, self.load.end, self.dyn.outputs)
+        self.x0 = np.array([c + side * a for c, a in zip(lay.centres, lay.a0s, strict=True) for side in (-1.0, 1.0)])
+        self.outward = np.tile([-1.0, 1.0], lay.count)
+        self.x = reference_grid(scene.profile_points)
+        self.stopped_by_admissibility = False
+        self._resolution = None
+
+    # ------------------------------------------------------------------ state
+    def initial_state(self) -> TipsState:
+        n = self.layout.count
+        st = TipsState(row=0, t=self.load.start, pos=self.x0.copy(), travel=np.zeros(2 * n),
+                       cracks=tuple((2 * k, 2 * k + 1) for k in range(n)))
+        s0 = self.load(st.t)
+        state = self.tips.state(self.ends(st))
+        st.q = 0.5 * (s0 / self.scene.E) * s0 * float(state.volume1.sum())     # as if loaded from zero
+        return st
+
+    def ends(self, st: TipsState, pos=None) -> list[tuple[float, float]]:
+        pos = st.pos if pos is None else pos
+        return [(float(pos[lo]), float(pos[hi])) for lo, hi in st.cracks]
+
+    def _slots(self, st: TipsState) -> list[int]:
+        return [s for pair in st.cracks for s in pair]
+
+    def _forces(self, st: TipsState, pos, sigma: float, resolution: int | None):
+        """``(G per tip, Delta V)`` at the positions ``pos`` (slots), load ``sigma``."""
+        ends = self.ends(st, pos)
+        if resolution is None:
+            state = self.tips.state(ends)
+            g1, vol1 = state.g1, state.volume1
+        else:
+            g1, vol1 = self.tips.rates(ends, resolution)
+        s = sigma / self.scene.E
+        return s * s * g1 * self.scene.E * self.tips.length, s * float(vol1.sum())
+
+    # ------------------------------------------------------------ integration
+    def rhs(self, t: float, y: np.ndarray, st: TipsState, rate: float) -> np.ndarray:
+        slots = self._slots(st)
+        pos = st.pos.copy()
+        pos[slots] = y[:len(slots)]
+        sigma = self.load(t)
+        g, volume = self._forces(st, pos, sigma, self._resolution)
+        mo = self.motion
+        v = np.array([mo.speed(gi) for gi in g])
+        bulk = np.array([mo.bulk_factor(vi) for vi in v])
+        out = np.empty(y.size)
+        out[:len(slots)] = self.outward[slots] * v
+        out[len(slots):] = [volume * rate, float(np.sum(g * v)), float(np.sum((1.0 - bulk) * g * v)),
+                            float(np.sum(mo.surface_density * v**3)), float(sum(mo.dissipation(vi) for vi in v))]
+        return out
+
+    def _pack(self, st: TipsState) -> np.ndarray:
+        return np.concatenate([st.pos[self._slots(st)], [getattr(st, k) for k in INTEGRALS]])
+
+    def _unpack(self, st: TipsState, y: np.ndarray, t: float) -> None:
+        slots = self._slots(st)
+        st.t = float(t)
+        st.pos[slots] = y[:len(slots)]
+        st.travel[slots] = np.abs(st.pos[slots] - self.x0[slots])
+        for i, k in enumerate(INTEGRALS):
+            setattr(st, k, float(y[len(slots) + i]))
+
+    def _events(self, st: TipsState) -> list:
+        """Terminal event functions on the packed state: each facing ligament minus the gap, and the
+        largest half-length against ``stop.max_half_length``."""
+        slots = self._slots(st)
+        index = {s: i for i, s in enumerate(slots)}
+        gap_tol, top = self.layout.coalescence_gap, self.scene.max_half_length
+        out = []
+        pairs = list(zip(st.cracks, st.cracks[1:]))
+        if self.layout.period is not None:
+            pairs.append((st.cracks[-1], st.cracks[0]))
+        for a, b in pairs:
+            shift = self.layout.period if b is st.cracks[0] and self.layout.period is not None else 0.0
+
+            def gap(t, y, *_, a=a, b=b, shift=shift):
+                return (y[index[b[0]]] + shift - y[index[a[1]]]) - gap_tol
+            gap.terminal, gap.direction, gap.pair = True, -1, (a, b)
+            out.append(gap)
+
+        def length(t, y, *_):
+            return max(0.5 * (y[index[hi]] - y[index[lo]]) for lo, hi in st.cracks) - top
+        length.terminal, length.direction, length.pair = True, 1, None
+        out.append(length)
+        return out
+
+    def _quiescent(self, st: TipsState, t1: float) -> bool:
+        """While no tip moves: jump to the first time a tip's criterion holds (exact) or to ``t1``;
+        True if the interval ends quiescent."""
+        state = self.tips.state(self.ends(st))
+        sigma_c = float(np.min(state.critical_loads(self.resistance, self.scene.E)))
+        t_c = self.load.first_reaching(sigma_c, st.t, t1)
+        end = t1 if t_c is None else t_c
+        s0, s1 = self.load(st.t), self.load(end)
+        st.q += 0.5 * float(state.volume1.sum()) * (s1 * s1 - s0 * s0) / self.scene.E    # Delta V = (s/E) V1
+        st.t = float(end)
+        if t_c is None:
+            return True
+        self._event(st, "restart" if st.initiated else "initiation", self.load(end),
+                    f"a tip's criterion holds at load {sigma_c:.10g}: the tips start to move")
+        st.initiated, st.moving = True, True
+        return False
+
+    def _pieces(self, st: TipsState, t1: float, resolution: int) -> tuple:
+        """Integrate the pieces of the load history from ``st.t`` to ``t1`` at one ``resolution``,
+        without touching ``st``: ``(y, t, event, next step)`` at ``t1`` or at the first terminal event."""
+        self._resolution = resolution
+        y, t, h = self._pack(st), st.t, st.h
+        events = self._events(st)
+        cuts = self.load.breakpoints(st.t, t1)
+        for lo, hi in itertools.pairwise(cuts):
+            sol = solve_ivp(self.rhs, (lo, hi), y, method=self.dyn.integrator, rtol=self.dyn.rtol,
+                            atol=self.dyn.atol, args=(st, self.load.rate(lo)), events=events, first_step=h or None)
+            if not sol.success:
+                raise RuntimeError(f"the tips' integration failed at t = {lo:g}: {sol.message}")
+            if sol.t.size > 1:
+                h = float(sol.t[-1] - sol.t[-2])
+            hit = [(te[0], k) for k, te in enumerate(sol.t_events) if te.size]
+            if hit:
+                te, k = min(hit)
+                return sol.y_events[k][0], float(te), events[k], h
+            y, t = sol.y[:, -1], float(hi)
+        return y, t, None, h
+
+    def advance(self, st: TipsState, t1: float) -> None:
+        """Integrate from ``st.t`` to ``t1`` (or a terminal event that ends the run).  The resolution
+        is the one ``numerics.tol`` needs at the interval's end (a ligament that shrinks needs more
+        terms): an interval integrated at a coarser one is integrated again at that one."""
+        while st.t < t1 and not st.done:
+            if not st.moving and self._quiescent(st, t1):
+                return
+            resolution = self.tips.state(self.ends(st)).resolution
+            for _ in range(4):
+                y, t, event, h = self._pieces(st, t1, resolution)
+                trial = TipsState(st.row, t, st.pos.copy(), st.travel.copy(), st.cracks)
+                self._unpack(trial, y, t)
+                needed = self.tips.state(self.ends(trial)).resolution
+                if needed <= resolution:
+                    break
+                resolution = needed
+            self._unpack(st, y, t)
+            st.h = h
+            if event is not None:
+                self._terminal(st, event)
+                continue
+            if not self._any_moving(st):
+                st.moving = False
+                self._event(st, "arrest", self.load(st.t), "every tip's driving force is below the resistance")
+
+    def _any_moving(self, st: TipsState) -> bool:
+        g, _ = self._forces(st, st.pos, self.load(st.t), None)
+        return bool(np.any(g > self.resistance))
+
+    def _terminal(self, st: TipsState, ev) -> None:
+        sigma = self.load(st.t)
+        if ev.pair is None:
+            self._event(st, "max_half_length", sigma, f"a crack reached max_half_length = {self.scene.max_half_length:g}")
+            st.done = True
+            return
+        a, b = ev.pair
+        cracks = list(st.cracks)
+        i, j = cracks.index(a), cracks.index(b)
+        if j < i or len(cracks) == 1:
+            self._event(st, "separation", sigma, "the ligament across the row's period closed: the body is cut "
+                        "through along the line")
+            st.done = True
+            return
+        before = self._forces(st, st.pos, sigma, None)[1]
+        merged = tuple(cracks[:i] + [(a[0], b[1])] + cracks[j + 1:])
+        after_state = TipsState(st.row, st.t, st.pos, st.travel, merged)
+        after = self._forces(after_state, st.pos, sigma, None)[1]
+        released = 0.5 * sigma * (after - before)
+        st.merged += released
+        self._event(st, "coalescence", sigma, f"crack {a[0] // 2} and crack {b[0] // 2} met at t = {st.t:.10g}: "
+                    f"one crack from {st.pos[a[0]]:.6g} to {st.pos[b[1]]:.6g}; cutting the ligament released "
+                    f"(sigma/2) d(Delta V) = {released:.6g} (coalescence_energy)")
+        st.pos[[a[1], b[0]]] = np.nan
+        st.cracks = merged
+
+    def _event(self, st: TipsState, kind: str, load: float, message: str) -> None:
+        half = max(0.5 * (hi - lo) for lo, hi in self.ends(st))
+        self.writer.event(Event(st.row, kind, float(half), float(load), message, time=st.t))
+
+    # -------------------------------------------------------------------- rows
+    def _row(self, st: TipsState) -> tuple[dict, dict]:
+        sc, mo = self.scene, self.motion
+        sigma = self.load(st.t)
+        state = self.tips.state(self.ends(st))
+        g = state.release_rates(sigma, sc.E)
+        critical = state.critical_loads(self.resistance, sc.E)
+        v = np.array([mo.speed(gi) for gi in g]) if st.moving else np.zeros(g.size)
+        n, m = 2 * self.layout.count, self.layout.count
+        slots = self._slots(st)
+        tip = {k: np.full(n, np.nan) for k in ("tip_release_rate", "tip_error", "tip_critical_load", "tip_gap",
+                                                "tip_speed")}
+        active = np.zeros(n, dtype=np.int8)
+        for i, s in enumerate(slots):
+            tip["tip_release_rate"][s], tip["tip_error"][s] = g[i], state.g_error[i]
+            tip["tip_critical_load"][s], tip["tip_gap"][s], tip["tip_speed"][s] = critical[i], state.gaps[i], v[i]
+            active[s] = 1
+        centre, half, volume = np.full(m, np.nan), np.full(m, np.nan), np.full(m, np.nan)
+        crack_active = np.zeros(m, dtype=np.int8)
+        vols = state.volumes(sigma, sc.E)
+        for i, (lo, hi) in enumerate(st.cracks):
+            c = lo // 2
+            centre[c], half[c] = 0.5 * (st.pos[lo] + st.pos[hi]), 0.5 * (st.pos[hi] - st.pos[lo])
+            volume[c], crack_active[c] = vols[i], 1
+        dv = float(np.nansum(volume))
+        work, stored = sigma * dv - st.q, 0.5 * sigma * dv
+        surface = self.resistance * float(st.travel.sum())
+        spent = surface + st.kinetic_surface + st.radiated + st.dissipated + st.merged
+        total = st.dissipated
+        err = 10.0 * self.dyn.rtol * (abs(work) + abs(stored) + spent) + abs(st.released) * float(state.g_error.max())
+        finite = critical[np.isfinite(critical)]
+        row = {
+            "step": st.row, "load_index": st.row, "load": sigma, "half_length": float(np.nanmax(half)), "advances": 0,
+            "critical_load": float(finite.min()) if finite.size else math.inf, "driving_force": float(g.max()),
+            "energy_release_rate": float(g.max()), "tip_energy_flux": float(g.max()),
+            "dissipation": total - st.total, "dissipation_total": total, "dissipation_body_total": total,
+            "cracks": len(st.cracks), "grew": int(st.moving), "admissible": int(not state.notes),
+            "relative_error_estimate": float(state.g_error.max()), "condition_number": state.condition_number,
+            "resolution": state.resolution, "ended": int(st.done),
+            "time": st.t, "speed_ratio": float(v.max()) / self.speeds_of.c_R, "load_rate": self.load.rate(st.t),
+            "complementary_work": st.q, "released": st.released, "radiated": st.radiated,
+            "kinetic_surface": st.kinetic_surface, "dissipated": st.dissipated, "next_step": st.h,
+            "work": work, "stored": stored, "surface_energy": surface, "coalescence_energy": st.merged,
+            "budget_residual": (work - stored) - spent,
+            "budget_error": err,
+            "tip_position": np.where(active == 1, st.pos, np.nan), "tip_advances": np.zeros(n, dtype=np.int64),
+            "tip_travel": st.travel.copy(), **tip, "tip_grew": (tip["tip_speed"] > 0).astype(np.int8),
+            "tip_active": active, "crack_centre": centre, "crack_half_length": half, "crack_volume": volume,
+            "crack_active": crack_active,
+        }
+        opening, x1 = np.full((m, self.x.size), np.nan), np.full((m, self.x.size), np.nan)
+        for i, (lo, hi) in enumerate(self.ends(st)):
+            c = st.cracks[i][0] // 2
+            x1[c] = 0.5 * (lo + hi) + 0.5 * (hi - lo) * self.x
+            opening[c] = state.opening(i, x1[c], sigma, sc.E) if sigma else 0.0
+        return row, {"crack_opening": opening, "crack_x1": x1}
+
+    def _write(self, st: TipsState, last: bool) -> None:
+        if last:
+            st.done = True
+        row, profile = self._row(st)
+        self.writer.step(row, profile)
+        st.total = row["dissipation_total"]
+        st.row += 1
+
+    def check(self) -> None:
+        self.tips.state(self.ends(self.initial_state()))
+
+    def run(self, state: TipsState | None = None, progress: bool = False) -> TipsState:
+        st = state or self.initial_state()
+        n = self.times.size
+        with stepping(progress, n, st.row, "output") as tick:
+            if st.row == 0:
+                self.advance(st, st.t)
+                self._write(st, last=False)
+            while not st.done and st.row < n:
+                self.advance(st, float(self.times[st.row]))
+                self._write(st, last=st.done or st.row == n - 1)
+                tick(lambda: f"t={st.t:.4g} cracks={len(st.cracks)}", st.done)
+        return st
+
+    def axes(self) -> dict:
+        return {"x": self.x, "tip": 2 * self.layout.count, "crack": self.layout.count}
+
+    def state_from(self, hist: History) -> TipsState:
+        s, n = hist.steps, len(hist)
+        if n == 0:
+            return self.initial_state()
+        pos = np.array(s["tip_position"][-1], float)
+        cracks = cracks_of(s["tip_active"][-1])
+        kinds = {e.kind for e in hist.events}
+        st = TipsState(row=n, t=float(s["time"][-1]), pos=pos, travel=np.array(s["tip_travel"][-1], float),
+                       cracks=tuple(cracks), h=float(s["next_step"][-1]), moving=bool(s["grew"][-1]),
+                       initiated="initiation" in kinds, done=bool(s["ended"][-1]),
+                       total=float(s["dissipation_total"][-1]), merged=float(s["coalescence_energy"][-1]))
+        for k, col in zip(INTEGRALS, COLUMNS, strict=True):
+            setattr(st, k, float(s[col][-1]))
+        return st
+
+    def resume_from(self, hist: History) -> None:
+        self.stopped_by_admissibility = hist.stopped_by_admissibility
+
+    def finish(self, hist: History, st: TipsState) -> None:
+        hist.notes = list(self.scene.notes)
+        hist.stopped_by_admissibility = self.stopped_by_admissibility
+        hist.final_half_length = max(0.5 * (hi - lo) for lo, hi in self.ends(st))

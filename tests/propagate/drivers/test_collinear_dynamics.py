@@ -1,0 +1,132 @@
+"""Several cracks in time (issue 27, "Dynamics"): one equation of motion per tip, against the
+single-crack dynamic driver (an independent code: interpolants in a, not solves per evaluation),
+the energy budget through a coalescence, resume bit for bit, and what is refused."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+import pytest
+
+from propagate import simulate
+from propagate.files.history import _truncate, load
+from propagate.scene import parse_scene
+
+DYNAMIC = """
+name = "{name}"
+[material]
+E = 1.0
+nu = 0.25
+{cracks}
+[load]
+rate = 0.001
+duration = {duration}
+[criterion]
+kind = "griffith"
+gamma_s = 0.001
+[stop]
+max_half_length = {top}
+[dynamics]
+mode = "dynamic"
+density = 1.0
+mobility = 10.0
+outputs = {outputs}
+[output]
+profile_points = 11
+"""
+
+
+def scene(cracks: str, name: str = "dyn", duration: float = 60.0, top: float = 3.0, outputs: int = 31) -> str:
+    return DYNAMIC.format(name=name, cracks=cracks, duration=duration, top=top, outputs=outputs)
+
+
+def test_cracks_far_apart_move_as_the_single_crack_of_the_one_crack_driver():
+    """Each crack of a pair ``d`` apart moves as one crack does, up to the interaction ``O(d^-2)``;
+    the single crack is run by the one-crack dynamic driver (tip-state interpolants in a)."""
+    single = simulate(parse_scene(scene("[crack]\na0 = 1.0\n", duration=45.0, top=1.6)))
+    t, a = single.steps["time"], single.steps["half_length"]
+    start = single.first_event("initiation").time
+    changes, delays = [], []
+    for d in (20.0, 40.0):
+        pair = simulate(parse_scene(scene(f"[[crack]]\ncentre = 0.0\na0 = 1.0\n[[crack]]\ncentre = {d}\na0 = 1.0\n",
+                                          duration=45.0, top=1.6)))
+        s = pair.steps
+        n = min(len(pair), len(single)) - 1
+        assert np.array_equal(s["time"][:n], t[:n]) and a[n - 1] > 1.3
+        changes.append(np.max(np.abs(s["crack_half_length"][:n, 0] - a[:n]) / a[:n]))
+        delays.append(start - pair.first_event("initiation").time)
+    assert changes[0] < 5e-3 and delays[0] > 0.0          # the neighbour helps: it starts earlier
+    np.testing.assert_allclose([changes[0] / changes[1], delays[0] / delays[1]], [4.0, 4.0], rtol=0.1)
+
+
+@pytest.fixture(scope="module")
+def merged():
+    return simulate(parse_scene(scene("""
+[[crack]]
+centre = -1.2
+a0 = 1.0
+[[crack]]
+centre = 1.2
+a0 = 1.0
+[cracks]
+coalescence_gap = 0.05
+""")))
+
+
+def test_the_budget_closes_through_a_coalescence_and_the_merge_energy_is_the_volume_jump(merged):
+    """``work - stored`` (the volumes) against the tips' motion and ``G`` (Q6) to the integrator's
+    tolerance, with the merge's ``(sigma/2) (V_merged - V_pair)`` counted: recomputed here from two
+    static solves of the symmetric pair at the event (inner tips +-gap/2, outer tips from the event)."""
+    from quasistatic.collinear import solve_collinear
+    s = merged.steps
+    assert np.all(np.abs(s["budget_residual"]) <= s["budget_error"] + 1e-12 * np.abs(s["work"]))
+    ev = merged.first_event("coalescence")
+    lo, hi = (float(v) for v in ev.message.split("one crack from ")[1].split(";")[0].split(" to "))
+    g = 0.05
+    kw = {"nu": 0.25, "sigma": ev.load, "tol": 1e-10}
+    one = solve_collinear("lefm", centres=[0.5 * (lo + hi)], half_lengths=[0.5 * (hi - lo)], **kw)
+    pair = solve_collinear("lefm", centres=[0.5 * (lo - g / 2), 0.5 * (hi + g / 2)],
+                           half_lengths=[0.5 * (-g / 2 - lo), 0.5 * (hi - g / 2)], **kw)
+    jump = 0.5 * ev.load * (one.crack_volume(0) - pair.crack_volume(0) - pair.crack_volume(1))
+    # (the message gives the outer tips to 6 digits)
+    np.testing.assert_allclose(float(s["coalescence_energy"][-1]), jump, rtol=2e-5)
+    assert jump > 0.0
+
+
+def test_a_cut_dynamic_history_of_several_cracks_resumes_bit_for_bit(tmp_path):
+    path = tmp_path / "dyn.h5"
+    (tmp_path / "dyn.toml").write_text(scene("""
+[[crack]]
+centre = -1.2
+a0 = 1.0
+[[crack]]
+centre = 1.2
+a0 = 1.0
+[cracks]
+coalescence_gap = 0.05
+""", outputs=21))
+    full = simulate(str(tmp_path / "dyn.toml"), out=str(path))
+    keep = int(full.first_event("initiation").step) + 2
+    with h5py.File(path, "r+") as f:
+        _truncate(f, keep)
+    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", "--resume", str(path), "--quiet"],
+                       capture_output=True, text=True, check=False, timeout=600)
+    assert p.returncode in (0, 1), p.stderr
+    again = load(str(path))
+    assert len(again) == len(full)
+    for k, v in full.steps.items():
+        assert np.array_equal(again.steps[k], v, equal_nan=True), k
+    assert [e.as_dict() for e in again.events] == [e.as_dict() for e in full.events]
+
+
+def test_a_tip_mass_is_refused_for_several_cracks_naming_the_key(tmp_path):
+    text = scene("[[crack]]\ncentre = -1.2\na0 = 1.0\n[[crack]]\ncentre = 1.2\na0 = 1.0\n").replace(
+        "mobility = 10.0", "mobility = 10.0\ntip_mass = 0.1")
+    (tmp_path / "m.toml").write_text(text)
+    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", str(tmp_path / "m.toml"),
+                        "--out", str(tmp_path / "m.h5")], capture_output=True, text=True, check=False, timeout=120)
+    assert p.returncode == 2 and "dynamics.tip_mass" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "m.h5").exists()
