@@ -75,6 +75,7 @@ def solve_collinear(model: str, *, centres=None, half_lengths=None, cracks: Coll
         if centres is None or half_lengths is None:
             raise ValueError("give centres and half_lengths, or cracks")
         cracks = collinear(centres, half_lengths, period, names=("centre", "half_length"))
+    far = pressures is None
     pressures = tuple(float(p) for p in (pressures if pressures is not None else [sigma] * cracks.count))
     if len(pressures) != cracks.count:
         raise ValueError(f"pressures: one per crack ({cracks.count}), got {len(pressures)}")
@@ -113,10 +114,11 @@ def solve_collinear(model: str, *, centres=None, half_lengths=None, cracks: Coll
     bad = [k for k, v in adapted.values.items() if math.isnan(v)]
     if bad:
         notes.append(f"NaN in {', '.join(bad)} (condition number {cond:.2e}): not a solution")
+    resolver = (lambda r: discretise(max(r, ladder.minimum))[0])
     sol = CollinearSolution(model, method, nu, gamma0, cracks, pressures, adapted.rep, cond,
                             adapted.values, est, notes,
                             [(f"method {method} ({'Chebyshev terms per crack' if model == 'lefm' else 'hp degree'} "
-                             f"{adapted.rep.resolution})")])
+                             f"{adapted.rep.resolution})")], far_field=sigma if far else 0.0, resolver=resolver)
     why = sol.interpenetration()
     if why:
         sol.notes.append(why)

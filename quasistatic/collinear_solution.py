@@ -62,6 +62,10 @@ class CollinearSolution:
     notes: list = field(default_factory=list)
     choices: list = field(default_factory=list)
     elapsed_s: float = 0.0
+    #: the far-field tension (``sigma``), or 0 where the cracks are loaded by their face pressures alone
+    far_field: float = 0.0
+    #: how to solve the same problem at another resolution (for the field's error estimate)
+    resolver: object = None
 
     @property
     def zeta1(self) -> float:
@@ -142,6 +146,69 @@ class CollinearSolution:
                     r += self.gamma0 * float(self.rep.curvature(k, x))
                 worst = max(worst, abs(r))
         return worst / scale
+
+    def field(self, x, y, estimate: bool = True):
+        """The displacement and stress at the points ``(x, y)`` of the plane (docs/collinear.md,
+        "The field"; (F1)-(F2) with every crack's Cauchy integrals, (Q10)-(Q11)): a
+        :class:`~quasistatic.planefield.PlaneField` in the units of :mod:`quasistatic.collinear`.
+        ``estimate``: the error per point is the difference from the field of the next coarser
+        resolution.  A periodic row is refused (its images are not summed)."""
+        from .collinear_field import chebyshev_potentials, hp_potentials
+        from .planefield import field_from_potentials, with_error
+        if self.cracks.period is not None:
+            raise ValueError("the field of a periodic row is not derived (its images' sum is not built); "
+                             "a finite set of cracks' is")
+        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        potentials = chebyshev_potentials if self.model == "lefm" else hp_potentials
+
+        def at(rep):
+            return field_from_potentials(x, y, potentials(rep, self.zeta1, x + 1j * y), self.nu, self.far_field)
+        out = at(self.rep)
+        coarser = None
+        if estimate and self.resolver is not None:
+            coarser = at(self.resolver(self.resolution // 2 if self.model == "lefm" else self.resolution - 4))
+        out = with_error(out, coarser)
+        return out._replace(notes=self._point_notes(x, y))
+
+    def j_integral(self, crack: int, side: int, radius: float, points: int = 800) -> dict:
+        """Rice's J on the circle of ``radius`` about one tip (``side`` 0 left, 1 right), from the
+        field, and the faces' part, as :meth:`quasistatic.solution.Solution.j_integral` (docs/planefield.md,
+        (F8)): ``J_bulk + gamma0 phi(r)^2 = G`` of that tip, ``phi`` at the face point ``r`` behind it.
+        A left tip is taken in the mirror image ``x -> -x`` (``Z -> conj Z(-conj z)``, ``Z' -> -conj Z'``),
+        where it is a right tip.  ``radius`` must stay inside the crack and the ligament ahead."""
+        from .collinear_field import chebyshev_potentials, hp_potentials
+        from .planefield import contour_j
+        c = self.cracks.cracks[crack]
+        ahead = self.cracks.tip_gaps(crack)[side]
+        if not 0.0 < radius < min(2.0 * c.half_length, ahead):
+            raise ValueError(f"radius must be in (0, {min(2.0 * c.half_length, ahead):g}) (inside the crack and the "
+                             f"ligament ahead of the tip), got {radius!r}")
+        potentials = chebyshev_potentials if self.model == "lefm" else hp_potentials
+        tip = c.right if side == 1 else c.left
+
+        def at(z):
+            if side == 1:
+                return potentials(self.rep, self.zeta1, z - 1.0 + tip)
+            zm = z - 1.0 - tip                                   # the mirror image's right tip at -left
+            zv, dz, wv = potentials(self.rep, self.zeta1, -np.conj(zm))
+            return np.conj(zv), -np.conj(dz), -np.conj(wv)
+        bulk = contour_j(at, self.nu, self.far_field, radius, points)
+        behind = tip - radius if side == 1 else tip + radius
+        faces = self.gamma0 * float(self.slope(crack, np.array(behind))) ** 2 if self.gamma0 else 0.0
+        return {"bulk": bulk, "faces": faces, "total": bulk + faces}
+
+    def _point_notes(self, x: np.ndarray, y: np.ndarray) -> tuple:
+        on_line = y == 0.0
+        faces = tips = 0
+        for c in self.cracks.cracks:
+            faces += int(np.count_nonzero(on_line & (x > c.left) & (x < c.right)))
+            tips += int(np.count_nonzero(on_line & ((x == c.left) | (x == c.right))))
+        out = []
+        if faces:
+            out.append(f"{faces} point(s) on the faces (y = 0): the upper face's limit")
+        if tips:
+            out.append(f"{tips} point(s) at a tip: NaN (the stress is singular there)")
+        return tuple(out)
 
     def interpenetration(self) -> str:
         """Why an opening under tension is not physical (``u2 < 0`` somewhere), or ``""``."""

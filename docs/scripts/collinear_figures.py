@@ -6,9 +6,10 @@
   its initiation load);
 * ``row_strip.png``: the critical load of a periodic row (``runs/row_strip.toml``) and of one crack
   against the half-length, LEFM in closed form (Q8) and with surface tension;
-* ``asymmetric_pair.png``: each tip's ``G`` along ``runs/pair_asymmetric.toml``.
+* ``asymmetric_pair.png``: each tip's ``G`` along ``runs/pair_asymmetric.toml``;
+* ``pair_field.png``: ``sigma22`` about two cracks just before they merge, LEFM and tension.
 
-Run ``python3 docs/scripts/collinear_figures.py`` (about half a minute); it writes the three files.
+Run ``python3 docs/scripts/collinear_figures.py`` (about half a minute); it writes the four files.
 """
 
 from __future__ import annotations
@@ -130,7 +131,39 @@ def asymmetric_pair(path: Path) -> None:
         shutil.copyfile(made[0], path)
 
 
-FIGURES = {"coalescence.png": coalescence, "row_strip.png": row_strip, "asymmetric_pair.png": asymmetric_pair}
+def pair_field(path: Path) -> None:
+    """``sigma22 / sigma`` about two cracks a tenth of their half-length apart (the geometry of
+    runs/pair_coalescence.toml just before the merge), LEFM against tension ``gamma0/(E a) = 0.1``:
+    :meth:`quasistatic.collinear_solution.CollinearSolution.field`, one colour scale (clipped at 4)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from quasistatic.collinear import solve_collinear
+    gx, gy = np.meshgrid(np.linspace(-2.6, 2.6, 521), np.linspace(-0.9, 0.9, 181))
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6.4), sharex=True)
+    for ax, (label, model, g0) in zip(axes, (("LEFM", "lefm", 0.0), ("gamma0 / (E a) = 0.1", "constant", 0.1)),
+                                      strict=True):
+        sol = solve_collinear(model, centres=[-1.05, 1.05], half_lengths=[1.0, 1.0], nu=NU, sigma=1.0, gamma0=g0)
+        f = sol.field(gx, gy, estimate=False)
+        image = ax.pcolormesh(gx, gy, np.clip(f.sigma[..., 1, 1], -1.0, 4.0), cmap="viridis", vmin=-1.0, vmax=4.0,
+                              shading="auto")
+        for k, c in enumerate(sol.cracks.cracks):
+            xs = np.linspace(c.left, c.right, 200)
+            u = 0.05 * sol.opening(k, xs)
+            ax.fill_between(xs, -u, u, color="white")
+        ax.set_aspect("equal")
+        ax.set_ylabel("y / a")
+        inner = sol.tips[1].energy_release_rate / sol.tips[0].energy_release_rate
+        ax.set_title(f"{label}: sigma22 / sigma; inner tip's G / outer tip's = {inner:.3f}", fontsize=9)
+    axes[-1].set_xlabel("x / a (ligament 0.1 a; openings drawn x0.05 / sigma)")
+    fig.colorbar(image, ax=axes, shrink=0.8, label="sigma22 / sigma (clipped at 4)")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+FIGURES = {"coalescence.png": coalescence, "row_strip.png": row_strip, "asymmetric_pair.png": asymmetric_pair,
+           "pair_field.png": pair_field}
 
 
 def figure(path: Path) -> None:

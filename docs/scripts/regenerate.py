@@ -114,6 +114,7 @@ FIGURES = {
     "coalescence.png": _collinear("coalescence.png"),
     "row_strip.png": _collinear("row_strip.png"),
     "asymmetric_pair.png": _collinear("asymmetric_pair.png"),
+    "pair_field.png": _collinear("pair_field.png"),
     "bench.png": _bench,
 }
 

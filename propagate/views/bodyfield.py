@@ -32,8 +32,8 @@ def step_solution(scene, a: float, load: float):
     fl = scene.face_load
     remote = fl is None or fl.kind == "remote"
     if scene.layout is not None:
-        raise FieldError("the field of several cracks or a periodic row is not derived yet (one crack's is: "
-                         "docs/planefield.md; docs/collinear.md)")
+        raise FieldError("this takes one crack's solution at a half-length; several cracks' field is "
+                         "evaluate_cracks (propagate field), a periodic row's is not derived (docs/collinear.md)")
     if scene.model not in ("lefm", "constant") or scene.body_force is not None:
         raise FieldError(f"the field of model {scene.model!r}"
                          + (" with a body force" if scene.body_force is not None else "")
@@ -64,31 +64,72 @@ def grid_axes(extent: float, points: int) -> tuple[np.ndarray, np.ndarray]:
     return x, y
 
 
-def evaluate(scene, a: float, load: float, extent: float, points: int) -> dict:
-    """The dimensional field of one configuration on the full grid: ``x``, ``y`` (1-D axes,
-    ``y`` from ``-extent a`` to ``extent a`` with the line once, the upper face's limit there) and
-    ``(y, x)`` arrays ``u1``, ``u2``, ``sigma11``, ``sigma22``, ``sigma12``, ``sigma33``, ``von_mises``,
-    ``hydrostatic``, ``sigma_error``, ``u_error``; and ``solution``."""
+def _check_grid(extent: float, points: int) -> None:
     if not 1.0 < extent <= 1e3:
         raise FieldError(f"--extent {extent:g}: must be above 1 (the grid reaches beyond the tips) and at most 1000")
     if not 10 <= points <= MAX_POINTS:
         raise FieldError(f"--points {points}: must be in 10..{MAX_POINTS} per side (larger grids need more memory "
                          "than the evaluation should take)")
-    sol = step_solution(scene, a, load)
-    xs, ys = grid_axes(extent, points)
-    gx, gy = np.meshgrid(xs, ys)
-    f = sol.field(gx, gy)
-    E = scene.E
-    upper = {"u1": f.u[..., 0] * a, "u2": f.u[..., 1] * a, "sigma11": f.sigma[..., 0, 0] * E,
-             "sigma22": f.sigma[..., 1, 1] * E, "sigma12": f.sigma[..., 0, 1] * E,
-             "sigma33": scene.nu * (f.sigma[..., 0, 0] + f.sigma[..., 1, 1]) * E, "von_mises": f.von_mises * E,
-             "hydrostatic": f.hydrostatic * E, "sigma_error": f.sigma_error * E, "u_error": f.u_error * a}
+
+
+def _full_grid(upper: dict, xs: np.ndarray, ys: np.ndarray, length: float) -> dict:
+    """The upper half's dimensional values mirrored to the whole grid (``u2``, ``sigma12`` odd in y)."""
     odd = {"u2", "sigma12"}
     out = {}
     for name, v in upper.items():
         lower = (-v[:0:-1] if name in odd else v[:0:-1])
         out[name] = np.concatenate([lower, v], axis=0)
-    out["x"], out["y"] = xs * a, np.concatenate([-ys[:0:-1], ys]) * a
+    out["x"], out["y"] = xs * length, np.concatenate([-ys[:0:-1], ys]) * length
+    return out
+
+
+def _dimensional(f, scene, length: float) -> dict:
+    E = scene.E
+    return {"u1": f.u[..., 0] * length, "u2": f.u[..., 1] * length, "sigma11": f.sigma[..., 0, 0] * E,
+            "sigma22": f.sigma[..., 1, 1] * E, "sigma12": f.sigma[..., 0, 1] * E,
+            "sigma33": scene.nu * (f.sigma[..., 0, 0] + f.sigma[..., 1, 1]) * E, "von_mises": f.von_mises * E,
+            "hydrostatic": f.hydrostatic * E, "sigma_error": f.sigma_error * E, "u_error": f.u_error * length}
+
+
+def evaluate_cracks(scene, ends: list, load: float, extent: float, points: int) -> dict:
+    """The field of several cracks ``ends = [(left, right), ...]`` (scene units) under ``load``, as
+    :func:`evaluate`: ``x`` from ``extent - 1`` largest half-lengths before the first tip to as many
+    after the last, graded toward every tip, ``y`` up to ``extent`` of them, graded toward the line
+    (:meth:`quasistatic.collinear_solution.CollinearSolution.field`)."""
+    from quasistatic.collinear import solve_collinear
+    _check_grid(extent, points)
+    if scene.layout.period is not None:
+        raise FieldError("the field of a periodic row is not derived yet (its images' sum is not built); "
+                         "several cracks' is (docs/collinear.md)")
+    L = max(0.5 * (hi - lo) for lo, hi in ends)
+    sol = solve_collinear(scene.model, centres=[0.5 * (lo + hi) / L for lo, hi in ends],
+                          half_lengths=[0.5 * (hi - lo) / L for lo, hi in ends], nu=scene.nu, sigma=load / scene.E,
+                          gamma0=scene.gamma0 / (scene.E * L), tol=scene.tol if scene.terms is None else None,
+                          resolution=scene.terms)
+    first, last = ends[0][0] / L, ends[-1][1] / L
+    grade = np.geomspace(NEAREST, extent - 1.0, max(points // (4 * len(ends)), 2))
+    base = np.linspace(first - (extent - 1.0), last + (extent - 1.0), max(points - 4 * grade.size * len(ends), 2))
+    tips = [t / L for pair in ends for t in pair]
+    xs = np.unique(np.concatenate([base, *[t + sign * grade for t in tips for sign in (-1.0, 1.0)]]))
+    xs = xs[(xs >= base[0]) & (xs <= base[-1])]
+    xs = xs[np.min(np.abs(xs[:, None] - np.array(tips)[None, :]), axis=1) > 0.5 * NEAREST]
+    ys = np.concatenate([[0.0], np.geomspace(NEAREST, extent, points - 1)])
+    gx, gy = np.meshgrid(xs, ys)
+    out = _full_grid(_dimensional(sol.field(gx, gy), scene, L), xs, ys, L)
+    out["solution"] = sol
+    return out
+
+
+def evaluate(scene, a: float, load: float, extent: float, points: int) -> dict:
+    """The dimensional field of one configuration on the full grid: ``x``, ``y`` (1-D axes,
+    ``y`` from ``-extent a`` to ``extent a`` with the line once, the upper face's limit there) and
+    ``(y, x)`` arrays ``u1``, ``u2``, ``sigma11``, ``sigma22``, ``sigma12``, ``sigma33``, ``von_mises``,
+    ``hydrostatic``, ``sigma_error``, ``u_error``; and ``solution``."""
+    _check_grid(extent, points)
+    sol = step_solution(scene, a, load)
+    xs, ys = grid_axes(extent, points)
+    gx, gy = np.meshgrid(xs, ys)
+    out = _full_grid(_dimensional(sol.field(gx, gy), scene, a), xs, ys, a)
     out["solution"] = sol
     return out
 

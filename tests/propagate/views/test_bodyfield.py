@@ -101,3 +101,34 @@ def test_an_existing_output_is_kept_without_force_and_a_curvature_history_is_ref
     simulate(scene, out=str(hist))
     p = cli("field", str(hist), "--step", "1", "--netcdf", str(tmp_path / "g.nc"))
     assert p.returncode == 2 and "curvature" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+def test_the_field_of_a_step_of_several_cracks_is_their_solution_in_the_scenes_units(tmp_path):
+    """``propagate field`` of a history of two cracks (runs/pair_coalescence_lefm.toml, nm): the
+    stored tips of the step solved again, its sigma22 at the grid points against the static solution
+    of the same cracks at the same load (issue 27); a row's field is refused in one line."""
+    import xarray as xr
+
+    from propagate.physics.collinear_tips import cracks_of
+    from quasistatic.collinear import solve_collinear
+    hist = simulate(load_scene(str(ROOT / "runs" / "pair_coalescence_lefm.toml")), out=str(tmp_path / "p.h5"))
+    step = int(hist.first_event("initiation").step) + 3
+    p = cli("field", str(tmp_path / "p.h5"), "--step", str(step), "--netcdf", str(tmp_path / "f.nc"), "--points", "60")
+    assert p.returncode == 0, p.stderr
+    s = hist.steps
+    pos = s["tip_position"][step]
+    ends = [(pos[lo], pos[hi]) for lo, hi in cracks_of(s["tip_active"][step])]
+    sol = solve_collinear("lefm", centres=[0.5 * (lo + hi) for lo, hi in ends],
+                          half_lengths=[0.5 * (hi - lo) for lo, hi in ends], nu=0.33, sigma=float(s["load"][step]))
+    with xr.open_dataset(tmp_path / "f.nc") as ds:
+        assert ds["sigma22"].dims == ("y", "x") and ds["x"].attrs["units"] == "nm"
+        ix, iy = [5, 25, 45], [70, 90, 110]
+        x, y = ds["x"].values[ix], ds["y"].values[iy]
+        want = sol.field(x, y, estimate=False).sigma[..., 1, 1]
+        np.testing.assert_allclose(ds["sigma22"].values[iy, ix], want, rtol=1e-9)
+    row = simulate(load_scene(str(ROOT / "runs" / "row_strip.toml")).replace({"load.steps": 3}),
+                   out=str(tmp_path / "r.h5"))
+    del row
+    p = cli("field", str(tmp_path / "r.h5"), "--step", "1", "--vtk", str(tmp_path / "r.vtu"))
+    assert p.returncode == 2 and "periodic row" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "r.vtu").exists()
