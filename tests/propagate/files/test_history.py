@@ -399,11 +399,21 @@ def test_a_reader_holding_the_live_history_open_in_its_process_still_reads_it_wh
                              "--quiet", "--flush-steps", "1"], stdout=subprocess.DEVNULL)
     while not out.exists() and proc.poll() is None:
         time.sleep(0.01)
-    if handle == "h5py":
-        held = h5py.File(out, "r", locking=False)
-    else:
-        import xarray as xr
-        held = xr.open_dataset(out, group="steps", engine="h5netcdf", phony_dims="sort")
+    held = None
+    for _ in range(200):
+        # the held handle only has to occupy an inode the writer will alternate to.  Opening it can meet
+        # the spare copy mid-update (a handle open across transactions may: README, "History format");
+        # h5netcdf reads metadata lazily during the open, so that open is retried, not what is tested
+        try:
+            if handle == "h5py":
+                held = h5py.File(out, "r", locking=False)
+            else:
+                import xarray as xr
+                held = xr.open_dataset(out, group="steps", engine="h5netcdf", phony_dims="sort")
+            break
+        except (OSError, RuntimeError, KeyError):
+            time.sleep(0.01)
+    assert held is not None
     reads = 0
     try:
         while proc.poll() is None or reads == 0:
