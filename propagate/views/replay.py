@@ -6,7 +6,8 @@ Entities (rerun-sdk 0.41):
   ``(x1, +-u2 * exaggeration)``, dimensional;
 * ``crack/tips`` — ``Points2D`` at the current tips;
 * several cracks (issue 27): ``crack/upper``, ``crack/lower`` hold one strip per crack, ``crack/tips``
-  every tip, and ``history/tip_release_rate/<slot>`` each tip's ``G``;
+  every tip, and ``history/tip_release_rate/<slot>`` each tip's ``G``; their stress maps lie on one
+  grid over every tip of the run;
 * ``stress/ahead`` — ``BarChart`` of ``sigma22`` against the distance ahead of the right
   tip (dimensional abscissa and bar widths), shown in a bar-chart view with axes;
 * ``history/<quantity>`` — ``Scalars`` of :data:`SCALARS` (the load among them, as a series);
@@ -218,20 +219,49 @@ def stress_maps(history, scene, points: int = MAP_POINTS) -> np.ndarray:
     from matplotlib import colormaps
 
     from .bodyfield import step_solution
-    x = np.linspace(-2.0, 2.0, 2 * points)
-    y = np.linspace(0.0, 1.0, points)
-    gx, gy = np.meshgrid(x, y)
     s = history.steps
     maps = np.empty((len(history), 2 * points - 1, 2 * points))
-    for i in range(len(history)):
-        a, load = float(s["half_length"][i]), float(s["load"][i])
-        upper = step_solution(scene, a, load).field(gx, gy, estimate=False).sigma[..., 1, 1] * scene.E
-        maps[i] = np.concatenate([upper[:0:-1], upper])[::-1]          # rows from the top: y from 1 to -1
+    if scene.layout is not None:
+        _crack_maps(history, scene, points, maps)
+    else:
+        x = np.linspace(-2.0, 2.0, 2 * points)
+        y = np.linspace(0.0, 1.0, points)
+        gx, gy = np.meshgrid(x, y)
+        for i in range(len(history)):
+            a, load = float(s["half_length"][i]), float(s["load"][i])
+            upper = step_solution(scene, a, load).field(gx, gy, estimate=False).sigma[..., 1, 1] * scene.E
+            maps[i] = np.concatenate([upper[:0:-1], upper])[::-1]          # rows from the top: y from 1 to -1
     finite = maps[np.isfinite(maps)]
     lo, hi = (np.percentile(finite, [1, 99]) if finite.size else (0.0, 1.0))
     scaled = np.clip((maps - lo) / ((hi - lo) or 1.0), 0.0, 1.0)
     rgb = colormaps["viridis"](np.where(np.isfinite(scaled), scaled, 0.0))[..., :3]
     return (255 * rgb).astype(np.uint8)
+
+
+def _crack_maps(history, scene, points: int, maps: np.ndarray) -> None:
+    """Several cracks (issue 27): ``sigma22`` of every step on one dimensional grid over the run's
+    whole span of tips and half a largest half-length beyond, ``y`` up to that half-length; each step's
+    stored cracks solved again (:func:`propagate.views.bodyfield.evaluate_cracks`' solve)."""
+    from quasistatic.collinear import solve_collinear
+
+    from ..physics.collinear_tips import cracks_of
+    from .bodyfield import FieldError
+    if scene.layout.period is not None:
+        raise FieldError("a periodic row's field is not derived yet (docs/collinear.md)")
+    s = history.steps
+    tips = s["tip_position"]
+    half = float(np.nanmax(s["crack_half_length"]))
+    x = np.linspace(float(np.nanmin(tips)) - 0.5 * half, float(np.nanmax(tips)) + 0.5 * half, 2 * points)
+    gx, gy = np.meshgrid(x, np.linspace(0.0, half, points))
+    L = max(scene.layout.a0s)
+    for i in range(len(history)):
+        ends = [(tips[i, lo], tips[i, hi]) for lo, hi in cracks_of(s["tip_active"][i])]
+        sol = solve_collinear(scene.model, centres=[0.5 * (lo + hi) / L for lo, hi in ends],
+                              half_lengths=[0.5 * (hi - lo) / L for lo, hi in ends], nu=scene.nu,
+                              sigma=float(s["load"][i]) / scene.E, gamma0=scene.gamma0 / (scene.E * L),
+                              tol=scene.tol if scene.terms is None else None, resolution=scene.terms)
+        upper = sol.field(gx / L, gy / L, estimate=False).sigma[..., 1, 1] * scene.E
+        maps[i] = np.concatenate([upper[:0:-1], upper])[::-1]
 
 
 def replay(history, path: str, exaggeration: float = 1.0, stress_map: bool = False) -> str:

@@ -236,3 +236,25 @@ def test_replay_with_stress_maps_logs_one_image_per_step_on_the_runs_colour_scal
     p = cli("replay", str(h5c), "--rrd", str(tmp_path / "c.rrd"), "--stress-map")
     assert p.returncode == 2 and "--stress-map" in p.stderr and len(p.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "c.rrd").exists()
+
+
+def test_stress_maps_of_several_cracks_show_the_ligament_and_a_row_is_refused():
+    """``replay --stress-map`` of two cracks (issue 27): one image per step on a grid over every tip;
+    at the first step of growth the ligament is the brightest on the line and the traction-free faces
+    the darkest, and a row's maps are refused."""
+    from propagate import simulate
+    from propagate.scene import parse_scene
+    from propagate.views.bodyfield import FieldError
+    from propagate.views.replay import stress_maps
+    from tests.propagate.drivers.test_collinear_growth import PAIR, scene
+    sc = parse_scene(scene(PAIR, steps=6))
+    hist = simulate(sc)
+    maps = stress_maps(hist, sc, points=21)
+    assert maps.shape == (len(hist), 41, 42, 3) and maps.dtype == np.uint8
+    first = int(np.argmax(hist.steps["grew"]))                   # still the initial pair, loaded
+    middle = maps[first, 20].astype(float).sum(axis=-1)        # the row y = 0
+    # the ligament (the two pixels about x = 0) is at the top of the colour scale, the faces at its bottom
+    assert middle[20] == middle[21] == middle.max() and middle[15] == middle.min()
+    row = parse_scene(scene("[crack]\na0 = 1.0\nda = 0.02\nrow = \"periodic\"\nperiod = 3.0\n", steps=3))
+    with pytest.raises(FieldError, match="periodic row"):
+        stress_maps(simulate(row), row, points=11)
