@@ -238,15 +238,36 @@ class CollinearDynamicSimulation:
         return bool(np.any(g > self.resistance))
 
     def _terminal(self, st: TipsState, ev) -> None:
+        """A terminal event: the largest half-length at its stop, or a ligament at the gap.  Every
+        ligament at the gap then merges, not only the event's: two can close together (the two sides
+        of a crack in a row of two per cell are the same pair), and the integration restarts with
+        none at or below it."""
         sigma = self.load(st.t)
         if ev.pair is None:
             self._event(st, "max_half_length", sigma, f"a crack reached max_half_length = {self.scene.max_half_length:g}")
             st.done = True
             return
-        a, b = ev.pair
+        closing = self.layout.coalescence_gap * (1.0 + 1e-9)
+        while not st.done:
+            shut = [(a, b) for a, b, gap in self._ligaments(st) if gap <= closing]
+            if not shut:
+                return
+            self._merge(st, *shut[0], sigma)
+
+    def _ligaments(self, st: TipsState) -> list:
+        """``(left crack, right crack, ligament)`` of each facing pair (a row's across its period too)."""
+        pairs = list(zip(st.cracks, st.cracks[1:]))
+        out = [(a, b, float(st.pos[b[0]] - st.pos[a[1]])) for a, b in pairs]
+        if self.layout.period is not None:
+            a, b = st.cracks[-1], st.cracks[0]
+            out.append((a, b, float(st.pos[b[0]] + self.layout.period - st.pos[a[1]])))
+        return out
+
+    def _merge(self, st: TipsState, a, b, sigma: float) -> None:
+        """Crack ``a`` and the crack ``b`` to its right become one (a row's cut through ends the run)."""
         cracks = list(st.cracks)
         i, j = cracks.index(a), cracks.index(b)
-        if j < i or len(cracks) == 1:
+        if j <= i:
             self._event(st, "separation", sigma, "the ligament across the row's period closed: the body is cut "
                         "through along the line")
             st.done = True

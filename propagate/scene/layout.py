@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from .schema import SCHEMA, SceneError, check_value
 
 #: the default coalescence gap of a dynamic run, as a fraction of the smallest initial half-length
-DYNAMIC_GAP = 1e-2
+DYNAMIC_GAP = 5e-2
 #: the keys of a [[crack]] entry
 ENTRY_KEYS = ("centre", "a0", "da")
 

@@ -60,7 +60,7 @@ SCHEMA: dict[str, dict[str, tuple]] = {
                "several cracks ([[crack]] entries): the tip advance of every crack without its own da"),
         "coalescence_gap": ((int, float), None, "positive",
                             ("several cracks: two facing tips merge when their ligament is at most this "
-                             "(default: the smallest da; dynamic: 1e-2 of the smallest a0)")),
+                             "(default: the smallest da; dynamic: 5e-2 of the smallest a0)")),
         "period": ((int, float), None, "positive",
                    "several cracks: repeat the [[crack]] entries with this period (a periodic row)"),
     },

@@ -130,3 +130,27 @@ def test_a_tip_mass_is_refused_for_several_cracks_naming_the_key(tmp_path):
                         "--out", str(tmp_path / "m.h5")], capture_output=True, text=True, check=False, timeout=120)
     assert p.returncode == 2 and "dynamics.tip_mass" in p.stderr and len(p.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "m.h5").exists()
+
+
+def test_a_row_of_two_cracks_per_cell_closes_both_ligaments_together_and_separates():
+    """In a row of two cracks per cell each crack faces the other on both sides, and the two
+    ligaments close at the same instant: the first merges them, the second (already at the gap)
+    cuts the body through: one coalescence and a separation at one step, the run ended there, the
+    budget closed."""
+    text = scene("""
+[[crack]]
+centre = -1.0
+a0 = 0.6
+[[crack]]
+centre = 1.0
+a0 = 0.4
+[cracks]
+period = 4.0
+coalescence_gap = 0.1
+""", duration=80.0, outputs=21)
+    hist = simulate(parse_scene(text))
+    kinds = [(e.step, e.kind) for e in hist.events]
+    last = len(hist) - 1
+    assert (last, "coalescence") in kinds and (last, "separation") in kinds and bool(hist.steps["ended"][-1])
+    s = hist.steps
+    assert np.all(np.abs(s["budget_residual"]) <= s["budget_error"] + 1e-12 * np.abs(s["work"]))

@@ -236,3 +236,28 @@ def test_replace_names_one_crack_entry_and_refuses_the_table_key():
     assert moved.layout.a0s == (1.0, 0.8)
     with pytest.raises(SceneError, match=r"name one, e.g. crack\[0\].a0"):
         base.replace({"crack.a0": 0.8})
+
+
+def test_a_row_of_two_cracks_per_cell_with_their_own_increments_separates():
+    """Two cracks per period with different da: each tip's position is X0 -+ advances da of its own
+    crack, and the two ligaments (each crack faces the other on both sides) close in one step."""
+    hist = simulate(parse_scene(scene("""
+[[crack]]
+centre = -1.0
+a0 = 0.6
+da = 0.03
+[[crack]]
+centre = 1.0
+a0 = 0.4
+[cracks]
+da = 0.02
+period = 4.0
+""", stop=0.08, steps=41, top=2.0)))
+    s = hist.steps
+    das = np.array([0.03, 0.03, 0.02, 0.02])
+    x0 = np.array([-1.6, -0.4, 0.6, 1.4])
+    np.testing.assert_allclose(s["tip_position"], x0 + np.array([-1, 1, -1, 1]) * s["tip_advances"] * das, rtol=0,
+                               atol=1e-12)
+    last = len(hist) - 1
+    kinds = {(e.step, e.kind) for e in hist.events}
+    assert (last, "separation") in kinds and bool(s["ended"][-1])
