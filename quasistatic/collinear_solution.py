@@ -154,7 +154,7 @@ class CollinearSolution:
         ``estimate``: the error per point is the difference from the field of the next coarser
         resolution.  A periodic row is refused (its images are not summed)."""
         from .collinear_field import chebyshev_potentials, hp_potentials
-        from .planefield import field_from_potentials, with_error
+        from .planefield import field_from_potentials, point_notes, with_error
         if self.cracks.period is not None:
             raise ValueError("the field of a periodic row is not derived (its images' sum is not built); "
                              "a finite set of cracks' is")
@@ -168,7 +168,7 @@ class CollinearSolution:
         if estimate and self.resolver is not None:
             coarser = at(self.resolver(self.resolution // 2 if self.model == "lefm" else self.resolution - 4))
         out = with_error(out, coarser)
-        return out._replace(notes=self._point_notes(x, y))
+        return out._replace(notes=point_notes(x, y, [(c.left, c.right) for c in self.cracks.cracks]))
 
     def j_integral(self, crack: int, side: int, radius: float, points: int = 800) -> dict:
         """Rice's J on the circle of ``radius`` about one tip (``side`` 0 left, 1 right), from the
@@ -196,19 +196,6 @@ class CollinearSolution:
         behind = tip - radius if side == 1 else tip + radius
         faces = self.gamma0 * float(self.slope(crack, np.array(behind))) ** 2 if self.gamma0 else 0.0
         return {"bulk": bulk, "faces": faces, "total": bulk + faces}
-
-    def _point_notes(self, x: np.ndarray, y: np.ndarray) -> tuple:
-        on_line = y == 0.0
-        faces = tips = 0
-        for c in self.cracks.cracks:
-            faces += int(np.count_nonzero(on_line & (x > c.left) & (x < c.right)))
-            tips += int(np.count_nonzero(on_line & ((x == c.left) | (x == c.right))))
-        out = []
-        if faces:
-            out.append(f"{faces} point(s) on the faces (y = 0): the upper face's limit")
-        if tips:
-            out.append(f"{tips} point(s) at a tip: NaN (the stress is singular there)")
-        return tuple(out)
 
     def interpenetration(self) -> str:
         """Why an opening under tension is not physical (``u2 < 0`` somewhere), or ``""``."""

@@ -267,14 +267,16 @@ def field_from_potentials(x, y, potentials, nu: float, far_sigma: float) -> Plan
     return PlaneField(x=x, y=y, u=u, sigma=sigma, deformed=np.stack([x + u1, y + u2], axis=-1), nu=nu)
 
 
-def point_notes(x: np.ndarray, y: np.ndarray) -> tuple:
-    """The notes of :class:`PlaneField` for points on the faces or at a tip."""
+def point_notes(x: np.ndarray, y: np.ndarray, cracks=((-1.0, 1.0),)) -> tuple:
+    """The notes of :class:`PlaneField` for points on the faces or at a tip of the ``cracks``
+    (``(left, right)`` each; the unit crack by default)."""
     on_line = y == 0.0
-    faces = int(np.count_nonzero(on_line & (np.abs(x) < 1.0)))
-    tips = int(np.count_nonzero(on_line & (np.abs(x) == 1.0)))
+    faces = sum(int(np.count_nonzero(on_line & (x > lo) & (x < hi))) for lo, hi in cracks)
+    tips = sum(int(np.count_nonzero(on_line & ((x == lo) | (x == hi)))) for lo, hi in cracks)
     out = []
     if faces:
-        out.append(f"{faces} point(s) on the faces (y = 0, |x| < 1): the upper face's limit")
+        where = "|x| < 1" if tuple(cracks) == ((-1.0, 1.0),) else "on a crack"
+        out.append(f"{faces} point(s) on the faces (y = 0, {where}): the upper face's limit")
     if tips:
         out.append(f"{tips} point(s) at a tip: NaN (the stress is singular there)")
     return tuple(out)
