@@ -29,9 +29,10 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..files.history import Event, History, MemoryWriter
-from ..physics.collinear_tips import CollinearTips, cracks_of
+from ..physics.collinear_tips import CollinearTips, cracks_of, ligaments
 from ..physics.criteria import make_criterion
 from ..physics.tipstates import reference_grid
+from .collinear_rows import largest_half, profiles, slot_columns
 from .stepping import step_until_done
 
 log = logging.getLogger(__name__)
@@ -51,6 +52,8 @@ class RowState:
     unstable_here: bool = False
     total: float = 0.0
     done: bool = False
+    #: the smallest critical load over the tips at the previous step (an unstable growth compares)
+    prev_critical: float = math.inf
     flagged: set = field(default_factory=set)
 
 
@@ -69,7 +72,6 @@ class CollinearSimulation:
         self.da = np.repeat(np.asarray(lay.das, float), 2)
         self.outward = np.tile([-1.0, 1.0], n)
         self.x = reference_grid(scene.profile_points)
-        self._cache: dict = {}
         self.stopped_by_admissibility = False
 
     # ------------------------------------------------------------------ geometry
@@ -86,25 +88,12 @@ class CollinearSimulation:
         return [(float(pos[lo]), float(pos[hi])) for lo, hi in st.cracks]
 
     def solved(self, st: RowState, advances=None):
-        key = (st.cracks, st.advances if advances is None else tuple(advances))
-        if key not in self._cache:
-            if len(self._cache) > 8:
-                self._cache.pop(next(iter(self._cache)))
-            try:
-                self._cache[key] = self.tips.state(self.ends(st, key[1]))
-            except ValueError as exc:
-                from ..scene import SceneError
-                raise SceneError(f"the solver refuses the configuration at step {st.step} ({exc}); the history "
-                                 "holds every step before") from None
-        return self._cache[key]
-
-    def _facing(self, cracks, pos) -> list[tuple[int, int, float]]:
-        """``(i, j, gap)`` for each pair of facing tips: crack ``i``'s right tip and crack ``j``'s left
-        tip (for a row, the last crack faces the first one's image)."""
-        out = [(i, i + 1, float(pos[cracks[i + 1][0]] - pos[cracks[i][1]])) for i in range(len(cracks) - 1)]
-        if self.layout.period is not None:
-            out.append((len(cracks) - 1, 0, float(pos[cracks[0][0]] + self.layout.period - pos[cracks[-1][1]])))
-        return out
+        try:
+            return self.tips.state(self.ends(st, advances))
+        except ValueError as exc:
+            from ..scene import SceneError
+            raise SceneError(f"the solver refuses the configuration at step {st.step} ({exc}); the history "
+                             "holds every step before") from None
 
     # ---------------------------------------------------------------------- loop
     def check(self) -> None:
@@ -112,9 +101,7 @@ class CollinearSimulation:
         self.solved(self.initial())
 
     def _event(self, st: RowState, kind: str, load: float, message: str) -> None:
-        ends = self.ends(st)
-        half = max(0.5 * (hi - lo) for lo, hi in ends)
-        self.writer.event(Event(st.step, kind, float(half), float(load), message))
+        self.writer.event(Event(st.step, kind, float(largest_half(self.ends(st))), float(load), message))
 
     def _admissibility(self, st: RowState, state, load: float) -> bool:
         """Events for what the solve noted at a newly reached configuration; True if the run goes on."""
@@ -161,8 +148,9 @@ class CollinearSimulation:
         merges = self._merges(st.cracks, self.positions(advanced)) if grow else []
         diss = self._dissipation(st, state, g, holds, advanced, merges, load) if grow else 0.0
         total = st.total + diss
-        row = self._row(st, state, load, g, critical, holds if grow else np.zeros_like(holds), diss, total, slots)
-        nxt = replace(st, step=st.step + 1, total=total, initiated=st.initiated or grow)
+        row = self._row(st, state, load, g, critical, holds if grow else np.zeros_like(holds), diss, total)
+        nxt = replace(st, step=st.step + 1, total=total, initiated=st.initiated or grow,
+                      prev_critical=row["critical_load"])
         self._growth_events(st, nxt, state, load, critical, grow, holds, room)
         if grow:
             nxt.advances, nxt.grown_here = tuple(advanced), st.grown_here + 1
@@ -180,7 +168,7 @@ class CollinearSimulation:
             self._event(st, "max_steps", load, f"stopped after max_steps = {sc.max_steps}")
             nxt.done = True
         row["ended"] = int(nxt.done)
-        self.writer.step(row, self._profile(st, state, load))
+        self.writer.step(row, profiles(state, self.ends(st), st.cracks, self.x, self.layout.count, load, self.scene.E))
         return nxt
 
     def _growth_events(self, st, nxt, state, load, critical, grow, holds, room) -> None:
@@ -193,15 +181,13 @@ class CollinearSimulation:
             tips = ", ".join(self._tip_name(st, i) for i in np.nonzero(holds)[0])
             self._event(st, "initiation", at, f"criterion {sc.criterion!r} met at {tips}, critical load {sigma_c:.10g}")
         if grow and st.grown_here >= 1 and not st.unstable_here:
-            prev_state = self._previous
-            prev_c = float(np.min(prev_state.critical_loads(self.resistance, sc.E)))
+            prev_c = st.prev_critical
             if sigma_c <= prev_c:
                 self._event(st, "unstable_growth", prev_c, f"at fixed load the criterion keeps holding as the "
                             f"cracks grow (smallest critical load {prev_c:.10g} falls to {sigma_c:.6g})")
                 nxt.unstable_here = True
                 if sc.on_unstable == "stop":
                     nxt.done = True
-        self._previous = state
         if bool(holds.any()) and not room:
             self._event(st, "max_half_length", load, f"the next increment would pass max_half_length = "
                         f"{sc.max_half_length:g}")
@@ -213,7 +199,7 @@ class CollinearSimulation:
 
     def _merges(self, cracks, pos) -> list:
         gap_tol = self.layout.coalescence_gap
-        return [(i, j, gap) for i, j, gap in self._facing(cracks, pos) if gap <= gap_tol]
+        return [(i, j, gap) for i, j, gap in ligaments(cracks, pos, self.layout.period) if gap <= gap_tol]
 
     def _merge(self, st: RowState, nxt: RowState, merges: list, load: float) -> tuple:
         """The cracks after the coalescences ``merges`` (events; a row's cut through ends the run)."""
@@ -243,56 +229,26 @@ class CollinearSimulation:
         slots = [s for pair in st.cracks for s in pair]
         return float(sum(0.5 * (excess[i] + after[i]) * self.da[s] for i, s in enumerate(slots) if holds[i]))
 
-    def _row(self, st, state, load, g, critical, grew, diss, total, slots) -> dict:
+    def _row(self, st, state, load, g, critical, grew, diss, total) -> dict:
         n = 2 * self.layout.count
-        pos = self.positions(st.advances)
-        per_tip = {name: np.full(n, np.nan) for name in ("tip_release_rate", "tip_error", "tip_critical_load",
-                                                         "tip_gap")}
-        active = np.zeros(n, dtype=np.int8)
-        tip_grew = np.zeros(n, dtype=np.int8)
-        for i, s in enumerate(slots):
-            per_tip["tip_release_rate"][s], per_tip["tip_error"][s] = g[i], state.g_error[i]
-            per_tip["tip_critical_load"][s], per_tip["tip_gap"][s] = critical[i], state.gaps[i]
-            active[s], tip_grew[s] = 1, int(grew[i])
-        m = self.layout.count
-        centre, half, volume = np.full(m, np.nan), np.full(m, np.nan), np.full(m, np.nan)
-        crack_active = np.zeros(m, dtype=np.int8)
-        vols = state.volumes(load, self.scene.E)
-        for i, (lo, hi) in enumerate(st.cracks):
-            c = lo // 2
-            centre[c], half[c] = 0.5 * (pos[lo] + pos[hi]), 0.5 * (pos[hi] - pos[lo])
-            volume[c], crack_active[c] = vols[i], 1
-        finite = critical[np.isfinite(critical)]
-        return {
-            "step": st.step, "load_index": st.k, "load": load, "half_length": float(np.nanmax(half)),
-            "advances": int(sum(st.advances)), "critical_load": float(finite.min()) if finite.size else math.inf,
-            "driving_force": float(g.max()), "energy_release_rate": float(g.max()), "tip_energy_flux": float(g.max()),
-            "dissipation": diss, "dissipation_total": total, "dissipation_body_total": total,
-            "cracks": len(st.cracks), "grew": int(grew.any()),
-            "admissible": int(not any("interpenetrate" in n or "near-singular" in n for n in state.notes)),
-            "relative_error_estimate": float(state.g_error.max()), "condition_number": state.condition_number,
-            "resolution": state.resolution,
-            "tip_position": np.where(active == 1, pos, np.nan), "tip_advances": np.asarray(st.advances, dtype=np.int64),
-            "tip_travel": np.asarray(st.advances) * self.da, "tip_speed": np.zeros(n),
-            **per_tip, "tip_grew": tip_grew, "tip_active": active,
-            "crack_centre": centre, "crack_half_length": half, "crack_volume": volume, "crack_active": crack_active,
-        }
-
-    def _profile(self, st, state, load) -> dict:
-        m, w = self.layout.count, self.x.size
-        opening, x1 = np.full((m, w), np.nan), np.full((m, w), np.nan)
-        for i, (lo, hi) in enumerate(self.ends(st)):
-            c = st.cracks[i][0] // 2
-            x = 0.5 * (lo + hi) + 0.5 * (hi - lo) * self.x
-            x1[c] = x
-            opening[c] = state.opening(i, x, load, self.scene.E) if load else 0.0
-        return {"crack_opening": opening, "crack_x1": x1}
+        grew_at = np.zeros(n, dtype=np.int8)
+        for i, s in enumerate(s for pair in st.cracks for s in pair):
+            grew_at[s] = int(grew[i])
+        row = slot_columns(state, st.cracks, self.positions(st.advances), g, critical, np.zeros(g.size),
+                           state.volumes(load, self.scene.E), self.layout.count)
+        row.update({
+            "step": st.step, "load_index": st.k, "load": load, "advances": int(sum(st.advances)),
+            "dissipation": diss, "dissipation_total": total, "dissipation_body_total": total, "grew": int(grew.any()),
+            "admissible": int(not any("interpenetrate" in note or "near-singular" in note for note in state.notes)),
+            "tip_advances": np.asarray(st.advances, dtype=np.int64), "tip_travel": np.asarray(st.advances) * self.da,
+            "tip_speed": np.zeros(n), "tip_grew": grew_at,
+        })
+        return row
 
     def run(self, state: RowState | None = None, progress: bool = False) -> RowState:
         """Step until done; Ctrl-C or SIGTERM stop the run between steps (:mod:`.stepping`)."""
         st = state or self.initial()
         sc = self.scene
-        self._previous = self.solved(st)
         bound = len(sc.loads) + math.ceil(2 * self.layout.count * (sc.max_half_length - min(self.layout.a0s))
                                           / min(self.layout.das))
 
@@ -313,7 +269,8 @@ class CollinearSimulation:
             return st
         adv = tuple(int(a) for a in s["tip_advances"][-1])
         st = RowState(step=n, advances=adv, cracks=cracks_of(s["tip_active"][-1]), total=float(s["dissipation_total"][-1]),
-                      initiated=bool(s["grew"].any()), done=bool(s["ended"][-1]))
+                      initiated=bool(s["grew"].any()), done=bool(s["ended"][-1]),
+                      prev_critical=float(s["critical_load"][-1]))
         k = int(s["load_index"][-1])
         if bool(s["grew"][-1]):
             grown = s["tip_grew"][-1].astype(bool)

@@ -28,18 +28,18 @@ ligaments released at fixed load, ``(sigma/2) d(Delta V)`` at each merge: for LE
 from __future__ import annotations
 
 import itertools
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..files.history import Event, History, MemoryWriter
-from ..physics.collinear_tips import CollinearTips, cracks_of
+from ..physics.collinear_tips import CollinearTips, cracks_of, ligaments
 from ..physics.criteria import make_criterion
 from ..physics.kinetics import TipMotion
 from ..physics.tipstates import reference_grid
 from ..physics.waves import wave_speeds
+from .collinear_rows import largest_half, profiles, slot_columns
 from .stepping import stepping
 
 #: the energy integrals beside the positions, and their history columns
@@ -153,11 +153,9 @@ class CollinearDynamicSimulation:
         index = {s: i for i, s in enumerate(slots)}
         gap_tol, top = self.layout.coalescence_gap, self.scene.max_half_length
         out = []
-        pairs = list(zip(st.cracks, st.cracks[1:]))
-        if self.layout.period is not None:
-            pairs.append((st.cracks[-1], st.cracks[0]))
-        for a, b in pairs:
-            shift = self.layout.period if b is st.cracks[0] and self.layout.period is not None else 0.0
+        for i, j, _ in ligaments(st.cracks, st.pos, self.layout.period):
+            a, b = st.cracks[i], st.cracks[j]
+            shift = self.layout.period if j <= i else 0.0          # the ligament across the row's period
 
             def gap(t, y, *_, a=a, b=b, shift=shift):
                 return (y[index[b[0]]] + shift - y[index[a[1]]]) - gap_tol
@@ -249,19 +247,11 @@ class CollinearDynamicSimulation:
             return
         closing = self.layout.coalescence_gap * (1.0 + 1e-9)
         while not st.done:
-            shut = [(a, b) for a, b, gap in self._ligaments(st) if gap <= closing]
+            shut = [(st.cracks[i], st.cracks[j]) for i, j, gap in ligaments(st.cracks, st.pos, self.layout.period)
+                    if gap <= closing]
             if not shut:
                 return
             self._merge(st, *shut[0], sigma)
-
-    def _ligaments(self, st: TipsState) -> list:
-        """``(left crack, right crack, ligament)`` of each facing pair (a row's across its period too)."""
-        pairs = list(zip(st.cracks, st.cracks[1:]))
-        out = [(a, b, float(st.pos[b[0]] - st.pos[a[1]])) for a, b in pairs]
-        if self.layout.period is not None:
-            a, b = st.cracks[-1], st.cracks[0]
-            out.append((a, b, float(st.pos[b[0]] + self.layout.period - st.pos[a[1]])))
-        return out
 
     def _merge(self, st: TipsState, a, b, sigma: float) -> None:
         """Crack ``a`` and the crack ``b`` to its right become one (a row's cut through ends the run)."""
@@ -285,8 +275,7 @@ class CollinearDynamicSimulation:
         st.cracks = merged
 
     def _event(self, st: TipsState, kind: str, load: float, message: str) -> None:
-        half = max(0.5 * (hi - lo) for lo, hi in self.ends(st))
-        self.writer.event(Event(st.row, kind, float(half), float(load), message, time=st.t))
+        self.writer.event(Event(st.row, kind, float(largest_half(self.ends(st))), float(load), message, time=st.t))
 
     # -------------------------------------------------------------------- rows
     def _row(self, st: TipsState) -> tuple[dict, dict]:
@@ -296,54 +285,27 @@ class CollinearDynamicSimulation:
         g = state.release_rates(sigma, sc.E)
         critical = state.critical_loads(self.resistance, sc.E)
         v = np.array([mo.speed(gi) for gi in g]) if st.moving else np.zeros(g.size)
-        n, m = 2 * self.layout.count, self.layout.count
-        slots = self._slots(st)
-        tip = {k: np.full(n, np.nan) for k in ("tip_release_rate", "tip_error", "tip_critical_load", "tip_gap",
-                                                "tip_speed")}
-        active = np.zeros(n, dtype=np.int8)
-        for i, s in enumerate(slots):
-            tip["tip_release_rate"][s], tip["tip_error"][s] = g[i], state.g_error[i]
-            tip["tip_critical_load"][s], tip["tip_gap"][s], tip["tip_speed"][s] = critical[i], state.gaps[i], v[i]
-            active[s] = 1
-        centre, half, volume = np.full(m, np.nan), np.full(m, np.nan), np.full(m, np.nan)
-        crack_active = np.zeros(m, dtype=np.int8)
-        vols = state.volumes(sigma, sc.E)
-        for i, (lo, hi) in enumerate(st.cracks):
-            c = lo // 2
-            centre[c], half[c] = 0.5 * (st.pos[lo] + st.pos[hi]), 0.5 * (st.pos[hi] - st.pos[lo])
-            volume[c], crack_active[c] = vols[i], 1
-        dv = float(np.nansum(volume))
+        n = 2 * self.layout.count
+        row = slot_columns(state, st.cracks, st.pos, g, critical, v, state.volumes(sigma, sc.E), self.layout.count)
+        dv = float(np.nansum(row["crack_volume"]))
         work, stored = sigma * dv - st.q, 0.5 * sigma * dv
         surface = self.resistance * float(st.travel.sum())
         spent = surface + st.kinetic_surface + st.radiated + st.dissipated + st.merged
         total = st.dissipated
         err = 10.0 * self.dyn.rtol * (abs(work) + abs(stored) + spent) + abs(st.released) * float(state.g_error.max())
-        finite = critical[np.isfinite(critical)]
-        row = {
-            "step": st.row, "load_index": st.row, "load": sigma, "half_length": float(np.nanmax(half)), "advances": 0,
-            "critical_load": float(finite.min()) if finite.size else math.inf, "driving_force": float(g.max()),
-            "energy_release_rate": float(g.max()), "tip_energy_flux": float(g.max()),
+        row.update({
+            "step": st.row, "load_index": st.row, "load": sigma, "advances": 0,
             "dissipation": total - st.total, "dissipation_total": total, "dissipation_body_total": total,
-            "cracks": len(st.cracks), "grew": int(st.moving), "admissible": int(not state.notes),
-            "relative_error_estimate": float(state.g_error.max()), "condition_number": state.condition_number,
-            "resolution": state.resolution, "ended": int(st.done),
+            "grew": int(st.moving), "admissible": int(not state.notes), "ended": int(st.done),
             "time": st.t, "speed_ratio": float(v.max()) / self.speeds_of.c_R, "load_rate": self.load.rate(st.t),
             "complementary_work": st.q, "released": st.released, "radiated": st.radiated,
             "kinetic_surface": st.kinetic_surface, "dissipated": st.dissipated, "next_step": st.h,
             "work": work, "stored": stored, "surface_energy": surface, "coalescence_energy": st.merged,
-            "budget_residual": (work - stored) - spent,
-            "budget_error": err,
-            "tip_position": np.where(active == 1, st.pos, np.nan), "tip_advances": np.zeros(n, dtype=np.int64),
-            "tip_travel": st.travel.copy(), **tip, "tip_grew": (tip["tip_speed"] > 0).astype(np.int8),
-            "tip_active": active, "crack_centre": centre, "crack_half_length": half, "crack_volume": volume,
-            "crack_active": crack_active,
-        }
-        opening, x1 = np.full((m, self.x.size), np.nan), np.full((m, self.x.size), np.nan)
-        for i, (lo, hi) in enumerate(self.ends(st)):
-            c = st.cracks[i][0] // 2
-            x1[c] = 0.5 * (lo + hi) + 0.5 * (hi - lo) * self.x
-            opening[c] = state.opening(i, x1[c], sigma, sc.E) if sigma else 0.0
-        return row, {"crack_opening": opening, "crack_x1": x1}
+            "budget_residual": (work - stored) - spent, "budget_error": err,
+            "tip_advances": np.zeros(n, dtype=np.int64), "tip_travel": st.travel.copy(),
+            "tip_grew": (row["tip_speed"] > 0).astype(np.int8),
+        })
+        return row, profiles(state, self.ends(st), st.cracks, self.x, self.layout.count, sigma, sc.E)
 
     def _write(self, st: TipsState, last: bool) -> None:
         if last:

@@ -66,17 +66,42 @@ def cracks_of(tip_active) -> tuple:
     return tuple(cracks)
 
 
+def ligaments(cracks, pos, period: float | None) -> list[tuple[int, int, float]]:
+    """``(i, j, ligament)`` of each pair of facing tips: crack ``i``'s right tip and crack ``j``'s left
+    tip, with ``cracks`` pairs of tip slots and ``pos`` the slots' positions; for a row also the last
+    crack against the first one's image (``j <= i``: the ligament across the period)."""
+    out = [(i, i + 1, float(pos[cracks[i + 1][0]] - pos[cracks[i][1]])) for i in range(len(cracks) - 1)]
+    if period is not None:
+        out.append((len(cracks) - 1, 0, float(pos[cracks[0][0]] + period - pos[cracks[-1][1]])))
+    return out
+
+
+#: configurations whose states :class:`CollinearTips` keeps (a step, its increment, the next ones)
+KEPT = 8
+
+
 class CollinearTips:
-    """Solves configurations of ``scene``'s cracks (its model, ``numerics.tol`` or ``terms``)."""
+    """Solves configurations of ``scene``'s cracks (its model, ``numerics.tol`` or ``terms``); the
+    last :data:`KEPT` states are kept, so that a loop asking again for a configuration (the next
+    step's, an interval's end and the row written there) solves it once."""
 
     def __init__(self, scene):
         self.scene = scene
         lay = scene.layout
         self.length = float(max(lay.a0s))
         self.solves = 0
+        self._kept: dict = {}
 
     def state(self, cracks) -> CollinearState:
         """The unit-load state of the cracks ``[(left, right), ...]`` (scene units, left to right)."""
+        key = tuple((float(lo), float(hi)) for lo, hi in cracks)
+        if key not in self._kept:
+            if len(self._kept) >= KEPT:
+                self._kept.pop(next(iter(self._kept)))
+            self._kept[key] = self._solve(key)
+        return self._kept[key]
+
+    def _solve(self, cracks) -> CollinearState:
         from quasistatic.collinear import solve_collinear
         sc, L = self.scene, self.length
         period = None if sc.layout.period is None else sc.layout.period / L

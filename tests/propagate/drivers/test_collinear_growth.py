@@ -148,11 +148,15 @@ da = 0.02
     assert np.all(g[:, 1] > g[:, 0]) and np.all(g[:, 2] > g[:, 3])
 
 
-def test_a_cut_history_resumes_to_the_uninterrupted_run_bit_for_bit(tmp_path):
+@pytest.mark.parametrize("cut", ["before the coalescence", "after the first increment"])
+def test_a_cut_history_resumes_to_the_uninterrupted_run_bit_for_bit(tmp_path, cut):
+    """Cut three rows before the coalescence, or right after the first increment (the next step's
+    unstable-growth test compares with the stored row's smallest critical load)."""
     path = tmp_path / "pair.h5"
     (tmp_path / "pair.toml").write_text(scene(PAIR))
     full = simulate(str(tmp_path / "pair.toml"), out=str(path))
-    keep = int(full.first_event("coalescence").step) - 3
+    keep = (int(full.first_event("coalescence").step) - 3 if cut == "before the coalescence"
+            else int(full.first_event("initiation").step) + 1)
     with h5py.File(path, "r+") as f:
         from propagate.files.history import _truncate
         _truncate(f, keep)

@@ -1,0 +1,59 @@
+"""The columns both loops of several cracks write (issue 27; propagate/files/history.py): each tip
+slot's and each crack slot's quantities at one configuration, and every crack's profile."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: the per-tip quantities a configuration gives (NaN for the slots of merged-away tips)
+TIP_VALUES = ("tip_release_rate", "tip_error", "tip_critical_load", "tip_gap", "tip_speed")
+
+
+def slot_columns(state, cracks, pos: np.ndarray, g: np.ndarray, critical: np.ndarray, speeds: np.ndarray,
+                 volumes: np.ndarray, count: int) -> dict:
+    """The per-tip ``(tip)`` and per-crack ``(crack)`` columns of one row, and the run's columns that
+    follow from them (``half_length``, ``critical_load``, the largest ``G``, ``cracks``).  ``cracks`` are
+    pairs of tip slots, ``pos`` every slot's position; ``g``, ``critical``, ``speeds`` per active tip and
+    ``volumes`` per active crack, in the order of ``cracks``."""
+    n = 2 * count
+    slots = [s for pair in cracks for s in pair]
+    out = {k: np.full(n, np.nan) for k in TIP_VALUES}
+    active = np.zeros(n, dtype=np.int8)
+    for i, s in enumerate(slots):
+        out["tip_release_rate"][s], out["tip_error"][s] = g[i], state.g_error[i]
+        out["tip_critical_load"][s], out["tip_gap"][s], out["tip_speed"][s] = critical[i], state.gaps[i], speeds[i]
+        active[s] = 1
+    centre, half, volume = np.full(count, np.nan), np.full(count, np.nan), np.full(count, np.nan)
+    crack_active = np.zeros(count, dtype=np.int8)
+    for i, (lo, hi) in enumerate(cracks):
+        c = lo // 2
+        centre[c], half[c] = 0.5 * (pos[lo] + pos[hi]), 0.5 * (pos[hi] - pos[lo])
+        volume[c], crack_active[c] = volumes[i], 1
+    finite = critical[np.isfinite(critical)]
+    largest = float(g.max())
+    out.update({
+        "half_length": float(np.nanmax(half)), "critical_load": float(finite.min()) if finite.size else math.inf,
+        "driving_force": largest, "energy_release_rate": largest, "tip_energy_flux": largest, "cracks": len(cracks),
+        "relative_error_estimate": float(state.g_error.max()), "condition_number": state.condition_number,
+        "resolution": state.resolution, "tip_position": np.where(active == 1, pos, np.nan), "tip_active": active,
+        "crack_centre": centre, "crack_half_length": half, "crack_volume": volume, "crack_active": crack_active,
+    })
+    return out
+
+
+def profiles(state, ends: list, cracks, x: np.ndarray, count: int, load: float, E: float) -> dict:
+    """Every crack's opening at the reference points ``x`` (``[-1, 1]`` over each crack) and their
+    positions ``X1``, on the crack slots (NaN for merged-away slots)."""
+    opening, x1 = np.full((count, x.size), np.nan), np.full((count, x.size), np.nan)
+    for i, (lo, hi) in enumerate(ends):
+        c = cracks[i][0] // 2
+        x1[c] = 0.5 * (lo + hi) + 0.5 * (hi - lo) * x
+        opening[c] = state.opening(i, x1[c], load, E) if load else 0.0
+    return {"crack_opening": opening, "crack_x1": x1}
+
+
+def largest_half(ends: list) -> float:
+    """The largest half-length of the cracks ``[(left, right), ...]`` (what an event records)."""
+    return max(0.5 * (hi - lo) for lo, hi in ends)
