@@ -26,7 +26,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.polynomial import legendre as leg
 
 from .planefield import BLOCK, _element_sums, _tip_moments
 
@@ -52,15 +51,10 @@ def chebyshev_potentials(rep, zeta1: float, z: np.ndarray) -> tuple:
 
 def _crack_integrals(rep, k: int, zz: np.ndarray) -> tuple:
     """``int_k f/(t - z)`` for ``f = phi`` and ``f = u2`` of one hp crack, and the first differentiated."""
-    mesh, c = rep._meshes[k], rep.cracks.cracks[k]
-    coef, (c_left, c_right) = rep._coef[k], rep._enr[k]
+    c = rep.cracks.cracks[k]
+    mesh, coef, ucoef, (c_left, c_right) = rep.pieces(k)
     h, mid = mesh.h, mesh.middle
     w = (zz[None, :] - mid[:, None]) / h[:, None]                   # (elements, points)
-    # u2 = int_left^t phi: each element's Legendre integral plus what the elements before it hold
-    integ = leg.legint(coef, axis=0, lbnd=-1.0) * h[None, :]
-    whole = leg.legval(1.0, integ)
-    ucoef = integ.copy()
-    ucoef[0] += np.concatenate([[0.0], np.cumsum(whole)[:-1]])
     pcoef = np.vstack([coef, np.zeros((1, coef.shape[1]))])
     i_phi, d_phi, i_u = _element_sums(w, h, pcoef, ucoef, zz.size)
     rho = float(2.0 * h[0])

@@ -314,11 +314,12 @@ class HpCracks:
 
     def __init__(self, cracks: Collinear, asm: Assembly, raw: np.ndarray, p: int):
         self.cracks, self.p, self.resolution = cracks, p, p
-        self._meshes, self._raw = asm.meshes, np.asarray(raw, float)
+        self._meshes = asm.meshes
+        raw = np.asarray(raw, float)
         shape = _shape_coefficients(p)
         self._coef, self._enr = [], []
-        for k, mesh in enumerate(asm.meshes):
-            mine = self._raw[asm.offsets[k]:asm.offsets[k + 1]]
+        for k in range(len(asm.meshes)):
+            mine = raw[asm.offsets[k]:asm.offsets[k + 1]]
             self._coef.append(shape @ mine[asm.dofs[k]].T)              # (p + 1, elements)
             self._enr.append(mine[-2:])
 
@@ -357,22 +358,30 @@ class HpCracks:
         vals = vals + np.where(right, -self._enr[k][1], self._enr[k][0]) * dv
         return vals.reshape(x.shape)
 
+    def pieces(self, k: int) -> tuple:
+        """Crack ``k``'s representation for integrals over it: its mesh, the Legendre coefficients of
+        ``phi`` (``(p + 1, elements)``), those of the polynomial part of ``u2 = int_left^t phi``
+        (``(p + 2, elements)``: each element's ``h legint`` plus what the elements before it hold),
+        and the left and right tips' enrichment coefficients."""
+        mesh = self._meshes[k]
+        integ = leg.legint(self._coef[k], axis=0, lbnd=-1.0) * mesh.h[None, :]
+        integ[0] += np.concatenate([[0.0], np.cumsum(leg.legval(1.0, integ))[:-1]])
+        return mesh, self._coef[k], integ, self._enr[k]
+
     def opening(self, k: int, x) -> np.ndarray:
-        """``u2(x) = int_left^x phi``, exact: each element's Legendre series integrated
-        (``legint``), the elements before ``x`` summed, and the enrichments' integrals in closed form,
-        ``F(s) = s^2 ln(s/rho)/2 - s^2/4`` (``int_0^s sigma ln(sigma/rho)``); 0 outside the crack."""
+        """``u2(x) = int_left^x phi``, exact: the Legendre series of :meth:`pieces`, and the
+        enrichments' integrals in closed form, ``F(s) = s^2 ln(s/rho)/2 - s^2/4``
+        (``int_0^s sigma ln(sigma/rho)``); 0 outside the crack."""
         x = np.asarray(x, float)
         flat = x.ravel()
-        c, mesh = self.cracks.cracks[k], self._meshes[k]
+        c = self.cracks.cracks[k]
+        mesh, _, ucoef, _ = self.pieces(k)
         e, s, _, _ = self._locate(k, flat)
-        integ = leg.legint(self._coef[k], axis=0, lbnd=-1.0)              # int_{-1}^{s} per element
-        whole = leg.legval(1.0, integ) * mesh.h
-        before = np.concatenate([[0.0], np.cumsum(whole)])[e]             # the elements left of e
-        inside = np.einsum("ik,ki->i", leg.legvander(np.clip(s, -1.0, 1.0), self.p + 1), integ[:, e]) * mesh.h[e]
+        poly = np.einsum("ik,ki->i", leg.legvander(np.clip(s, -1.0, 1.0), self.p + 1), ucoef[:, e])
         rho = _tip_rho(mesh)
         left_part = _log_integral(np.clip(flat - c.left, 0.0, rho), rho)
         right_part = _log_integral(rho, rho) - _log_integral(np.clip(c.right - flat, 0.0, rho), rho)
-        u = before + inside + self._enr[k][0] * left_part + self._enr[k][1] * right_part
+        u = poly + self._enr[k][0] * left_part + self._enr[k][1] * right_part
         return np.where((flat > c.left) & (flat < c.right), u, 0.0).reshape(x.shape)
 
     def tip_slope(self, k: int, side: int) -> float:
