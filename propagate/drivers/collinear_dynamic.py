@@ -269,7 +269,7 @@ class CollinearDynamicSimulation:
         released = 0.5 * sigma * (after - before)
         st.merged += released
         self._event(st, "coalescence", sigma, f"crack {a[0] // 2} and crack {b[0] // 2} met at t = {st.t:.10g}: "
-                    f"one crack from {st.pos[a[0]]:.6g} to {st.pos[b[1]]:.6g}; cutting the ligament released "
+                    f"one crack from {st.pos[a[0]]:.12g} to {st.pos[b[1]]:.12g}; cutting the ligament released "
                     f"(sigma/2) d(Delta V) = {released:.6g} (coalescence_energy)")
         st.pos[[a[1], b[0]]] = np.nan
         st.cracks = merged

@@ -91,8 +91,7 @@ def test_the_budget_closes_through_a_coalescence_and_the_merge_energy_is_the_vol
     pair = solve_collinear("lefm", centres=[0.5 * (lo - g / 2), 0.5 * (hi + g / 2)],
                            half_lengths=[0.5 * (-g / 2 - lo), 0.5 * (hi - g / 2)], **kw)
     jump = 0.5 * ev.load * (one.crack_volume(0) - pair.crack_volume(0) - pair.crack_volume(1))
-    # (the message gives the outer tips to 6 digits)
-    np.testing.assert_allclose(float(s["coalescence_energy"][-1]), jump, rtol=2e-5)
+    np.testing.assert_allclose(float(s["coalescence_energy"][-1]), jump, rtol=1e-8)
     assert jump > 0.0
 
 
