@@ -46,7 +46,7 @@ def solve_collinear(model: str, *, centres=None, half_lengths=None, cracks: Coll
         The cracks ``|x - c_k| <= a_k``, scaled by one reference length ``L``; or ``cracks``, a
         checked :class:`~quasistatic.models.cracks.Collinear`.
     period : float, optional
-        A periodic row: the cracks repeat with period ``W`` (``> `` the span of the given cracks).
+        A periodic row: the cracks repeat with period ``W``, larger than the span of the given cracks.
     nu, sigma : float
         Poisson's ratio; the far-field tension over ``E``.
     gamma0 : float

@@ -46,7 +46,7 @@ def singular_points(gamma1: float, nu: float, gamma0_range: tuple[float, float],
         whatever the pencil finds there: the tests show it is empty).
     terms, accuracy :
         Resolution of the coarser pencil; points are kept where the pencils at
-        ``terms`` and ``2 terms`` agree to ``accuracy`` (relative to max(1, |gamma0|)).
+        ``terms`` and ``2 terms`` agree to ``accuracy`` (relative to ``max(1, |gamma0|)``).
 
     Returns
     -------
