@@ -1,0 +1,32 @@
+"""
+Growth under a critical tip stress
+==================================
+
+``runs/nano_ccts.toml``: a 1 nm crack whose faces carry curvature-dependent surface tension
+grows when the mean stress over 0.25 nm ahead of the tip reaches ``sigma_crit``. Under a uniform
+remote load growth is unstable at initiation: the critical load falls with the length.
+"""
+
+from pathlib import Path
+
+from propagate import Simulation
+
+# the example scenes of the checkout, found from wherever the script runs
+RUNS = next(p / "runs" for p in (Path.cwd(), *Path.cwd().parents) if (p / "runs").is_dir())
+
+sim = Simulation(RUNS / "nano_ccts.toml")
+history = sim.run()
+print(history)
+summary = history.summary()
+print(f"initiation at {summary['initiation_load']:.10f} E, largest relative error estimate "
+      f"{summary['max_relative_error_estimate']:.1e}, resolution {summary['resolution']}")
+for event in history.events:
+    print(f"{event.kind:16s} a = {event.half_length:.4g}  load = {event.load:.6g}")
+
+# %%
+# The critical load against the length, with LEFM's, and the path the run took:
+r_curve = sim.plot("r_curve")
+
+# %%
+# The opening and the faces' curvature term at the event steps:
+profiles = sim.plot("profiles")

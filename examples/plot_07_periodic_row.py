@@ -1,0 +1,28 @@
+"""
+A periodic row standing in for a strip
+======================================
+
+``runs/row_strip.toml``: an infinite row of cracks of period ``W``, the classic model of a strip of
+width ``W`` with a central crack. In LEFM its stress intensity is
+``K = sigma sqrt(W tan(pi a / W))``; the run grows the row until the ligaments close, a
+``separation`` event.
+"""
+
+from pathlib import Path
+
+from propagate import Simulation
+
+# the example scenes of the checkout, found from wherever the script runs
+RUNS = next(p / "runs" for p in (Path.cwd(), *Path.cwd().parents) if (p / "runs").is_dir())
+
+sim = Simulation(RUNS / "row_strip.toml")
+history = sim.run()
+print(history)
+for event in history.events:
+    print(f"{event.kind:16s} load = {event.load:.6g}")
+
+# %%
+critical_loads = sim.plot("tip_critical_loads")
+
+# %%
+profiles = sim.plot("profiles")
