@@ -1,4 +1,8 @@
-"""Numbers the README quotes, recomputed: each must be what the program gives today."""
+"""Numbers the README and the user guide quote, recomputed: each must be what the program gives today.
+
+The long sections of the README are the guide's pages now (docs/guide/), and the bench table is
+docs/bench.md, which the speed page includes; ``README`` below is all of that text, the README first.
+"""
 
 from __future__ import annotations
 
@@ -10,7 +14,9 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-README = (ROOT / "README.md").read_text()
+#: the guide's pages by name (docs/guide/models.md is GUIDE["models"])
+GUIDE = {p.stem: p.read_text() for p in sorted((ROOT / "docs" / "guide").glob("*.md"))}
+README = "\n".join([(ROOT / "README.md").read_text(), *GUIDE.values(), (ROOT / "docs" / "bench.md").read_text()])
 
 
 @pytest.mark.slow
@@ -62,14 +68,14 @@ def _cell_number(cell: str) -> str | None:
 
 
 def test_the_model_comparison_table_is_what_model_comparison_gives():
-    # README, "Comparison on one crack": one row per model, tip fields at sigma = 0.02 E
+    # docs/guide/models.md, "Comparison on one crack": one row per model, tip fields at sigma = 0.02 E
     from propagate.views.plots import model_comparison
     rows = {r["label"].replace("-", "–"): r for r in model_comparison(0.02)}
     keys = ("tip_slope", "tip_curvature", "tip_stress", "K", "driving_force", "critical_load")
     checked = 0
     for label, row in rows.items():
         readme_label = "Gurtin–Murdoch (`chi = 0`)" if label == "Gurtin–Murdoch" else label
-        line = next(ln for ln in README.splitlines() if ln.startswith(f"| {readme_label} |"))
+        line = next(ln for ln in GUIDE["models"].splitlines() if ln.startswith(f"| {readme_label} |"))
         cells = [c.strip() for c in line.strip("|").split("|")][1:]
         for key, cell in zip(keys, cells, strict=True):
             quoted = _cell_number(cell)
@@ -109,11 +115,11 @@ def test_the_growth_examples_initiate_at_the_loads_the_readme_quotes(name):
 
 
 def test_the_face_load_examples_arrest_where_the_readme_says():
-    # README, "Loads fixed in the body": the wedge's initiation load and arrest lengths, and the
+    # docs/guide/loads.md, "Loads fixed in the body": the wedge's initiation load and arrest lengths, and the
     # residual-stress example's first arrest after its unstable start
     from propagate.drivers.run import simulate
     from propagate.scene import load_scene
-    section = README[README.index("## Loads fixed in the body"):README.index("## Dynamic growth in time")]
+    section = GUIDE["loads"]
     init = re.search(r"= ([\d.]+)`\nand arrests at `a = ([\d., ]+)` for", section)
     assert init
     wedge = simulate(load_scene(str(ROOT / "runs" / "wedge_lefm.toml")))
@@ -129,10 +135,10 @@ def test_the_face_load_examples_arrest_where_the_readme_says():
 
 
 def test_the_constant_model_under_a_pressure_patch_arrests_where_the_readme_says_and_beyond_lefm():
-    # README, "Loads fixed in the body": runs/patch_constant.toml and the same scene in LEFM
+    # docs/guide/loads.md, "Loads fixed in the body": runs/patch_constant.toml and the same scene in LEFM
     from propagate.drivers.run import simulate
     from propagate.scene import load_scene, parse_scene
-    section = README[README.index("## Loads fixed in the body"):README.index("## Dynamic growth in time")]
+    section = GUIDE["loads"]
     m = re.search(r"arrests at\n`a = ([\d., ]+)` for `F = 0.05 ... 0.08`, where the same scene in LEFM arrests at\n"
                   r"`a = ([\d., ]+)`", section)
     assert m

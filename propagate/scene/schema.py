@@ -1,6 +1,6 @@
 """The scene format: every key of every section, its type, range, default and meaning (:data:`SCHEMA`),
-and the check of one value against it.  The README's "Scene format" section is generated from the
-same table's content."""
+and the check of one value against it.  The user guide's scene page (docs/guide/scenes.md) lists
+every key of this table; tests/test_docs_site.py checks that none is missing."""
 
 from __future__ import annotations
 

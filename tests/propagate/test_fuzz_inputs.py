@@ -1,6 +1,6 @@
 """Hypothesis fuzzing of what issue 25 found by hand: crafted history files, command-line flag values
 and pair-potential tables.  Every answer is a result (exit 0 or 1) or one clear line with exit code
-2; never a traceback, an internal error (exit 3) or a hang.  The counts are the README's ("Limits")."""
+2; never a traceback, an internal error (exit 3) or a hang.  The counts are docs/guide/limits.md's."""
 
 from __future__ import annotations
 

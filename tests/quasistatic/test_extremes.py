@@ -1,4 +1,4 @@
-"""Extremes: every number either honest or refused (README, "Limits of the model and of the numerics")."""
+"""Extremes: every number either honest or refused (docs/guide/limits.md)."""
 
 import numpy as np
 import pytest

@@ -101,7 +101,7 @@ def test_every_subcommand_has_help_with_an_example(command, capsys):
 
 
 def test_growth_over_decades_records_inaccurate_steps_where_tol_is_missed():
-    """From 1 nm to 10 um the scaled parameters fall like 1/a and 1/a^2 (README, Limits): hp on the
+    """From 1 nm to 10 um the scaled parameters fall like 1/a and 1/a^2 (docs/guide/limits.md): hp on the
     graded mesh meets tol to about 5 um (gamma1 ~ 4e-8); beyond, the conditioning floor (cond ~
     zeta1 / (zeta2 gamma1)) and each step is recorded as inaccurate."""
     text = SINGULAR.replace('formulation = "printed"\n', "").replace("gamma0 = 1.0", "gamma0 = 0.1") \

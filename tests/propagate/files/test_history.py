@@ -402,7 +402,7 @@ def test_a_reader_holding_the_live_history_open_in_its_process_still_reads_it_wh
     held = None
     for _ in range(200):
         # the held handle only has to occupy an inode the writer will alternate to.  Opening it can meet
-        # the spare copy mid-update (a handle open across transactions may: README, "History format");
+        # the spare copy mid-update (a handle open across transactions may: docs/guide/files.md);
         # h5netcdf reads metadata lazily during the open, so that open is retried, not what is tested
         try:
             if handle == "h5py":
