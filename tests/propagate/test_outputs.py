@@ -183,6 +183,18 @@ def test_export_csv_has_units_in_the_header_and_round_trips_the_steps(tmp_path):
     assert main(["export", str(out), "--csv", str(path)]) == 2       # exists: --force needed
 
 
+def test_export_and_field_take_one_format_their_usage_says_so_and_both_are_refused_in_one_line(tmp_path):
+    out = tmp_path / "h.h5"
+    simulate(parse_scene(CCTS), out=str(out))
+    usage = cli("export", "--help").stdout
+    assert "[--csv OUT.csv | --netcdf OUT.nc]" in " ".join(usage.split())
+    assert "[--step STEP | --time TIME]" in " ".join(cli("field", "--help").stdout.split())
+    p = cli("export", str(out), "--csv", str(tmp_path / "a.csv"), "--netcdf", str(tmp_path / "a.nc"))
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1
+    assert "--csv" in p.stderr and "--netcdf" in p.stderr and "Traceback" not in p.stderr
+    assert not (tmp_path / "a.csv").exists() and not (tmp_path / "a.nc").exists()
+
+
 def test_history_carries_provenance_units_and_notes(tmp_path):
     out = tmp_path / "h.h5"
     simulate(parse_scene(CCTS.replace("[material]", '[units]\nlength = "nm"\n\n[material]')), out=str(out))
