@@ -295,6 +295,47 @@ def sweep_figure_names(results: dict, output: str, x: str, y: str) -> list[str]:
             for combo in combos]
 
 
+def auto_methods(results: dict) -> np.ndarray | None:
+    """The static method at each point of a solve sweep, by the rule ``solve`` itself follows
+    (:func:`quasistatic.solve.check_arguments`, which resolves ``auto`` from the parameters
+    without solving); None where the file does not say (a growth sweep, no sweep text, or
+    arguments that rule does not take)."""
+    import tomllib
+
+    from quasistatic.solve import check_arguments
+    if results.get("kind", "solve") != "solve" or "sweep" not in results:
+        return None
+    base = tomllib.loads(results["sweep"]).get("base", {})
+    inputs = results["inputs"]
+    n = len(next(iter(inputs.values())))
+    methods = []
+    for i in range(n):
+        kw = {**base, **{k: (v[i].item() if isinstance(v[i], np.generic) else v[i]) for k, v in inputs.items()}}
+        model = kw.pop("model", None)
+        try:
+            methods.append(check_arguments(model, **kw)[1])
+        except TypeError:
+            return None
+        except ValueError:
+            methods.append("")                   # a point the sweep refused to start has no method
+    return np.array(methods)
+
+
+def _mark_method_switch(ax, xs, ys, methods) -> None:
+    """Where ``auto`` changes method inside a map (issue 30): a dashed white line between the cells
+    of different methods, and each method's name over its cells.  The cost and the conditioning
+    jump there, which a map of either shows as an edge."""
+    names = sorted(set(methods[methods != ""].ravel()))
+    if len(names) < 2:
+        return
+    code = np.vectorize({m: k for k, m in enumerate(names)}.get, otypes=[float])(np.where(methods == "", names[0], methods))
+    ax.contour(xs, ys, code, levels=np.arange(len(names) - 1) + 0.5, colors="w", linestyles="--", linewidths=1.2)
+    for k, name in enumerate(names):
+        iy, ix = np.nonzero(code == k)
+        ax.text(xs[int(np.median(ix))], ys[int(np.median(iy))], name, color="w", ha="center", va="center",
+                fontsize=9, fontweight="bold")
+
+
 def plot_sweep(results: dict, out_dir: str, output: str, x: str, y: str) -> list[str]:
     """Heat maps of ``output`` over the swept parameters ``x`` and ``y`` (log axes for log
     ranges, with log tick labels); one PNG per value combination of the other swept parameters.
@@ -316,6 +357,7 @@ def plot_sweep(results: dict, out_dir: str, output: str, x: str, y: str) -> list
     kind = results.get("kind", "solve")
     names = SCALED_NAMES if kind == "solve" else {}
     others, combos = _combinations(results, x, y)
+    methods = auto_methods(results)
     paths = []
     for combo, name in zip(combos, sweep_figure_names(results, output, x, y), strict=True):
         mask = np.ones(val.size, bool)
@@ -327,6 +369,9 @@ def plot_sweep(results: dict, out_dir: str, output: str, x: str, y: str) -> list
         iy = np.searchsorted(ys, inputs[y][mask])
         grid[iy, ix] = val[mask]
         fig, ax = plt.subplots(figsize=(6, 5))
+        if methods is not None:
+            chosen = np.full(grid.shape, "", dtype=object)
+            chosen[iy, ix] = methods[mask]
         label = ("log10 " if output == "condition_number" else "") + output
         finite = grid[np.isfinite(grid)]
         if boolean:
@@ -347,6 +392,8 @@ def plot_sweep(results: dict, out_dir: str, output: str, x: str, y: str) -> list
         for axis, vals, setter in ((x, xs, ax.set_xscale), (y, ys, ax.set_yscale)):
             if vals.size > 2 and np.all(vals > 0) and np.allclose(np.diff(np.log(vals)), np.log(vals[1] / vals[0])):
                 setter("log")
+        if methods is not None:
+            _mark_method_switch(ax, xs, ys, chosen)
         ax.set_xlabel(names.get(x, x))
         ax.set_ylabel(names.get(y, y))
         tag = ", ".join(f"{k} = {v}" for k, v in zip(others, combo, strict=True))

@@ -140,6 +140,34 @@ def test_sweep_heat_map_refuses_categorical_axes_and_draws_booleans_in_two_colou
     assert (217, 95, 2) in colours and (27, 158, 119) in colours            # false, true
 
 
+def test_a_sweep_map_marks_where_auto_switches_method_as_the_solves_themselves_report(tmp_path):
+    """The method at each point of a solve sweep, read off the auto rule without solving, is the
+    ``Solution.method`` of the solve itself; a map across the switch draws its line and names both
+    methods, and a slice with one method draws neither."""
+    from propagate.views.plots import auto_methods, plot_sweep
+    from quasistatic import solve
+    g0, g1 = np.meshgrid([0.01, 0.1, 1.0], [0.001, 0.01, 1.0])
+    sweep = 'kind = "solve"\n[base]\nmodel = "curvature"\nnu = 0.33\nsigma = 0.02\ntol = 1e-6\n'
+    res = {"kind": "solve", "sweep": sweep,
+           "inputs": {"gamma0": g0.ravel(), "gamma1": g1.ravel(), "formulation": np.array(["consistent"] * 9)},
+           "outputs": {"condition_number": np.arange(1.0, 10.0)}}
+    methods = auto_methods(res)
+    truth = [solve("curvature", nu=0.33, sigma=0.02, gamma0=float(a), gamma1=float(b), tol=1e-6).method
+             for a, b in zip(g0.ravel(), g1.ravel(), strict=True)]
+    assert list(methods) == truth and {"galerkin", "hp"} <= set(truth)
+    assert plot_sweep(res, str(tmp_path), "condition_number", "gamma0", "gamma1")      # draws through
+    import matplotlib.pyplot as plt
+
+    from propagate.views.plots import _mark_method_switch
+    grid = methods.reshape(3, 3).astype(object)
+    for chosen, drawn in ((grid, {"galerkin", "hp"}), (np.full((3, 3), "galerkin", dtype=object), set())):
+        fig, ax = plt.subplots()
+        _mark_method_switch(ax, np.array([0.01, 0.1, 1.0]), np.array([0.001, 0.01, 1.0]), chosen)
+        assert {txt.get_text() for txt in ax.texts} == drawn
+        assert bool(ax.collections) == bool(drawn)           # the contour between the methods' cells
+        plt.close(fig)
+
+
 @pytest.mark.parametrize("args,needle", [
     (["replay", "missing.h5"], "not found"),
     (["replay", "H5", "--rrd", "/nonexistent/dir/x.rrd"], "does not exist"),
