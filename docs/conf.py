@@ -72,6 +72,7 @@ html_theme = "pydata_sphinx_theme"
 html_title = "nanofracture"
 html_theme_options = {
     "navigation_depth": 2,
+    "header_links_before_dropdown": 4,
     "show_toc_level": 2,
     "secondary_sidebar_items": ["page-toc"],
     "footer_start": ["copyright"],

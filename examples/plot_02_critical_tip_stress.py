@@ -11,15 +11,16 @@ from pathlib import Path
 
 from propagate import Simulation
 
-# the example scenes of the checkout, found from wherever the script runs
-RUNS = next(p / "runs" for p in (Path.cwd(), *Path.cwd().parents) if (p / "runs").is_dir())
+# the example scenes: runs/ beside examples/, where the gallery runs this script
+RUNS = Path("../runs") if Path("../runs").is_dir() else Path("runs")
 
 sim = Simulation(RUNS / "nano_ccts.toml")
 history = sim.run()
 print(history)
 summary = history.summary()
-print(f"initiation at {summary['initiation_load']:.10f} E, largest relative error estimate "
-      f"{summary['max_relative_error_estimate']:.1e}, resolution {summary['resolution']}")
+print(f"initiation at {summary['initiation_load']:.10f} E")
+print(f"largest relative error estimate {summary['max_relative_error_estimate']:.1e}")
+print(f"resolutions {summary['resolution']}")
 for event in history.events:
     print(f"{event.kind:16s} a = {event.half_length:.4g}  load = {event.load:.6g}")
 

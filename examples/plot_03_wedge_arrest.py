@@ -17,8 +17,8 @@ import numpy as np
 
 from propagate import Simulation
 
-# the example scenes of the checkout, found from wherever the script runs
-RUNS = next(p / "runs" for p in (Path.cwd(), *Path.cwd().parents) if (p / "runs").is_dir())
+# the example scenes: runs/ beside examples/, where the gallery runs this script
+RUNS = Path("../runs") if Path("../runs").is_dir() else Path("runs")
 
 sim = Simulation(RUNS / "wedge_lefm.toml")
 history = sim.run()
@@ -26,8 +26,9 @@ scene = sim.scene
 arrests = [e for e in history.events if e.kind == "arrest"]
 for e in arrests:
     exact = (1 - scene.nu**2) * e.load**2 / (2 * np.pi * scene.E * scene.gamma_s)
-    print(f"F = {e.load:.3f}: arrest at a = {e.half_length:.3f}, (L13) gives {exact:.4f}: "
-          f"the run stops {(e.half_length - exact) / scene.da:.2f} of an increment da = {scene.da} beyond it")
+    beyond = (e.half_length - exact) / scene.da
+    print(f"F = {e.load:.3f}: arrest at a = {e.half_length:.3f}, (L13) a* = {exact:.4f}, "
+          f"{beyond:.2f} da beyond it")
 
 # %%
 # The R-curve: the critical load rises with the length (stable growth), and the run's path steps

@@ -11,8 +11,8 @@ from pathlib import Path
 
 from propagate import Simulation
 
-# the example scenes of the checkout, found from wherever the script runs
-RUNS = next(p / "runs" for p in (Path.cwd(), *Path.cwd().parents) if (p / "runs").is_dir())
+# the example scenes: runs/ beside examples/, where the gallery runs this script
+RUNS = Path("../runs") if Path("../runs").is_dir() else Path("runs")
 
 sim = Simulation(RUNS / "nano_so.toml")
 history = sim.run()

@@ -14,15 +14,15 @@ import numpy as np
 
 from propagate import Simulation
 
-# the example scenes of the checkout, found from wherever the script runs
-RUNS = next(p / "runs" for p in (Path.cwd(), *Path.cwd().parents) if (p / "runs").is_dir())
+# the example scenes: runs/ beside examples/, where the gallery runs this script
+RUNS = Path("../runs") if Path("../runs").is_dir() else Path("runs")
 
 sim = Simulation(RUNS / "glass_freund.toml")
 history = sim.run()
 steps = history.steps
 print(history)
-print(f"v / c_R reaches {steps['speed_ratio'][-1]:.3f} at a = {steps['half_length'][-1]:.4g} m, "
-      f"t = {steps['time'][-1]:.4g} s")
+a, t, v = steps["half_length"][-1], steps["time"][-1], steps["speed_ratio"][-1]
+print(f"v / c_R reaches {v:.3f} at a = {a:.4g} m, t = {t:.4g} s")
 print(f"largest |budget residual| {np.max(np.abs(steps['budget_residual'])):.1e} J/m, "
       f"against an estimate of {np.max(steps['budget_error']):.1e}")
 

@@ -14,8 +14,8 @@ from pathlib import Path
 
 from propagate import Simulation
 
-# the example scenes of the checkout, found from wherever the script runs
-RUNS = next(p / "runs" for p in (Path.cwd(), *Path.cwd().parents) if (p / "runs").is_dir())
+# the example scenes: runs/ beside examples/, where the gallery runs this script
+RUNS = Path("../runs") if Path("../runs").is_dir() else Path("runs")
 
 loads = {}
 for name in ("pair_coalescence", "pair_coalescence_lefm"):
@@ -24,9 +24,10 @@ for name in ("pair_coalescence", "pair_coalescence_lefm"):
     start, merge = history.first_event("initiation"), history.first_event("coalescence")
     loads[name] = start.load
     print(f"{name}: {history}")
-    print(f"    initiation at {start.load:.4f} E, coalescence at a = {merge.half_length:.3f} during the "
-          f"level {merge.load:.4f} E")
-print(f"surface tension delays coalescence by {100 * (loads['pair_coalescence'] / loads['pair_coalescence_lefm'] - 1):.0f} %")
+    print(f"    initiation at {start.load:.4f} E; coalescence at a = {merge.half_length:.3f}, "
+          f"during the level {merge.load:.4f} E")
+delay = loads["pair_coalescence"] / loads["pair_coalescence_lefm"] - 1
+print(f"surface tension delays coalescence by {100 * delay:.0f} %")
 
 # %%
 # Each tip's position against the load, with tension:
