@@ -73,9 +73,11 @@ def _flat(series: list, name: str) -> bool:
 def _lefm_critical_load(scene, a: np.ndarray):
     """The reference R-curve (issue 30): the load at which LEFM's ``G = (1 - nu^2) (F k1)^2 a / E``
     (docs/loads.md (L1)-(L4)) meets the scene's resistance, at each half-length; None where there is
-    no such closed form (LEFM itself, the tip-stress criterion, a body force, the dynamic driver)."""
+    no such closed form (LEFM itself, the tip-stress criterion, a body force).  The dynamic driver's
+    static driving force meets the same resistance ``R = 2 (rho_Gc + gamma_s)`` (docs/dynamics.md),
+    so its R-curve carries the same reference."""
     from quasistatic.loads import Remote
-    if scene.model == "lefm" or scene.criterion == "ccts" or scene.body_force is not None or scene.mode != "quasi-static":
+    if scene.model == "lefm" or scene.criterion == "ccts" or scene.body_force is not None:
         return None
     fl = scene.face_load or Remote()
     resistance = 2.0 * (scene.gamma_s if scene.criterion == "griffith" else scene.resistance)
@@ -133,7 +135,8 @@ def plot_history(history, out_dir: str | None, gamma1: float = 0.0, title: str =
         else (f"load factor ({fl.describe()})", "stress"))
     L = ("half-length a", "length")
     figures = {
-        "r_curve.png": ([(s["half_length"], s["critical_load"], "critical load at this length"),
+        "r_curve.png": ([(s["half_length"], s["critical_load"], "critical load at this length"
+                          + (" (the quasi-static path)" if scene.mode == "dynamic" else "")),
                          (s["half_length"], s["load"], "the run's path (load, a)")], L, S),
         "half_length.png": ([(s["load"], s["half_length"], "")], S, L),
         "dissipation.png": ([(s["half_length"], s["dissipation_total"], "dissipated (5.10), running total per tip"

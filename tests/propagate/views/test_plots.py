@@ -57,6 +57,21 @@ def test_the_r_curve_carries_lefms_closed_form_critical_load(energy_run):
     assert np.allclose(f, want, rtol=1e-13)
 
 
+def test_a_dynamic_r_curve_carries_the_quasi_static_path_and_lefms_closed_form():
+    """runs/nano_dynamic.toml (constant tension, dynamic): the static critical load is the
+    quasi-static path, and LEFM's critical load at the same resistance is Griffith's closed form,
+    below the tensioned crack's at every length it grew to (tension shields under the far field)."""
+    scene = load_scene(str(ROOT / "runs" / "nano_dynamic.toml"))
+    hist = simulate(scene)
+    ax = history_figures(hist, title=scene.name)["r_curve"].axes[0]
+    (qs,) = [ln for ln in ax.lines if "quasi-static path" in ln.get_label()]
+    (lefm,) = [ln for ln in ax.lines if ln.get_label().startswith("LEFM")]
+    a, f = lefm.get_data()
+    assert np.allclose(f, np.sqrt(2.0 * scene.resistance * scene.E / ((1.0 - scene.nu**2) * math.pi * a)), rtol=1e-13)
+    assert np.array_equal(qs.get_ydata(), hist.steps["critical_load"])
+    assert np.all(f[hist.steps["half_length"] > scene.a0] < qs.get_ydata()[hist.steps["half_length"] > scene.a0])
+
+
 def test_plot_help_lists_every_figure_plot_history_may_write(capsys):
     from propagate.cli import main
     from propagate.views.plots import HISTORY_FIGURES
