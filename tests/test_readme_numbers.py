@@ -209,3 +209,37 @@ def test_the_growth_table_is_the_ranges_of_the_example_runs_over_their_growth_st
             assert (_fmt_like(q.group(1), v.min()), _fmt_like(q.group(2), v.max())) == q.groups(), (m.group(1), key)
             checked += 1
     assert checked >= 9
+
+
+def _bench_row(model: str, formulation: str, method: str, resolution: int) -> list[str]:
+    bench = (ROOT / "docs" / "bench.md").read_text()
+    line = next(ln for ln in bench.splitlines() if ln.startswith(f"| {model} | {formulation} | {method} | {resolution} |"))
+    return [c.strip() for c in line.strip("|").split("|")]
+
+
+def test_the_speed_targets_paragraph_quotes_the_bench_table_it_stands_under():
+    """docs/guide/speed.md's "Targets" paragraph is prose about docs/bench.md, which `propagate
+    bench --out docs` rewrites: its errors, times, shares and the dynamic run's ratios must be that
+    table's, rounded as quoted, or the paragraph has gone stale against a regenerated bench."""
+    page = GUIDE["speed"]
+    bench = (ROOT / "docs" / "bench.md").read_text()
+    m = re.search(r"\((\S+) in ([\d.]+) ms consistent, (\S+) in ([\d.]+) ms printed", page)
+    assert m
+    for (err, ms), formulation in zip((m.group(1, 2), m.group(3, 4)), ("consistent", "printed"), strict=True):
+        row = _bench_row("curvature", formulation, "galerkin", 128)
+        assert float(row[4]) < 1e-10 and float(row[6]) < 1.0            # the target itself
+        assert _fmt_like(err, float(row[4])) == err and _fmt_like(ms, float(row[6])) == ms, (formulation, row)
+    shares = [int(s) for s in re.findall(r": (\d+) %", bench.split("Share of a solve's time", 1)[1].split("\n")[0])]
+    lo, hi = re.search(r"the tip flux, (\d+)–(\d+) % of its time", page).groups()
+    assert (min(shares), max(shares)) == (int(lo), int(hi))
+    ratios = [float(r) for r in re.findall(r"has an error ([\d.e+]+) times smaller", bench)]
+    lo, hi = re.search(r"the weighted basis is 1e(\d+)–1e(\d+)\s+times more accurate", page).groups()
+    assert [round(np.log10(min(ratios))), round(np.log10(max(ratios)))] == [int(lo), int(hi)]
+    dyn = [[c.strip() for c in ln.strip("|").split("|")] for ln in bench.splitlines()
+           if re.match(r"\| 1e-0[48] \|", ln)]
+    solves = re.search(r"A dynamic run costs (\d+) static solves", page).group(1)
+    assert {d[2] for d in dyn} == {solves}
+    more = re.search(r"for (\d+) % more right-hand-side evaluations", page).group(1)
+    assert round(100 * (int(dyn[1][3]) / int(dyn[0][3]) - 1)) == int(more)
+    digits = {"five": 5, "four": 4, "six": 6}[re.search(r"buys (\w+) digits", page).group(1)]
+    assert int(np.log10(float(dyn[0][1]) / float(dyn[1][1]))) == digits
