@@ -17,8 +17,13 @@ LEFM, the weighted Chebyshev series (Q1) of crack ``m`` (``t = c + a s``, ``zeta
 from ``(1/pi) int T_j/(w (s - zeta)) = -rho^j/R`` and ``(1/pi) int sqrt(1 - s^2) U_{j-1}/(s - zeta) =
 -rho^j`` (one crack: Griffith's ``Z = sigma (z/R - 1)``).  Constant tension, the hp elements of every
 crack by :func:`quasistatic.planefield._element_sums` (Legendre functions of the second kind), and
-each tip's enrichment by the moments of :func:`quasistatic.planefield._tip_moments` (Q11).  A periodic
-row is not summed here (its images do not converge absolutely): refused.
+each tip's enrichment by the moments of :func:`quasistatic.planefield._tip_moments` (Q11).
+
+A periodic row (Q12): the kernel ``1/(t - z)`` becomes ``(pi/W) cot(pi (t - z)/W)``, the images summed
+in pairs.  ``Z`` is periodic, so ``z`` is first moved by a multiple of ``W`` into the window of the
+cell; near the line (``|Im z| <= W``) the images at ``0, +-W, +-2W`` are taken by the closed forms
+above and the rest of the kernel, (Q3)'s ``R``, by quadrature of the face data against its Taylor
+series (``|t - z| < 1.5 W < 3 W`` there); farther off, the whole kernel, which is smooth on the cracks.
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ import math
 
 import numpy as np
 
+from .methods.collinear_lefm import _REMAINDER_TERMS, IMAGES
 from .planefield import BLOCK, _element_sums, _tip_moments
 
 
@@ -88,4 +94,83 @@ def hp_potentials(rep, zeta1: float, z: np.ndarray) -> tuple:
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             for k in range(rep.cracks.count):
                 out[:, lo:lo + BLOCK] += scale * np.stack(_crack_integrals(rep, k, part))
+    return out[0], out[1], out[2]
+
+
+def _face_nodes(rep, lefm: bool) -> tuple:
+    """Quadrature of every crack's face data against a kernel analytic on the cracks: nodes ``t``
+    and the weighted values ``w phi`` and ``w u2``, so that ``int f K(t - z) dt = sum w f K(t - z)``.
+    LEFM: Gauss-Chebyshev with ``terms + 32`` nodes of ``f sqrt(1 - s^2)``, a trigonometric polynomial
+    in ``theta`` ((Q1): exact for the series part).  Tension: Gauss-Legendre with ``p + 16`` nodes per
+    element (exact for the polynomial pieces; the tips' ``s ln s`` on elements of the mesh's finest
+    size)."""
+    t, wphi, wu = [], [], []
+    if lefm:
+        q = rep.resolution + 32
+        theta = (2.0 * np.arange(1, q + 1) - 1.0) * math.pi / (2.0 * q)
+        j = rep._j
+        for k, c in enumerate(rep.cracks.cracks):
+            weight = c.half_length * math.pi / q
+            t.append(c.centre + c.half_length * np.cos(theta))
+            wphi.append(weight * (np.cos(np.outer(theta, j)) @ rep.coef[k]))
+            wu.append(-weight * c.half_length * (np.sin(np.outer(theta, j)) / j) @ rep.coef[k] * np.sin(theta))
+    else:
+        g, w = np.polynomial.legendre.leggauss(rep.p + 16)
+        for k in range(rep.cracks.count):
+            mesh = rep.pieces(k)[0]
+            nodes = (mesh.middle[:, None] + mesh.h[:, None] * g[None, :]).ravel()
+            weight = (mesh.h[:, None] * w[None, :]).ravel()
+            t.append(nodes)
+            wphi.append(weight * rep.slope(k, nodes))
+            wu.append(weight * rep.opening(k, nodes))
+    return np.concatenate(t), np.concatenate(wphi), np.concatenate(wu)
+
+
+def _remainder(d: np.ndarray, period: float) -> tuple[np.ndarray, np.ndarray]:
+    """(Q3)'s ``R(d)`` and ``R'(d)`` at complex ``d`` (``|d| < 3 W``) by the Taylor series."""
+    from scipy.special import zeta as hurwitz
+    z = d / period
+    j = np.arange(_REMAINDER_TERMS)
+    coef = hurwitz(2.0 * j + 2.0, IMAGES + 1.0)
+    z2 = z * z
+    r = -(2.0 / period) * np.polynomial.polynomial.polyval(z2, coef) * z
+    dr = -(2.0 / period**2) * np.polynomial.polynomial.polyval(z2, coef * (2.0 * j + 1.0))
+    return r, dr
+
+
+def row_potentials(rep, zeta1: float, z: np.ndarray, lefm: bool) -> tuple:
+    """``(Z, Z', W)`` of a periodic row at ``z`` (Q12; the module docstring)."""
+    base = chebyshev_potentials if lefm else hp_potentials
+    period = rep.cracks.period
+    cracks = rep.cracks.cracks
+    middle = 0.5 * (cracks[0].left + cracks[-1].right)
+    zz = np.asarray(z, dtype=complex).ravel()
+    z0 = zz - np.round((zz.real - middle) / period) * period
+    t, wphi, wu = _face_nodes(rep, lefm)
+    out = np.zeros((3, zz.size), dtype=complex)
+    scale = zeta1 / math.pi
+    near = np.abs(z0.imag) <= period
+    if near.any():
+        zn = z0[near]
+        images = sum(np.stack(base(rep, zeta1, zn - m * period)) for m in range(-IMAGES, IMAGES + 1))
+        for lo in range(0, zn.size, BLOCK):
+            part = slice(lo, lo + BLOCK)
+            r, dr = _remainder(t[None, :] - zn[part, None], period)
+            images[0, part] += scale * (r @ wphi)
+            images[1, part] -= scale * (dr @ wphi)
+            images[2, part] += scale * (r @ wu)
+        out[:, near] = images
+    far = ~near
+    if far.any():
+        zf = z0[far]
+        for lo in range(0, zf.size, BLOCK):
+            part = np.flatnonzero(far)[lo:lo + BLOCK]
+            arg = math.pi * (t[None, :] - zf[lo:lo + BLOCK, None]) / period
+            with np.errstate(over="ignore", invalid="ignore"):
+                cot = (math.pi / period) / np.tan(arg)
+                csc2 = (math.pi / period) ** 2 / np.sin(arg) ** 2
+            csc2 = np.where(np.isfinite(csc2), csc2, 0.0)
+            out[0, part] = scale * (cot @ wphi)
+            out[1, part] = scale * (csc2 @ wphi)
+            out[2, part] = scale * (cot @ wu)
     return out[0], out[1], out[2]

@@ -152,14 +152,11 @@ class CollinearSolution:
         "The field"; (F1)-(F2) with every crack's Cauchy integrals, (Q10)-(Q11)): a
         :class:`~quasistatic.planefield.PlaneField` in the units of :mod:`quasistatic.collinear`.
         ``estimate``: the error per point is the difference from the field of the next coarser
-        resolution.  A periodic row is refused (its images are not summed)."""
-        from .collinear_field import chebyshev_potentials, hp_potentials
+        resolution.  A periodic row's field is periodic in ``x`` (Q12); its faces' notes are those of
+        the cell's cracks and of their images."""
         from .planefield import field_from_potentials, point_notes, with_error
-        if self.cracks.period is not None:
-            raise ValueError("the field of a periodic row is not derived (its images' sum is not built); "
-                             "a finite set of cracks' is")
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        potentials = chebyshev_potentials if self.model == "lefm" else hp_potentials
+        potentials = self._potentials()
 
         def at(rep):
             return field_from_potentials(x, y, potentials(rep, self.zeta1, x + 1j * y), self.nu, self.far_field)
@@ -168,7 +165,21 @@ class CollinearSolution:
         if estimate and self.resolver is not None:
             coarser = at(self.resolver(self.resolution // 2 if self.model == "lefm" else self.resolution - 4))
         out = with_error(out, coarser)
-        return out._replace(notes=point_notes(x, y, [(c.left, c.right) for c in self.cracks.cracks]))
+        intervals = [(c.left, c.right) for c in self.cracks.cracks]
+        if self.cracks.period is not None:                 # every image the points can reach
+            w = self.cracks.period
+            shifts = range(int(np.floor((x.min() - intervals[-1][1]) / w)), int(np.ceil((x.max() - intervals[0][0]) / w)) + 1)
+            intervals = [(lo + n * w, hi + n * w) for n in shifts for lo, hi in intervals]
+        return out._replace(notes=point_notes(x, y, intervals))
+
+    def _potentials(self):
+        """``(rep, zeta1, z) -> (Z, Z', W)`` of this geometry: the cracks' Cauchy integrals (Q10)-(Q11),
+        or for a row the cotangent kernel's (Q12)."""
+        from .collinear_field import chebyshev_potentials, hp_potentials, row_potentials
+        lefm = self.model == "lefm"
+        if self.cracks.period is not None:
+            return lambda rep, zeta1, z: row_potentials(rep, zeta1, z, lefm)
+        return chebyshev_potentials if lefm else hp_potentials
 
     def j_integral(self, crack: int, side: int, radius: float, points: int = 800) -> dict:
         """Rice's J on the circle of ``radius`` about one tip (``side`` 0 left, 1 right), from the
@@ -176,14 +187,13 @@ class CollinearSolution:
         (F8)): ``J_bulk + gamma0 phi(r)^2 = G`` of that tip, ``phi`` at the face point ``r`` behind it.
         A left tip is taken in the mirror image ``x -> -x`` (``Z -> conj Z(-conj z)``, ``Z' -> -conj Z'``),
         where it is a right tip.  ``radius`` must stay inside the crack and the ligament ahead."""
-        from .collinear_field import chebyshev_potentials, hp_potentials
         from .planefield import contour_j
         c = self.cracks.cracks[crack]
         ahead = self.cracks.tip_gaps(crack)[side]
         if not 0.0 < radius < min(2.0 * c.half_length, ahead):
             raise ValueError(f"radius must be in (0, {min(2.0 * c.half_length, ahead):g}) (inside the crack and the "
                              f"ligament ahead of the tip), got {radius!r}")
-        potentials = chebyshev_potentials if self.model == "lefm" else hp_potentials
+        potentials = self._potentials()
         tip = c.right if side == 1 else c.left
 
         def at(z):
