@@ -26,3 +26,24 @@ critical_loads = sim.plot("tip_critical_loads")
 
 # %%
 profiles = sim.plot("profiles")
+
+# %%
+# The stress of the row
+# ---------------------
+# ``sigma22`` of the first step that grew, solved again with the cotangent kernel of the row
+# (docs/collinear.md, (Q12)): the field repeats with the period, and the ligaments between the
+# cracks and their images carry the load.
+import matplotlib.pyplot as plt
+import numpy as np
+
+grew = int(np.argmax(history.steps["grew"]))
+field = sim.field(grew, extent=2.0, points=160)
+fig, ax = plt.subplots(figsize=(6.4, 3.4), constrained_layout=True)
+mesh = ax.pcolormesh(field["x"], field["y"], field["sigma22"], cmap="viridis", shading="auto",
+                     vmin=0.0, vmax=float(np.nanpercentile(field["sigma22"], 99)))
+ax.set_aspect("equal")
+ax.set_xlabel("x [nm]")
+ax.set_ylabel("y [nm]")
+fig.colorbar(mesh, ax=ax, label="sigma22 / E")
+print(f"step {grew}: load {field.attrs['load']:.5g} E, largest error estimate "
+      f"{float(field['sigma_error'].max()):.1e} E")

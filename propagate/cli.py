@@ -656,13 +656,7 @@ def cmd_field(args) -> int:
     scene = parse_scene(hist.scene_text, source=args.history)
     a, load = float(steps["half_length"][row]), float(steps["load"][row])
     try:
-        if scene.layout is not None:               # several cracks: the stored tips of the row
-            from .physics.collinear_tips import cracks_of
-            pos = np.asarray(steps["tip_position"][row], float)
-            ends = [(float(pos[lo]), float(pos[hi])) for lo, hi in cracks_of(steps["tip_active"][row])]
-            values = bodyfield.evaluate_cracks(scene, ends, load, args.extent, args.points)
-        else:
-            values = bodyfield.evaluate(scene, a, load, args.extent, args.points)
+        values = bodyfield.evaluate_step(scene, steps, row, args.extent, args.points)
     except bodyfield.FieldError as exc:
         raise InputError(str(exc)) from None
     units = {"length": hist.meta.get("units_length", "1"), "stress": hist.meta.get("units_stress", "1")}

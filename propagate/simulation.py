@@ -65,14 +65,15 @@ class Simulation:
         """The displacement and stress of stored step ``step`` on a grid around the crack, as an
         ``xarray.Dataset`` in the scene's units with ``x``, ``y`` dimensions (what ``propagate field
         --netcdf`` writes): the static problem of that step solved again and its plane field
-        (:mod:`propagate.views.bodyfield`, docs/planefield.md); LEFM and the constant model."""
+        (:mod:`propagate.views.bodyfield`, docs/planefield.md, docs/collinear.md (Q10)-(Q12)); LEFM and
+        the constant model, one crack, several, or a periodic row."""
         from .views import bodyfield
         hist = self.history
         if not -len(hist) <= step < len(hist):
             raise IndexError(f"step {step}: the history holds steps 0..{len(hist) - 1}")
         row = step % len(hist)
         a, load = float(hist.steps["half_length"][row]), float(hist.steps["load"][row])
-        values = bodyfield.evaluate(self.scene, a, load, extent, points)
+        values = bodyfield.evaluate_step(self.scene, hist.steps, row, extent, points)
         sol = values["solution"]
         units = {"length": self.scene.units["length"], "stress": self.scene.units["stress"]}
         return bodyfield.to_xarray(values, units, {"step": row, "half_length": a, "load": load, "model": self.scene.model,

@@ -32,8 +32,8 @@ def step_solution(scene, a: float, load: float):
     fl = scene.face_load
     remote = fl is None or fl.kind == "remote"
     if scene.layout is not None:
-        raise FieldError("this takes one crack's solution at a half-length; several cracks' field is "
-                         "evaluate_cracks (propagate field), a periodic row's is not derived (docs/collinear.md)")
+        raise FieldError("this takes one crack's solution at a half-length; the field of several cracks "
+                         "or of a periodic row is evaluate_cracks (propagate field)")
     if scene.model not in ("lefm", "constant") or scene.body_force is not None:
         raise FieldError(f"the field of model {scene.model!r}"
                          + (" with a body force" if scene.body_force is not None else "")
@@ -91,6 +91,12 @@ def _dimensional(f, scene, length: float) -> dict:
             "hydrostatic": f.hydrostatic * E, "sigma_error": f.sigma_error * E, "u_error": f.u_error * length}
 
 
+def row_period(scene, length: float) -> float | None:
+    """A periodic row's period over ``length`` (the solve's unit), or None for cracks in the plane."""
+    period = scene.layout.period
+    return None if period is None else period / length
+
+
 def evaluate_cracks(scene, ends: list, load: float, extent: float, points: int) -> dict:
     """The field of several cracks ``ends = [(left, right), ...]`` (scene units) under ``load``, as
     :func:`evaluate`: ``x`` from ``extent - 1`` largest half-lengths before the first tip to as many
@@ -98,18 +104,19 @@ def evaluate_cracks(scene, ends: list, load: float, extent: float, points: int) 
     (:meth:`quasistatic.collinear_solution.CollinearSolution.field`)."""
     from quasistatic.collinear import solve_collinear
     _check_grid(extent, points)
-    if scene.layout.period is not None:
-        raise FieldError("the field of a periodic row is not derived yet (its images' sum is not built); "
-                         "several cracks' is (docs/collinear.md)")
     L = max(0.5 * (hi - lo) for lo, hi in ends)
     sol = solve_collinear(scene.model, centres=[0.5 * (lo + hi) / L for lo, hi in ends],
                           half_lengths=[0.5 * (hi - lo) / L for lo, hi in ends], nu=scene.nu, sigma=load / scene.E,
                           gamma0=scene.gamma0 / (scene.E * L), tol=scene.tol if scene.terms is None else None,
-                          resolution=scene.terms)
+                          resolution=scene.terms, period=row_period(scene, L))
     first, last = ends[0][0] / L, ends[-1][1] / L
     grade = np.geomspace(NEAREST, extent - 1.0, max(points // (4 * len(ends)), 2))
     base = np.linspace(first - (extent - 1.0), last + (extent - 1.0), max(points - 4 * grade.size * len(ends), 2))
     tips = [t / L for pair in ends for t in pair]
+    if sol.cracks.period is not None:                  # a row's images in the window are graded too
+        w = sol.cracks.period
+        tips = [t + n * w for t in tips for n in range(-int(extent) - 2, int(extent) + 3)
+                if base[0] <= t + n * w <= base[-1]]
     xs = np.unique(np.concatenate([base, *[t + sign * grade for t in tips for sign in (-1.0, 1.0)]]))
     xs = xs[(xs >= base[0]) & (xs <= base[-1])]
     xs = xs[np.min(np.abs(xs[:, None] - np.array(tips)[None, :]), axis=1) > 0.5 * NEAREST]
@@ -118,6 +125,18 @@ def evaluate_cracks(scene, ends: list, load: float, extent: float, points: int) 
     out = _full_grid(_dimensional(sol.field(gx, gy), scene, L), xs, ys, L)
     out["solution"] = sol
     return out
+
+
+def evaluate_step(scene, steps: dict, row: int, extent: float, points: int) -> dict:
+    """The field of stored step ``row`` of a history's ``steps``: one crack at its half-length
+    (:func:`evaluate`), or several cracks and a row at their stored tips (:func:`evaluate_cracks`)."""
+    load = float(steps["load"][row])
+    if scene.layout is None:
+        return evaluate(scene, float(steps["half_length"][row]), load, extent, points)
+    from ..physics.collinear_tips import cracks_of
+    pos = np.asarray(steps["tip_position"][row], float)
+    ends = [(float(pos[lo]), float(pos[hi])) for lo, hi in cracks_of(steps["tip_active"][row])]
+    return evaluate_cracks(scene, ends, load, extent, points)
 
 
 def evaluate(scene, a: float, load: float, extent: float, points: int) -> dict:

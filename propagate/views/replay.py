@@ -241,13 +241,11 @@ def stress_maps(history, scene, points: int = MAP_POINTS) -> np.ndarray:
 def _crack_maps(history, scene, points: int, maps: np.ndarray) -> None:
     """Several cracks (issue 27): ``sigma22`` of every step on one dimensional grid over the run's
     whole span of tips and half a largest half-length beyond, ``y`` up to that half-length; each step's
-    stored cracks solved again (:func:`propagate.views.bodyfield.evaluate_cracks`' solve)."""
+    stored cracks (and for a row, their period) solved again (:func:`propagate.views.bodyfield.evaluate_cracks`' solve)."""
     from quasistatic.collinear import solve_collinear
 
     from ..physics.collinear_tips import cracks_of
-    from .bodyfield import FieldError
-    if scene.layout.period is not None:
-        raise FieldError("a periodic row's field is not derived yet (docs/collinear.md)")
+    from .bodyfield import row_period
     s = history.steps
     tips = s["tip_position"]
     half = float(np.nanmax(s["crack_half_length"]))
@@ -259,7 +257,8 @@ def _crack_maps(history, scene, points: int, maps: np.ndarray) -> None:
         sol = solve_collinear(scene.model, centres=[0.5 * (lo + hi) / L for lo, hi in ends],
                               half_lengths=[0.5 * (hi - lo) / L for lo, hi in ends], nu=scene.nu,
                               sigma=float(s["load"][i]) / scene.E, gamma0=scene.gamma0 / (scene.E * L),
-                              tol=scene.tol if scene.terms is None else None, resolution=scene.terms)
+                              tol=scene.tol if scene.terms is None else None, resolution=scene.terms,
+                              period=row_period(scene, L))
         upper = sol.field(gx / L, gy / L, estimate=False).sigma[..., 1, 1] * scene.E
         maps[i] = np.concatenate([upper[:0:-1], upper])[::-1]
 

@@ -98,3 +98,18 @@ def test_field_of_a_step_is_the_static_solutions_field_in_the_scenes_units():
     assert float(ds.sigma22.sel(x=x, y=y)) == pytest.approx(float(want), rel=1e-6)
     with pytest.raises(IndexError, match="step"):
         sim.field(step=len(hist))
+
+
+def test_field_of_a_rows_step_is_the_rows_own_solution_repeating_with_the_period():
+    """A periodic row (runs/row_strip.toml, W = 4 nm): Simulation.field goes through the stored tips
+    to the row's solve (Q12); its sigma22 at a point is that solve's, and one period along, the same."""
+    from quasistatic.collinear import solve_collinear
+    sim = Simulation(str(ROOT / "runs" / "row_strip.toml"), load={"steps": 3})
+    hist = sim.run()
+    ds = sim.field(step=1, extent=3.0, points=40)
+    cell = solve_collinear("constant", centres=[0.0], half_lengths=[1.0], period=4.0, nu=0.33,
+                           sigma=float(hist.steps["load"][1]), gamma0=0.1, tol=1e-8)
+    x, y = float(ds.x[4]), float(ds.y[-5])
+    here, there = cell.field(np.array([x, x + 4.0]), np.array([y, y]), estimate=False).sigma[..., 1, 1]
+    assert float(ds.sigma22.sel(x=x, y=y)) == pytest.approx(float(here), rel=1e-7)
+    assert there == pytest.approx(here, rel=1e-12)

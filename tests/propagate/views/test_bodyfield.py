@@ -106,7 +106,7 @@ def test_an_existing_output_is_kept_without_force_and_a_curvature_history_is_ref
 def test_the_field_of_a_step_of_several_cracks_is_their_solution_in_the_scenes_units(tmp_path):
     """``propagate field`` of a history of two cracks (runs/pair_coalescence_lefm.toml, nm): the
     stored tips of the step solved again, its sigma22 at the grid points against the static solution
-    of the same cracks at the same load (issue 27); a row's field is refused in one line."""
+    of the same cracks at the same load (issue 27); and a periodic row's, against the row's own solve."""
     import xarray as xr
 
     from propagate.physics.collinear_tips import cracks_of
@@ -126,9 +126,16 @@ def test_the_field_of_a_step_of_several_cracks_is_their_solution_in_the_scenes_u
         x, y = ds["x"].values[ix], ds["y"].values[iy]
         want = sol.field(x, y, estimate=False).sigma[..., 1, 1]
         np.testing.assert_allclose(ds["sigma22"].values[iy, ix], want, rtol=1e-9)
+    # a periodic row (runs/row_strip.toml, constant tension, W = 4 nm): the row's field (Q12)
     row = simulate(load_scene(str(ROOT / "runs" / "row_strip.toml")).replace({"load.steps": 3}),
                    out=str(tmp_path / "r.h5"))
-    del row
-    p = cli("field", str(tmp_path / "r.h5"), "--step", "1", "--vtk", str(tmp_path / "r.vtu"))
-    assert p.returncode == 2 and "periodic row" in p.stderr and len(p.stderr.strip().splitlines()) == 1
-    assert not (tmp_path / "r.vtu").exists()
+    p = cli("field", str(tmp_path / "r.h5"), "--step", "1", "--netcdf", str(tmp_path / "r.nc"), "--points", "60")
+    assert p.returncode == 0, p.stderr
+    load = float(row.steps["load"][1])
+    cell = solve_collinear("constant", centres=[0.0], half_lengths=[1.0], period=4.0, nu=0.33, sigma=load,
+                           gamma0=0.1, tol=1e-8)
+    with xr.open_dataset(tmp_path / "r.nc") as ds:
+        ix, iy = [3, 30, 55], [65, 90, 115]
+        x, y = ds["x"].values[ix], ds["y"].values[iy]
+        want = cell.field(x, y, estimate=False).sigma[..., 1, 1]
+        np.testing.assert_allclose(ds["sigma22"].values[iy, ix], want, rtol=1e-7)

@@ -266,13 +266,12 @@ def test_replay_with_stress_maps_logs_one_image_per_step_on_the_runs_colour_scal
     assert not (tmp_path / "c.rrd").exists()
 
 
-def test_stress_maps_of_several_cracks_show_the_ligament_and_a_row_is_refused():
+def test_stress_maps_of_several_cracks_and_of_a_row_show_the_ligaments_bright():
     """``replay --stress-map`` of two cracks (issue 27): one image per step on a grid over every tip;
     at the first step of growth the ligament is the brightest on the line and the traction-free faces
-    the darkest, and a row's maps are refused."""
+    the darkest; a row's maps show the ligaments to the images at both ends."""
     from propagate import simulate
     from propagate.scene import parse_scene
-    from propagate.views.bodyfield import FieldError
     from propagate.views.replay import stress_maps
     from tests.propagate.drivers.test_collinear_growth import PAIR, scene
     sc = parse_scene(scene(PAIR, steps=6))
@@ -284,5 +283,9 @@ def test_stress_maps_of_several_cracks_show_the_ligament_and_a_row_is_refused():
     # the ligament (the two pixels about x = 0) is at the top of the colour scale, the faces at its bottom
     assert middle[20] == middle[21] == middle.max() and middle[15] == middle.min()
     row = parse_scene(scene("[crack]\na0 = 1.0\nda = 0.02\nrow = \"periodic\"\nperiod = 3.0\n", steps=3))
-    with pytest.raises(FieldError, match="periodic row"):
-        stress_maps(simulate(row), row, points=11)
+    grown = simulate(row)
+    maps = stress_maps(grown, row, points=11)
+    loaded = int(np.argmax(grown.steps["load"] > 0))           # the initial row, loaded
+    line = maps[loaded, 10].astype(float).sum(axis=-1)         # x over the run's span, tips at +-1
+    # the ligaments to the images (1 < |x| < 2) are bright, the faces at the centre the darkest
+    assert line[10] == line.min() < min(line[2:6].max(), line[16:20].max())
