@@ -12,10 +12,16 @@ configuration is solved with ``numerics.tol`` at the interval's start (its estim
 and at that resolution, one solve per evaluation, inside the interval.  While no tip moves the
 configuration is frozen and every ``G_i`` grows like ``sigma^2``: the time at which the first tip
 starts (``initiation``, or ``restart`` after an ``arrest``) is exact, ``load.first_reaching``.
-Terminal events: a ligament falling to ``coalescence_gap`` (the cracks merge, as in the
+
+Each tip is moving or stopped, and the flags change only at terminal events: a moving tip's
+``G_i`` falling to ``R`` stops it, a stopped tip's rising to ``R`` starts it.  A moving tip's speed
+is the root (D7) continued smoothly below ``R`` (:meth:`~propagate.physics.kinetics.TipMotion.speed`),
+so no step has a kink inside and each stop is located on a smooth dense output; when the last
+moving tip stops, that instant is the ``arrest`` (exact to ``rtol``, as for one crack).  Further
+terminal events: a ligament falling to ``coalescence_gap`` (the cracks merge, as in the
 quasi-static loop, and the integration goes on), a row's ligament across its period
-(``separation``) and ``stop.max_half_length``.  Every row holds the whole state, and each interval
-starts afresh from it, so ``--resume`` continues bit for bit.
+(``separation``) and ``stop.max_half_length``.  Every row holds the whole state (the flags are its
+``tip_grew``), and each interval starts afresh from it, so ``--resume`` continues bit for bit.
 
 Energy budget of the body: ``work - stored = surface + kinetic_surface + radiated + dissipated +
 coalescence`` with ``work = sigma Delta V - int Delta V dsigma`` and ``stored = sigma Delta V / 2`` from the
@@ -28,7 +34,8 @@ ligaments released at fixed load, ``(sigma/2) d(Delta V)`` at each merge: for LE
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass
+from collections import OrderedDict
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -50,7 +57,8 @@ COLUMNS = ("complementary_work", "released", "radiated", "kinetic_surface", "dis
 @dataclass
 class TipsState:
     """The state at output row ``row - 1``: time, every tip slot's position (NaN once merged away)
-    and travel, the cracks as pairs of slots, the integrals, the next first step."""
+    and travel, the cracks as pairs of slots, the integrals, the next first step, and which tips
+    move (``going``; ``moving`` is that any does)."""
 
     row: int
     t: float
@@ -68,6 +76,12 @@ class TipsState:
     initiated: bool = False
     done: bool = False
     total: float = 0.0
+    going: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
+
+
+#: configurations whose unit-load rates the integrator keeps (its stages, events and root finding
+#: ask the same positions more than once)
+RATES_KEPT = 8
 
 
 class CollinearDynamicSimulation:
@@ -90,12 +104,13 @@ class CollinearDynamicSimulation:
         self.x = reference_grid(scene.profile_points)
         self.stopped_by_admissibility = False
         self._resolution = None
+        self._kept: OrderedDict = OrderedDict()
 
     # ------------------------------------------------------------------ state
     def initial_state(self) -> TipsState:
         n = self.layout.count
         st = TipsState(row=0, t=self.load.start, pos=self.x0.copy(), travel=np.zeros(2 * n),
-                       cracks=tuple((2 * k, 2 * k + 1) for k in range(n)))
+                       cracks=tuple((2 * k, 2 * k + 1) for k in range(n)), going=np.zeros(2 * n, dtype=bool))
         s0 = self.load(st.t)
         state = self.tips.state(self.ends(st))
         st.q = 0.5 * (s0 / self.scene.E) * s0 * float(state.volume1.sum())     # as if loaded from zero
@@ -115,7 +130,12 @@ class CollinearDynamicSimulation:
             state = self.tips.state(ends)
             g1, vol1 = state.g1, state.volume1
         else:
-            g1, vol1 = self.tips.rates(ends, resolution)
+            key = (tuple(ends), resolution)
+            if key not in self._kept:
+                self._kept[key] = self.tips.rates(ends, resolution)
+                if len(self._kept) > RATES_KEPT:
+                    self._kept.popitem(last=False)
+            g1, vol1 = self._kept[key]
         s = sigma / self.scene.E
         return s * s * g1 * self.scene.E * self.tips.length, s * float(vol1.sum())
 
@@ -127,7 +147,8 @@ class CollinearDynamicSimulation:
         sigma = self.load(t)
         g, volume = self._forces(st, pos, sigma, self._resolution)
         mo = self.motion
-        v = np.array([mo.speed(gi) for gi in g])
+        going = st.going[slots]
+        v = np.array([mo.speed(gi, continued=True) if go else 0.0 for gi, go in zip(g, going, strict=True)])
         bulk = np.array([mo.bulk_factor(vi) for vi in v])
         out = np.empty(y.size)
         out[:len(slots)] = self.outward[slots] * v
@@ -147,24 +168,32 @@ class CollinearDynamicSimulation:
             setattr(st, k, float(y[len(slots) + i]))
 
     def _events(self, st: TipsState) -> list:
-        """Terminal event functions on the packed state: each facing ligament minus the gap, and the
-        largest half-length against ``stop.max_half_length``."""
+        """Terminal event functions on the packed state: each tip's ``G_i - R`` (falling for a moving
+        tip, rising for a stopped one), each facing ligament minus the gap, and the largest
+        half-length against ``stop.max_half_length``."""
         slots = self._slots(st)
         index = {s: i for i, s in enumerate(slots)}
-        gap_tol, top = self.layout.coalescence_gap, self.scene.max_half_length
         out = []
+        for slot in slots:
+            def tip(t, y, *_, i=index[slot]):
+                pos = st.pos.copy()
+                pos[slots] = y[:len(slots)]
+                return self._forces(st, pos, self.load(t), self._resolution)[0][i] - self.resistance
+            tip.terminal, tip.direction, tip.pair, tip.slot = True, (-1.0 if st.going[slot] else 1.0), None, slot
+            out.append(tip)
+        gap_tol, top = self.layout.coalescence_gap, self.scene.max_half_length
         for i, j, _ in ligaments(st.cracks, st.pos, self.layout.period):
             a, b = st.cracks[i], st.cracks[j]
             shift = self.layout.period if j <= i else 0.0          # the ligament across the row's period
 
             def gap(t, y, *_, a=a, b=b, shift=shift):
                 return (y[index[b[0]]] + shift - y[index[a[1]]]) - gap_tol
-            gap.terminal, gap.direction, gap.pair = True, -1, (a, b)
+            gap.terminal, gap.direction, gap.pair, gap.slot = True, -1, (a, b), None
             out.append(gap)
 
         def length(t, y, *_):
             return max(0.5 * (y[index[hi]] - y[index[lo]]) for lo, hi in st.cracks) - top
-        length.terminal, length.direction, length.pair = True, 1, None
+        length.terminal, length.direction, length.pair, length.slot = True, 1, None, None
         out.append(length)
         return out
 
@@ -173,7 +202,7 @@ class CollinearDynamicSimulation:
         True if the interval ends quiescent."""
         state = self.tips.state(self.ends(st))
         sigma_c = float(np.min(state.critical_loads(self.resistance, self.scene.E)))
-        t_c = self.load.first_reaching(sigma_c, st.t, t1)
+        t_c = self._first_rising_to(sigma_c, st.t, t1)
         end = t1 if t_c is None else t_c
         s0, s1 = self.load(st.t), self.load(end)
         st.q += 0.5 * float(state.volume1.sum()) * (s1 * s1 - s0 * s0) / self.scene.E    # Delta V = (s/E) V1
@@ -182,8 +211,26 @@ class CollinearDynamicSimulation:
             return True
         self._event(st, "restart" if st.initiated else "initiation", self.load(end),
                     f"a tip's criterion holds at load {sigma_c:.10g}: the tips start to move")
+        critical = state.critical_loads(self.resistance, self.scene.E)
+        st.going = np.zeros(st.pos.size, dtype=bool)
+        st.going[self._slots(st)] = critical <= sigma_c * (1.0 + 1e-12)     # the tips whose G is R now
         st.initiated, st.moving = True, True
         return False
+
+    def _first_rising_to(self, level: float, t0: float, t1: float) -> float | None:
+        """The first time in ``[t0, t1]`` at which a tip of the frozen configuration starts: the load
+        rising through ``level`` (exact, linear pieces), or on a held or falling piece a load already
+        above it by more than the solves' own error (``1e-6``).  Right after an ``arrest`` the load
+        stands at ``level``; unloading on from there starts nothing."""
+        for lo, hi in itertools.pairwise(self.load.breakpoints(t0, t1)):
+            if self.load(hi) <= self.load(lo):
+                if self.load(lo) > level * (1.0 + 1e-6):
+                    return float(lo)
+                continue
+            found = self.load.first_reaching(level, lo, hi)
+            if found is not None:
+                return found
+        return None
 
     def _pieces(self, st: TipsState, t1: float, resolution: int) -> tuple:
         """Integrate the pieces of the load history from ``st.t`` to ``t1`` at one ``resolution``,
@@ -193,8 +240,12 @@ class CollinearDynamicSimulation:
         events = self._events(st)
         cuts = self.load.breakpoints(st.t, t1)
         for lo, hi in itertools.pairwise(cuts):
+            if hi <= lo:
+                continue
+            # an event can leave less of the piece than the last step (the step is no longer than it)
+            first = min(h, hi - lo) if h else None
             sol = solve_ivp(self.rhs, (lo, hi), y, method=self.dyn.integrator, rtol=self.dyn.rtol,
-                            atol=self.dyn.atol, args=(st, self.load.rate(lo)), events=events, first_step=h or None)
+                            atol=self.dyn.atol, args=(st, self.load.rate(lo)), events=events, first_step=first)
             if not sol.success:
                 raise RuntimeError(f"the tips' integration failed at t = {lo:g}: {sol.message}")
             if sol.t.size > 1:
@@ -224,22 +275,28 @@ class CollinearDynamicSimulation:
                 resolution = needed
             self._unpack(st, y, t)
             st.h = h
-            if event is not None:
+            if event is not None and event.slot is not None:
+                self._stop_or_start(st, event.slot)
+            elif event is not None:
                 self._terminal(st, event)
-                continue
-            if not self._any_moving(st):
-                st.moving = False
-                self._event(st, "arrest", self.load(st.t), "every tip's driving force is below the resistance")
 
-    def _any_moving(self, st: TipsState) -> bool:
-        g, _ = self._forces(st, st.pos, self.load(st.t), None)
-        return bool(np.any(g > self.resistance))
+    def _stop_or_start(self, st: TipsState, slot: int) -> None:
+        """Tip ``slot``'s ``G`` met ``R``: a moving tip stops, a stopped one starts.  When none is left
+        moving, this instant is the ``arrest`` (the tips' positions in its message, to 12 digits)."""
+        st.going = st.going.copy()
+        st.going[slot] = not st.going[slot]
+        if st.going.any():
+            return
+        st.moving = False
+        where = ", ".join(f"{st.pos[s]:.12g}" for s in self._slots(st))
+        self._event(st, "arrest", self.load(st.t), f"every tip's driving force is below the resistance: the "
+                    f"last moving tip stopped at t = {st.t:.12g}; tips at {where}")
 
     def _terminal(self, st: TipsState, ev) -> None:
         """A terminal event: the largest half-length at its stop, or a ligament at the gap.  Every
         ligament at the gap then merges, not only the event's: two can close together (the two sides
         of a crack in a row of two per cell are the same pair), and the integration restarts with
-        none at or below it."""
+        none at or below it, unless the merged crack is already past ``stop.max_half_length``."""
         sigma = self.load(st.t)
         if ev.pair is None:
             self._event(st, "max_half_length", sigma, f"a crack reached max_half_length = {self.scene.max_half_length:g}")
@@ -250,8 +307,13 @@ class CollinearDynamicSimulation:
             shut = [(st.cracks[i], st.cracks[j]) for i, j, gap in ligaments(st.cracks, st.pos, self.layout.period)
                     if gap <= closing]
             if not shut:
-                return
+                break
             self._merge(st, *shut[0], sigma)
+        top = self.scene.max_half_length
+        if not st.done and largest_half(self.ends(st)) >= top:
+            # the merged crack can be longer than the stop at once: its event would never cross
+            self._event(st, "max_half_length", sigma, f"the merged crack is longer than max_half_length = {top:g}")
+            st.done = True
 
     def _merge(self, st: TipsState, a, b, sigma: float) -> None:
         """Crack ``a`` and the crack ``b`` to its right become one (a row's cut through ends the run)."""
@@ -272,6 +334,8 @@ class CollinearDynamicSimulation:
                     f"one crack from {st.pos[a[0]]:.12g} to {st.pos[b[1]]:.12g}; cutting the ligament released "
                     f"(sigma/2) d(Delta V) = {released:.6g} (coalescence_energy)")
         st.pos[[a[1], b[0]]] = np.nan
+        st.going = st.going.copy()
+        st.going[[a[1], b[0]]] = False
         st.cracks = merged
 
     def _event(self, st: TipsState, kind: str, load: float, message: str) -> None:
@@ -284,7 +348,8 @@ class CollinearDynamicSimulation:
         state = self.tips.state(self.ends(st))
         g = state.release_rates(sigma, sc.E)
         critical = state.critical_loads(self.resistance, sc.E)
-        v = np.array([mo.speed(gi) for gi in g]) if st.moving else np.zeros(g.size)
+        slots = self._slots(st)
+        v = np.where(st.going[slots], [mo.speed(gi) for gi in g], 0.0)
         n = 2 * self.layout.count
         row = slot_columns(state, st.cracks, st.pos, g, critical, v, state.volumes(sigma, sc.E), self.layout.count)
         dv = float(np.nansum(row["crack_volume"]))
@@ -303,7 +368,7 @@ class CollinearDynamicSimulation:
             "work": work, "stored": stored, "surface_energy": surface, "coalescence_energy": st.merged,
             "budget_residual": (work - stored) - spent, "budget_error": err,
             "tip_advances": np.zeros(n, dtype=np.int64), "tip_travel": st.travel.copy(),
-            "tip_grew": (row["tip_speed"] > 0).astype(np.int8),
+            "tip_grew": st.going.astype(np.int8),
         })
         return row, profiles(state, self.ends(st), st.cracks, self.x, self.layout.count, sigma, sc.E)
 
@@ -343,6 +408,7 @@ class CollinearDynamicSimulation:
         kinds = {e.kind for e in hist.events}
         st = TipsState(row=n, t=float(s["time"][-1]), pos=pos, travel=np.array(s["tip_travel"][-1], float),
                        cracks=tuple(cracks), h=float(s["next_step"][-1]), moving=bool(s["grew"][-1]),
+                       going=np.asarray(s["tip_grew"][-1]).astype(bool),
                        initiated="initiation" in kinds, done=bool(s["ended"][-1]),
                        total=float(s["dissipation_total"][-1]), merged=float(s["coalescence_energy"][-1]))
         for k, col in zip(INTEGRALS, COLUMNS, strict=True):

@@ -153,3 +153,84 @@ coalescence_gap = 0.1
     assert (last, "coalescence") in kinds and (last, "separation") in kinds and bool(hist.steps["ended"][-1])
     s = hist.steps
     assert np.all(np.abs(s["budget_residual"]) <= s["budget_error"] + 1e-12 * np.abs(s["work"]))
+
+
+UNLOADED = """
+[[crack]]
+centre = -3.0
+a0 = 1.0
+[[crack]]
+centre = 3.0
+a0 = 0.8
+"""
+
+
+def unloading(rtol: float, outputs: int = 31) -> str:
+    """Two unequal LEFM cracks (every tip different) loaded to 0.03 and unloaded: the tips stop one
+    by one while the load falls."""
+    return (scene(UNLOADED, name="unload", outputs=outputs)
+            .replace("rate = 0.001\nduration = 60.0", "times = [0.0, 30.0, 60.0]\nvalues = [0.0, 0.03, 0.0]")
+            .replace("mobility = 10.0", f"mobility = 50.0\nrtol = {rtol}"))
+
+
+def test_the_arrest_of_several_tips_is_located_where_the_last_moving_tips_g_is_the_resistance():
+    """Each tip stops at its own terminal event (its G falling to R, the speed continued smoothly below
+    R inside the step), so the arrest falls between output times and is located, not reported at the
+    next output: its time agrees at rtol 1e-6 and 1e-11 to 1e-9, and an independent static solve at
+    the tips it records, at the load of that instant, gives the largest G equal to R."""
+    from quasistatic.collinear import solve_collinear
+    runs = [simulate(parse_scene(unloading(rtol))) for rtol in (1e-6, 1e-11)]
+    arrests = [r.first_event("arrest") for r in runs]
+    assert all(a is not None for a in arrests)
+    np.testing.assert_allclose(arrests[0].time, arrests[1].time, rtol=1e-9)
+    outputs = runs[1].steps["time"]
+    assert not np.any(np.isclose(outputs, arrests[1].time, rtol=1e-6, atol=0.0))    # between two rows
+    tips = [float(v) for v in arrests[1].message.split("tips at ")[1].split(", ")]
+    static = solve_collinear("lefm", centres=[0.5 * (tips[0] + tips[1]), 0.5 * (tips[2] + tips[3])],
+                             half_lengths=[0.5 * (tips[1] - tips[0]), 0.5 * (tips[3] - tips[2])], nu=0.25,
+                             sigma=arrests[1].load, tol=1e-12)
+    g = np.array([t.energy_release_rate for t in static.tips])
+    resistance = 2.0 * 0.001                                  # Griffith's 2 gamma_s
+    np.testing.assert_allclose(g.max(), resistance, rtol=1e-8)
+    assert np.all(g <= resistance * (1.0 + 1e-8))
+    # the tips start and stop at their own times: rows with all four moving, and rows with only some
+    moving = runs[1].steps["tip_grew"].astype(bool).sum(axis=1)
+    assert np.any(moving == 4) and np.any((moving > 0) & (moving < 4))
+
+
+def test_a_dynamic_history_cut_while_some_tips_have_stopped_resumes_bit_for_bit(tmp_path):
+    """Which tips move is part of the state (each row's tip_grew): a history cut after the first tip
+    stopped and before the arrest continues as the whole run did."""
+    path = tmp_path / "u.h5"
+    (tmp_path / "u.toml").write_text(unloading(1e-8))
+    full = simulate(str(tmp_path / "u.toml"), out=str(path))
+    grew = full.steps["tip_grew"].astype(bool)
+    keep = int(np.flatnonzero(grew.any(axis=1) & ~grew.all(axis=1))[0]) + 1    # some stopped, some not
+    with h5py.File(path, "r+") as f:
+        _truncate(f, keep)
+    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", "--resume", str(path), "--quiet"],
+                       capture_output=True, text=True, check=False, timeout=600)
+    assert p.returncode in (0, 1), p.stderr
+    again = load(str(path))
+    for k, v in full.steps.items():
+        assert np.array_equal(again.steps[k], v, equal_nan=True), k
+    assert [e.as_dict() for e in again.events] == [e.as_dict() for e in full.events]
+
+
+def test_a_merge_past_max_half_length_ends_the_run_there():
+    """A coalescence can make a crack longer than stop.max_half_length at once; its stop event, which
+    waits for the largest half-length to cross the stop, would never fire, and the merged crack ran
+    on unbounded.  It ends the run at the merge."""
+    run = simulate(parse_scene(scene("""
+[[crack]]
+centre = -2.0
+a0 = 1.0
+[[crack]]
+centre = 2.5
+a0 = 0.8
+""").replace("rate = 0.001\nduration = 60.0", "times = [0.0, 30.0, 60.0]\nvalues = [0.0, 0.034, 0.0]")
+            .replace("mobility = 10.0", "mobility = 200.0")))
+    kinds = [e.kind for e in run.events]
+    assert kinds[-2:] == ["coalescence", "max_half_length"]
+    assert run.events[-1].time == run.events[-2].time == run.steps["time"][-1]
+    assert float(np.nanmax(run.steps["crack_half_length"][-1])) == run.events[-1].half_length > 3.0
