@@ -28,10 +28,11 @@ Counting convention: ``terms = K`` is the number of unknown odd coefficients
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
+from ..numerics.legendre import legendre_q_complex
 from ..numerics.linalg import FactoredSystem
 
 
@@ -122,6 +123,34 @@ class ChebyshevSeries:
     def shear(self, x) -> np.ndarray:
         """The constant model carries no shear face traction (3.35)."""
         return np.zeros_like(np.asarray(x, float))
+
+    def hilbert_slope_outside(self, x) -> np.ndarray:
+        """``H[phi](x) = (1/pi) int phi(t)/(t - x) dt`` for ``|x| > 1``, exact for the series: ``phi`` as
+        a Legendre series (:meth:`legendre_coefficients`) and ``int P_k/(t - x) = -2 Q_k(x)``, the
+        Legendre functions of the second kind by Miller's recurrence where the forward one is
+        unstable (:func:`quasistatic.numerics.legendre.legendre_q_complex`; accurate to degree 2048
+        down to ``|x| - 1 = 1e-3``).  An angle quadrature could not follow the series' oscillations:
+        it was off by 5e-9 relative in ``sigma22`` at 400 terms (docs/planefield.md)."""
+        x = np.asarray(x, dtype=float)
+        c = self.legendre_coefficients
+        q, _ = legendre_q_complex(np.abs(x).astype(complex), c.size - 1)
+        return (-(2.0 / np.pi) * (q.real @ c)).reshape(x.shape)
+
+    @cached_property
+    def legendre_coefficients(self) -> np.ndarray:
+        """The Legendre coefficients of ``sum a_m T_m`` (degree ``2K - 1``), by Gauss-Legendre projection
+        with ``2K`` nodes (exact for the polynomial); ``P_k`` at the nodes by the three-term
+        recurrence, one degree at a time (memory linear in ``K``)."""
+        n = int(self.m[-1]) + 1
+        g, w = np.polynomial.legendre.leggauss(n)
+        weighted = w * (np.cos(np.multiply.outer(np.arccos(g), self.m)) @ self.a)
+        out = np.empty(n)
+        p_prev, p = np.ones(n), g.copy()
+        out[0] = 0.5 * weighted.sum()
+        for k in range(1, n):
+            out[k] = (k + 0.5) * (p @ weighted)
+            p_prev, p = p, ((2 * k + 1) * g * p - k * p_prev) / (k + 1)
+        return out
 
     @property
     def tip_slope(self) -> float:

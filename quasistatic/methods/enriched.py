@@ -75,6 +75,19 @@ def _graded_theta_rule(panels: int = 48, order: int = 20) -> tuple[np.ndarray, n
     return np.concatenate([t, np.pi - t[::-1]]), np.concatenate([w, w[::-1]])
 
 
+@lru_cache(maxsize=1)
+def _end_graded_rule(order: int = 20, levels: int = 40) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre on ``[0, 2]``, panels graded geometrically (ratio about 2.5) from ``1e-16`` to the
+    middle, toward both ends."""
+    g, w = np.polynomial.legendre.leggauss(order)
+    half = np.geomspace(1e-16, 1.0, levels)
+    edges = np.concatenate([[0.0], half, 2.0 - half[-2::-1], [2.0]])
+    mid, width = 0.5 * (edges[1:] + edges[:-1]), 0.5 * np.diff(edges)
+    nodes, weights = (mid[:, None] + width[:, None] * g).ravel(), (width[:, None] * w).ravel()
+    nodes.flags.writeable = weights.flags.writeable = False
+    return nodes, weights
+
+
 def singular_function(theta: np.ndarray, k: int, j: int) -> tuple[np.ndarray, np.ndarray]:
     """``s_kj`` and ``s_kj'`` at ``x = cos(theta)``, with ``1 -+ x = 2 sin^2, 2 cos^2 (theta/2)``."""
     a, b = 2.0 * np.sin(theta / 2.0) ** 2, 2.0 * np.cos(theta / 2.0) ** 2
@@ -156,6 +169,20 @@ class EnrichedSeries(ChebyshevSeries):
         for e, (k, j) in zip(self.e, ENRICHMENT):
             out = np.where(inner, out + e * np.where(inner, singular_function(th, k, j)[1], 0.0), out)
         return out
+
+    def hilbert_slope_outside(self, x) -> np.ndarray:
+        """``H[phi](x)`` for ``|x| > 1``: the polynomial part exactly (:meth:`ChebyshevSeries.hilbert_slope_outside`),
+        and each ``s_kj(t) = f(1 - t) - f(1 + t)``, ``f(u) = u^k ln^j u``, as
+        ``(1/pi) int_0^2 f(u) (1/(1 - u - x) - 1/(u - 1 - x)) du`` by Gauss-Legendre on panels graded
+        geometrically toward both ends (:func:`_end_graded_rule`), where ``f`` is singular and the
+        kernel nearly so as ``|x| -> 1``."""
+        x = np.abs(np.asarray(x, dtype=float))
+        u, w = _end_graded_rule()
+        kernel = 1.0 / (1.0 - u - x[..., None]) - 1.0 / (u - 1.0 - x[..., None])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = np.stack([_f(u, k, j) for k, j in ENRICHMENT])          # (J, nodes)
+        enrichment = (kernel * w) @ (f.T @ self.e) / np.pi
+        return super().hilbert_slope_outside(x) + enrichment
 
     def opening(self, x) -> np.ndarray:
         """``u2 = -int_x^1 phi``; ``int_x^1 s_kj = F(1-x) - F(2) + F(1+x)``."""

@@ -77,3 +77,33 @@ def test_enriched_spectral_residual_by_quadpack_and_tol_mode():
     ref = solve("constant", nu=0.33, sigma=0.02, gamma0=0.1, method="spectral", terms=256)
     assert abs(sol.tip_slope - ref.tip_slope) <= sol.error_estimate <= 1e-10 * abs(sol.tip_slope)
     assert sol.residual < 1e-9
+
+
+def _cauchy_in_theta(rep, x):
+    """``(1/pi) int phi(t)/(t - x) dt`` by a composite 30-point Gauss rule in ``theta`` (``t = cos
+    theta``): panels geometric toward both tips down to 1e-12 and 3000 across, fine enough for a
+    series of degree 800 and the near pole at ``|x| - 1 = 1e-4``; independent of (F9)."""
+    g, w = np.polynomial.legendre.leggauss(30)
+    ends = np.geomspace(1e-12, 0.05, 120)
+    edges = np.unique(np.concatenate([[0.0, np.pi], ends, np.linspace(0.05, np.pi - 0.05, 3000), np.pi - ends]))
+    mid, half = 0.5 * (edges[1:] + edges[:-1]), 0.5 * np.diff(edges)
+    th = (mid[:, None] + half[:, None] * g).ravel()
+    t = np.cos(th)
+    f = rep.slope(t) * np.sin(th) * (half[:, None] * w).ravel()
+    return np.array([np.sum(f / (t - xi)) / np.pi for xi in x])
+
+
+@pytest.mark.parametrize("method, kw", [("spectral", {"tol": 1e-11}), ("chebyshev", {"terms": 400})])
+def test_the_stress_ahead_of_both_series_is_their_own_cauchy_integral_and_the_hp_solutions(method, kw):
+    """(F9): the polynomial part's transform by Legendre Q_k and the enrichments' by graded
+    quadrature, against a fine rule in theta (1e-12 relative in sigma22, from 1e-4 ahead of the tip
+    to 100 a; the angle quadrature used before was off by 4e-8 and 5e-9); and the enriched series'
+    stress ahead against the hp solution's (another discretisation, with the exact Cauchy integrals
+    of docs/planefield.md) to their tolerances."""
+    x = np.array([1.0001, 1.001, 1.01, 1.1, 1.5, 3.0, 100.0, -1.3])
+    sol = solve("constant", nu=0.3, sigma=0.02, gamma0=0.1, method=method, **kw)
+    truth = sol.params.sigma + sol.params.zeta1 * _cauchy_in_theta(sol.representation, np.abs(x))
+    np.testing.assert_allclose(sol.stress_ahead(x), truth, rtol=2e-12, atol=0.0)
+    if method == "spectral":
+        hp = solve("constant", nu=0.3, sigma=0.02, gamma0=0.1, method="hp", tol=1e-11)
+        np.testing.assert_allclose(sol.stress_ahead(x), hp.stress_ahead(x), rtol=1e-10)
