@@ -108,7 +108,11 @@ a0 = 1.0
 coalescence_gap = 0.05
 """, outputs=21))
     full = simulate(str(tmp_path / "dyn.toml"), out=str(path))
-    keep = int(full.first_event("initiation").step) + 2
+    _cut_resume_and_compare(path, full, int(full.first_event("initiation").step) + 2)
+
+
+def _cut_resume_and_compare(path, full, keep: int) -> None:
+    """Cut the history at ``path`` to ``keep`` rows, ``run --resume`` it, and ask for ``full`` bit for bit."""
     with h5py.File(path, "r+") as f:
         _truncate(f, keep)
     p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", "--resume", str(path), "--quiet"],
@@ -206,15 +210,7 @@ def test_a_dynamic_history_cut_while_some_tips_have_stopped_resumes_bit_for_bit(
     full = simulate(str(tmp_path / "u.toml"), out=str(path))
     grew = full.steps["tip_grew"].astype(bool)
     keep = int(np.flatnonzero(grew.any(axis=1) & ~grew.all(axis=1))[0]) + 1    # some stopped, some not
-    with h5py.File(path, "r+") as f:
-        _truncate(f, keep)
-    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", "--resume", str(path), "--quiet"],
-                       capture_output=True, text=True, check=False, timeout=600)
-    assert p.returncode in (0, 1), p.stderr
-    again = load(str(path))
-    for k, v in full.steps.items():
-        assert np.array_equal(again.steps[k], v, equal_nan=True), k
-    assert [e.as_dict() for e in again.events] == [e.as_dict() for e in full.events]
+    _cut_resume_and_compare(path, full, keep)
 
 
 def test_a_merge_past_max_half_length_ends_the_run_there():
