@@ -32,7 +32,7 @@ import math
 
 import numpy as np
 
-from .methods.collinear_lefm import _REMAINDER_TERMS, IMAGES
+from .methods.collinear_lefm import IMAGES, periodic_remainder, periodic_remainder_slope
 from .planefield import BLOCK, _element_sums, _tip_moments
 
 
@@ -126,18 +126,6 @@ def _face_nodes(rep, lefm: bool) -> tuple:
     return np.concatenate(t), np.concatenate(wphi), np.concatenate(wu)
 
 
-def _remainder(d: np.ndarray, period: float) -> tuple[np.ndarray, np.ndarray]:
-    """(Q3)'s ``R(d)`` and ``R'(d)`` at complex ``d`` (``|d| < 3 W``) by the Taylor series."""
-    from scipy.special import zeta as hurwitz
-    z = d / period
-    j = np.arange(_REMAINDER_TERMS)
-    coef = hurwitz(2.0 * j + 2.0, IMAGES + 1.0)
-    z2 = z * z
-    r = -(2.0 / period) * np.polynomial.polynomial.polyval(z2, coef) * z
-    dr = -(2.0 / period**2) * np.polynomial.polynomial.polyval(z2, coef * (2.0 * j + 1.0))
-    return r, dr
-
-
 def row_potentials(rep, zeta1: float, z: np.ndarray, lefm: bool) -> tuple:
     """``(Z, Z', W)`` of a periodic row at ``z`` (Q12; the module docstring)."""
     base = chebyshev_potentials if lefm else hp_potentials
@@ -155,7 +143,8 @@ def row_potentials(rep, zeta1: float, z: np.ndarray, lefm: bool) -> tuple:
         images = sum(np.stack(base(rep, zeta1, zn - m * period)) for m in range(-IMAGES, IMAGES + 1))
         for lo in range(0, zn.size, BLOCK):
             part = slice(lo, lo + BLOCK)
-            r, dr = _remainder(t[None, :] - zn[part, None], period)
+            d = t[None, :] - zn[part, None]
+            r, dr = periodic_remainder(d, period), periodic_remainder_slope(d, period)
             images[0, part] += scale * (r @ wphi)
             images[1, part] -= scale * (dr @ wphi)
             images[2, part] += scale * (r @ wu)

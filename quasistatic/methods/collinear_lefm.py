@@ -30,6 +30,7 @@ at the right tip, ``zeta1 F_k(-1) sqrt(pi a_k)`` at the left one, in units of ``
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 from scipy.special import zeta as hurwitz
@@ -45,11 +46,28 @@ _REMAINDER_TERMS = 40
 def periodic_remainder(d: np.ndarray, period: float) -> np.ndarray:
     """``R(d) = (pi/W) cot(pi d/W) - sum_{|m| <= IMAGES} 1/(d - m W)`` by its Taylor series (Q3),
     ``-(2/W) sum_j zeta(2j + 2, IMAGES + 1) z^(2j+1)``, ``z = d/W``; for ``|z| < 1`` the terms fall
-    at least like ``(1/3)^(2j)``."""
-    z = np.asarray(d, float) / period
+    at least like ``(1/3)^(2j)``.  Real or complex ``d`` (the row's field, (Q12), takes it off the line)."""
+    z = _real_or_complex(d) / period
+    return -(2.0 / period) * np.polynomial.polynomial.polyval(z * z, _remainder_coefficients()) * z
+
+
+def periodic_remainder_slope(d: np.ndarray, period: float) -> np.ndarray:
+    """``R'(d)``, the derivative of :func:`periodic_remainder`, by the same series."""
+    z = _real_or_complex(d) / period
     j = np.arange(_REMAINDER_TERMS)
-    coef = hurwitz(2.0 * j + 2.0, IMAGES + 1.0)
-    return -(2.0 / period) * np.polynomial.polynomial.polyval(z * z, coef) * z
+    return -(2.0 / period**2) * np.polynomial.polynomial.polyval(z * z, _remainder_coefficients() * (2.0 * j + 1.0))
+
+
+def _real_or_complex(d) -> np.ndarray:
+    d = np.asarray(d)
+    return d.astype(complex if np.iscomplexobj(d) else float)
+
+
+@lru_cache(maxsize=1)
+def _remainder_coefficients() -> np.ndarray:
+    """``zeta(2j + 2, IMAGES + 1)``, ``j = 0 .. _REMAINDER_TERMS - 1`` (Hurwitz)."""
+    j = np.arange(_REMAINDER_TERMS)
+    return hurwitz(2.0 * j + 2.0, IMAGES + 1.0)
 
 
 def points(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
