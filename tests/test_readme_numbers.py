@@ -243,3 +243,62 @@ def test_the_speed_targets_paragraph_quotes_the_bench_table_it_stands_under():
     assert round(100 * (int(dyn[1][3]) / int(dyn[0][3]) - 1)) == int(more)
     digits = {"five": 5, "four": 4, "six": 6}[re.search(r"buys (\w+) digits", page).group(1)]
     assert int(np.log10(float(dyn[0][1]) / float(dyn[1][1]))) == digits
+
+
+def test_the_curvature_flux_is_the_quoted_multiple_of_irwins_value_at_any_parameters():
+    """docs/guide/growth.md: the tip flux (E8) over Irwin's ``(1 - nu^2) K^2`` of the same K at
+    ``nu = 0.33``: a constant of nu alone, the same at two unrelated parameter sets."""
+    from quasistatic import solve
+    quoted = re.search(r"at `nu = 0.33` it is `(-[\d.]+)`\s+times the Irwin value", GUIDE["growth"]).group(1)
+    for g0, g1 in ((0.1, 1.0), (0.02, 0.05)):
+        s = solve("curvature", nu=0.33, sigma=0.02, gamma0=g0, gamma1=g1)
+        assert _fmt_like(quoted, s.tip_energy_flux / ((1.0 - 0.33**2) * s.stress_intensity**2)) == quoted
+
+
+def test_the_dynamic_examples_table_is_what_the_runs_give():
+    """docs/guide/dynamics.md's table: the glass run against Freund's closed form t(a) (the quoted
+    bound holds and is within 10x of the error, so it says how close), its last speed, length and
+    time; the nanoscale run's initiation load, peak speed and arrest length."""
+    import math
+
+    from propagate import simulate
+    from propagate.physics.waves import wave_speeds
+    from propagate.scene import load_scene
+    table = GUIDE["dynamics"]
+    glass = next(line for line in table.splitlines() if line.startswith("| `runs/glass_freund.toml`"))
+    bound = float(re.search(r"closed form to ([\d.e-]+) relative", glass).group(1))
+    speed, length, micro = re.search(r"`v/c_R` reaches ([\d.]+) at `a = ([\d.]+) cm` after ([\d.]+) us", glass).groups()
+    sc = load_scene(str(ROOT / "runs" / "glass_freund.toml"))
+    h = simulate(sc)
+    s, ev = h.steps, h.first_event("initiation")
+    c_r = wave_speeds(sc.E, sc.nu, sc.dynamics.density).c_R
+    a_c = 2.0 * sc.gamma_s * sc.E / ((1.0 - sc.nu**2) * math.pi * float(s["load"][-1]) ** 2)
+    moved = s["time"] > ev.time
+    a, t = s["half_length"][moved], s["time"][moved]
+    exact = ev.time + (a - ev.half_length + a_c * np.log((a - a_c) / (ev.half_length - a_c))) / c_r
+    error = float(np.max(np.abs(exact - t) / t))
+    assert error <= bound <= 10.0 * error
+    assert _fmt_like(speed, float(s["speed_ratio"][-1])) == speed
+    assert _fmt_like(length, 100.0 * float(a[-1])) == length and _fmt_like(micro, 1e6 * float(t[-1])) == micro
+    nano = next(line for line in table.splitlines() if line.startswith("| `runs/nano_dynamic.toml`"))
+    start, peak, stop = re.search(r"critical load ([\d.]+), peaks at `v/c_R = ([\d.]+)`, arrests at `a = ([\d.]+)`",
+                                  nano).groups()
+    n = simulate(load_scene(str(ROOT / "runs" / "nano_dynamic.toml")))
+    assert _fmt_like(start, n.first_event("initiation").load) == start
+    assert _fmt_like(peak, float(n.steps["speed_ratio"].max())) == peak
+    assert _fmt_like(stop, n.first_event("arrest").half_length) == stop
+
+
+def test_surface_tension_moves_the_patch_arrests_by_the_quoted_percentages():
+    """docs/guide/loads.md and the README: the patch's arrest lengths with tension are the quoted
+    percentage longer than LEFM's, as computed from the lengths the same page quotes (and the test
+    above recomputes)."""
+    section = GUIDE["loads"]
+    m = re.search(r"arrests at\n`a = ([\d., ]+)` for `F = 0.05 ... 0.08`, where the same scene in LEFM arrests at\n"
+                  r"`a = ([\d., ]+)`: (\d+)-(\d+) % longer", section)
+    assert m
+    tension = np.array([float(v) for v in m.group(1).split(",")])
+    lefm = np.array([float(v) for v in m.group(2).split(",")])
+    longer = 100.0 * (tension / lefm - 1.0)
+    assert (round(longer.min()), round(longer.max())) == (int(m.group(3)), int(m.group(4)))
+    assert f"{m.group(3)}-{m.group(4)} % longer than\n  LEFM's" in (ROOT / "README.md").read_text()
