@@ -334,47 +334,59 @@ def interpolated_growth(increments=(100, 1000, 10000)) -> list[dict]:
 
 
 def long_run_memory(rows=(1000, 10000, 100000)) -> list[dict]:
-    """Resident memory of a quasi-static run written to a history file (issue 29, item 2):
-    runs/nano_energy.toml on interpolated tip states with ``crack.da`` chosen for about 10^3, 10^4
-    and 10^5 rows (21 profile points), the peak RSS sampled every 20 ms while the run writes (up to
-    the read-back of the finished file, which holds every row by design), and the time."""
+    """Resident memory of long runs written to a history file (issue 29, item 2), for both drivers:
+    a quasi-static run (runs/nano_energy.toml on interpolated tip states, ``crack.da`` chosen for
+    about 10^3, 10^4 and 10^5 rows) and a dynamic one (runs/nano_dynamic.toml with that many
+    outputs), both with 21 profile points and the default flushes; the peak RSS sampled every 20 ms
+    while the run writes (up to the read-back of the finished file, which holds every row by
+    design), and the time."""
+    from propagate.scene import load_scene
+    energy = load_scene(os.path.join(RUNS, "nano_energy.toml"))
+    dynamic = load_scene(os.path.join(RUNS, "nano_dynamic.toml"))
+
+    def quasi_static(n):
+        return energy.replace({"numerics.tip_states": "interpolated", "crack.da": (energy.max_half_length - energy.a0) / n,
+                               "stop.max_steps": 2 * n + 1000, "output.profile_points": 21})
+
+    def in_time(n):
+        return dynamic.replace({"dynamics.outputs": n, "output.profile_points": 21})
+    out = []
+    for mode, make in (("quasi-static", quasi_static), ("dynamic", in_time)):
+        _peak_rss(make(50))                                 # warm: the imports and compiled kernels first
+        out += [{"mode": mode, **_peak_rss(make(n))} for n in rows]
+    return out
+
+
+def _peak_rss(scene) -> dict:
+    """Run ``scene`` to a history file in a temporary folder, sampling the RSS every 20 ms until the
+    run asks to read the finished file back."""
     import threading
 
     import psutil
 
     from propagate.drivers import run as run_module
-    from propagate.scene import load_scene
-    base = load_scene(os.path.join(RUNS, "nano_energy.toml"))
     proc = psutil.Process()
-    out = []
-    with tempfile.TemporaryDirectory() as tmp:          # warm: the imports and compiled kernels first
-        run_module.simulate(base.replace({"numerics.tip_states": "interpolated"}), out=os.path.join(tmp, "w.h5"))
-    for n in rows:
-        scene = base.replace({"numerics.tip_states": "interpolated", "crack.da": (base.max_half_length - base.a0) / n,
-                              "stop.max_steps": 2 * n + 1000, "output.profile_points": 21})
-        peak, running = [proc.memory_info().rss], [True]
-        start_rss = peak[0]
+    peak, running = [proc.memory_info().rss], [True]
+    start_rss = peak[0]
 
-        def watch(peak=peak, running=running):
-            while running[0]:
-                peak[0] = max(peak[0], proc.memory_info().rss)
-                time.sleep(0.02)
-        original = run_module.load
+    def watch():
+        while running[0]:
+            peak[0] = max(peak[0], proc.memory_info().rss)
+            time.sleep(0.02)
+    original = run_module.load
 
-        def stop_then_load(path, original=original, running=running):
-            running[0] = False
-            return original(path)
-        thread = threading.Thread(target=watch, daemon=True)
-        thread.start()
-        with tempfile.TemporaryDirectory() as tmp, mock.patch.object(run_module, "load", stop_then_load):
-            t = time.perf_counter()
-            hist = run_module.simulate(scene, out=os.path.join(tmp, "h.h5"))
-            wall = time.perf_counter() - t
+    def stop_then_load(path):
         running[0] = False
-        thread.join()
-        out.append({"rows": len(hist), "wall_s": wall, "peak_rss_mib": peak[0] / 2**20,
-                    "growth_mib": (peak[0] - start_rss) / 2**20})
-    return out
+        return original(path)
+    thread = threading.Thread(target=watch, daemon=True)
+    thread.start()
+    with tempfile.TemporaryDirectory() as tmp, mock.patch.object(run_module, "load", stop_then_load):
+        t = time.perf_counter()
+        hist = run_module.simulate(scene, out=os.path.join(tmp, "h.h5"))
+        wall = time.perf_counter() - t
+    running[0] = False
+    thread.join()
+    return {"rows": len(hist), "wall_s": wall, "peak_rss_mib": peak[0] / 2**20, "growth_mib": (peak[0] - start_rss) / 2**20}
 
 
 def numba_gains(repeats: int = 5) -> list[dict]:
@@ -481,7 +493,7 @@ def markdown(c: dict) -> str:
                      f"{r['direct_s']:.2f} s, {r['interpolated_solves']} / {r['direct_solves']} static solves; "
                      f"G differs by at most {r['largest_relative_difference']:.1e} relative |")
     for r in c.get("memory", []):
-        lines.append(f"| quasi-static run of {r['rows']} rows to a history file: peak RSS while it writes | "
+        lines.append(f"| {r.get('mode', 'quasi-static')} run of {r['rows']} rows to a history file: peak RSS while it writes | "
                      f"{r['peak_rss_mib']:.0f} MiB (+{r['growth_mib']:.0f} MiB over the start), {r['wall_s']:.1f} s |")
     for r in c.get("numba", []):
         lines.append(f"| numba: {r['what']}, compiled / Python+numpy | {r['gain']:.1f}x faster "

@@ -30,12 +30,27 @@ def test_the_collinear_rows_measure_each_count_and_the_row_and_render():
     assert [(r["model"], r["cracks"]) for r in rows] == [("lefm", 1), ("lefm", 2), ("lefm", "row"),
                                                           ("constant", 1), ("constant", 2), ("constant", "row")]
     assert all(r["warm_s"] > 0 and r["resolution"] > 0 for r in rows)
-    base = {"history_writes": {"steps": 1, "ratio": 1, "with_file_s": 1, "in_memory_s": 1, "size_ratio": 1},
+    text = markdown({**_empty_costs(), "collinear": rows})
+    assert "constant, 2 cracks on one line" in text and "a periodic row (period 3)" in text
+
+
+def test_the_memory_rows_run_both_drivers_to_the_row_counts_asked_and_render():
+    """`propagate bench`'s long-run memory rows (issue 29, item 2): a quasi-static and a dynamic
+    run per count, each of about that many rows; the figures are measured, not asserted."""
+    from propagate.studies.bench_costs import long_run_memory, markdown
+    rows = long_run_memory(rows=(60, 120))
+    assert [r["mode"] for r in rows] == ["quasi-static", "quasi-static", "dynamic", "dynamic"]
+    assert all(50 <= r["rows"] <= 2.5 * n for r, n in zip(rows, (60, 120, 60, 120), strict=True))
+    assert all(r["peak_rss_mib"] > 0 and r["wall_s"] > 0 for r in rows)
+    text = markdown({"memory": rows, **{k: v for k, v in _empty_costs().items() if k != "memory"}})
+    assert "| dynamic run of 120 rows to a history file: peak RSS while it writes |" in text
+
+
+def _empty_costs() -> dict:
+    return {"history_writes": {"steps": 1, "ratio": 1, "with_file_s": 1, "in_memory_s": 1, "size_ratio": 1},
             "sweep": {"points": 1, "one_worker_over_bare": 1, "one_worker_evaluate_over_bare": 1,
                       "workers_2_startup_s": 1, "repeats": 1, "two_workers_speedup": 1,
                       "two_workers_speedup_range": (1, 1), "two_workers_evaluate_speedup": 1,
                       "two_workers_evaluate_speedup_range": (1, 1)},
             "cli": {"solve_json_s": 1, "import_quasistatic_s": 1}, "solve_overhead": [], "blas": [],
-            "small_surface": [], "collinear": rows}
-    text = markdown(base)
-    assert "constant, 2 cracks on one line" in text and "a periodic row (period 3)" in text
+            "small_surface": []}
