@@ -1,11 +1,12 @@
 """Several cracks on one line in time: one equation of motion per tip (issue 27; docs/collinear.md,
 "Dynamics").
 
-Each tip is massless and moves at the speed (D7) of its own static driving force,
-``v_i = speed(G_i)`` (:class:`propagate.physics.kinetics.TipMotion`: the root of
-``g(v) G - R - v/M - rho_s v^2 = 0``, 0 where ``G_i <= R``), outward from its crack; ``G_i`` is tip
-``i``'s release rate of the current configuration at the load ``sigma(t)`` (Q6).  Beside the tip
-positions the integrator carries the energy integrals of docs/dynamics.md, summed over the tips.
+Each tip moves outward from its crack by the equation of motion (D6) of its own static driving
+force ``G_i``, tip ``i``'s release rate of the current configuration at the load ``sigma(t)`` (Q6)
+(:class:`propagate.physics.kinetics.TipMotion`): massless, at the speed (D7) ``v_i = speed(G_i)``, the
+root of ``g(v) G - R - v/M - rho_s v^2 = 0``; with a tip mass ``m`` (``dynamics.tip_mass``), its speed a
+state, ``m dv_i/dt = g(v_i) G_i - R - v_i/M - rho_s v_i^2``.  Beside the tip positions (and speeds) the
+integrator carries the energy integrals of docs/dynamics.md, summed over the tips.
 
 Between two output times ``solve_ivp`` integrates each linear piece of the load history.  The
 configuration is solved with ``numerics.tol`` at the interval's start (its estimate is the row's),
@@ -13,9 +14,10 @@ and at that resolution, one solve per evaluation, inside the interval.  While no
 configuration is frozen and every ``G_i`` grows like ``sigma^2``: the time at which the first tip
 starts (``initiation``, or ``restart`` after an ``arrest``) is exact, ``load.first_reaching``.
 
-Each tip is moving or stopped, and the flags change only at terminal events: a moving tip's
-``G_i`` falling to ``R`` stops it, a stopped tip's rising to ``R`` starts it.  A moving tip's speed
-is the root (D7) continued smoothly below ``R`` (:meth:`~propagate.physics.kinetics.TipMotion.speed`),
+Each tip is moving or stopped, and the flags change only at terminal events: a moving tip stops
+when its ``G_i`` falls to ``R`` (massless) or its speed to 0 (massive: inertia carries it past
+``G_i = R``), a stopped tip starts when its ``G_i`` rises to ``R``.  A massless moving tip's speed is
+the root (D7) continued smoothly below ``R`` (:meth:`~propagate.physics.kinetics.TipMotion.speed`),
 so no step has a kink inside and each stop is located on a smooth dense output; when the last
 moving tip stops, that instant is the ``arrest`` (exact to ``rtol``, as for one crack).  Further
 terminal events: a ligament falling to ``coalescence_gap`` (the cracks merge, as in the
@@ -23,12 +25,13 @@ quasi-static loop, and the integration goes on), a row's ligament across its per
 (``separation``) and ``stop.max_half_length``.  Every row holds the whole state (the flags are its
 ``tip_grew``), and each interval starts afresh from it, so ``--resume`` continues bit for bit.
 
-Energy budget of the body: ``work - stored = surface + kinetic_surface + radiated + dissipated +
-coalescence`` with ``work = sigma Delta V - int Delta V dsigma`` and ``stored = sigma Delta V / 2`` from the
-cracks' volumes, the right-hand side from the tips' motion and their ``G``: the residual checks
-each tip's ``G`` (Q6) against the volumes along the run.  ``coalescence`` is what cutting the
-ligaments released at fixed load, ``(sigma/2) d(Delta V)`` at each merge: for LEFM it falls only like
-``1/ln(a/g)`` with the coalescence gap ``g`` (docs/collinear.md, "Coalescence").
+Energy budget of the body: ``work - stored = surface + kinetic + kinetic_surface + radiated + dissipated
++ coalescence`` with ``work = sigma Delta V - int Delta V dsigma`` and ``stored = sigma Delta V / 2`` from the
+cracks' volumes, the right-hand side from the tips' motion and their ``G`` (``kinetic = sum m v_i^2 / 2``):
+the residual checks each tip's ``G`` (Q6) against the volumes along the run.  ``coalescence`` is what
+cutting the ligaments released at fixed load, ``(sigma/2) d(Delta V)`` at each merge (for LEFM it falls
+only like ``1/ln(a/g)`` with the coalescence gap ``g``, docs/collinear.md, "Coalescence"), and the
+kinetic energy of the two tips that meet, which the impact takes.
 """
 
 from __future__ import annotations
@@ -77,6 +80,8 @@ class TipsState:
     done: bool = False
     total: float = 0.0
     going: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    #: each slot's speed (a state with a tip mass; zero where stopped or merged away)
+    speed: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 #: configurations whose unit-load rates the integrator keeps (its stages, events and root finding
@@ -94,9 +99,10 @@ class CollinearDynamicSimulation:
         self.tips = CollinearTips(scene)
         self.resistance = make_criterion(scene).resistance
         self.speeds_of = wave_speeds(scene.E, scene.nu, self.dyn.density)
-        self.motion = TipMotion(resistance=self.resistance, surface_density=self.dyn.surface_density,
-                                mobility=self.dyn.mobility, c_R=self.speeds_of.c_R,
-                                freund=self.dyn.bulk_inertia == "freund")
+        self.motion = TipMotion(resistance=self.resistance, tip_mass=self.dyn.tip_mass,
+                                surface_density=self.dyn.surface_density, mobility=self.dyn.mobility,
+                                c_R=self.speeds_of.c_R, freund=self.dyn.bulk_inertia == "freund")
+        self.massive = not self.motion.massless
         self.load = scene.load_history
         self.times = np.linspace(self.load.start, self.load.end, self.dyn.outputs)
         self.x0 = np.array([c + side * a for c, a in zip(lay.centres, lay.a0s, strict=True) for side in (-1.0, 1.0)])
@@ -110,7 +116,8 @@ class CollinearDynamicSimulation:
     def initial_state(self) -> TipsState:
         n = self.layout.count
         st = TipsState(row=0, t=self.load.start, pos=self.x0.copy(), travel=np.zeros(2 * n),
-                       cracks=tuple((2 * k, 2 * k + 1) for k in range(n)), going=np.zeros(2 * n, dtype=bool))
+                       cracks=tuple((2 * k, 2 * k + 1) for k in range(n)), going=np.zeros(2 * n, dtype=bool),
+                       speed=np.zeros(2 * n))
         s0 = self.load(st.t)
         state = self.tips.state(self.ends(st))
         st.q = 0.5 * (s0 / self.scene.E) * s0 * float(state.volume1.sum())     # as if loaded from zero
@@ -146,26 +153,41 @@ class CollinearDynamicSimulation:
         pos[slots] = y[:len(slots)]
         sigma = self.load(t)
         g, volume = self._forces(st, pos, sigma, self._resolution)
-        mo = self.motion
+        mo, n = self.motion, len(slots)
         going = st.going[slots]
-        v = np.array([mo.speed(gi, continued=True) if go else 0.0 for gi, go in zip(g, going, strict=True)])
+        if self.massive:
+            v = np.where(going, np.maximum(y[n:2 * n], 0.0), 0.0)
+        else:
+            v = np.array([mo.speed(gi, continued=True) if go else 0.0 for gi, go in zip(g, going, strict=True)])
         bulk = np.array([mo.bulk_factor(vi) for vi in v])
         out = np.empty(y.size)
-        out[:len(slots)] = self.outward[slots] * v
-        out[len(slots):] = [volume * rate, float(np.sum(g * v)), float(np.sum((1.0 - bulk) * g * v)),
-                            float(np.sum(mo.surface_density * v**3)), float(sum(mo.dissipation(vi) for vi in v))]
+        out[:n] = self.outward[slots] * v
+        head = n
+        if self.massive:
+            out[n:2 * n] = np.where(going, [mo.net_force(gi, vi) / mo.tip_mass for gi, vi in zip(g, v, strict=True)], 0.0)
+            head = 2 * n
+        out[head:] = [volume * rate, float(np.sum(g * v)), float(np.sum((1.0 - bulk) * g * v)),
+                      float(np.sum(mo.surface_density * v**3)), float(sum(mo.dissipation(vi) for vi in v))]
         return out
 
     def _pack(self, st: TipsState) -> np.ndarray:
-        return np.concatenate([st.pos[self._slots(st)], [getattr(st, k) for k in INTEGRALS]])
+        slots = self._slots(st)
+        speeds = [st.speed[slots]] if self.massive else []
+        return np.concatenate([st.pos[slots], *speeds, [getattr(st, k) for k in INTEGRALS]])
 
     def _unpack(self, st: TipsState, y: np.ndarray, t: float) -> None:
         slots = self._slots(st)
+        n = len(slots)
         st.t = float(t)
-        st.pos[slots] = y[:len(slots)]
+        st.pos[slots] = y[:n]
         st.travel[slots] = np.abs(st.pos[slots] - self.x0[slots])
+        head = n
+        if self.massive:
+            st.speed = st.speed.copy()
+            st.speed[slots] = np.where(st.going[slots], np.maximum(y[n:2 * n], 0.0), 0.0)
+            head = 2 * n
         for i, k in enumerate(INTEGRALS):
-            setattr(st, k, float(y[len(slots) + i]))
+            setattr(st, k, float(y[head + i]))
 
     def _events(self, st: TipsState) -> list:
         """Terminal event functions on the packed state: each tip's ``G_i - R`` (falling for a moving
@@ -173,12 +195,16 @@ class CollinearDynamicSimulation:
         half-length against ``stop.max_half_length``."""
         slots = self._slots(st)
         index = {s: i for i, s in enumerate(slots)}
-        out = []
+        out, count = [], len(slots)
         for slot in slots:
-            def tip(t, y, *_, i=index[slot]):
-                pos = st.pos.copy()
-                pos[slots] = y[:len(slots)]
-                return self._forces(st, pos, self.load(t), self._resolution)[0][i] - self.resistance
+            if self.massive and st.going[slot]:
+                def tip(t, y, *_, i=count + index[slot]):      # a massive tip stops when its speed does
+                    return y[i]
+            else:
+                def tip(t, y, *_, i=index[slot]):
+                    pos = st.pos.copy()
+                    pos[slots] = y[:len(slots)]
+                    return self._forces(st, pos, self.load(t), self._resolution)[0][i] - self.resistance
             tip.terminal, tip.direction, tip.pair, tip.slot = True, (-1.0 if st.going[slot] else 1.0), None, slot
             out.append(tip)
         gap_tol, top = self.layout.coalescence_gap, self.scene.max_half_length
@@ -267,7 +293,7 @@ class CollinearDynamicSimulation:
             resolution = self.tips.state(self.ends(st)).resolution
             for _ in range(4):
                 y, t, event, h = self._pieces(st, t1, resolution)
-                trial = TipsState(st.row, t, st.pos.copy(), st.travel.copy(), st.cracks)
+                trial = TipsState(st.row, t, st.pos.copy(), st.travel.copy(), st.cracks, going=st.going, speed=st.speed)
                 self._unpack(trial, y, t)
                 needed = self.tips.state(self.ends(trial)).resolution
                 if needed <= resolution:
@@ -285,6 +311,8 @@ class CollinearDynamicSimulation:
         moving, this instant is the ``arrest`` (the tips' positions in its message, to 12 digits)."""
         st.going = st.going.copy()
         st.going[slot] = not st.going[slot]
+        st.speed = st.speed.copy()
+        st.speed[slot] = 0.0                      # a tip stops at zero speed, and starts from it
         if st.going.any():
             return
         st.moving = False
@@ -329,13 +357,18 @@ class CollinearDynamicSimulation:
         after_state = TipsState(st.row, st.t, st.pos, st.travel, merged)
         after = self._forces(after_state, st.pos, sigma, None)[1]
         released = 0.5 * sigma * (after - before)
-        st.merged += released
+        impact = 0.5 * self.motion.tip_mass * float(st.speed[a[1]] ** 2 + st.speed[b[0]] ** 2)
+        st.merged += released + impact
         self._event(st, "coalescence", sigma, f"crack {a[0] // 2} and crack {b[0] // 2} met at t = {st.t:.10g}: "
                     f"one crack from {st.pos[a[0]]:.12g} to {st.pos[b[1]]:.12g}; cutting the ligament released "
-                    f"(sigma/2) d(Delta V) = {released:.6g} (coalescence_energy)")
+                    f"(sigma/2) d(Delta V) = {released:.6g}"
+                    + (f" and the meeting tips' kinetic energy {impact:.6g}" if self.massive else "")
+                    + " (coalescence_energy)")
         st.pos[[a[1], b[0]]] = np.nan
         st.going = st.going.copy()
         st.going[[a[1], b[0]]] = False
+        st.speed = st.speed.copy()
+        st.speed[[a[1], b[0]]] = 0.0
         st.cracks = merged
 
     def _event(self, st: TipsState, kind: str, load: float, message: str) -> None:
@@ -349,13 +382,14 @@ class CollinearDynamicSimulation:
         g = state.release_rates(sigma, sc.E)
         critical = state.critical_loads(self.resistance, sc.E)
         slots = self._slots(st)
-        v = np.where(st.going[slots], [mo.speed(gi) for gi in g], 0.0)
+        v = st.speed[slots] if self.massive else np.where(st.going[slots], [mo.speed(gi) for gi in g], 0.0)
         n = 2 * self.layout.count
         row = slot_columns(state, st.cracks, st.pos, g, critical, v, state.volumes(sigma, sc.E), self.layout.count)
         dv = float(np.nansum(row["crack_volume"]))
         work, stored = sigma * dv - st.q, 0.5 * sigma * dv
         surface = self.resistance * float(st.travel.sum())
-        spent = surface + st.kinetic_surface + st.radiated + st.dissipated + st.merged
+        kinetic = 0.5 * mo.tip_mass * float(np.sum(v * v))
+        spent = surface + kinetic + st.kinetic_surface + st.radiated + st.dissipated + st.merged
         total = st.dissipated
         err = 10.0 * self.dyn.rtol * (abs(work) + abs(stored) + spent) + abs(st.released) * float(state.g_error.max())
         row.update({
@@ -365,7 +399,8 @@ class CollinearDynamicSimulation:
             "time": st.t, "speed_ratio": float(v.max()) / self.speeds_of.c_R, "load_rate": self.load.rate(st.t),
             "complementary_work": st.q, "released": st.released, "radiated": st.radiated,
             "kinetic_surface": st.kinetic_surface, "dissipated": st.dissipated, "next_step": st.h,
-            "work": work, "stored": stored, "surface_energy": surface, "coalescence_energy": st.merged,
+            "work": work, "stored": stored, "surface_energy": surface, "kinetic_energy": kinetic,
+            "coalescence_energy": st.merged,
             "budget_residual": (work - stored) - spent, "budget_error": err,
             "tip_advances": np.zeros(n, dtype=np.int64), "tip_travel": st.travel.copy(),
             "tip_grew": st.going.astype(np.int8),
@@ -409,6 +444,8 @@ class CollinearDynamicSimulation:
         st = TipsState(row=n, t=float(s["time"][-1]), pos=pos, travel=np.array(s["tip_travel"][-1], float),
                        cracks=tuple(cracks), h=float(s["next_step"][-1]), moving=bool(s["grew"][-1]),
                        going=np.asarray(s["tip_grew"][-1]).astype(bool),
+                       speed=(np.nan_to_num(np.asarray(s["tip_speed"][-1], float)) if self.massive
+                              else np.zeros(pos.size)),
                        initiated="initiation" in kinds, done=bool(s["ended"][-1]),
                        total=float(s["dissipation_total"][-1]), merged=float(s["coalescence_energy"][-1]))
         for k, col in zip(INTEGRALS, COLUMNS, strict=True):

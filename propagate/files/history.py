@@ -167,11 +167,13 @@ COLLINEAR_DYNAMIC_FIELDS: dict[str, tuple[str, str, str]] = {
     "work": DYNAMIC_FIELDS["work"],
     "stored": ("f8", "energy/thickness", "stored elastic energy sigma Delta V / 2, all cracks"),
     "surface_energy": ("f8", "energy/thickness", "R times the tips' travel, R = 2 (rho_Gc + gamma_s) per tip"),
+    "kinetic_energy": ("f8", "energy/thickness", "the tips' kinetic energy sum m v^2 / 2 (0 for massless tips)"),
     "coalescence_energy": ("f8", "energy/thickness", ("released by cutting the ligaments at the merges, "
-                                                      "(sigma/2) d(Delta V) at fixed load, running total")),
-    "budget_residual": ("f8", "energy/thickness", ("(work - stored) - surface - kinetic_surface - radiated - "
-                                                  "dissipated - coalescence_energy: the per-tip G (Q6) against "
-                                                  "the volumes")),
+                                                      "(sigma/2) d(Delta V) at fixed load, and the meeting tips' "
+                                                      "kinetic energy, running total")),
+    "budget_residual": ("f8", "energy/thickness", ("(work - stored) - surface - kinetic - kinetic_surface - "
+                                                  "radiated - dissipated - coalescence_energy: the per-tip G (Q6) "
+                                                  "against the volumes")),
     "budget_error": DYNAMIC_FIELDS["budget_error"],
 }
 #: per-crack columns ``(step, crack)``
@@ -856,7 +858,8 @@ def _validate_layout(f, path: str, version: int) -> None:
     if several:
         required = [*COLLINEAR_STEP_FIELDS, *TIP_FIELDS, *CRACK_FIELDS, *SCALES]
         if f.attrs.get("mode") in ("dynamic", b"dynamic"):
-            required += list(COLLINEAR_DYNAMIC_FIELDS)
+            # kinetic_energy came with tip masses, after the first version-5 files: optional
+            required += [k for k in COLLINEAR_DYNAMIC_FIELDS if k != "kinetic_energy"]
     elif "time" in f["steps"] or f.attrs.get("mode") in ("dynamic", b"dynamic"):
         required += list(DYNAMIC_FIELDS)
     missing = [name for name in required if name not in f["steps"]]

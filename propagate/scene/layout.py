@@ -143,18 +143,11 @@ CRITERIA = ("energy", "griffith")
 
 
 def check_supported(lay: CrackLayout | None, v: dict, model: str, kind: str, dynamic: bool, pattern, body) -> None:
-    """Refuse, naming the key, what the several-crack loop does not run (yet): the dynamic mode, face
-    loads, the curvature and Steigmann-Ogden models, the ccts criterion, the body force and
-    interpolated tip states."""
+    """Refuse, naming the key, what the several-crack loops do not run (yet): face loads, the curvature
+    and Steigmann-Ogden models, the ccts criterion, the body force and interpolated tip states."""
     if lay is None:
         return
     what = "several cracks" if lay.count > 1 else "a periodic row"
-    if dynamic:
-        dyn = v["dynamics"]
-        for key in ("tip_mass",):
-            if dyn[key]:
-                raise SceneError(f"dynamics.{key} is not available for {what}: their tips are massless "
-                                 "(docs/collinear.md, \"Dynamics\")")
     if model not in MODELS:
         raise SceneError(f"surface.model {model!r} is not available for {what}: use one of {', '.join(MODELS)}")
     if kind not in CRITERIA:

@@ -125,14 +125,71 @@ def _cut_resume_and_compare(path, full, keep: int) -> None:
     assert [e.as_dict() for e in again.events] == [e.as_dict() for e in full.events]
 
 
-def test_a_tip_mass_is_refused_for_several_cracks_naming_the_key(tmp_path):
-    text = scene("[[crack]]\ncentre = -1.2\na0 = 1.0\n[[crack]]\ncentre = 1.2\na0 = 1.0\n").replace(
-        "mobility = 10.0", "mobility = 10.0\ntip_mass = 0.1")
+MASS = "mobility = 10.0\ntip_mass = 0.5\nsurface_density = 0.1"
+
+
+def test_massive_tips_far_apart_move_as_the_one_crack_drivers_massive_tip():
+    """With a tip mass and a surface mass the speeds are states (D6); each crack of a pair ``d``
+    apart still moves as the one-crack driver's single crack (its own code: interpolants in a and
+    one (a, v) state), to ``O(d^-2)``; and the budget closes with the tips' kinetic energy in it."""
+    single = simulate(parse_scene(scene("[crack]\na0 = 1.0\n", duration=45.0, top=1.6).replace("mobility = 10.0", MASS)))
+    a = single.steps["half_length"]
+    changes = []
+    for d in (20.0, 40.0):
+        pair = simulate(parse_scene(scene(f"[[crack]]\ncentre = 0.0\na0 = 1.0\n[[crack]]\ncentre = {d}\na0 = 1.0\n",
+                                          duration=45.0, top=1.6).replace("mobility = 10.0", MASS)))
+        s = pair.steps
+        n = min(len(pair), len(single)) - 1
+        assert a[n - 1] > 1.1 and np.all(s["kinetic_energy"][:n] >= 0.0) and s["kinetic_energy"][n - 1] > 0.0
+        changes.append(np.max(np.abs(s["crack_half_length"][:n, 0] - a[:n]) / a[:n]))
+        assert np.all(np.abs(s["budget_residual"]) <= s["budget_error"] + 1e-12 * np.abs(s["work"]))
+    assert changes[0] < 5e-3
+    np.testing.assert_allclose(changes[0] / changes[1], 4.0, rtol=0.15)
+
+
+def test_massive_tips_coast_past_g_equal_r_and_arrest_where_their_speed_vanishes(tmp_path):
+    """Unloading a pair of massive tips: each stops where its speed reaches 0, later than its G
+    falls to R (inertia); the arrest is that instant, between two outputs, with every tip's G below R
+    there; the run resumes bit for bit from a row where some tips still coast."""
+    text = unloading(1e-9).replace("mobility = 50.0", "mobility = 50.0\ntip_mass = 2.0")
+    path = tmp_path / "m.h5"
     (tmp_path / "m.toml").write_text(text)
-    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", str(tmp_path / "m.toml"),
-                        "--out", str(tmp_path / "m.h5")], capture_output=True, text=True, check=False, timeout=120)
-    assert p.returncode == 2 and "dynamics.tip_mass" in p.stderr and len(p.stderr.strip().splitlines()) == 1
-    assert not (tmp_path / "m.h5").exists()
+    run = simulate(str(tmp_path / "m.toml"), out=str(path))
+    massless = simulate(parse_scene(unloading(1e-9)))
+    arrest, early = run.first_event("arrest"), massless.first_event("arrest")
+    assert arrest is not None and arrest.time > early.time
+    assert not np.any(np.isclose(run.steps["time"], arrest.time, rtol=1e-6, atol=0.0))
+    from quasistatic.collinear import solve_collinear
+    tips = [float(v) for v in arrest.message.split("tips at ")[1].split(", ")]
+    static = solve_collinear("lefm", centres=[0.5 * (tips[0] + tips[1]), 0.5 * (tips[2] + tips[3])],
+                             half_lengths=[0.5 * (tips[1] - tips[0]), 0.5 * (tips[3] - tips[2])], nu=0.25,
+                             sigma=arrest.load, tol=1e-12)
+    assert max(t.energy_release_rate for t in static.tips) < 2.0 * 0.001
+    s = run.steps
+    assert np.all(np.abs(s["budget_residual"]) <= s["budget_error"] + 1e-12 * np.abs(s["work"]))
+    grew = s["tip_grew"].astype(bool)
+    _cut_resume_and_compare(path, run, int(np.flatnonzero(grew.any(axis=1) & ~grew.all(axis=1))[0]) + 1)
+
+
+def test_the_meeting_tips_kinetic_energy_is_counted_at_a_merge():
+    """Two massive cracks that coalesce: the budget still closes after the merge, where the two
+    meeting tips' kinetic energy leaves with them (into coalescence_energy, with the cut ligament's)."""
+    run = simulate(parse_scene(scene("""
+[[crack]]
+centre = -1.2
+a0 = 1.0
+[[crack]]
+centre = 1.2
+a0 = 1.0
+[cracks]
+coalescence_gap = 0.05
+""").replace("mobility = 10.0", MASS)))
+    merge = run.first_event("coalescence")
+    assert merge is not None and "kinetic energy" in merge.message
+    impact = float(merge.message.split("kinetic energy ")[1].split(" ")[0])
+    assert impact > 0.0
+    s = run.steps
+    assert np.all(np.abs(s["budget_residual"]) <= s["budget_error"] + 1e-12 * np.abs(s["work"]))
 
 
 def test_a_row_of_two_cracks_per_cell_closes_both_ligaments_together_and_separates():
