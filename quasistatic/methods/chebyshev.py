@@ -36,6 +36,15 @@ from ..numerics.legendre import legendre_q_complex
 from ..numerics.linalg import FactoredSystem
 
 
+@lru_cache(maxsize=8)
+def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes and weights of order ``n``, once per order (numpy finds them as the
+    eigenvalues of a companion matrix, ``O(n^3)``: far more than one projection costs); read-only."""
+    g, w = np.polynomial.legendre.leggauss(n)
+    g.flags.writeable = w.flags.writeable = False
+    return g, w
+
+
 @lru_cache(maxsize=32)
 def galerkin_parts(terms: int) -> tuple[np.ndarray, np.ndarray]:
     """Parameter-free parts ``(G, D)`` of the corrected system: ``(G + gamma/zeta D) a = rhs``.
@@ -142,7 +151,7 @@ class ChebyshevSeries:
         with ``2K`` nodes (exact for the polynomial); ``P_k`` at the nodes by the three-term
         recurrence, one degree at a time (memory linear in ``K``)."""
         n = int(self.m[-1]) + 1
-        g, w = np.polynomial.legendre.leggauss(n)
+        g, w = _gauss_legendre(n)
         weighted = w * (np.cos(np.multiply.outer(np.arccos(g), self.m)) @ self.a)
         out = np.empty(n)
         p_prev, p = np.ones(n), g.copy()
