@@ -108,7 +108,7 @@ def _face_nodes(rep, lefm: bool) -> tuple:
     if lefm:
         q = rep.resolution + 32
         theta = (2.0 * np.arange(1, q + 1) - 1.0) * math.pi / (2.0 * q)
-        j = rep._j
+        j = np.arange(1, rep.resolution + 1)
         for k, c in enumerate(rep.cracks.cracks):
             weight = c.half_length * math.pi / q
             t.append(c.centre + c.half_length * np.cos(theta))
