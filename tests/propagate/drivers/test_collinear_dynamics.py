@@ -4,16 +4,12 @@ the energy budget through a coalescence, resume bit for bit, and what is refused
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
-import h5py
 import numpy as np
 import pytest
 
 from propagate import simulate
-from propagate.files.history import _truncate, load
 from propagate.scene import parse_scene
+from tests.propagate.drivers.resumed import cut_resume_and_compare
 
 DYNAMIC = """
 name = "{name}"
@@ -36,6 +32,19 @@ mobility = 10.0
 outputs = {outputs}
 [output]
 profile_points = 11
+"""
+
+
+#: two equal cracks that grow into each other and merge
+MERGING = """
+[[crack]]
+centre = -1.2
+a0 = 1.0
+[[crack]]
+centre = 1.2
+a0 = 1.0
+[cracks]
+coalescence_gap = 0.05
 """
 
 
@@ -64,16 +73,7 @@ def test_cracks_far_apart_move_as_the_single_crack_of_the_one_crack_driver():
 
 @pytest.fixture(scope="module")
 def merged():
-    return simulate(parse_scene(scene("""
-[[crack]]
-centre = -1.2
-a0 = 1.0
-[[crack]]
-centre = 1.2
-a0 = 1.0
-[cracks]
-coalescence_gap = 0.05
-""")))
+    return simulate(parse_scene(scene(MERGING)))
 
 
 def test_the_budget_closes_through_a_coalescence_and_the_merge_energy_is_the_volume_jump(merged):
@@ -97,32 +97,9 @@ def test_the_budget_closes_through_a_coalescence_and_the_merge_energy_is_the_vol
 
 def test_a_cut_dynamic_history_of_several_cracks_resumes_bit_for_bit(tmp_path):
     path = tmp_path / "dyn.h5"
-    (tmp_path / "dyn.toml").write_text(scene("""
-[[crack]]
-centre = -1.2
-a0 = 1.0
-[[crack]]
-centre = 1.2
-a0 = 1.0
-[cracks]
-coalescence_gap = 0.05
-""", outputs=21))
+    (tmp_path / "dyn.toml").write_text(scene(MERGING, outputs=21))
     full = simulate(str(tmp_path / "dyn.toml"), out=str(path))
-    _cut_resume_and_compare(path, full, int(full.first_event("initiation").step) + 2)
-
-
-def _cut_resume_and_compare(path, full, keep: int) -> None:
-    """Cut the history at ``path`` to ``keep`` rows, ``run --resume`` it, and ask for ``full`` bit for bit."""
-    with h5py.File(path, "r+") as f:
-        _truncate(f, keep)
-    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", "--resume", str(path), "--quiet"],
-                       capture_output=True, text=True, check=False, timeout=600)
-    assert p.returncode in (0, 1), p.stderr
-    again = load(str(path))
-    assert len(again) == len(full)
-    for k, v in full.steps.items():
-        assert np.array_equal(again.steps[k], v, equal_nan=True), k
-    assert [e.as_dict() for e in again.events] == [e.as_dict() for e in full.events]
+    cut_resume_and_compare(path, full, int(full.first_event("initiation").step) + 2)
 
 
 MASS = "mobility = 10.0\ntip_mass = 0.5\nsurface_density = 0.1"
@@ -168,22 +145,13 @@ def test_massive_tips_coast_past_g_equal_r_and_arrest_where_their_speed_vanishes
     s = run.steps
     assert np.all(np.abs(s["budget_residual"]) <= s["budget_error"] + 1e-12 * np.abs(s["work"]))
     grew = s["tip_grew"].astype(bool)
-    _cut_resume_and_compare(path, run, int(np.flatnonzero(grew.any(axis=1) & ~grew.all(axis=1))[0]) + 1)
+    cut_resume_and_compare(path, run, int(np.flatnonzero(grew.any(axis=1) & ~grew.all(axis=1))[0]) + 1)
 
 
 def test_the_meeting_tips_kinetic_energy_is_counted_at_a_merge():
     """Two massive cracks that coalesce: the budget still closes after the merge, where the two
     meeting tips' kinetic energy leaves with them (into coalescence_energy, with the cut ligament's)."""
-    run = simulate(parse_scene(scene("""
-[[crack]]
-centre = -1.2
-a0 = 1.0
-[[crack]]
-centre = 1.2
-a0 = 1.0
-[cracks]
-coalescence_gap = 0.05
-""").replace("mobility = 10.0", MASS)))
+    run = simulate(parse_scene(scene(MERGING).replace("mobility = 10.0", MASS)))
     merge = run.first_event("coalescence")
     assert merge is not None and "kinetic energy" in merge.message
     impact = float(merge.message.split("kinetic energy ")[1].split(" ")[0])
@@ -267,7 +235,7 @@ def test_a_dynamic_history_cut_while_some_tips_have_stopped_resumes_bit_for_bit(
     full = simulate(str(tmp_path / "u.toml"), out=str(path))
     grew = full.steps["tip_grew"].astype(bool)
     keep = int(np.flatnonzero(grew.any(axis=1) & ~grew.all(axis=1))[0]) + 1    # some stopped, some not
-    _cut_resume_and_compare(path, full, keep)
+    cut_resume_and_compare(path, full, keep)
 
 
 def test_a_merge_past_max_half_length_ends_the_run_there():

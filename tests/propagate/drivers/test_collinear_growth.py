@@ -17,6 +17,7 @@ from scipy.special import ellipe, ellipkm1
 from propagate import simulate
 from propagate.files.history import PROFILE_FIELDS, STEP_FIELDS, load
 from propagate.scene import SceneError, parse_scene
+from tests.propagate.drivers.resumed import cut_resume_and_compare
 
 NU = 0.25
 GAMMA_S = 0.001
@@ -157,19 +158,7 @@ def test_a_cut_history_resumes_to_the_uninterrupted_run_bit_for_bit(tmp_path, cu
     full = simulate(str(tmp_path / "pair.toml"), out=str(path))
     keep = (int(full.first_event("coalescence").step) - 3 if cut == "before the coalescence"
             else int(full.first_event("initiation").step) + 1)
-    with h5py.File(path, "r+") as f:
-        from propagate.files.history import _truncate
-        _truncate(f, keep)
-    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", "--resume", str(path), "--quiet"],
-                       capture_output=True, text=True, check=False, timeout=300)
-    assert p.returncode in (0, 1), p.stderr
-    again = load(str(path))
-    assert len(again) == len(full)
-    for k, v in full.steps.items():
-        assert np.array_equal(again.steps[k], v, equal_nan=True), k
-    for k in ("crack_opening", "crack_x1"):
-        assert np.array_equal(again.profiles[k], full.profiles[k], equal_nan=True), k
-    assert [e.as_dict() for e in again.events] == [e.as_dict() for e in full.events]
+    cut_resume_and_compare(path, full, keep, profiles=("crack_opening", "crack_x1"), timeout=300)
 
 
 def test_the_history_names_its_tip_and_crack_dimensions(tmp_path):
