@@ -267,6 +267,34 @@ def field_grid(n: int = 400, repeats: int = 3) -> list[dict]:
     return rows
 
 
+def series_stress_ahead(terms=(64, 128, 256), points: int = 40, repeats: int = 5) -> list[dict]:
+    """The stress ahead of the constant model's enriched series at the ``points`` distances a growth
+    step stores (docs/planefield.md (F9), issue 28): the exact transform (Legendre projection and
+    Q_k, the projection redone each call, as for a new solve) against the angle quadrature it
+    replaced (:func:`quasistatic.fields.hilbert_outside_by_quadrature`) and against the solve itself,
+    warm medians; and the largest relative difference of the two in ``sigma22``."""
+    from quasistatic import solve
+    from quasistatic.fields import hilbert_outside_by_quadrature
+    x = 1.0 + np.geomspace(1e-4, 1.0, points)
+    rows = []
+    for k in terms:
+        kw = {"nu": 0.3, "sigma": 0.02, "gamma0": 0.1, "method": "spectral", "terms": k}
+        sol = solve("constant", **kw)
+        rep, zeta1 = sol.representation, sol.params.zeta1
+
+        def exact(rep=rep):
+            rep.__dict__.pop("legendre_coefficients", None)
+            return rep.hilbert_slope_outside(x)
+        exact()
+        t_exact = _median_time(exact, repeats)
+        t_old = _median_time(lambda rep=rep: hilbert_outside_by_quadrature(rep, x), repeats)
+        t_solve = _median_time(lambda kw=kw: solve("constant", **kw), repeats)
+        s_new, s_old = 0.02 + zeta1 * exact(), 0.02 + zeta1 * hilbert_outside_by_quadrature(rep, x)
+        rows.append({"terms": k, "points": points, "exact_s": t_exact, "quadrature_s": t_old, "solve_s": t_solve,
+                     "difference": float(np.max(np.abs(s_new / s_old - 1.0)))})
+    return rows
+
+
 def collinear_solves(counts=(1, 2, 4, 8), tol: float = 1e-8) -> list[dict]:
     """``n`` equal cracks on one line (issue 27, :mod:`quasistatic.collinear`; half-length 1, centres
     3 apart, ``nu = 0.3``) against one crack by the same method at the same ``tol``, warm medians,
@@ -425,7 +453,7 @@ def run_costs() -> dict:
     # BLAS rows leave the machine noisier for a while after them
     solve_rows, small = solve_overhead(), small_surface()
     return {"solve_overhead": solve_rows, "small_surface": small, "face_loads": face_load_solves(),
-            "field": field_grid(), "collinear": collinear_solves(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(),
+            "field": field_grid(), "series_ahead": series_stress_ahead(), "collinear": collinear_solves(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(),
             "numba": numba_gains(),
             "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
             "cli": cli_solve_wall()}
@@ -480,6 +508,11 @@ def markdown(c: dict) -> str:
         lines.append(f"| `Solution.field` on a {r['n']} x {r['n']} grid, {r['model']} (target 0.5 s) | "
                      f"{r['warm_s']:.2f} s warm ({r['with_estimate_s']:.2f} s with the error estimate); per point "
                      f"{r['per_point_ratio']:.2f}x that of a grid a quarter the size |")
+    for r in c.get("series_ahead", []):
+        lines.append(f"| stress ahead of the enriched series, K = {r['terms']}, {r['points']} points: exact (F9) / the "
+                     f"angle quadrature it replaced / the solve | {1e3 * r['exact_s']:.2f} / {1e3 * r['quadrature_s']:.2f}"
+                     f" / {1e3 * r['solve_s']:.2f} ms ({r['exact_s'] / r['quadrature_s']:.2f}x the quadrature); "
+                     f"sigma22 differs by {r['difference']:.1e} (the quadrature's error) |")
     for r in c.get("collinear", []):
         what = ("a periodic row (period 3)" if r["cracks"] == "row" else
                 f"{r['cracks']} crack{'s' if r['cracks'] != 1 else ''} on one line")

@@ -54,3 +54,16 @@ def _empty_costs() -> dict:
                       "two_workers_evaluate_speedup_range": (1, 1)},
             "cli": {"solve_json_s": 1, "import_quasistatic_s": 1}, "solve_overhead": [], "blas": [],
             "small_surface": []}
+
+
+def test_the_series_stress_ahead_rows_time_both_transforms_and_render():
+    """`propagate bench`'s rows for (F9): the exact transform against the angle quadrature it replaced
+    and against the solve, one row per resolution; what they measure is reported, not asserted,
+    except that the two agree to the quadrature's known error (below 1e-7)."""
+    from propagate.studies.bench_costs import markdown, series_stress_ahead
+    rows = series_stress_ahead(terms=(32, 64), repeats=1)
+    assert [r["terms"] for r in rows] == [32, 64]
+    assert all(r["exact_s"] > 0 and r["quadrature_s"] > 0 and r["solve_s"] > 0 for r in rows)
+    assert all(r["difference"] < 1e-7 for r in rows)
+    text = markdown({**_empty_costs(), "series_ahead": rows})
+    assert "| stress ahead of the enriched series, K = 64, 40 points:" in text
