@@ -293,8 +293,6 @@ def cmd_replay(args) -> int:
 def cmd_plot(args) -> int:
     import os
 
-    import h5py
-
     from .files.outputs import all_or_none
     from .files.sidefiles import SideFileError
     from .scene import parse_scene
@@ -308,13 +306,6 @@ def cmd_plot(args) -> int:
     )
 
     src = args.history
-    fmt = None
-    if os.path.isfile(src):
-        try:
-            with h5py.File(src, "r") as f:
-                fmt = f.attrs.get("format")
-        except OSError:
-            fmt = None
     out = args.out or os.path.splitext(src)[0] + "_plots"
 
     def check_out(names) -> None:
@@ -329,7 +320,7 @@ def cmd_plot(args) -> int:
         parent = os.path.dirname(os.path.abspath(out))
         if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
             raise InputError(f"--out {out}: directory {parent} is missing or not writable")
-    if fmt == "propagate-sweep":
+    if _is_sweep(src):
         try:
             res = load_results(src)
         except SweepError as exc:
@@ -565,9 +556,11 @@ def _is_sweep(path: str) -> bool:
         return False
     try:
         with h5py.File(path, "r") as f:
-            return f.attrs.get("format") == "propagate-sweep"
+            fmt = f.attrs.get("format")
     except OSError:
         return False
+    # a crafted file's attribute can be anything (an array compared with == is no answer)
+    return isinstance(fmt, (str, bytes)) and fmt in ("propagate-sweep", b"propagate-sweep")
 
 
 def _export_sweep(args) -> int:

@@ -215,3 +215,19 @@ def test_to_dataframe_has_the_steps_indexed_by_step_with_units():
     df = hist.to_dataframe()
     assert list(df.index) == list(hist.steps["step"]) and df["grew"].dtype == bool
     assert math.isclose(df["load"].iloc[-1], hist.steps["load"][-1]) and df.attrs["units"]["load"] == "1"
+
+
+@pytest.mark.parametrize("command", [["export", "--csv"], ["plot"], ["info"]])
+def test_a_history_whose_format_attribute_is_an_array_is_refused_in_one_line(tmp_path, command):
+    """Found by the crafted-history fuzzing: a root ``format`` holding an array made the sweep check
+    compare an array with a string (exit 3, an internal error); it is a damaged history: exit 2."""
+    import h5py
+    path = tmp_path / "h.h5"
+    simulate(parse_scene(CCTS), out=str(path))
+    with h5py.File(path, "r+") as f:
+        f.attrs["format"] = np.array([0, 1, 2])
+    before = path.read_bytes()
+    extra = [str(tmp_path / "o.csv")] if command[0] == "export" else []
+    p = cli(command[0], str(path), *command[1:], *extra)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "Traceback" not in p.stderr
+    assert path.read_bytes() == before and not (tmp_path / "o.csv").exists()
