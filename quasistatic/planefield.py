@@ -38,6 +38,13 @@ import numpy as np
 from numpy.polynomial import legendre as leg
 from scipy.special import spence
 
+from .numerics.chebyshev_cauchy import (
+    chebyshev_to_legendre,
+    g_cauchy,
+    joukowski,
+    polynomial_cauchy,
+    power_sums,
+)
 from .numerics.legendre import FAR_TERMS, cauchy_sums, legendre_q_complex
 from .numerics.linalg import compiled
 
@@ -251,20 +258,129 @@ def griffith_potentials(sigma: float, z: np.ndarray) -> tuple[np.ndarray, np.nda
         return sigma * (zz / root - 1.0), -sigma / root**3, sigma * (root - zz)
 
 
-def field_from_potentials(x, y, potentials, nu: float, far_sigma: float) -> PlaneField:
-    """(F1)-(F2) from ``(Z, Z', W)`` at ``z = x + i y``, plus the far field ``sigma22 = far_sigma``."""
-    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-    shape = x.shape
-    zv, dz, wv = (np.asarray(v).reshape(shape) for v in potentials)
-    mu = 1.0 / (2.0 * (1.0 + nu))
+def _sine_coefficients(c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The weighted series ``phi'' = sum c_n T_n / sqrt(1 - x^2)`` (odd ``n``) of
+    :class:`quasistatic.methods.spectral.WeightedChebyshev`: the sine coefficients (index ``k``) of
+    ``phi - c_1 g`` and of ``u2 - c_1 (pi (1 - x^2)/8 + x g)``, (F12)."""
+    n = 2 * np.arange(c.size) + 1
+    alpha = np.zeros(2 * c.size + 2)                     # phi: even k
+    alpha[2] -= c[0] / 4.0
+    alpha[n[1:] - 1] += c[1:] / (2.0 * n[1:] * (n[1:] - 1))
+    alpha[n[1:] + 1] -= c[1:] / (2.0 * n[1:] * (n[1:] + 1))
+    k = np.arange(alpha.size)
+    opening = np.zeros(alpha.size + 1)                   # u2: odd k
+    opening[1] -= c[0] / 2.0
+    even = k[2::2]
+    opening[even - 1] -= alpha[even] / (2.0 * (even - 1))
+    opening[even + 1] += alpha[even] / (2.0 * (even + 1))
+    return alpha, opening
+
+
+def curvature_series_potentials(rep, zeta1: float, shear: float, nu: float, z: np.ndarray) -> tuple:
+    """``(Z, Z', W, Phi, Phi', phi)`` of a weighted Chebyshev solution of the curvature model
+    (:class:`quasistatic.methods.spectral.WeightedChebyshev`) at ``z`` (flattened), (F12)-(F13):
+    exact for the series.  ``shear = s gamma1``: the faces' ``sigma12 = s gamma1 phi''`` (3.60)."""
+    zz = np.asarray(z, dtype=complex).ravel()
+    c = rep.c
+    s, zeta = joukowski(zz)
+    alpha, opening = _sine_coefficients(c)
+    k = np.arange(alpha.size, dtype=float)
+    sums = power_sums(zeta, np.vstack([alpha, k * alpha]))
+    su = power_sums(zeta, opening)[0]
+    cg, dcg = g_cauchy(zz, s)
+    _, _, c_quad = polynomial_cauchy(zz, np.zeros(1), np.array([2.0, 0.0, -2.0]) / 3.0)   # C[1 - t^2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        c_phi = c[0] * cg - sums[0]
+        d_phi = c[0] * dcg + sums[1] / s
+        c_u = c[0] * (np.pi / 8.0 * c_quad + zz * cg) - su
+    weights = np.zeros(2 * c.size)
+    weights[1::2] = shear * c
+    big, dbig, small = shear_potentials(zz, s, zeta, weights, nu)
+    return zeta1 * c_phi, zeta1 * d_phi, zeta1 * c_u, big, dbig, small
+
+
+def steigmann_potentials(rep, params, z: np.ndarray) -> tuple:
+    """``(Z, Z', W, Phi, Phi', phi)`` of a Steigmann-Ogden series
+    (:class:`quasistatic.methods.steigmann_series.SteigmannOgdenSeries`) at ``z`` (flattened):
+    ``phi = sum a_n T_n`` and ``u2 = int_1^x phi`` by their Legendre coefficients (F6), the shear
+    ``sigma12 = C_s sum m d_m T_m / sqrt(1 - x^2)`` by (F10), (F13); exact for the series."""
+    zz = np.asarray(z, dtype=complex).ravel()
+    opening = np.polynomial.chebyshev.chebint(rep.a, lbnd=1.0)
+    slope = np.pad(rep.a, (0, opening.size - rep.a.size))
+    lp, lu = chebyshev_to_legendre(np.column_stack([slope, opening])).T
+    c_phi, d_phi, c_u = polynomial_cauchy(zz, lp, lu)
+    s, zeta = joukowski(zz)
+    weights = np.zeros(2 * rep.d.size + 1)
+    weights[rep.m] = params.stretching * rep.m * rep.d
+    big, dbig, small = shear_potentials(zz, s, zeta, weights, params.nu)
+    z1 = params.zeta1
+    return z1 * c_phi, z1 * d_phi, z1 * c_u, big, dbig, small
+
+
+def shear_potentials(z: np.ndarray, s: np.ndarray, zeta: np.ndarray, weights: np.ndarray, nu: float) -> tuple:
+    """``(Phi, Phi', phi)`` of the faces' shear ``sigma12 = tau(x)`` on the upper face, ``tau = sum_n
+    beta_n T_n / sqrt(1 - x^2)`` (odd ``n``, ``weights[n] = beta_n``), (F13): ``Phi = -C[tau]/(1 + kappa)``,
+    ``phi = -C[T]/(1 + kappa)`` with ``T = int_{-1}^x tau = -sum (beta_n/n) sin(n theta)``, by (F10)."""
+    kappa = 3.0 - 4.0 * nu
+    n = np.arange(weights.size, dtype=float)
+    sums = power_sums(zeta, np.vstack([weights, n * weights, np.divide(weights, n, out=np.zeros_like(weights),
+                                                                        where=n > 0)]))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        c_tau = -sums[0] / s
+        d_tau = sums[1] / (s * s) + z * sums[0] / s**3
+    return -c_tau / (1.0 + kappa), -d_tau / (1.0 + kappa), -sums[2] / (1.0 + kappa)
+
+
+def _gradients(z, y, potentials, nu: float, far_sigma: float) -> tuple:
+    """``(s11, s22, s12, 2 mu u1,1, 2 mu u2,1)`` from (F1)-(F2) and, with six potentials, the
+    shear part (F14) (``y = Im z``)."""
+    zv, dz = potentials[0], potentials[1]
+    kappa = 3.0 - 4.0 * nu
     s11 = zv.real - y * dz.imag
     s22 = zv.real + y * dz.imag + far_sigma
     s12 = -y * dz.real
+    g11 = (1.0 - 2.0 * nu) * zv.real - y * dz.imag - nu * far_sigma
+    g21 = 2.0 * (1.0 - nu) * zv.imag - y * dz.real
+    if len(potentials) > 3:
+        big, dbig = potentials[3], potentials[4]
+        s11 = s11 + (3.0 + kappa) * big.real - 2.0 * y * dbig.imag
+        s22 = s22 + (1.0 - kappa) * big.real + 2.0 * y * dbig.imag
+        s12 = s12 - 2.0 * y * dbig.real - (1.0 + kappa) * big.imag
+        g11 = g11 + 2.0 * kappa * big.real - 2.0 * y * dbig.imag
+        g21 = g21 - 2.0 * y * dbig.real
+    return s11, s22, s12, g11, g21
+
+
+def field_from_potentials(x, y, potentials, nu: float, far_sigma: float) -> PlaneField:
+    """(F1)-(F2) from ``(Z, Z', W)`` at ``z = x + i y``, plus the far field ``sigma22 = far_sigma``;
+    with ``(Z, Z', W, Phi, Phi', phi)`` also the faces' shear (F14)."""
+    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    shape = x.shape
+    pots = [np.asarray(v).reshape(shape) for v in potentials]
+    zv, wv = pots[0], pots[2]
+    mu = 1.0 / (2.0 * (1.0 + nu))
+    s11, s22, s12, _, _ = _gradients(x + 1j * y, y, pots, nu, far_sigma)
     u1 = ((1.0 - 2.0 * nu) * wv.real - y * zv.imag) / (2.0 * mu) - nu * (1.0 + nu) * far_sigma * x
     u2 = (2.0 * (1.0 - nu) * wv.imag - y * zv.real) / (2.0 * mu) + (1.0 - nu * nu) * far_sigma * y
+    if len(pots) > 3:
+        kappa = 3.0 - 4.0 * nu
+        big, small = pots[3], pots[5]
+        u1 = u1 + (2.0 * kappa * small.real - 2.0 * y * big.imag) / (2.0 * mu)
+        u2 = u2 - 2.0 * y * big.real / (2.0 * mu)
     u = np.stack([u1, u2], axis=-1)
     sigma = np.stack([np.stack([s11, s12], axis=-1), np.stack([s12, s22], axis=-1)], axis=-2)
     return PlaneField(x=x, y=y, u=u, sigma=sigma, deformed=np.stack([x + u1, y + u2], axis=-1), nu=nu)
+
+
+def represented_field(x, y, potentials, rep, coarser, nu: float, far_sigma: float) -> PlaneField:
+    """The field of ``potentials(rep, z)`` at the points, with its error estimate from the
+    representation ``coarser`` (none: no estimate), :func:`with_error`."""
+    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    z = points(x, y)
+    out = field_from_potentials(x, y, potentials(rep, z), nu, far_sigma)
+    if coarser is None:
+        return with_error(out, None)
+    return with_error(out, field_from_potentials(x, y, potentials(coarser, z), nu, far_sigma))
 
 
 def point_notes(x: np.ndarray, y: np.ndarray, cracks=((-1.0, 1.0),)) -> tuple:
@@ -294,6 +410,21 @@ def with_error(field: PlaneField, coarser: PlaneField | None) -> PlaneField:
     return field._replace(u_error=du, sigma_error=ds, notes=notes)
 
 
+def face_shear_work(potentials_at, shear, scale: float, nu: float, far_sigma: float, radius: float,
+                    points: int = 800) -> float:
+    """``2 scale int_{1-r}^{1} psi u1,1 dx`` on the upper face (``sigma12 = scale psi``, ``psi = shear(x)``
+    square-root singular at the tip), the shear part of the faces' term of J (F15): ``u1,1`` from
+    the field at the upper face's limit, Gauss-Legendre in ``v`` with ``x = 1 - r v^2``."""
+    g, wts = np.polynomial.legendre.leggauss(points)
+    v = 0.5 * (g + 1.0)
+    x = 1.0 - radius * v * v
+    z = x + 1j * ABOVE
+    mu = 1.0 / (2.0 * (1.0 + nu))
+    *_, g11, _ = _gradients(z, np.full(x.shape, ABOVE), potentials_at(z), nu, far_sigma)
+    integrand = shear(x) * (g11 / (2.0 * mu)) * 2.0 * radius * v
+    return float(2.0 * scale * 0.5 * np.sum(wts * integrand))
+
+
 def contour_j(potentials_at, nu: float, far_sigma: float, radius: float, points: int = 800) -> float:
     """Rice's ``J = int_Gamma (w n1 - t . u,1) ds`` on the circle of ``radius`` about the tip
     ``x = 1``, from the lower face to the upper (docs/planefield.md, (F8)): ``w`` the strain energy
@@ -303,12 +434,10 @@ def contour_j(potentials_at, nu: float, far_sigma: float, radius: float, points:
     g, wts = np.polynomial.legendre.leggauss(points)
     theta, wts = math.pi * g, math.pi * wts
     z = 1.0 + radius * np.exp(1j * theta)
-    zv, dz, _ = potentials_at(z)
     y = z.imag
     mu = 1.0 / (2.0 * (1.0 + nu))
-    s11, s22, s12 = zv.real - y * dz.imag, zv.real + y * dz.imag + far_sigma, -y * dz.real
-    u11 = ((1.0 - 2.0 * nu) * zv.real - y * dz.imag) / (2.0 * mu) - nu * (1.0 + nu) * far_sigma
-    u21 = (2.0 * (1.0 - nu) * zv.imag - y * dz.real) / (2.0 * mu)
+    s11, s22, s12, g11, g21 = _gradients(z, y, potentials_at(z), nu, far_sigma)
+    u11, u21 = g11 / (2.0 * mu), g21 / (2.0 * mu)
     e22 = (1.0 - nu * nu) * s22 - nu * (1.0 + nu) * s11
     density = 0.5 * (s11 * u11 + s22 * e22 + 2.0 * s12 * (1.0 + nu) * s12)
     n1, n2 = np.cos(theta), np.sin(theta)

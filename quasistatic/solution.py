@@ -244,7 +244,7 @@ class Solution:
             said in the result's ``notes``.
         estimate : bool
             Also estimate the field's error: the difference from the same field at the method's
-            next coarser degree (one more solve; the convergence in the degree is exponential).
+            next coarser resolution (one more solve).
 
         Returns
         -------
@@ -253,10 +253,11 @@ class Solution:
             ``E``), ``deformed`` (the current positions), and, with ``estimate``, ``u_error`` and
             ``sigma_error`` (largest absolute error estimate per point).  The far field is uniaxial,
             ``sigma22 = sigma``, ``sigma11 = sigma12 = 0``, and the body at infinity is stretched by
-            it; under a face load there is none.  Models ``lefm`` (closed form) and ``constant``
-            (from its hp representation; another method's solution is solved again by hp at the
-            same tolerance); the curvature and Steigmann-Ogden models put a shear traction on the
-            faces, which one Westergaard function does not carry (not done yet).
+            it; under a face load there is none.  Models ``lefm`` (closed form), ``constant`` (from
+            its hp representation; another method's solution is solved again by hp at the same
+            tolerance) and ``curvature`` (from the weighted Chebyshev series, exact for it, with the
+            faces' shear as a second potential, docs/planefield.md (F10)-(F14); an hp or spline
+            solution is solved again by ``galerkin`` at the same tolerance).
         """
         from . import planefield
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
@@ -266,31 +267,51 @@ class Solution:
             out = planefield.field_from_potentials(x, y, planefield.griffith_potentials(self.params.sigma, z),
                                                    self.params.nu, far)
             return planefield.with_error(out, None)
-        if self.model != "constant":
-            raise NotImplementedError(f"the plane field of model {self.model!r}: its faces carry a shear traction, "
-                                      "which one Westergaard function does not carry (issue 28, not done yet)")
-        sol = self if self.method == "hp" else self._as_hp()
-        rep = sol.representation
-        out = planefield.field_from_potentials(x, y, planefield.hp_potentials(rep, self.params.zeta1, z),
-                                               self.params.nu, far)
-        if not estimate:
-            return planefield.with_error(out, None)
-        coarser = sol.resolve(max(rep.p - 4, 2))
-        other = planefield.field_from_potentials(x, y, planefield.hp_potentials(coarser.representation,
-                                                                                self.params.zeta1, z),
-                                                 self.params.nu, far)
-        return planefield.with_error(out, other)
+        sol, potentials = self._field_potentials()
+        coarser = sol.resolve(self._coarser_resolution(sol)).representation if estimate else None
+        return planefield.represented_field(x, y, potentials, sol.representation, coarser, self.params.nu, far)
 
-    def j_integral(self, radius: float, points: int = 800) -> dict:
+    def _field_potentials(self) -> tuple:
+        """The solution whose representation the field is taken from, and its potentials
+        ``(rep, z) -> (Z, Z', W[, Phi, Phi', phi])`` (:mod:`quasistatic.planefield`)."""
+        from . import planefield
+        p = self.params
+        if self.model == "constant":
+            sol = self if self.method == "hp" else self._as_hp()
+            return sol, lambda rep, z: planefield.hp_potentials(rep, p.zeta1, z)
+        if self.model == "curvature":
+            sol = self if self.method in ("spectral", "galerkin") else self._as_series()
+            shear = self.sign * p.gamma1
+            return sol, lambda rep, z: planefield.curvature_series_potentials(rep, p.zeta1, shear, p.nu, z)
+        raise NotImplementedError(f"the plane field of model {self.model!r} is not derived")
+
+    @staticmethod
+    def _coarser_resolution(sol) -> int:
+        """The resolution of the field's error estimate: the hp degree less 4 (exponential
+        convergence), half the terms of a weighted series (algebraic, ``K^-2`` for ``b0``)."""
+        res = sol.representation.resolution
+        return max(res - 4, 2) if sol.method == "hp" else max(res // 2, 4)
+
+    def j_integral(self, radius: float, points: int = 800, estimate: bool = True) -> dict:
         """Rice's J on the circle of ``radius`` (units of ``a``) about the tip ``x = 1``, from the
-        field (:func:`quasistatic.planefield.contour_j`), and the faces' part (docs/planefield.md, (F8)).
+        field (:func:`quasistatic.planefield.contour_j`), and the faces' part (docs/planefield.md, (F8), (F15)).
 
-        Path independence in the bulk with the faces' tractions between the contour and the tip
-        gives ``J_bulk(r) + (face part) = flux into the tip``.  LEFM: traction-free faces, ``J = G``.
-        The constant model: the strings' traction ``-gamma0 u2,11`` does work ``(gamma0/2) d(phi^2)``
-        per face along the segment, and the bulk flux at the tip is zero, so
-        ``J_bulk(r) + gamma0 phi(1 - r)^2 = gamma0 phi(1)^2`` (E3), for every ``r`` inside the
-        unloaded stretch by the tip.  Returns ``{"bulk", "faces", "total"}`` in units of ``E a``.
+        Path independence in the bulk, with the faces' tractions between the contour and the tip,
+        gives ``J_bulk(r) + 2 int_{1-r}^{1} (sigma12 u1,1 + sigma22 u2,1) dx = F``, the bulk flux into
+        the tip (:attr:`tip_energy_flux`).  ``faces`` is that integral plus the faces' own flux into
+        the tip, so ``total = bulk + faces`` is independent of ``r`` and equals ``G`` where the
+        model stores energy:
+
+        * LEFM: free faces, ``J = G``;
+        * constant: ``faces = gamma0 phi(1 - r)^2`` (the strings' work ``(gamma0/2) d(phi^2)`` per
+          face, and their flux ``gamma0 phi(1)^2``), ``total = G`` (E3);
+        * curvature: ``faces = gamma0 phi(1 - r)^2 + 2 s gamma1 int_{1-r}^{1} phi'' u1,1 dx``
+          (``u1,1`` from the field, Gauss-Legendre in ``v``, ``x = 1 - r v^2``), ``total = F`` (E8)
+          of the representation's own ``b0``.
+
+        Returns ``{"bulk", "faces", "total"}`` in units of ``E a``, and with ``estimate`` the
+        ``error`` of ``total``: its difference from the same J at the coarser resolution of
+        :meth:`field`'s estimate (0 for LEFM's closed form).
         """
         from . import planefield
         if not 0.0 < radius < 1.0:
@@ -308,14 +329,30 @@ class Solution:
         if self.model == "lefm":
             bulk = planefield.contour_j(lambda z: planefield.griffith_potentials(self.params.sigma, z),
                                         self.params.nu, far, radius, points)
-            return {"bulk": bulk, "faces": 0.0, "total": bulk}
-        if self.model != "constant":
-            raise NotImplementedError(f"J of model {self.model!r}: its plane field is not derived yet")
-        sol = self if self.method == "hp" else self._as_hp()
-        bulk = planefield.contour_j(lambda z: planefield.hp_potentials(sol.representation, self.params.zeta1, z),
-                                    self.params.nu, far, radius, points)
-        faces = self.params.gamma0 * float(sol.slope(np.array(1.0 - radius))) ** 2
-        return {"bulk": bulk, "faces": faces, "total": bulk + faces}
+            return {"bulk": bulk, "faces": 0.0, "total": bulk} | ({"error": 0.0} if estimate else {})
+        sol, potentials = self._field_potentials()
+
+        def parts(s) -> tuple[float, float]:
+            at = lambda z: potentials(s.representation, z)
+            bulk = planefield.contour_j(at, self.params.nu, far, radius, points)
+            faces = self.params.gamma0 * float(s.slope(np.array(1.0 - radius))) ** 2
+            if self.model == "curvature":
+                faces += planefield.face_shear_work(at, s.representation.shear, self.sign * self.params.gamma1,
+                                                    self.params.nu, far, radius)
+            return bulk, faces
+        bulk, faces = parts(sol)
+        out = {"bulk": bulk, "faces": faces, "total": bulk + faces}
+        if estimate:
+            out["error"] = abs(out["total"] - sum(parts(sol.resolve(self._coarser_resolution(sol)))))
+        return out
+
+    def _as_series(self) -> Solution:
+        """The curvature problem solved by the weighted Chebyshev series (``galerkin``) at this
+        solution's tolerance (its estimate), for the field."""
+        p = self.params
+        tol = max(self.error_estimate / max(abs(self.tip_curvature), 1e-300), 1e-12)
+        return self.solver(self.model, nu=p.nu, sigma=p.sigma, gamma0=p.gamma0, gamma1=p.gamma1,
+                           formulation=self.formulation, method="galerkin", tol=min(tol, 1e-6))
 
     def _as_hp(self) -> Solution:
         """The same problem solved by hp collocation at this solution's tolerance (its estimate)."""
@@ -619,6 +656,14 @@ class BodyForceSolution(Solution):
 
     def stress_ahead(self, x) -> np.ndarray:
         self._not_derived("the stress ahead of the tip")
+
+    def field(self, x, y, estimate: bool = True):
+        raise NotImplementedError("the plane field is not derived for the body-force model (Section 3.5): the "
+                                  "gap potential's body force acts in the bulk, whose field is then not the "
+                                  "Kolosov-Muskhelishvili one of the face data (docs/planefield.md)")
+
+    def j_integral(self, radius: float, points: int = 800, estimate: bool = True) -> dict:
+        self.field(None, None)
 
     def face_strain(self, x) -> np.ndarray:
         self._not_derived("the face strain u1,1")

@@ -110,6 +110,50 @@ class SteigmannOgdenSolution:
     def stress_ahead(self, x) -> np.ndarray:
         return self.representation.stress_ahead(x)
 
+    def field(self, x, y, estimate: bool = True):
+        """Displacement and stress anywhere in the plane, as :meth:`quasistatic.Solution.field`:
+        the Westergaard part of the opening and the faces' shear ``sigma12 = -C_s w'`` as a second
+        potential (:func:`quasistatic.planefield.steigmann_potentials`, docs/planefield.md (F13)),
+        exact for the series; the estimate is the difference from the series at half the terms."""
+        from . import planefield
+        coarser = self._coarser() if estimate else None
+        return planefield.represented_field(x, y, lambda rep, z: planefield.steigmann_potentials(rep, self.params, z),
+                                            self.representation, coarser, self.params.nu, self.params.sigma)
+
+    def _coarser(self) -> SteigmannOgdenSeries:
+        """The series at half the terms (the field's and J's estimates)."""
+        from .methods.steigmann_series import solve_series
+        return solve_series(self.params, max(self.resolution // 2, 4), method=self.method)[0]
+
+    def j_integral(self, radius: float, points: int = 800, estimate: bool = True) -> dict:
+        """Rice's J on the circle of ``radius`` about the tip, as :meth:`quasistatic.Solution.j_integral`.
+        The faces' term (F15) is in closed form from the face fields at ``x = 1 - r``:
+        ``2 int_{1-r}^{1} (sigma12 w + sigma22 phi) dx`` plus the surface flux ``S`` (S11) is
+        ``-2 b(1 - r) = C_s w^2 + gamma0 phi^2 + chi phi'^2 - 2 chi phi phi''`` (``+ 2 chi phi''(1) phi(1)``,
+        zero by (S3)), ``b`` the faces' configurational flux of (S11); so ``total = F + S = G`` (S10).
+        With ``estimate``, ``error``: the difference of ``total`` from the series at half the terms."""
+        if not 0.0 < radius < 1.0:
+            raise ValueError(f"radius must be in (0, 1) (the circle about the tip, inside the crack), got {radius!r}")
+        bulk, faces = self._j_parts(self.representation, radius, points)
+        out = {"bulk": bulk, "faces": faces, "total": bulk + faces}
+        if estimate:
+            out["error"] = abs(out["total"] - sum(self._j_parts(self._coarser(), radius, points)))
+        return out
+
+    def _j_parts(self, rep, radius: float, points: int) -> tuple[float, float]:
+        from numpy.polynomial import chebyshev as cheb
+
+        from . import planefield
+        p = self.params
+        bulk = planefield.contour_j(lambda z: planefield.steigmann_potentials(rep, p, z), p.nu, p.sigma, radius, points)
+        x = np.array([1.0 - radius, 1.0])
+        phi, dphi = rep.slope(x), rep.curvature(x)
+        ddphi = cheb.chebval(x, cheb.chebder(rep.a, 2))
+        w = rep.face_strain(x[:1])[0] if p.stretching else 0.0
+        faces = (p.stretching * w * w + p.gamma0 * phi[0] ** 2 + p.bending * dphi[0] ** 2
+                 - 2.0 * p.bending * phi[0] * ddphi[0] + 2.0 * p.bending * ddphi[1] * phi[1])
+        return float(bulk), float(faces)
+
     def faces(self, n: int = 201):
         """Current faces ``(X1, x1, x2_upper, x2_lower)`` on ``n`` tip-clustered points (3.3)."""
         big = reference_grid(n)

@@ -247,12 +247,13 @@ class WeightedChebyshev:
         """``H[phi''](x)``: ``sum c_n U_{n-1}(x)`` on the faces (3.46); for ``|x| > 1``
         ``-sum c_n (|x| - sqrt(x^2 - 1))^n / sqrt(x^2 - 1)`` (even in ``x``)."""
         x, th = self._theta(x)
+        ax = np.abs(x)
         with np.errstate(divide="ignore", invalid="ignore"):
             u = np.sin(np.multiply.outer(th, self.n)) / np.sin(th)[..., None]
             u = np.where(np.isfinite(u), u, self.n.astype(float))   # U_{n-1}(+-1) = n
-            ax = np.abs(x)
             root = np.sqrt(np.maximum(ax**2 - 1.0, 0.0))
-            out = -np.power.outer(1.0 / (ax + root), self.n) / root[..., None]     # (ax - root)^n
+            beyond = np.where(ax > 1.0, root, 1.0)                   # the faces' rows are not used
+            out = -np.power.outer(1.0 / (ax + beyond), self.n) / beyond[..., None]     # (ax - root)^n
         return np.where(ax <= 1.0, u @ self.c, out @ self.c)
 
     @property

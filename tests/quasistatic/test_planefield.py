@@ -138,15 +138,14 @@ def test_the_field_estimate_bounds_the_error_against_a_finer_solve(constant):
     assert np.all(np.abs(f.u - ref.u).max(axis=-1) <= f.u_error + 1e-14)
 
 
-def test_points_at_a_tip_are_nan_and_models_with_shear_faces_are_refused():
-    sol = solve("lefm", nu=NU, sigma=1.0)
+@pytest.mark.parametrize("model", ["lefm", "curvature"])
+def test_points_at_a_tip_are_nan_and_points_on_a_face_are_its_upper_limit_with_notes(model):
+    sol = (solve("lefm", nu=NU, sigma=1.0) if model == "lefm"
+           else solve("curvature", nu=NU, sigma=1.0, gamma0=0.1, gamma1=0.01, tol=1e-8))
     f = sol.field(np.array([1.0, 0.5, 2.0]), np.array([0.0, 0.0, 0.0]))
     assert np.isnan(f.sigma[0]).all() and np.isfinite(f.sigma[1:]).all()
     assert any("at a tip: NaN" in n for n in f.notes) and any("upper face" in n for n in f.notes)
     assert not sol.field(np.array([0.5]), np.array([0.3])).notes
-    curv = solve("curvature", nu=NU, sigma=1.0, gamma0=0.1, gamma1=0.01, tol=1e-8)
-    with pytest.raises(NotImplementedError, match="shear"):
-        curv.field(np.array([0.5]), np.array([0.5]))
 
 
 def test_the_compiled_and_numpy_fields_agree_to_rounding(constant, monkeypatch):

@@ -91,16 +91,44 @@ def test_bad_field_arguments_exit_2_with_one_line_naming_the_flag(griffith, tmp_
     assert not list(tmp_path.iterdir())
 
 
-def test_an_existing_output_is_kept_without_force_and_a_curvature_history_is_refused(griffith, tmp_path):
+def test_an_existing_output_is_kept_without_force(griffith, tmp_path):
     out = tmp_path / "f.nc"
     out.write_text("keep")
     p = cli("field", str(griffith), "--step", "1", "--netcdf", str(out))
     assert p.returncode == 2 and "--force" in p.stderr and out.read_text() == "keep"
-    hist = tmp_path / "curv.h5"
-    scene = load_scene(str(ROOT / "runs" / "nano_ccts.toml")).replace({"load.steps": 3, "load.stop": 0.001})
-    simulate(scene, out=str(hist))
-    p = cli("field", str(hist), "--step", "1", "--netcdf", str(tmp_path / "g.nc"))
-    assert p.returncode == 2 and "curvature" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("name", ["nano_ccts", "nano_so"])
+def test_the_field_of_a_curvature_or_steigmann_ogden_step_is_its_solutions_in_the_scenes_units(tmp_path, name):
+    """Faces with shear (docs/planefield.md (F13)): the step solved again at its half-length and
+    load, its field at grid points, dimensional (``sigma E``, lengths ``x a``)."""
+    import xarray as xr
+
+    from propagate.views.bodyfield import step_solution
+    scene = load_scene(str(ROOT / "runs" / f"{name}.toml")).replace({"load.steps": 3, "load.stop": 0.001})
+    hist = simulate(scene, out=str(tmp_path / "h.h5"))
+    p = cli("field", str(tmp_path / "h.h5"), "--step", "2", "--netcdf", str(tmp_path / "f.nc"), "--points", "40")
+    assert p.returncode == 0, p.stderr
+    a, load = float(hist.steps["half_length"][2]), float(hist.steps["load"][2])
+    sol = step_solution(scene, a, load)
+    with xr.open_dataset(tmp_path / "f.nc", engine="h5netcdf") as ds:
+        ix, iy = [3, 20, 36], [50, 60, 70]
+        x, y = ds["x"].values[ix], ds["y"].values[iy]
+        want = sol.field(x / a, y / a, estimate=False).sigma * scene.E
+        np.testing.assert_allclose(ds["sigma12"].values[iy, ix], want[..., 0, 1], rtol=1e-12, atol=1e-15 * scene.E)
+        np.testing.assert_allclose(ds["sigma22"].values[iy, ix], want[..., 1, 1], rtol=1e-12)
+
+
+def test_a_body_force_history_is_refused_in_one_line(tmp_path):
+    from propagate.scene import parse_scene
+    from tests.propagate.scene.test_scene_potentials import EXPO
+    from tests.propagate.scenes import CCTS
+    text = CCTS.replace('kind = "ccts"\nsigma_crit = 0.003', 'kind = "ccts"\nstress = "face"\nsigma_crit = 0.003')
+    text = text.replace("[crack]", f"[body_force]\npotential = {EXPO}\n[crack]").replace("tol = 1e-8", "tol = 1e-6")
+    simulate(parse_scene(text.replace("stop = 0.02\nsteps = 21", "stop = 0.004\nsteps = 2")), out=str(tmp_path / "b.h5"))
+    p = cli("field", str(tmp_path / "b.h5"), "--step", "1", "--netcdf", str(tmp_path / "g.nc"))
+    assert p.returncode == 2 and "body force" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "g.nc").exists()
 
 
 def test_the_field_of_a_step_of_several_cracks_is_their_solution_in_the_scenes_units(tmp_path):
