@@ -249,15 +249,23 @@ def face_load_solves(tol: float = 1e-10) -> list[dict]:
 
 def field_grid(n: int = 400, repeats: int = 3) -> list[dict]:
     """``Solution.field`` on an ``n x n`` grid over ``[-2, 2]^2`` (issue 28, :mod:`quasistatic.planefield`),
-    warm medians: LEFM (closed form) and the constant model (hp, ``gamma0 = 0.05``, ``tol = 1e-10``),
-    without and with the error estimate (which solves and evaluates once more at a coarser degree);
-    and the cost per point over a grid a quarter the size, to see it grow with the points alone."""
+    warm medians: LEFM (closed form), the constant model (hp, ``gamma0 = 0.05``, ``tol = 1e-10``), and
+    the faces with shear (docs/planefield.md (F10)-(F14)): the curvature model's series in both signs
+    (``gamma0 = 0.1``, ``gamma1 = 0.05``, default ``tol``) and the Steigmann-Ogden series
+    (``C_s = 0.1``, ``chi = 0.01``); without and with the error estimate (which solves and
+    evaluates once more at a coarser resolution); and the cost per point over a grid a quarter the
+    size, to see it grow with the points alone."""
     from quasistatic import solve
+    from quasistatic.solve import solve_steigmann_ogden
     x, y = np.meshgrid(np.linspace(-2.0, 2.0, n), np.linspace(-2.0, 2.0, n))
     xs, ys = x[: n // 2, : n // 2], y[: n // 2, : n // 2]
     rows = []
+    shear = {"nu": 0.3, "sigma": 1.0, "gamma0": 0.1}
     for name, sol in (("lefm", solve("lefm", nu=0.3, sigma=1.0)),
-                      ("constant (hp)", solve("constant", nu=0.3, sigma=1.0, gamma0=0.05, method="hp", tol=1e-10))):
+                      ("constant (hp)", solve("constant", nu=0.3, sigma=1.0, gamma0=0.05, method="hp", tol=1e-10)),
+                      ("curvature, consistent (galerkin)", solve("curvature", gamma1=0.05, **shear)),
+                      ("curvature, printed (galerkin)", solve("curvature", gamma1=0.05, formulation="printed", **shear)),
+                      ("steigmann-ogden (spectral)", solve_steigmann_ogden(stretching=0.1, bending=0.01, **shear))):
         sol.field(xs, ys, estimate=False)
         t = _median_time(lambda s=sol: s.field(x, y, estimate=False), repeats)
         small = _median_time(lambda s=sol: s.field(xs, ys, estimate=False), repeats)
