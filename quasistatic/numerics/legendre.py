@@ -156,14 +156,22 @@ def _jit_point():
 _JITTED: dict = {}
 
 
-def _jitted(func):
+def _jitted(func, parallel: bool = False):
     """``func`` compiled by numba (cached on disk) on first use, :func:`_q_point` compiled first so
-    that it calls the compiled one."""
+    that it calls the compiled one; with ``parallel`` its ``prange`` loop runs on the machine's
+    cores (numba's threads)."""
     if func.__name__ not in _JITTED:
         from numba import njit
         _jit_point()
-        _JITTED[func.__name__] = njit(cache=True)(func)
+        if parallel:
+            global prange
+            from numba import prange
+        _JITTED[func.__name__] = njit(cache=True, parallel=parallel)(func)
     return _JITTED[func.__name__]
+
+
+#: the loop over the points of :func:`_cauchy_loops` (numba's ``prange`` once compiled in parallel)
+prange = range
 
 
 def _compiled():
@@ -286,20 +294,24 @@ def cauchy_sums(w, h, pcoef, ucoef, mu_p, mu_u):
     ``sum_n (n + 1) mu_n w^-(n+2) / h`` by Horner, with ``ceil(39 / ln|w|) + 1`` terms (``mu_n`` the
     moments ``int f(s) s^n ds``, :data:`FAR_TERMS` of them).  ``pcoef``, ``ucoef``: ``(degree + 1,
     elements)``, ``mu_p``, ``mu_u``: ``(FAR_TERMS, elements)``.  Returns ``(3, points)``: the sums
-    for ``pcoef``, their ``z``-derivatives, the sums for ``ucoef``."""
-    return _jitted(_cauchy_loops)(np.ascontiguousarray(w), np.ascontiguousarray(h), np.ascontiguousarray(pcoef),
-                              np.ascontiguousarray(ucoef), np.ascontiguousarray(mu_p), np.ascontiguousarray(mu_u),
-                              math.log(FORWARD_GROWTH), _COMPLEX_EXTRA, _COMPLEX_DIGITS, FAR)
+    for ``pcoef``, their ``z``-derivatives, the sums for ``ucoef``.  The points are shared among
+    numba's threads; each point's sum runs over the elements in order, so the result does not
+    depend on the number of threads."""
+    return _jitted(_cauchy_loops, parallel=True)(
+        np.ascontiguousarray(w), np.ascontiguousarray(h), np.ascontiguousarray(pcoef), np.ascontiguousarray(ucoef),
+        np.ascontiguousarray(mu_p), np.ascontiguousarray(mu_u), math.log(FORWARD_GROWTH), _COMPLEX_EXTRA,
+        _COMPLEX_DIGITS, FAR)
 
 
 def _cauchy_loops(w, h, pcoef, ucoef, mu_p, mu_u, growth_log, extra, digits, far):
     kmax = pcoef.shape[0] - 1
     elements, points = w.shape
     out = np.zeros((3, points), dtype=np.complex128)
-    q = np.empty(kmax + 1, dtype=np.complex128)
-    for e in range(elements):
-        inv_h = 1.0 / h[e]
-        for j in range(points):
+    for j in prange(points):
+        q = np.empty(kmax + 1, dtype=np.complex128)
+        acc_p, acc_d, acc_u = 0j, 0j, 0j
+        for e in range(elements):
+            inv_h = 1.0 / h[e]
             wi = w[e, j]
             aw = abs(wi)
             if aw > far:
@@ -312,9 +324,9 @@ def _cauchy_loops(w, h, pcoef, ucoef, mu_p, mu_u, growth_log, extra, digits, far
                     sp = sp * v + mu_p[n, e]
                     sd = sd * v + (n + 1) * mu_p[n, e]
                     su = su * v + mu_u[n, e]
-                out[0, j] += -v * sp
-                out[1, j] += v * v * sd * inv_h
-                out[2, j] += -v * su
+                acc_p += -v * sp
+                acc_d += v * v * sd * inv_h
+                acc_u += -v * su
                 continue
             _q_point(wi, kmax, growth_log, extra, digits, q)
             sp = pcoef[0, e] * q[0]
@@ -324,9 +336,10 @@ def _cauchy_loops(w, h, pcoef, ucoef, mu_p, mu_u, growth_log, extra, digits, far
                 sp += pcoef[k, e] * q[k]
                 su += ucoef[k, e] * q[k]
                 sd += pcoef[k, e] * k * (wi * q[k] - q[k - 1]) / (wi * wi - 1.0)
-            out[0, j] += -2.0 * sp
-            out[1, j] += -2.0 * sd * inv_h
-            out[2, j] += -2.0 * su
+            acc_p += -2.0 * sp
+            acc_d += -2.0 * sd * inv_h
+            acc_u += -2.0 * su
+        out[0, j] = acc_p
+        out[1, j] = acc_d
+        out[2, j] = acc_u
     return out
-
-

@@ -186,3 +186,18 @@ def test_j_on_contours_of_every_radius_is_the_release_rate_with_the_strings_part
         assert js[0]["bulk"] < 0.5 * g and js[-1]["bulk"] - js[0]["bulk"] > 0.1 * g
     with pytest.raises(ValueError, match="radius"):
         sol.j_integral(0.7 if case in ("wedge", "patch") else 1.2)
+
+
+def test_the_field_is_bit_identical_on_one_thread_and_on_all(constant):
+    """The points of the Legendre sums are shared among numba's threads, each point summed over the
+    elements in order: one thread and all of them give the same bits."""
+    import numba
+    x, y = np.meshgrid(np.linspace(-1.5, 1.5, 41), np.linspace(-0.5, 0.5, 21))
+    both = constant.field(x, y, estimate=False)
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = constant.field(x, y, estimate=False)
+    finally:
+        numba.set_num_threads(threads)
+    assert np.array_equal(both.sigma, one.sigma, equal_nan=True) and np.array_equal(both.u, one.u, equal_nan=True)
