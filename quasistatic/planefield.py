@@ -410,6 +410,20 @@ def with_error(field: PlaneField, coarser: PlaneField | None) -> PlaneField:
     return field._replace(u_error=du, sigma_error=ds, notes=notes)
 
 
+def check_contour(load, radius: float) -> None:
+    """Refuse (ValueError) a circle about the tip that reaches the faces' load ``load`` (a scaled
+    face pattern, or None): J's faces' part holds only where the faces carry no applied traction."""
+    if load is None or load.kind == "remote":
+        return
+    if load.point_forces(1.0):
+        reach = max(t for t, _ in load.point_forces(1.0))
+    else:
+        reach = max((hi for lo, hi, p_lo, p_hi in load.pieces(1.0) if p_lo or p_hi), default=0.0)
+    if radius >= 1.0 - reach:
+        raise ValueError(f"radius {radius!r} reaches the load (it acts up to x = {reach:g}); take radius < "
+                         f"{1.0 - reach:g}")
+
+
 def face_shear_work(potentials_at, shear, scale: float, nu: float, far_sigma: float, radius: float,
                     points: int = 800) -> float:
     """``2 scale int_{1-r}^{1} psi u1,1 dx`` on the upper face (``sigma12 = scale psi``, ``psi = shear(x)``

@@ -318,14 +318,7 @@ class Solution:
             raise ValueError(f"radius must be in (0, 1) (the circle about the tip, inside the crack), got {radius!r}")
         load = getattr(self, "load", None)
         far = self.params.sigma if load is None else 0.0
-        if load is not None:
-            if load.point_forces(1.0):
-                reach = max(t for t, _ in load.point_forces(1.0))
-            else:
-                reach = max((hi for lo, hi, p_lo, p_hi in load.pieces(1.0) if p_lo or p_hi), default=0.0)
-            if radius >= 1.0 - reach:
-                raise ValueError(f"radius {radius!r} reaches the load (it acts up to x = {reach:g}); take radius < "
-                                 f"{1.0 - reach:g}")
+        planefield.check_contour(load, radius)
         if self.model == "lefm":
             bulk = planefield.contour_j(lambda z: planefield.griffith_potentials(self.params.sigma, z),
                                         self.params.nu, far, radius, points)

@@ -41,8 +41,9 @@ def step_solution(scene, a: float, load: float):
         return _shear_face_solution(scene, a, load)
     if scene.model == "lefm":
         if not remote:
-            raise FieldError("the field of LEFM under a face load is not derived yet (its closed forms are "
-                             "docs/loads.md); the constant model's is")
+            from quasistatic.loadfield import FaceLoadedGriffith
+            unit, scale = fl.scaled(a)
+            return FaceLoadedGriffith(nu=scene.nu, load=unit, factor=scale * load / scene.E)
         return solve("lefm", nu=scene.nu, sigma=load / scene.E)
     gamma0 = scene.gamma0 / (scene.E * a)
     kw = {"nu": scene.nu, "gamma0": gamma0, "tol": scene.tol, "terms": scene.terms}

@@ -167,3 +167,27 @@ def test_the_field_of_a_step_of_several_cracks_is_their_solution_in_the_scenes_u
         x, y = ds["x"].values[ix], ds["y"].values[iy]
         want = cell.field(x, y, estimate=False).sigma[..., 1, 1]
         np.testing.assert_allclose(ds["sigma22"].values[iy, ix], want, rtol=1e-7)
+
+
+def test_the_field_of_a_wedge_loaded_lefm_step_is_the_closed_form_ahead_and_on_the_faces(tmp_path):
+    """runs/wedge_lefm.toml: ``propagate field`` of a step under wedge forces fixed in the body
+    (docs/planefield.md (F16)-(F18)): ``sigma22`` ahead of the tip is (L12) at the step's half-length
+    and force, and ``u2`` on the faces the opening (L7), dimensional."""
+    import xarray as xr
+
+    scene = load_scene(str(ROOT / "runs" / "wedge_lefm.toml"))
+    hist = simulate(scene, out=str(tmp_path / "w.h5"))
+    step = int(hist.first_event("arrest").step) - 3
+    p = cli("field", str(tmp_path / "w.h5"), "--step", str(step), "--netcdf", str(tmp_path / "f.nc"), "--points", "60")
+    assert p.returncode == 0, p.stderr
+    a, force = float(hist.steps["half_length"][step]), float(hist.steps["load"][step])
+    unit, scale = scene.face_load.scaled(a)
+    with xr.open_dataset(tmp_path / "f.nc", engine="h5netcdf") as ds:
+        mid = ds.y.size // 2
+        x = ds.x.values
+        ahead = x > 1.001 * a
+        want = scale * force * unit.stress_ahead(1.0, x[ahead] / a)
+        np.testing.assert_allclose(ds.sigma22.values[mid, ahead], want, rtol=1e-10)
+        faces = np.abs(x) < 0.999 * a
+        opening = scale * force / scene.E * unit.opening(1.0, x[faces] / a, scene.nu) * a
+        np.testing.assert_allclose(ds.u2.values[mid, faces], opening, rtol=1e-9, atol=1e-15 * a)
