@@ -770,10 +770,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="vertical exaggeration of the faces in the recording (default: a power of ten "
                         "from the LEFM opening)")
     p.add_argument("--flush-steps", type=int, metavar="N",
-                   help="rows per history write transaction (default: the scene's output.flush_steps, 64)")
+                   help="rows per history write, one record of the journal NAME.journal (default: the scene's "
+                        "output.flush_steps, 64)")
     p.add_argument("--flush-seconds", type=float, metavar="T",
-                   help="longest time between history writes (default: output.flush_seconds, 2 s); a kill "
-                        "loses at most the unwritten batch, which --resume recomputes")
+                   help="longest time between history writes, and between folds of the journal into the HDF5 "
+                        "file (default: output.flush_seconds, 2 s); a kill loses at most the unwritten batch, "
+                        "which --resume recomputes")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p.set_defaults(func=cmd_run)

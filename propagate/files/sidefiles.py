@@ -1,4 +1,5 @@
-"""The files beside a history (``NAME.lock``, ``NAME.shadow``, ``NAME.prev``, ``NAME.new``) and the
+"""The files beside a history (``NAME.lock``, ``NAME.shadow``, ``NAME.prev``, ``NAME.new``,
+``NAME.journal``) and the
 outputs of a command are only ever regular files of the user who runs it.
 
 A symbolic link planted in their place (in a shared directory, say) would make a run write
@@ -15,7 +16,7 @@ import os
 import stat
 
 #: the companions of a history or sweep file ``NAME``
-SUFFIXES = (".lock", ".shadow", ".prev", ".new")
+SUFFIXES = (".lock", ".shadow", ".prev", ".new", ".journal")
 
 
 class SideFileError(ValueError):

@@ -149,8 +149,8 @@ SCHEMA: dict[str, dict[str, tuple]] = {
     },
     "output": {
         "profile_points": ((int,), 101, "points", "reference points per stored face profile (3..10001)"),
-        "flush_steps": ((int,), 64, "count", "history rows per write transaction (1..100000)"),
-        "flush_seconds": ((int, float), 2.0, "positive", "longest time between write transactions"),
+        "flush_steps": ((int,), 64, "count", "history rows per journal record (1..100000)"),
+        "flush_seconds": ((int, float), 2.0, "positive", "longest time between journal records and between folds into the HDF5 file"),
     },
 }
 

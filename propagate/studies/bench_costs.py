@@ -376,6 +376,17 @@ def long_run_memory(rows=(1000, 10000, 100000)) -> list[dict]:
     outputs), both with 21 profile points and the default flushes; the peak RSS sampled every 20 ms
     while the run writes (up to the read-back of the finished file, which holds every row by
     design), and the time."""
+    out = []
+    for mode, make in _long_scenes():
+        _peak_rss(make(50))                                 # warm: the imports and compiled kernels first
+        out += [{"mode": mode, **_peak_rss(make(n))} for n in rows]
+    return out
+
+
+def _long_scenes():
+    """The two long runs of issue 29: a quasi-static one (runs/nano_energy.toml on interpolated tip
+    states, ``crack.da`` for ``n`` rows) and a dynamic one (runs/nano_dynamic.toml with ``n``
+    outputs), both with 21 profile points."""
     from propagate.scene import load_scene
     energy = load_scene(os.path.join(RUNS, "nano_energy.toml"))
     dynamic = load_scene(os.path.join(RUNS, "nano_dynamic.toml"))
@@ -386,10 +397,47 @@ def long_run_memory(rows=(1000, 10000, 100000)) -> list[dict]:
 
     def in_time(n):
         return dynamic.replace({"dynamics.outputs": n, "output.profile_points": 21})
+    return (("quasi-static", quasi_static), ("dynamic", in_time))
+
+
+def history_write_scaling(rows: int = 20000) -> list[dict]:
+    """Issue 29, item 1: each long run of :func:`_long_scenes` to a history file, with
+    ``--flush-steps 8`` and with the defaults, against the same run in memory (one sitting); the
+    journal appends timed one by one (their mean in the first and the last quarter of the run) and
+    the folds into the HDF5 file counted and timed (propagate/files/journal.py)."""
+    from propagate.drivers.run import simulate
+    from propagate.files import journal, shadowfile
     out = []
-    for mode, make in (("quasi-static", quasi_static), ("dynamic", in_time)):
-        _peak_rss(make(50))                                 # warm: the imports and compiled kernels first
-        out += [{"mode": mode, **_peak_rss(make(n))} for n in rows]
+    for mode, make in _long_scenes():
+        simulate(make(50))                                   # warm
+        scene = make(rows)
+        t = time.perf_counter()
+        n = len(simulate(scene))
+        memory = time.perf_counter() - t
+        for flush in (8, None):
+            run = scene.replace({"output.flush_steps": flush}) if flush else scene
+            appends, folds = [], []
+            append, transaction = journal.Journal.append, shadowfile.ShadowedFile.transaction
+
+            def timed(log, func):
+                def wrapper(self, *args, **kw):
+                    t0 = time.perf_counter()
+                    result = func(self, *args, **kw)
+                    log.append(time.perf_counter() - t0)
+                    return result
+                return wrapper
+            with tempfile.TemporaryDirectory() as tmp, \
+                    mock.patch.object(journal.Journal, "append", timed(appends, append)), \
+                    mock.patch.object(shadowfile.ShadowedFile, "transaction", timed(folds, transaction)):
+                t = time.perf_counter()
+                simulate(run, out=os.path.join(tmp, "h.h5"))
+                wall = time.perf_counter() - t
+            q = max(len(appends) // 4, 1)
+            out.append({"mode": mode, "rows": n, "flush_steps": flush or "default", "in_memory_s": memory,
+                        "with_file_s": wall, "ratio": wall / memory, "appends": len(appends),
+                        "first_quarter_ms": 1e3 * statistics.fmean(appends[:q]),
+                        "last_quarter_ms": 1e3 * statistics.fmean(appends[-q:]),
+                        "folds": len(folds), "folds_s": sum(folds)})
     return out
 
 
@@ -461,7 +509,7 @@ def run_costs() -> dict:
     # BLAS rows leave the machine noisier for a while after them
     solve_rows, small = solve_overhead(), small_surface()
     return {"solve_overhead": solve_rows, "small_surface": small, "face_loads": face_load_solves(),
-            "field": field_grid(), "series_ahead": series_stress_ahead(), "collinear": collinear_solves(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(),
+            "field": field_grid(), "series_ahead": series_stress_ahead(), "collinear": collinear_solves(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(), "write_scaling": history_write_scaling(),
             "numba": numba_gains(),
             "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
             "cli": cli_solve_wall()}
@@ -533,6 +581,11 @@ def markdown(c: dict) -> str:
                      f"tip states interpolated in a / solved at every a | {r['interpolated_s']:.2f} s / "
                      f"{r['direct_s']:.2f} s, {r['interpolated_solves']} / {r['direct_solves']} static solves; "
                      f"G differs by at most {r['largest_relative_difference']:.1e} relative |")
+    for r in c.get("write_scaling", []):
+        lines.append(f"| {r['mode']} run of {r['rows']} rows, flush_steps {r['flush_steps']}: time to a history file / "
+                     f"in memory (target 1.2x) | {r['ratio']:.2f}x ({r['with_file_s']:.2f} s / {r['in_memory_s']:.2f} s); "
+                     f"{r['appends']} journal appends of {r['first_quarter_ms']:.3f} ms in the first quarter, "
+                     f"{r['last_quarter_ms']:.3f} ms in the last; {r['folds']} folds into the file, {r['folds_s']:.2f} s |")
     for r in c.get("memory", []):
         lines.append(f"| {r.get('mode', 'quasi-static')} run of {r['rows']} rows to a history file: peak RSS while it writes | "
                      f"{r['peak_rss_mib']:.0f} MiB (+{r['growth_mib']:.0f} MiB over the start), {r['wall_s']:.1f} s |")

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 from propagate.cli import main
 from propagate.drivers.run import resume, simulate
-from propagate.files.history import PROFILE_FIELDS, load
+from propagate.files.history import PROFILE_FIELDS, HistoryError, load
 from propagate.physics.kinetics import TipMotion
 from propagate.physics.tipstates import StaticTips, TipStateInterpolant
 from propagate.physics.waves import rayleigh_function, wave_speeds
@@ -333,10 +333,9 @@ def test_sigkill_mid_dynamic_run_then_resume_is_bit_for_bit(tmp_path):
     deadline = time.time() + 120
     while time.time() < deadline and proc.poll() is None:
         try:
-            with h5py.File(out, "r") as f:
-                if f["steps/step"].shape[0] >= 320:       # past initiation (row 260)
-                    break
-        except (OSError, KeyError):
+            if len(load(str(out))) >= 320:                # past initiation (row 260): file and journal
+                break
+        except (OSError, KeyError, HistoryError):
             pass
         time.sleep(0.005)
     proc.send_signal(signal.SIGKILL)

@@ -100,8 +100,9 @@ LEAVES = (0, 4096, 40_000, 300_000, 900_000)
 @pytest.mark.slow
 @pytest.mark.parametrize("nocheck", ["", "1"], ids=["space-check", "reservation-and-hdf5"])
 def test_a_history_on_a_full_disk_exits_4_keeping_only_whole_files(inputs, disk, nocheck):
-    """Creation, the lock and the transactions, and a resume: every failure is exit 4 and one line;
-    only the history itself is left, whole (its rows are the reference's), and never a companion."""
+    """Creation, the lock, the journal and the transactions, and a resume: every failure is exit 4
+    and one line; only the history is left, whole, with at most its journal (the rows that did not
+    fit into the file, which the readers and --resume take): their rows are the reference's."""
     ref = load(str(inputs / "src.h5"))
     failures = 0
     for leave in LEAVES:
@@ -115,7 +116,7 @@ def test_a_history_on_a_full_disk_exits_4_keeping_only_whole_files(inputs, disk,
                 ["run", str(inputs / "long.toml"), "--out", str(out)]
             p = run_cli(*args, "--quiet", "--flush-steps", "4", env={"NOCHECK": nocheck})
             failures += assert_exit_4_or_done(p)
-            assert stray(mnt, []) in ([], ["h.h5"]), (how, leave, stray(mnt, []))
+            assert stray(mnt, []) in ([], ["h.h5"], ["h.h5", "h.h5.journal"]), (how, leave, stray(mnt, []))
             if out.exists():
                 hist = load(str(out))
                 n = len(hist)

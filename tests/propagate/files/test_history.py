@@ -32,10 +32,10 @@ def reference(tmp_path_factory):
 
 
 def _stored_steps(path) -> int:
+    """Rows stored so far, in the file and its journal (what the readers see)."""
     try:
-        with h5py.File(path, "r") as f:
-            return int(f["steps/step"].shape[0])
-    except (OSError, KeyError):
+        return len(load(str(path)))
+    except (OSError, KeyError, HistoryError):
         return 0
 
 
@@ -58,9 +58,10 @@ def test_history_layout_has_units_and_format(reference):
 @pytest.mark.parametrize("seed,batch", [(1, 1), (2, 3), (3, 16)])
 def test_sigkill_leaves_plain_h5py_file_with_complete_steps_and_resume_is_bit_for_bit(
         reference, tmp_path, seed, batch):
-    """Killed anywhere (during a step's compute or inside a transaction); the file holds whole
-    batches of ``--flush-steps`` rows (the time limit set out of reach), equal to the
-    uninterrupted run's, and --resume recomputes the lost batch bit for bit."""
+    """Killed anywhere (during a step's compute, a journal append or a fold); the file opens with
+    plain h5py and holds a prefix of the run, and with its journal whole batches of
+    ``--flush-steps`` rows (the time limit set out of reach), equal to the uninterrupted run's;
+    --resume folds the journal and recomputes the lost batch bit for bit."""
     scene, ref = reference
     out = tmp_path / "run.h5"
     rng = np.random.default_rng(seed)
@@ -79,14 +80,19 @@ def test_sigkill_leaves_plain_h5py_file_with_complete_steps_and_resume_is_bit_fo
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     with h5py.File(out, "r") as f:                      # plain h5py, no special flags
-        n = f["steps/step"].shape[0]
-        assert np.array_equal(f["steps/step"][...], np.arange(n))
+        m = f["steps/step"].shape[0]
+        assert np.array_equal(f["steps/step"][...], np.arange(m))
         for k in STEP_FIELDS:
-            assert f["steps"][k].shape == (n,)
-        assert f["profiles/opening"].shape[0] == n
-        assert np.all(f["events"]["step"][...] < n)
+            assert f["steps"][k].shape == (m,)
+        assert f["profiles/opening"].shape[0] == m
+        assert np.all(f["events"]["step"][...] < m)
         for k in STEP_FIELDS:                           # what is there equals the uninterrupted run
-            assert np.array_equal(f["steps"][k][...], ref.steps[k][:n]), k
+            assert np.array_equal(f["steps"][k][...], ref.steps[k][:m]), k
+    stored = load(str(out))                             # the file and its journal
+    n = len(stored)
+    assert m <= n and m % batch == 0
+    for k in STEP_FIELDS:
+        assert np.array_equal(stored.steps[k], ref.steps[k][:n]), k
     assert 0 < n < len(ref), "kill landed outside the run; widen the scene"
     assert n % batch == 0, (n, batch)                    # the batch of the kill is lost, whole
     p = cli("run", "--resume", str(out), "--quiet")
