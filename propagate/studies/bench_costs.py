@@ -332,6 +332,50 @@ def collinear_solves(counts=(1, 2, 4, 8), tol: float = 1e-8) -> list[dict]:
     return rows
 
 
+_DYNAMIC_CRACKS = """
+name = "bench_cracks_in_time"
+[material]
+E = 1.0
+nu = 0.25
+{cracks}
+[load]
+rate = 0.001
+duration = 45.0
+[criterion]
+kind = "griffith"
+gamma_s = 0.001
+[stop]
+max_half_length = 1.6
+[dynamics]
+mode = "dynamic"
+density = 1.0
+mobility = 10.0
+outputs = 31
+[output]
+profile_points = 11
+"""
+
+
+def collinear_dynamics(counts=(1, 2, 4), repeats: int = 3) -> list[dict]:
+    """The dynamic driver of several cracks (issue 27, one equation of motion per tip;
+    propagate/drivers/collinear_dynamic.py): ``n`` equal LEFM cracks 20 apart under a ramped far
+    field, each growing as one crack does, 31 outputs, warm medians; ``n = 1`` is a one-entry
+    ``[[crack]]`` list, which the one-crack driver runs on its tip-state interpolants.  The time
+    against one crack's and that ratio over ``n^2``: each evaluation of the equations of motion
+    asks the static problem of all the cracks (a cache keeps the last configurations)."""
+    from propagate.drivers.run import simulate
+    from propagate.scene import parse_scene
+    rows, base = [], None
+    for n in counts:
+        cracks = "".join(f"[[crack]]\ncentre = {20.0 * i}\na0 = 1.0\n" for i in range(n))
+        scene = parse_scene(_DYNAMIC_CRACKS.format(cracks=cracks))
+        hist = simulate(scene)
+        t = _median_time(lambda sc=scene: simulate(sc), repeats)
+        base = t if base is None else base
+        rows.append({"cracks": n, "outputs": len(hist), "warm_s": t, "ratio": t / base, "over_n2": t / base / n**2})
+    return rows
+
+
 def interpolated_growth(increments=(100, 1000, 10000)) -> list[dict]:
     """A quasi-static growth run (runs/nano_energy.toml, the constant model) with its tip states
     solved at every half-length (``numerics.tip_states = "direct"``) and interpolated in ``a``
@@ -509,7 +553,7 @@ def run_costs() -> dict:
     # BLAS rows leave the machine noisier for a while after them
     solve_rows, small = solve_overhead(), small_surface()
     return {"solve_overhead": solve_rows, "small_surface": small, "face_loads": face_load_solves(),
-            "field": field_grid(), "series_ahead": series_stress_ahead(), "collinear": collinear_solves(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(), "write_scaling": history_write_scaling(),
+            "field": field_grid(), "series_ahead": series_stress_ahead(), "collinear": collinear_solves(), "collinear_dynamics": collinear_dynamics(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(), "write_scaling": history_write_scaling(),
             "numba": numba_gains(),
             "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
             "cli": cli_solve_wall()}
@@ -581,6 +625,9 @@ def markdown(c: dict) -> str:
                      f"tip states interpolated in a / solved at every a | {r['interpolated_s']:.2f} s / "
                      f"{r['direct_s']:.2f} s, {r['interpolated_solves']} / {r['direct_solves']} static solves; "
                      f"G differs by at most {r['largest_relative_difference']:.1e} relative |")
+    for r in c.get("collinear_dynamics", []):
+        lines.append(f"| dynamic run of {r['cracks']} LEFM crack(s) 20 apart, {r['outputs']} outputs: time / one crack's | "
+                     f"{r['ratio']:.1f}x ({r['warm_s']:.2f} s; {r['over_n2']:.2f}x n^2) |")
     for r in c.get("write_scaling", []):
         lines.append(f"| {r['mode']} run of {r['rows']} rows, flush_steps {r['flush_steps']}: time to a history file / "
                      f"in memory (target 1.2x) | {r['ratio']:.2f}x ({r['with_file_s']:.2f} s / {r['in_memory_s']:.2f} s); "
