@@ -1091,11 +1091,13 @@ def _journal_batches(path: str, n: int, steps: dict, prof: dict, meta: dict) -> 
             continue                                  # folded already (a kill between fold and reset)
         if n0 != n or not np.array_equal(batch["step"], np.arange(n, n + len(batch["step"]))):
             break
-        missing = [k for k in steps if k not in batch["steps"]] + [
-            k for k in prof if k not in ("x", "ahead_r") and k not in batch["profiles"]]
-        if missing:
+        theirs = {**batch["steps"], **batch["profiles"]}
+        ours = {k: v for k, v in {**steps, **prof}.items() if k not in ("x", "ahead_r")}
+        wrong = [k for k, v in ours.items() if k not in theirs or theirs[k].shape[1:] != v.shape[1:]
+                 or (theirs[k].dtype.kind == "f") != (v.dtype.kind == "f")]
+        if wrong:
             raise HistoryError(f"{path}: its journal {journal.journal_path(path)} does not match the file "
-                               f"(no column {missing[0]!r}); nothing was changed")
+                               f"(column {wrong[0]!r} missing or of another shape or type); nothing was changed")
         batch["event_rows"] = event_rows
         batch["events"] = (np.array([tuple(e) for e in event_rows], dtype=_event_dtype()) if event_rows else None)
         batch["wall"] = wall

@@ -9,6 +9,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from propagate.drivers.run import simulate
 from propagate.files import journal
@@ -110,13 +111,19 @@ def test_another_runs_journal_is_ignored_and_removed_by_a_new_run(tmp_path):
     assert not os.path.exists(out + ".journal") and len(load(out)) == len(simulate(shorter))
 
 
-def test_a_journal_that_does_not_match_its_file_is_refused_in_one_line(tmp_path):
+@pytest.mark.parametrize("how", ["missing column", "other profile width", "other type"])
+def test_a_journal_that_does_not_match_its_file_is_refused_in_one_line(tmp_path, how):
     scene = parse_scene(CCTS)
     out = _journal_only_copy(tmp_path, scene, "h.h5")
     hist = load(out)
     records = journal.read(out, hist.meta["journal_id"])
     n0, b, _, wall = records[0]
-    del b["steps"]["load"]
+    if how == "missing column":
+        del b["steps"]["load"]
+    elif how == "other profile width":
+        b["profiles"]["opening"] = b["profiles"]["opening"][:, :-1].copy()
+    else:
+        b["steps"]["load"] = b["steps"]["load"].astype(np.int64)
     b["events"] = None
     with open(out + ".journal", "wb") as fh:
         fh.write(journal.encode(n0, b, wall, hist.meta["journal_id"]))
