@@ -32,11 +32,18 @@ def reference(tmp_path_factory):
 
 
 def _stored_steps(path) -> int:
-    """Rows stored so far, in the file and its journal (what the readers see)."""
+    """Rows stored so far, in the file and the journal records that continue it (what the readers
+    see), counted cheaply: the polling must keep up with the run."""
+    from propagate.files import journal
     try:
-        return len(load(str(path)))
-    except (OSError, KeyError, HistoryError):
+        with h5py.File(path, "r", locking=False) as f:
+            n, journal_id = int(f["steps/step"].shape[0]), f.attrs.get("journal_id")
+    except (OSError, KeyError):
         return 0
+    for n0, batch, _, _ in journal.read(str(path), journal_id.decode() if isinstance(journal_id, bytes) else journal_id):
+        if n0 == n:
+            n += len(batch["step"])
+    return n
 
 
 def _assert_same(a, b):
@@ -70,7 +77,9 @@ def test_sigkill_leaves_plain_h5py_file_with_complete_steps_and_resume_is_bit_fo
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     # a random point inside the run: once a random number of steps is stored, plus a random
     # fraction of a step's time (so the kill lands anywhere in a step's compute or write)
-    target = int(rng.integers(1, len(ref) - 1))
+    # (a step takes about 2 ms now that a batch is a journal append, so the target leaves the
+    # last 40 steps for the polling's latency and the random delay below)
+    target = int(rng.integers(1, len(ref) - 40))
     deadline = time.time() + 120
     while time.time() < deadline and proc.poll() is None:
         if out.exists() and _stored_steps(out) >= target:
