@@ -331,9 +331,9 @@ def shear_potentials(z: np.ndarray, s: np.ndarray, zeta: np.ndarray, weights: np
     return -c_tau / (1.0 + kappa), -d_tau / (1.0 + kappa), -sums[2] / (1.0 + kappa)
 
 
-def _gradients(z, y, potentials, nu: float, far_sigma: float) -> tuple:
+def _gradients(y, potentials, nu: float, far_sigma: float) -> tuple:
     """``(s11, s22, s12, 2 mu u1,1, 2 mu u2,1)`` from (F1)-(F2) and, with six potentials, the
-    shear part (F14) (``y = Im z``)."""
+    shear part (F14), at points of height ``y``."""
     zv, dz = potentials[0], potentials[1]
     kappa = 3.0 - 4.0 * nu
     s11 = zv.real - y * dz.imag
@@ -359,7 +359,7 @@ def field_from_potentials(x, y, potentials, nu: float, far_sigma: float) -> Plan
     pots = [np.asarray(v).reshape(shape) for v in potentials]
     zv, wv = pots[0], pots[2]
     mu = 1.0 / (2.0 * (1.0 + nu))
-    s11, s22, s12, _, _ = _gradients(x + 1j * y, y, pots, nu, far_sigma)
+    s11, s22, s12, _, _ = _gradients(y, pots, nu, far_sigma)
     u1 = ((1.0 - 2.0 * nu) * wv.real - y * zv.imag) / (2.0 * mu) - nu * (1.0 + nu) * far_sigma * x
     u2 = (2.0 * (1.0 - nu) * wv.imag - y * zv.real) / (2.0 * mu) + (1.0 - nu * nu) * far_sigma * y
     if len(pots) > 3:
@@ -411,17 +411,19 @@ def with_error(field: PlaneField, coarser: PlaneField | None) -> PlaneField:
 
 
 def check_contour(load, radius: float) -> None:
-    """Refuse (ValueError) a circle about the tip that reaches the faces' load ``load`` (a scaled
-    face pattern, or None): J's faces' part holds only where the faces carry no applied traction."""
-    if load is None or load.kind == "remote":
-        return
-    if load.point_forces(1.0):
-        reach = max(t for t, _ in load.point_forces(1.0))
-    else:
-        reach = max((hi for lo, hi, p_lo, p_hi in load.pieces(1.0) if p_lo or p_hi), default=0.0)
-    if radius >= 1.0 - reach:
-        raise ValueError(f"radius {radius!r} reaches the load (it acts up to x = {reach:g}); take radius < "
-                         f"{1.0 - reach:g}")
+    """Refuse (ValueError) a circle about the tip that leaves the crack's span (``0 < radius < 1``)
+    or reaches the faces' load ``load`` (a scaled face pattern, or None): J's faces' part holds only
+    where the faces carry no applied traction."""
+    if load is not None and load.kind != "remote":
+        if load.point_forces(1.0):
+            reach = max(t for t, _ in load.point_forces(1.0))
+        else:
+            reach = max((hi for lo, hi, p_lo, p_hi in load.pieces(1.0) if p_lo or p_hi), default=0.0)
+        if radius >= 1.0 - reach:
+            raise ValueError(f"radius {radius!r} reaches the load (it acts up to x = {reach:g}); take radius < "
+                             f"{1.0 - reach:g}")
+    if not 0.0 < radius < 1.0:
+        raise ValueError(f"radius must be in (0, 1) (the circle about the tip, inside the crack), got {radius!r}")
 
 
 def face_shear_work(potentials_at, shear, scale: float, nu: float, far_sigma: float, radius: float,
@@ -434,7 +436,7 @@ def face_shear_work(potentials_at, shear, scale: float, nu: float, far_sigma: fl
     x = 1.0 - radius * v * v
     z = x + 1j * ABOVE
     mu = 1.0 / (2.0 * (1.0 + nu))
-    *_, g11, _ = _gradients(z, np.full(x.shape, ABOVE), potentials_at(z), nu, far_sigma)
+    *_, g11, _ = _gradients(np.full(x.shape, ABOVE), potentials_at(z), nu, far_sigma)
     integrand = shear(x) * (g11 / (2.0 * mu)) * 2.0 * radius * v
     return float(2.0 * scale * 0.5 * np.sum(wts * integrand))
 
@@ -450,7 +452,7 @@ def contour_j(potentials_at, nu: float, far_sigma: float, radius: float, points:
     z = 1.0 + radius * np.exp(1j * theta)
     y = z.imag
     mu = 1.0 / (2.0 * (1.0 + nu))
-    s11, s22, s12, g11, g21 = _gradients(z, y, potentials_at(z), nu, far_sigma)
+    s11, s22, s12, g11, g21 = _gradients(y, potentials_at(z), nu, far_sigma)
     u11, u21 = g11 / (2.0 * mu), g21 / (2.0 * mu)
     e22 = (1.0 - nu * nu) * s22 - nu * (1.0 + nu) * s11
     density = 0.5 * (s11 * u11 + s22 * e22 + 2.0 * s12 * (1.0 + nu) * s12)

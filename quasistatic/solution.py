@@ -261,19 +261,20 @@ class Solution:
         """
         from . import planefield
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        z = planefield.points(x, y)
         far = self.params.sigma if getattr(self, "load", None) is None else 0.0
         if self.model == "lefm":
-            out = planefield.field_from_potentials(x, y, planefield.griffith_potentials(self.params.sigma, z),
-                                                   self.params.nu, far)
+            out = planefield.field_from_potentials(
+                x, y, planefield.griffith_potentials(self.params.sigma, planefield.points(x, y)), self.params.nu, far)
             return planefield.with_error(out, None)
-        sol, potentials = self._field_potentials()
-        coarser = sol.resolve(self._coarser_resolution(sol)).representation if estimate else None
+        sol, potentials = self._field_source
+        coarser = self._field_coarser.representation if estimate else None
         return planefield.represented_field(x, y, potentials, sol.representation, coarser, self.params.nu, far)
 
-    def _field_potentials(self) -> tuple:
+    @cached_property
+    def _field_source(self) -> tuple:
         """The solution whose representation the field is taken from, and its potentials
-        ``(rep, z) -> (Z, Z', W[, Phi, Phi', phi])`` (:mod:`quasistatic.planefield`)."""
+        ``(rep, z) -> (Z, Z', W[, Phi, Phi', phi])`` (:mod:`quasistatic.planefield`); solved again
+        (hp, or the series) once per solution, however many fields and contours are asked of it."""
         from . import planefield
         p = self.params
         if self.model == "constant":
@@ -285,12 +286,14 @@ class Solution:
             return sol, lambda rep, z: planefield.curvature_series_potentials(rep, p.zeta1, shear, p.nu, z)
         raise NotImplementedError(f"the plane field of model {self.model!r} is not derived")
 
-    @staticmethod
-    def _coarser_resolution(sol) -> int:
-        """The resolution of the field's error estimate: the hp degree less 4 (exponential
-        convergence), half the terms of a weighted series (algebraic, ``K^-2`` for ``b0``)."""
+    @cached_property
+    def _field_coarser(self) -> Solution:
+        """The field's source solved at the resolution of the estimate (once per solution): the hp
+        degree less 4 (exponential convergence), half the terms of a weighted series (algebraic,
+        ``K^-2`` for ``b0``)."""
+        sol = self._field_source[0]
         res = sol.representation.resolution
-        return max(res - 4, 2) if sol.method == "hp" else max(res // 2, 4)
+        return sol.resolve(max(res - 4, 2) if sol.method == "hp" else max(res // 2, 4))
 
     def j_integral(self, radius: float, points: int = 800, estimate: bool = True) -> dict:
         """Rice's J on the circle of ``radius`` (units of ``a``) about the tip ``x = 1``, from the
@@ -314,8 +317,6 @@ class Solution:
         :meth:`field`'s estimate (0 for LEFM's closed form).
         """
         from . import planefield
-        if not 0.0 < radius < 1.0:
-            raise ValueError(f"radius must be in (0, 1) (the circle about the tip, inside the crack), got {radius!r}")
         load = getattr(self, "load", None)
         far = self.params.sigma if load is None else 0.0
         planefield.check_contour(load, radius)
@@ -323,7 +324,7 @@ class Solution:
             bulk = planefield.contour_j(lambda z: planefield.griffith_potentials(self.params.sigma, z),
                                         self.params.nu, far, radius, points)
             return {"bulk": bulk, "faces": 0.0, "total": bulk} | ({"error": 0.0} if estimate else {})
-        sol, potentials = self._field_potentials()
+        sol, potentials = self._field_source
 
         def parts(s) -> tuple[float, float]:
             at = lambda z: potentials(s.representation, z)
@@ -336,7 +337,7 @@ class Solution:
         bulk, faces = parts(sol)
         out = {"bulk": bulk, "faces": faces, "total": bulk + faces}
         if estimate:
-            out["error"] = abs(out["total"] - sum(parts(sol.resolve(self._coarser_resolution(sol)))))
+            out["error"] = abs(out["total"] - sum(parts(self._field_coarser)))
         return out
 
     def _as_series(self) -> Solution:
@@ -650,13 +651,17 @@ class BodyForceSolution(Solution):
     def stress_ahead(self, x) -> np.ndarray:
         self._not_derived("the stress ahead of the tip")
 
-    def field(self, x, y, estimate: bool = True):
+    @property
+    def _field_source(self) -> tuple:
         raise NotImplementedError("the plane field is not derived for the body-force model (Section 3.5): the "
                                   "gap potential's body force acts in the bulk, whose field is then not the "
                                   "Kolosov-Muskhelishvili one of the face data (docs/planefield.md)")
 
+    def field(self, x, y, estimate: bool = True):
+        return self._field_source
+
     def j_integral(self, radius: float, points: int = 800, estimate: bool = True) -> dict:
-        self.field(None, None)
+        return self._field_source
 
     def face_strain(self, x) -> np.ndarray:
         self._not_derived("the face strain u1,1")

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -116,12 +117,13 @@ class SteigmannOgdenSolution:
         potential (:func:`quasistatic.planefield.steigmann_potentials`, docs/planefield.md (F13)),
         exact for the series; the estimate is the difference from the series at half the terms."""
         from . import planefield
-        coarser = self._coarser() if estimate else None
+        coarser = self._coarser if estimate else None
         return planefield.represented_field(x, y, lambda rep, z: planefield.steigmann_potentials(rep, self.params, z),
                                             self.representation, coarser, self.params.nu, self.params.sigma)
 
+    @cached_property
     def _coarser(self) -> SteigmannOgdenSeries:
-        """The series at half the terms (the field's and J's estimates)."""
+        """The series at half the terms (the field's and J's estimates; solved once per solution)."""
         from .methods.steigmann_series import solve_series
         return solve_series(self.params, max(self.resolution // 2, 4), method=self.method)[0]
 
@@ -132,12 +134,12 @@ class SteigmannOgdenSolution:
         ``-2 b(1 - r) = C_s w^2 + gamma0 phi^2 + chi phi'^2 - 2 chi phi phi''`` (``+ 2 chi phi''(1) phi(1)``,
         zero by (S3)), ``b`` the faces' configurational flux of (S11); so ``total = F + S = G`` (S10).
         With ``estimate``, ``error``: the difference of ``total`` from the series at half the terms."""
-        if not 0.0 < radius < 1.0:
-            raise ValueError(f"radius must be in (0, 1) (the circle about the tip, inside the crack), got {radius!r}")
+        from . import planefield
+        planefield.check_contour(None, radius)
         bulk, faces = self._j_parts(self.representation, radius, points)
         out = {"bulk": bulk, "faces": faces, "total": bulk + faces}
         if estimate:
-            out["error"] = abs(out["total"] - sum(self._j_parts(self._coarser(), radius, points)))
+            out["error"] = abs(out["total"] - sum(self._j_parts(self._coarser, radius, points)))
         return out
 
     def _j_parts(self, rep, radius: float, points: int) -> tuple[float, float]:

@@ -597,7 +597,7 @@ class HDF5Writer:
         batch = _batch(rows, profiles, events)
         batch["wall"] = wall
         try:
-            self._journal.append(self.n, batch, wall)
+            self._journal.append(self.n, batch)
         except OSError as exc:
             self.failed = True
             from .shadowfile import _reason

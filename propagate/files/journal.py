@@ -148,10 +148,10 @@ class Journal:
             self._fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_APPEND | os.O_NOFOLLOW, 0o644)
         return self._fd
 
-    def append(self, n0: int, batch: dict, wall: float) -> None:
-        """Append one record; on a failure (a full disk) the journal is cut back to what it held and
-        the ``OSError`` raised."""
-        record = encode(n0, batch, wall, self.journal_id)
+    def append(self, n0: int, batch: dict) -> None:
+        """Append one record of ``batch`` (with its ``wall`` time); on a failure (a full disk) the
+        journal is cut back to what it held and the ``OSError`` raised."""
+        record = encode(n0, batch, batch["wall"], self.journal_id)
         fd = self._open()
         size = os.fstat(fd).st_size
         try:

@@ -123,4 +123,7 @@ def test_j_on_circles_inside_the_free_stretch_is_irwins_g_and_a_circle_reaching_
         assert g.j_integral(r)["total"] == pytest.approx(g.energy_release_rate, rel=rel)
     with pytest.raises(ValueError, match="reaches the load"):
         g.j_integral(1.0 - reach + 0.01)
+    for bad in (0.0, -0.1):
+        with pytest.raises(ValueError, match=r"radius must be in \(0, 1\)"):
+            g.j_integral(bad)
     assert g.energy_release_rate == pytest.approx((1 - NU**2) * (2.0 * LOADS[name].k1(1.0)) ** 2, rel=1e-15)
