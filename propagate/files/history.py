@@ -483,7 +483,8 @@ def _event_dtype():
 FLUSH_STEPS = 64          #: default rows per transaction (``output.flush_steps``)
 FLUSH_SECONDS = 2.0       #: default longest time between transactions (``output.flush_seconds``)
 #: the journal is folded into the HDF5 file once it holds this many rows (the batches kept in
-#: memory until then: a few MiB)
+#: memory until then, a bound that does not grow with the run: 3.5 MiB at 21 profile points,
+#: about 13 MiB at 101)
 FOLD_ROWS = 4096
 #: profile rows per HDF5 chunk: a fold writes hundreds of rows at once, and gzip then works on
 #: fewer, larger chunks (a quarter less time than 16 rows, and 5 % smaller)
