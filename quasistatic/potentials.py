@@ -321,9 +321,31 @@ def _theta_nb(kind, p0, p1, p2, n2, core, end, shift, breaks, nodes, weights, rh
 
 
 @njit(cache=True)
+def _moment_nb(kind, p0, p1, p2, n2, core, end, shift, breaks, nodes, weights, s):
+    """``int_0^s rho Theta(rho) drho``, piecewise between the breakpoints (the sine map per piece)."""
+    acc = 0.0
+    lo = 0.0
+    for i in range(breaks.size + 1):
+        hi = breaks[i] if i < breaks.size else s
+        hi = min(hi, s)
+        if hi > lo:
+            half = 0.5 * (hi - lo)
+            mid = 0.5 * (hi + lo)
+            for k in range(nodes.size):
+                tau = nodes[k]
+                rho = mid + half * math.sin(0.5 * math.pi * tau)
+                acc += weights[k] * half * 0.5 * math.pi * math.cos(0.5 * math.pi * tau) * rho * \
+                    _theta_nb(kind, p0, p1, p2, n2, core, end, shift, breaks, nodes, weights, rho)
+            lo = hi
+        if lo >= s:
+            break
+    return acc
+
+
+@njit(cache=True)
 def _kernel_nb(kind, p0, p1, p2, n2, core, end, shift, breaks, nodes, weights, nu, s_values):
     """``kappa(s) = 2 [nu/(1-nu) Theta(s) + (1-2nu)/(1-nu) s^-2 int_0^s rho Theta(rho) drho]``
-    (docs/potentials.md, (P11)), the inner integral piecewise between the breakpoints."""
+    (docs/potentials.md, (P11)), the inner integral by :func:`_moment_nb`."""
     out = np.empty(s_values.size)
     for j in range(s_values.size):
         s = abs(s_values[j])
@@ -332,22 +354,7 @@ def _kernel_nb(kind, p0, p1, p2, n2, core, end, shift, breaks, nodes, weights, n
             # s^-2 int_0^s rho Theta -> Theta(0) / 2
             out[j] = 2.0 * (nu / (1.0 - nu) * th + (1.0 - 2.0 * nu) / (1.0 - nu) * 0.5 * th)
             continue
-        acc = 0.0
-        lo = 0.0
-        for i in range(breaks.size + 1):
-            hi = breaks[i] if i < breaks.size else s
-            hi = min(hi, s)
-            if hi > lo:
-                half = 0.5 * (hi - lo)
-                mid = 0.5 * (hi + lo)
-                for k in range(nodes.size):
-                    tau = nodes[k]
-                    rho = mid + half * math.sin(0.5 * math.pi * tau)
-                    acc += weights[k] * half * 0.5 * math.pi * math.cos(0.5 * math.pi * tau) * rho * \
-                        _theta_nb(kind, p0, p1, p2, n2, core, end, shift, breaks, nodes, weights, rho)
-                lo = hi
-            if lo >= s:
-                break
+        acc = _moment_nb(kind, p0, p1, p2, n2, core, end, shift, breaks, nodes, weights, s)
         out[j] = 2.0 * (nu / (1.0 - nu) * th + (1.0 - 2.0 * nu) / (1.0 - nu) * acc / (s * s))
     return out
 
@@ -371,6 +378,15 @@ def thin_gap_potential(potential: PairPotential, rho, nodes: int = 48) -> np.nda
     rho = np.atleast_1d(np.asarray(rho, dtype=float))
     packed = _packed(potential)
     return np.array([_theta_nb(*packed, x, w, float(r)) for r in rho.ravel()]).reshape(rho.shape)
+
+
+def thin_gap_moment(potential: PairPotential, s, nodes: int = 48) -> np.ndarray:
+    """``m(s) = int_0^s rho Theta(rho) drho``: the radial moment of the thin-gap potential that fixes
+    the Lame field of one gap element (docs/planefield.md, (F19)); ``m(inf)`` is its dilatation."""
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    s = np.atleast_1d(np.asarray(s, dtype=float))
+    packed = _packed(potential)
+    return np.array([_moment_nb(*packed, x, w, float(abs(v))) for v in s.ravel()]).reshape(s.shape)
 
 
 def crack_line_kernel(potential: PairPotential, nu: float, s, nodes: int = 48) -> np.ndarray:
