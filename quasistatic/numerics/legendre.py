@@ -291,7 +291,9 @@ def cauchy_sums(w, h, pcoef, ucoef, mu_p, mu_u):
     at the points of ``w[e, j] = (z_j - m_e)/h_e`` add, per element ``e``, near it (``|w| <= FAR``)
     ``-2 sum_k c_k Q_k(w)`` and the derivative ``-2 sum c_k Q_k'(w) / h`` by the recurrences of
     :func:`legendre_q_complex`; far from it ``-sum_n mu_n w^-(n+1)`` and
-    ``sum_n (n + 1) mu_n w^-(n+2) / h`` by Horner, with ``ceil(39 / ln|w|) + 1`` terms (``mu_n`` the
+    ``sum_n (n + 1) mu_n w^-(n+2) / h`` by Horner, with ``ceil(39 / ln|w|) + 1`` terms; near it the
+    ``Q_k`` sum stops where ``rho^-k`` (``rho = |w + sqrt(w^2 - 1)|``, ``Q_k ~ rho^-(k+1)``) times ``k``
+    falls below ``1e-17``, so a point away from the cut costs ``O(1 / ln rho)``, not ``O(degree)`` (``mu_n`` the
     moments ``int f(s) s^n ds``, :data:`FAR_TERMS` of them).  ``pcoef``, ``ucoef``: ``(degree + 1,
     elements)``, ``mu_p``, ``mu_u``: ``(FAR_TERMS, elements)``.  Returns ``(3, points)``: the sums
     for ``pcoef``, their ``z``-derivatives, the sums for ``ucoef``.  The points are shared among
@@ -328,11 +330,17 @@ def _cauchy_loops(w, h, pcoef, ucoef, mu_p, mu_u, growth_log, extra, digits, far
                 acc_d += v * v * sd * inv_h
                 acc_u += -v * su
                 continue
-            _q_point(wi, kmax, growth_log, extra, digits, q)
+            # Q_k(w) ~ rho^-(k+1): the terms past kcut are below 1e-17 of the first (times k, the
+            # derivative's factor), so each point's sum stops there (near the cut: kmax)
+            rho = abs(wi + cmath.sqrt(wi - 1.0) * cmath.sqrt(wi + 1.0))
+            kcut = kmax
+            if rho > 1.0:
+                kcut = min(kmax, math.ceil((39.2 + math.log(kmax + 1.0)) / math.log(rho)) + 2)
+            _q_point(wi, kcut, growth_log, extra, digits, q)
             sp = pcoef[0, e] * q[0]
             su = ucoef[0, e] * q[0]
             sd = pcoef[0, e] / (1.0 - wi * wi)
-            for k in range(1, kmax + 1):
+            for k in range(1, kcut + 1):
                 sp += pcoef[k, e] * q[k]
                 su += ucoef[k, e] * q[k]
                 sd += pcoef[k, e] * k * (wi * q[k] - q[k - 1]) / (wi * wi - 1.0)
