@@ -115,18 +115,39 @@ def _gauss(n: int) -> tuple[np.ndarray, np.ndarray]:
     return leg.leggauss(n)
 
 
-def chebyshev_to_legendre(coef: np.ndarray) -> np.ndarray:
+#: the first block of :func:`chebyshev_to_legendre`'s octaves
+OCTAVE = 16
+
+
+def _projected(coef: np.ndarray) -> np.ndarray:
     """Legendre coefficients of the Chebyshev series ``coef`` (columns: several series), by
-    Gauss-Legendre projection, exact for the polynomial."""
-    coef = np.asarray(coef, dtype=float)
+    Gauss-Legendre projection on ``degree + 1`` points, exact for the polynomial."""
     deg = coef.shape[0] - 1
     g, wts = _gauss(deg + 1)
-    vals = np.polynomial.chebyshev.chebval(g, coef)          # coef.shape[1:] + (nodes,)
-    vals = np.atleast_2d(vals)                                 # (series, nodes)
-    k = np.arange(deg + 1)
-    proj = leg.legvander(g, deg) * wts[:, None] * (k + 0.5)    # (nodes, deg + 1)
-    out = vals @ proj
-    return out.T if coef.ndim > 1 else out[0]
+    vals = np.atleast_2d(np.polynomial.chebyshev.chebval(g, coef))       # (series, nodes)
+    proj = leg.legvander(g, deg) * wts[:, None] * (np.arange(deg + 1) + 0.5)
+    return (vals @ proj).T                                               # (deg + 1, series)
+
+
+def chebyshev_to_legendre(coef: np.ndarray) -> np.ndarray:
+    """Legendre coefficients of the Chebyshev series ``coef`` (columns: several series), exact for the
+    polynomial up to rounding.  Each octave of degrees, ``[0, 16)``, ``[16, 32)``, ``[32, 64)``, ..., is
+    projected on its own Gauss-Legendre rule: the rounding of a node moves ``P_k`` by ``k^2`` times
+    it, so a projection at degree ``n`` costs ``n^2 eps`` of the largest coefficient it holds, and the
+    large low-degree coefficients of a series with a tip singularity would otherwise carry the high
+    degree's error (measured for ``2167 T_1`` padded to degree 2048: 4e-7 in one projection,
+    1e-11 by octaves)."""
+    coef = np.asarray(coef, dtype=float)
+    flat = coef.reshape(coef.shape[0], -1)
+    out = np.zeros_like(flat)
+    lo = 0
+    while lo < flat.shape[0]:
+        hi = min(flat.shape[0], max(OCTAVE, 2 * lo))
+        block = np.zeros((hi, flat.shape[1]))
+        block[lo:hi] = flat[lo:hi]
+        out[:hi] += _projected(block)
+        lo = hi
+    return out.reshape(coef.shape)
 
 
 def polynomial_cauchy(z: np.ndarray, legendre_coef: np.ndarray, second: np.ndarray | None = None) -> tuple:
