@@ -128,24 +128,39 @@ def estimates(fine: dict, coarse: dict, coarser: dict | None, order: int, floor:
     return est
 
 
-def _estimate(d: float, prev: float | None, order: int) -> float:
+def _estimate(d, prev, order: int):
     """One quantity's estimate of :func:`estimates` from its last change ``d`` and the one
-    before, ``prev`` (None with only a pair)."""
-    if prev is None or prev == 0.0:
+    before, ``prev`` (None with only a pair); elementwise for arrays (:func:`pointwise`)."""
+    if prev is None:
         return d
-    rho = d / prev
-    if order == TAIL and rho < SETTLED:
-        return 2.0 * d * rho / (1.0 - rho)
-    if order in (0, TAIL) or rho >= 0.5:
+    d_a, p_a = np.asarray(d, dtype=float), np.asarray(prev, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        rho = d_a / np.where(p_a == 0.0, 1.0, p_a)
         # exponential convergence (hp, steps of the degree): the error of q(R) is below the last
         # change |d| once the ratio is below 1/2; |d| itself is the estimate, which the
         # pre-asymptotic degrees (ratio not yet settled) need.  An algebraic order with no
         # convergence yet (rho >= 1/2, e.g. two changes at rounding level): the same
-        return d * max(1.0, 2.0 * rho / (1.0 - rho)) if rho < 1.0 else d
-    # the last floor guards against an error that changes sign between R/2 and R
-    # (then d is accidentally small): error(R) ~ error(R/2) / 2^p ~ |d_prev| / ((2^p-1) 2^p)
-    return max(d * max(2.0 * rho / (1.0 - rho), 2.0 / (2.0**order - 1.0)),
-               2.0 * prev / ((2.0**order - 1.0) * 2.0**order))
+        slow = np.where(rho < 1.0, d_a * np.maximum(1.0, 2.0 * rho / (1.0 - rho)), d_a)
+        if order > 0:
+            # the last floor guards against an error that changes sign between R/2 and R
+            # (then d is accidentally small): error(R) ~ error(R/2) / 2^p ~ |d_prev| / ((2^p-1) 2^p)
+            algebraic = np.maximum(d_a * np.maximum(2.0 * rho / (1.0 - rho), 2.0 / (2.0**order - 1.0)),
+                                   2.0 * p_a / ((2.0**order - 1.0) * 2.0**order))
+            out = np.where(rho >= 0.5, slow, algebraic)
+        elif order == TAIL:
+            out = np.where(rho < SETTLED, 2.0 * d_a * rho / (1.0 - rho), slow)
+        else:
+            out = slow
+    out = np.where(p_a == 0.0, d_a, out)
+    return float(out) if out.ndim == 0 else out
+
+
+def pointwise(fine: np.ndarray, coarse: np.ndarray, coarser: np.ndarray | None, order: int) -> np.ndarray:
+    """The estimates of :func:`estimates` for arrays of values (a field at many points), elementwise:
+    the error of ``fine`` from its changes to ``coarse`` and from ``coarse`` to ``coarser``."""
+    d = np.abs(np.asarray(fine) - np.asarray(coarse))
+    prev = None if coarser is None else np.abs(np.asarray(coarse) - np.asarray(coarser))
+    return _estimate(d, prev, order)
 
 
 @dataclass(frozen=True)
