@@ -317,18 +317,89 @@ def steigmann_potentials(rep, params, z: np.ndarray) -> tuple:
     return z1 * c_phi, z1 * d_phi, z1 * c_u, big, dbig, small
 
 
-def shear_potentials(z: np.ndarray, s: np.ndarray, zeta: np.ndarray, weights: np.ndarray, nu: float) -> tuple:
-    """``(Phi, Phi', phi)`` of the faces' shear ``sigma12 = tau(x)`` on the upper face, ``tau = sum_n
-    beta_n T_n / sqrt(1 - x^2)`` (odd ``n``, ``weights[n] = beta_n``), (F13): ``Phi = -C[tau]/(1 + kappa)``,
-    ``phi = -C[T]/(1 + kappa)`` with ``T = int_{-1}^x tau = -sum (beta_n/n) sin(n theta)``, by (F10)."""
-    kappa = 3.0 - 4.0 * nu
+def weighted_cauchy(z: np.ndarray, s: np.ndarray, zeta: np.ndarray, weights: np.ndarray) -> tuple:
+    """``(C[tau], C[tau]', C[T])`` of the weighted series ``tau = sum_n beta_n T_n / sqrt(1 - x^2)`` (odd
+    ``n``, ``weights[n] = beta_n``) and of ``T = int_{-1}^x tau = -sum (beta_n/n) sin(n theta)``, by (F10)."""
     n = np.arange(weights.size, dtype=float)
     sums = power_sums(zeta, np.vstack([weights, n * weights, np.divide(weights, n, out=np.zeros_like(weights),
                                                                         where=n > 0)]))
     with np.errstate(divide="ignore", invalid="ignore"):
         c_tau = -sums[0] / s
         d_tau = sums[1] / (s * s) + z * sums[0] / s**3
-    return -c_tau / (1.0 + kappa), -d_tau / (1.0 + kappa), -sums[2] / (1.0 + kappa)
+    return c_tau, d_tau, sums[2]
+
+
+def shear_potentials(z: np.ndarray, s: np.ndarray, zeta: np.ndarray, weights: np.ndarray, nu: float) -> tuple:
+    """``(Phi, Phi', phi)`` of the faces' shear ``sigma12 = tau(x)`` on the upper face, ``tau = sum_n
+    beta_n T_n / sqrt(1 - x^2)`` (odd ``n``, ``weights[n] = beta_n``), (F13): ``Phi = -C[tau]/(1 + kappa)``,
+    ``phi = -C[T]/(1 + kappa)`` with ``T = int_{-1}^x tau`` (:func:`weighted_cauchy`)."""
+    kappa = 3.0 - 4.0 * nu
+    c_tau, d_tau, c_t = weighted_cauchy(z, s, zeta, weights)
+    return -c_tau / (1.0 + kappa), -d_tau / (1.0 + kappa), -c_t / (1.0 + kappa)
+
+
+def singular_series_potentials(rep, zeta1: float, z: np.ndarray) -> tuple:
+    """``(Z, Z', W)`` of the square-root weighted series of the body-force model without surface tension
+    (:class:`quasistatic.methods.bodyforce.SingularSeries`, ``phi = sum c_n T_n / sqrt(1 - x^2)``,
+    ``u2 = -sum (c_n/n) sin(n theta)``) at ``z`` (flattened), by (F10): exact for the series."""
+    zz = np.asarray(z, dtype=complex).ravel()
+    s, zeta = joukowski(zz)
+    weights = np.zeros(2 * rep.c.size)
+    weights[1::2] = rep.c
+    c_phi, d_phi, c_u = weighted_cauchy(zz, s, zeta, weights)
+    return zeta1 * c_phi, zeta1 * d_phi, zeta1 * c_u
+
+
+#: the enrichment functions' piecewise Legendre fits (:func:`_enrichment_fits`): degree, and the
+#: elements' edges graded by 4 toward both tips down to 4^-25 (about 1e-15) of the half-length.  Each
+#: element ends a third of its length from the tip's singularity, so its Bernstein ellipse has
+#: ``rho = 3`` and the fit's error is about ``3^-34 = 6e-17`` of the function
+ENRICHMENT_DEGREE = 34
+ENRICHMENT_LEVELS = 25
+
+
+@lru_cache(maxsize=1)
+def _enrichment_fits() -> tuple:
+    """The enrichment functions ``s_kj`` of :mod:`quasistatic.methods.enriched` and their openings
+    ``-int_t^1 s_kj`` as Legendre series on elements graded geometrically toward both tips, where
+    ``(1 -+ t)^k ln^j (1 -+ t)`` is singular (docs/planefield.md, (F22)): ``(m, h, pcoef, ucoef)`` with
+    ``pcoef, ucoef`` of shape ``(J, degree + 1, elements)``; read-only."""
+    from .methods.enriched import ENRICHMENT, enrichment_openings, singular_function
+    tail = 0.25 ** np.arange(1, ENRICHMENT_LEVELS + 1)
+    edges = np.unique(np.concatenate([[-1.0, 0.0, 1.0], tail - 1.0, 1.0 - tail]))
+    m, h = 0.5 * (edges[1:] + edges[:-1]), 0.5 * np.diff(edges)
+    g, wts = leg.leggauss(ENRICHMENT_DEGREE + 8)
+    t = m[None, :] + h[None, :] * g[:, None]                          # (nodes, elements)
+    proj = leg.legvander(g, ENRICHMENT_DEGREE) * wts[:, None] * (np.arange(ENRICHMENT_DEGREE + 1) + 0.5)
+    theta = np.arccos(np.clip(t, -1.0, 1.0))
+    pcoef = np.stack([proj.T @ singular_function(theta, k, j)[0] for k, j in ENRICHMENT])
+    ucoef = np.einsum("nk,nej->jke", proj, enrichment_openings(t))
+    out = (m, h, pcoef, ucoef)
+    for arr in out:
+        arr.flags.writeable = False
+    return out
+
+
+def chebyshev_series_potentials(rep, zeta1: float, z: np.ndarray) -> tuple:
+    """``(Z, Z', W)`` of a Chebyshev series of the constant model (:class:`quasistatic.methods.chebyshev.ChebyshevSeries`,
+    ``phi = sum a_m T_m``) at ``z`` (flattened): the polynomial by its Legendre coefficients (F6), exact; for
+    an :class:`quasistatic.methods.enriched.EnrichedSeries` also its enrichment functions, by their
+    piecewise Legendre fits (F22)."""
+    zz = np.asarray(z, dtype=complex).ravel()
+    cheb = np.zeros(2 * rep.a.size)
+    cheb[1::2] = rep.a
+    opening = np.polynomial.chebyshev.chebint(cheb, lbnd=1.0)
+    lp, lu = chebyshev_to_legendre(np.column_stack([np.pad(cheb, (0, 1)), opening])).T
+    c_phi, d_phi, c_u = polynomial_cauchy(zz, lp, lu)
+    enrich = getattr(rep, "e", None)
+    if enrich is not None and np.any(enrich):
+        m, h, pcoef, ucoef = _enrichment_fits()
+        w = (zz[None, :] - m[:, None]) / h[:, None]
+        p = np.tensordot(enrich, pcoef, axes=1)
+        u = np.tensordot(enrich, ucoef, axes=1)
+        i_phi, d_e, i_u = _element_sums(w, h, p, u, zz.size)
+        c_phi, d_phi, c_u = c_phi + i_phi / math.pi, d_phi + d_e / math.pi, c_u + i_u / math.pi
+    return zeta1 * c_phi, zeta1 * d_phi, zeta1 * c_u
 
 
 def _gradients(y, potentials, nu: float, far_sigma: float) -> tuple:

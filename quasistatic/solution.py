@@ -651,17 +651,50 @@ class BodyForceSolution(Solution):
     def stress_ahead(self, x) -> np.ndarray:
         self._not_derived("the stress ahead of the tip")
 
-    @property
+    @cached_property
     def _field_source(self) -> tuple:
-        raise NotImplementedError("the plane field is not derived for the body-force model (Section 3.5): the "
-                                  "gap potential's body force acts in the bulk, whose field is then not the "
-                                  "Kolosov-Muskhelishvili one of the face data (docs/planefield.md)")
+        """This solution and the potentials of its cracked body's part (:func:`quasistatic.gapfield.face_potentials`)."""
+        from .gapfield import face_potentials
+        return self, face_potentials(self.model, self.params, self.sign)
 
     def field(self, x, y, estimate: bool = True):
-        return self._field_source
+        """Displacement and stress anywhere in the plane (:mod:`quasistatic.gapfield`, docs/planefield.md
+        (F19)-(F22)): the cracked body's part from this solution's representation, exact for it, plus
+        the body force's Lame fields summed over the crack.  Parameters and result as
+        :meth:`Solution.field`; the far field is uniaxial, ``sigma22 = sigma``.  With ``estimate`` the
+        error estimate is the tip quantities' estimate (:func:`quasistatic.numerics.estimates.pointwise`,
+        the method's order) at each point, from the fields of the solutions at half and a quarter of the
+        resolution, their body-force sums on half and a quarter of the quadrature's panels (which covers
+        the sum's quadrature error too).
+
+        Raises
+        ------
+        NotImplementedError
+            For a body force given only on the crack line (:func:`quasistatic.models.bodyforce.rank_one`).
+        """
+        from . import planefield
+        from .gapfield import body_force_field, field_panels
+        from .numerics.estimates import pointwise
+        panels = field_panels(self)
+        out = body_force_field(x, y, self, self.representation, panels)
+        if not estimate:
+            return planefield.with_error(out, None)
+        coarse, coarser = (body_force_field(x, y, self, sol.representation, max(panels // k, 1))
+                           for sol, k in ((self._field_coarser, 2), (self._field_coarsest, 4)))
+        order = self.discretisation.order
+        return out._replace(u_error=pointwise(out.u, coarse.u, coarser.u, order).max(axis=-1),
+                            sigma_error=pointwise(out.sigma, coarse.sigma, coarser.sigma, order).max(axis=(-2, -1)),
+                            notes=planefield.point_notes(out.x, out.y))
+
+    @cached_property
+    def _field_coarsest(self) -> Solution:
+        """The solution at half the resolution of :attr:`_field_coarser` (the field's third level)."""
+        return self.resolve(max(self._field_coarser.representation.resolution // 2, 1))
 
     def j_integral(self, radius: float, points: int = 800, estimate: bool = True) -> dict:
-        return self._field_source
+        raise NotImplementedError("Rice's J is not derived for the body-force model (Section 3.5): the body force "
+                                  "acts in the bulk, so J on a contour gains the area term int b . u,1 dA and is "
+                                  "path dependent; its energy quantities are not derived either")
 
     def face_strain(self, x) -> np.ndarray:
         self._not_derived("the face strain u1,1")

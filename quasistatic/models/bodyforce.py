@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -87,6 +88,10 @@ class BodyForce:
         Estimated absolute interpolation error of ``kernel`` (0 for exact kernels).
     separable : tuple or None
         ``(lam, p, q)`` for a rank-one kernel ``lam p(x) q(a)`` (the closed-form tests).
+    source : tuple or None
+        ``(potential, nu, E, a)`` of a pair potential's kernel (:func:`from_potential`), from which
+        :attr:`radial` builds the field of one gap element in the plane; None for a kernel given
+        only on the line (:func:`rank_one`).
     """
 
     kernel: object
@@ -94,6 +99,22 @@ class BodyForce:
     description: str
     kernel_error: float = 0.0
     separable: tuple | None = field(default=None)
+    source: tuple | None = field(default=None, repr=False)
+
+    @cached_property
+    def radial(self) -> RadialField:
+        """The plane-strain field of one gap element of unit opening (:func:`radial_field`), built
+        once per body force.
+
+        Raises
+        ------
+        NotImplementedError
+            For a kernel given only on the crack line (no pair potential behind it).
+        """
+        if self.source is None:
+            raise NotImplementedError(f"the body force '{self.description}' is a kernel on the crack line only: "
+                                      "its field in the plane needs a pair potential (from_potential)")
+        return radial_field(*self.source)
 
     def matrix(self, x: np.ndarray, a: np.ndarray) -> np.ndarray:
         """``kernel`` at every pair ``(x_j, a_k)``."""
@@ -183,4 +204,94 @@ def from_potential(potential, nu: float, E: float, a: float) -> BodyForce:
 
     interp = _PanelInterpolant(scaled, base, KERNEL_DEGREE)
     return BodyForce(kernel=interp, width=width, kernel_error=interp.error,
-                     description=f"{potential.kind} potential, range {width:.3g} a")
+                     description=f"{potential.kind} potential, range {width:.3g} a", source=(potential, nu, E, a))
+
+
+# ----------------------------------------------------- the field of one gap element in the plane
+#: a radial function is dropped beyond the radius where it and its tail moment fall below this
+#: fraction of the element's dilatation (a potential without cut-off decays exponentially)
+REACH_TAIL = 1e-15
+
+
+@dataclass(frozen=True, eq=False)
+class RadialField:
+    """The plane-strain field of one gap element of unit opening at the origin (docs/planefield.md,
+    (F19)-(F20)), scaled (2.7): the mirrored force of (3.99) is radial, ``f = -F'``, with
+    ``F(r) = 2 Theta(r)``, and the axisymmetric Lame problem gives, with ``M(r) = int_0^r rho F``,
+    ``g = M / r^2``, ``nu' = nu/(1-nu)``, ``beta = (1-2nu)/(1-nu)``::
+
+        sigma_tt = nu' F + beta g,   sigma_rr - sigma_tt = beta (F - 2 g),   u_r = (1 + nu) beta g r
+
+    (``sigma_tt`` on the line is the kernel ``kappa`` (P11)).  Beyond :attr:`reach` ``F = 0`` and
+    ``g = M_inf / r^2``: a centre of dilatation of strength :attr:`dilatation` ``= M_inf``.
+
+    Attributes
+    ----------
+    edges : ndarray
+        Panel edges on ``[0, reach]`` (units of ``a``), graded toward 0 and the potential's breakpoints.
+    f_coef, g_coef : ndarray
+        Chebyshev coefficients per panel ``(panels, degree)`` of ``F`` and ``g`` (units of ``E``).
+    dilatation : float
+        ``M_inf = int_0^inf rho F`` (units of ``E a^2`` per unit ``a^2`` of opening times length: scaled).
+    reach : float
+        Radius beyond which the element's field is the centre of dilatation's (units of ``a``).
+    error : float
+        Interpolation error estimate of ``F`` and ``g`` (their last Chebyshev coefficients; units of ``E``).
+    nu : float
+        Poisson's ratio.
+    """
+
+    edges: np.ndarray
+    f_coef: np.ndarray
+    g_coef: np.ndarray
+    dilatation: float
+    reach: float
+    error: float
+    nu: float
+
+
+def _moments_from(theta, edges: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """``M(r) = 2 int_0^r rho Theta`` by 24-point Gauss-Legendre per panel of ``edges`` (``Theta`` is
+    smooth inside each: the edges hold the breakpoints) and on the piece from the panel's left edge."""
+    g, w = np.polynomial.legendre.leggauss(24)
+    lo, hi = edges[:-1], edges[1:]
+    mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    rho = mid[:, None] + half[:, None] * g
+    whole = (half[:, None] * w * rho * theta(rho)).sum(axis=1)
+    left = np.concatenate([[0.0], np.cumsum(whole)])
+    j = np.clip(np.searchsorted(edges, r, side="right") - 1, 0, len(edges) - 2)
+    a = edges[j]
+    half = 0.5 * (r - a)
+    rho = (a + half)[:, None] + half[:, None] * g
+    return 2.0 * (left[j] + (half[:, None] * w * rho * theta(rho)).sum(axis=1))
+
+
+def radial_field(potential, nu: float, E: float, a: float) -> RadialField:
+    """:class:`RadialField` of ``potential`` for a crack of half-length ``a`` in a solid of Young's
+    modulus ``E`` (the potential's units): ``Theta`` (:func:`quasistatic.potentials.thin_gap_potential`)
+    at the Chebyshev points of panels graded as the kernel's (:func:`from_potential`), ``M`` from it by
+    Gauss-Legendre between the panels' edges (no subtraction: ``g = M / r^2`` keeps its relative
+    accuracy as ``r -> 0``)."""
+    from ..potentials import thin_gap_potential
+    width = potential.length_scale / a
+    end = potential.support[1]
+    scale = a * a / E
+
+    def theta(r):                                   # scaled Theta (2.7), r in units of a
+        return scale * thin_gap_potential(potential, a * np.asarray(r, float))
+    breaks = sorted({b / a for b in potential.breakpoints if b > 0.0})
+    end = end / a
+    probe = np.unique(np.concatenate([[0.0], breaks, np.linspace(0.0, end, 401)]))
+    m_probe = _moments_from(theta, probe, probe)
+    total = float(m_probe[-1])
+    tail = np.maximum(np.abs(2.0 * theta(probe)) * probe**2, total - m_probe)
+    beyond = np.nonzero(tail > REACH_TAIL * abs(total))[0]
+    reach = float(probe[min(beyond[-1] + 1, probe.size - 1)]) if beyond.size else float(probe[1])
+    grade = [width * 2.0**-k for k in range(8, -1, -1)]
+    near = [b + sgn * width * 2.0**-k for b in breaks for sgn in (-1.0, 1.0) for k in range(2, 12)]
+    edges = np.unique(np.concatenate([[0.0], grade, breaks, near, np.linspace(min(width, reach), reach, 24)]))
+    edges = edges[(edges >= 0.0) & (edges <= reach)]
+    f_table = _PanelInterpolant(lambda r: 2.0 * theta(r), edges, KERNEL_DEGREE)
+    g_table = _PanelInterpolant(lambda r: _moments_from(theta, edges, r) / r**2, edges, KERNEL_DEGREE)
+    return RadialField(edges=edges, f_coef=f_table.coef, g_coef=g_table.coef, dilatation=total, reach=reach,
+                       error=max(f_table.error, g_table.error), nu=float(nu))

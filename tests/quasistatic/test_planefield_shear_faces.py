@@ -200,21 +200,11 @@ def test_the_compiled_and_numpy_sums_agree_to_rounding(case, monkeypatch):
     assert np.nanmax(np.abs(fast.u - slow.u)) <= 1e-15
 
 
-def test_hp_solutions_take_the_series_field_and_the_body_force_model_is_refused():
+def test_hp_solutions_take_the_series_field():
     """An hp solution of the curvature model is solved again by the series at its tolerance: the
-    two fields agree to that tolerance; the body-force model's field is not derived (the body
-    force acts in the bulk), and says so."""
-    from quasistatic.models.bodyforce import from_potential
-    from quasistatic.potentials import make_potential
+    two fields agree to that tolerance (the body-force model's field: tests/quasistatic/test_gapfield.py)."""
     hp = solve("curvature", nu=NU, sigma=SIGMA, gamma0=0.1, gamma1=0.05, method="hp", tol=1e-8)
     series = make("consistent")
     x, y = np.array([0.5, 1.2, -0.8]), np.array([0.1, 0.05, 0.3])
     assert np.allclose(hp.field(x, y, estimate=False).sigma, series.field(x, y, estimate=False).sigma,
                        rtol=0, atol=1e-7 * SIGMA)
-    body = solve("curvature", nu=NU, sigma=SIGMA, gamma0=0.1, gamma1=0.05,
-                 body_force=from_potential(make_potential({"kind": "exponential", "epsilon": 1e-3, "length": 0.05,
-                                                           "density": 30.0}), NU, 1.0, 1.0))
-    with pytest.raises(NotImplementedError, match="body force"):
-        body.field(x, y)
-    with pytest.raises(NotImplementedError, match="body force"):
-        body.j_integral(0.1)
