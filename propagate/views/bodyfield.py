@@ -34,9 +34,6 @@ def step_solution(scene, a: float, load: float):
     if scene.layout is not None:
         raise FieldError("this takes one crack's solution at a half-length; the field of several cracks "
                          "or of a periodic row is evaluate_cracks (propagate field)")
-    if scene.body_force is not None:
-        raise FieldError(f"the field of model {scene.model!r} with a body force is not derived (the body force "
-                         "acts in the bulk; docs/planefield.md): take the scene without [body_force]")
     if scene.model in ("curvature", "steigmann-ogden"):
         return _shear_face_solution(scene, a, load)
     if scene.model == "lefm":
@@ -55,8 +52,8 @@ def step_solution(scene, a: float, load: float):
 
 def _shear_face_solution(scene, a: float, load: float):
     """The curvature or Steigmann-Ogden solution at ``a`` under the far field ``load`` (these
-    models take no face load): the scene's method, ``tol`` and resolution, as
-    :class:`~propagate.physics.tipstates.StaticTips` solves them."""
+    models take no face load), with the scene's body force if it has one: the scene's method, ``tol``
+    and resolution, as :class:`~propagate.physics.tipstates.StaticTips` solves them."""
     from quasistatic import solve
     from quasistatic.solve import solve_steigmann_ogden
     E, sigma = scene.E, load / scene.E
@@ -64,9 +61,13 @@ def _shear_face_solution(scene, a: float, load: float):
         return solve_steigmann_ogden(nu=scene.nu, sigma=sigma, gamma0=scene.gamma0 / (E * a),
                                      stretching=scene.stretching / (E * a), bending=scene.bending / (E * a**3),
                                      terms=scene.terms, tol=scene.tol)
+    kw = {}
+    if scene.body_force is not None:
+        from quasistatic.models.bodyforce import from_potential
+        kw["body_force"] = from_potential(scene.body_force, scene.nu, E, a)
     return solve("curvature", nu=scene.nu, sigma=sigma, gamma0=scene.gamma0 / (E * a),
                  gamma1=scene.gamma1 / (E * a * a), formulation=scene.formulation, method=scene.method,
-                 tol=scene.tol, terms=scene.terms, nodes=scene.nodes)
+                 tol=scene.tol, terms=scene.terms, nodes=scene.nodes, **kw)
 
 
 def grid_axes(extent: float, points: int) -> tuple[np.ndarray, np.ndarray]:

@@ -119,16 +119,37 @@ def test_the_field_of_a_curvature_or_steigmann_ogden_step_is_its_solutions_in_th
         np.testing.assert_allclose(ds["sigma22"].values[iy, ix], want[..., 1, 1], rtol=1e-12)
 
 
-def test_a_body_force_history_is_refused_in_one_line(tmp_path):
+def test_the_field_of_a_body_force_step_is_its_solution_in_the_scenes_units(tmp_path):
+    """A history of the curvature model with the mutual body force (Section 3.5): ``propagate field``
+    writes the field of the step's solution (quasistatic.gapfield), in the scene's units, with the
+    faces' opening on the line behind the tips."""
+    import xarray as xr
+
+    from propagate.files.history import load
     from propagate.scene import parse_scene
+    from propagate.views.bodyfield import step_solution
     from tests.propagate.scene.test_scene_potentials import EXPO
     from tests.propagate.scenes import CCTS
     text = CCTS.replace('kind = "ccts"\nsigma_crit = 0.003', 'kind = "ccts"\nstress = "face"\nsigma_crit = 0.003')
     text = text.replace("[crack]", f"[body_force]\npotential = {EXPO}\n[crack]").replace("tol = 1e-8", "tol = 1e-6")
-    simulate(parse_scene(text.replace("stop = 0.02\nsteps = 21", "stop = 0.004\nsteps = 2")), out=str(tmp_path / "b.h5"))
-    p = cli("field", str(tmp_path / "b.h5"), "--step", "1", "--netcdf", str(tmp_path / "g.nc"))
-    assert p.returncode == 2 and "body force" in p.stderr and len(p.stderr.strip().splitlines()) == 1
-    assert not (tmp_path / "g.nc").exists()
+    scene = parse_scene(text.replace("stop = 0.02\nsteps = 21", "stop = 0.004\nsteps = 2"))
+    simulate(scene, out=str(tmp_path / "b.h5"))
+    p = cli("field", str(tmp_path / "b.h5"), "--step", "1", "--netcdf", str(tmp_path / "g.nc"), "--points", "40")
+    assert p.returncode == 0, p.stderr
+    hist = load(str(tmp_path / "b.h5"))
+    a, load_ = float(hist.steps["half_length"][1]), float(hist.steps["load"][1])
+    sol = step_solution(scene, a, load_)
+    assert sol.body_force is not None
+    with xr.open_dataset(tmp_path / "g.nc", engine="h5netcdf") as ds:
+        ix, iy = [3, 20, 36], [30, 35, 40]
+        x, y = ds["x"].values[ix], ds["y"].values[iy]
+        want = sol.field(x / a, y / a, estimate=False)
+        np.testing.assert_allclose(ds["sigma22"].values[iy, ix], want.sigma[..., 1, 1] * scene.E, rtol=1e-12)
+        np.testing.assert_allclose(ds["u1"].values[iy, ix], want.u[..., 0] * a, rtol=1e-12)
+        mid = ds.y.size // 2
+        faces = np.abs(ds["x"].values) < 0.9 * a
+        np.testing.assert_allclose(ds["u2"].values[mid, faces], sol.opening(ds["x"].values[faces] / a) * a,
+                                   rtol=1e-10, atol=1e-15 * a)
 
 
 def test_the_field_of_a_step_of_several_cracks_is_their_solution_in_the_scenes_units(tmp_path):

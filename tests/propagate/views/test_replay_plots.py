@@ -248,7 +248,7 @@ def test_replay_has_no_wall_clock_the_scene_document_and_the_live_default_exagge
 def test_replay_with_stress_maps_logs_one_image_per_step_on_the_runs_colour_scale(tmp_path, history):
     """Issue 28: ``--stress-map`` logs the sigma22 map of every step (LEFM here) at field/sigma22, one
     image per step, the maps changing with the load; a curvature history's too (faces with shear,
-    docs/planefield.md (F13)); the body-force model, which has no plane field, is refused."""
+    docs/planefield.md (F13)); and a body-force history's (F19)-(F22)."""
     from propagate.views.replay import MAP_POINTS, stress_maps
     h5 = tmp_path / "g.h5"
     hist = simulate(parse_scene(GRIFFITH), out=str(h5))
@@ -264,14 +264,15 @@ def test_replay_with_stress_maps_logs_one_image_per_step_on_the_runs_colour_scal
     p = cli("replay", str(h5c), "--rrd", str(tmp_path / "c.rrd"), "--stress-map")
     assert p.returncode == 0, p.stderr
     assert sorted(read_rrd(tmp_path / "c.rrd")["/field/sigma22"]["step"]) == list(range(len(curv)))
-    # a model without a plane field is refused in one line, naming the flag
+    # the body-force model's too (docs/planefield.md (F19)-(F22))
     from tests.propagate.scene.test_scene_potentials import EXPO
     text = CCTS.replace('kind = "ccts"\nsigma_crit = 0.003', 'kind = "ccts"\nstress = "face"\nsigma_crit = 0.003')
     text = text.replace("[crack]", f"[body_force]\npotential = {EXPO}\n[crack]").replace("tol = 1e-8", "tol = 1e-6")
-    simulate(parse_scene(text.replace("stop = 0.02\nsteps = 21", "stop = 0.004\nsteps = 2")), out=str(tmp_path / "b.h5"))
+    body = simulate(parse_scene(text.replace("stop = 0.02\nsteps = 21", "stop = 0.004\nsteps = 2")),
+                    out=str(tmp_path / "b.h5"))
     p = cli("replay", str(tmp_path / "b.h5"), "--rrd", str(tmp_path / "b.rrd"), "--stress-map")
-    assert p.returncode == 2 and "--stress-map" in p.stderr and len(p.stderr.strip().splitlines()) == 1
-    assert not (tmp_path / "b.rrd").exists()
+    assert p.returncode == 0, p.stderr
+    assert sorted(read_rrd(tmp_path / "b.rrd")["/field/sigma22"]["step"]) == list(range(len(body)))
 
 
 def test_stress_maps_of_several_cracks_and_of_a_row_show_the_ligaments_bright():
