@@ -254,22 +254,35 @@ def field_grid(n: int = 400, repeats: int = 3) -> list[dict]:
     (``gamma0 = 0.1``, ``gamma1 = 0.05``, default ``tol``) and the Steigmann-Ogden series
     (``C_s = 0.1``, ``chi = 0.01``); without and with the error estimate (which solves and
     evaluates once more at a coarser resolution); and the cost per point over a grid a quarter the
-    size, to see it grow with the points alone."""
+    size, to see it grow with the points alone.  The body-force model (docs/planefield.md (F19)-(F22))
+    with a Lennard-Jones potential of range 0.05 ``a`` (reach 0.125 ``a``), and with an exponential one of
+    the same range, whose reach of 2.2 ``a`` puts every point in the direct sum (one repeat: about 10 s)."""
     from quasistatic import solve
+    from quasistatic.models.bodyforce import from_potential
+    from quasistatic.potentials import make_potential
     from quasistatic.solve import solve_steigmann_ogden
     x, y = np.meshgrid(np.linspace(-2.0, 2.0, n), np.linspace(-2.0, 2.0, n))
     xs, ys = x[: n // 2, : n // 2], y[: n // 2, : n // 2]
     rows = []
     shear = {"nu": 0.3, "sigma": 1.0, "gamma0": 0.1}
-    for name, sol in (("lefm", solve("lefm", nu=0.3, sigma=1.0)),
-                      ("constant (hp)", solve("constant", nu=0.3, sigma=1.0, gamma0=0.05, method="hp", tol=1e-10)),
-                      ("curvature, consistent (galerkin)", solve("curvature", gamma1=0.05, **shear)),
-                      ("curvature, printed (galerkin)", solve("curvature", gamma1=0.05, formulation="printed", **shear)),
-                      ("steigmann-ogden (spectral)", solve_steigmann_ogden(stretching=0.1, bending=0.01, **shear))):
+    lj = from_potential(make_potential({"kind": "lennard-jones", "epsilon": 1e-3, "sigma": 0.05, "density": 30.0}),
+                        0.3, 1.0, 1.0)
+    expo = from_potential(make_potential({"kind": "exponential", "epsilon": 1e-3, "length": 0.05, "density": 30.0}),
+                          0.3, 1.0, 1.0)
+    cases = (("lefm", solve("lefm", nu=0.3, sigma=1.0), repeats),
+             ("constant (hp)", solve("constant", nu=0.3, sigma=1.0, gamma0=0.05, method="hp", tol=1e-10), repeats),
+             ("curvature, consistent (galerkin)", solve("curvature", gamma1=0.05, **shear), repeats),
+             ("curvature, printed (galerkin)", solve("curvature", gamma1=0.05, formulation="printed", **shear), repeats),
+             ("steigmann-ogden (spectral)", solve_steigmann_ogden(stretching=0.1, bending=0.01, **shear), repeats),
+             ("lefm + Lennard-Jones body force (weighted)", solve("lefm", nu=0.3, sigma=1.0, body_force=lj), repeats),
+             ("curvature + Lennard-Jones body force (galerkin)", solve("curvature", gamma1=0.05, body_force=lj, **shear),
+              repeats),
+             ("lefm + exponential body force (weighted)", solve("lefm", nu=0.3, sigma=1.0, body_force=expo), 1))
+    for name, sol, reps in cases:
         sol.field(xs, ys, estimate=False)
-        t = _median_time(lambda s=sol: s.field(x, y, estimate=False), repeats)
-        small = _median_time(lambda s=sol: s.field(xs, ys, estimate=False), repeats)
-        with_est = _median_time(lambda s=sol: s.field(x, y), repeats) if name != "lefm" else t
+        t = _median_time(lambda s=sol: s.field(x, y, estimate=False), reps)
+        small = _median_time(lambda s=sol: s.field(xs, ys, estimate=False), reps)
+        with_est = _median_time(lambda s=sol: s.field(x, y), reps) if name != "lefm" else t
         rows.append({"model": name, "n": n, "warm_s": t, "with_estimate_s": with_est,
                      "per_point_ratio": (t / x.size) / (small / xs.size)})
     return rows
