@@ -170,6 +170,19 @@ def solve_weighted_body(terms: int, zeta1: float, zeta2: float, gamma0: float, g
     return WeightedChebyshev(system.solve(rhs), method), system
 
 
+def b0_body_term(rep, params, sign: float, body: BodyForce, resolution: int) -> float:
+    """The body force's part of ``b0`` by (B0) (:mod:`quasistatic.methods.spectral`): in (3.109)-(3.110)
+    ``K[phi]`` joins the right-hand side ``F`` of ``s zeta2 gamma1 H[phi''] = F``, so the inversion (3.49)
+    adds ``-(1/(pi sqrt2 s zeta2 gamma1)) int_0^pi K[phi](cos t) dt`` to (B0) of the equation without it
+    (docs/planefield.md, (F23)).  The integral by Gauss-Chebyshev on ``max(64, 2 R)`` points, ``K`` on the
+    solver's own Nystrom rule at the resolution ``R``."""
+    n = max(64, 2 * resolution)
+    x = np.cos((2.0 * np.arange(1, n + 1) - 1.0) * np.pi / (2.0 * n))
+    k = operator_columns(body, x, lambda a: rep.opening(a)[:, None], resolution)[:, 0]
+    integral = np.pi / n * float(k.sum())
+    return -integral / (np.pi * math.sqrt(2.0) * sign * params.zeta2 * params.gamma1)
+
+
 # ------------------------------------------------------------- the method's interface
 #: the caveats of the bases without a body force, which hold with it too
 CAVEATS = {"chebyshev": CHEBYSHEV_CAVEAT}
