@@ -502,12 +502,19 @@ def face_shear_work(potentials_at, shear, scale: float, nu: float, far_sigma: fl
     """``2 scale int_{1-r}^{1} psi u1,1 dx`` on the upper face (``sigma12 = scale psi``, ``psi = shear(x)``
     square-root singular at the tip), the shear part of the faces' term of J (F15): ``u1,1`` from
     the field at the upper face's limit, Gauss-Legendre in ``v`` with ``x = 1 - r v^2``."""
+    return shear_work_from(lambda x, y, z: _gradients(y, potentials_at(z), nu, far_sigma), shear, scale, nu,
+                           radius, points)
+
+
+def shear_work_from(gradients_at, shear, scale: float, nu: float, radius: float, points: int = 800) -> float:
+    """:func:`face_shear_work` with the field's ``gradients_at(x, y, z) -> (s11, s22, s12, 2 mu u1,1,
+    2 mu u2,1)`` (a field with a part besides the potentials: :mod:`quasistatic.gapfield`)."""
     g, wts = np.polynomial.legendre.leggauss(points)
     v = 0.5 * (g + 1.0)
     x = 1.0 - radius * v * v
-    z = x + 1j * ABOVE
+    y = np.full(x.shape, ABOVE)
     mu = 1.0 / (2.0 * (1.0 + nu))
-    *_, g11, _ = _gradients(np.full(x.shape, ABOVE), potentials_at(z), nu, far_sigma)
+    g11 = gradients_at(x, y, x + 1j * y)[3]
     integrand = shear(x) * (g11 / (2.0 * mu)) * 2.0 * radius * v
     return float(2.0 * scale * 0.5 * np.sum(wts * integrand))
 
@@ -518,12 +525,16 @@ def contour_j(potentials_at, nu: float, far_sigma: float, radius: float, points:
     density of plane strain, ``t = sigma n``, ``u,1`` from (F2) differentiated,
     ``2 mu u1,1 = (1 - 2 nu) Re Z - y Im Z'``, ``2 mu u2,1 = 2 (1 - nu) Im Z - y Re Z'`` (and the far
     field's ``-nu (1 + nu) sigma``); Gauss-Legendre in the angle.  ``potentials_at(z) -> (Z, Z', W)``."""
+    return contour_j_from(lambda x, y, z: _gradients(y, potentials_at(z), nu, far_sigma), nu, radius, points)
+
+
+def contour_j_from(gradients_at, nu: float, radius: float, points: int = 800) -> float:
+    """:func:`contour_j` with the field's ``gradients_at(x, y, z) -> (s11, s22, s12, 2 mu u1,1, 2 mu u2,1)``."""
     g, wts = np.polynomial.legendre.leggauss(points)
     theta, wts = math.pi * g, math.pi * wts
     z = 1.0 + radius * np.exp(1j * theta)
-    y = z.imag
     mu = 1.0 / (2.0 * (1.0 + nu))
-    s11, s22, s12, g11, g21 = _gradients(y, potentials_at(z), nu, far_sigma)
+    s11, s22, s12, g11, g21 = gradients_at(z.real, z.imag, z)
     u11, u21 = g11 / (2.0 * mu), g21 / (2.0 * mu)
     e22 = (1.0 - nu * nu) * s22 - nu * (1.0 + nu) * s11
     density = 0.5 * (s11 * u11 + s22 * e22 + 2.0 * s12 * (1.0 + nu) * s12)

@@ -692,9 +692,21 @@ class BodyForceSolution(Solution):
         return self.resolve(max(self._field_coarser.representation.resolution // 2, 1))
 
     def j_integral(self, radius: float, points: int = 800, estimate: bool = True) -> dict:
-        raise NotImplementedError("Rice's J is not derived for the body-force model (Section 3.5): the body force "
-                                  "acts in the bulk, so J on a contour gains the area term int b . u,1 dA and is "
-                                  "path dependent; its energy quantities are not derived either")
+        """Rice's J on the circle of ``radius`` about the tip with the body force (:func:`quasistatic.gapfield.j_parts`,
+        docs/planefield.md (F23)): ``{"bulk", "faces", "body", "total"}``, ``total = bulk + faces - body`` with
+        ``body = int b . u,1 dA`` over the disc, the same on every circle and the tip's flux
+        (:attr:`tip_energy_flux`); with ``estimate`` the ``error`` of ``total``: its difference at half the
+        resolution, half the quadrature's panels and half the disc's points."""
+        from . import planefield
+        from .gapfield import DISC_ORDER, field_panels, j_parts
+        planefield.check_contour(None, radius)
+        panels = field_panels(self)
+        out = j_parts(self, self.representation, panels, radius, points)
+        if estimate:
+            coarse = j_parts(self, self._field_coarser.representation, max(panels // 2, 1), radius, points,
+                             disc=DISC_ORDER // 2)
+            out["error"] = abs(out["total"] - coarse["total"])
+        return out
 
     def face_strain(self, x) -> np.ndarray:
         self._not_derived("the face strain u1,1")

@@ -229,8 +229,9 @@ class RadialField:
     ----------
     edges : ndarray
         Panel edges on ``[0, reach]`` (units of ``a``), graded toward 0 and the potential's breakpoints.
-    f_coef, g_coef : ndarray
-        Chebyshev coefficients per panel ``(panels, degree)`` of ``F`` and ``g`` (units of ``E``).
+    f_coef, g_coef, fp_coef : ndarray
+        Chebyshev coefficients per panel ``(panels, degree)`` of ``F``, ``g`` (units of ``E``) and of
+        ``F'`` (the derivative of ``F``'s series: the force density is ``-F'``).
     dilatation : float
         ``M_inf = int_0^inf rho F`` (units of ``E a^2`` per unit ``a^2`` of opening times length: scaled).
     reach : float
@@ -244,6 +245,7 @@ class RadialField:
     edges: np.ndarray
     f_coef: np.ndarray
     g_coef: np.ndarray
+    fp_coef: np.ndarray
     dilatation: float
     reach: float
     error: float
@@ -293,5 +295,7 @@ def radial_field(potential, nu: float, E: float, a: float) -> RadialField:
     edges = edges[(edges >= 0.0) & (edges <= reach)]
     f_table = _PanelInterpolant(lambda r: 2.0 * theta(r), edges, KERNEL_DEGREE)
     g_table = _PanelInterpolant(lambda r: _moments_from(theta, edges, r) / r**2, edges, KERNEL_DEGREE)
-    return RadialField(edges=edges, f_coef=f_table.coef, g_coef=g_table.coef, dilatation=total, reach=reach,
-                       error=max(f_table.error, g_table.error), nu=float(nu))
+    slope = np.polynomial.chebyshev.chebder(f_table.coef, axis=1) * (2.0 / np.diff(edges))[:, None]
+    fp = np.pad(slope, ((0, 0), (0, 1)))
+    return RadialField(edges=edges, f_coef=f_table.coef, g_coef=g_table.coef, fp_coef=fp, dilatation=total,
+                       reach=reach, error=max(f_table.error, g_table.error), nu=float(nu))

@@ -93,7 +93,7 @@ def test_the_body_forces_part_on_the_line_is_the_models_kernel(spec):
     panels = panels_for(body, 0)
     z = planefield.points(x, np.zeros_like(x))
     pots = planefield.singular_series_potentials(sol.representation, sol.params.zeta1, z)
-    u, sig = particular_field(x, np.zeros_like(x), sol.representation, body, sol.params.zeta1, pots, panels)
+    u, sig, _ = particular_field(x, np.zeros_like(x), sol.representation, body, sol.params.zeta1, pots, panels)
     want = operator_columns(body, x, lambda a: sol.representation.opening(a)[:, None], 0)[:, 0]
     scale = np.abs(want).max()
     assert np.abs(sig[:, 1, 1] - want).max() <= 1e-10 * scale
@@ -222,11 +222,11 @@ def test_the_closed_form_far_sum_is_the_direct_sum_beyond_reach():
     assert not in_reach(x, y, radial.reach).any()
     z = planefield.points(x, y)
     pots = planefield.singular_series_potentials(rep, sol.params.zeta1, z)
-    u, sig = particular_field(x, y, rep, body, sol.params.zeta1, pots, 256)
+    u, sig, grad = particular_field(x, y, rep, body, sol.params.zeta1, pots, 256)
     a, w = _theta_rule(256)
     direct = radial_line_sums(x, y, a, w * rep.opening(a), radial.edges, radial.f_coef, radial.g_coef,
                               radial.dilatation, radial.reach, NU)
-    got = (sig[:, 0, 0], sig[:, 1, 1], sig[:, 0, 1], u[:, 0], u[:, 1])
+    got = (sig[:, 0, 0], sig[:, 1, 1], sig[:, 0, 1], u[:, 0], u[:, 1], grad[:, 0], grad[:, 1])
     for g, d in zip(got, direct, strict=True):
         assert np.abs(g - d).max() <= 1e-12 * np.abs(d).max()
 
@@ -258,14 +258,57 @@ def test_the_error_estimate_bounds_the_error_against_a_finer_solve(model):
     assert np.all(np.abs(got.u - ref.u).max(axis=-1) <= got.u_error + 1e-16)
 
 
-def test_a_kernel_given_only_on_the_line_has_no_field_and_j_is_refused():
-    """A rank-one kernel has no pair potential behind it: the field says so; J is path dependent with a
-    body force in the bulk and is refused with the reason."""
+def test_a_kernel_given_only_on_the_line_has_no_field():
+    """A rank-one kernel has no pair potential behind it: the field says so."""
     sol = solve("lefm", nu=NU, sigma=SIGMA, body_force=rank_one(0.2), tol=1e-8)
     with pytest.raises(NotImplementedError, match="pair potential"):
         sol.field(np.array([0.5]), np.array([0.1]))
-    with pytest.raises(NotImplementedError, match="path dependent"):
-        solution("lefm").j_integral(0.1)
+
+
+def _flux_error(sol) -> float:
+    """The tip flux's error from its tip quantity's estimate: ``F ~ K^2`` (LEFM), ``gamma0 phi(1)^2``
+    (constant), ``tau^2`` with ``tau = s gamma1 b0`` (curvature, (E8))."""
+    e = sol.error_estimates
+    if sol.model == "lefm":
+        return 2.0 * abs(sol.tip_energy_flux) * e["stress_intensity_ratio"] / sol.stress_intensity_ratio
+    if sol.model == "constant":
+        return 2.0 * sol.params.gamma0 * abs(sol.tip_slope) * e["tip_slope"]
+    return 2.0 * abs(sol.tip_energy_flux) * e["b0"] / abs(sol.b0)
+
+
+@pytest.mark.parametrize(("model", "formulation", "tol"), [("lefm", None, 1e-8), ("constant", None, 1e-7),
+                                                           ("curvature", "consistent", 1e-8),
+                                                           ("curvature", "printed", 1e-8)],
+                         ids=["lefm", "constant", "curvature-consistent", "curvature-printed"])
+def test_j_with_the_body_forces_area_term_is_path_independent_and_the_tip_flux(model, formulation, tol):
+    """(F23): ``bulk + faces - int b . u,1 dA`` is the same on circles of radius 0.05, 0.2 and 0.5 about the
+    tip to 1e-8 of the flux (measured 1e-12 to 2e-9: the field's quadrature has a few panels fewer than the
+    solver's, whose face equation it then meets to that difference), where the contour's part alone drifts
+    by far more (the area term is needed),
+    and it is the tip flux (Irwin's for LEFM, ``gamma0 phi(1)^2``, (E8) of ``b0`` with the body force's part
+    of (B0)) within J's estimate and the flux's own, in both shear signs."""
+    kw = CASES[model] | ({"formulation": formulation} if formulation else {})
+    sol = solve(model, nu=NU, sigma=SIGMA, body_force=body_of(EXP | {"length": 0.05}), tol=tol, **kw)
+    js = [sol.j_integral(r) for r in (0.05, 0.2, 0.5)]
+    totals = np.array([j["total"] for j in js])
+    flux = sol.tip_energy_flux
+    spread = np.ptp(totals)
+    assert spread <= 1e-8 * abs(flux)
+    assert np.ptp([j["bulk"] + j["faces"] for j in js]) > 100 * max(spread, 1e-8 * abs(flux))
+    for j in js:
+        assert abs(j["total"] - flux) <= j["error"] + _flux_error(sol)
+
+
+def test_the_curvature_models_b0_has_the_body_forces_part_of_b0_equation():
+    """With a body force ``K[phi]`` joins (3.109)'s right-hand side, so (B0) gains its integral: ``b0`` (fourth
+    order) then agrees with the series' own ``sum c_n / sqrt 2`` (second order, within its ``K^-2``: 2e-5 at
+    256 terms), which (B0) without ``K`` misses by 1e-3."""
+    sol = solve("curvature", nu=NU, sigma=SIGMA, body_force=body_of(EXP), terms=256, **CASES["curvature"])
+    rep, p = sol.representation, sol.params
+    direct = rep.b0
+    without = rep.b0_from_equation(p.sigma, p.gamma0, p.zeta2, p.gamma1, sol.sign)
+    assert abs(sol.b0 - direct) <= 2e-5 * abs(direct)
+    assert abs(without - direct) >= 5e-4 * abs(direct)
 
 
 def test_the_radial_sums_do_not_depend_on_the_number_of_threads():
