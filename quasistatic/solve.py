@@ -306,7 +306,7 @@ def solve(model: str, *, nu: float, sigma: float, gamma0: float = 0.0, gamma1: f
     kw = {"condition_number": cond, "error_estimates": est, "tip_values": now, "notes": warnings, "choices": list(notes),
           "near_singular": near, "solver": solve, "discretisation": disc}
     if body_force is not None:
-        from .solution import BodyForceSolution
+        from .bodyforce_solution import BodyForceSolution
         warnings.append(f"mutual body force ({body_force.description}; Section 3.5): the energy "
                         "quantities, the stress ahead and the face strain are not derived for it")
         sol = BodyForceSolution(model, formulation, method, params, rep, body_force=body_force, **kw)
