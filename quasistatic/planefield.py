@@ -380,6 +380,68 @@ def _enrichment_fits() -> tuple:
     return out
 
 
+#: the elements within this distance of a tip are one cluster for points far from it (:func:`_enrichment_clusters`)
+CLUSTER = 1.0 / 16.0
+
+
+@lru_cache(maxsize=1)
+def _enrichment_clusters() -> tuple:
+    """The elements of :func:`_enrichment_fits` within :data:`CLUSTER` of each tip, merged into one
+    pseudo-element per tip for points far from it: ``(keep, m, h, pcoef, ucoef)`` with ``keep`` the
+    other elements' indices and the two pseudo-elements' Legendre coefficients (the first
+    :data:`FAR_TERMS` are the cluster's own by projection on its members' Gauss rules, the rest 0): a
+    far expansion needs only the first :data:`FAR_TERMS` moments, which they fix exactly."""
+    m, h, pcoef, ucoef = _enrichment_fits()
+    g, wts = leg.leggauss(ENRICHMENT_DEGREE + FAR_TERMS + 2)
+    vander = leg.legvander(g, ENRICHMENT_DEGREE)                         # member elements' P_l at the nodes
+    keep = np.nonzero(np.abs(m) + h <= 1.0 - CLUSTER + 1e-15)[0]
+    out_m, out_h, out_p, out_u = [], [], [], []
+    for side in (1.0, -1.0):
+        members = np.nonzero(side * m - h >= 1.0 - CLUSTER - 1e-15)[0]
+        c, half = side * (1.0 - 0.5 * CLUSTER), 0.5 * CLUSTER
+        merged = []
+        for coef in (pcoef, ucoef):
+            acc = np.zeros((coef.shape[0], ENRICHMENT_DEGREE + 1))
+            for e in members:
+                s = (m[e] - c) / half + (h[e] / half) * g                   # the member's nodes in the cluster's variable
+                vals = coef[:, :, e] @ vander.T                             # (J, nodes)
+                acc[:, :FAR_TERMS] += (vals * wts * (h[e] / half)) @ leg.legvander(s, FAR_TERMS - 1)
+            acc[:, :FAR_TERMS] *= np.arange(FAR_TERMS) + 0.5
+            merged.append(acc)
+        out_m.append(c)
+        out_h.append(half)
+        out_p.append(merged[0])
+        out_u.append(merged[1])
+    out = (keep, np.array(out_m), np.array(out_h), np.stack(out_p, axis=-1), np.stack(out_u, axis=-1))
+    for arr in out:
+        arr.flags.writeable = False
+    return out
+
+
+def _enrichment_sums(zz: np.ndarray, enrich: np.ndarray) -> tuple:
+    """``sum_kj e_kj int s_kj/(t - z) dt`` (and its ``z``-derivative, and the openings') by the fits of
+    :func:`_enrichment_fits`; points farther than 16 cluster half-widths from both tips' clusters take
+    the two pseudo-elements of :func:`_enrichment_clusters` in place of their members (about 8
+    elements a point instead of 52)."""
+    m, h, pcoef, ucoef = _enrichment_fits()
+    keep, cm, ch, cp, cu = _enrichment_clusters()
+    p, u = np.tensordot(enrich, pcoef, axes=1), np.tensordot(enrich, ucoef, axes=1)
+    far = np.all(np.abs((zz[None, :] - cm[:, None]) / ch[:, None]) > 16.0, axis=0)
+    out = [np.zeros(zz.size, dtype=complex) for _ in range(3)]
+    if (~far).any():
+        near = zz[~far]
+        for acc, val in zip(out, _element_sums((near[None, :] - m[:, None]) / h[:, None], h, p, u, near.size)):
+            acc[~far] = val
+    if far.any():
+        pts = zz[far]
+        em, eh = np.concatenate([m[keep], cm]), np.concatenate([h[keep], ch])
+        ep = np.concatenate([p[:, keep], np.tensordot(enrich, cp, axes=1)], axis=1)
+        eu = np.concatenate([u[:, keep], np.tensordot(enrich, cu, axes=1)], axis=1)
+        for acc, val in zip(out, _element_sums((pts[None, :] - em[:, None]) / eh[:, None], eh, ep, eu, pts.size)):
+            acc[far] = val
+    return tuple(out)
+
+
 def chebyshev_series_potentials(rep, zeta1: float, z: np.ndarray) -> tuple:
     """``(Z, Z', W)`` of a Chebyshev series of the constant model (:class:`quasistatic.methods.chebyshev.ChebyshevSeries`,
     ``phi = sum a_m T_m``) at ``z`` (flattened): the polynomial by its Legendre coefficients (F6), exact; for
@@ -393,11 +455,7 @@ def chebyshev_series_potentials(rep, zeta1: float, z: np.ndarray) -> tuple:
     c_phi, d_phi, c_u = polynomial_cauchy(zz, lp, lu)
     enrich = getattr(rep, "e", None)
     if enrich is not None and np.any(enrich):
-        m, h, pcoef, ucoef = _enrichment_fits()
-        w = (zz[None, :] - m[:, None]) / h[:, None]
-        p = np.tensordot(enrich, pcoef, axes=1)
-        u = np.tensordot(enrich, ucoef, axes=1)
-        i_phi, d_e, i_u = _element_sums(w, h, p, u, zz.size)
+        i_phi, d_e, i_u = _enrichment_sums(zz, enrich)
         c_phi, d_phi, c_u = c_phi + i_phi / math.pi, d_phi + d_e / math.pi, c_u + i_u / math.pi
     return zeta1 * c_phi, zeta1 * d_phi, zeta1 * c_u
 

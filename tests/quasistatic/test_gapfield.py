@@ -64,6 +64,22 @@ def test_enriched_series_potentials_are_mpmaths_cauchy_integrals(z):
     assert abs(dZ - d_phi) <= 1e-12 * abs(dZ)
 
 
+def test_a_tips_cluster_of_elements_gives_the_sum_over_its_members_far_from_it():
+    """The pseudo-element that stands for the elements by a tip (its first 20 Legendre coefficients by
+    projection on its members) gives, at points far from both tips' clusters, the sum over all the
+    elements: to 1e-13 of the largest on a grid over ``[-2, 2]^2`` (rounding: the enrichment's coefficients
+    are 600 and the two add their terms in other orders; measured 2e-14)."""
+    from quasistatic.planefield import _element_sums, _enrichment_fits, _enrichment_sums
+    x, y = np.meshgrid(np.linspace(-2.0, 2.0, 41), np.linspace(-2.0, 2.0, 37))
+    z = planefield.points(x, y).ravel()
+    m, h, pcoef, ucoef = _enrichment_fits()
+    e = np.array([-0.1, 600.0, 380.0])
+    every = _element_sums((z[None, :] - m[:, None]) / h[:, None], h, np.tensordot(e, pcoef, axes=1),
+                          np.tensordot(e, ucoef, axes=1), z.size)
+    for want, got in zip(every, _enrichment_sums(z, e), strict=True):
+        assert np.nanmax(np.abs(got - want)) <= 1e-13 * np.nanmax(np.abs(want))
+
+
 @pytest.mark.parametrize("z", ZS)
 def test_square_root_series_potentials_are_mpmaths_cauchy_integrals(z):
     """``(Z, Z', W)`` of ``phi = sum c_n T_n / sqrt(1 - t^2)`` by (F10) against mpmath in ``theta``."""
