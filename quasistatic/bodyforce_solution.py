@@ -55,16 +55,11 @@ class BodyForceSolution(Solution):
 
     def resolve(self, resolution: int | None = None, **changes) -> Solution:
         """As :meth:`Solution.resolve`, with the same body force."""
-        solve = self.solver
-        kw = dict(self.params.as_dict(), **changes)
-        if self.model != "curvature":
-            kw.pop("gamma1")
-        if self.model == "lefm":
-            kw.pop("gamma0")
-        else:
-            kw["formulation"] = self.formulation if self.model == "curvature" else "consistent"
-        return solve(self.model, method=self.method, terms=resolution or self.resolution,
-                     body_force=self.body_force, **kw)
+        kw = self._model_parameters(changes)
+        if self.model == "constant":
+            kw["formulation"] = "consistent"
+        return self.solver(self.model, method=self.method, terms=resolution or self.resolution,
+                           body_force=self.body_force, **kw)
 
     @property
     def crack_volume(self) -> float:

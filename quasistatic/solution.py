@@ -139,17 +139,24 @@ class Solution:
     def resolve(self, resolution: int | None = None, **changes) -> Solution:
         """The same problem (model, formulation, method) solved again at a fixed ``resolution``
         (default: this one) with parameters ``changes`` (``nu``, ``sigma``, ``gamma0``, ``gamma1``)."""
-        solve = self.solver
+        kw = self._model_parameters(changes)
+        if self.model == "lefm":
+            return self.solver("lefm", **kw)
+        key = "nodes" if self.method == "spline" else "terms"
+        return self.solver(self.model, method=self.method, **{key: resolution or self.resolution}, **kw)
+
+    def _model_parameters(self, changes: dict) -> dict:
+        """The keyword arguments of :func:`quasistatic.solve` for this model's parameters with
+        ``changes``: ``gamma1`` for the curvature model only (with its formulation), ``gamma0`` for
+        every model but LEFM."""
         kw = dict(self.params.as_dict(), **changes)
         if self.model != "curvature":
             kw.pop("gamma1")
         if self.model == "lefm":
             kw.pop("gamma0")
-            return solve("lefm", **kw)
-        if self.model == "curvature":
+        elif self.model == "curvature":
             kw["formulation"] = self.formulation
-        key = "nodes" if self.method == "spline" else "terms"
-        return solve(self.model, method=self.method, **{key: resolution or self.resolution}, **kw)
+        return kw
 
     # ----------------------------------------------------------------- fields
     def slope(self, x) -> np.ndarray:
@@ -610,8 +617,7 @@ class FaceLoadSolution(Solution):
 
     def resolve(self, resolution: int | None = None, **changes) -> Solution:
         """As :meth:`Solution.resolve`, under the same load."""
-        kw = dict(self.params.as_dict(), **changes)
-        kw.pop("gamma1")
+        kw = self._model_parameters(changes)
         return self.solver(self.model, method=self.method, terms=resolution or self.resolution,
                            load=self.load, **kw)
 
