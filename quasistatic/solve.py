@@ -74,7 +74,7 @@ def _tip_values(model, params, sign, rep, system, body=None) -> dict:
         out["b0"] = rep.b0_from_equation(params.sigma, params.gamma0, params.zeta2, params.gamma1, sign)
         if body is not None:
             from .methods.bodyforce import b0_body_term
-            out["b0"] += b0_body_term(rep, params, sign, body, rep.resolution)
+            out["b0"] += b0_body_term(rep, params, sign)
     elif hasattr(rep, "b0") and body is None:
         out["b0"] = float(rep.b0)
     if body is not None:

@@ -150,7 +150,10 @@ def solve_enriched_body(terms: int, gamma: float, zeta: float, sigma: float, bod
 def solve_weighted_body(terms: int, zeta1: float, zeta2: float, gamma0: float, gamma1: float,
                         sigma: float, sign: float, method: str, body: BodyForce):
     """(3.109)-(3.110) (either shear sign): the weighted-Chebyshev systems of
-    :mod:`quasistatic.methods.spectral` plus the collocated or projected ``K[u2_n]``."""
+    :mod:`quasistatic.methods.spectral` plus the collocated or projected ``K[u2_n]``.  The series keeps
+    ``int_0^pi K[phi](cos t) dt`` from the same columns (:func:`b0_body_term`): the midpoint rule of the
+    collocation points (``K`` even), or the Galerkin rule's uniform points with the tip's ``K(1)`` as the
+    trapezoidal rule's ends; both spectrally accurate for the smooth periodic ``K[phi](cos t)``."""
     from .spectral import WeightedChebyshev, collocation_parts, galerkin_parts
 
     def columns(a):
@@ -158,29 +161,34 @@ def solve_weighted_body(terms: int, zeta1: float, zeta2: float, gamma0: float, g
     if method == "spectral":
         a0, a1, a2 = collocation_parts(terms)
         x = np.cos(_collocation_theta(terms))
-        kmat = operator_columns(body, x, columns, terms)
+        kcols = operator_columns(body, x, columns, terms)
+        kmat = kcols
         rhs = np.full(terms, -sigma)
     else:
         a0, a1, a2 = galerkin_parts(terms)
         theta, proj = galerkin_rule(terms)
-        kmat = proj @ operator_columns(body, np.cos(theta), columns, terms)
+        kcols = operator_columns(body, np.cos(theta), columns, terms)
+        kmat = proj @ kcols
         rhs = np.zeros(terms)
         rhs[0] = -sigma * np.pi / 2.0
     system = FactoredSystem(zeta1 * a0 + gamma0 * a1 + sign * zeta2 * gamma1 * a2 + kmat)
-    return WeightedChebyshev(system.solve(rhs), method), system
+    rep = WeightedChebyshev(system.solve(rhs), method)
+    values = kcols @ rep.c
+    if method == "spectral":
+        rep.kernel_integral = float(np.pi / terms * values.sum())
+    else:
+        tip = float(operator_columns(body, np.ones(1), columns, terms)[0] @ rep.c)
+        rep.kernel_integral = float(np.pi / (values.size + 1) * (values.sum() + tip))
+    return rep, system
 
 
-def b0_body_term(rep, params, sign: float, body: BodyForce, resolution: int) -> float:
+def b0_body_term(rep, params, sign: float) -> float:
     """The body force's part of ``b0`` by (B0) (:mod:`quasistatic.methods.spectral`): in (3.109)-(3.110)
     ``K[phi]`` joins the right-hand side ``F`` of ``s zeta2 gamma1 H[phi''] = F``, so the inversion (3.49)
     adds ``-(1/(pi sqrt2 s zeta2 gamma1)) int_0^pi K[phi](cos t) dt`` to (B0) of the equation without it
-    (docs/planefield.md, (F23)).  The integral by Gauss-Chebyshev on ``max(64, 2 R)`` points, ``K`` on the
-    solver's own Nystrom rule at the resolution ``R``."""
-    n = max(64, 2 * resolution)
-    x = np.cos((2.0 * np.arange(1, n + 1) - 1.0) * np.pi / (2.0 * n))
-    k = operator_columns(body, x, lambda a: rep.opening(a)[:, None], resolution)[:, 0]
-    integral = np.pi / n * float(k.sum())
-    return -integral / (np.pi * math.sqrt(2.0) * sign * params.zeta2 * params.gamma1)
+    (docs/planefield.md, (F23)); the integral is the one :func:`solve_weighted_body` kept from its own
+    columns of ``K``, so it costs no second application of the operator."""
+    return -rep.kernel_integral / (np.pi * math.sqrt(2.0) * sign * params.zeta2 * params.gamma1)
 
 
 # ------------------------------------------------------------- the method's interface
