@@ -157,12 +157,17 @@ class FaceLoad:
         ``sigma11 = sigma22 = -p``, so ``u1,1 = -(1 + nu)(1 - 2 nu) p`` (plane strain), integrated
         from the centre (the body at infinity unstressed)."""
         x = np.asarray(x, dtype=float)
-        t = np.clip(np.abs(x), 0.0, 1.0)
-        integral = np.zeros(x.shape)
+        return -(1.0 + nu) * (1.0 - 2.0 * nu) * np.sign(x) * self.pressure_integral(a, x)
+
+    def pressure_integral(self, a: float, x: np.ndarray) -> np.ndarray:
+        """``int_0^{|x|} p(a t) dt`` per unit factor (``|x|`` clipped to the crack), exact: the
+        trapezoid of each linear piece."""
+        t = np.clip(np.abs(np.asarray(x, dtype=float)), 0.0, 1.0)
+        integral = np.zeros(t.shape)
         for lo, hi, p_lo, p_hi in self.pieces(a):
             top = np.clip(t, lo, hi)
-            integral += 0.5 * (p_lo + _along(top, lo, hi, p_lo, p_hi)) * (top - lo)     # trapezoid: exact
-        return -(1.0 + nu) * (1.0 - 2.0 * nu) * np.sign(x) * integral
+            integral += 0.5 * (p_lo + _along(top, lo, hi, p_lo, p_hi)) * (top - lo)
+        return integral
 
     def stress_ahead(self, a: float, x: np.ndarray) -> np.ndarray:
         """``sigma22(x, 0)`` ahead of the tip (``x > 1``, scaled) per unit factor (L12):
@@ -177,6 +182,25 @@ class FaceLoad:
                                         limit=200)[0]
             out[i] = 2.0 * xi / (math.pi * math.sqrt(xi * xi - 1.0)) * total
         return out
+
+    def work(self, a: float, nu: float) -> float:
+        """LEFM: the work of the load on both faces per unit ``F^2 / E``, over ``a^2`` (L14):
+        ``W / a^2 = 4 int_0^1 p(a t) u2*(t) dt`` with the opening ``u2*`` of (L6), the work
+        conjugate of the load factor (``W = F D``, ``D`` the load's conjugate displacement).  The
+        inner integral is :meth:`opening` (QUADPACK), the outer one QUADPACK on each piece, whose
+        ends carry the opening's ``(x - c) log|x - c|`` and the tip's square root."""
+        total = 0.0
+        for lo, hi, p_lo, p_hi in self.pieces(a):
+            if hi > lo:
+                total += integrate.quad(lambda t, lo=lo, hi=hi, p_lo=p_lo, p_hi=p_hi:
+                                        _at(t, lo, hi, p_lo, p_hi) * self._opening_at(a, t), lo, hi,
+                                        epsrel=OPENING_RTOL, epsabs=OPENING_ATOL, limit=200)[0]
+        return 8.0 * (1.0 - nu * nu) / math.pi * total
+
+    def body_breakpoints(self) -> tuple[float, ...]:
+        """The positions ``x > 0`` in the body where the load is not smooth (a force, the end of a
+        patch, a node of a table): the scaled problem sees them move as the tips advance."""
+        return ()
 
     def describe(self) -> str:
         return self.kind
@@ -204,6 +228,11 @@ class Remote(FaceLoad):
         """(6.2): ``u2 / a = 2 (1 - nu^2) sqrt(1 - x^2)`` per unit ``sigma / E``."""
         x = np.asarray(x, dtype=float)
         return 2.0 * (1.0 - nu * nu) * np.sqrt(np.clip(1.0 - x * x, 0.0, None))
+
+    def work(self, a: float, nu: float) -> float:
+        """(L14) for the far field, ``W = sigma Delta V``: the crack volume (L10), ``2 pi (1 - nu^2)``
+        per unit ``sigma^2 / E`` over ``a^2``."""
+        return self.volume(a, nu)
 
     def face_u1(self, a: float, x: np.ndarray, nu: float) -> np.ndarray:
         """With the far field's own lateral contraction: ``u1 / a = -(1 - nu^2) x`` (fields.py)."""
@@ -256,6 +285,27 @@ class Wedge(FaceLoad):
         b = self.position / a
         return 4.0 * (1.0 - nu * nu) / a * math.sqrt(1.0 - b * b)
 
+    def work(self, a: float, nu: float, length: float = 1.0) -> float:
+        """(L15): ``W = 2 F u2(b)`` per unit ``F^2 / E``, over ``a^2``, with the opening at the
+        forces regularised: (L7) is log-infinite there, ``u2 ~ -((1 - nu^2) F / (pi E)) ln|x - b|``
+        plus a part finite at ``x = b``.  That singular part does not depend on ``a`` (a length in
+        the body), so it drops out of ``G = (1/4) dW/da`` and of the dynamic budget's ``work -
+        stored`` (docs/loads.md); it is removed with ``|x - b|`` measured in units of ``length``
+        (the scene's length unit).  With ``b* = b/a``::
+
+            u2_reg(b) / a = ((1 - nu^2) / (pi a)) [ln(2 (1 - b*^2) a / length) + arccosh((1 + b*^2) / (2 b*))]
+
+        and, all of ``F`` at the centre, ``(2 (1 - nu^2) / (pi a)) ln(2 a / length)``."""
+        b = self.position / a
+        if b > 0.0:
+            reg = math.log(2.0 * (1.0 - b * b) * a / length) + math.acosh((1.0 + b * b) / (2.0 * b))
+        else:
+            reg = 2.0 * math.log(2.0 * a / length)
+        return 2.0 * (1.0 - nu * nu) / (math.pi * a) * reg / a
+
+    def body_breakpoints(self) -> tuple[float, ...]:
+        return (self.position,) if self.position > 0.0 else ()
+
     def face_u1(self, a: float, x: np.ndarray, nu: float) -> np.ndarray:
         """(L11): ``u1 / a = -(1 + nu)(1 - 2 nu) sign(x) H(|x| - b*) / (2 a)``."""
         x = np.asarray(x, dtype=float)
@@ -300,6 +350,9 @@ class Patch(FaceLoad):
     def scaled(self, a: float) -> tuple[FaceLoad, float]:
         return Patch(extent=self.extent / a), 1.0
 
+    def body_breakpoints(self) -> tuple[float, ...]:
+        return (self.extent,)
+
     def describe(self) -> str:
         return f"pressure on |x| < {self.extent:g}"
 
@@ -325,6 +378,9 @@ class Profile(FaceLoad):
 
     def scaled(self, a: float) -> tuple[FaceLoad, float]:
         return Profile(x=tuple(v / a for v in self.x), p=self.p), 1.0
+
+    def body_breakpoints(self) -> tuple[float, ...]:
+        return tuple(self.x[1:])
 
     def k1(self, a: float) -> float:
         """(L4): ``K = 2 sqrt(a/pi) int_0^a p(x) / sqrt(a^2 - x^2) dx``, in ``x = a sin(theta)``."""

@@ -622,6 +622,13 @@ class FaceLoadSolution(Solution):
                            load=self.load, **kw)
 
     @property
+    def load_work(self) -> float:
+        """The work of the face load on both faces, ``W / (E a^2)`` (docs/loads.md (L14)): ``2 P u2(b)``
+        per force pair, or ``2 int p u2`` over the crack; the work conjugate of the load factor, with
+        ``G = (1/4) dW/da`` at fixed body loads (C5).  Error estimate: ``error_estimates["load_work"]``."""
+        return float(self.tip_values["load_work"])
+
+    @property
     def tip_stress(self) -> float:
         """``sigma22(1, 0)`` from the face side: ``-gamma0 u2,11``, log-infinite with the sign of the
         opening at the tip (``-phi(1)``); 0 where the tip does not open."""

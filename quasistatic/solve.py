@@ -348,6 +348,7 @@ def solve_under_load(model: str, load, *, nu: float, sigma: float, gamma0: float
                "crack_volume": crack_volume(rep)}
         out["energy_release_rate"] = MODELS[model].tip_flux(params, -1.0, out)
         out["tip_energy_flux"] = out["energy_release_rate"]
+        out["load_work"] = params.sigma * hpload.load_work(rep, load)
         return out
     prob = Problem(lambda p: hpload.solve_under_load(p, params.gamma0, params.zeta1, load, factor=params.sigma),
                    tip_values, lambda rep: float(rep.tip_slope), "tip_slope")

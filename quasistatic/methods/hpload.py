@@ -236,3 +236,30 @@ def solve_under_load(p: int, gamma: float, zeta: float, load: FaceLoad, factor: 
     system = equilibrated(gamma * a1 + zeta * a0)
     raw = solve_equilibrated(system, factor * rhs)
     return HpSeries(raw, dist, dofs, p), system
+
+
+#: the tip element's enrichment ``s ln(s/rho)`` in :func:`load_work`: geometric sub-intervals toward
+#: the tip (ratio 1/10, down to 1e-16 of the element) with Gauss-Legendre on each
+TIP_CUTS = 10.0 ** -np.arange(17.0)
+
+
+def load_work(rep: HpSeries, load: FaceLoad) -> float:
+    """The work of ``load`` (per unit factor, on the scaled crack) on the faces' opening ``u2`` of
+    ``rep``, both faces (docs/loads.md (L14); docs/loads_constant.md (C5)): ``(4P or 2P) u2(b)``
+    for forces ``P`` per face at ``+-b`` (or at the centre), ``u2`` continuous there (C1); for a
+    pressure ``4 int_0^1 p u2 dt = -4 int_0^1 Pi phi dt`` by parts (``u2' = phi``, ``u2(1) = 0``,
+    ``Pi(t) = int_0^t p``, piecewise quadratic), by Gauss-Legendre on each element (exact for the
+    polynomial part: the mesh has a node at each breakpoint) and on geometric sub-intervals of the
+    tip's element for its enrichment."""
+    forces = load.point_forces(1.0)
+    if forces:
+        return float(sum((4.0 if b > 0.0 else 2.0) * force * float(rep.opening(np.array(b))) for b, force in forces))
+    g, w = leg.leggauss(rep.p + 4)
+    nodes = np.sort(rep.nodes[rep.nodes < 1.0])
+    tip = nodes[-1]
+    cuts = np.unique(np.concatenate([nodes, 1.0 - (1.0 - tip) * TIP_CUTS, [1.0]]))
+    lo, hi = cuts[:-1, None], cuts[1:, None]
+    t = 0.5 * (lo + hi) + 0.5 * (hi - lo) * g
+    vals = load.pressure_integral(1.0, t.ravel()) * rep.slope(t.ravel())
+    return float(-4.0 * np.sum(0.5 * (hi - lo) * w * vals.reshape(t.shape)))
+

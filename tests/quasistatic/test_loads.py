@@ -128,3 +128,27 @@ def test_make_load_reads_the_scene_keys():
     assert make_load({"pattern": "wedge", "position": 0.5}) == Wedge(position=0.5)
     assert make_load({"pattern": "pressure", "extent": 0.7}) == Patch(extent=0.7)
     assert make_load({"pattern": "profile", "x": [0, 1], "p": [1, 0]}) == Profile(x=(0.0, 1.0), p=(1.0, 0.0))
+
+
+@pytest.mark.parametrize("load", [Wedge(position=0.0), Wedge(position=0.8), Patch(extent=0.8), Patch(extent=5.0),
+                                  PROFILE], ids=["centre", "wedge", "patch", "patch-whole", "profile"])
+def test_the_work_of_each_load_gives_irwins_release_rate_by_compliance(load):
+    """(L14)-(L15): ``G = (1/4) dW/da`` at fixed body loads (a fourth-order difference in ``a`` of
+    ``W = a^2 work``, ``E = F = 1``) is Irwin's ``(1 - nu^2) K^2`` per tip from (L1)-(L4): the
+    regularised opening at point forces, and QUADPACK's double integral of a pressure against (L6)."""
+    h = 1e-3
+    w = [(A + k * h) ** 2 * load.work(A + k * h, NU) for k in (-2, -1, 1, 2)]
+    dw = (w[0] - 8.0 * w[1] + 8.0 * w[2] - w[3]) / (12.0 * h)
+    assert 0.25 * dw == pytest.approx((1.0 - NU * NU) * load.k1(A) ** 2 * A, rel=1e-9)
+
+
+def test_the_work_of_a_wedge_is_the_opening_at_the_forces_less_an_a_independent_logarithm():
+    """(L15): ``2 F u2(b)`` of (L7) at ``x = b + d``, plus ``(2 (1 - nu^2) / pi) ln d`` (the
+    logarithm in the length unit), tends to ``W`` as ``d -> 0`` (at the rate ``d ln d``); and the
+    far field's work is ``sigma Delta V`` (L10)."""
+    b, d = 0.8, 1e-9
+    load = Wedge(position=b)
+    u2 = A * float(load.opening(A, np.array([(b + d) / A]), NU)[0])            # u2 = a u2*, F = E = 1
+    regular = 2.0 * u2 + 2.0 * (1.0 - NU * NU) / math.pi * math.log(d)
+    assert regular == pytest.approx(A * A * load.work(A, NU), rel=1e-7)
+    assert Remote().work(A, NU) == pytest.approx(Remote().volume(A, NU), rel=1e-15)

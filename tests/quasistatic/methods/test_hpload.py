@@ -124,6 +124,8 @@ def test_the_release_rate_by_compliance_at_fixed_body_loads_is_gamma0_phi1_squar
     unit, scale = load.scaled(a)
     rep = hpload.solve_under_load(20, g0 / a, ZETA, unit, factor=scale)[0]
     assert 0.25 * dw == pytest.approx(g0 * rep.tip_slope**2, rel=1e-9)
+    # the method's own W (the dynamic budget's), by parts on phi, against this test's route through u2
+    assert a * a * scale * hpload.load_work(rep, unit) == pytest.approx(work(a), rel=1e-12)
 
 
 def test_as_the_tension_vanishes_the_volume_tends_to_lefm_like_gamma_log_gamma():
