@@ -42,7 +42,7 @@ def test_the_admissibility_table_is_what_the_grid_gives():
         assert f"{np.log10(max(conds)):.1f}" == row.group(3), formulation
 
 
-@pytest.mark.parametrize("scene", ["glass_freund", "nano_dynamic"])
+@pytest.mark.parametrize("scene", ["glass_freund", "nano_dynamic", "wedge_dynamic"])
 def test_the_dynamic_examples_budget_residual_is_below_what_the_readme_says(scene):
     from propagate import simulate
     row = next(line for line in README.splitlines() if line.startswith(f"| `runs/{scene}.toml`"))
@@ -287,6 +287,16 @@ def test_the_dynamic_examples_table_is_what_the_runs_give():
     assert _fmt_like(start, n.first_event("initiation").load) == start
     assert _fmt_like(peak, float(n.steps["speed_ratio"].max())) == peak
     assert _fmt_like(stop, n.first_event("arrest").half_length) == stop
+    wedge = next(line for line in table.splitlines() if line.startswith("| `runs/wedge_dynamic.toml`"))
+    static, stops, when, root = re.search(r"arrest length ([\d.]+) \(L13\) and stops at `a = ([\d.]+)` at "
+                                          r"`t = ([\d.]+)`, the root of \(L16\) being ([\d.]+)", wedge).groups()
+    sc = load_scene(str(ROOT / "runs" / "wedge_dynamic.toml"))
+    w = simulate(sc).first_event("arrest")
+    c, r = (1.0 - sc.nu**2) * float(sc.load_history.values[0]) ** 2 / (math.pi * sc.E), 2.0 * sc.gamma_s
+    from scipy.optimize import brentq
+    exact = brentq(lambda x: c * math.log(x / sc.a0) - r * (x - sc.a0), 1.0001 * sc.a0, 10.0 * sc.a0, xtol=1e-14)
+    assert _fmt_like(static, c / r) == static and _fmt_like(root, exact) == root
+    assert _fmt_like(stops, w.half_length) == stops and _fmt_like(when, w.time) == when
 
 
 def test_surface_tension_moves_the_patch_arrests_by_the_quoted_percentages():

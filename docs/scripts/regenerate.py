@@ -110,6 +110,7 @@ FIGURES = {
     "wedge_r_curve.png": _history_figure("wedge_lefm.toml", "r_curve"),
     "residual_r_curve.png": _history_figure("residual_arrest.toml", "r_curve"),
     "size_effect.png": _docs_script("size_effect"),
+    "wedge_dynamic.png": _docs_script("wedge_dynamic"),
     "field_maps.png": _docs_script("field_maps"),
     "coalescence.png": _collinear("coalescence.png"),
     "row_strip.png": _collinear("row_strip.png"),

@@ -57,7 +57,8 @@ class TipState:
     ``strain1`` = ``u1,1`` at the tip, ``slope1`` = ``u2,1(1)``, ``k1`` the mode-I
     intensity / (E sqrt(a)); ``g1`` the compliance energy release rate and ``f1`` the tip
     energy flux per tip / (E a); ``mean1`` the averaged stress ahead / E (``ccts``
-    averaged, else 0); ``volume1`` the crack volume change ``Delta V / (a^2 sigma/E)``;
+    averaged, else 0); ``volume1`` the crack volume change ``Delta V / (a^2 sigma/E)``; ``work1``
+    the work of the load, ``W / (a^2 sigma^2/E)`` (``= volume1`` under the far field);
     ``*_error`` the solver's absolute error estimates of each.
     """
 
@@ -85,6 +86,11 @@ class TipState:
     volume_error: float = 0.0
     min_opening1: float = 0.0
     min_opening_x: float = 0.0
+    #: the work of the load on both faces ``W / (a^2 F^2 / E)`` (docs/loads.md (L14)-(L15)): ``F D``
+    #: with ``D`` the load's conjugate displacement (the crack volume for the far field; regularised
+    #: at LEFM's point forces), and its error estimate; NaN where not derived
+    work1: float = 0.0
+    work_error: float = 0.0
     #: the largest ``|u2,1|`` on the faces away from the tip at unit load: the kink of the faces at a
     #: wedge force of the constant model (``F / (2 gamma0)`` at the centre, (C3)); 0 where the tip's is the largest
     face_slope1: float = 0.0

@@ -27,6 +27,7 @@ import numpy as np
 
 from quasistatic import SolutionWarning, determinant_sign, solve
 from quasistatic.fields import reference_grid
+from quasistatic.loads import OPENING_RTOL
 from quasistatic.solve import method_for
 
 from .criteria import TipState
@@ -36,16 +37,20 @@ TRACK_TERMS = 128          # resolution of the determinant-sign tracking (printe
 
 #: TipState fields interpolated in a, each with the error field it adds to
 INTERPOLATED = {"t1": None, "kappa1": "kappa_error", "strain1": "strain_error", "slope1": None, "k1": None,
-                "g1": "g_error", "f1": "f_error", "mean1": "mean_error", "volume1": "volume_error"}
+                "g1": "g_error", "f1": "f_error", "mean1": "mean_error", "volume1": "volume_error",
+                "work1": "work_error"}
 
 
 class StaticTips:
     """Unit-load static solutions of ``scene`` at half-length ``a`` (dimensional ``a``)."""
 
-    def __init__(self, scene):
+    def __init__(self, scene, work: bool = False):
         self.scene = scene
         self.x = reference_grid(scene.profile_points)
         self.solves = 0
+        #: derive the work of the load (``TipState.work1``) where it costs quadratures (LEFM under a
+        #: pressure, (L14)): the dynamic driver's energy budget needs it, the quasi-static loop does not
+        self.work = work
 
     def scaled(self, a: float) -> dict:
         sc = self.scene
@@ -165,6 +170,7 @@ class StaticTips:
                       f1=sol.tip_energy_flux, f_error=est.get("tip_energy_flux", 0.0),
                       mean1=mean, mean_error=mean_err,
                       volume1=sol.crack_volume, volume_error=est.get("crack_volume", 0.0),
+                      work1=sol.crack_volume, work_error=est.get("crack_volume", 0.0),
                       min_opening1=sol.min_opening, min_opening_x=self._min_opening_x(sol))
         _, x1, u2, _ = sol.faces(sc.profile_points)
         ahead = np.full(AHEAD_R.shape, np.nan) if body else sol.stress_ahead(1.0 + AHEAD_R)
@@ -189,11 +195,15 @@ class StaticTips:
         reason = "" if admissible else (
             f"faces interpenetrate: u2 = {u2[i_min]:.3e} < 0 at X1/a = {self.x[i_min]:+.4f}" if u2[i_min] < 0.0
             else f"faces close at the tips: K = {k1:.3e} F sqrt(a) < 0")
+        # (L15) in closed form for point forces; (L14) by QUADPACK to OPENING_RTOL for a pressure
+        closed = bool(fl.point_forces(a))
+        work = fl.work(a, sc.nu) if closed or self.work else math.nan
         ts = TipState(a=a, t1=math.inf if k1 > 0 else (-math.inf if k1 < 0 else 0.0), kappa1=0.0, strain1=0.0,
                       slope1=0.0, k1=k1, kappa_error=0.0, strain_error=0.0, condition_number=1.0, resolution=0,
                       method="closed-form", admissible=admissible, reason=reason, near_singular=False,
-                      g1=g1, f1=g1, volume1=fl.volume(a, sc.nu), min_opening1=float(u2[i_min]),
-                      min_opening_x=float(self.x[i_min]))
+                      g1=g1, f1=g1, volume1=fl.volume(a, sc.nu),
+                      work1=work, work_error=abs(work) * (0.0 if closed else OPENING_RTOL),
+                      min_opening1=float(u2[i_min]), min_opening_x=float(self.x[i_min]))
         profiles = {"u2": u2, "u1": fl.face_u1(a, self.x, sc.nu), "ahead": fl.stress_ahead(a, 1.0 + AHEAD_R),
                     "curv": np.full(self.x.shape, np.nan)}
         return ts, profiles
@@ -234,6 +244,7 @@ class StaticTips:
                       g1=sol.energy_release_rate, g_error=est.get("energy_release_rate", 0.0),
                       f1=sol.tip_energy_flux, f_error=est.get("tip_energy_flux", 0.0),
                       volume1=sol.crack_volume, volume_error=est.get("crack_volume", 0.0),
+                      work1=sol.load_work, work_error=est.get("load_work", 0.0),
                       min_opening1=sol.min_opening, min_opening_x=self._min_opening_x(sol),
                       face_slope1=self._kink(sol, unit))
         centre = sum(force for t, force in unit.point_forces(1.0) if t == 0.0) * scale

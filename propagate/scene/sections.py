@@ -338,9 +338,7 @@ def tip_states(v: dict, model: str, dynamic: bool, pattern) -> str:
         why = "criterion.stress = \"averaged\" (its resolution adapts per solve)"
     elif pattern is not None and pattern.kind != "remote":
         top = float(v["stop"]["max_half_length"])
-        ends = {"pressure": lambda: [pattern.extent], "profile": lambda: list(pattern.x[1:]),
-                "wedge": lambda: [pattern.position] if pattern.position > 0 else []}[pattern.kind]()
-        inside = [e for e in ends if 0.0 < e < top]
+        inside = [e for e in pattern.body_breakpoints() if 0.0 < e < top]
         if inside:
             why = (f"load.pattern = \"{pattern.kind}\" with a breakpoint at x = {inside[0]:g} on the crack (fixed in "
                    "the body, it moves along the scaled faces, and the stored profiles' kink with it: they are "
@@ -461,8 +459,8 @@ PATTERN_KEYS = {"remote": (), "wedge": ("position",), "pressure": ("extent",), "
 def face_load(v: dict, model: str, kind: str, dynamic: bool):
     """``load.pattern`` and its keys: the :class:`quasistatic.loads.FaceLoad` the load factor
     multiplies.  Patterns other than the far field are solved for LEFM (closed forms) and the
-    constant-tension model (:mod:`quasistatic.methods.hpload`) in the quasi-static loop (issue 26;
-    the other models and the dynamic driver take the far field)."""
+    constant-tension model (:mod:`quasistatic.methods.hpload`), in both drivers (issue 26; the
+    other models take the far field)."""
     from quasistatic.loads import make_load
     load = v["load"]
     pattern = load["pattern"]
@@ -485,9 +483,6 @@ def face_load(v: dict, model: str, kind: str, dynamic: bool):
             raise SceneError(f"numerics.method = {v['numerics']['method']!r}: under load.pattern = \"{pattern}\" "
                              "the constant model is solved by \"hp\" (graded to the load's breakpoints), so "
                              "numerics.method must be \"auto\" or \"hp\"")
-        if dynamic:
-            raise SceneError(f"load.pattern = \"{pattern}\" runs in the quasi-static loop so far; "
-                             "dynamics.mode = \"dynamic\" takes the far field")
         if kind == "ccts":
             raise SceneError(f"load.pattern = \"{pattern}\" goes with criterion.kind = \"griffith\" or "
                              "\"energy\" (LEFM's tip stress is infinite)")
@@ -496,7 +491,23 @@ def face_load(v: dict, model: str, kind: str, dynamic: bool):
         fl.check(float(v["crack"]["a0"]))
     except ValueError as exc:
         raise SceneError(str(exc)) from None
+    if dynamic:
+        _check_dynamic_breakpoints(fl, float(v["crack"]["a0"]), float(v["stop"]["max_half_length"]))
     return fl
+
+
+def _check_dynamic_breakpoints(fl, a0: float, top: float) -> None:
+    """A dynamic run under a face load: no breakpoint of the load between ``a0`` and
+    ``max_half_length``.  The driver interpolates the tip states in ``a`` (dynamics.interpolation_tol),
+    and they are not smooth where a tip runs over a breakpoint (``K`` of a patch the tip leaves has
+    an infinite slope in ``a`` there, (L3))."""
+    key = {"pressure": "extent", "profile": "x"}.get(fl.kind, "position")
+    crossed = [e for e in fl.body_breakpoints() if a0 < e <= top]
+    if crossed:
+        raise SceneError(f"load.{key}: a breakpoint at x = {crossed[0]:g} lies between crack.a0 = {a0:g} and "
+                         f"stop.max_half_length = {top:g}; the dynamic driver interpolates the tip states in a, which "
+                         "are not smooth where a tip crosses it (use the quasi-static loop, or a max_half_length "
+                         "below it)")
 
 
 def _check_profile(xs, ps) -> None:

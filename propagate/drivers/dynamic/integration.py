@@ -27,9 +27,11 @@ class Integrator:
     def __init__(self, sim, events: TipEvents):
         self.sim, self.events = sim, events
 
-    def volume(self, ts, sigma: float) -> float:
-        """``Delta V`` at ``sigma`` (dimensional, length^2)."""
-        return sigma / self.sim.scene.E * ts.a * ts.a * ts.volume1
+    def conjugate(self, ts, sigma: float) -> float:
+        """The load's conjugate displacement ``D`` at the load factor ``sigma`` (dimensional), with
+        ``W = sigma D`` the work of the load (docs/loads.md (L14)-(L15)): the crack volume ``Delta V``
+        under the far field (a length^2), the opening at the forces ``2 u2(b)`` under wedge forces."""
+        return sigma / self.sim.scene.E * ts.a * ts.a * ts.work1
 
     def rhs(self, t: float, y: np.ndarray, rate: float) -> np.ndarray:
         sim = self.sim
@@ -41,7 +43,7 @@ class Integrator:
         v = mo.speed(f, continued=True) if massless else max(y[1], 0.0)
         g = mo.bulk_factor(v)
         out = [v] if massless else [v, mo.net_force(f, v) / mo.tip_mass]
-        out += [self.volume(ts, sigma) * rate, 2.0 * f * v, 2.0 * (1.0 - g) * f * v,
+        out += [self.conjugate(ts, sigma) * rate, 2.0 * f * v, 2.0 * (1.0 - g) * f * v,
                 2.0 * mo.surface_density * v ** 3, 2.0 * mo.dissipation(v)]
         return np.array(out)
 
@@ -82,7 +84,7 @@ class Integrator:
             start = hit
         end = t1 if start is None else start
         s0, s1 = load(t0), load(end)
-        st.q += st.a * st.a * ts.volume1 / sc.E * 0.5 * (s1 * s1 - s0 * s0)
+        st.q += st.a * st.a * ts.work1 / sc.E * 0.5 * (s1 * s1 - s0 * s0)
         st.t = end
         if start is not None:
             self.events.growth_starts(st, start, sigma_c)

@@ -5,9 +5,10 @@ Energy budget of the body (both tips, per unit thickness; docs/dynamics.md (D11)
 
     work - stored = surface + kinetic + kinetic_surface + radiated + dissipated      (D13)
 
-with ``work = sigma Delta V - int Delta V dsigma`` and ``stored = sigma Delta V / 2`` from the
-crack-volume interpolant, the right-hand side from the equation of motion and the ``G``
-interpolant: two independent routes.  The curvature model stores no energy, so there the
+with ``work = sigma D - int D dsigma`` and ``stored = sigma D / 2`` from the interpolant of the
+load's conjugate displacement ``D`` (the crack volume ``Delta V`` under the far field; under a face
+load the work of the load over its factor, docs/loads.md (L14)-(L16)), the right-hand side from the
+equation of motion and the ``G`` interpolant: two independent routes.  The curvature model stores no energy, so there the
 left-hand side is ``released`` (``int 2 F v dt``) and ``stored`` is NaN.
 """
 
@@ -25,8 +26,8 @@ from .state import DynState
 class Rows:
     """The rows of one dynamic run; ``sim`` is its :class:`~propagate.drivers.dynamic.DynamicSimulation`."""
 
-    def __init__(self, sim, events: TipEvents, volume):
-        self.sim, self.events, self.volume = sim, events, volume
+    def __init__(self, sim, events: TipEvents, conjugate):
+        self.sim, self.events, self.conjugate = sim, events, conjugate
         self.inaccurate = False          # an inaccurate event was recorded (once per run)
         self.start_judged = False        # the start was judged at the first output with a load
 
@@ -35,7 +36,7 @@ class Rows:
         sim = self.sim
         sc, mo = sim.scene, sim.motion
         s = sigma / sc.E
-        dv = self.volume(ts, sigma)
+        dv = self.conjugate(ts, sigma)
         work = sigma * dv - st.q
         stored = 0.5 * sigma * dv if sim.stores_energy else math.nan
         surface = 2.0 * mo.resistance * (st.a - sc.a0)
@@ -44,7 +45,7 @@ class Rows:
         supplied = work - stored if sim.stores_energy else st.released
         rel_g = ts.g_error / abs(ts.g1) if ts.g1 else 0.0
         err = (10.0 * sim.dyn.rtol * (abs(work) + abs(supplied) + spent)
-               + abs(st.released) * rel_g + 1.5 * abs(sigma * s) * st.a * st.a * ts.volume_error)
+               + abs(st.released) * rel_g + 1.5 * abs(sigma * s) * st.a * st.a * ts.work_error)
         return {"work": work, "stored": stored, "surface_energy": surface, "kinetic_energy": kinetic,
                 "budget_residual": supplied - spent, "budget_error": err}
 
@@ -83,7 +84,7 @@ class Rows:
     def profile(self, st: DynState, s: float) -> dict:
         """The faces and the stress ahead at ``st``, at the scaled load ``s = sigma / E``."""
         sim = self.sim
-        prof = sim.interp.profile(st.a)
+        prof = sim.profile_at(st.a)
         a = st.a
         return {"opening": a * s * prof["u2"], "face_x1": a * (sim.x + s * prof["u1"]),
                 "stress_ahead": s * sim.scene.E * prof["ahead"],

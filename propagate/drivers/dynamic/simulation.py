@@ -44,7 +44,7 @@ class DynamicSimulation:
         self.dyn = scene.dynamics
         self.criterion = make_criterion(scene)
         self.writer = writer if writer is not None else MemoryWriter()
-        self.static = StaticTips(scene)
+        self.static = StaticTips(scene, work=True)
         self.x = self.static.x
         self.speeds = wave_speeds(scene.E, scene.nu, self.dyn.density)
         self.motion = TipMotion(resistance=self.criterion.resistance, tip_mass=self.dyn.tip_mass,
@@ -58,9 +58,15 @@ class DynamicSimulation:
         self.stores_energy = scene.model in ("lefm", "constant")
         self.stopped_by_admissibility = False
         self.interp: TipStateInterpolant | None = None
+        # a breakpoint of a face load fixed in the body on the crack (a wedge force off the centre,
+        # the end of a patch) moves along the scaled faces: profiles at fixed scaled points have a
+        # moving kink and are solved at each output instead of interpolated (the tip states stay
+        # smooth in a: the scene keeps every breakpoint off the tips' path)
+        fl = scene.face_load
+        self.direct_profiles = fl is not None and any(0.0 < e < scene.max_half_length for e in fl.body_breakpoints())
         self.events = TipEvents(self)
         self.integrator = Integrator(self, self.events)
-        self.rows = Rows(self, self.events, self.integrator.volume)
+        self.rows = Rows(self, self.events, self.integrator.conjugate)
 
     # ------------------------------------------------------------ static part
     def check(self) -> None:
@@ -88,6 +94,12 @@ class DynamicSimulation:
                 log.info(note)
         return self.interp
 
+    def profile_at(self, a: float) -> dict:
+        """The unit-load profiles at ``a``: interpolated, or solved (:attr:`direct_profiles`)."""
+        if self.direct_profiles:
+            return self.static.state(a)[1]
+        return self.build().profile(a)
+
     def axes(self) -> dict:
         return {"x": self.x, "ahead_r": AHEAD_R}
 
@@ -102,6 +114,10 @@ class DynamicSimulation:
                f"tip-state interpolants: {it.points} static solves on [{self.scene.a0:g}, "
                f"{self.scene.max_half_length:g}], largest relative error estimate {rel[worst]:.2e} "
                f"({worst})" + ("" if it.converged else "; NOT converged to dynamics.interpolation_tol")]
+        fl = self.scene.face_load
+        if fl is not None and self.scene.model == "lefm" and fl.point_forces(self.scene.a0):
+            out.append("work and stored of the point forces are regularised: their log-infinite opening less its "
+                       "part independent of a, in units.length (docs/loads.md (L15)); work - stored is unaffected")
         return out
 
     def _rel(self, name: str) -> float:
@@ -145,7 +161,7 @@ class DynamicSimulation:
     def initial_state(self) -> DynState:
         """At the first load time, as if loaded from zero at ``a0`` (so ``work = stored`` then)."""
         s0 = self.load(self.load.start)
-        q0 = 0.5 * s0 * self.integrator.volume(self.build().tip_state(self.scene.a0), s0)
+        q0 = 0.5 * s0 * self.integrator.conjugate(self.build().tip_state(self.scene.a0), s0)
         return DynState(row=0, t=self.load.start, a=self.scene.a0, q=q0)
 
     def run(self, state: DynState | None = None, progress: bool = False) -> DynState:

@@ -144,10 +144,8 @@ def test_bad_pattern_keys_are_refused_naming_the_key(keys, key):
       ('kind = "griffith"\ngamma_s = 0.001', 'kind = "energy"\nrho_Gc = 0.001\ngamma_s = 0.001')], "constant"),
     ([("[crack]", "[surface]\nmodel = \"constant\"\ngamma0 = 0.01\n[numerics]\nmethod = \"spectral\"\n[crack]"),
       ('kind = "griffith"\ngamma_s = 0.001', 'kind = "energy"\nrho_Gc = 0.001\ngamma_s = 0.001')], "hp"),
-    ([("[crack]", "[dynamics]\nmode = \"dynamic\"\n[crack]"), ("da = 0.01\n", ""),
-      ("start = 0.0\nstop = 0.14\nsteps = 15", "rate = 1.0\nduration = 0.1")], "quasi-static"),
 ])
-def test_patterns_beyond_lefm_constant_and_the_quasi_static_loop_are_refused_for_now(change, key):
+def test_patterns_beyond_lefm_and_constant_tension_are_refused_for_now(change, key):
     text = WEDGE
     for old, new in change:
         text = text.replace(old, new)
