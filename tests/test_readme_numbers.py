@@ -134,6 +134,20 @@ def test_the_face_load_examples_arrest_where_the_readme_says():
     assert _fmt_like(first, next(e.half_length for e in res.events if e.kind == "arrest")) == first
 
 
+def test_the_load_parts_example_initiates_and_arrests_where_the_guide_says():
+    # docs/guide/loads.md: runs/residual_remote.toml's initiation load and arrest lengths
+    from propagate.drivers.run import simulate
+    from propagate.scene import load_scene
+    m = re.search(r"runs at Griffith's\nload ([\d.]+) .*?arrests in the compressive zone at\n`a = ([\d., ]+)`",
+                  GUIDE["loads"], re.DOTALL)
+    assert m
+    hist = simulate(load_scene(str(ROOT / "runs" / "residual_remote.toml")))
+    assert _fmt_like(m.group(1), hist.first_event("initiation").load) == m.group(1)
+    quoted = [q.strip() for q in m.group(2).split(",")]
+    got = [e.half_length for e in hist.events if e.kind == "arrest"]
+    assert [_fmt_like(q, a) for q, a in zip(quoted, got, strict=True)] == quoted
+
+
 def test_the_constant_model_under_a_pressure_patch_arrests_where_the_readme_says_and_beyond_lefm():
     # docs/guide/loads.md, "Loads fixed in the body": runs/patch_constant.toml and the same scene in LEFM
     from propagate.drivers.run import simulate

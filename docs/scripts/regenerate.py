@@ -109,6 +109,7 @@ FIGURES = {
     "glass_time.png": _history_figure("glass_freund.toml", "time"),
     "wedge_r_curve.png": _history_figure("wedge_lefm.toml", "r_curve"),
     "residual_r_curve.png": _history_figure("residual_arrest.toml", "r_curve"),
+    "residual_remote_r_curve.png": _history_figure("residual_remote.toml", "r_curve"),
     "size_effect.png": _docs_script("size_effect"),
     "wedge_dynamic.png": _docs_script("wedge_dynamic"),
     "field_maps.png": _docs_script("field_maps"),

@@ -29,6 +29,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..files.history import Event, History, MemoryWriter
+from ..physics.combined_tips import CombinedTips
 from ..physics.criteria import TipState, make_criterion, not_a_number
 from ..physics.tipstates import AHEAD_R, StaticTips
 from .stepping import step_until_done
@@ -59,6 +60,8 @@ class QuasiStaticSimulation:
         self.criterion = make_criterion(scene)
         self.writer = writer if writer is not None else MemoryWriter()
         self.static = StaticTips(scene)
+        #: ``[[load.parts]]``: the parts' states combined per level (L17); None for one pattern
+        self.parts = CombinedTips(scene) if scene.load_parts is not None else None
         self.x = self.static.x
         self.stopped_by_admissibility = False
         self._checked: set[int] = set()
@@ -72,8 +75,32 @@ class QuasiStaticSimulation:
     def scaled(self, a: float) -> dict:
         return self.static.scaled(a)
 
-    def _tip_uncached(self, advances: int):
+    def _state(self, advances: int, k: int):
+        """The tip state and profiles at ``advances`` increments, at level ``k`` with load parts (the
+        state at the level's factors in units of ``E``), else at unit load (any level)."""
+        return self._tip(advances, k if self.parts is not None else 0)
+
+    def _critical(self, ts: TipState, k: int) -> float:
+        """The critical load: the lead part's factor with load parts (L17), else the criterion's."""
+        if self.parts is not None:
+            return self.parts.critical(ts.a, k, self.criterion.resistance)
+        return self.criterion.critical_load(ts)
+
+    def _evaluated_at(self, load: float) -> float:
+        """The load the criterion is evaluated at: ``E`` with load parts (their states are at the
+        level's factors in units of ``E``), else the level's load."""
+        return self.scene.E if self.parts is not None else load
+
+    def _intensity(self, ts: TipState, load: float) -> float:
+        """``K / (load sqrt(pi a))``; with load parts against the lead factor (NaN where it is 0)."""
+        if self.parts is None:
+            return self.criterion.intensity_ratio(ts)
+        return float(self.scene.E * ts.k1 / (load * math.sqrt(math.pi))) if load else math.nan
+
+    def _tip_uncached(self, advances: int, k: int):
         a = self.half_length(advances)
+        if self.parts is not None:
+            return self.parts.state(a, k)
         if self.scene.tip_states == "interpolated":
             interp = self.interpolant()
             return interp.tip_state(a), interp.profile(a)
@@ -109,7 +136,7 @@ class QuasiStaticSimulation:
         refuses is a bad scene (:class:`~propagate.scene.SceneError`), not a crash mid-run."""
         if self.scene.tip_states == "interpolated":
             self.interpolant()    # SceneError naming numerics.tip_states if the interpolants do not converge
-        self._tip(0)          # SceneError naming a0 if the solver refuses it
+        self._state(0, 0)     # SceneError naming a0 if the solver refuses it
 
     # -------------------------------------------------------------------- loop
     def _event(self, st: LoopState, kind: str, a: float, load: float, message: str) -> None:
@@ -119,19 +146,24 @@ class QuasiStaticSimulation:
         """Record admissibility events for a newly reached half-length; True if the run goes on."""
         if st.advances in self._checked:
             return True
-        if load == 0.0 and not ts.admissible and not ts.near_singular:
+        zero = load == 0.0 if self.parts is None else not np.any(self.parts.factors[:, st.k])
+        if zero and not ts.admissible and not ts.near_singular:
             return True        # a zero load opens nothing: judged at the first load > 0 here
+        sigma = self._evaluated_at(load)
         self._checked.add(st.advances)
         sc = self.scene
         problems = []          # (kind, half-length of the event, message)
         if not ts.admissible and not ts.near_singular:
-            problems.append(("interpenetration", ts.a, ts.inadmissibility(load, sc.E)))
+            problems.append(("interpenetration", ts.a, ts.inadmissibility(sigma, sc.E, shown=load)))
         if ts.near_singular:
             problems.append(("near_singular", ts.a, (f"condition number {ts.condition_number:.3e}: "
                                                      "the operator is near-singular (Theorem 2)")))
         crit = self.criterion
-        rel = crit.relative_error(ts, load)
-        nan = not_a_number(crit.rests_on(ts, load))
+        rel = crit.relative_error(ts, sigma)
+        rests = crit.rests_on(ts, sigma)
+        if self.parts is not None:
+            rests["critical load"] = self._critical(ts, st.k)
+        nan = not_a_number(rests)
         if nan:
             problems.append(("inaccurate", ts.a, nan))
         elif sc.tol is not None and not rel <= sc.tol:
@@ -152,35 +184,36 @@ class QuasiStaticSimulation:
     def step(self, st: LoopState) -> LoopState:
         """Evaluate one step and return the next state."""
         sc, crit = self.scene, self.criterion
-        ts, prof = self._tip(st.advances)
+        ts, prof = self._state(st.advances, st.k)
         a = ts.a
-        load = float(sc.loads[st.k])
-        s = load / sc.E
+        load = float(sc.loads[st.k])          # the row's load (the lead part's factor with load parts)
+        sigma = self._evaluated_at(load)
+        s = sigma / sc.E
         go_on = self._admissibility(st, ts, load)
-        holds = go_on and crit.holds(ts, load)
-        sigma_c = crit.critical_load(ts)
+        holds = go_on and crit.holds(ts, sigma)
+        sigma_c = self._critical(ts, st.k)
         room = a + sc.da <= sc.max_half_length * (1.0 + 1e-12)
         grow = holds and room
-        diss = crit.dissipation(ts, self._tip(st.advances + 1)[0], load) if grow else 0.0
+        diss = crit.dissipation(ts, self._state(st.advances + 1, st.k)[0], sigma) if grow else 0.0
         total = st.total + diss
         row = {
             "step": st.step, "load_index": st.k, "load": load, "half_length": a,
-            "advances": st.advances, "tip_stress": crit.tip_stress(ts, load),
-            "critical_load": sigma_c, "driving_force": crit.driving_force(ts, load),
+            "advances": st.advances, "tip_stress": crit.tip_stress(ts, sigma),
+            "critical_load": sigma_c, "driving_force": crit.driving_force(ts, sigma),
             "dissipation": diss, "dissipation_total": total, "dissipation_body_total": 2.0 * total,
-            "tip_energy_flux": crit.energy_flux(ts, load),
-            "energy_release_rate": crit.release_rate(ts, load),
-            "stress_intensity_ratio": crit.intensity_ratio(ts),
-            "tip_strain": crit.tip_strain(ts, load),
+            "tip_energy_flux": crit.energy_flux(ts, sigma),
+            "energy_release_rate": crit.release_rate(ts, sigma),
+            "stress_intensity_ratio": self._intensity(ts, load),
+            "tip_strain": crit.tip_strain(ts, sigma),
             "tip_curvature": s * ts.kappa1 / a, "grew": int(grow), "admissible": int(ts.admissible),
-            "relative_error_estimate": crit.relative_error(ts, load), "condition_number": ts.condition_number,
+            "relative_error_estimate": crit.relative_error(ts, sigma), "condition_number": ts.condition_number,
             "resolution": ts.resolution,
         }
         profile = {"opening": a * s * prof["u2"], "face_x1": a * (self.x + s * prof["u1"]),
                    "stress_ahead": s * sc.E * prof["ahead"],
                    # 0 at zero load, also where u2,11 is infinite (the tips of the constant model)
                    "curvature": s * prof["curv"] / a if s else np.zeros_like(prof["curv"])}
-        kink = crit.face_slope(ts, load)
+        kink = crit.face_slope(ts, sigma)
         strained = max(row["tip_strain"], kink) > sc.large_strain
         if not st.strained and strained:
             what = (f"tip strain {row['tip_strain']:.3g}" if row["tip_strain"] >= kink else
@@ -196,14 +229,14 @@ class QuasiStaticSimulation:
         # an increment that straddles the arrest length (the criterion fails at a + da: a load that
         # falls off as the crack grows) has a trapezoid below zero by O(da^2); that is the step's
         # discretisation, not a violation of (5.11)
-        if grow and diss < 0.0 and crit.holds(self._tip(st.advances + 1)[0], load):
+        if grow and diss < 0.0 and crit.holds(self._state(st.advances + 1, st.k)[0], sigma):
             self._event(st, "entropy_violation", a, load,
                         f"growth with negative dissipation {diss:.3e} violates (5.11)")
         nxt = replace(st, step=st.step + 1, total=total, initiated=st.initiated or grow,
                       strained=st.strained or strained)
         if grow and st.grown_here >= 1 and not st.unstable_here:
-            prev_ts, _ = self._tip(st.advances - 1)
-            prev_c = crit.critical_load(prev_ts)
+            prev_ts, _ = self._state(st.advances - 1, st.k)
+            prev_c = self._critical(prev_ts, st.k)
             if sigma_c <= prev_c:
                 # recorded at the first unstable length, with the exact critical load there
                 self._event(st, "unstable_growth", prev_ts.a, prev_c,
@@ -260,11 +293,12 @@ class QuasiStaticSimulation:
         from ..files.history import check_last_row
         if len(hist):
             s, crit = hist.steps, self.criterion
-            ts, _ = self._tip(int(s["advances"][-1]))
-            load = float(s["load"][-1])
+            level = int(s["load_index"][-1])
+            ts, _ = self._state(int(s["advances"][-1]), level)
+            sigma = self._evaluated_at(float(s["load"][-1]))
             check_last_row(hist.path, {k: float(s[k][-1]) for k in ("critical_load", "tip_stress", "driving_force")},
-                           {"critical_load": crit.critical_load(ts), "tip_stress": crit.tip_stress(ts, load),
-                            "driving_force": crit.driving_force(ts, load)},
+                           {"critical_load": self._critical(ts, level), "tip_stress": crit.tip_stress(ts, sigma),
+                            "driving_force": crit.driving_force(ts, sigma)},
                            "a key of [material], [surface], [criterion] or [numerics]")
         return state_from_history(hist, self.scene)
 

@@ -95,17 +95,19 @@ class TipState:
     #: wedge force of the constant model (``F / (2 gamma0)`` at the centre, (C3)); 0 where the tip's is the largest
     face_slope1: float = 0.0
 
-    def inadmissibility(self, sigma: float, E: float) -> str:
+    def inadmissibility(self, sigma: float, E: float, shown: float | None = None) -> str:
         """Why the state is not physical *at the far-field load* ``sigma`` (dimensional), or ``""``:
         at ``sigma = 0`` the opening is zero and nothing interpenetrates; otherwise the unit-load
-        reason with the opening scaled to ``sigma`` (the problem is linear in the load)."""
+        reason with the opening scaled to ``sigma`` (the problem is linear in the load).  ``shown``:
+        the load the message names, where it is not ``sigma`` (the lead factor of load parts)."""
         if self.admissible or sigma == 0.0:
             return ""
+        label = sigma if shown is None else shown
         if self.min_opening1 < 0.0 and self.reason.startswith("faces interpenetrate: u2"):
             u2 = self.a * sigma / E * self.min_opening1
-            return (f"faces interpenetrate at load {sigma:.6g}: u2 = {u2:.3e} < 0 at X1/a = "
+            return (f"faces interpenetrate at load {label:.6g}: u2 = {u2:.3e} < 0 at X1/a = "
                     f"{self.min_opening_x:+.4f} (linearised contact is violated)")
-        return f"at load {sigma:.6g}: {self.reason}"
+        return f"at load {label:.6g}: {self.reason}"
 
 
 class Criterion:
@@ -283,6 +285,8 @@ class Griffith(Criterion):
 
     def critical_load(self, ts: TipState) -> float:
         sc = self.scene
+        if ts.k1 == 0.0:
+            return math.inf          # a load that does not reach the tips (K = 0) grows nothing
         return float(math.sqrt(2.0 * sc.gamma_s * sc.E / ((1.0 - sc.nu**2) * ts.k1**2 * ts.a)))
 
 

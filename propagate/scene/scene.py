@@ -18,7 +18,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from . import layout, sections
+from . import layout, load_parts, sections
 from .loading import LoadHistory
 from .schema import REQUIRED, SCHEMA, STORES_ENERGY, SceneError, check_value
 from .sections import Dynamics
@@ -79,6 +79,10 @@ class Scene:
     #: several cracks on one line or a periodic row (:class:`propagate.scene.layout.CrackLayout`);
     #: None for the one crack of a [crack] table
     layout: object = None
+    #: ``[[load.parts]]`` (:mod:`propagate.scene.load_parts`): ``((FaceLoad, factors per level), ...)``,
+    #: or None for one pattern; ``face_load`` and ``loads`` are then the lead part's
+    load_parts: tuple | None = None
+    lead_part: int = 0
 
     @classmethod
     def from_dict(cls, data: dict, source: str = "scene dict") -> Scene:
@@ -196,6 +200,8 @@ def check_text(scene: Scene) -> None:
         if f.name in ("text", "notes"):
             continue
         a, b = getattr(scene, f.name), getattr(parsed, f.name)
+        if f.name == "load_parts" and a is not None and b is not None:
+            a, b = [(p, list(f)) for p, f in a], [(p, list(f)) for p, f in b]
         same = (np.array_equal(a, b) if isinstance(a, np.ndarray) else
                 (a.times.tolist(), a.values.tolist()) == (b.times.tolist(), b.values.tolist())
                 if isinstance(a, LoadHistory) else a == b or _both_nan(a, b))
@@ -213,6 +219,7 @@ def parse_scene(text: str, source: str = "scene") -> Scene:
     except RecursionError:
         raise SceneError(f"{source}: not a scene: its tables or arrays are nested too deeply") from None
     raw, entries = layout.unfold(raw)
+    raw, part_entries, lead = load_parts.unfold(raw)
     values: dict[str, dict] = {}
     for key, data in raw.items():
         if key in SCHEMA and key:
@@ -239,11 +246,20 @@ def parse_scene(text: str, source: str = "scene") -> Scene:
             else:
                 out[k] = default
         values[section] = out
-    return _assemble(text, raw, values, entries)
+    if part_entries is None:
+        return _assemble(text, raw, values, entries)
+    try:
+        return _assemble(text, raw, values, entries, (part_entries, lead))
+    except SceneError as exc:
+        # the lead part stood in for [load]: its keys are load.parts[lead].* (a message about the
+        # parts already names them)
+        message = str(exc)
+        raise SceneError(message if "load.parts" in message else load_parts.named(message, lead)) from None
 
 
-def _assemble(text: str, raw: dict, v: dict, entries: list | None = None) -> Scene:
-    """The scene from the schema-checked values ``v``, section by section (:mod:`propagate.scene.sections`)."""
+def _assemble(text: str, raw: dict, v: dict, entries: list | None = None, parts: tuple | None = None) -> Scene:
+    """The scene from the schema-checked values ``v``, section by section (:mod:`propagate.scene.sections`);
+    ``parts``: the raw ``[[load.parts]]`` and the lead's index (:mod:`propagate.scene.load_parts`)."""
     notes = []
     dynamic, loads, history = sections.mode_and_loads(v, raw)
     kind = sections.criterion(v["criterion"], raw)
@@ -254,6 +270,18 @@ def _assemble(text: str, raw: dict, v: dict, entries: list | None = None) -> Sce
     pattern = sections.face_load(v, model, kind, dynamic)
     cracks = layout.layout(v, entries)
     layout.check_supported(cracks, v, model, kind, dynamic, pattern, body)
+    combined = None
+    if parts is not None:
+        if cracks is not None:
+            raise SceneError("load.parts: combinations are solved for one crack so far (not [[crack]] entries "
+                             "or a periodic row)")
+        combined = load_parts.parts(parts[0], parts[1], v, model, kind, dynamic, loads.size, sections.face_load,
+                                    sections.quasi_static_loads)
+        if v["numerics"]["tip_states"] != "direct":
+            raise SceneError("numerics.tip_states = \"interpolated\" is not available with load.parts; use \"direct\"")
+        notes.append(f"load.parts: {len(combined)} parts; the load levels and the critical load are those of the "
+                     f"lead part load.parts[{parts[1]}] ({combined[parts[1]][0].describe()}), the others at each "
+                     "level's factors (docs/loads.md (L17))")
     dynamics = sections.dynamics(v["dynamics"], model, kind) if dynamic else None
     if dynamic:
         sections.time_scales(v, history)
@@ -281,7 +309,8 @@ def _assemble(text: str, raw: dict, v: dict, entries: list | None = None) -> Sce
         profile_points=int(v["output"]["profile_points"]), flush_steps=int(v["output"]["flush_steps"]),
         flush_seconds=float(v["output"]["flush_seconds"]), notes=tuple(notes),
         dynamics=dynamics, load_history=history, units=dict(v["units"]), body_force=body,
-        excess=derived, face_load=pattern, layout=cracks)
+        excess=derived, face_load=pattern, layout=cracks, load_parts=combined,
+        lead_part=parts[1] if parts is not None else 0)
 
 
 #: the largest scene or sweep file read: they are text of a few kilobytes

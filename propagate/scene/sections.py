@@ -35,7 +35,7 @@ class Dynamics:
     interpolation_tol: float
 
 
-def _quasi_static_loads(load: dict) -> np.ndarray:
+def quasi_static_loads(load: dict) -> np.ndarray:
     ramp = [load[k] is not None for k in ("start", "stop", "steps")]
     for k in ("times", "rate", "duration"):
         if load[k] is not None:
@@ -118,7 +118,7 @@ def mode_and_loads(v: dict, raw: dict) -> tuple[bool, np.ndarray, LoadHistory | 
                              "runs the quasi-static loop (the default)")
         if v["crack"]["da"] is None:
             raise SceneError("missing key crack.da (the quasi-static loop advances the tips by da)")
-        loads = _quasi_static_loads(load)
+        loads = quasi_static_loads(load)
         history = None
     else:
         if v["crack"]["da"] is not None:
