@@ -21,6 +21,7 @@ of sign of the determinant of the collocated operator, located by bisection).
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 from dataclasses import dataclass, replace
@@ -52,6 +53,10 @@ class LoopState:
     done: bool = False
 
 
+#: numerics.tip_states = "auto": the interpolants' nodes are solved to tol over this
+AUTO_NODE_TOL_FACTOR = 10.0
+
+
 class QuasiStaticSimulation:
     """One quasi-static scene's growth run (the load-level loop); observers receive each step and event as it happens."""
 
@@ -67,6 +72,10 @@ class QuasiStaticSimulation:
         self._checked: set[int] = set()
         self._tip = lru_cache(maxsize=4)(self._tip_uncached)
         self._interp = None
+        #: tip states interpolated in a: the scene's choice, until numerics.tip_states = "auto" finds
+        #: that the interpolants do not converge within its budget (:meth:`interpolant`)
+        self.interpolating = scene.tip_states == "interpolated"
+        self.notes: list[str] = []
 
     # ------------------------------------------------------------------ static
     def half_length(self, advances: int) -> float:
@@ -101,7 +110,7 @@ class QuasiStaticSimulation:
         a = self.half_length(advances)
         if self.parts is not None:
             return self.parts.state(a, k)
-        if self.scene.tip_states == "interpolated":
+        if self.interpolating and self.interpolant() is not None:
             interp = self.interpolant()
             return interp.tip_state(a), interp.profile(a)
         try:
@@ -117,11 +126,32 @@ class QuasiStaticSimulation:
         static solves whatever the number of steps; every interpolated quantity's error estimate
         carries the interpolation error (measured against fresh solves at the new points), and the
         stored profiles are interpolated to the same relative accuracy (checked too)."""
-        if self._interp is None:
+        if self._interp is None and self.interpolating:
             from ..physics.tipstates import TipStateInterpolant
             sc = self.scene
             top = max(sc.a0, min(sc.max_half_length, sc.a0 + sc.max_steps * sc.da))
-            self._interp = TipStateInterpolant(self.static, sc.a0, top, sc.interpolation_tol, check_profiles=True)
+            lengths = min(sc.max_steps, math.ceil((top - sc.a0) / sc.da - 1e-9)) + 1
+            # auto: at most half the solves of the direct loop (2^k + 1 Chebyshev-Lobatto points)
+            budget = min(2 ** max(4, int(math.log2(max(lengths // 2 - 1, 1)))) + 1, 257) if sc.tip_states_auto else 257
+            # auto: the nodes solved to a tenth of tol, so that with the interpolation error the
+            # estimates still meet tol (the solves' own errors would otherwise use it up)
+            static = (StaticTips(dataclasses.replace(sc, tol=sc.tol / AUTO_NODE_TOL_FACTOR))
+                      if sc.tip_states_auto and sc.tol is not None else self.static)
+            self._interp = TipStateInterpolant(static, sc.a0, top, sc.interpolation_tol, check_profiles=True,
+                                               max_points=budget)
+            worst = self._interp.worst_relative_error()
+            if sc.tip_states_auto and not (self._interp.converged and (sc.tol is None or worst <= sc.tol)):
+                why = (f"did not reach interpolation_tol {sc.interpolation_tol:g} within {self._interp.points} solves"
+                       if not self._interp.converged else
+                       f"carry a relative error estimate {worst:.1e} (interpolation and solves) above tol {sc.tol:g}")
+                self.notes.append(f"numerics.tip_states auto: the interpolants in a {why}; solved at every "
+                                  "half-length instead")
+                self._interp, self.interpolating = None, False
+                return None
+            if sc.tip_states_auto:
+                self.notes.append(f"numerics.tip_states auto: tip states interpolated in a ({self._interp.points} "
+                                  f"static solves for up to {lengths} half-lengths; every error estimate carries "
+                                  "the interpolation error)")
             if not self._interp.converged:
                 from ..scene import SceneError
                 worst = max(self._interp.profile_errors.items(), key=lambda kv: kv[1], default=("", 0.0))
@@ -134,7 +164,7 @@ class QuasiStaticSimulation:
     def check(self) -> None:
         """Solve at ``a0`` before anything is written: a scene whose static problem the solver
         refuses is a bad scene (:class:`~propagate.scene.SceneError`), not a crash mid-run."""
-        if self.scene.tip_states == "interpolated":
+        if self.interpolating:
             self.interpolant()    # SceneError naming numerics.tip_states if the interpolants do not converge
         self._state(0, 0)     # SceneError naming a0 if the solver refuses it
 
@@ -308,7 +338,7 @@ class QuasiStaticSimulation:
         self.stopped_by_admissibility = hist.stopped_by_admissibility
 
     def finish(self, hist: History, st: LoopState) -> None:
-        hist.notes = list(self.scene.notes)
+        hist.notes = list(self.scene.notes) + self.notes
         hist.stopped_by_admissibility = self.stopped_by_admissibility
         hist.final_half_length = self.half_length(st.advances)
 

@@ -431,6 +431,17 @@ class TipStateInterpolant:
         """Absolute error estimate of the interpolated field ``name``: interpolation + solver."""
         return self.errors[name] + self.solver_errors[name]
 
+    def worst_relative_error(self) -> float:
+        """The largest error estimate (:meth:`error`) of a field with its own estimate, relative to
+        the field's largest value over the nodes."""
+        worst = 0.0
+        for col, (name, err) in enumerate(INTERPOLATED.items()):
+            vals = self.values[:, col]
+            scale = float(np.max(np.abs(vals))) if err and np.all(np.isfinite(vals)) else 0.0
+            if scale > 0.0:
+                worst = max(worst, self.error(name) / scale)
+        return worst
+
     def tip_state(self, a: float) -> TipState:
         """The interpolated :class:`TipState` at ``a`` (error fields include the interpolation
         error; admissibility and conditioning from the nearest sampled point)."""

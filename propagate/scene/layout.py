@@ -157,7 +157,7 @@ def check_supported(lay: CrackLayout | None, v: dict, model: str, kind: str, dyn
     if body is not None:
         raise SceneError(f"body_force.potential is not available for {what}")
     num = v["numerics"]
-    if num["tip_states"] != "direct":
+    if num["tip_states"] == "interpolated":
         raise SceneError(f"numerics.tip_states = \"interpolated\" is not available for {what}")
     if num["method"] not in ("auto", "hp" if model == "constant" else "chebyshev"):
         raise SceneError(f"numerics.method {num['method']!r} is not available for {what} with model {model!r}: "

@@ -60,6 +60,9 @@ class Scene:
     profile_points: int
     #: numerics.tip_states: "direct" (a solve per half-length) or "interpolated" (in a, issue 29)
     tip_states: str = "direct"
+    #: whether numerics.tip_states = "auto" chose it (the loop then falls back to direct solves where
+    #: the interpolants do not converge within half the direct solves)
+    tip_states_auto: bool = False
     interpolation_tol: float = 1e-9
     flush_steps: int = 64
     flush_seconds: float = 2.0
@@ -277,7 +280,7 @@ def _assemble(text: str, raw: dict, v: dict, entries: list | None = None, parts:
                              "or a periodic row)")
         combined = load_parts.parts(parts[0], parts[1], v, model, kind, dynamic, loads.size, sections.face_load,
                                     sections.quasi_static_loads)
-        if v["numerics"]["tip_states"] != "direct":
+        if v["numerics"]["tip_states"] == "interpolated":
             raise SceneError("numerics.tip_states = \"interpolated\" is not available with load.parts; use \"direct\"")
         notes.append(f"load.parts: {len(combined)} parts; the load levels and the critical load are those of the "
                      f"lead part load.parts[{parts[1]}] ({combined[parts[1]][0].describe()}), the others at each "
@@ -289,6 +292,8 @@ def _assemble(text: str, raw: dict, v: dict, entries: list | None = None, parts:
     sections.scaled_range(v, surf, model)
     tol = sections.tolerance(v["numerics"], raw)
     crit, num = v["criterion"], v["numerics"]
+    states = (("direct", True) if parts is not None or cracks is not None
+              else sections.tip_states(v, model, dynamic, pattern))
     return Scene(
         text=text, name=v[""]["name"], E=float(v["material"]["E"]), nu=float(v["material"]["nu"]),
         model=model, formulation=surf["formulation"] if model == "curvature" else "n/a",
@@ -304,7 +309,7 @@ def _assemble(text: str, raw: dict, v: dict, entries: list | None = None, parts:
         on_unstable=v["stop"]["on_unstable"], on_inadmissible=v["stop"]["on_inadmissible"],
         large_strain=float(v["stop"]["large_strain"]),
         method=num["method"], tol=tol, terms=num["terms"], nodes=num["nodes"],
-        tip_states=sections.tip_states(v, model, dynamic, pattern),
+        tip_states=states[0], tip_states_auto=states[1],
         interpolation_tol=float(num["interpolation_tol"]),
         profile_points=int(v["output"]["profile_points"]), flush_steps=int(v["output"]["flush_steps"]),
         flush_seconds=float(v["output"]["flush_seconds"]), notes=tuple(notes),

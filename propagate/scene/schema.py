@@ -141,9 +141,11 @@ SCHEMA: dict[str, dict[str, tuple]] = {
         "tol": ((int, float), 1e-8, "tol", "relative tolerance on the tip quantity"),
         "terms": ((int,), None, "resolution", "fixed series resolution instead of tol"),
         "nodes": ((int,), None, "resolution", "fixed spline resolution instead of tol"),
-        "tip_states": ((str,), "direct", ("direct", "interpolated"),
-                       ("quasi-static: a static solve at every half-length, or Chebyshev interpolants in a "
-                        "(tens of solves per run, with their error in the estimates)")),
+        "tip_states": ((str,), "auto", ("auto", "direct", "interpolated"),
+                       ("quasi-static: a static solve at every half-length (direct), or Chebyshev "
+                        "interpolants in a (tens of solves per run, with their error in the estimates); "
+                        "auto interpolates where the scene allows it, the model is not LEFM (closed forms) and "
+                        "the run may visit more than 64 half-lengths")),
         "interpolation_tol": ((int, float), 1e-9, "tol",
                               "quasi-static, tip_states = interpolated: relative accuracy of the interpolants"),
     },

@@ -315,18 +315,28 @@ def numerics(num: dict, model: str, surf: dict) -> None:
         raise SceneError(f"numerics.nodes must be >= 4, got {num['nodes']}")
 
 
-def tip_states(v: dict, model: str, dynamic: bool, pattern) -> str:
+#: numerics.tip_states = "auto" interpolates where the run may visit more half-lengths than this
+AUTO_INTERPOLATION_LENGTHS = 64
+
+
+def tip_states(v: dict, model: str, dynamic: bool, pattern) -> tuple[str, bool]:
     """``numerics.tip_states``: ``interpolated`` where the tip state is smooth in ``a`` over the run:
     not for the printed formulation (the singular set of Theorem 2 is crossed between solves, each
     located by its own bisection), the body force, the averaged stress ahead (its resolution adapts
     per solve), and a load pattern with a breakpoint on the crack other than its centre (fixed in
     the body, it moves along the scaled faces: the stored profiles, interpolated at fixed scaled
     points, are not smooth in ``a``, and the interpolant's check of them would fail); the dynamic
-    driver interpolates always (dynamics.interpolation_tol)."""
+    driver interpolates always (dynamics.interpolation_tol).  ``auto`` (the default) interpolates
+    where none of these holds, the model is not LEFM (closed forms, exact and cheaper) and the run may
+    visit more than :data:`AUTO_INTERPOLATION_LENGTHS` half-lengths (the interpolants take 17 to 65
+    solves); else ``direct``.  Returns the choice and
+    whether ``auto`` made it."""
     choice = v["numerics"]["tip_states"]
     if choice == "direct":
-        return choice
+        return choice, False
     if dynamic:
+        if choice == "auto":
+            return "direct", True
         raise SceneError("numerics.tip_states is a key of the quasi-static loop; the dynamic driver always "
                          "interpolates (dynamics.interpolation_tol)")
     why = ""
@@ -343,9 +353,16 @@ def tip_states(v: dict, model: str, dynamic: bool, pattern) -> str:
             why = (f"load.pattern = \"{pattern.kind}\" with a breakpoint at x = {inside[0]:g} on the crack (fixed in "
                    "the body, it moves along the scaled faces, and the stored profiles' kink with it: they are "
                    "not smooth in a)")
+    if choice == "auto":
+        if model == "lefm":
+            return "direct", True        # closed forms: exact, and cheaper than any interpolant
+        stop = v["stop"]
+        lengths = min(int(stop["max_steps"]), math.ceil((float(stop["max_half_length"]) - float(v["crack"]["a0"]))
+                                                         / float(v["crack"]["da"]) - 1e-9)) + 1
+        return ("interpolated" if not why and lengths > AUTO_INTERPOLATION_LENGTHS else "direct"), True
     if why:
         raise SceneError(f"numerics.tip_states = \"interpolated\" is not available with {why}; use \"direct\"")
-    return choice
+    return choice, False
 
 
 def dynamics(dyn: dict, model: str, kind: str) -> Dynamics:

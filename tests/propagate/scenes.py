@@ -80,9 +80,11 @@ terms = 64
 profile_points = 11
 """
 
+#: a run that lasts, for the kill, interrupt and full-disk tests: solved at every half-length
+#: (numerics.tip_states = "auto" would interpolate its 151 lengths, four times faster)
 LONG = (CCTS.replace('name = "t_ccts"\n', "").replace("da = 0.01", "da = 0.004")
         .replace("steps = 21", "steps = 101").replace("max_half_length = 1.1", "max_half_length = 1.6")
-        .replace("profile_points = 21", "profile_points = 41"))
+        .replace("profile_points = 21", "profile_points = 41").replace("tol = 1e-8", 'tol = 1e-8\ntip_states = "direct"'))
 
 #: a small solve sweep (24 points) for the sweep tests
 SWEEP_SMALL = """

@@ -84,3 +84,35 @@ def test_an_interpolant_that_does_not_converge_is_a_scene_error_before_anything_
     with pytest.raises(SceneError, match="numerics.tip_states.*curv"):
         simulate(scene, out=str(out))
     assert not out.exists()
+
+
+def test_auto_interpolates_a_long_tensioned_run_within_tol_and_says_so(monkeypatch):
+    """``numerics.tip_states = "auto"`` (the default) on 1,001 half-lengths of the constant model:
+    interpolated, with under half the direct loop's solves, the same events, ``G`` within the two
+    runs' estimates at every row, every estimate within ``tol``, and a note saying so."""
+    base = load_scene(str(ROOT / "runs" / "nano_energy.toml")).replace({"crack.da": 0.002})
+    assert (base.tip_states, base.tip_states_auto) == ("interpolated", True)
+    auto, n_auto = run_counted(base, monkeypatch)
+    direct, n_direct = run_counted(base.replace({"numerics.tip_states": "direct"}), monkeypatch)
+    assert any("tip states interpolated in a" in n for n in auto.notes)
+    assert n_auto < n_direct / 2
+    assert [(e.kind, e.half_length) for e in auto.events] == [(e.kind, e.half_length) for e in direct.events]
+    g_a, g_d = auto.steps["energy_release_rate"], direct.steps["energy_release_rate"]
+    bound = (auto.steps["relative_error_estimate"] + direct.steps["relative_error_estimate"]) * np.abs(g_d)
+    assert np.all(np.abs(g_a - g_d) <= bound + 1e-15)
+    assert np.max(auto.steps["relative_error_estimate"]) <= base.tol
+
+
+def test_auto_solves_at_every_length_for_lefm_short_runs_and_interpolants_that_miss_tol():
+    """LEFM (closed forms) and a run of at most 64 half-lengths are solved directly; where the
+    interpolants cannot meet ``tol`` (here 1e-11 against interpolation_tol 1e-9) the run falls back
+    to direct solves before it starts, and its notes say why."""
+    long_lefm = load_scene(str(ROOT / "runs" / "wedge_lefm.toml"))
+    assert long_lefm.tip_states == "direct" and long_lefm.tip_states_auto
+    short = load_scene(str(ROOT / "runs" / "nano_energy.toml"))
+    assert short.tip_states == "direct"
+    tight = short.replace({"crack.da": 0.005, "numerics.tol": 1e-11})
+    assert tight.tip_states == "interpolated"
+    hist = simulate(tight)
+    assert any("solved at every half-length instead" in n for n in hist.notes)
+    assert np.max(hist.steps["relative_error_estimate"]) <= 1e-11
