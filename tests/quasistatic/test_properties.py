@@ -62,7 +62,7 @@ max_half_length = {2 * a!r}
 terms = 32
 """
     sim = QuasiStaticSimulation(parse_scene(text))
-    ts, _ = sim._tip(0)
+    ts, _ = sim._state(0, 0)
     direct = solve("curvature", nu=0.3, sigma=1.0, gamma0=g0, gamma1=g1, terms=32)
     assert np.isclose(ts.t1, direct.tip_stress, rtol=1e-7)
     assert np.isclose(ts.kappa1, direct.tip_curvature, rtol=1e-7)
