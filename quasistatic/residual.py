@@ -61,8 +61,11 @@ def residual_at(model: str, params, sign: float, rep, x: float, points=(), load=
     ``sigma`` is replaced by the face pressure ``sigma p(x)`` (docs/loads.md): ``R(x) = gamma phi' +
     zeta H[phi] + sigma p(x)``, point forces excluded (their jump conditions are not residuals)."""
     if MODELS[model].shear_faces:
-        density = lambda r: float(params.zeta1 * rep.slope(r)
-                                  + params.zeta2 * face_traction(model, params, sign, rep, r)[0])
+        # QUADPACK's breakpoint rule (QAGP, with ``points``) also samples the ends, where the shear's
+        # (1 - r)^(-1/2) is infinite; a single point has no weight, so it is taken as 0 there
+        density = lambda r: (float(params.zeta1 * rep.slope(r) + params.zeta2 * face_traction(model, params, sign,
+                                                                                                 rep, r)[0])
+                             if abs(r) < 1.0 else 0.0)
     else:
         density = lambda r: params.zeta1 * float(rep.slope(r))
     hilbert = _principal_value(density, x, points) / np.pi

@@ -622,6 +622,14 @@ class FaceLoadSolution(Solution):
                            load=self.load, **kw)
 
     @property
+    def energy_release_rate(self) -> float:
+        """Constant tension: ``gamma0 phi(1)^2`` (E3).  Curvature: NaN, not derived (the model stores
+        no energy, docs/energy.md; its criterion is (5.25) with the tip flux)."""
+        if self.model == "curvature":
+            return math.nan
+        return super().energy_release_rate
+
+    @property
     def load_work(self) -> float:
         """The work of the face load on both faces, ``W / (E a^2)`` (docs/loads.md (L14)): ``2 P u2(b)``
         per force pair, or ``2 int p u2`` over the crack; the work conjugate of the load factor, with
@@ -630,32 +638,51 @@ class FaceLoadSolution(Solution):
 
     @property
     def tip_stress(self) -> float:
-        """``sigma22(1, 0)`` from the face side: ``-gamma0 u2,11``, log-infinite with the sign of the
-        opening at the tip (``-phi(1)``); 0 where the tip does not open."""
+        """``sigma22(1, 0)`` from the face side.  Constant tension: ``-gamma0 u2,11``, log-infinite with
+        the sign of the opening at the tip (``-phi(1)``), 0 where the tip does not open.  Curvature:
+        (6.5) with the pressure at the tip, ``-sigma p(1) - gamma0 u2,11(1)``, finite (K0)."""
+        if self.model == "curvature":
+            return float(self.face_traction(np.array(1.0)).sigma22)
         slope = self.tip_slope
         return 0.0 if slope == 0.0 else math.copysign(math.inf, -slope)
 
     def face_traction(self, x) -> FaceTraction:
-        """(C0): ``(0, -sigma p(x) - gamma0 u2,11)`` on the upper face (point forces not included)."""
+        """(C0), (K0): ``(s gamma1 u2,111, -sigma p(x) - gamma0 u2,11)`` on the upper face (point
+        forces not included; no shear for constant tension)."""
         s12, s22 = fields.face_traction(self.model, self.params, self.sign, self.representation, x)
         return FaceTraction(s12, s22 - self._pressure(x))
 
     def stress_ahead(self, x) -> np.ndarray:
-        """``sigma22(x, 0) = zeta1 H[phi](x) = Re Z(x)`` for ``|x| > 1`` (3.34): no far field."""
+        """``sigma22(x, 0)`` for ``|x| > 1`` (3.34), no far field: ``zeta1 H[phi] = Re Z(x)``, and
+        for the curvature model ``+ zeta2 H[sigma12]``."""
+        if self.model == "curvature":
+            return fields.stress_ahead(self.model, self.params, self.sign, self.representation, x) - self.params.sigma
         return self._line_stress(x)
 
     def face_strain(self, x) -> np.ndarray:
-        """``u1,1`` on the faces (3.33), no far field: ``(1 + nu)(1 - 2 nu) sigma22`` of (C0)."""
-        nu = self.params.nu
-        return (1.0 + nu) * (1.0 - 2.0 * nu) * self.face_traction(x).sigma22
+        """``u1,1`` on the faces (3.33), no far field: ``(1 + nu)(1 - 2 nu) sigma22`` of (C0), and for
+        the curvature model ``- H[sigma12] / zeta1`` with ``H[sigma12]`` from the equation (K3)."""
+        nu, prm = self.params.nu, self.params
+        s22 = self.face_traction(x).sigma22
+        out = (1.0 + nu) * (1.0 - 2.0 * nu) * s22
+        if self.model == "curvature":
+            shear = (s22 - prm.zeta1 * self.representation.hilbert_slope(np.asarray(x, dtype=float))) / prm.zeta2
+            out = out - shear / prm.zeta1
+        return out
 
     @cached_property
     def residual(self) -> float:
         """Max residual of (3.41) with the load on its right, by QUADPACK (:mod:`quasistatic.residual`)
         at points off the breakpoints."""
+        from .methods.hpload import breakpoints
         from .residual import max_residual
         rep = self.representation
-        nodes = tuple(np.concatenate([-(1.0 - rep.dist), 1.0 - rep.dist]))
+        if self.model == "curvature":
+            # the load's breakpoints (psi's logarithms there); not the nodes next to the tip, where
+            # psi's (1 - x)^(-1/2) overflows QUADPACK's breakpoint handling
+            nodes = tuple(sorted({sign * x for x, _ in breakpoints(self.load) for sign in (-1.0, 1.0)}))
+        else:
+            nodes = tuple(np.concatenate([-(1.0 - rep.dist), 1.0 - rep.dist]))
         points = [x for x in (0.05, 0.33, 0.61, 0.87, 0.97) if np.min(np.abs(1.0 - rep.dist - x)) > 1e-3]
         return max_residual(self.model, self.params, self.sign, rep, points, nodes, load=self.load)
 

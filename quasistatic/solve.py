@@ -182,10 +182,12 @@ def check_arguments(model: str, *, nu: float, sigma: float, gamma0: float = 0.0,
     return params, method, tol, notes
 
 
-def _adapt(model, disc: Method, params, sign, fixed, tol, body_force, prob: Problem | None = None) -> tuple:
+def _adapt(model, disc: Method, params, sign, fixed, tol, body_force, prob: Problem | None = None,
+           stagnation: bool = True) -> tuple:
     """Solve at the fixed resolution, or climb the method's resolutions to ``tol``, with the
     method's own limits of the estimate applied (:class:`~quasistatic.numerics.estimates.Adapted`);
-    ``prob``: another discretised problem on the method's ladder (a face load, :func:`solve_under_load`)."""
+    ``prob``: another discretised problem on the method's ladder (a face load, :func:`solve_under_load`);
+    ``stagnation``: stop where the estimate no longer halves near rounding (:func:`refine`)."""
     first = disc.first
     start = disc.hook("start")
     if fixed is None and start is not None:
@@ -198,7 +200,7 @@ def _adapt(model, disc: Method, params, sign, fixed, tol, body_force, prob: Prob
     else:
         also = MODELS[model].tol_also if body_force is None else ()
         adapted = refine(prob, dataclasses.replace(ladder, first=first), tol, disc.order, also=also,
-                         rounding=floor)
+                         rounding=floor, stagnation=stagnation)
     unestimated = disc.hook("unestimated")
     why = unestimated(params, sign, adapted.rep) if unestimated is not None else ""
     if why:
@@ -329,9 +331,15 @@ def solve_under_load(model: str, load, *, nu: float, sigma: float, gamma0: float
     far field's ladder of degrees, estimates and limits (:mod:`quasistatic.methods.hp`)."""
     from .methods import hpload
     from .solution import FaceLoadSolution
+    if model == "curvature":
+        if body_force is not None or nodes is not None:
+            raise ValueError("under a face load, model 'curvature' takes nu, sigma, gamma0, gamma1, method 'hp', "
+                             "terms or tol")
+        return _curvature_under_load(load, nu=nu, sigma=sigma, gamma0=gamma0, gamma1=gamma1, method=method,
+                                     terms=terms, tol=tol)
     if model != "constant":
-        raise ValueError(f"load (a face load) is solved for model 'constant' so far, not {model!r}; LEFM's "
-                         "closed forms are quasistatic.loads")
+        raise ValueError(f"load (a face load) is solved for models 'constant' and 'curvature' so far, not {model!r}; "
+                         "LEFM's closed forms are quasistatic.loads")
     if body_force is not None or gamma1 or nodes is not None:
         raise ValueError("under a face load, model 'constant' takes nu, sigma, gamma0, method 'hp', terms or tol")
     check_choice("method (under a face load)", method, ("auto", "hp"))
@@ -434,3 +442,59 @@ def solve_steigmann_ogden(*, nu: float, sigma: float, gamma0: float = 0.0, stret
                      "(docs/steigmann_ogden.md)")
     return SteigmannOgdenSolution(params, adapted.rep, adapted.system.condition_number, now, adapted.estimates,
                                   notes, method=method)
+
+
+def _curvature_under_load(load, *, nu: float, sigma: float, gamma0: float, gamma1: float, method: str,
+                          terms: int | None, tol: float | None) -> Solution:
+    """The curvature model (3.61), consistent formulation, under a face pressure (docs/loads_curvature.md):
+    hp collocation graded to the tips and the load's breakpoints
+    (:func:`quasistatic.methods.hpcurvature.solve_hp_curvature_under_load`), with the far field's
+    ladder, estimates and limits (:mod:`quasistatic.methods.hpcurvature`).  The tip values are the
+    far field's with the pressure at the tip ``p(1)`` in place of ``sigma`` (K3)."""
+    from .methods import hpcurvature, hpload
+    from .solution import FaceLoadSolution
+    check_choice("method (under a face load)", method, ("auto", "hp"))
+    if load.point_forces(1.0):
+        raise ValueError(hpcurvature.POINT_FORCES)
+    start = time.perf_counter()
+    params, _, tol, _ = check_arguments("curvature", nu=nu, sigma=sigma, gamma0=gamma0, gamma1=gamma1, method="hp",
+                                        terms=terms, tol=tol)
+    sign = -1.0                                                  # the consistent formulation (hp solves it only)
+    notes = [(f"method 'hp' on a mesh graded to the tips and to the breakpoints of the load ({load.describe()}; "
+              "docs/loads_curvature.md)")] if method == "auto" else []
+    disc = DISCRETISATIONS[("curvature", "hp")]
+    if tol is None and terms is None:
+        tol = DEFAULT_TOL
+    tip_pressure = float(load.pressure(1.0, np.array([1.0]))[0])
+
+    def tip_values(rep, system) -> dict:
+        kappa = float(rep.tip_curvature)
+        s22 = -params.sigma * tip_pressure - params.gamma0 * kappa
+        # H[sigma12] on the faces from the equation, with the pressure in place of sigma (3.33), (K3)
+        shear = (s22 - params.zeta1 * float(rep.hilbert_slope(np.array(1.0)))) / params.zeta2
+        out = {"tip_slope": 0.0, "tip_curvature": kappa, "b0": float(rep.b0),
+               "tip_face_strain": -shear / params.zeta1 + (1.0 + params.nu) * (1.0 - 2.0 * params.nu) * s22,
+               "crack_volume": float(rep.crack_volume)}
+        out["tip_energy_flux"] = MODELS["curvature"].tip_flux(params, sign, out)
+        out["load_work"] = params.sigma * hpload.load_work(rep, load)
+        return out
+    prob = Problem(lambda p: hpcurvature.solve_hp_curvature_under_load(p, params.zeta1, params.zeta2, params.gamma0,
+                                                                       params.gamma1, load, params.sigma, sign),
+                   tip_values, lambda rep: float(rep.tip_curvature), "tip_curvature")
+    fixed = None if terms is None else _check_resolution("terms", terms, disc.minimum, disc.maximum, "hp")
+    # the estimate converges pre-asymptotically at low degrees next to a breakpoint (it may fail to
+    # halve once there, far above rounding): no stagnation stop; the rounding floor still applies
+    adapted = _adapt("curvature", disc, params, sign, fixed, tol, None, prob, stagnation=False)
+    rep, system = adapted.rep, adapted.system
+    _check_finite_values("curvature", rep, adapted.values, system.condition_number)
+    near = system.condition_number > NEAR_SINGULAR_FACTOR * disc.condition_scale(params, rep.resolution)
+    warnings = list(adapted.notes)
+    if near:
+        warnings.append(f"operator near-singular: condition number {system.condition_number:.2e} at degree "
+                        f"{rep.resolution}; tip quantities are not reliable")
+    sol = FaceLoadSolution("curvature", "consistent", "hp", params, rep, condition_number=system.condition_number,
+                           error_estimates=adapted.estimates, tip_values=adapted.values, notes=warnings,
+                           choices=notes, near_singular=near, solver=solve, discretisation=disc, load=load)
+    sol.elapsed_s = time.perf_counter() - start
+    return sol
+

@@ -147,6 +147,8 @@ class StaticTips:
         grid, units of ``a``), ``ahead`` (``sigma22 / E`` at ``1 + AHEAD_R``) and ``curv``."""
         sc = self.scene
         if sc.face_load is not None and sc.face_load.kind != "remote":
+            if sc.model == "curvature":
+                return self.curvature_under_face_load(a)
             return self.under_face_load(a) if sc.model == "lefm" else self.surface_under_face_load(a)
         sol = self.solve_unit(a)
         mean, mean_err = 0.0, 0.0
@@ -252,6 +254,40 @@ class StaticTips:
         ax = np.abs(self.x)
         u1 = (fl.face_u1(a, self.x, sc.nu) - (1.0 + sc.nu) * (1.0 - 2.0 * sc.nu) * gamma0 * np.sign(self.x)
               * np.where(ax < 1.0, sol.slope(np.minimum(ax, 1.0)) - phi0, sol.tip_slope - phi0))
+        profiles = {"u2": sol.opening(self.x), "u1": u1, "ahead": sol.stress_ahead(1.0 + AHEAD_R),
+                    "curv": sol.curvature(self.x)}
+        return ts, profiles
+
+
+    def curvature_under_face_load(self, a: float) -> tuple[TipState, dict]:
+        """:meth:`state` for the curvature model (consistent formulation) under a face pressure fixed
+        in the body, per unit load factor (docs/loads_curvature.md): the scaled pattern solved by
+        :func:`quasistatic.solve` (``load=``, method ``hp`` graded to the breakpoints).  The tip
+        quantities of (5.25) and (E8) are the far field's with the pressure at the tip in place of
+        ``sigma`` (K3); the model stores no energy, so ``g1`` is NaN.  ``u1`` of the faces integrates
+        (K3): the load's part (L11), ``-(s gamma1 / zeta1) int_0^x H[phi'']`` and
+        ``-(1 + nu)(1 - 2 nu) gamma0 phi``."""
+        sc, fl = self.scene, self.scene.face_load
+        unit, scale = fl.scaled(a)
+        p = self.scaled(a)
+        self.solves += 1
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", SolutionWarning)
+            sol = solve("curvature", nu=sc.nu, sigma=scale, gamma0=p["gamma0"], gamma1=p["gamma1"], load=unit,
+                        tol=sc.tol, terms=sc.terms)
+        est = sol.error_estimates
+        ts = TipState(a=a, t1=sol.tip_stress, kappa1=sol.tip_curvature, strain1=sol.tip_face_strain, slope1=0.0,
+                      k1=0.0, kappa_error=est.get("tip_curvature", 0.0), strain_error=est.get("tip_face_strain", 0.0),
+                      condition_number=sol.condition_number, resolution=sol.resolution, method=sol.method,
+                      admissible=sol.admissible, reason=sol.admissibility_reason, near_singular=sol.near_singular,
+                      g1=math.nan, f1=sol.tip_energy_flux, f_error=est.get("tip_energy_flux", 0.0),
+                      volume1=sol.crack_volume, volume_error=est.get("crack_volume", 0.0),
+                      work1=sol.load_work, work_error=est.get("load_work", 0.0),
+                      min_opening1=sol.min_opening, min_opening_x=self._min_opening_x(sol))
+        prm, rep = sol.params, sol.representation
+        inside = np.clip(self.x, -1.0, 1.0)
+        u1 = (fl.face_u1(a, self.x, sc.nu) * scale + sol.sign * prm.gamma1 / prm.zeta1 * -rep.integral_hilbert_shear(inside)
+              - (1.0 + sc.nu) * (1.0 - 2.0 * sc.nu) * prm.gamma0 * sol.slope(inside))
         profiles = {"u2": sol.opening(self.x), "u1": u1, "ahead": sol.stress_ahead(1.0 + AHEAD_R),
                     "curv": sol.curvature(self.x)}
         return ts, profiles

@@ -468,7 +468,7 @@ def tolerance(num: dict, raw: dict) -> float | None:
 
 
 #: the models solved under load patterns other than the far field (issue 26)
-FACE_LOAD_MODELS = ("lefm", "constant")
+FACE_LOAD_MODELS = ("lefm", "constant", "curvature")
 #: the keys each load pattern takes (load.pattern); the others are refused for it
 PATTERN_KEYS = {"remote": (), "wedge": ("position",), "pressure": ("extent",), "profile": ("x", "p")}
 
@@ -494,15 +494,17 @@ def face_load(v: dict, model: str, kind: str, dynamic: bool):
         _check_profile(load["x"], load["p"])
     if pattern != "remote":
         if model not in FACE_LOAD_MODELS:
-            raise SceneError(f"load.pattern = \"{pattern}\" is solved for surface.model = \"lefm\" or \"constant\" "
-                             f"so far (this scene's model is {model!r}); the other models take the far field")
-        if model == "constant" and v["numerics"]["method"] not in ("auto", "hp"):
+            raise SceneError(f"load.pattern = \"{pattern}\" is solved for surface.model = \"lefm\", \"constant\" or "
+                             f"\"curvature\" so far (this scene's model is {model!r}); the other models take the far field")
+        if model in ("constant", "curvature") and v["numerics"]["method"] not in ("auto", "hp"):
             raise SceneError(f"numerics.method = {v['numerics']['method']!r}: under load.pattern = \"{pattern}\" "
-                             "the constant model is solved by \"hp\" (graded to the load's breakpoints), so "
+                             f"the {model} model is solved by \"hp\" (graded to the load's breakpoints), so "
                              "numerics.method must be \"auto\" or \"hp\"")
-        if kind == "ccts":
+        if model == "curvature":
+            _check_curvature_face_load(v, pattern)
+        elif kind == "ccts":
             raise SceneError(f"load.pattern = \"{pattern}\" goes with criterion.kind = \"griffith\" or "
-                             "\"energy\" (LEFM's tip stress is infinite)")
+                             f"\"energy\" for model {model!r} (its tip stress is infinite)")
     fl = make_load(load)
     try:
         fl.check(float(v["crack"]["a0"]))
@@ -511,6 +513,21 @@ def face_load(v: dict, model: str, kind: str, dynamic: bool):
     if dynamic:
         _check_dynamic_breakpoints(fl, float(v["crack"]["a0"]), float(v["stop"]["max_half_length"]))
     return fl
+
+
+def _check_curvature_face_load(v: dict, pattern: str) -> None:
+    """The curvature model under a face load: a pressure (not point forces, whose ``psi ~ 1/(x - b)``
+    (K2) the hp basis does not hold), the consistent formulation (the hp method's), and the
+    criterion's stress at the tip (the averaged stress ahead is not derived under a face load)."""
+    if pattern == "wedge":
+        raise SceneError("load.pattern = \"wedge\" is not solved for surface.model = \"curvature\": psi = u2,111 "
+                         "has 1/(x - b) at a point force (docs/loads_curvature.md, (K2)); use a pressure or a profile")
+    if v["surface"].get("formulation", "consistent") != "consistent":
+        raise SceneError(f"surface.formulation = \"printed\": under load.pattern = \"{pattern}\" the curvature model is "
+                         "solved by \"hp\", which takes the consistent formulation only")
+    if v["criterion"].get("stress") == "averaged":
+        raise SceneError(f"criterion.stress = \"averaged\" is not derived under load.pattern = \"{pattern}\" so far; "
+                         "the face-side tip stress (criterion.stress = \"face\") is")
 
 
 def _check_dynamic_breakpoints(fl, a0: float, top: float) -> None:

@@ -46,6 +46,7 @@ Rows and columns are equilibrated (:func:`quasistatic.numerics.linalg.equilibrat
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -173,7 +174,12 @@ def parts(levels: int, p: int) -> tuple:
     collocates ``H[phi]``, ``phi'`` and ``H[psi]`` at the Gauss points (``points``: their distances
     from the tip); ``tensors`` map the unknowns to each element's Legendre coefficients of ``psi``,
     ``phi'`` and ``phi``.  Cached per mesh and degree."""
-    dist = tip_distances(levels)
+    return parts_on(tip_distances(levels), p)
+
+
+def parts_on(dist: np.ndarray, p: int) -> tuple:
+    """:func:`parts` on any mesh of distances from the tip ``dist`` (descending from 1 to 0): the tip
+    grading, or the tip grading with a load's breakpoints (:func:`solve_hp_curvature_under_load`)."""
     ne = dist.size - 1
     mesh = TipMesh(dist)
     dm, h = mesh.dm, mesh.h
@@ -239,6 +245,11 @@ class CurvatureHpSeries:
         self.cpsi, self.cdphi, self.cphi = (t @ self.raw for t in tensors)   # (elements, degree + 1)
         self.mesh = TipMesh(dist)
         self._dm, self._h = self.mesh.dm, self.mesh.h
+
+    @property
+    def nodes(self) -> np.ndarray:
+        """The mesh's nodes in ``x``."""
+        return 1.0 - self.dist
 
     def _element(self, r: np.ndarray) -> tuple:
         return self.mesh.element(r, nearer_tip=False)
@@ -351,6 +362,36 @@ def solve_hp_curvature(p: int, zeta1: float, zeta2: float, gamma0: float, gamma1
     system = equilibrated(zeta1 * a0 + gamma0 * a1 + sign * zeta2 * gamma1 * a2)
     raw = solve_equilibrated(system, np.full(a0.shape[0], -sigma))
     return CurvatureHpSeries(raw, dist, tensors, p), system
+
+
+#: why point forces are not taken (:func:`solve_hp_curvature_under_load`)
+POINT_FORCES = ("model 'curvature' under point forces (load.pattern = \"wedge\") is not solved: psi = phi'' has "
+                "1/(x - b) there (docs/loads_curvature.md, (K2)); use a pressure")
+
+
+def solve_hp_curvature_under_load(p: int, zeta1: float, zeta2: float, gamma0: float, gamma1: float, load,
+                                  factor: float, sign: float = -1.0):
+    """(3.61) with a face pressure ``factor p(x)`` in place of the far field (docs/loads_curvature.md,
+    (K0)): the tip grading of :func:`solve_hp_curvature` with each breakpoint of the load a node and
+    nodes graded toward it from both sides (:func:`quasistatic.methods.hpload.load_mesh`), where
+    ``psi`` has ``ln|x - c|`` at a jump of the pressure (K1) and ``(x - c) ln|x - c|`` at a kink;
+    the right-hand side ``-factor p`` at the Gauss points, which lie inside the elements, where the
+    pressure is linear.  Point forces are not taken: their ``psi ~ 1/(x - b)`` (K2) is no
+    polynomial's.  ``(series, system)``."""
+    from .hpload import breakpoints, load_mesh
+    if load.point_forces(1.0):
+        raise ValueError(POINT_FORCES)
+    levels = levels_for(layer_width(zeta1, zeta2, gamma0, gamma1))
+    dist, _ = load_mesh(levels, [(x, "force" if kind == "jump" else kind) for x, kind in breakpoints(load)])
+    a0, a1, a2, tensors, dist, r = _parts_on_mesh(dist.tobytes(), p)
+    system = equilibrated(zeta1 * a0 + gamma0 * a1 + sign * zeta2 * gamma1 * a2)
+    raw = solve_equilibrated(system, -factor * load.pressure(1.0, 1.0 - r))
+    return CurvatureHpSeries(raw, dist, tensors, p), system
+
+
+@functools.lru_cache(maxsize=8)
+def _parts_on_mesh(key: bytes, p: int) -> tuple:
+    return parts_on(np.frombuffer(key, dtype=float).copy(), p)
 
 
 def scaling_tangent(rep: CurvatureHpSeries, system: FactoredSystem, zeta1: float, zeta2: float,

@@ -141,11 +141,11 @@ def test_bad_pattern_keys_are_refused_naming_the_key(keys, key):
 
 @pytest.mark.parametrize("change, key", [
     ([("[crack]", "[surface]\nmodel = \"curvature\"\ngamma0 = 0.01\ngamma1 = 0.001\n[crack]"),
-      ('kind = "griffith"\ngamma_s = 0.001', 'kind = "energy"\nrho_Gc = 0.001\ngamma_s = 0.001')], "constant"),
+      ('kind = "griffith"\ngamma_s = 0.001', 'kind = "energy"\nrho_Gc = 0.001\ngamma_s = 0.001')], "curvature"),
     ([("[crack]", "[surface]\nmodel = \"constant\"\ngamma0 = 0.01\n[numerics]\nmethod = \"spectral\"\n[crack]"),
       ('kind = "griffith"\ngamma_s = 0.001', 'kind = "energy"\nrho_Gc = 0.001\ngamma_s = 0.001')], "hp"),
 ])
-def test_patterns_beyond_lefm_and_constant_tension_are_refused_for_now(change, key):
+def test_patterns_the_models_do_not_solve_are_refused_for_now(change, key):
     text = WEDGE
     for old, new in change:
         text = text.replace(old, new)
@@ -221,3 +221,27 @@ def test_the_command_line_refuses_a_negative_position_with_one_line_and_exit_2(t
     p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", str(f), "--quiet"], capture_output=True,
                        text=True, check=False, timeout=120)
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "load.position" in p.stderr
+
+
+CURVATURE_PATCH = CONSTANT_PATCH.replace('model = "constant"\ngamma0 = 0.05', 'model = "curvature"\ngamma0 = 0.001\ngamma1 = 0.0001').replace(
+    "rho_Gc = 0.0\ngamma_s = 0.001", "rho_Gc = 0.0015\ngamma_s = 0.0005").replace("stop = 0.1\nsteps = 11", "stop = 0.01\nsteps = 3").replace(
+    "max_half_length = 3.0", "max_half_length = 1.2").replace("da = 0.01", "da = 0.05")
+
+
+def test_the_curvature_model_grows_under_a_patch_on_the_driving_force_of_a_direct_solve():
+    """The curvature model under a pressure on ``|x| < 0.8`` (docs/loads_curvature.md): every row's
+    driving force is (5.25) with the bulk flux (E8) of a direct solve at that length, to the run's
+    estimate; the surface working uses the tip curvature and the face strain of (K3)."""
+    from quasistatic import solve
+    from quasistatic.loads import Patch
+    scene = parse_scene(CURVATURE_PATCH)
+    hist = simulate(scene)
+    s = hist.steps
+    assert hist.first_event("initiation") is not None
+    for i in (0, len(hist) // 2, len(hist) - 1):
+        a, F = float(s["half_length"][i]), float(s["load"][i])
+        sol = solve("curvature", nu=0.25, sigma=1.0, gamma0=0.001 / a, gamma1=0.0001 / a**2,
+                    load=Patch(extent=0.8 / a), tol=1e-11)
+        f = 0.001 + F * (0.0001 * sol.tip_curvature / a + 0.001 * sol.tip_face_strain)     # (5.25) first order
+        driving = 2.0 * f + F * F * a * sol.tip_energy_flux
+        assert float(s["driving_force"][i]) == pytest.approx(driving, rel=10.0 * float(s["relative_error_estimate"][i]) + 1e-12)
