@@ -122,11 +122,7 @@ def test_the_face_load_examples_arrest_where_the_readme_says():
     section = GUIDE["loads"]
     init = re.search(r"= ([\d.]+)`\nand arrests at `a = ([\d., ]+)` for", section)
     assert init
-    wedge = simulate(load_scene(str(ROOT / "runs" / "wedge_lefm.toml")))
-    assert _fmt_like(init.group(1), wedge.first_event("initiation").load) == init.group(1)
-    quoted = [q.strip() for q in init.group(2).split(",")]
-    got = [e.half_length for e in wedge.events if e.kind == "arrest"]
-    assert [_fmt_like(q, a) for q, a in zip(quoted, got, strict=True)] == quoted
+    _initiates_and_arrests_as_quoted("wedge_lefm", init.group(1), init.group(2))
     first = re.search(r"then `arrest` at `a = ([\d.]+)`", section).group(1)
     res = simulate(load_scene(str(ROOT / "runs" / "residual_arrest.toml")))
     kinds = [e.kind for e in res.events]
@@ -136,14 +132,20 @@ def test_the_face_load_examples_arrest_where_the_readme_says():
 
 def test_the_load_parts_example_initiates_and_arrests_where_the_guide_says():
     # docs/guide/loads.md: runs/residual_remote.toml's initiation load and arrest lengths
-    from propagate.drivers.run import simulate
-    from propagate.scene import load_scene
     m = re.search(r"runs at Griffith's\nload ([\d.]+) .*?arrests in the compressive zone at\n`a = ([\d., ]+)`",
                   GUIDE["loads"], re.DOTALL)
     assert m
-    hist = simulate(load_scene(str(ROOT / "runs" / "residual_remote.toml")))
-    assert _fmt_like(m.group(1), hist.first_event("initiation").load) == m.group(1)
-    quoted = [q.strip() for q in m.group(2).split(",")]
+    _initiates_and_arrests_as_quoted("residual_remote", m.group(1), m.group(2))
+
+
+def _initiates_and_arrests_as_quoted(scene: str, load: str, lengths: str) -> None:
+    """``runs/<scene>.toml`` initiates at the quoted ``load`` and arrests at the quoted ``lengths``
+    (a comma-separated list), each to the digits quoted."""
+    from propagate.drivers.run import simulate
+    from propagate.scene import load_scene
+    hist = simulate(load_scene(str(ROOT / "runs" / f"{scene}.toml")))
+    assert _fmt_like(load, hist.first_event("initiation").load) == load
+    quoted = [q.strip() for q in lengths.split(",")]
     got = [e.half_length for e in hist.events if e.kind == "arrest"]
     assert [_fmt_like(q, a) for q, a in zip(quoted, got, strict=True)] == quoted
 
