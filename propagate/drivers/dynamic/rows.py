@@ -43,7 +43,9 @@ class Rows:
         kinetic = mo.tip_mass * st.v * st.v
         spent = surface + kinetic + st.kinetic_surface + st.radiated + st.dissipated
         supplied = work - stored if sim.stores_energy else st.released
-        rel_g = ts.g_error / abs(ts.g1) if ts.g1 else 0.0
+        # the driving force's relative error (G's where the model stores energy; (5.25)'s otherwise,
+        # where the compliance G is not the driving force, or not derived under a face load)
+        rel_g = sim.criterion.relative_error(ts, sigma)
         err = (10.0 * sim.dyn.rtol * (abs(work) + abs(supplied) + spent)
                + abs(st.released) * rel_g + 1.5 * abs(sigma * s) * st.a * st.a * ts.work_error)
         return {"work": work, "stored": stored, "surface_energy": surface, "kinetic_energy": kinetic,

@@ -174,3 +174,23 @@ def test_a_breakpoint_on_the_tips_path_is_refused_in_the_dynamic_driver_naming_t
         parse_scene(text)
     assert "max_half_length" in str(info.value)
     parse_scene(text.replace("max_half_length = 3.0", "max_half_length = 1.4"))
+
+
+def test_the_curvature_model_initiates_in_time_where_a_direct_solves_driving_force_meets_r():
+    """The curvature model under a pressure on the whole crack, in time: it initiates where (5.25)
+    with the bulk flux (E8) of a direct solve (K0)-(K3) equals ``R``, and every row's budget
+    error is a number that bounds its residual (the model stores no energy: the driving force's
+    own estimate, not a compliance ``G``, enters it)."""
+    text = CONSTANT_PATCH.replace('model = "constant"\ngamma0 = 0.05', 'model = "curvature"\ngamma0 = 0.001\n'
+                                  'gamma1 = 0.0001').replace("extent = 0.5", "extent = 3.0").replace(
+        "values = [0.0, 0.12, 0.0]", "values = [0.0, 0.012, 0.0]").replace("max_half_length = 3.0",
+                                                                          "max_half_length = 2.0").replace(
+        "outputs = 31", "outputs = 11")
+    hist = simulate(parse_scene(text))
+    ev = hist.first_event("initiation")
+    F = ev.load
+    sol = solve("curvature", nu=0.3, sigma=1.0, gamma0=0.001, gamma1=0.0001, load=Patch(extent=3.0), tol=1e-11)
+    f = 0.001 + F * (0.0001 * sol.tip_curvature + 0.001 * sol.tip_face_strain)
+    assert 2.0 * f + F * F * sol.tip_energy_flux == pytest.approx(2.0 * 0.0015, rel=1e-7)
+    s = hist.steps
+    assert np.all(np.isfinite(s["budget_error"])) and np.all(np.abs(s["budget_residual"]) <= s["budget_error"])
