@@ -79,6 +79,9 @@ def parts(entries: list, lead: int, v: dict, model: str, kind: str, dynamic: boo
     if dynamic:
         raise SceneError("load.parts: combinations run in the quasi-static loop so far; dynamics.mode = "
                          "\"dynamic\" takes one load.pattern and its history in time")
+    if model not in ("lefm", "constant"):
+        raise SceneError(f"load.parts: combinations are solved for surface.model = \"lefm\" or \"constant\" so far "
+                         f"(their G is the square of one amplitude, docs/loads.md (L17)); this scene's model is {model!r}")
     out = []
     for i, entry in enumerate(entries):
         table = dict.fromkeys(SCHEMA["load"])

@@ -241,9 +241,37 @@ def face_load_solves(tol: float = 1e-10) -> list[dict]:
         ref = hpload.solve_under_load(28, gamma0, zeta, load, levels=hp.levels_for(gamma0 / zeta) + 4)[0].tip_slope
         errors = [abs(hpload.solve_under_load(p, gamma0, zeta, load)[0].tip_slope - ref) / abs(ref)
                   for p in (8, 12, 16, 20)]
-        rows.append({"load": name, "degree": sol.resolution, "unknowns": int(sol.representation.raw.size),
-                     "warm_s": warm, "ratio": warm / base, "errors": errors,
-                     "estimate": sol.error_estimate / abs(sol.tip_slope), "tol": tol})
+        rows.append({"model": "constant", "load": name, "degree": sol.resolution,
+                     "unknowns": int(sol.representation.raw.size), "warm_s": warm, "ratio": warm / base,
+                     "errors": errors, "estimate": sol.error_estimate / abs(sol.tip_slope), "tol": tol})
+    return rows + curvature_face_load_solves()
+
+
+def curvature_face_load_solves(tol: float = 1e-9) -> list[dict]:
+    """The curvature model (consistent) under face pressures (docs/loads_curvature.md) against the far
+    field by the same hp method at the same ``tol`` (``gamma0 = 0.1``, ``gamma1 = 0.001``, ``nu = 0.3``,
+    warm medians), with the tip curvature's relative error at ``p = 8, 12, 16, 20`` against ``p = 28``."""
+    from quasistatic import solve
+    from quasistatic.loads import Patch, Profile
+    from quasistatic.methods import hpcurvature
+    from quasistatic.models.parameters import validate
+    nu, gamma0, gamma1 = 0.3, 0.1, 0.001
+    far = {"nu": nu, "sigma": 1.0, "gamma0": gamma0, "gamma1": gamma1, "tol": tol}
+    prm = validate("curvature", **{k: far[k] for k in ("nu", "sigma", "gamma0", "gamma1")})
+    base = _median_time(lambda: solve("curvature", method="hp", **far), 5)
+    rows = []
+    for name, load in (("pressure on the whole crack", Patch(extent=3.0)), ("pressure on |x| < 0.5", Patch(extent=0.5)),
+                       ("tabulated pressure (3 points)", Profile(x=(0.0, 0.3, 0.8), p=(1.0, -0.5, 0.2)))):
+        sol = solve("curvature", load=load, **far)
+        warm = _median_time(lambda load=load: solve("curvature", load=load, **far), 3)
+
+        def at(p, load=load):
+            return hpcurvature.solve_hp_curvature_under_load(p, prm.zeta1, prm.zeta2, gamma0, gamma1, load, 1.0)[0]
+        ref = at(28).tip_curvature
+        errors = [abs(at(p).tip_curvature - ref) / abs(ref) for p in (8, 12, 16, 20)]
+        rows.append({"model": "curvature", "load": name, "degree": sol.resolution,
+                     "unknowns": int(sol.representation.raw.size), "warm_s": warm, "ratio": warm / base,
+                     "errors": errors, "estimate": sol.error_estimate / abs(sol.tip_curvature), "tol": tol})
     return rows
 
 
@@ -614,7 +642,7 @@ def markdown(c: dict) -> str:
                      f"warm {1e3 * r['warm_s']:.1f} ms |")
     for r in c.get("face_loads", []):
         errs = ", ".join(f"{e:.0e}" for e in r["errors"])
-        lines.append(f"| constant model under {r['load']}, tol {r['tol']:g}: time / the far field's | "
+        lines.append(f"| {r.get('model', 'constant')} model under {r['load']}, tol {r['tol']:g}: time / the far field's | "
                      f"{r['ratio']:.1f}x ({1e3 * r['warm_s']:.1f} ms, degree {r['degree']}, {r['unknowns']} unknowns; "
                      f"error at p = 8, 12, 16, 20: {errs}; estimate {r['estimate']:.0e}) |")
     for r in c.get("field", []):

@@ -120,8 +120,8 @@ BAD = [
     ("an unknown key", ("hold = 0.05", "hold = 0.05\nfactor = 2"), "load.parts[0].factor"),
     ("a missing pattern key", ('x = [0.0, 1.2, 1.5, 4.0]\np = [0.0, 0.0, -1.0, -1.0]\n', ""), "load.parts[0].x"),
     ("a negative hold", ("hold = 0.05", "hold = -0.05"), "load.parts[0].hold"),
-    ("an unsupported model", ("[crack]", '[surface]\nmodel = "curvature"\ngamma0 = 0.01\ngamma1 = 0.001\n[crack]'),
-     "load.parts[0].pattern"),
+    ("a model without a stored energy", ("[crack]", '[surface]\nmodel = "curvature"\ngamma0 = 0.01\ngamma1 = 0.001\n[crack]'),
+     "load.parts: combinations are solved for"),
 ]
 
 
@@ -131,7 +131,7 @@ def test_bad_parts_exit_2_with_one_line_naming_the_key_and_write_nothing(tmp_pat
     for old, new in edit if isinstance(edit, list) else [edit]:
         assert old in text, old
         text = text.replace(old, new, 1)
-    if name == "an unsupported model":
+    if name == "a model without a stored energy":
         text = text.replace('kind = "griffith"', 'kind = "energy"\nrho_Gc = 0.0')
     scene = tmp_path / "scene.toml"
     scene.write_text(text)
