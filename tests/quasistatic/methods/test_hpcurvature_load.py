@@ -53,13 +53,13 @@ def test_the_tip_curvature_converges_exponentially_and_the_estimate_bounds_its_e
     assert sol.error_estimates["tip_curvature"] <= 1e-9 * abs(sol.tip_curvature)
 
 
-@pytest.mark.parametrize("name", list(LOADS))
-def test_the_residual_by_quadpack_is_small_and_falls_with_the_tolerance(name):
-    """(3.61) with ``-p`` on its right, by QUADPACK's principal value at points off the breakpoints
-    (and the breakpoints, where ``psi`` has its logarithms, as QUADPACK's points): below 1e-8 at
-    tol 1e-10, and a hundred times below the residual at tol 1e-5 (measured: 2.5e-5 to 1.6e-9 for
-    the patch, 2e-7 to 1e-12 for the profile, not monotone in between: docs/loads_curvature.md)."""
-    coarse, fine = under(LOADS[name], tol=1e-5), under(LOADS[name], tol=1e-10)
+def test_the_residual_by_quadpack_is_small_and_falls_with_the_tolerance():
+    """(3.61) with ``-p`` on its right under the patch, by QUADPACK's principal value at points off
+    the breakpoints (and the breakpoints, where ``psi`` has its logarithms, as QUADPACK's points):
+    below 1e-8 at tol 1e-10, and a hundred times below the residual at tol 1e-5 (measured: 2.5e-5
+    to 1.6e-9; the profile's, 2e-7 to 1e-12 and not monotone in between, is in
+    docs/loads_curvature.md: each of these residuals takes 15 s of QUADPACK)."""
+    coarse, fine = under(LOADS["patch"], tol=1e-5), under(LOADS["patch"], tol=1e-10)
     assert fine.residual < 1e-8 and fine.residual < coarse.residual / 100
 
 
