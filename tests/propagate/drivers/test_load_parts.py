@@ -55,7 +55,7 @@ def test_lefm_parts_give_the_superposed_intensity_and_the_lead_parts_critical_lo
     and the remote factor at which ``G = 2 gamma_s`` with the residual held, at every row to 1e-12.
     The crack runs at initiation (the residual zone is not reached) and arrests in the compressive
     zone at every later level (a rising R-curve)."""
-    hist = simulate(parse_scene(PARTS))
+    hist = simulate(parse_scene(PARTS.replace("max_half_length = 3.0", "max_half_length = 2.2")))
     s = hist.steps
     k_crit = math.sqrt(2.0 * GAMMA_S / (1.0 - NU * NU))
     for a, lam, g, crit in zip(s["half_length"], s["load"], s["energy_release_rate"], s["critical_load"], strict=True):

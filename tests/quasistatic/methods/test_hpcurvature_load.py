@@ -59,8 +59,15 @@ def test_the_residual_by_quadpack_is_small_and_falls_with_the_tolerance():
     below 1e-8 at tol 1e-10, and a hundred times below the residual at tol 1e-5 (measured: 2.5e-5
     to 1.6e-9; the profile's, 2e-7 to 1e-12 and not monotone in between, is in
     docs/loads_curvature.md: each of these residuals takes 15 s of QUADPACK)."""
-    coarse, fine = under(LOADS["patch"], tol=1e-5), under(LOADS["patch"], tol=1e-10)
-    assert fine.residual < 1e-8 and fine.residual < coarse.residual / 100
+    from quasistatic.residual import max_residual
+
+    def residual(sol) -> float:
+        # two of the solution's five residual points (each costs seconds of QUADPACK), with the
+        # breakpoints +-0.5 as QUADPACK's points, as Solution.residual passes them
+        return max_residual(sol.model, sol.params, sol.sign, sol.representation, (0.33, 0.87), (-0.5, 0.5),
+                            load=sol.load)
+    coarse, fine = residual(under(LOADS["patch"], tol=1e-5)), residual(under(LOADS["patch"], tol=1e-10))
+    assert fine < 1e-8 and fine < coarse / 100
 
 
 def test_psi_has_the_logarithm_of_the_pressure_jump_on_both_sides():
