@@ -33,6 +33,7 @@ from ..files.history import Event, History, MemoryWriter
 from ..physics.combined_tips import CombinedTips
 from ..physics.criteria import TipState, make_criterion, not_a_number
 from ..physics.tipstates import AHEAD_R, StaticTips
+from ..scene.sections import reachable_lengths
 from .stepping import step_until_done
 
 log = logging.getLogger(__name__)
@@ -69,7 +70,9 @@ class QuasiStaticSimulation:
         self.parts = CombinedTips(scene) if scene.load_parts is not None else None
         self.x = self.static.x
         self.stopped_by_admissibility = False
-        self._checked: set[int] = set()
+        #: the lengths judged for admissibility: per length, and with load parts per length and level
+        #: (their summed opening changes with the level's factors; one pattern's only scales)
+        self._checked: set[tuple[int, int]] = set()
         self._tip = lru_cache(maxsize=4)(self._tip_uncached)
         self._interp = None
         #: tip states interpolated in a: the scene's choice, until numerics.tip_states = "auto" finds
@@ -130,7 +133,7 @@ class QuasiStaticSimulation:
             from ..physics.tipstates import TipStateInterpolant
             sc = self.scene
             top = max(sc.a0, min(sc.max_half_length, sc.a0 + sc.max_steps * sc.da))
-            lengths = min(sc.max_steps, math.ceil((top - sc.a0) / sc.da - 1e-9)) + 1
+            lengths = reachable_lengths(sc.a0, sc.max_half_length, sc.da, sc.max_steps)
             # auto: at most half the solves of the direct loop (2^k + 1 Chebyshev-Lobatto points)
             budget = min(2 ** max(4, int(math.log2(max(lengths // 2 - 1, 1)))) + 1, 257) if sc.tip_states_auto else 257
             # auto: the nodes solved to a tenth of tol, so that with the interpolation error the
@@ -174,13 +177,14 @@ class QuasiStaticSimulation:
 
     def _admissibility(self, st: LoopState, ts: TipState, load: float) -> bool:
         """Record admissibility events for a newly reached half-length; True if the run goes on."""
-        if st.advances in self._checked:
+        key = (st.advances, st.k if self.parts is not None else 0)
+        if key in self._checked:
             return True
         zero = load == 0.0 if self.parts is None else not np.any(self.parts.factors[:, st.k])
         if zero and not ts.admissible and not ts.near_singular:
             return True        # a zero load opens nothing: judged at the first load > 0 here
         sigma = self._evaluated_at(load)
-        self._checked.add(st.advances)
+        self._checked.add(key)
         sc = self.scene
         problems = []          # (kind, half-length of the event, message)
         if not ts.admissible and not ts.near_singular:
@@ -334,7 +338,8 @@ class QuasiStaticSimulation:
 
     def resume_from(self, hist: History) -> None:
         """Continue after ``hist``: its half-lengths are checked, its admissibility stop stands."""
-        self._checked.update(int(a) for a in hist.steps["advances"])
+        levels = hist.steps["load_index"] if self.parts is not None else np.zeros(len(hist), dtype=int)
+        self._checked.update((int(a), int(k)) for a, k in zip(hist.steps["advances"], levels, strict=True))
         self.stopped_by_admissibility = hist.stopped_by_admissibility
 
     def finish(self, hist: History, st: LoopState) -> None:

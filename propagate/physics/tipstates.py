@@ -467,16 +467,16 @@ class TipStateInterpolant:
         """Absolute error estimate of the interpolated field ``name``: interpolation + solver."""
         return self.errors[name] + self.solver_errors[name]
 
+    def relative_error(self, name: str) -> float:
+        """:meth:`error` of the field ``name`` relative to its largest magnitude over the nodes (0
+        where that is 0; an infinite field's is 0)."""
+        scale = float(np.max(np.abs(self.values[:, list(INTERPOLATED).index(name)])))
+        return self.error(name) / scale if scale else 0.0
+
     def worst_relative_error(self) -> float:
-        """The largest error estimate (:meth:`error`) of a field with its own estimate, relative to
-        the field's largest value over the nodes."""
-        worst = 0.0
-        for col, (name, err) in enumerate(INTERPOLATED.items()):
-            vals = self.values[:, col]
-            scale = float(np.max(np.abs(vals))) if err and np.all(np.isfinite(vals)) else 0.0
-            if scale > 0.0:
-                worst = max(worst, self.error(name) / scale)
-        return worst
+        """The largest :meth:`relative_error` of a finite field with its own estimate."""
+        return max((self.relative_error(name) for col, (name, err) in enumerate(INTERPOLATED.items())
+                    if err and np.all(np.isfinite(self.values[:, col]))), default=0.0)
 
     def tip_state(self, a: float) -> TipState:
         """The interpolated :class:`TipState` at ``a`` (error fields include the interpolation

@@ -319,6 +319,12 @@ def numerics(num: dict, model: str, surf: dict) -> None:
 AUTO_INTERPOLATION_LENGTHS = 64
 
 
+def reachable_lengths(a0: float, top: float, da: float, max_steps: int) -> int:
+    """The half-lengths a quasi-static run can visit: ``a0``, ``a0 + da``, ... up to ``top``
+    (``stop.max_half_length``), at most ``max_steps`` increments."""
+    return min(max_steps, math.ceil((top - a0) / da - 1e-9)) + 1
+
+
 def tip_states(v: dict, model: str, dynamic: bool, pattern) -> tuple[str, bool]:
     """``numerics.tip_states``: ``interpolated`` where the tip state is smooth in ``a`` over the run:
     not for the printed formulation (the singular set of Theorem 2 is crossed between solves, each
@@ -357,8 +363,8 @@ def tip_states(v: dict, model: str, dynamic: bool, pattern) -> tuple[str, bool]:
         if model == "lefm":
             return "direct", True        # closed forms: exact, and cheaper than any interpolant
         stop = v["stop"]
-        lengths = min(int(stop["max_steps"]), math.ceil((float(stop["max_half_length"]) - float(v["crack"]["a0"]))
-                                                         / float(v["crack"]["da"]) - 1e-9)) + 1
+        lengths = reachable_lengths(float(v["crack"]["a0"]), float(stop["max_half_length"]), float(v["crack"]["da"]),
+                                    int(stop["max_steps"]))
         return ("interpolated" if not why and lengths > AUTO_INTERPOLATION_LENGTHS else "direct"), True
     if why:
         raise SceneError(f"numerics.tip_states = \"interpolated\" is not available with {why}; use \"direct\"")
@@ -475,9 +481,10 @@ PATTERN_KEYS = {"remote": (), "wedge": ("position",), "pressure": ("extent",), "
 
 def face_load(v: dict, model: str, kind: str, dynamic: bool):
     """``load.pattern`` and its keys: the :class:`quasistatic.loads.FaceLoad` the load factor
-    multiplies.  Patterns other than the far field are solved for LEFM (closed forms) and the
-    constant-tension model (:mod:`quasistatic.methods.hpload`), in both drivers (issue 26; the
-    other models take the far field)."""
+    multiplies.  Patterns other than the far field are solved for LEFM (closed forms), the
+    constant-tension model (:mod:`quasistatic.methods.hpload`) and, under pressures, the curvature
+    model (:mod:`quasistatic.methods.hpcurvature`), in both drivers (issue 26; the other models
+    take the far field)."""
     from quasistatic.loads import make_load
     load = v["load"]
     pattern = load["pattern"]

@@ -105,7 +105,7 @@ class DynamicSimulation:
 
     def notes(self) -> list[str]:
         it, sp = self.build(), self.speeds
-        rel = {k: self._rel(k) for k in it.errors}
+        rel = {k: it.relative_error(k) for k in it.errors}
         worst = max(rel, key=rel.get)
         u = self.scene.units
         speed = f"{u['length']}/{u['time']}" if u["length"] != "1" or u["time"] != "1" else "length/time"
@@ -119,12 +119,6 @@ class DynamicSimulation:
             out.append("work and stored of the point forces are regularised: their log-infinite opening less its "
                        "part independent of a, in units.length (docs/loads.md (L15)); work - stored is unaffected")
         return out
-
-    def _rel(self, name: str) -> float:
-        it = self.interp
-        col = list(it.errors).index(name)
-        scale = float(np.max(np.abs(it.values[:, col])))
-        return it.error(name) / scale if scale else 0.0
 
     def _write(self, st: DynState, last: bool) -> None:
         if last:
