@@ -390,7 +390,7 @@ def _check_finite_values(model: str, rep, values: dict, cond: float) -> None:
 
 def solve_steigmann_ogden(*, nu: float, sigma: float, gamma0: float = 0.0, stretching: float = 0.0,
                           bending: float = 0.0, terms: int | None = None,
-                          tol: float | None = None, method: str = "spectral") -> SteigmannOgdenSolution:
+                          tol: float | None = None, method: str = "spectral", load=None) -> SteigmannOgdenSolution:
     """Solve the Steigmann-Ogden crack (S4)-(S5) in scaled units
     (:mod:`quasistatic.models.steigmann_ogden`, :mod:`quasistatic.methods.steigmann_series`).
 
@@ -406,6 +406,11 @@ def solve_steigmann_ogden(*, nu: float, sigma: float, gamma0: float = 0.0, stret
         on the tip slope without bending) chooses it by doubling from 16 up to 256.
     method : {"spectral", "galerkin"}
         Collocation, or the Petrov-Galerkin projection on ``U_{2i} sqrt(1-x^2)`` (a second method).
+    load : quasistatic.loads.FaceLoad, optional
+        A face load on the scaled crack in place of the far field, ``sigma`` its factor (a pressure
+        over ``E``, a force over ``E a``): the series with the load's particular part
+        (:mod:`quasistatic.methods.steigmann_load`, docs/loads_steigmann.md); needs ``bending > 0``,
+        and ``tol`` climbs to 512 terms.
     """
     from .methods import steigmann_series as series
     from .models.steigmann_ogden import check_parameters
@@ -419,6 +424,8 @@ def solve_steigmann_ogden(*, nu: float, sigma: float, gamma0: float = 0.0, stret
     if tol is not None and not 0.0 < tol < 1.0:
         raise ValueError(f"tol must satisfy 0 < tol < 1, got {tol!r}")
     key = "tip_curvature" if params.bending > 0 else "tip_slope"
+    if load is not None:
+        return _steigmann_under_load(params, load, terms, tol, method)
 
     def discretise(k):
         rep, system, _ = series.solve_series(params, k, method=method)
@@ -442,6 +449,39 @@ def solve_steigmann_ogden(*, nu: float, sigma: float, gamma0: float = 0.0, stret
                      "(docs/steigmann_ogden.md)")
     return SteigmannOgdenSolution(params, adapted.rep, adapted.system.condition_number, now, adapted.estimates,
                                   notes, method=method)
+
+
+def _steigmann_under_load(params, load, terms: int | None, tol: float | None, method: str):
+    """:func:`solve_steigmann_ogden` under a face load (docs/loads_steigmann.md): the series for the
+    regular part, the particular part in closed form (O2)-(O4); the ladder climbs to
+    :data:`~quasistatic.methods.steigmann_load.LOAD_CAP`, with estimates of the measured algebraic
+    order (:data:`~quasistatic.methods.steigmann_load.ORDER`)."""
+    from .methods import steigmann_load
+    from .methods import steigmann_series as series
+    from .steigmann_solution import SteigmannOgdenLoadSolution
+    if not params.bending > 0.0:
+        raise ValueError(steigmann_load.NEEDS_BENDING)
+
+    def discretise(k):
+        rep, system, _ = steigmann_load.solve_series_under_load(params, k, load, method)
+        return rep, system
+    prob = Problem(discretise, lambda rep, system: steigmann_load.tip_values(params, rep),
+                   lambda rep: rep.tip_curvature, "tip_curvature")
+    ladder = Ladder(series.FIRST, steigmann_load.LOAD_CAP, series.MINIMUM)
+    if terms is not None:
+        adapted = at_fixed(prob, ladder, terms, steigmann_load.ORDER)
+    else:
+        adapted = refine(prob, ladder, tol, steigmann_load.ORDER, also=("load_work", "energy_release_rate"),
+                         stagnation=False)
+    notes = list(adapted.notes)
+    if params.stretching > 0:
+        notes.append("with C_s > 0 the tip conditions (S3) leave a square-root shear traction at the tip "
+                     f"(tau0 = {adapted.values['shear_coefficient']:.3e}): bounded strains, r^-1/2 stresses "
+                     "(docs/steigmann_ogden.md)")
+    estimates = dict(adapted.estimates)
+    estimates["tip_stress"] = adapted.estimates.at_order(steigmann_load.TIP_STRESS_ORDER)["tip_stress"]
+    return SteigmannOgdenLoadSolution(params, adapted.rep, adapted.system.condition_number, adapted.values,
+                                      estimates, notes, method=method, load=load)
 
 
 def _curvature_under_load(load, *, nu: float, sigma: float, gamma0: float, gamma1: float, method: str,

@@ -208,3 +208,78 @@ class SteigmannOgdenSolution:
                 "energy_release_rate": self.energy_release_rate, "tip_energy_flux": self.tip_energy_flux,
                 "surface_flux": self.surface_flux, "stress_intensity": self.stress_intensity,
                 "crack_volume": self.crack_volume, "warnings": self.warnings}
+
+
+@dataclass
+class SteigmannOgdenLoadSolution(SteigmannOgdenSolution):
+    """A Steigmann-Ogden solution under a face load fixed in the body (docs/loads_steigmann.md), in
+    place of the far field: ``load`` is the pattern on the scaled crack and ``params.sigma`` its factor
+    (a pressure over ``E``; a force over ``E a``).  There is no far field.  The energy release rate is
+    the tip's flux ``F + S`` (S11), which the tests check against the compliance ``(1/4) dW/da`` at
+    fixed body loads (O5), ``W`` the work of the load (:attr:`load_work`)."""
+
+    load: object = None
+
+    @property
+    def tip_stress(self) -> float:
+        """``sigma22`` on the faces at the tip (O1): ``-sigma p(1) - gamma0 u2,11 + chi u2,1111``."""
+        return float(self.representation.normal_traction(np.array(1.0)))
+
+    @property
+    def energy_release_rate(self) -> float:
+        """Released energy per tip, ``F + S`` (S11) (no far-field stretch of the faces: no far field);
+        units ``E a``."""
+        return self.tip_values["energy_release_rate"]
+
+    @property
+    def load_work(self) -> float:
+        """The work of the face load on both faces, ``W / (E a^2)`` (docs/loads.md (L14)), with
+        ``G = (1/4) dW/da`` at fixed body loads (O5).  Estimate: ``error_estimates["load_work"]``."""
+        return float(self.tip_values["load_work"])
+
+    @property
+    def tip_face_strain(self) -> float:
+        """``u1,1`` at the tip: 0 by (S3) with ``C_s > 0``; else ``(1 + nu)(1 - 2 nu) sigma22(1)`` (O1)."""
+        return 0.0 if self.params.stretching else float(self.params.m1 * self.tip_stress)
+
+    def field(self, x, y, estimate: bool = True):
+        raise ValueError("the field in the plane is derived for the far field of the Steigmann-Ogden crack, not "
+                         "under a face load (docs/loads_steigmann.md)")
+
+    def j_integral(self, radius: float, points: int = 800, estimate: bool = True) -> dict:
+        raise ValueError("J is derived for the far field of the Steigmann-Ogden crack; under a face load the "
+                         "release rate is the tip flux F + S, checked against (1/4) dW/da (docs/loads_steigmann.md)")
+
+    def face_u1(self, x) -> np.ndarray:
+        """``u1`` of the faces (odd).  With ``C_s > 0`` the series' ``int_0^x w``; else (O1)
+        integrated: ``(1 + nu)(1 - 2 nu) (-sigma Q - gamma0 phi + chi phi'')``, ``Q = int_0^x q``, less
+        its limit at ``0+`` (a centre force's ``Q(0+) = chi phi''(0+) = P/2``); at a force ``b`` the
+        steps of ``Q`` and of ``chi phi''`` cancel, so ``u1`` is continuous."""
+        rep, p = self.representation, self.params
+        x = np.asarray(x, float)
+        if p.stretching:
+            return rep.face_displacement(x)
+        ax = np.clip(np.abs(x), 0.0, 1.0)
+
+        def body(t):
+            return -p.sigma * self._load_integral(t) - p.gamma0 * rep.slope(t) + p.bending * rep.second(t)
+        return np.sign(x) * p.m1 * (body(ax) - body(np.full(ax.shape, 1e-300)))
+
+    def _load_integral(self, t) -> np.ndarray:
+        """``int_0^t q`` per unit factor for ``0 < t <= 1`` (a force at ``b`` is a step, at the centre
+        half of it on each side)."""
+        forces = self.load.point_forces(1.0)
+        if not forces:
+            return self.load.pressure_integral(1.0, t)
+        return sum(force * (0.5 if b == 0.0 else (t > b).astype(float)) + 0.0 * t for b, force in forces)
+
+    def faces(self, n: int = 201):
+        big = reference_grid(n)
+        u2 = self.opening(big)
+        return Faces(big, big + self.face_u1(big), u2, -u2)
+
+    def summary(self) -> dict:
+        out = super().summary()
+        out["load"] = self.load.describe()
+        out["load_work"] = self.load_work
+        return out

@@ -91,6 +91,9 @@ class TipState:
     #: at LEFM's point forces), and its error estimate; NaN where not derived
     work1: float = 0.0
     work_error: float = 0.0
+    #: the solver's estimate of ``t1`` where it has one (the Steigmann-Ogden faces under a face load,
+    #: whose ``u2,1111(1)`` converges slower than the tip curvature); NaN: none, the solve's tol stands in
+    t_error: float = math.nan
     #: the largest ``|u2,1|`` on the faces away from the tip at unit load: the kink of the faces at a
     #: wedge force of the constant model (``F / (2 gamma0)`` at the centre, (C3)); 0 where the tip's is the largest
     face_slope1: float = 0.0

@@ -36,7 +36,7 @@ AHEAD_R = np.geomspace(1e-4, 1.0, 40)    # distances ahead of the tip, in units 
 TRACK_TERMS = 128          # resolution of the determinant-sign tracking (printed formulation)
 
 #: TipState fields interpolated in a, each with the error field it adds to
-INTERPOLATED = {"t1": None, "kappa1": "kappa_error", "strain1": "strain_error", "slope1": None, "k1": None,
+INTERPOLATED = {"t1": "t_error", "kappa1": "kappa_error", "strain1": "strain_error", "slope1": None, "k1": None,
                 "g1": "g_error", "f1": "f_error", "mean1": "mean_error", "volume1": "volume_error",
                 "work1": "work_error"}
 
@@ -149,6 +149,8 @@ class StaticTips:
         if sc.face_load is not None and sc.face_load.kind != "remote":
             if sc.model == "curvature":
                 return self.curvature_under_face_load(a)
+            if sc.model == "steigmann-ogden":
+                return self.steigmann_under_face_load(a)
             return self.under_face_load(a) if sc.model == "lefm" else self.surface_under_face_load(a)
         sol = self.solve_unit(a)
         mean, mean_err = 0.0, 0.0
@@ -293,6 +295,36 @@ class StaticTips:
         return ts, profiles
 
 
+    def steigmann_under_face_load(self, a: float) -> tuple[TipState, dict]:
+        """:meth:`state` for the Steigmann-Ogden faces under a face load fixed in the body, per unit
+        load factor (docs/loads_steigmann.md): the scaled pattern solved by
+        :func:`quasistatic.solve.solve_steigmann_ogden` (``load=``); ``G = F + S`` (S11) per tip,
+        which equals the compliance ``(1/4) dW/da`` at fixed body loads (O5)."""
+        from quasistatic.solve import solve_steigmann_ogden
+        sc, fl = self.scene, self.scene.face_load
+        unit, scale = fl.scaled(a)
+        self.solves += 1
+        sol = solve_steigmann_ogden(nu=sc.nu, sigma=scale, gamma0=sc.gamma0 / (sc.E * a),
+                                    stretching=sc.stretching / (sc.E * a), bending=sc.bending / (sc.E * a**3),
+                                    terms=sc.terms, tol=sc.tol, load=unit)
+        est = sol.error_estimates
+        ts = TipState(a=a, t1=sol.tip_stress, kappa1=sol.tip_curvature, strain1=sol.tip_face_strain, slope1=0.0,
+                      k1=sol.stress_intensity, kappa_error=est.get("tip_curvature", 0.0),
+                      strain_error=0.0 if sol.params.stretching else sol.params.m1 * est["tip_stress"],
+                      t_error=est["tip_stress"],
+                      condition_number=sol.condition_number, resolution=sol.resolution, method=sol.method,
+                      admissible=sol.admissible, reason=sol.admissibility_reason, near_singular=False,
+                      g1=sol.energy_release_rate, g_error=est.get("energy_release_rate", 0.0),
+                      f1=sol.tip_energy_flux, f_error=est.get("tip_energy_flux", 0.0),
+                      volume1=sol.crack_volume, volume_error=est.get("crack_volume", 0.0),
+                      work1=sol.load_work, work_error=est.get("load_work", 0.0),
+                      min_opening1=sol.min_opening, min_opening_x=self._min_opening_x(sol))
+        _, x1, u2, _ = sol.faces(sc.profile_points)
+        profiles = {"u2": u2, "u1": x1 - self.x, "ahead": sol.stress_ahead(1.0 + AHEAD_R),
+                    "curv": sol.curvature(np.clip(self.x, -1.0, 1.0))}
+        return ts, profiles
+
+
 def lobatto(n: int) -> np.ndarray:
     """Chebyshev-Lobatto points ``cos(pi j / (n - 1))``, ``j = 0..n-1`` (descending from 1)."""
     return np.cos(np.pi * np.arange(n) / (n - 1))
@@ -403,8 +435,11 @@ class TipStateInterpolant:
         """Largest solver error estimate per field over ``states``; a field without its own
         estimate carries the solve's tolerance ``tol * scale`` (what the solver promises)."""
         tol = (self.static.scene.tol or 0.0) if self.static.scene.model != "lefm" else 0.0   # LEFM: exact
-        return np.array([max(getattr(ts, e) for ts in states) if e else tol * sc
-                         for e, sc in zip(INTERPOLATED.values(), scale, strict=True)])
+        out = []
+        for e, sc in zip(INTERPOLATED.values(), scale, strict=True):
+            own = [getattr(ts, e) for ts in states] if e else [math.nan]
+            out.append(max(own) if not any(math.isnan(v) for v in own) else tol * sc)
+        return np.array(out)
 
     def _s_to_a(self, s: np.ndarray) -> np.ndarray:
         lo, hi = math.log(self.a_lo), math.log(self.a_hi)
@@ -474,9 +509,11 @@ class TipStateInterpolant:
         return self.error(name) / scale if scale else 0.0
 
     def worst_relative_error(self) -> float:
-        """The largest :meth:`relative_error` of a finite field with its own estimate."""
+        """The largest :meth:`relative_error` of a finite field with its own estimate (``t1`` has one
+        only where the states carry ``t_error``)."""
         return max((self.relative_error(name) for col, (name, err) in enumerate(INTERPOLATED.items())
-                    if err and np.all(np.isfinite(self.values[:, col]))), default=0.0)
+                    if err and np.all(np.isfinite(self.values[:, col]))
+                    and not any(math.isnan(getattr(ts, err)) for ts in self.states)), default=0.0)
 
     def tip_state(self, a: float) -> TipState:
         """The interpolated :class:`TipState` at ``a`` (error fields include the interpolation

@@ -265,9 +265,11 @@ def model(surf: dict, kind: str, crit: dict, raw: dict, num: dict, body, notes: 
                          f"model {model!r} makes it singular (use criterion.stress = \"averaged\" with a "
                          "distance, finite for every model)")
     if kind == "energy" and model == "steigmann-ogden":
-        notes.append("criterion 'energy' on model 'steigmann-ogden': the model stores energy, so G = released "
-                     "energy (compliance plus the far-field stretch of the faces, docs/steigmann_ogden.md (S10)) "
-                     "against 2 (rho_Gc + gamma_s)")
+        remote = raw.get("load", {}).get("pattern", "remote") == "remote" and "parts" not in raw.get("load", {})
+        how = ("compliance plus the far-field stretch of the faces, docs/steigmann_ogden.md (S10)" if remote else
+               "the tip's flux F + S (S11), equal to (1/4) dW/da at fixed body loads, docs/loads_steigmann.md (O5)")
+        notes.append(f"criterion 'energy' on model 'steigmann-ogden': the model stores energy, so G = released "
+                     f"energy ({how}) against 2 (rho_Gc + gamma_s)")
     if kind == "energy" and model == "curvature" and surf["gamma1"] > 0:
         notes.append("criterion 'energy' on the curvature model is (5.25) as the dissertation states it: "
                      "the model stores no energy (not reciprocal), so its driving force is not backed "
@@ -474,7 +476,7 @@ def tolerance(num: dict, raw: dict) -> float | None:
 
 
 #: the models solved under load patterns other than the far field (issue 26)
-FACE_LOAD_MODELS = ("lefm", "constant", "curvature")
+FACE_LOAD_MODELS = ("lefm", "constant", "curvature", "steigmann-ogden")
 #: the keys each load pattern takes (load.pattern); the others are refused for it
 PATTERN_KEYS = {"remote": (), "wedge": ("position",), "pressure": ("extent",), "profile": ("x", "p")}
 
@@ -501,14 +503,20 @@ def face_load(v: dict, model: str, kind: str, dynamic: bool):
         _check_profile(load["x"], load["p"])
     if pattern != "remote":
         if model not in FACE_LOAD_MODELS:
-            raise SceneError(f"load.pattern = \"{pattern}\" is solved for surface.model = \"lefm\", \"constant\" or "
-                             f"\"curvature\" so far (this scene's model is {model!r}); the other models take the far field")
+            raise SceneError(f"load.pattern = \"{pattern}\" is solved for surface.model = \"lefm\", \"constant\", "
+                             f"\"curvature\" or \"steigmann-ogden\" so far (this scene's model is {model!r}); the other "
+                             "models take the far field")
         if model in ("constant", "curvature") and v["numerics"]["method"] not in ("auto", "hp"):
             raise SceneError(f"numerics.method = {v['numerics']['method']!r}: under load.pattern = \"{pattern}\" "
                              f"the {model} model is solved by \"hp\" (graded to the load's breakpoints), so "
                              "numerics.method must be \"auto\" or \"hp\"")
         if model == "curvature":
             _check_curvature_face_load(v, pattern)
+        elif model == "steigmann-ogden":
+            if not float(v["surface"]["bending"]) > 0.0:
+                raise SceneError(f"surface.bending must be > 0 under load.pattern = \"{pattern}\" for model "
+                                 "'steigmann-ogden': without bending the faces' slope jumps at a force or a pressure "
+                                 "step, which the series does not resolve (docs/loads_steigmann.md)")
         elif kind == "ccts":
             raise SceneError(f"load.pattern = \"{pattern}\" goes with criterion.kind = \"griffith\" or "
                              f"\"energy\" for model {model!r} (its tip stress is infinite)")

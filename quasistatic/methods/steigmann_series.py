@@ -215,26 +215,32 @@ def _parts_at(params: SurfaceParameters, terms: int, theta: np.ndarray) -> tuple
     return a0, ag, ac, ab, basis
 
 
-def _rhs(params: SurfaceParameters, terms: int, pressure=None, method: str = "spectral") -> np.ndarray:
-    """Far field ``sigma`` (S4)-(S5), or an even face pressure ``q(x)`` with no far field; at the
-    collocation points or projected (``galerkin``)."""
-    p = params
+def rhs_of(params: SurfaceParameters, terms: int, normal, tangential, method: str = "spectral") -> np.ndarray:
+    """The right sides of (S4) and (S5) from functions of ``x`` on the faces, at the collocation
+    points or projected (``galerkin``); (S5)'s only where the stretching block is solved."""
     if method == "galerkin":
         theta, proj = galerkin_rule(terms)
     else:
         theta, proj = _collocation_theta(terms), None
     x = np.cos(theta)
-    if pressure is not None:
-        q = np.asarray(pressure(x), float) * np.ones(x.size)
-        rhs_n, rhs_t = -q, -p.m1 * q
-    else:
-        rhs_n, rhs_t = np.full(x.size, -p.sigma), np.full(x.size, -(1.0 - p.nu**2) * p.sigma)
+    rhs_n = np.asarray(normal(x), float) * np.ones(x.size)
+    rhs_t = np.asarray(tangential(x), float) * np.ones(x.size) if params.stretching else None
     if proj is not None:
-        rhs_n, rhs_t = proj @ rhs_n, proj @ rhs_t
-    return rhs_n if p.stretching == 0.0 else np.concatenate([rhs_n, rhs_t])
+        rhs_n = proj @ rhs_n
+        rhs_t = None if rhs_t is None else proj @ rhs_t
+    return rhs_n if rhs_t is None else np.concatenate([rhs_n, rhs_t])
 
 
-def _series(params, terms, basis, solution) -> SteigmannOgdenSeries:
+def _rhs(params: SurfaceParameters, terms: int, pressure=None, method: str = "spectral") -> np.ndarray:
+    """Far field ``sigma`` (S4)-(S5), or an even face pressure ``q(x)`` with no far field."""
+    p = params
+    if pressure is not None:
+        return rhs_of(p, terms, lambda x: -np.asarray(pressure(x), float), lambda x: -p.m1 * np.asarray(pressure(x), float),
+                      method)
+    return rhs_of(p, terms, lambda x: -p.sigma, lambda x: -(1.0 - p.nu**2) * p.sigma, method)
+
+
+def series_of(params, terms, basis, solution) -> SteigmannOgdenSeries:
     coef = basis @ solution[:terms]
     return SteigmannOgdenSeries(coef, solution[terms:], params, terms)
 
@@ -245,7 +251,7 @@ def solve_series(params: SurfaceParameters, terms: int, pressure=None, method: s
     p = params
     system = FactoredSystem(a0 + p.gamma0 * ag + p.stretching * ac + p.bending * ab)
     raw = system.solve(_rhs(params, terms, pressure, method))
-    rep = _series(params, terms, basis, raw)
+    rep = series_of(params, terms, basis, raw)
     rep.method = method
     rep.raw = raw
     return rep, system, raw
@@ -258,7 +264,7 @@ def scaling_tangent(params: SurfaceParameters, terms: int, system: FactoredSyste
     _, ag, ac, ab, basis = assemble_parts(params, terms, method)
     p = params
     ct = system.solve((p.gamma0 * ag + p.stretching * ac + 3.0 * p.bending * ab) @ raw)
-    return _series(params, terms, basis, ct)
+    return series_of(params, terms, basis, ct)
 
 
 #: resolutions of the tol loop: first, cap; the smallest fixed one

@@ -78,6 +78,11 @@ class Estimates(Mapping):
         """The same estimates with the rounding floor ``floor`` (relative, :func:`estimates`)."""
         return Estimates(self._fine, self._coarse, self._coarser, self._order, floor)
 
+    def at_order(self, order: int) -> Estimates:
+        """The same estimates for quantities that converge at another ``order`` (a derivative at the
+        tip converges slower than the quantity the loop refines)."""
+        return Estimates(self._fine, self._coarse, self._coarser, order, self.floor)
+
     def _everything(self) -> dict:
         if self._all is None:
             self._all = estimates(self._fine, self._coarse.full(),

@@ -8,8 +8,9 @@ Energy budget of the body (both tips, per unit thickness; docs/dynamics.md (D11)
 with ``work = sigma D - int D dsigma`` and ``stored = sigma D / 2`` from the interpolant of the
 load's conjugate displacement ``D`` (the crack volume ``Delta V`` under the far field; under a face
 load the work of the load over its factor, docs/loads.md (L14)-(L16)), the right-hand side from the
-equation of motion and the ``G`` interpolant: two independent routes.  The curvature model stores no energy, so there the
-left-hand side is ``released`` (``int 2 F v dt``) and ``stored`` is NaN.
+equation of motion and the ``G`` interpolant: two independent routes.  The curvature model stores no energy, and under
+the far field the Steigmann-Ogden faces carry a second load (S10), so there the left-hand side is
+``released`` (``int 2 F v dt``) and ``stored`` is NaN.
 """
 
 from __future__ import annotations

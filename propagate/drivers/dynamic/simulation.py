@@ -52,10 +52,12 @@ class DynamicSimulation:
                                 c_R=self.speeds.c_R, freund=self.dyn.bulk_inertia == "freund")
         self.load = scene.load_history
         self.times = np.linspace(self.load.start, self.load.end, self.dyn.outputs)
-        # Clapeyron's stored = sigma Delta V / 2 holds where sigma is the only load: LEFM and constant
+        # Clapeyron's stored = F D / 2 holds where the load factor is the only load: LEFM and constant
         # tension.  Steigmann-Ogden also stores energy, but the far field stretches its faces (a second
-        # load, docs/steigmann_ogden.md (S10)), so its budget uses the released energy int 2 G v dt
-        self.stores_energy = scene.model in ("lefm", "constant")
+        # load, docs/steigmann_ogden.md (S10)), so under it the budget uses the released energy
+        # int 2 G v dt; under a face load (no far field) Clapeyron holds (docs/loads_steigmann.md (O5))
+        face = scene.face_load is not None and scene.face_load.kind != "remote"
+        self.stores_energy = scene.model in ("lefm", "constant") or (scene.model == "steigmann-ogden" and face)
         self.stopped_by_admissibility = False
         self.interp: TipStateInterpolant | None = None
         # a breakpoint of a face load fixed in the body on the crack (a wedge force off the centre,
