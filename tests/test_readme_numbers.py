@@ -328,3 +328,46 @@ def test_surface_tension_moves_the_patch_arrests_by_the_quoted_percentages():
     longer = 100.0 * (tension / lefm - 1.0)
     assert (round(longer.min()), round(longer.max())) == (int(m.group(3)), int(m.group(4)))
     assert f"{m.group(3)}-{m.group(4)} % longer than\n  LEFM's" in (ROOT / "README.md").read_text()
+
+
+def test_the_steigmann_ogden_wedge_example_arrests_where_the_guide_says_and_lefm_where_l13_says():
+    # docs/guide/loads.md: runs/wedge_so.toml's arrest lengths, and LEFM's (L13) for the same forces
+    import math
+
+    from propagate.drivers.run import simulate
+    from propagate.scene import load_scene
+    m = re.search(r"It arrests at `a = ([\d., ]+) nm` for `F = 0.04 ... 0.08 E nm`, where LEFM's\nlengths \(L13\) "
+                  r"are `([\d., ]+) nm`", GUIDE["loads"])
+    assert m
+    sc = load_scene(str(ROOT / "runs" / "wedge_so.toml"))
+    hist = simulate(sc)
+    arrests = [e for e in hist.events if e.kind == "arrest"]
+    quoted = [q.strip() for q in m.group(1).split(",")]
+    assert [_fmt_like(q, e.half_length) for q, e in zip(quoted, arrests, strict=True)] == quoted
+    lefm = [q.strip() for q in m.group(2).split(",")]
+    assert [_fmt_like(q, (1 - sc.nu**2) * e.load**2 / (2 * math.pi * sc.E * sc.gamma_s))
+            for q, e in zip(lefm, arrests, strict=True)] == lefm
+
+
+def test_the_wedge_size_effect_table_is_what_its_script_gives_and_the_guide_quotes_its_percentages():
+    # docs/loads_steigmann.md's table (docs/scripts/wedge_size_effect.py) and docs/guide/loads.md's percentages
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("wedge_size_effect", ROOT / "docs" / "scripts" / "wedge_size_effect.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    page = (ROOT / "docs" / "loads_steigmann.md").read_text()
+    rows = re.findall(r"^\| ([\d.]+) \| ([\d.]+) \| ([\d.]+) \|$", page, re.MULTILINE)
+    assert [float(r[0]) for r in rows] == list(module.SIZES)
+    table = module.table()
+    for size, constant, so in rows:
+        s = float(size)
+        assert _fmt_like(constant, table[("constant", s)] / s) == constant
+        assert _fmt_like(so, table[("steigmann-ogden", s)] / s) == so
+    m = re.search(r"the arrest length is ([\d]+), ([\d]+) and ([\d]+) % beyond LEFM's at\n`a\*_LEFM = 0.5, 1, 2 nm`, "
+                  r"against ([\d.]+), ([\d.]+) and ([\d.]+) % for the constant tension alone", GUIDE["loads"])
+    assert m
+    so_pct = [f"{100 * (float(r[2]) - 1):.0f}" for r in rows]
+    constant_pct = [f"{100 * (float(r[1]) - 1):.1f}" for r in rows]
+    assert list(m.groups()) == so_pct + constant_pct
+    assert f"{so_pct[-1]}-{so_pct[0]} % longer for nanocracks of 2 to 0.5 nm" in " ".join(
+        (ROOT / "README.md").read_text().split())

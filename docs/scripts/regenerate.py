@@ -73,7 +73,7 @@ def _plots(function: str, *names: str):
 def _docs_script(name: str):
     def draw(path: Path) -> None:
         module = _script(name)
-        if name == "size_effect":
+        if name in ("size_effect", "wedge_size_effect"):
             module.figure(path, module.table(module.CURVE))
         else:
             module.figure(path)
@@ -111,6 +111,7 @@ FIGURES = {
     "residual_r_curve.png": _history_figure("residual_arrest.toml", "r_curve"),
     "residual_remote_r_curve.png": _history_figure("residual_remote.toml", "r_curve"),
     "size_effect.png": _docs_script("size_effect"),
+    "wedge_size_effect.png": _docs_script("wedge_size_effect"),
     "wedge_dynamic.png": _docs_script("wedge_dynamic"),
     "field_maps.png": _docs_script("field_maps"),
     "coalescence.png": _collinear("coalescence.png"),

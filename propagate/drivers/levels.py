@@ -142,7 +142,11 @@ class QuasiStaticSimulation:
                       if sc.tip_states_auto and sc.tol is not None else self.static)
             self._interp = TipStateInterpolant(static, sc.a0, top, sc.interpolation_tol, check_profiles=True,
                                                max_points=budget)
-            worst = self._interp.worst_relative_error()
+            # the face-side tip stress counts where the criterion compares it (ccts, stress "face"); so does
+            # the Steigmann-Ogden tip strain, (1 + nu)(1 - 2 nu) t1 or 0, which its criteria do not read
+            face = sc.criterion == "ccts" and sc.stress == "face"
+            skip = () if face else ("t1", "strain1") if sc.model == "steigmann-ogden" else ("t1",)
+            worst = self._interp.worst_relative_error(skip=skip)
             if sc.tip_states_auto and not (self._interp.converged and (sc.tol is None or worst <= sc.tol)):
                 why = (f"did not reach interpolation_tol {sc.interpolation_tol:g} within {self._interp.points} solves"
                        if not self._interp.converged else

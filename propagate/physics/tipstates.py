@@ -508,11 +508,11 @@ class TipStateInterpolant:
         scale = float(np.max(np.abs(self.values[:, list(INTERPOLATED).index(name)])))
         return self.error(name) / scale if scale else 0.0
 
-    def worst_relative_error(self) -> float:
+    def worst_relative_error(self, skip: tuple[str, ...] = ()) -> float:
         """The largest :meth:`relative_error` of a finite field with its own estimate (``t1`` has one
-        only where the states carry ``t_error``)."""
+        only where the states carry ``t_error``), but for the fields in ``skip``."""
         return max((self.relative_error(name) for col, (name, err) in enumerate(INTERPOLATED.items())
-                    if err and np.all(np.isfinite(self.values[:, col]))
+                    if err and name not in skip and np.all(np.isfinite(self.values[:, col]))
                     and not any(math.isnan(getattr(ts, err)) for ts in self.states)), default=0.0)
 
     def tip_state(self, a: float) -> TipState:
