@@ -525,6 +525,10 @@ class HDF5Writer:
         self.appends = 0                # journal records written
         self.transactions = 0           # transactions of the HDF5 file (folds)
         self.failed = False           # a write failed: the run stops, nothing more is written
+        from .chunks import ChunkEncoder
+        #: the profiles' chunks, compressed once in a background thread (:mod:`propagate.files.chunks`)
+        self._encoder = ChunkEncoder(PROFILE_CHUNK)
+        self._direct: set[str] | None = None      # the profile datasets whose chunks it writes
 
     def start(self, scene, axes: dict) -> None:
         from .locking import WriterLock
@@ -559,9 +563,12 @@ class HDF5Writer:
                 _truncate(f, self.n_file)
                 f.attrs["journal_id"] = journal_id
             self.file.reopen(repair)
+            self._start_encoder()
             # the journal's records that continue the file (those load read) go into it first
             self._journaled = hist.journaled
             self._journaled_rows = sum(len(b["step"]) for b in self._journaled)
+            for b in self._journaled:
+                self._encode(b)
             self.fold()
             return
         if os.path.exists(self.path) and not self.force:
@@ -570,6 +577,32 @@ class HDF5Writer:
         self._journal = Journal(self.path, journal_id)
         self._journal.reset()                          # a journal of an earlier run of this name
         self.file.create(lambda f: _build(f, scene, axes, journal_id))
+        self._start_encoder()
+
+    def _start_encoder(self) -> None:
+        """The profile datasets whose chunks the encoder writes: those with this writer's chunking
+        and filters (a file of an earlier version may have others; HDF5's pipeline writes those),
+        each with the rows of its last, partial chunk."""
+        import h5py
+
+        from .chunks import LEVEL
+        self._direct = set()
+        with h5py.File(self.path, "r", locking=False) as f:
+            for name in _stored_profiles(f):
+                d = f["profiles"].get(name)
+                if (d is None or d.dtype != np.float64 or d.chunks is None or d.chunks[0] != PROFILE_CHUNK
+                        or d.chunks[1:] != d.shape[1:] or d.compression != "gzip" or d.compression_opts != LEVEL
+                        or not d.shuffle or d.fletcher32 or d.scaleoffset is not None):
+                    continue
+                rows = d.shape[0]
+                tail = d[rows - rows % PROFILE_CHUNK:rows]
+                self._encoder.start(name, rows, tail)
+                self._direct.add(name)
+
+    def _encode(self, batch: dict) -> None:
+        for name, values in batch["profiles"].items():
+            if name in self._direct:
+                self._encoder.add(name, values)
 
     def event(self, ev: Event) -> None:
         self._pending.append(ev)
@@ -605,6 +638,7 @@ class HDF5Writer:
             raise WriteError(f"writing {self._journal.path} failed ({_reason(exc)}); {self.path} and its journal "
                              "keep everything written before") from None
         self._journaled.append(batch)
+        self._encode(batch)
         self._journaled_rows += len(rows)
         self.n += len(rows)
         self.appends += 1
@@ -622,18 +656,22 @@ class HDF5Writer:
         batch = _merge(self._journaled)
         n, wall = self.n_file, batch["wall"]
         steps = batch["step"]
+        chunks = {name: self._encoder.take(name) for name in batch["profiles"] if name in self._direct}
 
         def change(f):
-            _append(f, n, batch)
+            _append(f, n, batch, chunks)
             f.attrs["wall_time_s"] = wall
 
         def verify(f):
             """The batch reads back as written (a silent write failure must not commit): its step
-            numbers, and the last row of each profile (the chunk written last)."""
+            numbers, and the first and last rows of each profile (through HDF5's filters, which also
+            checks the chunks encoded here)."""
             if not np.array_equal(f["steps/step"][n:], steps):
                 raise OSError("the batch's step numbers did not read back")
             for name, values in batch["profiles"].items():
-                if not np.array_equal(f["profiles"][name][-1], values[-1], equal_nan=True):
+                d = f["profiles"][name]
+                if not (np.array_equal(d[-1], values[-1], equal_nan=True)
+                        and np.array_equal(d[n], values[0], equal_nan=True)):
                     raise OSError(f"the batch's {name} profiles did not read back")
         # the batch's raw size, three times over (chunk allocation, metadata), plus 256 KiB
         width = sum(v[0].size for v in batch["profiles"].values())
@@ -654,6 +692,7 @@ class HDF5Writer:
             self.flush()
             self.fold()
         finally:
+            self._encoder.close()
             if self._journal is not None:
                 self._journal.close()
             self.file.close()
@@ -805,9 +844,11 @@ def _put(group_id, name: str, n: int, values: np.ndarray) -> None:
     d.write(h5py.h5s.create_simple(values.shape), fspace, values)
 
 
-def _append(f, n: int, batch: dict) -> None:
+def _append(f, n: int, batch: dict, chunks: dict | None = None) -> None:
     """Append steps ``n, n+1, ...`` of ``batch`` (:func:`_batch`) and its events to an open history
-    file: one extension and one slab write per dataset, ``/steps/step`` last."""
+    file: one extension and one slab write per dataset, ``/steps/step`` last; a profile in ``chunks``
+    (``name: [(first row, encoded chunk), ...]``, :mod:`propagate.files.chunks`) as those chunks."""
+    chunks = chunks or {}
     if batch["events"] is not None:
         d = f["events"]
         full = batch["events"]
@@ -819,7 +860,14 @@ def _append(f, n: int, batch: dict) -> None:
             _put(g.id, name, n, batch["steps"][name])
     p = f["profiles"]
     for name in batch["profiles"]:
-        _put(p.id, name, n, batch["profiles"][name])
+        if name in chunks:
+            d = p[name]
+            d.resize((n + batch["profiles"][name].shape[0], *d.shape[1:]))
+            zeros = (0,) * (d.ndim - 1)
+            for row, data in chunks[name]:
+                d.id.write_direct_chunk((row, *zeros), data)
+        else:
+            _put(p.id, name, n, batch["profiles"][name])
     if "step" in p:
         _put(p.id, "step", n, batch["step"])
     _put(g.id, "step", n, batch["step"])
