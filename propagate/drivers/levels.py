@@ -128,45 +128,63 @@ class QuasiStaticSimulation:
         :class:`~propagate.physics.tipstates.TipStateInterpolant`): built on first use, tens of
         static solves whatever the number of steps; every interpolated quantity's error estimate
         carries the interpolation error (measured against fresh solves at the new points), and the
-        stored profiles are interpolated to the same relative accuracy (checked too)."""
+        stored profiles are interpolated to the same relative accuracy (checked too).  Under
+        ``auto`` an interpolant that does not pay is dropped for the direct solves (:meth:`_accepted`)."""
         if self._interp is None and self.interpolating:
-            from ..physics.tipstates import TipStateInterpolant
-            sc = self.scene
-            top = max(sc.a0, min(sc.max_half_length, sc.a0 + sc.max_steps * sc.da))
-            lengths = reachable_lengths(sc.a0, sc.max_half_length, sc.da, sc.max_steps)
-            # auto: at most half the solves of the direct loop (2^k + 1 Chebyshev-Lobatto points)
-            budget = min(2 ** max(4, int(math.log2(max(lengths // 2 - 1, 1)))) + 1, 257) if sc.tip_states_auto else 257
-            # auto: the nodes solved to a tenth of tol, so that with the interpolation error the
-            # estimates still meet tol (the solves' own errors would otherwise use it up)
-            static = (StaticTips(dataclasses.replace(sc, tol=sc.tol / AUTO_NODE_TOL_FACTOR))
-                      if sc.tip_states_auto and sc.tol is not None else self.static)
-            self._interp = TipStateInterpolant(static, sc.a0, top, sc.interpolation_tol, check_profiles=True,
-                                               max_points=budget)
-            # the face-side tip stress counts where the criterion compares it (ccts, stress "face"); so does
-            # the Steigmann-Ogden tip strain, (1 + nu)(1 - 2 nu) t1 or 0, which its criteria do not read
-            face = sc.criterion == "ccts" and sc.stress == "face"
-            skip = () if face else ("t1", "strain1") if sc.model == "steigmann-ogden" else ("t1",)
-            worst = self._interp.worst_relative_error(skip=skip)
-            if sc.tip_states_auto and not (self._interp.converged and (sc.tol is None or worst <= sc.tol)):
-                why = (f"did not reach interpolation_tol {sc.interpolation_tol:g} within {self._interp.points} solves"
-                       if not self._interp.converged else
-                       f"carry a relative error estimate {worst:.1e} (interpolation and solves) above tol {sc.tol:g}")
-                self.notes.append(f"numerics.tip_states auto: the interpolants in a {why}; solved at every "
-                                  "half-length instead")
+            self._interp = self._built()
+            if self.scene.tip_states_auto and not self._accepted(self._interp):
                 self._interp, self.interpolating = None, False
                 return None
-            if sc.tip_states_auto:
-                self.notes.append(f"numerics.tip_states auto: tip states interpolated in a ({self._interp.points} "
-                                  f"static solves for up to {lengths} half-lengths; every error estimate carries "
-                                  "the interpolation error)")
             if not self._interp.converged:
-                from ..scene import SceneError
-                worst = max(self._interp.profile_errors.items(), key=lambda kv: kv[1], default=("", 0.0))
-                raise SceneError(f"numerics.tip_states = \"interpolated\": the interpolants in a on [{sc.a0:g}, "
-                                 f"{top:g}] did not reach interpolation_tol {sc.interpolation_tol:g} within "
-                                 f"{self._interp.points} solves (worst profile: {worst[0]} {worst[1]:.1e}); "
-                                 "use \"direct\"")
+                self._refuse(self._interp)
         return self._interp
+
+    def _top(self) -> float:
+        sc = self.scene
+        return max(sc.a0, min(sc.max_half_length, sc.a0 + sc.max_steps * sc.da))
+
+    def _built(self):
+        """The interpolant: under ``auto`` with at most half the solves of the direct loop
+        (``2^k + 1`` Chebyshev-Lobatto points) and its nodes solved to a tenth of ``tol``, so that with
+        the interpolation error the estimates still meet ``tol`` (the solves' own errors would
+        otherwise use it up)."""
+        from ..physics.tipstates import TipStateInterpolant
+        sc = self.scene
+        lengths = reachable_lengths(sc.a0, sc.max_half_length, sc.da, sc.max_steps)
+        budget = min(2 ** max(4, int(math.log2(max(lengths // 2 - 1, 1)))) + 1, 257) if sc.tip_states_auto else 257
+        static = (StaticTips(dataclasses.replace(sc, tol=sc.tol / AUTO_NODE_TOL_FACTOR))
+                  if sc.tip_states_auto and sc.tol is not None else self.static)
+        return TipStateInterpolant(static, sc.a0, self._top(), sc.interpolation_tol, check_profiles=True,
+                                   max_points=budget)
+
+    def _accepted(self, interp) -> bool:
+        """``auto``: the interpolant converged and its relative error estimates (interpolation and
+        solves) meet ``tol``; the note says which way it went.  The face-side tip stress counts where
+        the criterion compares it (ccts, stress "face"); so does the Steigmann-Ogden tip strain,
+        ``(1 + nu)(1 - 2 nu) t1`` or 0, which its criteria do not read."""
+        sc = self.scene
+        face = sc.criterion == "ccts" and sc.stress == "face"
+        skip = () if face else ("t1", "strain1") if sc.model == "steigmann-ogden" else ("t1",)
+        worst = interp.worst_relative_error(skip=skip)
+        if interp.converged and (sc.tol is None or worst <= sc.tol):
+            lengths = reachable_lengths(sc.a0, sc.max_half_length, sc.da, sc.max_steps)
+            self.notes.append(f"numerics.tip_states auto: tip states interpolated in a ({interp.points} static solves "
+                              f"for up to {lengths} half-lengths; every error estimate carries the interpolation error)")
+            return True
+        why = (f"did not reach interpolation_tol {sc.interpolation_tol:g} within {interp.points} solves"
+               if not interp.converged else
+               f"carry a relative error estimate {worst:.1e} (interpolation and solves) above tol {sc.tol:g}")
+        self.notes.append(f"numerics.tip_states auto: the interpolants in a {why}; solved at every half-length instead")
+        return False
+
+    def _refuse(self, interp) -> None:
+        """``interpolated`` asked for and not reached: a bad scene, naming the worst profile."""
+        from ..scene import SceneError
+        sc = self.scene
+        worst = max(interp.profile_errors.items(), key=lambda kv: kv[1], default=("", 0.0))
+        raise SceneError(f"numerics.tip_states = \"interpolated\": the interpolants in a on [{sc.a0:g}, "
+                         f"{self._top():g}] did not reach interpolation_tol {sc.interpolation_tol:g} within "
+                         f"{interp.points} solves (worst profile: {worst[0]} {worst[1]:.1e}); use \"direct\"")
 
     def check(self) -> None:
         """Solve at ``a0`` before anything is written: a scene whose static problem the solver

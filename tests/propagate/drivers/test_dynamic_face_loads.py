@@ -194,3 +194,24 @@ def test_the_curvature_model_initiates_in_time_where_a_direct_solves_driving_for
     assert 2.0 * f + F * F * sol.tip_energy_flux == pytest.approx(2.0 * 0.0015, rel=1e-7)
     s = hist.steps
     assert np.all(np.isfinite(s["budget_error"])) and np.all(np.abs(s["budget_residual"]) <= s["budget_error"])
+
+
+@pytest.mark.parametrize("change, key", [
+    (('pattern = "wedge"\nposition = 0.0', 'pattern = "pressure"\nextent = 1.5'), "load.extent"),
+    (("[crack]", '[surface]\nmodel = "curvature"\ngamma0 = 0.01\ngamma1 = 0.001\n[crack]'), "load.pattern"),
+])
+def test_the_command_line_refuses_a_breakpoint_on_the_path_and_a_curvature_wedge_in_one_line_with_exit_2(
+        tmp_path, change, key):
+    """The two refusals above and in docs/loads_curvature.md (K2), from ``propagate run``: exit code 2,
+    one line naming the key, and no history written."""
+    import subprocess
+    import sys
+    text = wedge_scene().replace(*change)
+    if "curvature" in change[1]:
+        text = text.replace('kind = "griffith"\ngamma_s = 0.001', 'kind = "energy"\nrho_Gc = 0.001\ngamma_s = 0.001')
+    scene, out = tmp_path / "s.toml", tmp_path / "h.h5"
+    scene.write_text(text)
+    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", str(scene), "--out", str(out), "--quiet"],
+                       capture_output=True, text=True, check=False, timeout=120)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and key in p.stderr, p.stderr
+    assert not out.exists()
