@@ -4,8 +4,10 @@ The static problem is linear in the face tractions, so the state under the parts
 ``F_j`` is the sum of each part's unit-load state times ``F_j / E``: one
 :class:`~propagate.physics.tipstates.StaticTips` per part, each solved once per half-length
 whatever the level.  The release rate is not linear but the square of a linear amplitude: for
-LEFM ``G = (1 - nu^2) K^2 / E`` and for constant tension ``G = gamma0 phi(1)^2`` (E3), so with
-``alpha_j`` the signed square root of part ``j``'s unit ``g1`` (positive where it opens)::
+LEFM ``G = (1 - nu^2) K^2 / E``, for constant tension ``G = gamma0 phi(1)^2`` (E3) and for the
+Steigmann-Ogden faces without stretching ``G = chi phi'(1)^2`` ((S11) with ``tau0 = 0``;
+docs/loads_steigmann.md (O5)), so with ``alpha_j`` the signed square root of part ``j``'s unit
+``g1`` (positive where it opens)::
 
     G = E a u^2,   u = sum_j (F_j / E) alpha_j                                          (L17)
 
@@ -59,9 +61,11 @@ class CombinedTips:
 
     def amplitudes(self, states: list) -> np.ndarray:
         """``alpha_j`` of (L17): ``sqrt(g1_j)`` with the sign of an opening (``K > 0`` in LEFM, a
-        falling opening ``phi(1) < 0`` at the tip with tension)."""
-        sign = [math.copysign(1.0, ts.k1) if self.scene.model == "lefm" else -math.copysign(1.0, ts.slope1)
-                for ts, _ in states]
+        falling opening ``phi(1) < 0`` at the tip with tension, a tip curvature ``phi'(1) > 0`` with
+        bending, where ``phi(1) = 0``)."""
+        model = self.scene.model
+        sign = [math.copysign(1.0, ts.k1) if model == "lefm" else math.copysign(1.0, ts.kappa1)
+                if model == "steigmann-ogden" else -math.copysign(1.0, ts.slope1) for ts, _ in states]
         return np.array([s * math.sqrt(max(ts.g1, 0.0)) for s, (ts, _) in zip(sign, states, strict=True)])
 
     def state(self, a: float, k: int) -> tuple[TipState, dict]:
@@ -85,7 +89,10 @@ class CombinedTips:
             f"faces interpenetrate: u2 = {u2[i_min]:.3e} < 0 at X1/a = {self.x[i_min]:+.4f}" if u2[i_min] < 0.0
             else f"faces close at the tips: K = {lin['k1']:.3e} E sqrt(a) < 0")
         lead = states[self.lead][0]
-        ts = TipState(a=a, t1=math.copysign(math.inf, u) if u else 0.0, **lin, **err,
+        # the face-side tip stress: infinite for LEFM and constant tension, finite and linear with bending
+        t1 = (float(sum(sj * t.t1 for sj, (t, _) in zip(s, states, strict=True))) if self.scene.model == "steigmann-ogden"
+              else math.copysign(math.inf, u) if u else 0.0)
+        ts = TipState(a=a, t1=t1, **lin, **err,
                       condition_number=max(t.condition_number for t, _ in states),
                       resolution=max(t.resolution for t, _ in states), method=lead.method,
                       admissible=admissible, reason=reason, near_singular=any(t.near_singular for t, _ in states),

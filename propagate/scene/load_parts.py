@@ -79,9 +79,13 @@ def parts(entries: list, lead: int, v: dict, model: str, kind: str, dynamic: boo
     if dynamic:
         raise SceneError("load.parts: combinations run in the quasi-static loop so far; dynamics.mode = "
                          "\"dynamic\" takes one load.pattern and its history in time")
-    if model not in ("lefm", "constant"):
-        raise SceneError(f"load.parts: combinations are solved for surface.model = \"lefm\" or \"constant\" so far "
-                         f"(their G is the square of one amplitude, docs/loads.md (L17)); this scene's model is {model!r}")
+    if model not in ("lefm", "constant", "steigmann-ogden"):
+        raise SceneError(f"load.parts: combinations are solved for surface.model = \"lefm\", \"constant\" or "
+                         "\"steigmann-ogden\" so far (their G is the square of one amplitude, docs/loads.md (L17)); "
+                         f"this scene's model is {model!r}")
+    if model == "steigmann-ogden" and float(v["surface"]["stretching"]) != 0.0:
+        raise SceneError("load.parts with model 'steigmann-ogden' needs surface.stretching = 0: with C_s > 0 its G "
+                         "= F + S has two amplitudes, the tip's shear and its curvature (S11), not one (L17)")
     out = []
     for i, entry in enumerate(entries):
         table = dict.fromkeys(SCHEMA["load"])

@@ -244,7 +244,7 @@ def face_load_solves(tol: float = 1e-10) -> list[dict]:
         rows.append({"model": "constant", "load": name, "degree": sol.resolution,
                      "unknowns": int(sol.representation.raw.size), "warm_s": warm, "ratio": warm / base,
                      "errors": errors, "estimate": sol.error_estimate / abs(sol.tip_slope), "tol": tol})
-    return rows + curvature_face_load_solves()
+    return rows + curvature_face_load_solves() + steigmann_face_load_solves()
 
 
 def curvature_face_load_solves(tol: float = 1e-9) -> list[dict]:
@@ -272,6 +272,36 @@ def curvature_face_load_solves(tol: float = 1e-9) -> list[dict]:
         rows.append({"model": "curvature", "load": name, "degree": sol.resolution,
                      "unknowns": int(sol.representation.raw.size), "warm_s": warm, "ratio": warm / base,
                      "errors": errors, "estimate": sol.error_estimate / abs(sol.tip_curvature), "tol": tol})
+    return rows
+
+
+def steigmann_face_load_solves(tol: float = 1e-8) -> list[dict]:
+    """The Steigmann-Ogden faces under face loads (docs/loads_steigmann.md, (O6)) against their far
+    field at the same ``tol`` (``gamma0 = 0.1``, ``chi = 0.01``, ``C_s = 0``, ``nu = 0.3``, warm
+    medians), with the tip curvature's relative error at ``K = 32, 64, 128, 256`` terms against 1024
+    (algebraic: ``K^-3`` at a force, ``K^-3.5`` to ``K^-4`` at a pressure step)."""
+    from quasistatic.loads import Patch, Profile, Wedge
+    from quasistatic.methods import steigmann_load
+    from quasistatic.models.steigmann_ogden import check_parameters
+    from quasistatic.solve import solve_steigmann_ogden
+    far = {"nu": 0.3, "sigma": 1.0, "gamma0": 0.1, "bending": 0.01, "tol": tol}
+    prm = check_parameters(0.3, 1.0, 0.1, 0.0, 0.01)
+    base = _median_time(lambda: solve_steigmann_ogden(**far), 5)
+    rows = []
+    for name, load in (("wedge forces at x = +-0.4", Wedge(position=0.4)), ("wedge force at the centre", Wedge(position=0.0)),
+                       ("pressure on |x| < 0.5", Patch(extent=0.5)),
+                       ("tabulated pressure (3 points)", Profile(x=(0.0, 0.3, 0.8), p=(1.0, -0.5, 0.2)))):
+        sol = solve_steigmann_ogden(load=load, **far)
+        warm = _median_time(lambda load=load: solve_steigmann_ogden(load=load, **far), 3)
+
+        def at(k, load=load):
+            return steigmann_load.solve_series_under_load(prm, k, load)[0].tip_curvature
+        ref = at(1024)
+        errors = [abs(at(k) - ref) / abs(ref) for k in (32, 64, 128, 256)]
+        rows.append({"model": "steigmann-ogden", "load": name, "degree": sol.resolution, "resolution": "terms",
+                     "at": "K = 32, 64, 128, 256", "unknowns": int(sol.representation.raw.size), "warm_s": warm,
+                     "ratio": warm / base, "errors": errors, "estimate": sol.error_estimate / abs(sol.tip_curvature),
+                     "tol": tol})
     return rows
 
 
@@ -643,8 +673,9 @@ def markdown(c: dict) -> str:
     for r in c.get("face_loads", []):
         errs = ", ".join(f"{e:.0e}" for e in r["errors"])
         lines.append(f"| {r.get('model', 'constant')} model under {r['load']}, tol {r['tol']:g}: time / the far field's | "
-                     f"{r['ratio']:.1f}x ({1e3 * r['warm_s']:.1f} ms, degree {r['degree']}, {r['unknowns']} unknowns; "
-                     f"error at p = 8, 12, 16, 20: {errs}; estimate {r['estimate']:.0e}) |")
+                     f"{r['ratio']:.1f}x ({1e3 * r['warm_s']:.1f} ms, {r.get('resolution', 'degree')} {r['degree']}, "
+                     f"{r['unknowns']} unknowns; error at {r.get('at', 'p = 8, 12, 16, 20')}: {errs}; "
+                     f"estimate {r['estimate']:.0e}) |")
     for r in c.get("field", []):
         lines.append(f"| `Solution.field` on a {r['n']} x {r['n']} grid, {r['model']} (target 0.5 s) | "
                      f"{r['warm_s']:.2f} s warm ({r['with_estimate_s']:.2f} s with the error estimate); per point "

@@ -166,7 +166,7 @@ class Particular:
             after = np.exp(-k * right) * _s(-k * (1.0 - xx), k) - _s(k * y, k)
             before = _s(-k * y, k) - np.exp(k * left) * _s(-k * (1.0 + xx), k)
             total = np.where(self.m % 2 == 0, after - before, after + before)
-            for j in range(int(self.m.max())):
+            for j in range(int(self.m.max()) if self.m.size else 0):
                 odd = (self.m + 1 + j) % 2 == 1          # sign(s) s^j; else the polynomial s^j
                 part = np.where(odd, _j(y, right, j) + _j(y, left, j), _j(y, right, j) - _j(y, left, j))
                 total = total - np.where(j < self.m, (-k) ** j / math.factorial(j) * part, 0.0)

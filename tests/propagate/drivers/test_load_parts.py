@@ -85,6 +85,31 @@ def test_tensioned_parts_equal_a_direct_solve_of_the_summed_pressure_within_the_
             assert g == pytest.approx(g_run, rel=2.0 * float(s["relative_error_estimate"][i]) + 1e-11)
 
 
+STEIGMANN = CONSTANT.replace('model = "constant"\ngamma0 = 0.05', 'model = "steigmann-ogden"\ngamma0 = 0.05\nbending = 0.01'
+                             ).replace("[stop]", "[numerics]\ntol = 1e-6\n[stop]").replace("max_half_length = 1.6",
+                                                                                          "max_half_length = 1.3")
+
+
+def test_bending_stiff_parts_equal_a_direct_solve_of_the_summed_pressure_within_the_estimate():
+    """Steigmann-Ogden faces without stretching: ``G = chi phi'(1)^2``, the square of one amplitude
+    (L17).  As for constant tension, the combined parts agree with a direct solve of the summed
+    pressure within the run's estimate, at the row's load and at its critical load (``G = R``)."""
+    from quasistatic.solve import solve_steigmann_ogden
+    hist = simulate(parse_scene(STEIGMANN))
+    s = hist.steps
+    assert len(hist) > 10
+    for i in (3, len(hist) // 2, len(hist) - 1):
+        a = float(s["half_length"][i])
+        for lam, g_run in ((float(s["load"][i]), float(s["energy_release_rate"][i])),
+                           (float(s["critical_load"][i]), 2.0 * GAMMA_S)):
+            summed = Profile(x=(*RESIDUAL.x, 100.0), p=tuple(lam + HELD * p for p in (*RESIDUAL.p, -1.0)))
+            unit, scale = summed.scaled(a)
+            sol = solve_steigmann_ogden(nu=NU, sigma=scale, gamma0=0.05 / a, bending=0.01 / a**3, load=unit, tol=1e-9)
+            g = a * sol.energy_release_rate
+            assert g == pytest.approx(g_run, rel=2.0 * float(s["relative_error_estimate"][i])
+                                      + sol.error_estimates["energy_release_rate"] / abs(sol.energy_release_rate))
+
+
 def test_a_part_held_at_zero_changes_nothing():
     """A wedge held at 0 beside the ramped far field: every row is the far-field scene's."""
     text = PARTS.replace('pattern = "profile"\nx = [0.0, 1.2, 1.5, 4.0]\np = [0.0, 0.0, -1.0, -1.0]\nhold = 0.05',
@@ -122,6 +147,9 @@ BAD = [
     ("a negative hold", ("hold = 0.05", "hold = -0.05"), "load.parts[0].hold"),
     ("a model without a stored energy", ("[crack]", '[surface]\nmodel = "curvature"\ngamma0 = 0.01\ngamma1 = 0.001\n[crack]'),
      "load.parts: combinations are solved for"),
+    ("faces that stretch", [("[crack]", '[surface]\nmodel = "steigmann-ogden"\nbending = 0.01\nstretching = 0.1\n[crack]'),
+                            ('kind = "griffith"', 'kind = "energy"\nrho_Gc = 0.0')],
+     "surface.stretching = 0"),
 ]
 
 

@@ -183,3 +183,12 @@ def test_the_second_method_agrees_within_the_estimates():
         for key in ("tip_curvature", "energy_release_rate", "load_work"):
             assert abs(col.tip_values[key] - gal.tip_values[key]) <= (col.error_estimates[key]
                                                                        + gal.error_estimates[key]), key
+
+
+def test_a_load_that_does_not_reach_the_crack_leaves_it_unloaded():
+    """A profile that is zero on the crack (a residual zone beyond the tips): no sources, and every
+    tip quantity is zero (not a failure of the empty particular part)."""
+    sol = solve_steigmann_ogden(nu=NU, sigma=1.0, gamma0=0.05, bending=0.01, tol=1e-6,
+                                load=Profile(x=(0.0, 1.2, 1.5, 4.0), p=(0.0, 0.0, -1.0, -1.0)))
+    assert sol.energy_release_rate == sol.tip_curvature == sol.load_work == 0.0
+    assert sol.admissible
