@@ -30,6 +30,7 @@ equation.  ``resolution`` is the degree ``p``.
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 from numpy.polynomial import legendre as leg
@@ -175,6 +176,17 @@ def _dofs(deg: np.ndarray, forces: list[tuple[int, float]]) -> tuple[np.ndarray,
     return out, jumps
 
 
+@lru_cache(maxsize=64)
+def _local_rows(degree: int, points: int) -> tuple[np.ndarray, np.ndarray]:
+    """The ``points`` Gauss nodes on the reference element and the local shape functions' slopes
+    there (rows: nodes, columns: shape functions of ``degree``); per degree, not per element."""
+    local = leg.leggauss(points)[0]
+    slopes = leg.legvander(local, degree - 1) @ leg.legder(_shape_coefficients(degree), axis=0)
+    for a in (local, slopes):
+        a.flags.writeable = False
+    return local, slopes
+
+
 def assemble(p: int, levels: int, load: FaceLoad) -> tuple:
     """``(A1, A0, rhs, dist, dofs)``: ``(gamma A1 + zeta A0) c = rhs`` collocates (3.41) with the
     load on its right at the Gauss points (as many per element as its degree, :func:`degrees`;
@@ -187,14 +199,14 @@ def assemble(p: int, levels: int, load: FaceLoad) -> tuple:
     dm, h = mesh.dm, mesh.h
     count = deg.copy()
     count[-1] += 1
-    local = [leg.leggauss(int(c))[0] for c in count]
+    local = [_local_rows(int(d), int(c))[0] for d, c in zip(deg, count, strict=True)]
     r = np.concatenate([dm[e] - h[e] * local[e] for e in range(ne)])
     forces = _forces_at_nodes(dist, load)
     dofs, jumps = _dofs(deg, forces)
     points = r.size
     n = points + len(jumps)
-    a1 = np.zeros((n, n))
-    a0 = np.zeros((n, n))
+    a1 = np.zeros((n, n), order="F")                # the LU's layout: no copy at the end
+    a0 = np.zeros((n, n), order="F")
     moments = {}                                                  # per element, (points, degree + 1)
     for d in np.unique(deg):
         idx = np.nonzero(deg == d)[0]
@@ -206,7 +218,7 @@ def assemble(p: int, levels: int, load: FaceLoad) -> tuple:
         cols = dofs[e, :deg[e] + 1]
         keep = cols >= 0
         rows = slice(offsets[e], offsets[e + 1])
-        dvals = leg.legvander(local[e], deg[e] - 1) @ leg.legder(shape, axis=0)
+        dvals = _local_rows(int(deg[e]), int(count[e]))[1]
         a1[rows, cols[keep]] += dvals[:, keep] / h[e]
         block = (moments[e] @ shape) / np.pi
         a0[:points, cols[keep]] += block[:, keep]
