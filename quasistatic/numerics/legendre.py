@@ -22,9 +22,11 @@ from .linalg import compiled
 
 #: forward recurrence where |y| <= this; Miller's backward recurrence beyond
 FORWARD = 1.05
-#: Miller's start above kmax: ``kmax + 40 + 20 / sqrt(max(|y| - 1, 1e-3))`` (the minimal solution
-#: falls like ``(y + sqrt(y^2 - 1))^-k``, slowly near the cut)
-_MILLER_EXTRA, _MILLER_NEAR = 40, 20.0
+#: Miller's start above kmax: ``kmax + 11 + 37 / ln(rho)``, ``rho = |y| + sqrt(y^2 - 1)``: the minimal
+#: solution falls like ``rho^-k``, so the seed's error is ``e^-37`` (about 1e-16) of the result,
+#: as for complex arguments (agrees with a start 40 + 20 / sqrt(|y| - 1) above to 3e-15 relative;
+#: far from an element, where most of the hp methods' points lie, it takes a third of the steps)
+_MILLER_EXTRA, _MILLER_DIGITS = 11, 37.0
 #: Miller's iterates are scaled down by _SHRINK when they pass _RESCALE
 _RESCALE, _SHRINK = 1e250, 1e-250
 
@@ -38,7 +40,7 @@ def legendre_q(y: np.ndarray, kmax: int) -> np.ndarray:
 
 
 def _miller_start(ay, kmax: int):
-    return kmax + _MILLER_EXTRA + (_MILLER_NEAR / np.sqrt(np.maximum(ay - 1.0, 1e-3))).astype(int)
+    return kmax + _MILLER_EXTRA + (_MILLER_DIGITS / np.log(ay + np.sqrt(ay * ay - 1.0))).astype(int)
 
 
 def _loops(y, kmax, forward):
@@ -58,7 +60,8 @@ def _loops(y, kmax, forward):
                 qa, qb = qb, ((2 * k + 1) * yi * qb - k * qa) / (k + 1)
                 out[i, k + 1] = qb
             continue
-        start = kmax + _MILLER_EXTRA + int(_MILLER_NEAR / math.sqrt(max(abs(yi) - 1.0, 1e-3)))
+        ay = abs(yi)
+        start = kmax + _MILLER_EXTRA + int(_MILLER_DIGITS / math.log(ay + math.sqrt(ay * ay - 1.0)))
         nxt, cur = 0.0, 1e-300
         for k in range(start, 0, -1):
             prev = ((2 * k + 1) * yi * cur - (k + 1) * nxt) / k
