@@ -103,7 +103,13 @@ def legendre_q_complex(w, kmax: int) -> tuple[np.ndarray, np.ndarray]:
 
 def _q_point(wi, kmax, growth_log, extra, digits, q):
     """``Q_0..Q_kmax`` at one complex ``wi`` into ``q``: forward, or Miller from
-    ``kmax + extra + digits / ln(rho)`` (:func:`legendre_q_complex`); compiled with its callers."""
+    ``kmax + extra + digits / ln(rho)`` (:func:`legendre_q_complex`); compiled with its callers.
+    A non-finite ``wi`` (the plane field's point at a tip) gives NaN: the recurrences' start would be
+    NaN, the loop empty and ``q`` left as it was allocated (a flaky division by zero)."""
+    if not (math.isfinite(wi.real) and math.isfinite(wi.imag)):
+        for k in range(kmax + 1):
+            q[k] = complex(math.nan, math.nan)
+        return
     q0 = cmath.atanh(1.0 / wi)
     rho = abs(wi + cmath.sqrt(wi - 1.0) * cmath.sqrt(wi + 1.0))
     if 2.0 * kmax * math.log(max(rho, 1.0)) < growth_log:

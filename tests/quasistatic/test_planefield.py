@@ -32,6 +32,17 @@ def test_complex_legendre_q_and_its_derivative_are_mpmaths_at_fifty_digits(w):
         assert abs(q[0, k] - ref) <= tol * abs(ref) and abs(dq[0, k] - dref) <= tol * abs(dref)
 
 
+def test_a_nan_argument_gives_nan_and_leaves_the_other_points_alone():
+    """The plane field marks a point at a tip with ``z = NaN``: the complex recurrences must give NaN
+    there (their start would be NaN, leaving the buffer as allocated: a division by zero that came
+    and went with the memory), and the other points' values as computed alone."""
+    w = np.array([complex(np.nan, 0.0), 0.5 + 1e-150j, 2.0 + 0.0j])
+    for _ in range(20):
+        q, _ = legendre_q_complex(w, 12)
+        assert np.isnan(q[0]).all()
+        assert np.array_equal(q[1:], legendre_q_complex(w[1:], 12)[0])
+
+
 def near_tip_k_field(k, r, theta):
     """Mode I: ``sigma_ij = K / sqrt(2 pi r) f_ij(theta)`` (Williams)."""
     c = k / math.sqrt(2 * math.pi * r)
