@@ -409,8 +409,8 @@ def solve_steigmann_ogden(*, nu: float, sigma: float, gamma0: float = 0.0, stret
     load : quasistatic.loads.FaceLoad, optional
         A face load on the scaled crack in place of the far field, ``sigma`` its factor (a pressure
         over ``E``, a force over ``E a``): the series with the load's particular part
-        (:mod:`quasistatic.methods.steigmann_load`, docs/loads_steigmann.md); needs ``bending > 0``,
-        and ``tol`` climbs to 512 terms.
+        (:mod:`quasistatic.methods.steigmann_load`, docs/loads_steigmann.md); point forces need
+        ``bending > 0`` (O7), and ``tol`` climbs to 512 terms.
     """
     from .methods import steigmann_series as series
     from .models.steigmann_ogden import check_parameters
@@ -459,20 +459,23 @@ def _steigmann_under_load(params, load, terms: int | None, tol: float | None, me
     from .methods import steigmann_load
     from .methods import steigmann_series as series
     from .steigmann_solution import SteigmannOgdenLoadSolution
-    if not params.bending > 0.0:
+    if not params.bending > 0.0 and load.point_forces(1.0):
         raise ValueError(steigmann_load.NEEDS_BENDING)
+    bending = params.bending > 0.0
 
     def discretise(k):
         rep, system, _ = steigmann_load.solve_series_under_load(params, k, load, method)
         return rep, system
+    key = "tip_curvature" if bending else "tip_slope"
     prob = Problem(discretise, lambda rep, system: steigmann_load.tip_values(params, rep),
-                   lambda rep: rep.tip_curvature, "tip_curvature")
+                   lambda rep: rep.tip_curvature if bending else rep.tip_slope, key)
     ladder = Ladder(series.FIRST, steigmann_load.LOAD_CAP, series.MINIMUM)
+    # without bending (O7) the tip slope converges like K^-2, as under the far field
+    order = steigmann_load.ORDER if bending else series.ORDER
     if terms is not None:
-        adapted = at_fixed(prob, ladder, terms, steigmann_load.ORDER)
+        adapted = at_fixed(prob, ladder, terms, order)
     else:
-        adapted = refine(prob, ladder, tol, steigmann_load.ORDER, also=("load_work", "energy_release_rate"),
-                         stagnation=False)
+        adapted = refine(prob, ladder, tol, order, also=("load_work", "energy_release_rate"), stagnation=False)
     notes = list(adapted.notes)
     if params.stretching > 0:
         notes.append("with C_s > 0 the tip conditions (S3) leave a square-root shear traction at the tip "

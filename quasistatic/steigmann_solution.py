@@ -222,8 +222,9 @@ class SteigmannOgdenLoadSolution(SteigmannOgdenSolution):
 
     @property
     def tip_stress(self) -> float:
-        """``sigma22`` on the faces at the tip (O1): ``-sigma p(1) - gamma0 u2,11 + chi u2,1111``."""
-        return float(self.representation.normal_traction(np.array(1.0)))
+        """``sigma22`` on the faces at the tip (O1): ``-sigma p(1) - gamma0 u2,11 + chi u2,1111``;
+        log-infinite without bending (O7)."""
+        return float(self.tip_values["tip_stress"])
 
     @property
     def energy_release_rate(self) -> float:

@@ -308,7 +308,8 @@ class StaticTips:
                                     stretching=sc.stretching / (sc.E * a), bending=sc.bending / (sc.E * a**3),
                                     terms=sc.terms, tol=sc.tol, load=unit)
         est = sol.error_estimates
-        ts = TipState(a=a, t1=sol.tip_stress, kappa1=sol.tip_curvature, strain1=sol.tip_face_strain, slope1=0.0,
+        ts = TipState(a=a, t1=sol.tip_stress, kappa1=sol.tip_curvature, strain1=sol.tip_face_strain,
+                      slope1=0.0 if sol.params.bending else sol.tip_slope,
                       k1=sol.stress_intensity, kappa_error=est.get("tip_curvature", 0.0),
                       strain_error=0.0 if sol.params.stretching else sol.params.m1 * est["tip_stress"],
                       t_error=est["tip_stress"],

@@ -512,11 +512,14 @@ def face_load(v: dict, model: str, kind: str, dynamic: bool):
                              "numerics.method must be \"auto\" or \"hp\"")
         if model == "curvature":
             _check_curvature_face_load(v, pattern)
-        elif model == "steigmann-ogden":
-            if not float(v["surface"]["bending"]) > 0.0:
-                raise SceneError(f"surface.bending must be > 0 under load.pattern = \"{pattern}\" for model "
-                                 "'steigmann-ogden': without bending the faces' slope jumps at a force or a pressure "
-                                 "step, which the series does not resolve (docs/loads_steigmann.md)")
+        elif model == "steigmann-ogden" and not float(v["surface"]["bending"]) > 0.0:
+            if pattern == "wedge":
+                raise SceneError("surface.bending must be > 0 under load.pattern = \"wedge\" for model "
+                                 "'steigmann-ogden': without bending the faces' slope jumps at a force, which the "
+                                 "series does not resolve (docs/loads_steigmann.md (O7))")
+            if kind == "ccts":
+                raise SceneError(f"load.pattern = \"{pattern}\" goes with criterion.kind = \"energy\" for model "
+                                 "'steigmann-ogden' without bending (surface.bending = 0: its tip stress is infinite)")
         elif kind == "ccts":
             raise SceneError(f"load.pattern = \"{pattern}\" goes with criterion.kind = \"griffith\" or "
                              f"\"energy\" for model {model!r} (its tip stress is infinite)")

@@ -1,4 +1,4 @@
-"""The Steigmann-Ogden series under a face load fixed in the body (docs/loads_steigmann.md (O1)-(O5)).
+"""The Steigmann-Ogden series under a face load fixed in the body (docs/loads_steigmann.md (O1)-(O7)).
 
 A face pressure ``q(x)`` (or point forces) enters (S4) where ``sigma`` does.  Collocating it
 directly fails at a point force (a delta has no values) and converges slowly at a pressure jump.
@@ -13,8 +13,9 @@ series :mod:`quasistatic.methods.steigmann_series` solves for ``phi_r`` with the
 
 with ``E`` a smooth leftover and ``H[phi_s]`` in closed form (O4): the rough part of the right
 side is ``H[phi_s]``'s ``(x - c)^2 ln|x - c|`` at a force, three orders smoother than ``q``.
-Bending is required (``chi > 0``): without it the particular part is a step, whose Hilbert
-transform is log-singular inside the crack, where a global series converges like ``K^-1``.
+Without bending (Gurtin-Murdoch, (O7)) ``gamma0 phi_s' = -q`` is solved exactly instead, and the
+series converges like ``K^-2`` at a pressure step, as under the far field; a point force then makes
+``phi_s`` a step, whose Hilbert transform is log-singular inside the crack, and is refused.
 """
 
 from __future__ import annotations
@@ -28,9 +29,10 @@ from ..models.steigmann_ogden import SurfaceParameters
 from ..numerics.linalg import FactoredSystem
 from . import steigmann_series as series
 
-NEEDS_BENDING = ("model 'steigmann-ogden' under a face load needs surface.bending > 0: without bending the "
-                 "faces' slope jumps at a force or a pressure step (Gurtin-Murdoch), which the series does not "
-                 "resolve (docs/loads_steigmann.md); for C_s = 0 use model 'constant'")
+NEEDS_BENDING = ("model 'steigmann-ogden' under wedge forces needs surface.bending > 0: without bending "
+                 "(Gurtin-Murdoch) the faces' slope jumps at a force, whose Hilbert transform is log-singular "
+                 "on the crack, which the series does not resolve (docs/loads_steigmann.md (O7)); for C_s = 0 "
+                 "use model 'constant'")
 #: ``k = sqrt(gamma0 / chi)`` up to which the family is the truncated series (O2b), beyond it the
 #: decaying exponentials (O2a): each is free of cancellation on its side
 K_SWITCH = 1.0
@@ -84,19 +86,31 @@ class Particular:
         keys = [key for key, a in src.items() if a != 0.0]
         c = np.array([key[0] for key in keys], float)
         m = np.array([key[1] for key in keys], int)
+        if chi == 0.0:
+            # (O7): gamma0 phi_s' = -q exactly, phi_s = -(factor/gamma0) sum A h_(m-2); phi(1) is free
+            if forces:
+                raise ValueError(NEEDS_BENDING)
+            return cls(c, m, np.array([src[key] for key in keys], float) * factor, math.inf, 0.0, gamma0)
         amp = np.array([src[key] for key in keys], float) * factor / chi
         bare = cls(c, m, amp, math.sqrt(gamma0 / chi), chi, gamma0)
         return cls(c, m, amp, bare.k, chi, gamma0, float(bare.sum_at(np.array(1.0), 0)))
 
     @property
+    def tension_only(self) -> bool:
+        """No bending (Gurtin-Murdoch, (O7)): the family is ``f_m = -h_(m-2) / gamma0``."""
+        return self.chi == 0.0
+
+    @property
     def exponential(self) -> bool:
-        return self.k > K_SWITCH
+        return self.k > K_SWITCH and not self.tension_only
 
     def family(self, s: np.ndarray, m: np.ndarray) -> np.ndarray:
         """``f_m(s)`` off the sources, elementwise, ``m >= -1``.  (O2a), ``k > 1``:
         ``(-1)^m sign(s)^(m+1) R_m(k|s|) / (2 k^m)`` with ``R_m(z) = e^-z - sum_(j<m) (-z)^j / j!``, and
         ``f_(-1) = -(k/2) e^(-k|s|)``.  (O2b), ``k <= 1``: ``sum_(n<=N) k^(2n) h_(m+2n)(s)``."""
         k = self.k
+        if self.tension_only:
+            return -_ramp(s, m - 2) / self.gamma0
         if not self.exponential:
             out = np.zeros(np.broadcast_shapes(s.shape, m.shape))
             for n in range(SERIES_TERMS + 1):
@@ -138,6 +152,8 @@ class Particular:
         / (2 (m-2)!)`` for the exponentials, ``-chi k^(2N+2) sum A h_(m+2N-1)(x - c)`` for the series,
         and ``gamma0 lin`` from the linear part."""
         x = np.asarray(x, float)
+        if self.tension_only:
+            return np.zeros(x.shape)                      # q is reproduced exactly (O7)
         s = x[..., None] - self.c
         if self.exponential:
             terms = s ** (self.m - 2) / (2.0 * _factorial(self.m - 2))
@@ -155,7 +171,10 @@ class Particular:
         y = x[..., None] - self.c
         right, left = 1.0 - self.c, -1.0 - self.c
         k = self.k
-        if not self.exponential:
+        if self.tension_only:
+            j = self.m - 2
+            total = -(_j(y, right, j) + _j(y, left, j)) / (2.0 * _factorial(j) * self.gamma0)
+        elif not self.exponential:
             total = np.zeros(y.shape)
             for n in range(SERIES_TERMS + 1):
                 j = self.m + 2 * n
@@ -333,8 +352,6 @@ def solve_series_under_load(params: SurfaceParameters, terms: int, load,
                             method: str = "spectral") -> tuple[SteigmannOgdenLoadSeries, FactoredSystem, np.ndarray]:
     """One resolution under the scaled ``load`` with factor ``params.sigma``: ``(series, factored
     system, raw solution of the regular part)``; the system is the far field's (S4)-(S5)."""
-    if not params.bending > 0.0:
-        raise ValueError(NEEDS_BENDING)
     part = Particular.of(load, params.sigma, params.gamma0, params.bending)
     a0, ag, ac, ab, basis = series.assemble_parts(params, terms, method)
     p = params
@@ -362,8 +379,15 @@ def tip_values(params: SurfaceParameters, rep: SteigmannOgdenLoadSeries) -> dict
     load ``W = sigma W_unit`` (docs/loads.md (L14))."""
     from ..models.curvature import curvature_tip_flux
     flux = curvature_tip_flux(params.nu, rep.shear_coefficient)
-    surface = params.bending * rep.tip_curvature**2 + params.gamma0 * rep.tip_slope**2
-    return {"tip_slope": rep.tip_slope, "tip_curvature": rep.tip_curvature, "crack_volume": rep.crack_volume,
-            "tip_stress": float(rep.normal_traction(np.array(1.0))),
+    if params.bending:
+        kappa, stress = rep.tip_curvature, float(rep.normal_traction(np.array(1.0)))
+        surface = params.bending * kappa**2
+    else:
+        # (O7): phi(1) != 0 makes phi' log-singular at the tip, as in the constant model; S = gamma0 phi(1)^2
+        kappa = 0.0 if rep.tip_slope == 0.0 else math.copysign(math.inf, -rep.tip_slope)
+        stress = -params.gamma0 * kappa if kappa else 0.0
+        surface = params.gamma0 * rep.tip_slope**2
+    return {"tip_slope": rep.tip_slope, "tip_curvature": kappa, "crack_volume": rep.crack_volume,
+            "tip_stress": stress,
             "energy_release_rate": flux + surface, "tip_energy_flux": flux, "surface_flux": surface,
             "shear_coefficient": rep.shear_coefficient, "load_work": params.sigma * rep.load_work}

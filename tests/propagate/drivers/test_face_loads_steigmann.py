@@ -76,7 +76,7 @@ def test_a_wedge_loaded_steigmann_ogden_crack_arrests_where_a_direct_solve_meets
             release_rate(a, F), rel=float(s["relative_error_estimate"][i]) + 1e-9)
 
 
-def test_without_bending_a_face_load_on_steigmann_ogden_faces_is_refused_naming_surface_bending(tmp_path):
+def test_without_bending_a_wedge_on_steigmann_ogden_faces_is_refused_naming_surface_bending(tmp_path):
     with pytest.raises(SceneError, match="surface.bending must be > 0 under load.pattern"):
         parse_scene(WEDGE.replace(f"bending = {BENDING}", "stretching = 0.1"))
     f = tmp_path / "w.toml"

@@ -68,21 +68,30 @@ def test_lefm_parts_give_the_superposed_intensity_and_the_lead_parts_critical_lo
     assert all(e.half_length > 1.2 for e in hist.events if e.kind == "arrest")
 
 
+def _rows_match_the_summed_pressure(hist, rows, direct) -> None:
+    """At ``rows`` of ``hist``, ``G`` at the row's load and ``R`` at its critical load equal
+    ``direct(a, unit, scale)`` (``(G of the scaled solve, its relative estimate)``) for the summed
+    pressure as one profile (the far field is a pressure on the whole crack), within both estimates."""
+    s = hist.steps
+    for i in rows:
+        a = float(s["half_length"][i])
+        for lam, g_run in ((float(s["load"][i]), float(s["energy_release_rate"][i])),
+                           (float(s["critical_load"][i]), 2.0 * GAMMA_S)):
+            summed = Profile(x=(*RESIDUAL.x, 100.0), p=tuple(lam + HELD * p for p in (*RESIDUAL.p, -1.0)))
+            g, rel = direct(a, *summed.scaled(a))
+            assert a * g == pytest.approx(g_run, rel=2.0 * float(s["relative_error_estimate"][i]) + rel)
+
+
 def test_tensioned_parts_equal_a_direct_solve_of_the_summed_pressure_within_the_estimate():
     """Constant tension: each part is solved once per length and combined by (L17); a second route
     solves the summed pressure (the far field is a pressure on the whole crack) as one profile.
     They agree within the run's own error estimate, and ``G`` at the reported critical load is ``R``."""
     hist = simulate(parse_scene(CONSTANT))
-    s = hist.steps
-    for i in (5, len(hist) // 2, len(hist) - 1):
-        a = float(s["half_length"][i])
-        for lam, g_run in ((float(s["load"][i]), float(s["energy_release_rate"][i])),
-                           (float(s["critical_load"][i]), 2.0 * GAMMA_S)):
-            summed = Profile(x=(*RESIDUAL.x, 100.0), p=tuple(lam + HELD * p for p in (*RESIDUAL.p, -1.0)))
-            unit, scale = summed.scaled(a)
-            sol = solve("constant", nu=NU, sigma=scale, gamma0=0.05 / a, load=unit, tol=1e-12)
-            g = a * sol.energy_release_rate
-            assert g == pytest.approx(g_run, rel=2.0 * float(s["relative_error_estimate"][i]) + 1e-11)
+
+    def direct(a, unit, scale):
+        sol = solve("constant", nu=NU, sigma=scale, gamma0=0.05 / a, load=unit, tol=1e-12)
+        return sol.energy_release_rate, 1e-11
+    _rows_match_the_summed_pressure(hist, (5, len(hist) // 2, len(hist) - 1), direct)
 
 
 STEIGMANN = CONSTANT.replace('model = "constant"\ngamma0 = 0.05', 'model = "steigmann-ogden"\ngamma0 = 0.05\nbending = 0.01'
@@ -96,18 +105,12 @@ def test_bending_stiff_parts_equal_a_direct_solve_of_the_summed_pressure_within_
     pressure within the run's estimate, at the row's load and at its critical load (``G = R``)."""
     from quasistatic.solve import solve_steigmann_ogden
     hist = simulate(parse_scene(STEIGMANN))
-    s = hist.steps
     assert len(hist) > 10
-    for i in (3, len(hist) // 2, len(hist) - 1):
-        a = float(s["half_length"][i])
-        for lam, g_run in ((float(s["load"][i]), float(s["energy_release_rate"][i])),
-                           (float(s["critical_load"][i]), 2.0 * GAMMA_S)):
-            summed = Profile(x=(*RESIDUAL.x, 100.0), p=tuple(lam + HELD * p for p in (*RESIDUAL.p, -1.0)))
-            unit, scale = summed.scaled(a)
-            sol = solve_steigmann_ogden(nu=NU, sigma=scale, gamma0=0.05 / a, bending=0.01 / a**3, load=unit, tol=1e-9)
-            g = a * sol.energy_release_rate
-            assert g == pytest.approx(g_run, rel=2.0 * float(s["relative_error_estimate"][i])
-                                      + sol.error_estimates["energy_release_rate"] / abs(sol.energy_release_rate))
+
+    def direct(a, unit, scale):
+        sol = solve_steigmann_ogden(nu=NU, sigma=scale, gamma0=0.05 / a, bending=0.01 / a**3, load=unit, tol=1e-9)
+        return sol.energy_release_rate, sol.error_estimates["energy_release_rate"] / abs(sol.energy_release_rate)
+    _rows_match_the_summed_pressure(hist, (3, len(hist) // 2, len(hist) - 1), direct)
 
 
 def test_a_part_held_at_zero_changes_nothing():

@@ -168,9 +168,24 @@ def test_the_faces_u1_integrates_the_face_strain_and_is_continuous_at_a_force(na
             assert abs(step) < 1e-7
 
 
-def test_without_bending_a_face_load_is_refused_naming_the_reason():
+def test_without_bending_point_forces_are_refused_naming_the_reason():
     with pytest.raises(ValueError, match="bending > 0"):
         solve_steigmann_ogden(nu=NU, sigma=1.0, gamma0=0.1, stretching=0.1, load=Wedge(position=0.0))
+
+
+@pytest.mark.parametrize("name", ["patch", "profile"])
+def test_without_bending_or_stretching_the_faces_are_the_constant_models_within_the_estimate(name):
+    """(O7): with ``chi = C_s = 0`` the Steigmann-Ogden faces are the constant tension (3.41), which
+    :mod:`quasistatic.methods.hpload` solves on graded meshes to 1e-10: the tip slope, ``G = gamma0
+    phi(1)^2`` (E3), the volume and the work agree within the series' own estimates (its
+    convergence is slow, ``K^-2`` as under the far field: 1e-5 to 3e-4 at 512 terms)."""
+    from quasistatic import solve
+    load = LOADS[name]
+    ref = solve("constant", nu=NU, sigma=1.0, gamma0=0.05, load=load, tol=1e-10)
+    sol = solve_steigmann_ogden(nu=NU, sigma=1.0, gamma0=0.05, load=load, tol=1e-6)
+    for key in ("tip_slope", "energy_release_rate", "crack_volume", "load_work"):
+        assert abs(sol.tip_values[key] - ref.tip_values[key]) <= sol.error_estimates[key], key
+    assert math.isinf(sol.tip_curvature) and math.isinf(sol.tip_stress)
 
 
 def test_the_second_method_agrees_within_the_estimates():
