@@ -102,3 +102,15 @@ def test_a_held_wedge_drives_a_massive_steigmann_ogden_tip_with_its_energy_budge
         math.sqrt(R / release_rate(1.0, 1.0)), rel=1e-6)
     assert np.all(np.abs(s["budget_residual"]) <= s["budget_error"])
     assert np.all(np.isfinite(s["stored"])) and float(s["half_length"][-1]) > 1.03
+
+
+def test_without_bending_a_pressure_is_taken_and_criterion_ccts_refused_naming_why():
+    """(O7): Gurtin-Murdoch faces (``surface.bending = 0``, ``C_s > 0``) take a pressure patch with the
+    energy criterion; with ``ccts`` the scene is refused (the tip stress is log-infinite)."""
+    text = WEDGE.replace(f"bending = {BENDING}", "stretching = 0.1").replace(
+        'pattern = "wedge"\nposition = 0.0', 'pattern = "pressure"\nextent = 0.5')
+    assert parse_scene(text).face_load.kind == "pressure"
+    ccts = text.replace('kind = "energy"\ngamma_s = 0.001\nrho_Gc = 0.0', 'kind = "ccts"\nsigma_crit = 0.01\nrho_Gc = 0.0\n'
+                        'gamma_s = 0.001\nstress = "face"')
+    with pytest.raises(SceneError, match="without bending"):
+        parse_scene(ccts)
