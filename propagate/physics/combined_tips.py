@@ -89,6 +89,9 @@ class CombinedTips:
             f"faces interpenetrate: u2 = {u2[i_min]:.3e} < 0 at X1/a = {self.x[i_min]:+.4f}" if u2[i_min] < 0.0
             else f"faces close at the tips: K = {lin['k1']:.3e} E sqrt(a) < 0")
         lead = states[self.lead][0]
+        # the bulk's flux into the tip: all of G for LEFM and constant tension ((6.4), (E3)); none for
+        # Steigmann-Ogden faces without stretching, whose G = S flows in through the faces (S11)
+        flux = 0.0 if self.scene.model == "steigmann-ogden" else u * u
         # the face-side tip stress: infinite for LEFM and constant tension, finite and linear with bending
         t1 = (float(sum(sj * t.t1 for sj, (t, _) in zip(s, states, strict=True))) if self.scene.model == "steigmann-ogden"
               else math.copysign(math.inf, u) if u else 0.0)
@@ -96,7 +99,7 @@ class CombinedTips:
                       condition_number=max(t.condition_number for t, _ in states),
                       resolution=max(t.resolution for t, _ in states), method=lead.method,
                       admissible=admissible, reason=reason, near_singular=any(t.near_singular for t, _ in states),
-                      g1=u * u, g_error=g_err, f1=u * u, f_error=g_err, work1=math.nan,
+                      g1=u * u, g_error=g_err, f1=flux, f_error=g_err if flux else 0.0, work1=math.nan,
                       min_opening1=float(u2[i_min]), min_opening_x=float(self.x[i_min]),
                       face_slope1=float(sum(abs(sj) * t.face_slope1 for sj, (t, _) in zip(s, states, strict=True))))
         return ts, prof

@@ -106,6 +106,8 @@ def test_bending_stiff_parts_equal_a_direct_solve_of_the_summed_pressure_within_
     from quasistatic.solve import solve_steigmann_ogden
     hist = simulate(parse_scene(STEIGMANN))
     assert len(hist) > 10
+    # the faces carry all of G into the tip (S11): the bulk's flux is 0 without stretching
+    assert np.all(hist.steps["tip_energy_flux"] == 0.0)
 
     def direct(a, unit, scale):
         sol = solve_steigmann_ogden(nu=NU, sigma=scale, gamma0=0.05 / a, bending=0.01 / a**3, load=unit, tol=1e-9)
