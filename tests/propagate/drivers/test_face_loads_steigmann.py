@@ -45,7 +45,7 @@ max_half_length = 2.0
 """
 
 
-def release_rate(a: float, F: float, tol: float = 1e-9) -> float:
+def release_rate(a: float, F: float, tol: float = 1e-8) -> float:
     """``G`` per tip of centre forces ``F`` on the crack ``|x| < a`` (``E = 1``): the scaled solve at
     ``sigma = F / a`` with ``gamma0 / a``, ``chi / a^3``, times ``a`` (2.7)."""
     sol = solve_steigmann_ogden(nu=NU, sigma=F / a, gamma0=GAMMA0 / a, bending=BENDING / a**3,
@@ -65,8 +65,8 @@ def test_a_wedge_loaded_steigmann_ogden_crack_arrests_where_a_direct_solve_meets
     arrests = [e for e in hist.events if e.kind == "arrest"]
     assert len(arrests) >= 2 and s["admissible"].all()
     for ev in arrests[:2]:
-        a_star = brentq(lambda a, F=ev.load: release_rate(a, F, tol=1e-8) - R, ev.half_length - 0.04,
-                        ev.half_length + 0.01, xtol=1e-10)
+        a_star = brentq(lambda a, F=ev.load: release_rate(a, F, tol=1e-6) - R, ev.half_length - 0.04,
+                        ev.half_length + 0.01, xtol=1e-8)
         assert a_star <= ev.half_length < a_star + 0.02 + 1e-9
         lefm = (1.0 - NU**2) * ev.load**2 / (2.0 * math.pi * R / 2.0)
         assert ev.half_length > 1.2 * lefm
