@@ -423,9 +423,9 @@ def solve_steigmann_ogden(*, nu: float, sigma: float, gamma0: float = 0.0, stret
     tol = 1e-8 if tol is None and terms is None else tol
     if tol is not None and not 0.0 < tol < 1.0:
         raise ValueError(f"tol must satisfy 0 < tol < 1, got {tol!r}")
-    key = "tip_curvature" if params.bending > 0 else "tip_slope"
     if load is not None:
         return _steigmann_under_load(params, load, terms, tol, method)
+    key = "tip_curvature" if params.bending > 0 else "tip_slope"
 
     def discretise(k):
         rep, system, _ = series.solve_series(params, k, method=method)

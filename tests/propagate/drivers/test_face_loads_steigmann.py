@@ -79,11 +79,18 @@ def test_a_wedge_loaded_steigmann_ogden_crack_arrests_where_a_direct_solve_meets
 def test_without_bending_a_wedge_on_steigmann_ogden_faces_is_refused_naming_surface_bending(tmp_path):
     with pytest.raises(SceneError, match="surface.bending must be > 0 under load.pattern"):
         parse_scene(WEDGE.replace(f"bending = {BENDING}", "stretching = 0.1"))
-    f = tmp_path / "w.toml"
-    f.write_text(WEDGE.replace(f"bending = {BENDING}", "stretching = 0.1"))
-    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", str(f), "--quiet"], capture_output=True,
-                       text=True, check=False, timeout=120)
-    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "surface.bending" in p.stderr
+    _refused_in_one_line(tmp_path, WEDGE.replace(f"bending = {BENDING}", "stretching = 0.1"), "surface.bending")
+
+
+def _refused_in_one_line(tmp_path, text: str, needle: str) -> None:
+    """``propagate run`` on the scene ``text`` exits 2 with one line holding ``needle``, and writes no
+    history."""
+    f, out = tmp_path / "w.toml", tmp_path / "h.h5"
+    f.write_text(text)
+    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", str(f), "--out", str(out), "--quiet"],
+                       capture_output=True, text=True, check=False, timeout=120)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and needle in p.stderr, p.stderr
+    assert not out.exists()
 
 
 DYNAMIC = WEDGE.replace("da = 0.02\n", "").replace("start = 0.04\nstop = 0.1\nsteps = 4", "times = [0.0, 8.0]\nvalues = [0.1, 0.1]").replace(
@@ -104,7 +111,7 @@ def test_a_held_wedge_drives_a_massive_steigmann_ogden_tip_with_its_energy_budge
     assert np.all(np.isfinite(s["stored"])) and float(s["half_length"][-1]) > 1.03
 
 
-def test_without_bending_a_pressure_is_taken_and_criterion_ccts_refused_naming_why():
+def test_without_bending_a_pressure_is_taken_and_criterion_ccts_refused_naming_why(tmp_path):
     """(O7): Gurtin-Murdoch faces (``surface.bending = 0``, ``C_s > 0``) take a pressure patch with the
     energy criterion; with ``ccts`` the scene is refused (the tip stress is log-infinite)."""
     text = WEDGE.replace(f"bending = {BENDING}", "stretching = 0.1").replace(
@@ -114,3 +121,4 @@ def test_without_bending_a_pressure_is_taken_and_criterion_ccts_refused_naming_w
                         'gamma_s = 0.001\nstress = "face"')
     with pytest.raises(SceneError, match="without bending"):
         parse_scene(ccts)
+    _refused_in_one_line(tmp_path, ccts, "surface.bending = 0")
