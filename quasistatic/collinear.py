@@ -19,6 +19,7 @@ import time
 from .collinear_solution import CollinearSolution, constant_tip_values, lefm_tip_values, tip_key
 from .methods import collinear_hp, collinear_lefm, hp
 from .models.cracks import Collinear, collinear
+from .models.line_loads import LineLoad
 from .models.parameters import check_scaled
 from .numerics.estimates import TAIL, Ladder, Problem, at_fixed, refine
 
@@ -35,7 +36,8 @@ NEAR_SINGULAR_FACTOR = 1e6
 
 def solve_collinear(model: str, *, centres=None, half_lengths=None, cracks: Collinear | None = None,
                     period: float | None = None, nu: float, sigma: float, gamma0: float = 0.0,
-                    pressures=None, tol: float | None = None, resolution: int | None = None) -> CollinearSolution:
+                    pressures=None, load: LineLoad | None = None, tol: float | None = None,
+                    resolution: int | None = None) -> CollinearSolution:
     """Solve the static problem of several cracks on one line.
 
     Parameters
@@ -54,6 +56,10 @@ def solve_collinear(model: str, *, centres=None, half_lengths=None, cracks: Coll
     pressures : sequence of float, optional
         A uniform pressure over ``E`` on each crack's faces in place of the far field (for
         reciprocity and superposition); by default ``sigma`` on every crack.
+    load : LineLoad, optional
+        A face load in body coordinates (:mod:`quasistatic.models.line_loads`) in place of the far
+        field and of ``pressures`` (``sigma`` must then be 0): LEFM only, not for a row; each crack's
+        isolated closed form plus a Chebyshev correction (docs/collinear_loads.md, (Q17)).
     tol : float, optional
         Relative tolerance on every tip's ``G`` (default ``1e-8``); or ``resolution``, the terms per
         crack (LEFM) or the degree (constant), with the estimate from two coarser ones.
@@ -75,12 +81,23 @@ def solve_collinear(model: str, *, centres=None, half_lengths=None, cracks: Coll
         if centres is None or half_lengths is None:
             raise ValueError("give centres and half_lengths, or cracks")
         cracks = collinear(centres, half_lengths, period, names=("centre", "half_length"))
-    far = pressures is None
+    if load is not None:
+        if model != "lefm":
+            raise ValueError(f"a face load on several cracks is solved for model 'lefm' only, got {model!r}")
+        if pressures is not None or sigma:
+            raise ValueError("give a face load, or pressures, or the far field sigma: not two of them")
+        if cracks.period is not None:
+            raise ValueError("a face load on a periodic row is not solved (the far field only)")
+    far = pressures is None and load is None
     pressures = tuple(float(p) for p in (pressures if pressures is not None else [sigma] * cracks.count))
     if len(pressures) != cracks.count:
         raise ValueError(f"pressures: one per crack ({cracks.count}), got {len(pressures)}")
     zeta1 = 1.0 / (2.0 * (1.0 - nu * nu))
-    if model == "lefm":
+    if load is not None:
+        discretise = lambda r: collinear_lefm.solve_loaded(cracks, r, zeta1, load, nu)
+        values = lambda rep, system: lefm_tip_values(rep, nu)
+        ladder, order, rounding, method = LEFM_LADDER, 0, None, "chebyshev"
+    elif model == "lefm":
         discretise = lambda r: collinear_lefm.solve(cracks, r, zeta1, pressures)
         values = lambda rep, system: lefm_tip_values(rep, nu)
         ladder, order, rounding, method = LEFM_LADDER, 0, None, "chebyshev"
@@ -118,7 +135,8 @@ def solve_collinear(model: str, *, centres=None, half_lengths=None, cracks: Coll
     sol = CollinearSolution(model, method, nu, gamma0, cracks, pressures, adapted.rep, cond,
                             adapted.values, est, notes,
                             [(f"method {method} ({'Chebyshev terms per crack' if model == 'lefm' else 'hp degree'} "
-                             f"{adapted.rep.resolution})")], far_field=sigma if far else 0.0, resolver=resolver)
+                             f"{adapted.rep.resolution})")], far_field=sigma if far else 0.0, resolver=resolver,
+                            face_load=load)
     why = sol.interpenetration()
     if why:
         sol.notes.append(why)

@@ -66,6 +66,8 @@ class CollinearSolution:
     far_field: float = 0.0
     #: how to solve the same problem at another resolution (for the field's error estimate)
     resolver: object = None
+    #: the face load in body coordinates (:mod:`quasistatic.models.line_loads`), or None for pressures
+    face_load: object = None
 
     @property
     def zeta1(self) -> float:
@@ -122,7 +124,11 @@ class CollinearSolution:
         are no collocation points, over the largest pressure.  The transforms by QUADPACK
         (:mod:`quasistatic.residual`): for a row with the cotangent kernel itself, split on the own
         crack into ``1/d`` (the Cauchy weight) and ``(pi/W) cot(pi d/W) - 1/d`` evaluated as it stands,
-        independent of the method's images and series (Q3)."""
+        independent of the method's images and series (Q3).  Under a face load it is the residual of
+        the correction's equation (Q17), ``zeta1 sum_m H_m[psi_m] + sigma22`` of the neighbours' closed
+        forms, over the largest neighbour stress on the faces."""
+        if self.face_load is not None:
+            return self._correction_residual(points)
         scale = max(max(abs(p) for p in self.pressures), 1e-300)
         period = self.cracks.period
         worst = 0.0
@@ -147,6 +153,24 @@ class CollinearSolution:
                 worst = max(worst, abs(r))
         return worst / scale
 
+    def _correction_residual(self, points: int) -> float:
+        rep, worst, scale = self.rep, 0.0, 1e-300
+        for k, ck in enumerate(self.cracks.cracks):
+            xs = ck.centre + (np.linspace(-0.9, 0.9, points) + 0.0123) * ck.half_length
+            stress = rep.neighbours_stress(k, xs)
+            scale = max(scale, float(np.abs(stress).max()))
+            for x, r0 in zip(xs, stress, strict=True):
+                h = 0.0
+                for m, cm in enumerate(self.cracks.cracks):
+                    f = lambda t, m=m: float(rep.correction.slope(m, t))
+                    h += principal_value(f, x, cm.left, cm.right) if m == k else off_interval(f, x, cm.left, cm.right)
+                worst = max(worst, abs(self.zeta1 * h / math.pi + r0))
+        return worst / scale
+
+    def _refuse_face_load(self, what: str) -> None:
+        if self.face_load is not None:
+            raise ValueError(f"{what} of several cracks under a face load is not built (the far field's only)")
+
     def field(self, x, y, estimate: bool = True):
         """The displacement and stress at the points ``(x, y)`` of the plane (docs/collinear.md,
         "The field"; (F1)-(F2) with every crack's Cauchy integrals, (Q10)-(Q11)): a
@@ -155,6 +179,7 @@ class CollinearSolution:
         resolution.  A periodic row's field is periodic in ``x`` (Q12); its faces' notes are those of
         the cell's cracks and of their images."""
         from .planefield import field_from_potentials, point_notes, with_error
+        self._refuse_face_load("the field")
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         potentials = self._potentials()
 
@@ -188,6 +213,7 @@ class CollinearSolution:
         A left tip is taken in the mirror image ``x -> -x`` (``Z -> conj Z(-conj z)``, ``Z' -> -conj Z'``),
         where it is a right tip.  ``radius`` must stay inside the crack and the ligament ahead."""
         from .planefield import contour_j
+        self._refuse_face_load("J")
         c = self.cracks.cracks[crack]
         ahead = self.cracks.tip_gaps(crack)[side]
         if not 0.0 < radius < min(2.0 * c.half_length, ahead):
@@ -210,7 +236,7 @@ class CollinearSolution:
     def interpenetration(self) -> str:
         """Why an opening under tension is not physical (``u2 < 0`` somewhere), or ``""``."""
         for k in range(self.cracks.count):
-            if self.pressures[k] <= 0.0:
+            if self.pressures[k] <= 0.0 and self.face_load is None:
                 continue
             x, u = self.profile(k)
             scale = max(float(np.abs(u).max()), 1e-300)

@@ -36,7 +36,9 @@ import numpy as np
 from scipy.special import zeta as hurwitz
 
 from ..models.cracks import Collinear
+from ..models.line_loads import LineLoad
 from ..numerics.linalg import FactoredSystem, equilibrated, solve_equilibrated
+from . import isolated_lefm
 
 #: images of the row taken exactly on each side; the rest is the remainder (Q3)
 IMAGES = 2
@@ -185,3 +187,78 @@ def solve(cracks: Collinear, terms: int, zeta1: float, pressures) -> tuple[Cheby
     rhs = -np.repeat(np.asarray(pressures, float), N)
     coef = solve_equilibrated(system, rhs).reshape(n, N)
     return ChebyshevCracks(cracks, coef, zeta1), system
+
+
+class LoadedChebyshevCracks:
+    """Cracks under a face load (docs/collinear_loads.md, (Q17)): on crack ``k`` the isolated crack's
+    closed form under its own share of the load (:mod:`~quasistatic.methods.isolated_lefm`: the
+    forces' logarithms, the pieces' kinks, exact) plus the :class:`ChebyshevCracks` correction
+    ``psi``, which carries the neighbours' stresses on ``k``'s faces.  Those are smooth there, so the
+    correction converges as the far field's solution does, however singular the load."""
+
+    method = "chebyshev"
+
+    def __init__(self, correction: ChebyshevCracks, shares: tuple, nu: float):
+        self.correction, self.shares, self.nu = correction, tuple(shares), nu
+        self.cracks, self.zeta1 = correction.cracks, correction.zeta1
+        self.coef, self.resolution = correction.coef, correction.resolution
+
+    def slope(self, k: int, x) -> np.ndarray:
+        raise ValueError("the slope of several cracks under a face load is not built (a force makes it "
+                         "1/(x - x_f)); the opening, K, G and the volume are")
+
+    def opening(self, k: int, x) -> np.ndarray:
+        """``u2`` of crack ``k``'s upper face at ``x`` (0 outside it; log-infinite at a force)."""
+        c = self.cracks.cracks[k]
+        s = (np.asarray(x, float) - c.centre) / c.half_length
+        return isolated_lefm.opening(self.shares[k], c.half_length, s, self.nu) + self.correction.opening(k, x)
+
+    def crack_volume(self, k: int) -> float:
+        c = self.cracks.cracks[k]
+        return isolated_lefm.volume(self.shares[k], c.half_length, self.nu) + self.correction.crack_volume(k)
+
+    def stress_intensity(self, k: int, side: int) -> float:
+        c = self.cracks.cracks[k]
+        return (isolated_lefm.stress_intensity(self.shares[k], c.half_length, side)
+                + self.correction.stress_intensity(k, side))
+
+    def neighbours_stress(self, k: int, x) -> np.ndarray:
+        """``sigma22`` at points ``x`` of crack ``k`` from every other crack's isolated solution
+        (Q14): the traction the correction cancels."""
+        ck = self.cracks.cracks[k]
+        x = np.asarray(x, float)
+        return _neighbours(self.cracks, self.shares, k, x - ck.left, ck.right - x)
+
+
+def _neighbours(cracks: Collinear, shares: tuple, k: int, from_left: np.ndarray, from_right: np.ndarray) -> np.ndarray:
+    """(Q14) summed over the cracks ``m != k`` at points of crack ``k`` given by their distances from
+    its left and right tips (the ligament plus those, so that a near neighbour is exact)."""
+    ck = cracks.cracks[k]
+    out = np.zeros(np.shape(from_left))
+    for m, cm in enumerate(cracks.cracks):
+        if m == k or shares[m].empty:
+            continue
+        if cm.left > ck.centre:                              # crack m to the right: beyond its left tip
+            delta = ((cm.left - ck.right) + from_right) / cm.half_length
+            out += isolated_lefm.stress_beyond(shares[m], cm.half_length, delta, 0)
+        else:
+            delta = ((ck.left - cm.right) + from_left) / cm.half_length
+            out += isolated_lefm.stress_beyond(shares[m], cm.half_length, delta, 1)
+    return out
+
+
+def solve_loaded(cracks: Collinear, terms: int, zeta1: float, load: LineLoad,
+                 nu: float) -> tuple[LoadedChebyshevCracks, FactoredSystem]:
+    """(Q17) at ``terms`` per crack: the isolated shares of ``load`` and the correction, whose right
+    side is minus the neighbours' stresses at the collocation points (a row is not taken: its images'
+    stresses would need the remainder (Q3) against a log-singular opening)."""
+    if cracks.period is not None:
+        raise ValueError("a face load on a periodic row is not solved (the far field only)")
+    n, N = cracks.count, terms
+    shares = tuple(load.on(c) for c in cracks.cracks)
+    _, from_left, from_right = points(N)
+    rhs = np.concatenate([-_neighbours(cracks, shares, k, from_left * c.half_length, from_right * c.half_length)
+                          for k, c in enumerate(cracks.cracks)])
+    system = equilibrated(zeta1 * assemble(cracks, N))
+    coef = solve_equilibrated(system, rhs).reshape(n, N)
+    return LoadedChebyshevCracks(ChebyshevCracks(cracks, coef, zeta1), shares, nu), system

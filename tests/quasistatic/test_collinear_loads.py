@@ -1,0 +1,165 @@
+"""Several LEFM cracks under face loads fixed in the body (issue 27 with issue 26's loads;
+docs/collinear_loads.md (Q17)-(Q19)), each truth independent of the superposition it checks:
+
+* a pressure on every face is the far field (the remote solver, another right-hand side);
+* a point force's ``K`` at any tip is Rice's weight function (Q18), built from the far field's
+  openings differenced in that tip's advance;
+* Betti reciprocity of two point forces, on one crack and across the ligament;
+* each tip's ``G`` is the compliance of its own advance under a tabulated profile (Q19), by an
+  independent quadrature of the work;
+* far apart, each crack is the single crack of :mod:`quasistatic.loads` to ``O(d^-2)``;
+* as the gap closes the estimate bounds the error against a finer solve, and the residual of the
+  correction's equation by QUADPACK is at rounding.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from quasistatic.collinear import solve_collinear
+from quasistatic.loads import Patch, Profile, Wedge
+from quasistatic.models.line_loads import LineLoad, from_pattern
+
+NU = 0.3
+CENTRES, HALVES = [-1.5, 1.6], [1.0, 0.8]
+ENDS = [(c - a, c + a) for c, a in zip(CENTRES, HALVES, strict=True)]
+
+
+def loaded(load, ends=ENDS, tol=1e-12, **kw):
+    return solve_collinear("lefm", centres=[(lo + hi) / 2 for lo, hi in ends],
+                           half_lengths=[(hi - lo) / 2 for lo, hi in ends], nu=NU, sigma=0.0, load=load, tol=tol, **kw)
+
+
+def remote(ends, tol=1e-13):
+    return solve_collinear("lefm", centres=[(lo + hi) / 2 for lo, hi in ends],
+                           half_lengths=[(hi - lo) / 2 for lo, hi in ends], nu=NU, sigma=1.0, tol=tol)
+
+
+def moved(tip: tuple, by: float) -> list:
+    """``ENDS`` with tip ``(crack, side)`` advanced outward by ``by``."""
+    out = [list(e) for e in ENDS]
+    out[tip[0]][tip[1]] += by if tip[1] == 1 else -by
+    return [tuple(e) for e in out]
+
+
+def k_of(sol) -> np.ndarray:
+    return np.array([t.stress_intensity for t in sol.tips])
+
+
+def test_a_pressure_on_every_face_is_the_far_field():
+    sol = loaded(from_pattern(Patch(extent=5.0), CENTRES))
+    ref = remote(ENDS)
+    np.testing.assert_allclose(k_of(sol), k_of(ref), rtol=1e-13)
+    for k, (lo, hi) in enumerate(ENDS):
+        x = np.linspace(lo, hi, 9)[1:-1]
+        np.testing.assert_allclose(sol.opening(k, x), ref.opening(k, x), rtol=1e-12)
+        assert sol.crack_volume(k) == pytest.approx(ref.crack_volume(k), rel=1e-13)
+
+
+@pytest.mark.parametrize("tip", [(0, 1), (1, 0), (0, 0)])
+def test_a_point_forces_k_is_rices_weight_function_of_the_far_field(tip):
+    """(Q18): ``K_T(P at x) = P h_T(x)``, ``h_T = (E'/K_T) du2/dl_T`` of the far field's solution
+    (one face, unit sigma), ``du2/dl_T`` by Richardson's central differences."""
+    index = 2 * tip[0] + tip[1]
+    k_remote = k_of(remote(ENDS))[index]
+
+    def slope(x, k, h):
+        return (remote(moved(tip, h)).opening(k, np.array([x]))[0]
+                - remote(moved(tip, -h)).opening(k, np.array([x]))[0]) / (2 * h)
+    for k, x in [(0, -1.2), (1, 1.9)]:
+        du = (4 * slope(x, k, 5e-4) - slope(x, k, 1e-3)) / 3
+        weight = du / (1 - NU**2) / k_remote
+        got = k_of(loaded(LineLoad(((x, 1.0),), ())))[index]
+        assert got == pytest.approx(weight, rel=1e-10, abs=1e-12)
+
+
+@pytest.mark.parametrize("x1, x2", [(-1.2, 1.9), (-2.1, -0.9)])
+def test_betti_reciprocity_of_two_point_forces(x1, x2):
+    k1, k2 = (0 if x < 0 else 1 for x in (x1, x2))
+    at2 = loaded(LineLoad(((x1, 1.0),), ())).opening(k2, np.array([x2]))[0]
+    at1 = loaded(LineLoad(((x2, 1.0),), ())).opening(k1, np.array([x1]))[0]
+    assert at2 == pytest.approx(at1, rel=1e-12)
+
+
+PROFILE = Profile(x=(0.0, 0.7, 1.4, 3.0), p=(1.0, 0.2, 1.3, -0.4))
+
+
+def _work(ends, points: int = 120) -> float:
+    """``int p u2`` over every face (one face; (Q19)'s ``W/2``) by Gauss-Legendre between the tips
+    and the profile's kinks, in ``x = a + (b - a)(1 - cos phi)/2``: the map clusters the points at
+    both ends, which smooths the tips' square roots and the kinks' ``(x - b)^2 log|x - b|``
+    (measured: 60 and 120 points agree with QUADPACK's 2.6-second integral to 1e-14)."""
+    load = from_pattern(PROFILE, CENTRES)
+    sol = loaded(load, ends, tol=1e-13)
+    g, w = np.polynomial.legendre.leggauss(points)
+    phi = 0.5 * math.pi * (g + 1.0)
+    total = 0.0
+    for k, (lo, hi) in enumerate(ends):
+        cuts = sorted({lo, hi} | {b for b in load.breakpoints() if lo < b < hi})
+        for a, b in itertools.pairwise(cuts):
+            x = a + (b - a) * 0.5 * (1.0 - np.cos(phi))
+            total += np.sum(w * (b - a) * 0.25 * math.pi * np.sin(phi) * load.pressure(x) * sol.opening(k, x))
+    return total
+
+
+def test_each_tips_g_is_the_compliance_of_its_own_advance_under_a_profile():
+    """(Q19): at fixed loads ``G_T = (1/2) dW/dl_T``, ``W = int p [u2]`` over both faces; the inner
+    tip of the left crack, whose advance changes both cracks' openings."""
+    tip = (0, 1)
+    sol = loaded(from_pattern(PROFILE, CENTRES))
+    g = sol.tips[2 * tip[0] + tip[1]].energy_release_rate
+    assert _work(ENDS, 60) == pytest.approx(_work(ENDS), rel=1e-13)          # the rule at rounding
+    d = lambda h: (_work(moved(tip, h)) - _work(moved(tip, -h))) / (2 * h)
+    assert (4 * d(5e-4) - d(1e-3)) / 3 == pytest.approx(g, rel=1e-8)
+
+
+@pytest.mark.parametrize("pattern", [Wedge(position=0.3), Patch(extent=0.5)])
+def test_cracks_far_apart_are_single_cracks_to_order_d_minus_2(pattern):
+    """The neighbour's stress is ``O(d^-2)`` (a pair of forces, or a pressure with no net force, on
+    a crack), with ``O(d^-3)`` next: the error ratio between ``d`` and ``2d`` tends to 4 like ``1/d``."""
+    errors = []
+    for d in (40.0, 80.0, 160.0):
+        sol = loaded(from_pattern(pattern, [0.0, d]), [(-1.0, 1.0), (d - 1.0, d + 1.0)], tol=1e-12)
+        errors.append(abs(sol.tips[1].stress_intensity / pattern.k1(1.0) - 1.0))
+    assert errors[0] < 1e-3
+    ratios = [errors[0] / errors[1], errors[1] / errors[2]]
+    assert ratios[1] == pytest.approx(4.0, rel=0.01)
+    assert abs(ratios[1] - 4.0) < 0.6 * abs(ratios[0] - 4.0)
+
+
+def test_as_the_gap_closes_the_estimate_bounds_the_error_and_the_residual_is_small():
+    ends = [(-2.0, -0.005), (0.005, 1.6)]
+    load = from_pattern(Wedge(position=0.2), [-1.0, 0.8])
+    sol = loaded(load, ends, tol=1e-8)
+    fine = loaded(load, ends, resolution=1024, tol=None)
+    assert sol.resolution >= 128                                  # the terms grow like sqrt(a/gap)
+    for t, f in zip(sol.tips, fine.tips, strict=True):
+        assert abs(t.energy_release_rate - f.energy_release_rate) <= t.energy_release_rate_error + 1e-14
+        assert t.energy_release_rate_error <= 1e-8 * t.energy_release_rate
+    assert loaded(from_pattern(Wedge(position=0.2), CENTRES)).residual() < 1e-9
+
+
+def test_a_force_on_no_face_loads_nothing_and_an_unloaded_crack_still_feels_its_neighbour():
+    sol = loaded(LineLoad(((0.2, 1.0), (-1.2, 1.0)), ()))          # 0.2 lies in the ligament
+    alone = loaded(LineLoad(((-1.2, 1.0),), ()))
+    np.testing.assert_array_equal(k_of(sol), k_of(alone))
+    assert (k_of(sol)[2:] > 0).all()
+
+
+def test_what_is_not_solved_under_a_face_load_is_refused():
+    load = from_pattern(Wedge(position=0.2), CENTRES)
+    with pytest.raises(ValueError, match="model 'lefm' only"):
+        solve_collinear("constant", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=0.0, gamma0=0.05, load=load)
+    with pytest.raises(ValueError, match="periodic row"):
+        solve_collinear("lefm", centres=CENTRES, half_lengths=HALVES, period=8.0, nu=NU, sigma=0.0, load=load)
+    with pytest.raises(ValueError, match="not two of them"):
+        solve_collinear("lefm", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=1.0, load=load)
+    sol = loaded(load)
+    for call in (lambda: sol.field(np.array([0.0]), np.array([1.0])), lambda: sol.j_integral(0, 1, 0.1)):
+        with pytest.raises(ValueError, match="not built"):
+            call()
+    assert math.isfinite(sol.tips[0].energy_release_rate)
