@@ -50,3 +50,32 @@ def test_each_example_run_initiates_where_the_docs_say_and_ends_as_they_say(scen
         assert ev.load == hist.steps["load"][init.step]
     else:
         assert kinds[-1] == "separation"
+
+
+GUIDE = (ROOT / "docs" / "guide" / "cracks.md").read_text()
+
+
+@pytest.mark.parametrize("scene", ["pair_wedge.toml", "pair_residual.toml"])
+def test_the_face_loaded_pairs_link_up_then_arrest_on_the_merged_cracks_closed_form(scene):
+    """docs/guide/cracks.md and docs/collinear_loads.md: the pair initiates at its inner tips and links
+    up at that load; after the merge every row's critical load is the single crack's closed form under
+    the same load (docs/loads.md (L2), (L4), via the figure script), and each arrest stops at the first
+    length whose critical load is above the level."""
+    hist = simulate(str(ROOT / "runs" / scene))
+    kinds = [e.kind for e in hist.events]
+    assert kinds[:3] == ["initiation", "unstable_growth", "coalescence"] and "arrest" in kinds
+    init = hist.first_event("initiation")
+    if scene == "pair_wedge.toml":
+        irwin = math.sqrt(math.pi * 1.0 * 0.004 / (1 - 0.33**2))       # one wedged crack, a = 1 nm
+        assert "0.0877 E nm" in GUIDE and "Irwin's 0.1188 E nm" in GUIDE and "74 %" in (ROOT / "README.md").read_text()
+        assert math.isclose(init.load, 0.0877, abs_tol=5e-5) and math.isclose(irwin, 0.1188, abs_tol=5e-5)
+        assert round(100 * init.load / irwin) == 74
+    else:
+        assert math.isclose(init.load, 0.0317, abs_tol=5e-5)            # the residual field covers both cracks
+    merged = int(hist.first_event("coalescence").step) + 1
+    half = np.asarray(hist.steps["half_length"])[merged:]
+    closed = figures_script().merged_critical_load(scene, half)
+    np.testing.assert_allclose(np.asarray(hist.steps["critical_load"])[merged:], closed, rtol=1e-10)
+    for e in hist.events:
+        if e.kind == "arrest":
+            assert hist.steps["critical_load"][e.step] > e.load >= hist.steps["critical_load"][e.step - 1]

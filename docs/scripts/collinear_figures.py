@@ -7,9 +7,13 @@
 * ``row_strip.png``: the critical load of a periodic row (``runs/row_strip.toml``) and of one crack
   against the half-length, LEFM in closed form (Q8) and with surface tension;
 * ``asymmetric_pair.png``: each tip's ``G`` along ``runs/pair_asymmetric.toml``;
-* ``pair_field.png``: ``sigma22`` about two cracks just before they merge, LEFM and tension.
+* ``pair_field.png``: ``sigma22`` about two cracks just before they merge, LEFM and tension;
+* ``pair_face_loads.png``: the two face-loaded pairs (``runs/pair_wedge.toml``,
+  ``runs/pair_residual.toml``; docs/collinear_loads.md): each run's path of load against half-length,
+  and after the merge the single crack's closed-form critical load under the same load (docs/loads.md
+  (L2), (L4)), on which the run's arrests lie.
 
-Run ``python3 docs/scripts/collinear_figures.py`` (about half a minute); it writes the four files.
+Run ``python3 docs/scripts/collinear_figures.py`` (about half a minute); it writes the five files.
 """
 
 from __future__ import annotations
@@ -162,8 +166,52 @@ def pair_field(path: Path) -> None:
     plt.close(fig)
 
 
+def merged_critical_load(name: str, half: np.ndarray) -> np.ndarray:
+    """The critical load of the merged crack ``|x| < a`` of a face-loaded example (docs/loads.md): both
+    wedges of ``runs/pair_wedge.toml`` are one ``Wedge(position = 1.3)`` of factor ``2F`` (L2), the
+    residual field of ``runs/pair_residual.toml`` its ``Profile`` (L4); ``F_c = sqrt(R E/(1 - nu^2)) / k``
+    with ``k = K/F``, ``E = 1``."""
+    from quasistatic.loads import Profile, Wedge
+    if name == "pair_wedge.toml":
+        k = np.array([2.0 * Wedge(position=1.3).k1(a) * math.sqrt(a) for a in half])
+    else:
+        table = Profile(x=(0.0, 2.6, 3.2, 10.0), p=(1.0, 1.0, -3.0, -3.0))
+        k = np.array([table.k1(a) * math.sqrt(a) for a in half])
+    with np.errstate(divide="ignore"):
+        return np.where(k > 0.0, math.sqrt(RESISTANCE / (1.0 - NU * NU)) / k, np.inf)
+
+
+def pair_face_loads(path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for ax, (name, title) in zip(axes, (("pair_wedge.toml", "two wedged cracks (F at each centre)"),
+                                        ("pair_residual.toml", "a pair in a residual field (compressive beyond 3.2 nm)")),
+                                 strict=True):
+        h = _run(name)
+        half, load = np.asarray(h.steps["half_length"]), np.asarray(h.steps["load"])
+        ax.plot(half, load, color="0.3", lw=1.2, label="the run: load against the largest half-length")
+        merged = int(h.first_event("coalescence").step)
+        a = np.linspace(half[merged + 1], half.max(), 200)        # the rows after the merge
+        ax.plot(a, merged_critical_load(name, a), "C1--", label="merged crack, closed form (L2)/(L4)")
+        for e in h.events:
+            if e.kind in ("initiation", "coalescence"):
+                ax.plot(e.half_length, e.load, "o", color="C0" if e.kind == "initiation" else "C3", ms=5)
+                ax.annotate(e.kind, (e.half_length, e.load), textcoords="offset points",
+                            xytext=(5, -12) if e.kind == "initiation" else (5, 6), fontsize=8)
+        ax.set_ylim(0.0, 1.3 * load.max())
+        ax.set_xlabel("largest half-length [nm]")
+        ax.set_ylabel("load factor [E nm] (wedge) or [E] (profile)")
+        ax.set_title(title, fontsize=9)
+        ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 FIGURES = {"coalescence.png": coalescence, "row_strip.png": row_strip, "asymmetric_pair.png": asymmetric_pair,
-           "pair_field.png": pair_field}
+           "pair_field.png": pair_field, "pair_face_loads.png": pair_face_loads}
 
 
 def figure(path: Path) -> None:

@@ -1,7 +1,8 @@
 """The static states of several cracks on one line along a growth path (issue 27, docs/collinear.md).
 
 A configuration is the list of the cracks' tips ``(left, right)`` in the scene's length unit.  Each
-is solved once at unit load (``sigma / E = 1``: the problem is linear in the load) by
+is solved once at unit load (``sigma / E = 1``, or a face load's factor ``F / E = 1``: the problem is
+linear in the load; a face load stays where the cracks' initial centres put it) by
 :func:`quasistatic.collinear.solve_collinear`, lengths scaled by one reference length ``L`` (the
 largest initial half-length, fixed for the run), so that ``gamma0* = gamma0 / (E L)``.  At load
 ``sigma`` a tip's release rate is ``G = (sigma/E)^2 g1 E L`` with ``g1`` its scaled unit-load ``G``,
@@ -88,7 +89,13 @@ class CollinearTips:
     def __init__(self, scene):
         self.scene = scene
         lay = scene.layout
+        from quasistatic.models.line_loads import from_pattern
         self.length = float(max(lay.a0s))
+        pattern = scene.face_load
+        #: a face load in body coordinates per unit factor over ``E`` (docs/collinear_loads.md), fixed at the
+        #: cracks' initial centres; None for the far field
+        self.face_load = (None if pattern is None or pattern.kind == "remote"
+                          else from_pattern(pattern, lay.centres, self.length))
         self.solves = 0
         self._kept: dict = {}
 
@@ -107,7 +114,8 @@ class CollinearTips:
         period = None if sc.layout.period is None else sc.layout.period / L
         centres = [0.5 * (lo + hi) / L for lo, hi in cracks]
         halves = [0.5 * (hi - lo) / L for lo, hi in cracks]
-        sol = solve_collinear(sc.model, centres=centres, half_lengths=halves, period=period, nu=sc.nu, sigma=1.0,
+        sol = solve_collinear(sc.model, centres=centres, half_lengths=halves, period=period, nu=sc.nu,
+                              sigma=1.0 if self.face_load is None else 0.0, load=self.face_load,
                               gamma0=sc.gamma0 / (sc.E * L), tol=sc.tol if sc.terms is None else None,
                               resolution=sc.terms)
         self.solves += 1

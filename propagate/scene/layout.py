@@ -143,8 +143,9 @@ CRITERIA = ("energy", "griffith")
 
 
 def check_supported(lay: CrackLayout | None, v: dict, model: str, kind: str, dynamic: bool, pattern, body) -> None:
-    """Refuse, naming the key, what the several-crack loops do not run (yet): face loads, the curvature
-    and Steigmann-Ogden models, the ccts criterion, the body force and interpolated tip states."""
+    """Refuse, naming the key, what the several-crack loops do not run (yet): face loads other than
+    LEFM's in the quasi-static loop, the curvature and Steigmann-Ogden models, the ccts criterion, the
+    body force and interpolated tip states."""
     if lay is None:
         return
     what = "several cracks" if lay.count > 1 else "a periodic row"
@@ -153,7 +154,7 @@ def check_supported(lay: CrackLayout | None, v: dict, model: str, kind: str, dyn
     if kind not in CRITERIA:
         raise SceneError(f"criterion.kind {kind!r} is not available for {what}: use one of {', '.join(CRITERIA)}")
     if pattern is not None and pattern.kind != "remote":
-        raise SceneError(f"load.pattern {pattern.kind!r} is not available for {what}: the far field (remote) only")
+        _check_face_load(lay, pattern, model, dynamic, what)
     if body is not None:
         raise SceneError(f"body_force.potential is not available for {what}")
     num = v["numerics"]
@@ -164,3 +165,20 @@ def check_supported(lay: CrackLayout | None, v: dict, model: str, kind: str, dyn
                          f"auto or {'hp' if model == 'constant' else 'chebyshev'}")
     if num["nodes"] is not None:
         raise SceneError(f"numerics.nodes is not a resolution of {what} (numerics.terms or tol)")
+
+
+def _check_face_load(lay: CrackLayout, pattern, model: str, dynamic: bool, what: str) -> None:
+    """A face load on several cracks (docs/collinear_loads.md): LEFM, quasi-static, no row; a wedge's
+    forces on every crack's faces."""
+    name = f"load.pattern = \"{pattern.kind}\""
+    if model != "lefm":
+        raise SceneError(f"{name} is solved for {what} with surface.model = \"lefm\" only (this scene's model is "
+                         f"{model!r}); the far field (remote) is solved for the constant model too")
+    if lay.period is not None:
+        raise SceneError(f"{name} is not available for a periodic row: the far field (remote) only")
+    if dynamic:
+        raise SceneError(f"{name} is not available for {what} in dynamics.mode = \"dynamic\" (the quasi-static "
+                         "load levels take it)")
+    if pattern.kind == "wedge" and not pattern.position < min(lay.a0s):
+        raise SceneError(f"load.position = {pattern.position:g} must lie on every crack's faces, below the "
+                         f"smallest crack a0 = {min(lay.a0s):g} (the forces act at each crack's centre +- position)")

@@ -1,0 +1,163 @@
+"""Growth of several LEFM cracks under face loads fixed in the body (issues 26 and 27;
+docs/collinear_loads.md): every row's ``G`` against a static solve built here from the physical
+forces (the units: a force over ``E L``), stable growth of a far pair against Irwin's wedge closed
+form, arrest in a compressive residual zone, resume bit for bit, and the refusals."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from propagate import simulate
+from propagate.scene import SceneError, parse_scene
+from quasistatic.collinear import solve_collinear
+from quasistatic.loads import Wedge
+from quasistatic.models.line_loads import LineLoad
+from tests.propagate.drivers.resumed import cut_resume_and_compare
+
+NU, E = 0.25, 2.0
+RESISTANCE = 0.002                    # griffith: 2 gamma_s
+
+SCENE = """
+name = "pair_faces"
+[material]
+E = 2.0
+nu = 0.25
+[[crack]]
+centre = {left}
+a0 = 1.0
+[[crack]]
+centre = {right}
+a0 = 1.2
+[cracks]
+da = 0.05
+[load]
+{pattern}
+start = 0.0
+stop = {stop}
+steps = {steps}
+[criterion]
+kind = "griffith"
+gamma_s = 0.001
+[stop]
+max_half_length = {top}
+[output]
+profile_points = 21
+"""
+
+WEDGE = 'pattern = "wedge"\nposition = 0.3'
+
+
+def scene(pattern: str = WEDGE, left: float = -1.3, right: float = 1.5, stop: float = 0.3, steps: int = 31,
+          top: float = 3.0) -> str:
+    return SCENE.format(pattern=pattern, left=left, right=right, stop=stop, steps=steps, top=top)
+
+
+def test_every_rows_release_rates_are_a_direct_solve_of_the_physical_forces():
+    """The forces ``F/2`` at each initial centre ``+- 0.3``, over ``E L`` with ``L = 1.2`` (the largest
+    ``a0``), at the row's tips: ``G = E L (1 - nu^2) K*^2`` (6.4) with ``K*`` in units ``E sqrt(L)``."""
+    hist = simulate(parse_scene(scene(steps=16, stop=0.15)))
+    grew = np.flatnonzero(np.asarray(hist.steps["advances"]) > 0)
+    assert grew.size > 3                                      # the rows below cover a grown configuration
+    length = 1.2
+    for i in [0, int(grew[0]), int(grew[-1]), len(hist) - 1]:
+        load = float(hist.steps["load"][i])
+        if load == 0.0:
+            continue
+        tips = np.asarray(hist.steps["tip_position"][i])
+        active = np.asarray(hist.steps["tip_active"][i]) == 1
+        pos = tips[active] / length
+        ends = list(zip(pos[0::2], pos[1::2], strict=True))
+        forces = tuple((c / length, 0.5 * load / (E * length)) for c0 in (-1.3, 1.5) for c in (c0 - 0.3, c0 + 0.3))
+        sol = solve_collinear("lefm", centres=[(lo + hi) / 2 for lo, hi in ends],
+                              half_lengths=[(hi - lo) / 2 for lo, hi in ends], nu=NU, sigma=0.0,
+                              load=LineLoad(forces, ()), tol=1e-10)
+        want = np.array([E * length * (1 - NU**2) * t.stress_intensity ** 2 for t in sol.tips])
+        got = np.asarray(hist.steps["tip_release_rate"][i])[active]
+        np.testing.assert_allclose(got, want, rtol=1e-8)
+
+
+def test_a_far_wedged_pair_grows_stably_along_irwins_closed_form():
+    """Far apart (centres 2000 apart) each crack is Irwin's: ``K = F/sqrt(pi a)`` for ``F`` at its centre,
+    so the critical load ``sqrt(pi a E R/(1 - nu^2))`` rises with ``a`` and growth is stable: at every
+    level the tips stop where that load passes the level, and no ``unstable_growth`` is reported."""
+    text = scene('pattern = "wedge"\nposition = 0.0', left=-1000.0, right=1000.0, stop=0.18, steps=19, top=3.0)
+    hist = simulate(parse_scene(text))
+    kinds = [e.kind for e in hist.events]
+    assert "initiation" in kinds and "unstable_growth" not in kinds and "coalescence" not in kinds
+    for i in range(len(hist)):
+        active = np.asarray(hist.steps["tip_active"][i]) == 1
+        half = np.asarray(hist.steps["crack_half_length"][i])
+        critical = np.asarray(hist.steps["tip_critical_load"][i])[active]
+        a = np.repeat(half, 2)
+        np.testing.assert_allclose(critical, np.sqrt(math.pi * a * E * RESISTANCE / (1 - NU**2)), rtol=2e-6)
+    final = hist.steps["crack_half_length"][-1]
+    load = float(hist.steps["load"][-1])
+    irwin = load**2 * (1 - NU**2) / (math.pi * E * RESISTANCE)       # where the critical load meets the last level
+    excess = np.asarray(final) - irwin                              # the first length whose critical load is above it
+    assert np.all((excess > 0.0) & (excess <= 0.05 + 1e-12)), excess
+
+
+def test_after_the_merge_the_crack_is_the_single_crack_with_both_wedges():
+    """A symmetric wedged pair merges into ``|x| < a`` with ``F`` at ``+-1.3``: the single crack's (L2)
+    with factor ``2F``, ``K = 2 F sqrt(a)/sqrt(pi (a^2 - 1.3^2))``, so every later row's critical load
+    is ``sqrt(R E/(1 - nu^2)) / (K/F)``."""
+    text = scene('pattern = "wedge"\nposition = 0.0', right=1.3, stop=0.25, steps=26, top=2.6).replace("a0 = 1.2", "a0 = 1.0")
+    hist = simulate(parse_scene(text))
+    merged = int(hist.first_event("coalescence").step) + 1
+    assert merged < len(hist) - 3
+    half = np.asarray(hist.steps["crack_half_length"])[merged:, 0]
+    k = 2.0 * np.sqrt(half) * np.array([Wedge(position=1.3).k1(a) for a in half])
+    want = np.sqrt(RESISTANCE * E / (1 - NU**2)) / k
+    np.testing.assert_allclose(np.asarray(hist.steps["critical_load"])[merged:], want, rtol=1e-12)
+
+
+def test_a_pair_in_a_compressive_residual_zone_links_up_then_grows_stably_and_arrests():
+    """A residual stress ``+F`` on ``|x| < 2.6`` falling to ``-3F`` beyond 3.2 (the body's, about
+    ``x = 0``): the inner tips initiate and link up unstably (the interaction grows as the ligament
+    closes), and the merged crack's tips, running into compression, arrest; from there every level
+    grows them a little (the critical load rises with length: an R-curve), and they never pass 3.2."""
+    profile = 'pattern = "profile"\nx = [0.0, 2.6, 3.2, 10.0]\np = [1.0, 1.0, -3.0, -3.0]'
+    hist = simulate(parse_scene(scene(profile, left=-1.3, right=1.5, stop=0.12, steps=25, top=3.5)))
+    kinds = [e.kind for e in hist.events]
+    assert kinds[:4] == ["initiation", "unstable_growth", "coalescence", "arrest"]
+    assert kinds.count("stable_growth") >= 3 and "max_half_length" not in kinds
+    arrested = [e.step for e in hist.events if e.kind == "arrest"]
+    critical = np.asarray(hist.steps["critical_load"])[arrested]
+    assert np.all(np.diff(critical) > 0.0)
+    outer = np.asarray(hist.steps["tip_position"][-1])[[0, 3]]
+    assert -3.2 < outer[0] and outer[1] < 3.2
+
+
+def test_a_cut_wedged_history_resumes_bit_for_bit(tmp_path):
+    path = tmp_path / "pair.h5"
+    (tmp_path / "pair.toml").write_text(scene())
+    full = simulate(str(tmp_path / "pair.toml"), out=str(path))
+    keep = int(full.first_event("initiation").step) + 2
+    cut_resume_and_compare(path, full, keep, profiles=("crack_opening", "crack_x1"), timeout=300)
+
+
+@pytest.mark.parametrize("change, needle", [
+    (lambda s: s.replace("[criterion]", "[surface]\nmodel = \"constant\"\ngamma0 = 0.01\n[criterion]")
+     .replace('kind = "griffith"', 'kind = "energy"\nrho_Gc = 0.0'), 'with surface.model = "lefm" only'),
+    (lambda s: s.replace("position = 0.3", "position = 1.0"), "below the smallest crack a0 = 1"),
+    (lambda s: s.replace("[cracks]\nda = 0.05", "[cracks]\nda = 0.05\nperiod = 8.0"), "periodic row"),
+])
+def test_what_several_cracks_do_not_take_under_a_face_load_is_refused_naming_the_key(change, needle):
+    with pytest.raises(SceneError, match=needle.replace("(", r"\(")):
+        parse_scene(change(scene()))
+
+
+def test_a_dynamic_face_loaded_pair_is_refused_in_one_line_and_writes_nothing(tmp_path):
+    text = scene().replace("[cracks]\nda = 0.05\n", "").replace("start = 0.0\nstop = 0.3\nsteps = 31",
+                                                                 "times = [0.0, 10.0]\nvalues = [0.1, 0.1]")
+    (tmp_path / "dyn.toml").write_text(text + "[dynamics]\nmode = \"dynamic\"\n")
+    out = tmp_path / "dyn.h5"
+    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", str(tmp_path / "dyn.toml"), "--out", str(out)],
+                       capture_output=True, text=True, check=False, timeout=120)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert "load.pattern" in p.stderr and not out.exists()
