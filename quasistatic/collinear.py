@@ -17,7 +17,7 @@ import math
 import time
 
 from .collinear_solution import CollinearSolution, constant_tip_values, lefm_tip_values, tip_key
-from .methods import collinear_hp, collinear_lefm, hp
+from .methods import collinear_hp, collinear_hpload, collinear_lefm, hp
 from .models.cracks import Collinear, collinear
 from .models.line_loads import LineLoad
 from .models.parameters import check_scaled
@@ -58,8 +58,9 @@ def solve_collinear(model: str, *, centres=None, half_lengths=None, cracks: Coll
         reciprocity and superposition); by default ``sigma`` on every crack.
     load : LineLoad, optional
         A face load in body coordinates (:mod:`quasistatic.models.line_loads`) in place of the far
-        field and of ``pressures`` (``sigma`` must then be 0): LEFM only, not for a row; each crack's
-        isolated closed form plus a Chebyshev correction (docs/collinear_loads.md, (Q17)).
+        field and of ``pressures`` (``sigma`` must then be 0), not for a row: LEFM by each crack's
+        isolated closed form plus a Chebyshev correction (docs/collinear_loads.md, (Q17)), constant
+        tension by hp on meshes graded to the load's breakpoints (Q20).
     tol : float, optional
         Relative tolerance on every tip's ``G`` (default ``1e-8``); or ``resolution``, the terms per
         crack (LEFM) or the degree (constant), with the estimate from two coarser ones.
@@ -82,8 +83,6 @@ def solve_collinear(model: str, *, centres=None, half_lengths=None, cracks: Coll
             raise ValueError("give centres and half_lengths, or cracks")
         cracks = collinear(centres, half_lengths, period, names=("centre", "half_length"))
     if load is not None:
-        if model != "lefm":
-            raise ValueError(f"a face load on several cracks is solved for model 'lefm' only, got {model!r}")
         if pressures is not None or sigma:
             raise ValueError("give a face load, or pressures, or the far field sigma: not two of them")
         if cracks.period is not None:
@@ -93,10 +92,14 @@ def solve_collinear(model: str, *, centres=None, half_lengths=None, cracks: Coll
     if len(pressures) != cracks.count:
         raise ValueError(f"pressures: one per crack ({cracks.count}), got {len(pressures)}")
     zeta1 = 1.0 / (2.0 * (1.0 - nu * nu))
-    if load is not None:
+    if load is not None and model == "lefm":
         discretise = lambda r: collinear_lefm.solve_loaded(cracks, r, zeta1, load, nu)
         values = lambda rep, system: lefm_tip_values(rep, nu)
         ladder, order, rounding, method = LEFM_LADDER, 0, None, "chebyshev"
+    elif load is not None:
+        discretise = lambda r: collinear_hpload.solve(cracks, r, gamma0, zeta1, load)
+        values = lambda rep, system: constant_tip_values(rep, gamma0)
+        ladder, order, rounding, method = HP_LADDER, TAIL, hp.estimate_floor, "hp"
     elif model == "lefm":
         discretise = lambda r: collinear_lefm.solve(cracks, r, zeta1, pressures)
         values = lambda rep, system: lefm_tip_values(rep, nu)

@@ -124,12 +124,16 @@ class CollinearSolution:
         are no collocation points, over the largest pressure.  The transforms by QUADPACK
         (:mod:`quasistatic.residual`): for a row with the cotangent kernel itself, split on the own
         crack into ``1/d`` (the Cauchy weight) and ``(pi/W) cot(pi d/W) - 1/d`` evaluated as it stands,
-        independent of the method's images and series (Q3).  Under a face load it is the residual of
-        the correction's equation (Q17), ``zeta1 sum_m H_m[psi_m] + sigma22`` of the neighbours' closed
+        independent of the method's images and series (Q3).  Under a face load ``p_k`` is the load's
+        pressure there, over its largest force or pressure; for LEFM it is the residual of the
+        correction's equation (Q17), ``zeta1 sum_m H_m[psi_m] + sigma22`` of the neighbours' closed
         forms, over the largest neighbour stress on the faces."""
-        if self.face_load is not None:
+        if self.face_load is not None and self.model == "lefm":
             return self._correction_residual(points)
-        scale = max(max(abs(p) for p in self.pressures), 1e-300)
+        load = self.face_load
+        pressure = ((lambda k, x: float(load.pressure(np.array(x)))) if load is not None
+                    else (lambda k, x: self.pressures[k]))
+        scale = max(max(abs(p) for p in self.pressures) if load is None else load.largest(), 1e-300)
         period = self.cracks.period
         worst = 0.0
         for k, ck in enumerate(self.cracks.cracks):
@@ -147,7 +151,7 @@ class CollinearSolution:
                     own = 1.0 if m == k else 0.0
                     kernel = lambda t, x=x, own=own: (math.pi / period) / math.tan(math.pi * (t - x) / period) - own / (t - x)
                     h += _regular(lambda t, f=f, kernel=kernel: f(t) * kernel(t), cm.left, cm.right)
-                r = self.zeta1 * h / math.pi + self.pressures[k]
+                r = self.zeta1 * h / math.pi + pressure(k, x)
                 if self.gamma0:
                     r += self.gamma0 * float(self.rep.curvature(k, x))
                 worst = max(worst, abs(r))

@@ -79,3 +79,19 @@ def test_the_face_loaded_pairs_link_up_then_arrest_on_the_merged_cracks_closed_f
     for e in hist.events:
         if e.kind == "arrest":
             assert hist.steps["critical_load"][e.step] > e.load >= hist.steps["critical_load"][e.step - 1]
+
+
+def test_surface_tension_delays_the_wedged_pairs_initiation_by_the_quoted_nine_percent():
+    """runs/pair_wedge_tension.toml's initiation (docs/collinear_loads.md): the inner tips' critical
+    load of one static solve of the scene's initial configuration, against LEFM's."""
+    from propagate.physics.collinear_tips import CollinearTips
+    from propagate.scene import load_scene
+    loads = []
+    for name in ("pair_wedge_tension.toml", "pair_wedge.toml"):
+        scene = load_scene(str(ROOT / "runs" / name))
+        state = CollinearTips(scene).state([(-2.3, -0.3), (0.3, 2.3)])
+        loads.append(float(state.critical_loads(0.004, scene.E)[1]))
+    doc = (ROOT / "docs" / "collinear_loads.md").read_text()
+    assert "from 0.0877 to 0.0957 E nm (9 %)" in doc
+    np.testing.assert_allclose(loads, [0.0957, 0.0877], atol=5e-5)
+    assert round(100 * (loads[0] / loads[1] - 1)) == 9

@@ -143,8 +143,8 @@ CRITERIA = ("energy", "griffith")
 
 
 def check_supported(lay: CrackLayout | None, v: dict, model: str, kind: str, dynamic: bool, pattern, body) -> None:
-    """Refuse, naming the key, what the several-crack loops do not run (yet): face loads other than
-    LEFM's in the quasi-static loop, the curvature and Steigmann-Ogden models, the ccts criterion, the
+    """Refuse, naming the key, what the several-crack loops do not run (yet): face loads on a row or in
+    the dynamic loop, the curvature and Steigmann-Ogden models, the ccts criterion, the
     body force and interpolated tip states."""
     if lay is None:
         return
@@ -168,12 +168,9 @@ def check_supported(lay: CrackLayout | None, v: dict, model: str, kind: str, dyn
 
 
 def _check_face_load(lay: CrackLayout, pattern, model: str, dynamic: bool, what: str) -> None:
-    """A face load on several cracks (docs/collinear_loads.md): LEFM, quasi-static, no row; a wedge's
-    forces on every crack's faces."""
+    """A face load on several cracks (docs/collinear_loads.md): LEFM or constant tension (the models
+    several cracks take), quasi-static, no row; a wedge's forces on every crack's faces."""
     name = f"load.pattern = \"{pattern.kind}\""
-    if model != "lefm":
-        raise SceneError(f"{name} is solved for {what} with surface.model = \"lefm\" only (this scene's model is "
-                         f"{model!r}); the far field (remote) is solved for the constant model too")
     if lay.period is not None:
         raise SceneError(f"{name} is not available for a periodic row: the far field (remote) only")
     if dynamic:

@@ -207,10 +207,12 @@ def _meshes(cracks: Collinear, eps: float) -> list[CrackMesh]:
     return out
 
 
-def _own(a1, a0, mesh: CrackMesh, pts: Points, rows: np.ndarray, closure: int, o: int, size: int, p: int) -> None:
+def _own(a1, a0, mesh: CrackMesh, pts: Points, rows: np.ndarray, closure: int, o: int, size: int, p: int,
+         dofs: np.ndarray | None = None) -> None:
     """Crack ``mesh``'s equations on itself: ``phi'`` at its points (``rows``), its transforms there,
-    and its closure row ``closure``; its unknowns start at ``o``."""
-    dofs = _dofs(mesh.elements, p) + o
+    and its closure row ``closure``; its unknowns start at ``o``, and ``dofs`` maps each element's
+    shape functions to them (default :func:`_dofs`: continuous at every node)."""
+    dofs = (_dofs(mesh.elements, p) if dofs is None else dofs) + o
     rho = _tip_rho(mesh)
     own = pts.take(rows)
     dshape = leg.legder(_shape_coefficients(p), axis=0)
@@ -221,7 +223,7 @@ def _own(a1, a0, mesh: CrackMesh, pts: Points, rows: np.ndarray, closure: int, o
         sel = rows[own.element == e]
         _, dv = _enrichment_values(pts.r[sel], rho)
         a1[sel, o + size - 2 + side] += dv if side == 0 else -dv
-    _transforms(a0, mesh, own, rows, 0.0, o, size, p)
+    _transforms(a0, mesh, own, rows, 0.0, o, size, p, dofs - o)
     # the closure int phi = 0: hats integrate to h, the first bubble (P_2 - P_0) to -2h,
     # each enrichment to -rho^2/4
     for e in range(mesh.elements):
@@ -232,12 +234,15 @@ def _own(a1, a0, mesh: CrackMesh, pts: Points, rows: np.ndarray, closure: int, o
     a0[closure, o + size - 2:o + size] += -0.25 * rho * rho
 
 
-def _transforms(a0, mesh: CrackMesh, pts: Points, rows: np.ndarray, shift: float, o: int, size: int, p: int) -> None:
+def _transforms(a0, mesh: CrackMesh, pts: Points, rows: np.ndarray, shift: float, o: int, size: int, p: int,
+                dofs: np.ndarray | None = None) -> None:
     """The transforms of ``mesh`` (shifted by ``shift``) at the points ``pts`` (matrix ``rows``)."""
-    dofs = _dofs(mesh.elements, p) + o
+    dofs = (_dofs(mesh.elements, p) if dofs is None else dofs) + o
     block = _transform_block(pts, mesh, shift, p)
-    for e in range(mesh.elements):
-        a0[np.ix_(rows, dofs[e])] += block[:, e, :]
+    # slot by slot (each slot's unknowns are distinct across the elements); slot 1 (an element's right
+    # vertex) before slot 0 (the next one's left vertex) adds to a shared vertex in element order
+    for k in (1, 0, *range(2, p + 1)):
+        a0[np.ix_(rows, dofs[:, k])] += block[:, :, k]
     rho = _tip_rho(mesh)
     for side in (0, 1):
         tip = (mesh.anchor[0] if side == 0 else mesh.anchor[-1]) + shift

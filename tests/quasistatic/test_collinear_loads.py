@@ -22,6 +22,8 @@ import pytest
 
 from quasistatic.collinear import solve_collinear
 from quasistatic.loads import Patch, Profile, Wedge
+from quasistatic.methods import collinear_hpload
+from quasistatic.models.cracks import collinear
 from quasistatic.models.line_loads import LineLoad, from_pattern
 
 NU = 0.3
@@ -152,10 +154,10 @@ def test_a_force_on_no_face_loads_nothing_and_an_unloaded_crack_still_feels_its_
 
 def test_what_is_not_solved_under_a_face_load_is_refused():
     load = from_pattern(Wedge(position=0.2), CENTRES)
-    with pytest.raises(ValueError, match="model 'lefm' only"):
-        solve_collinear("constant", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=0.0, gamma0=0.05, load=load)
-    with pytest.raises(ValueError, match="periodic row"):
-        solve_collinear("lefm", centres=CENTRES, half_lengths=HALVES, period=8.0, nu=NU, sigma=0.0, load=load)
+    for model, gamma0 in (("lefm", 0.0), ("constant", 0.05)):
+        with pytest.raises(ValueError, match="periodic row"):
+            solve_collinear(model, centres=CENTRES, half_lengths=HALVES, period=8.0, nu=NU, sigma=0.0, gamma0=gamma0,
+                            load=load)
     with pytest.raises(ValueError, match="not two of them"):
         solve_collinear("lefm", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=1.0, load=load)
     sol = loaded(load)
@@ -163,3 +165,73 @@ def test_what_is_not_solved_under_a_face_load_is_refused():
         with pytest.raises(ValueError, match="not built"):
             call()
     assert math.isfinite(sol.tips[0].energy_release_rate)
+
+
+# ------------------------------------------------------------------ constant tension (Q20)-(Q21)
+GAMMA0 = 0.05
+
+
+def tension(load, ends=ENDS, tol=1e-10, **kw):
+    return solve_collinear("constant", centres=[(lo + hi) / 2 for lo, hi in ends],
+                           half_lengths=[(hi - lo) / 2 for lo, hi in ends], nu=NU, sigma=0.0, gamma0=GAMMA0,
+                           load=load, tol=tol, **kw)
+
+
+def test_tension_under_a_pressure_on_every_face_is_the_far_field():
+    """The same meshes (no breakpoint on the faces) and right side; the own blocks are assembled here,
+    not scaled from the cached unit crack, so they agree to rounding."""
+    sol = tension(from_pattern(Patch(extent=5.0), CENTRES))
+    ref = solve_collinear("constant", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=1.0, gamma0=GAMMA0, tol=1e-10)
+    np.testing.assert_allclose([t.tip_slope for t in sol.tips], [t.tip_slope for t in ref.tips], rtol=1e-13)
+
+
+@pytest.mark.parametrize("pattern", [Wedge(position=0.3), Profile(x=(0.0, 0.4, 0.9), p=(1.0, 1.0, -0.5))])
+def test_one_tensioned_crack_is_the_single_cracks_symmetric_hp_solve(pattern):
+    """The whole crack with its breakpoints on both halves against :mod:`quasistatic.methods.hpload`'s
+    half crack (symmetry, its own mesh and degrees), each within its estimate."""
+    from quasistatic import solve
+    sol = tension(from_pattern(pattern, [0.0]), [(-1.0, 1.0)])
+    one = solve("constant", nu=NU, sigma=1.0, gamma0=GAMMA0, load=pattern, tol=1e-10)
+    for t in sol.tips:
+        bound = t.energy_release_rate_error + one.error_estimates["energy_release_rate"]
+        assert abs(t.energy_release_rate - one.energy_release_rate) <= bound
+        assert abs(t.energy_release_rate - one.energy_release_rate) < 1e-9 * one.energy_release_rate
+    x = np.array([-0.9, -0.35, 0.1, 0.6])
+    np.testing.assert_allclose(sol.opening(0, x), one.opening(np.abs(x)), rtol=1e-8)
+
+
+def test_tension_obeys_betti_across_the_ligament_and_carries_each_force_by_the_strings():
+    x1, x2 = -1.2, 1.9
+    at2 = tension(LineLoad(((x1, 1.0),), ())).opening(1, np.array([x2]))[0]
+    sol = tension(LineLoad(((x2, 1.0),), ()))
+    assert at2 == pytest.approx(sol.opening(0, np.array([x1]))[0], rel=1e-9)
+    # (C1): gamma0 [phi] = -P across the force, and the opening is finite there
+    jump = sol.slope(1, np.array([x2 + 1e-13]))[0] - sol.slope(1, np.array([x2 - 1e-13]))[0]
+    assert GAMMA0 * jump == pytest.approx(-1.0, rel=1e-9)
+    assert np.isfinite(sol.opening(1, np.array([x2]))).all()
+
+
+def test_each_tensioned_tips_g_is_the_compliance_of_its_own_advance_under_wedges():
+    """(Q21): ``G_T = gamma0 phi_T^2`` (E3) against ``(1/2) dW/dl_T``, ``W = sum_f 2 P u2(x_f)`` at fixed
+    forces (docs/loads_constant.md (C5)), by Richardson's central differences."""
+    load = from_pattern(Wedge(position=0.3), CENTRES)
+    tip = (0, 1)
+    g = tension(load, tol=1e-9).tips[1].energy_release_rate
+
+    def work(ends):                      # one solve at degree 16 (G to about 1e-10 here)
+        geometry = collinear([(lo + hi) / 2 for lo, hi in ends], [(hi - lo) / 2 for lo, hi in ends])
+        rep, _ = collinear_hpload.solve(geometry, 16, GAMMA0, 1.0 / (2.0 * (1.0 - NU**2)), load)
+        return sum(2.0 * p * rep.opening(0 if x < 0 else 1, np.array([x]))[0] for x, p in load.forces)
+    d = lambda h: (work(moved(tip, h)) - work(moved(tip, -h))) / (2 * h)
+    assert 0.5 * (4 * d(5e-4) - d(1e-3)) / 3 == pytest.approx(g, rel=1e-7)
+
+
+@pytest.mark.parametrize("model", ["lefm", "constant"])
+def test_a_mirror_symmetric_wedged_pair_has_mirror_symmetric_tips(model):
+    """Forces at the cracks' centres ``-1.3`` and ``1.3`` (where ``x - left`` rounds past the centre node;
+    a breakpoint there once lost its grading on one side): the outer tips agree, and so do the inner."""
+    load = from_pattern(Wedge(position=0.0), [-1.3, 1.3])
+    g = [t.energy_release_rate for t in (tension(load, [(-2.3, -0.3), (0.3, 2.3)], tol=1e-8) if model == "constant"
+                                        else loaded(load, [(-2.3, -0.3), (0.3, 2.3)], tol=1e-10)).tips]
+    assert g[0] == pytest.approx(g[3], rel=1e-9) and g[1] == pytest.approx(g[2], rel=1e-9)
+    assert g[1] > g[0]                                  # the inner tips are amplified

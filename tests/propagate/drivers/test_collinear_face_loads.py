@@ -81,6 +81,30 @@ def test_every_rows_release_rates_are_a_direct_solve_of_the_physical_forces():
         np.testing.assert_allclose(got, want, rtol=1e-8)
 
 
+def test_tensioned_rows_are_direct_solves_of_the_physical_forces():
+    """Constant tension ``gamma0 = 0.02 E L`` (``L = 1.2``) on the wedged pair: the rows' ``G`` are
+    ``E L gamma0* phi*^2`` of a direct solve at the row's tips, ``gamma0* = gamma0/(E L)``."""
+    text = scene(stop=0.13, steps=2).replace("[criterion]", "[surface]\nmodel = \"constant\"\ngamma0 = 0.048\n[criterion]")
+    text = text.replace('kind = "griffith"', 'kind = "energy"\nrho_Gc = 0.0').replace("[output]", "[numerics]\ntol = 1e-4\n[output]")
+    hist = simulate(parse_scene(text.replace("max_half_length = 3.0", "max_half_length = 3.0\nmax_steps = 3")))
+    length, gamma0 = 1.2, 0.048 / (E * 1.2)
+    assert np.asarray(hist.steps["advances"])[-1] > 0                   # the last row is a grown configuration
+    for i in (1, len(hist) - 1):
+        load = float(hist.steps["load"][i])
+        tips = np.asarray(hist.steps["tip_position"][i])
+        pos = tips[np.asarray(hist.steps["tip_active"][i]) == 1] / length
+        ends = list(zip(pos[0::2], pos[1::2], strict=True))
+        forces = tuple((c / length, 0.5 * load / (E * length)) for c0 in (-1.3, 1.5) for c in (c0 - 0.3, c0 + 0.3))
+        sol = solve_collinear("constant", centres=[(lo + hi) / 2 for lo, hi in ends],
+                              half_lengths=[(hi - lo) / 2 for lo, hi in ends], nu=NU, sigma=0.0, gamma0=gamma0,
+                              load=LineLoad(forces, ()), tol=1e-8)
+        want = np.array([E * length * t.energy_release_rate for t in sol.tips])
+        got = np.asarray(hist.steps["tip_release_rate"][i])[np.asarray(hist.steps["tip_active"][i]) == 1]
+        errors = np.asarray(hist.steps["tip_error"][i])[np.asarray(hist.steps["tip_active"][i]) == 1]
+        assert np.all(errors < 1e-4)
+        assert np.all(np.abs(got / want - 1.0) <= errors + 1e-8)         # within the rows' own estimates
+
+
 def test_a_far_wedged_pair_grows_stably_along_irwins_closed_form():
     """Far apart (centres 2000 apart) each crack is Irwin's: ``K = F/sqrt(pi a)`` for ``F`` at its centre,
     so the critical load ``sqrt(pi a E R/(1 - nu^2))`` rises with ``a`` and growth is stable: at every
@@ -142,8 +166,6 @@ def test_a_cut_wedged_history_resumes_bit_for_bit(tmp_path):
 
 
 @pytest.mark.parametrize("change, needle", [
-    (lambda s: s.replace("[criterion]", "[surface]\nmodel = \"constant\"\ngamma0 = 0.01\n[criterion]")
-     .replace('kind = "griffith"', 'kind = "energy"\nrho_Gc = 0.0'), 'with surface.model = "lefm" only'),
     (lambda s: s.replace("position = 0.3", "position = 1.0"), "below the smallest crack a0 = 1"),
     (lambda s: s.replace("[cracks]\nda = 0.05", "[cracks]\nda = 0.05\nperiod = 8.0"), "periodic row"),
 ])

@@ -1,0 +1,217 @@
+"""Constant surface tension on several cracks of one line under face loads fixed in the body, by hp
+collocation on meshes graded to every tip and to the load's breakpoints (issues 26 and 27;
+docs/collinear_loads.md, (Q20)-(Q21)).
+
+The equation on crack ``k`` is (Q0) with the load on its right, ``gamma0 phi' + zeta1 sum_m H_m[phi_m]
+= -p(x) - sum_f P_f delta(x - x_f)``.  Its local behaviour at a breakpoint is the single crack's
+(docs/loads_constant.md (C1)-(C4)), which does not use the symmetry: at a force the string carries
+it, ``gamma0 [phi] = -P`` (C1), with ``(x - x_f) ln|x - x_f|`` on both sides; at a pressure jump
+``(x - c)^2 ln|x - c|``; at a kink one order milder.  So, as in :mod:`quasistatic.methods.hpload`:
+
+* each crack's mesh is :func:`quasistatic.methods.collinear_hp.crack_mesh` (both halves graded to
+  their tips) with every breakpoint on its faces added as a node, and on both sides of it nodes
+  graded geometrically toward it from half the gap to its neighbours, down to ``FORCE_DEPTH``,
+  ``JUMP_DEPTH`` or ``KINK_DEPTH`` of that width;
+* at a force ``phi`` has two vertex unknowns and the jump condition (C1) is one more equation;
+* every node is kept as a distance from its own half's tip, so that the tip elements keep their digits.
+
+Everything else is :mod:`~quasistatic.methods.collinear_hp`'s: the degree ``p`` on every element, the
+tip enrichments, the closure ``int phi = 0`` per crack, and the transforms by Legendre functions of
+the second kind, now with the loaded meshes' own unknowns.  The far field's right side is replaced by
+``-p`` at the collocation points.  A periodic row is not taken.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..models.cracks import Collinear, Crack
+from ..models.line_loads import LineLoad
+from ..numerics.linalg import FactoredSystem, equilibrated, solve_equilibrated
+from .collinear_hp import (
+    Assembly,
+    CrackMesh,
+    HpCracks,
+    _collocation,
+    _own,
+    _transforms,
+    crack_mesh,
+)
+from .hp import levels_for, tip_distances
+from .hpload import FORCE_DEPTH, JUMP_DEPTH, KINK_DEPTH, MERGE, RATIO
+
+DEPTHS = {"force": FORCE_DEPTH, "jump": JUMP_DEPTH, "kink": KINK_DEPTH}
+
+
+def breakpoints(crack: Crack, load: LineLoad) -> list[tuple[float, str, float]]:
+    """``(x, kind, P)`` of the load's breakpoints strictly inside ``crack``, left to right: point
+    forces (``P`` their force), and the pieces' ends where the pressure jumps or its slope does."""
+    out = {x: ("force", p) for x, p in load.forces if crack.left < x < crack.right and p}
+    ends = {v for lo, hi, _, _ in load.pieces for v in (lo, hi) if crack.left < v < crack.right}
+    for x in ends:
+        if x in out:
+            continue
+        sides = [_one_side(load, x, from_left) for from_left in (True, False)]
+        if sides[0][0] != sides[1][0]:
+            out[x] = ("jump", 0.0)
+        elif sides[0][1] != sides[1][1]:
+            out[x] = ("kink", 0.0)
+    return [(x, kind, p) for x, (kind, p) in sorted(out.items())]
+
+
+def _one_side(load: LineLoad, x: float, from_left: bool) -> tuple[float, float]:
+    """The pressure and its slope at ``x`` from the left (the pieces with ``lo < x <= hi``) or the right."""
+    value = slope = 0.0
+    for lo, hi, p_lo, p_hi in load.pieces:
+        if (lo < x <= hi) if from_left else (lo <= x < hi):
+            s = (p_hi - p_lo) / (hi - lo)
+            value, slope = value + p_lo + s * (x - lo), slope + s
+    return value, slope
+
+
+@dataclass(frozen=True)
+class LoadedMesh:
+    """One crack's mesh (a :class:`~quasistatic.methods.collinear_hp.CrackMesh`), its nodes as
+    distances from the left and the right tip (each half ascending from its tip, the centre in both),
+    and ``(node, P)`` of its forces (nodes numbered left to right, 0 the left tip)."""
+
+    mesh: CrackMesh
+    left: np.ndarray
+    right: np.ndarray
+    forces: tuple
+
+
+def loaded_mesh(crack: Crack, levels: int, breaks: list) -> LoadedMesh:
+    """The tip grading of :func:`~quasistatic.methods.collinear_hp.crack_mesh` on ``levels`` levels,
+    the breakpoints ``breaks`` and the gradings toward them (module docstring)."""
+    a = crack.half_length
+    halves = [set(a * tip_distances(levels)), set(a * tip_distances(levels))]       # from the left, right tip
+
+    def to_half(x: float) -> tuple[int, float]:
+        """The half and the distance from its tip; within ``MERGE a`` of a tip grading's node (the
+        centre among them), that node."""
+        h, d = (0, x - crack.left) if x <= crack.centre else (1, crack.right - x)
+        near = min(halves[h], key=lambda n: abs(n - d))
+        return (h, near) if abs(near - d) <= MERGE * a else (h, d)
+
+    for x, _, _ in breaks:
+        h, d = to_half(x)
+        halves[h].add(d)
+    base = np.array(sorted([crack.left + d for d in halves[0]] + [crack.right - d for d in halves[1] if d < a]))
+    for x, kind, _ in breaks:
+        h, d = to_half(x)
+        j = int(np.argmin(np.abs(base - (crack.left + d if h == 0 else crack.right - d))))
+        for side, neighbour in ((-1.0, j - 1), (1.0, j + 1)):
+            width = 0.5 * abs(base[neighbour] - x)
+            steps = np.arange(int(np.ceil(np.log(DEPTHS[kind]) / np.log(RATIO))) + 1)
+            toward_tip = side < 0.0 if h == 0 else side > 0.0               # the side nearer this half's tip
+            graded = d + (-1.0 if toward_tip else 1.0) * width * RATIO**steps
+            halves[h].update(graded[graded <= a])
+            halves[1 - h].update(2.0 * a - graded[graded > a])              # past the centre: the other half
+    cleaned = []
+    for half in halves:
+        d = np.array(sorted(half))
+        keep = np.concatenate([[True], np.diff(d) > MERGE * a])
+        d = d[keep]
+        d[0], d[-1] = 0.0, a
+        cleaned.append(d)
+    dl, dr = cleaned
+    mesh = _mesh_of(crack, dl, dr, levels)
+    nodes_x = np.concatenate([crack.left + dl, (crack.right - dr[::-1])[1:]])
+    forces = tuple((int(np.argmin(np.abs(nodes_x - x))), p) for x, kind, p in breaks if kind == "force")
+    return LoadedMesh(mesh, dl, dr, forces)
+
+
+def _mesh_of(crack: Crack, dl: np.ndarray, dr: np.ndarray, levels: int) -> CrackMesh:
+    """Elements left to right: the left half's from its tip distances ``dl``, the right half's from ``dr``."""
+    if dl.size == dr.size and np.array_equal(dl, dr) and np.array_equal(dl, crack.half_length * tip_distances(levels)[::-1]):
+        return crack_mesh(crack.left, crack.right, levels)             # no breakpoint: today's mesh, bit for bit
+    dist = dr[::-1]
+    nl, nr = dl.size - 1, dr.size - 1
+    return CrackMesh(anchor=np.concatenate([np.full(nl, crack.left), np.full(nr, crack.right)]),
+                     toward=np.concatenate([np.ones(nl), -np.ones(nr)]),
+                     dm=np.concatenate([0.5 * (dl[:-1] + dl[1:]), 0.5 * (dist[:-1] + dist[1:])]),
+                     h=np.concatenate([0.5 * (dl[1:] - dl[:-1]), 0.5 * (dist[:-1] - dist[1:])]), levels=levels)
+
+
+def _dofs(elements: int, p: int, forces: tuple) -> tuple[np.ndarray, list]:
+    """Each element's shape functions -> the crack's unknowns: vertices ``0..elements``, one more
+    vertex per force (the right-hand limit at its node), the bubbles, the two tips' enrichments last;
+    and per force ``(left unknown, right unknown, P)``."""
+    out = np.empty((elements, p + 1), dtype=int)
+    out[:, 0] = np.arange(elements)
+    out[:, 1] = np.arange(1, elements + 1)
+    jumps = []
+    for f, (node, force) in enumerate(forces):
+        out[node, 0] = elements + 1 + f
+        jumps.append((node, elements + 1 + f, force))
+    first = elements + 1 + len(forces)
+    out[:, 2:] = first + np.arange(elements)[:, None] * (p - 1) + np.arange(p - 1)[None, :]
+    return out, jumps
+
+
+def assemble(cracks: Collinear, p: int, eps: float, load: LineLoad) -> tuple[Assembly, np.ndarray, list]:
+    """``(assembly, rhs, loaded meshes)``: ``(gamma0 A1 + zeta1 A0) c = rhs`` with rows the
+    collocation points of every crack, then the closures, then the forces' jump conditions (C1) (rows
+    of ``A1``: ``gamma0`` times a jump)."""
+    meshes = []
+    for k, c in enumerate(cracks.cracks):
+        near = min(eps, *cracks.tip_gaps(k))
+        meshes.append(loaded_mesh(c, levels_for(near / c.half_length), breakpoints(c, load)))
+    dofs_of, jumps_of = zip(*(_dofs(m.mesh.elements, p, m.forces) for m in meshes), strict=True)
+    sizes = [m.mesh.elements * p + 3 + len(m.forces) for m in meshes]
+    offsets = np.concatenate([[0], np.cumsum(sizes)])
+    n = int(offsets[-1])
+    pts = _collocation([m.mesh for m in meshes], p)
+    nc = pts.r.size
+    a1, a0 = np.zeros((n, n)), np.zeros((n, n))
+    rhs = np.zeros(n)
+    rhs[:nc] = -load.pressure(pts.x)
+    everywhere = np.arange(nc)
+    row = nc + cracks.count
+    for m, lm in enumerate(meshes):
+        o, size = int(offsets[m]), sizes[m]
+        mine = np.nonzero(pts.crack == m)[0]
+        _own(a1, a0, lm.mesh, pts, mine, nc + m, o, size, p, dofs_of[m])
+        others = everywhere[pts.crack != m]
+        if others.size:
+            _transforms(a0, lm.mesh, pts.take(others), others, 0.0, o, size, p, dofs_of[m])
+        for node, right, force in jumps_of[m]:
+            a1[row, o + right] += 1.0
+            a1[row, o + node] -= 1.0                               # the left element's right vertex
+            rhs[row] = -force
+            row += 1
+    return Assembly(a1, a0, [lm.mesh for lm in meshes], offsets, list(dofs_of), pts), rhs, meshes
+
+
+class LoadedHpCracks(HpCracks):
+    """:class:`~quasistatic.methods.collinear_hp.HpCracks` on the loaded meshes: a point finds its
+    element among its half's own tip distances."""
+
+    def __init__(self, cracks: Collinear, asm: Assembly, raw: np.ndarray, p: int, meshes: list):
+        super().__init__(cracks, asm, raw, p)
+        self._halves = [(m.left, m.right) for m in meshes]
+
+    def _locate(self, k: int, x: np.ndarray) -> tuple:
+        mesh, c = self._meshes[k], self.cracks.cracks[k]
+        dl, dr = self._halves[k]
+        x = np.asarray(x, float).ravel()
+        right = x > c.centre
+        r = np.where(right, c.right - x, x - c.left)
+        jl = np.clip(np.searchsorted(dl, r, side="right") - 1, 0, dl.size - 2)
+        jr = np.clip(np.searchsorted(dr, r, side="right") - 1, 0, dr.size - 2)
+        e = np.where(right, mesh.elements - 1 - jr, jl)
+        s = (x - mesh.middle[e]) / mesh.h[e]
+        return e, s, r, right
+
+
+def solve(cracks: Collinear, p: int, gamma0: float, zeta1: float,
+          load: LineLoad) -> tuple[LoadedHpCracks, FactoredSystem]:
+    """(Q20) on every crack at degree ``p`` under ``load`` (per unit factor, scaled)."""
+    if cracks.period is not None:
+        raise ValueError("a face load on a periodic row is not solved (the far field only)")
+    asm, rhs, meshes = assemble(cracks, p, gamma0 / zeta1, load)
+    system = equilibrated(gamma0 * asm.a1 + zeta1 * asm.a0)
+    return LoadedHpCracks(cracks, asm, solve_equilibrated(system, rhs), p, meshes), system
