@@ -403,6 +403,43 @@ def collinear_solves(counts=(1, 2, 4, 8), tol: float = 1e-8) -> list[dict]:
     return rows
 
 
+#: the fine resolutions the face-load rows' errors are measured against (terms per crack; hp degree)
+FACE_LOAD_REFERENCES = {"lefm": 1024, "constant": 28}
+
+
+def collinear_face_loads(tol: float = 1e-8, repeats: int = 3, models: tuple = ("lefm", "constant")) -> list[dict]:
+    """Two cracks (centres -1.5 and 1.6, half-lengths 1 and 0.8, ``nu = 0.3``) under face loads fixed in
+    the body (docs/collinear_loads.md): wedge forces at each centre +- 0.3, a pressure on
+    ``|x - c_k| < 0.5``, and for LEFM a profile about ``x = 0``; time over the far field's by the same
+    model at the same ``tol`` (warm medians), the resolution the tol loop settles on, the largest tip
+    ``G`` estimate and its error against a solve at a fixed fine resolution (:data:`FACE_LOAD_REFERENCES`)."""
+    from quasistatic.collinear import solve_collinear
+    from quasistatic.loads import Patch, Profile, Wedge
+    from quasistatic.models.line_loads import from_pattern
+    centres, halves = [-1.5, 1.6], [1.0, 0.8]
+    patterns = {"wedge forces at c_k +- 0.3": Wedge(position=0.3), "a pressure on |x - c_k| < 0.5": Patch(extent=0.5),
+                "a profile about x = 0": Profile(x=(0.0, 0.7, 1.4, 3.0), p=(1.0, 0.2, 1.3, -0.4))}
+    rows = []
+    for model, gamma0 in (m for m in (("lefm", 0.0), ("constant", 0.05)) if m[0] in models):
+        kw = {"centres": centres, "half_lengths": halves, "nu": 0.3, "gamma0": gamma0}
+        remote = (lambda kw=kw, m=model: solve_collinear(m, sigma=1.0, tol=tol, **kw))
+        remote()
+        base = _median_time(remote, repeats)
+        for name, pattern in patterns.items():
+            if model == "constant" and name.startswith("a profile"):
+                continue
+            load = from_pattern(pattern, centres)
+            call = (lambda kw=kw, m=model, load=load: solve_collinear(m, sigma=0.0, load=load, tol=tol, **kw))
+            sol = call()
+            t = _median_time(call, repeats)
+            fine = solve_collinear(model, sigma=0.0, load=load, tol=None, resolution=FACE_LOAD_REFERENCES[model], **kw)
+            error = max(abs(a.energy_release_rate / b.energy_release_rate - 1.0) for a, b in zip(sol.tips, fine.tips, strict=True))
+            estimate = max(t_.energy_release_rate_error / t_.energy_release_rate for t_ in sol.tips)
+            rows.append({"model": model, "load": name, "tol": tol, "warm_s": t, "ratio": t / base,
+                         "resolution": sol.resolution, "error": error, "estimate": estimate})
+    return rows
+
+
 _DYNAMIC_CRACKS = """
 name = "bench_cracks_in_time"
 [material]
@@ -624,7 +661,8 @@ def run_costs() -> dict:
     # BLAS rows leave the machine noisier for a while after them
     solve_rows, small = solve_overhead(), small_surface()
     return {"solve_overhead": solve_rows, "small_surface": small, "face_loads": face_load_solves(),
-            "field": field_grid(), "series_ahead": series_stress_ahead(), "collinear": collinear_solves(), "collinear_dynamics": collinear_dynamics(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(), "write_scaling": history_write_scaling(),
+            "field": field_grid(), "series_ahead": series_stress_ahead(), "collinear": collinear_solves(),
+            "collinear_face_loads": collinear_face_loads(), "collinear_dynamics": collinear_dynamics(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(), "write_scaling": history_write_scaling(),
             "numba": numba_gains(),
             "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
             "cli": cli_solve_wall()}
@@ -692,6 +730,10 @@ def markdown(c: dict) -> str:
         lines.append(f"| {r['model']}, {what}, tol {r['tol']:g}: time / one crack's by the same method | "
                      f"{r['ratio']:.1f}x{tail}; {r['over_solve']:.1f}x the symmetric single-crack `solve` "
                      f"({1e3 * r['warm_s']:.1f} ms, resolution {r['resolution']}) |")
+    for r in c.get("collinear_face_loads", []):
+        lines.append(f"| {r['model']}, two cracks under {r['load']}, tol {r['tol']:g}: time / the far field's | "
+                     f"{r['ratio']:.1f}x ({1e3 * r['warm_s']:.1f} ms, resolution {r['resolution']}; G's error "
+                     f"{r['error']:.0e} against a fine solve, estimate {r['estimate']:.0e}) |")
     for r in c.get("interpolated_growth", []):
         lines.append(f"| quasi-static run of {r['steps']} steps (runs/nano_energy.toml, {r['increments']} increments): "
                      f"tip states interpolated in a / solved at every a | {r['interpolated_s']:.2f} s / "

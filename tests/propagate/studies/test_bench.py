@@ -34,6 +34,19 @@ def test_the_collinear_rows_measure_each_count_and_the_row_and_render():
     assert "constant, 2 cracks on one line" in text and "a periodic row (period 3)" in text
 
 
+def test_the_collinear_face_load_rows_meet_their_tol_within_the_estimate_and_render():
+    """`propagate bench`'s rows for two cracks under face loads (docs/collinear_loads.md): each solve's
+    error against the fine reference is within its estimate (measured; the times are not tested)."""
+    from propagate.studies.bench_costs import collinear_face_loads, markdown
+    rows = collinear_face_loads(tol=1e-6, repeats=1, models=("lefm",))
+    assert [r["load"] for r in rows] == ["wedge forces at c_k +- 0.3", "a pressure on |x - c_k| < 0.5",
+                                         "a profile about x = 0"]
+    for r in rows:
+        assert r["error"] <= r["estimate"] + 1e-14 and r["estimate"] < 1e-6 and r["warm_s"] > 0, r
+    text = markdown({**_empty_costs(), "collinear_face_loads": rows})
+    assert "| lefm, two cracks under wedge forces at c_k +- 0.3, tol 1e-06: time / the far field's |" in text
+
+
 def test_the_memory_rows_run_both_drivers_to_the_row_counts_asked_and_render():
     """`propagate bench`'s long-run memory rows (issue 29, item 2): a quasi-static and a dynamic
     run per count, each of about that many rows; the figures are measured, not asserted."""
