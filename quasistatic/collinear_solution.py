@@ -7,6 +7,7 @@ units of ``E``; ``K`` in ``E sqrt(L)``, ``G`` in ``E L``.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -18,6 +19,8 @@ from .models.lefm import irwin_flux
 from .residual import off_interval, principal_value
 
 SIDES = ("left", "right")
+#: Gauss-Legendre points per piece of a face load's work (:meth:`CollinearSolution.conjugate_displacement`)
+WORK_POINTS = 96
 
 
 def tip_key(quantity: str, crack: int, side: int) -> str:
@@ -92,6 +95,15 @@ class CollinearSolution:
     def crack_volume(self, crack: int) -> float:
         """``Delta V = int [u2] dx`` of one crack (both faces), units of ``L^2``."""
         return self.rep.crack_volume(crack)
+
+    def conjugate_displacement(self, crack: int) -> float:
+        """``D`` of one crack, the work conjugate of the load factor: the far field's (and the
+        pressures') crack volume, or under a face load ``int p [u2] dx + sum_f P_f [u2](x_f)`` over its
+        faces, per unit factor (docs/collinear_loads.md (Q22)): ``W = F D``.  LEFM's opening at a force
+        is regularised (Q22); the pieces are integrated by :data:`WORK_POINTS`-point Gauss-Legendre
+        between the tips and the load's breakpoints, in ``x = lo + (hi - lo)(1 - cos phi)/2`` (which
+        smooths the tips' square roots and the breakpoints' logarithms)."""
+        return conjugate_displacement(self.rep, self.model, self.face_load, crack)
 
     def profile(self, crack: int, points: int = 201) -> tuple[np.ndarray, np.ndarray]:
         """``(x, u2)`` of one crack on points clustered toward both tips (``x = c + a cos theta``)."""
@@ -286,3 +298,24 @@ def constant_tip_values(rep, gamma0: float) -> dict:
         out[tip_key("phi", k, side)] = phi
         out[tip_key("G", k, side)] = gamma0 * phi * phi
     return out
+
+
+def conjugate_displacement(rep, model: str, load, crack: int) -> float:
+    """:meth:`CollinearSolution.conjugate_displacement` of the representation ``rep`` (also at one
+    fixed resolution, without a solution around it)."""
+    if load is None:
+        return rep.crack_volume(crack)
+    c = rep.cracks.cracks[crack]
+    share = load.on(c)
+    if share.forces:
+        opened = (rep.force_openings(crack) if model == "lefm" else
+                  [float(rep.opening(crack, np.array([c.centre + c.half_length * t]))[0]) for t, _ in share.forces])
+        return float(sum(2.0 * p * u for (_, p), u in zip(share.forces, opened, strict=True)))
+    g, w = np.polynomial.legendre.leggauss(WORK_POINTS)
+    phi = 0.5 * math.pi * (g + 1.0)
+    cuts = sorted({c.left, c.right} | {b for b in load.breakpoints() if c.left < b < c.right})
+    total = 0.0
+    for lo, hi in itertools.pairwise(cuts):
+        x = lo + (hi - lo) * 0.5 * (1.0 - np.cos(phi))
+        total += float(np.sum(w * (hi - lo) * 0.25 * math.pi * np.sin(phi) * load.pressure(x) * rep.opening(crack, x)))
+    return 2.0 * total

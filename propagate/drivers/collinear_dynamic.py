@@ -27,7 +27,8 @@ quasi-static loop, and the integration goes on), a row's ligament across its per
 
 Energy budget of the body: ``work - stored = surface + kinetic + kinetic_surface + radiated + dissipated
 + coalescence`` with ``work = sigma Delta V - int Delta V dsigma`` and ``stored = sigma Delta V / 2`` from the
-cracks' volumes, the right-hand side from the tips' motion and their ``G`` (``kinetic = sum m v_i^2 / 2``):
+cracks' volumes (under a face load, ``Delta V`` is the load's work conjugate ``D``, docs/collinear_loads.md
+(Q22), and ``sigma`` its factor), the right-hand side from the tips' motion and their ``G`` (``kinetic = sum m v_i^2 / 2``):
 the residual checks each tip's ``G`` (Q6) against the volumes along the run.  ``coalescence`` is what
 cutting the ligaments released at fixed load, ``(sigma/2) d(Delta V)`` at each merge (for LEFM it falls
 only like ``1/ln(a/g)`` with the coalescence gap ``g``, docs/collinear.md, "Coalescence"), and the
@@ -120,7 +121,7 @@ class CollinearDynamicSimulation:
                        speed=np.zeros(2 * n))
         s0 = self.load(st.t)
         state = self.tips.state(self.ends(st))
-        st.q = 0.5 * (s0 / self.scene.E) * s0 * float(state.volume1.sum())     # as if loaded from zero
+        st.q = 0.5 * (s0 / self.scene.E) * s0 * float(state.conjugate1.sum())     # as if loaded from zero
         return st
 
     def ends(self, st: TipsState, pos=None) -> list[tuple[float, float]]:
@@ -131,11 +132,12 @@ class CollinearDynamicSimulation:
         return [s for pair in st.cracks for s in pair]
 
     def _forces(self, st: TipsState, pos, sigma: float, resolution: int | None):
-        """``(G per tip, Delta V)`` at the positions ``pos`` (slots), load ``sigma``."""
+        """``(G per tip, D)`` at the positions ``pos`` (slots), load ``sigma``: ``D`` the load's work
+        conjugate, the cracks' volume under the far field (``W = sigma D``)."""
         ends = self.ends(st, pos)
         if resolution is None:
             state = self.tips.state(ends)
-            g1, vol1 = state.g1, state.volume1
+            g1, vol1 = state.g1, state.conjugate1
         else:
             key = (tuple(ends), resolution)
             if key not in self._kept:
@@ -231,7 +233,7 @@ class CollinearDynamicSimulation:
         t_c = self._first_rising_to(sigma_c, st.t, t1)
         end = t1 if t_c is None else t_c
         s0, s1 = self.load(st.t), self.load(end)
-        st.q += 0.5 * float(state.volume1.sum()) * (s1 * s1 - s0 * s0) / self.scene.E    # Delta V = (s/E) V1
+        st.q += 0.5 * float(state.conjugate1.sum()) * (s1 * s1 - s0 * s0) / self.scene.E    # D = (s/E) D1
         st.t = float(end)
         if t_c is None:
             return True
@@ -239,7 +241,9 @@ class CollinearDynamicSimulation:
                     f"a tip's criterion holds at load {sigma_c:.10g}: the tips start to move")
         critical = state.critical_loads(self.resistance, self.scene.E)
         st.going = np.zeros(st.pos.size, dtype=bool)
-        st.going[self._slots(st)] = critical <= sigma_c * (1.0 + 1e-12)     # the tips whose G is R now
+        # the tips whose G is R now, and under a load held above it (from the start) every tip past it:
+        # a stopped tip's start event fires only as its G rises through R
+        st.going[self._slots(st)] = critical <= max(sigma_c, self.load(end)) * (1.0 + 1e-12)
         st.initiated, st.moving = True, True
         return False
 
@@ -385,7 +389,8 @@ class CollinearDynamicSimulation:
         v = st.speed[slots] if self.massive else np.where(st.going[slots], [mo.speed(gi) for gi in g], 0.0)
         n = 2 * self.layout.count
         row = slot_columns(state, st.cracks, st.pos, g, critical, v, state.volumes(sigma, sc.E), self.layout.count)
-        dv = float(np.nansum(row["crack_volume"]))
+        dv = (float(np.nansum(row["crack_volume"])) if self.tips.face_load is None
+              else (sigma / sc.E) * float(state.conjugate1.sum()))
         work, stored = sigma * dv - st.q, 0.5 * sigma * dv
         surface = self.resistance * float(st.travel.sum())
         kinetic = 0.5 * mo.tip_mass * float(np.sum(v * v))

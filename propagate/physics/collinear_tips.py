@@ -27,6 +27,9 @@ class CollinearState:
     g1: np.ndarray
     g_error: np.ndarray
     volume1: np.ndarray
+    #: per crack the load factor's work conjugate per unit factor over ``E`` (``W = F^2/E conjugate1``):
+    #: the volume under the far field, ``int p [u2] + sum P [u2](x_f)`` under a face load (Q22)
+    conjugate1: np.ndarray
     gaps: np.ndarray
     condition_number: float
     resolution: int
@@ -125,31 +128,40 @@ class CollinearTips:
                         for t in tips])
         gaps = np.array([t.gap_ahead * L for t in tips])
         volume1 = np.array([sol.crack_volume(k) * L * L for k in range(len(cracks))])
-        return CollinearState(tuple(cracks), g1, err, volume1, gaps, sol.condition_number, sol.resolution,
+        conjugate1 = (volume1 if self.face_load is None else
+                      np.array([sol.conjugate_displacement(k) * L * L for k in range(len(cracks))]))
+        return CollinearState(tuple(cracks), g1, err, volume1, conjugate1, gaps, sol.condition_number, sol.resolution,
                               tuple(sol.notes), sol, L)
 
     def rates(self, cracks, resolution: int) -> tuple[np.ndarray, np.ndarray]:
-        """``(g1 per tip, volume1 per crack)`` of the cracks ``[(left, right), ...]`` at one fixed
+        """``(g1 per tip, conjugate1 per crack)`` of the cracks ``[(left, right), ...]`` at one fixed
         ``resolution`` (one solve, no estimate): what the equations of motion evaluate between two
         output times, at the resolution the full solve at the interval's start settled on (whose
         estimate the row reports).  The geometry is not re-checked: the integrator's trial stages may
         bring two tips closer than any state it keeps (the coalescence event stops it first)."""
-        from quasistatic.collinear_solution import constant_tip_values, lefm_tip_values
-        from quasistatic.methods import collinear_hp, collinear_lefm
+        from quasistatic.collinear_solution import (
+            conjugate_displacement,
+            constant_tip_values,
+            lefm_tip_values,
+        )
+        from quasistatic.methods import collinear_hp, collinear_hpload, collinear_lefm
         from quasistatic.models.cracks import Collinear, Crack
         sc, L = self.scene, self.length
         period = None if sc.layout.period is None else sc.layout.period / L
         geometry = Collinear(tuple(Crack(0.5 * (lo + hi) / L, 0.5 * (hi - lo) / L) for lo, hi in cracks), period)
         zeta1 = 1.0 / (2.0 * (1.0 - sc.nu * sc.nu))
         ones = [1.0] * geometry.count
+        gamma0 = sc.gamma0 / (sc.E * L)
+        load = self.face_load
         if sc.model == "lefm":
-            rep, _ = collinear_lefm.solve(geometry, resolution, zeta1, ones)
+            rep, _ = (collinear_lefm.solve(geometry, resolution, zeta1, ones) if load is None else
+                      collinear_lefm.solve_loaded(geometry, resolution, zeta1, load, sc.nu))
             values = lefm_tip_values(rep, sc.nu)
         else:
-            gamma0 = sc.gamma0 / (sc.E * L)
-            rep, _ = collinear_hp.solve(geometry, resolution, gamma0, zeta1, ones)
+            rep, _ = (collinear_hp.solve(geometry, resolution, gamma0, zeta1, ones) if load is None else
+                      collinear_hpload.solve(geometry, resolution, gamma0, zeta1, load))
             values = constant_tip_values(rep, gamma0)
         self.solves += 1
         g1 = np.array([values[k] for k in values if k.startswith("G[")])
-        volume1 = np.array([rep.crack_volume(k) * L * L for k in range(geometry.count)])
-        return g1, volume1
+        conjugate1 = np.array([conjugate_displacement(rep, sc.model, load, k) * L * L for k in range(geometry.count)])
+        return g1, conjugate1

@@ -270,8 +270,8 @@ def _assemble(text: str, raw: dict, v: dict, entries: list | None = None, parts:
     body = sections.body_force(v, kind, notes)
     model = sections.model(surf, kind, v["criterion"], raw, v["numerics"], body, notes)
     sections.numerics(v["numerics"], model, surf)
-    pattern = sections.face_load(v, model, kind, dynamic)
     cracks = layout.layout(v, entries)
+    pattern = sections.face_load(v, model, kind, dynamic, several=cracks is not None)
     layout.check_supported(cracks, v, model, kind, dynamic, pattern, body)
     combined = None
     if parts is not None:

@@ -481,7 +481,7 @@ FACE_LOAD_MODELS = ("lefm", "constant", "curvature", "steigmann-ogden")
 PATTERN_KEYS = {"remote": (), "wedge": ("position",), "pressure": ("extent",), "profile": ("x", "p")}
 
 
-def face_load(v: dict, model: str, kind: str, dynamic: bool):
+def face_load(v: dict, model: str, kind: str, dynamic: bool, several: bool = False):
     """``load.pattern`` and its keys: the :class:`quasistatic.loads.FaceLoad` the load factor
     multiplies.  Patterns other than the far field are solved for LEFM (closed forms), the
     constant-tension model (:mod:`quasistatic.methods.hpload`) and, under pressures, the curvature
@@ -528,7 +528,7 @@ def face_load(v: dict, model: str, kind: str, dynamic: bool):
         fl.check(float(v["crack"]["a0"]))
     except ValueError as exc:
         raise SceneError(str(exc)) from None
-    if dynamic:
+    if dynamic and not several:        # several cracks solve at every evaluation: no interpolant in a
         _check_dynamic_breakpoints(fl, float(v["crack"]["a0"]), float(v["stop"]["max_half_length"]))
     return fl
 

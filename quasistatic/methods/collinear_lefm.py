@@ -217,6 +217,13 @@ class LoadedChebyshevCracks:
         c = self.cracks.cracks[k]
         return isolated_lefm.volume(self.shares[k], c.half_length, self.nu) + self.correction.crack_volume(k)
 
+    def force_openings(self, k: int) -> list[float]:
+        """``u2`` at each force on crack ``k`` (its share's order), regularised (Q22)."""
+        c, share = self.cracks.cracks[k], self.shares[k]
+        regular = isolated_lefm.regular_force_openings(share, c.half_length, self.nu)
+        at = np.array([c.centre + c.half_length * t for t, _ in share.forces])
+        return list(np.asarray(regular) + (self.correction.opening(k, at) if at.size else 0.0))
+
     def stress_intensity(self, k: int, side: int) -> float:
         c = self.cracks.cracks[k]
         return (isolated_lefm.stress_intensity(self.shares[k], c.half_length, side)

@@ -20,6 +20,8 @@ Plane strain, ``E = 1``: ``u2`` in units of ``L``, ``K`` of ``E sqrt(L)``, stres
   remaining integral ``int Phi cot((alpha + beta)/2) d beta`` is elementary (``Phi = -A t - B t^2/2``).
 * (Q16) the volume (both faces) by Betti against the far field: ``4 (1 - nu^2) [a^2 int p sqrt(1 - t^2) dt
   + a sum P sqrt(1 - t_f^2)]``.
+* (Q22) the opening at a force with its own logarithm removed, ``u2 + (2 (1 - nu^2)/pi) P log|x - x_f|``
+  as ``x -> x_f`` (``|x - x_f|`` in units of ``L``): ``G + log|x - x_f| -> 2 log sin(beta_f) + log(2 a)``.
 """
 
 from __future__ import annotations
@@ -188,3 +190,16 @@ def volume(load: LocalLoad, half_length: float, nu: float) -> float:
 def _sine_squared(big_a: float, big_b: float, b: float) -> float:
     """The antiderivative of ``(A + B cos beta) sin^2 beta``: ``A (beta/2 - sin(2 beta)/4) + B sin^3(beta)/3``."""
     return big_a * (0.5 * b - 0.25 * math.sin(2.0 * b)) + big_b * math.sin(b) ** 3 / 3.0
+
+
+def regular_force_openings(load: LocalLoad, half_length: float, nu: float) -> list[float]:
+    """(Q22): ``u2`` at each force of ``load`` with that force's own ``-(2 (1 - nu^2)/pi) P log|x - x_f|``
+    removed (the other forces and the pieces as they are): finite, and what it removes does not depend
+    on the crack, so it drops out of every difference of work along a run (docs/loads.md (L15))."""
+    out = []
+    for i, (t, p) in enumerate(load.forces):
+        others = LocalLoad(tuple(f for j, f in enumerate(load.forces) if j != i), load.pieces)
+        beta = math.acos(t)
+        own = 2.0 * (1.0 - nu * nu) / math.pi * p * (2.0 * math.log(math.sin(beta)) + math.log(2.0 * half_length))
+        out.append(float(opening(others, half_length, np.array([t]), nu)[0]) + own)
+    return out

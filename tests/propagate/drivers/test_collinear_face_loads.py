@@ -167,19 +167,17 @@ def test_a_cut_wedged_history_resumes_bit_for_bit(tmp_path):
 
 @pytest.mark.parametrize("change, needle", [
     (lambda s: s.replace("position = 0.3", "position = 1.0"), "below the smallest crack a0 = 1"),
-    (lambda s: s.replace("[cracks]\nda = 0.05", "[cracks]\nda = 0.05\nperiod = 8.0"), "periodic row"),
 ])
 def test_what_several_cracks_do_not_take_under_a_face_load_is_refused_naming_the_key(change, needle):
     with pytest.raises(SceneError, match=needle.replace("(", r"\(")):
         parse_scene(change(scene()))
 
 
-def test_a_dynamic_face_loaded_pair_is_refused_in_one_line_and_writes_nothing(tmp_path):
-    text = scene().replace("[cracks]\nda = 0.05\n", "").replace("start = 0.0\nstop = 0.3\nsteps = 31",
-                                                                 "times = [0.0, 10.0]\nvalues = [0.1, 0.1]")
-    (tmp_path / "dyn.toml").write_text(text + "[dynamics]\nmode = \"dynamic\"\n")
-    out = tmp_path / "dyn.h5"
-    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", str(tmp_path / "dyn.toml"), "--out", str(out)],
+def test_a_face_loaded_row_is_refused_in_one_line_and_writes_nothing(tmp_path):
+    text = scene().replace("[cracks]\nda = 0.05", "[cracks]\nda = 0.05\nperiod = 8.0")
+    (tmp_path / "row.toml").write_text(text)
+    out = tmp_path / "row.h5"
+    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", str(tmp_path / "row.toml"), "--out", str(out)],
                        capture_output=True, text=True, check=False, timeout=120)
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
-    assert "load.pattern" in p.stderr and not out.exists()
+    assert "load.pattern" in p.stderr and "periodic row" in p.stderr and not out.exists()
