@@ -116,12 +116,22 @@ def row_period(scene, length: float) -> float | None:
     return None if period is None else period / length
 
 
+def check_cracks_field(scene) -> None:
+    """Refuse (:class:`FieldError`) the field of several cracks under a face load: not built
+    (docs/collinear_loads.md); solving the far field in its place would be another problem's field."""
+    fl = scene.face_load
+    if scene.layout is not None and fl is not None and fl.kind != "remote":
+        raise FieldError(f"the field of several cracks under load.pattern = \"{fl.kind}\" is not built (the far "
+                         "field's is; docs/collinear_loads.md)")
+
+
 def evaluate_cracks(scene, ends: list, load: float, extent: float, points: int) -> dict:
     """The field of several cracks ``ends = [(left, right), ...]`` (scene units) under ``load``, as
     :func:`evaluate`: ``x`` from ``extent - 1`` largest half-lengths before the first tip to as many
     after the last, graded toward every tip, ``y`` up to ``extent`` of them, graded toward the line
     (:meth:`quasistatic.collinear_solution.CollinearSolution.field`)."""
     from quasistatic.collinear import solve_collinear
+    check_cracks_field(scene)
     _check_grid(extent, points)
     L = max(0.5 * (hi - lo) for lo, hi in ends)
     sol = solve_collinear(scene.model, centres=[0.5 * (lo + hi) / L for lo, hi in ends],

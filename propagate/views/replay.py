@@ -245,7 +245,8 @@ def _crack_maps(history, scene, points: int, maps: np.ndarray) -> None:
     from quasistatic.collinear import solve_collinear
 
     from ..physics.collinear_tips import cracks_of
-    from .bodyfield import row_period
+    from .bodyfield import check_cracks_field, row_period
+    check_cracks_field(scene)
     s = history.steps
     tips = s["tip_position"]
     half = float(np.nanmax(s["crack_half_length"]))

@@ -181,3 +181,17 @@ def test_a_face_loaded_row_is_refused_in_one_line_and_writes_nothing(tmp_path):
                        capture_output=True, text=True, check=False, timeout=120)
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
     assert "load.pattern" in p.stderr and "periodic row" in p.stderr and not out.exists()
+
+
+def test_the_field_of_a_face_loaded_pair_is_refused_not_replaced_by_the_far_fields(tmp_path):
+    """`propagate field` and `replay --stress-map` re-solve a stored step: under a face load they would
+    have solved the far field in its place (another problem's field); they refuse in one line."""
+    path = tmp_path / "pair.h5"
+    simulate(parse_scene(scene(stop=0.1, steps=3)), out=str(path))
+    for args in (["field", str(path), "--step", "1", "--netcdf", str(tmp_path / "f.nc")],
+                 ["replay", str(path), "--stress-map", "--rrd", str(tmp_path / "p.rrd")]):
+        p = subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, text=True,
+                           check=False, timeout=120)
+        assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
+        assert 'load.pattern = "wedge" is not built' in p.stderr
+    assert not (tmp_path / "f.nc").exists() and not (tmp_path / "p.rrd").exists()
