@@ -82,11 +82,8 @@ def solve_collinear(model: str, *, centres=None, half_lengths=None, cracks: Coll
         if centres is None or half_lengths is None:
             raise ValueError("give centres and half_lengths, or cracks")
         cracks = collinear(centres, half_lengths, period, names=("centre", "half_length"))
-    if load is not None:
-        if pressures is not None or sigma:
-            raise ValueError("give a face load, or pressures, or the far field sigma: not two of them")
-        if cracks.period is not None:
-            raise ValueError("a face load on a periodic row is not solved (the far field only)")
+    if load is not None and (pressures is not None or sigma):
+        raise ValueError("give a face load, or pressures, or the far field sigma: not two of them")
     far = pressures is None and load is None
     pressures = tuple(float(p) for p in (pressures if pressures is not None else [sigma] * cracks.count))
     if len(pressures) != cracks.count:

@@ -170,6 +170,8 @@ class CollinearSolution:
         return worst / scale
 
     def _correction_residual(self, points: int) -> float:
+        if self.cracks.period is not None:
+            raise ValueError("the residual of a face-loaded row is not built (its images and remainder, (Q23))")
         rep, worst, scale = self.rep, 0.0, 1e-300
         for k, ck in enumerate(self.cracks.cracks):
             xs = ck.centre + (np.linspace(-0.9, 0.9, points) + 0.0123) * ck.half_length

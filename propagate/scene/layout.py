@@ -143,8 +143,9 @@ CRITERIA = ("energy", "griffith")
 
 
 def check_supported(lay: CrackLayout | None, v: dict, model: str, kind: str, dynamic: bool, pattern, body) -> None:
-    """Refuse, naming the key, what the several-crack loops do not run (yet): face loads on a row, the curvature and Steigmann-Ogden models, the ccts criterion, the
-    body force and interpolated tip states."""
+    """Refuse, naming the key, what the several-crack loops do not run (yet): the curvature and
+    Steigmann-Ogden models, the ccts criterion, the body force and interpolated tip states; and a wedge
+    whose forces miss a crack's faces."""
     if lay is None:
         return
     what = "several cracks" if lay.count > 1 else "a periodic row"
@@ -153,7 +154,7 @@ def check_supported(lay: CrackLayout | None, v: dict, model: str, kind: str, dyn
     if kind not in CRITERIA:
         raise SceneError(f"criterion.kind {kind!r} is not available for {what}: use one of {', '.join(CRITERIA)}")
     if pattern is not None and pattern.kind != "remote":
-        _check_face_load(lay, pattern, what)
+        _check_face_load(lay, pattern)
     if body is not None:
         raise SceneError(f"body_force.potential is not available for {what}")
     num = v["numerics"]
@@ -166,12 +167,10 @@ def check_supported(lay: CrackLayout | None, v: dict, model: str, kind: str, dyn
         raise SceneError(f"numerics.nodes is not a resolution of {what} (numerics.terms or tol)")
 
 
-def _check_face_load(lay: CrackLayout, pattern, what: str) -> None:
+def _check_face_load(lay: CrackLayout, pattern) -> None:
     """A face load on several cracks (docs/collinear_loads.md): LEFM or constant tension (the models
-    several cracks take), both drivers, no row; a wedge's forces on every crack's faces."""
-    name = f"load.pattern = \"{pattern.kind}\""
-    if lay.period is not None:
-        raise SceneError(f"{name} is not available for a periodic row: the far field (remote) only")
+    several cracks take), both drivers, a row too (the cell's loads repeat with its cracks); a wedge's
+    forces on every crack's faces."""
     if pattern.kind == "wedge" and not pattern.position < min(lay.a0s):
         raise SceneError(f"load.position = {pattern.position:g} must lie on every crack's faces, below the "
                          f"smallest crack a0 = {min(lay.a0s):g} (the forces act at each crack's centre +- position)")

@@ -17,8 +17,9 @@ it, ``gamma0 [phi] = -P`` (C1), with ``(x - x_f) ln|x - x_f|`` on both sides; at
 
 Everything else is :mod:`~quasistatic.methods.collinear_hp`'s: the degree ``p`` on every element, the
 tip enrichments, the closure ``int phi = 0`` per crack, and the transforms by Legendre functions of
-the second kind, now with the loaded meshes' own unknowns.  The far field's right side is replaced by
-``-p`` at the collocation points.  A periodic row is not taken.
+the second kind, now with the loaded meshes' own unknowns, and for a periodic row the images at
+``+-W, +-2W`` and the remainder (Q3).  The far field's right side is replaced by ``-p`` at the
+collocation points.
 """
 
 from __future__ import annotations
@@ -36,9 +37,11 @@ from .collinear_hp import (
     HpCracks,
     _collocation,
     _own,
+    _remainder_block,
     _transforms,
     crack_mesh,
 )
+from .collinear_lefm import IMAGES
 from .hp import levels_for, tip_distances
 from .hpload import FORCE_DEPTH, JUMP_DEPTH, KINK_DEPTH, MERGE, RATIO
 
@@ -171,13 +174,20 @@ def assemble(cracks: Collinear, p: int, eps: float, load: LineLoad) -> tuple[Ass
     rhs[:nc] = -load.pressure(pts.x)
     everywhere = np.arange(nc)
     row = nc + cracks.count
+    shifts = [0.0] if cracks.period is None else [i * cracks.period for i in range(-IMAGES, IMAGES + 1)]
     for m, lm in enumerate(meshes):
         o, size = int(offsets[m]), sizes[m]
         mine = np.nonzero(pts.crack == m)[0]
         _own(a1, a0, lm.mesh, pts, mine, nc + m, o, size, p, dofs_of[m])
-        others = everywhere[pts.crack != m]
-        if others.size:
-            _transforms(a0, lm.mesh, pts.take(others), others, 0.0, o, size, p, dofs_of[m])
+        for shift in shifts:                         # the neighbours, and a row's images (the load repeats)
+            rows = everywhere[pts.crack != m] if shift == 0.0 else everywhere
+            if rows.size:
+                _transforms(a0, lm.mesh, pts.take(rows), rows, shift, o, size, p, dofs_of[m])
+        if cracks.period is not None:
+            block, enr = _remainder_block(pts, lm.mesh, cracks.period, p)
+            for k in (1, 0, *range(2, p + 1)):
+                a0[:nc, o + dofs_of[m][:, k]] += block[:, :, k]
+            a0[:nc, o + size - 2:o + size] += enr
         for node, right, force in jumps_of[m]:
             a1[row, o + right] += 1.0
             a1[row, o + node] -= 1.0                               # the left element's right vertex
@@ -209,9 +219,8 @@ class LoadedHpCracks(HpCracks):
 
 def solve(cracks: Collinear, p: int, gamma0: float, zeta1: float,
           load: LineLoad) -> tuple[LoadedHpCracks, FactoredSystem]:
-    """(Q20) on every crack at degree ``p`` under ``load`` (per unit factor, scaled)."""
-    if cracks.period is not None:
-        raise ValueError("a face load on a periodic row is not solved (the far field only)")
+    """(Q20) on every crack at degree ``p`` under ``load`` (per unit factor, scaled); a row's images and
+    remainder (Q3) as for the far field, the cell's load repeating with its cracks."""
     asm, rhs, meshes = assemble(cracks, p, gamma0 / zeta1, load)
     system = equilibrated(gamma0 * asm.a1 + zeta1 * asm.a0)
     return LoadedHpCracks(cracks, asm, solve_equilibrated(system, rhs), p, meshes), system

@@ -238,34 +238,64 @@ class LoadedChebyshevCracks:
 
 
 def _neighbours(cracks: Collinear, shares: tuple, k: int, from_left: np.ndarray, from_right: np.ndarray) -> np.ndarray:
-    """(Q14) summed over the cracks ``m != k`` at points of crack ``k`` given by their distances from
-    its left and right tips (the ligament plus those, so that a near neighbour is exact)."""
+    """(Q14) summed over the cracks ``m != k`` and, for a row, every crack's images at ``+-W, +-2W``, at
+    points of crack ``k`` given by their distances from its left and right tips (the ligament plus
+    those, so that a near neighbour is exact)."""
     ck = cracks.cracks[k]
     out = np.zeros(np.shape(from_left))
-    for m, cm in enumerate(cracks.cracks):
-        if m == k or shares[m].empty:
+    for m, shift in _shifted(cracks):
+        cm = cracks.cracks[m]
+        if (m == k and shift == 0.0) or shares[m].empty:
             continue
-        if cm.left > ck.centre:                              # crack m to the right: beyond its left tip
-            delta = ((cm.left - ck.right) + from_right) / cm.half_length
+        if cm.left + shift > ck.centre:                      # to the right: beyond its left tip
+            delta = ((cm.left + shift - ck.right) + from_right) / cm.half_length
             out += isolated_lefm.stress_beyond(shares[m], cm.half_length, delta, 0)
         else:
-            delta = ((ck.left - cm.right) + from_left) / cm.half_length
+            delta = ((ck.left - (cm.right + shift)) + from_left) / cm.half_length
             out += isolated_lefm.stress_beyond(shares[m], cm.half_length, delta, 1)
+    return out
+
+
+#: the sine moments (Q23) of the remainder's slope on a crack, and the midpoint rule that takes them
+REMAINDER_MOMENTS, REMAINDER_NODES = 48, 96
+
+
+def _remainder_stress(cracks: Collinear, shares: tuple, x: np.ndarray, zeta1: float, nu: float) -> np.ndarray:
+    """A row's remainder (Q3) of every crack's isolated part at the points ``x`` (Q23):
+    ``zeta1/pi int R(t - x) phi dt = -(zeta1/pi) int R'(t - x) u2 dt``, and by the sine series of
+    ``G`` (``2 sum sin(n alpha) sin(n beta)/n``) ``int q u2 = 2 (1 - nu^2) sum_n (q_n/n) [a^2 Pi_n + a sum_f P_f
+    sin(n beta_f)]``, ``q_n = (2/pi) int_0^pi q(c + a cos alpha) sin(n alpha) sin(alpha) d alpha`` (the
+    midpoint rule, spectrally exact for the smooth ``q = R'``) and ``Pi_n`` the load's exact moments."""
+    n = np.arange(1, REMAINDER_MOMENTS + 1)
+    alpha = (np.arange(REMAINDER_NODES) + 0.5) * math.pi / REMAINDER_NODES
+    basis = np.sin(np.outer(alpha, n)) * np.sin(alpha)[:, None] * (2.0 / REMAINDER_NODES)   # (nodes, n)
+    out = np.zeros(x.shape)
+    for m, cm in enumerate(cracks.cracks):
+        share = shares[m]
+        if share.empty:
+            continue
+        t = cm.centre + cm.half_length * np.cos(alpha)
+        q = periodic_remainder_slope(t[None, :] - x[:, None], cracks.period) @ basis          # (points, n)
+        moments = cm.half_length**2 * isolated_lefm.sine_moments(share, n)
+        for t_f, p in share.forces:
+            moments = moments + cm.half_length * p * np.sin(n * math.acos(t_f))
+        out -= (zeta1 / math.pi) * 2.0 * (1.0 - nu * nu) * (q @ (moments / n))
     return out
 
 
 def solve_loaded(cracks: Collinear, terms: int, zeta1: float, load: LineLoad,
                  nu: float) -> tuple[LoadedChebyshevCracks, FactoredSystem]:
     """(Q17) at ``terms`` per crack: the isolated shares of ``load`` and the correction, whose right
-    side is minus the neighbours' stresses at the collocation points (a row is not taken: its images'
-    stresses would need the remainder (Q3) against a log-singular opening)."""
-    if cracks.period is not None:
-        raise ValueError("a face load on a periodic row is not solved (the far field only)")
+    side is minus the neighbours' stresses at the collocation points; for a row (the cell's load
+    repeats with it) also the images' and the remainder's (Q23)."""
     n, N = cracks.count, terms
     shares = tuple(load.on(c) for c in cracks.cracks)
-    _, from_left, from_right = points(N)
+    s, from_left, from_right = points(N)
     rhs = np.concatenate([-_neighbours(cracks, shares, k, from_left * c.half_length, from_right * c.half_length)
                           for k, c in enumerate(cracks.cracks)])
+    if cracks.period is not None:
+        x = np.concatenate([c.centre + c.half_length * s for c in cracks.cracks])
+        rhs -= _remainder_stress(cracks, shares, x, zeta1, nu)
     system = equilibrated(zeta1 * assemble(cracks, N))
     coef = solve_equilibrated(system, rhs).reshape(n, N)
     return LoadedChebyshevCracks(ChebyshevCracks(cracks, coef, zeta1), shares, nu), system

@@ -203,3 +203,21 @@ def regular_force_openings(load: LocalLoad, half_length: float, nu: float) -> li
         own = 2.0 * (1.0 - nu * nu) / math.pi * p * (2.0 * math.log(math.sin(beta)) + math.log(2.0 * half_length))
         out.append(float(opening(others, half_length, np.array([t]), nu)[0]) + own)
     return out
+
+
+def sine_moments(load: LocalLoad, n: np.ndarray) -> np.ndarray:
+    """``Pi_n = int p(t) sin(n beta) dt`` over the pieces (``t = cos beta``), exactly (Q23): per piece
+    ``int (A + B cos beta) sin(beta) sin(n beta) d beta`` by ``sin sin(n.) = (cos((n-1).) - cos((n+1).))/2``
+    and ``cos sin sin(n.) = (cos((n-2).) - cos((n+2).))/4``."""
+    n = np.asarray(n, dtype=float)
+
+    def cos_integral(m, b1, b0):
+        safe = np.where(m == 0, 1.0, m)
+        return np.where(m == 0, b0 - b1, (np.sin(m * b0) - np.sin(m * b1)) / safe)
+    out = np.zeros(n.shape)
+    for lo, hi, p_lo, p_hi in load.pieces:
+        big_a, big_b = _linear(lo, hi, p_lo, p_hi)
+        b1, b0 = _angles(lo, hi)
+        out += 0.5 * big_a * (cos_integral(n - 1, b1, b0) - cos_integral(n + 1, b1, b0))
+        out += 0.25 * big_b * (cos_integral(n - 2, b1, b0) - cos_integral(n + 2, b1, b0))
+    return out

@@ -73,8 +73,11 @@ class LineLoad:
             if cut_hi <= cut_lo or not (p_lo or p_hi):
                 continue
             slope = (p_hi - p_lo) / (hi - lo)
-            pieces.append(((cut_lo - c) / a, (cut_hi - c) / a,
-                           p_lo + slope * (cut_lo - lo), p_lo + slope * (cut_hi - lo)))
+            # a piece cut at a tip ends at t = +-1 exactly: (right - c)/a may round below 1, and the tip's
+            # weight sqrt((1 + t)/(1 - t)) would miss sqrt(eps) of K (measured: 1.8e-8)
+            t_lo = -1.0 if cut_lo == crack.left else (cut_lo - c) / a
+            t_hi = 1.0 if cut_hi == crack.right else (cut_hi - c) / a
+            pieces.append((t_lo, t_hi, p_lo + slope * (cut_lo - lo), p_lo + slope * (cut_hi - lo)))
         return LocalLoad(forces, tuple(pieces))
 
     def pressure(self, x) -> np.ndarray:

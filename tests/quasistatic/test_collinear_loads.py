@@ -41,9 +41,9 @@ def remote(ends, tol=1e-13):
                            half_lengths=[(hi - lo) / 2 for lo, hi in ends], nu=NU, sigma=1.0, tol=tol)
 
 
-def moved(tip: tuple, by: float) -> list:
-    """``ENDS`` with tip ``(crack, side)`` advanced outward by ``by``."""
-    out = [list(e) for e in ENDS]
+def moved(tip: tuple, by: float, ends=ENDS) -> list:
+    """``ends`` with tip ``(crack, side)`` advanced outward by ``by``."""
+    out = [list(e) for e in ends]
     out[tip[0]][tip[1]] += by if tip[1] == 1 else -by
     return [tuple(e) for e in out]
 
@@ -52,31 +52,55 @@ def k_of(sol) -> np.ndarray:
     return np.array([t.stress_intensity for t in sol.tips])
 
 
-def test_a_pressure_on_every_face_is_the_far_field():
-    sol = loaded(from_pattern(Patch(extent=5.0), CENTRES))
-    ref = remote(ENDS)
+#: cracks whose ``(right - c)/a`` rounds below 1 (a piece cut there once missed sqrt(eps) of K), and a row
+ROUNDING, PERIOD = [(-1.8, -0.2), (0.7, 1.9)], 5.0
+
+
+@pytest.mark.parametrize("ends, period", [(ENDS, None), (ROUNDING, None), (ROUNDING, PERIOD)])
+def test_a_pressure_on_every_face_is_the_far_field(ends, period):
+    centres = [(lo + hi) / 2 for lo, hi in ends]
+    sol = loaded(from_pattern(Patch(extent=5.0), centres), ends, period=period)
+    ref = solve_collinear("lefm", centres=centres, half_lengths=[(hi - lo) / 2 for lo, hi in ends], nu=NU,
+                          sigma=1.0, tol=1e-13, period=period)
     np.testing.assert_allclose(k_of(sol), k_of(ref), rtol=1e-13)
-    for k, (lo, hi) in enumerate(ENDS):
+    for k, (lo, hi) in enumerate(ends):
         x = np.linspace(lo, hi, 9)[1:-1]
         np.testing.assert_allclose(sol.opening(k, x), ref.opening(k, x), rtol=1e-12)
         assert sol.crack_volume(k) == pytest.approx(ref.crack_volume(k), rel=1e-13)
 
 
-@pytest.mark.parametrize("tip", [(0, 1), (1, 0), (0, 0)])
-def test_a_point_forces_k_is_rices_weight_function_of_the_far_field(tip):
+@pytest.mark.parametrize("tip, period", [((0, 1), None), ((1, 0), None), ((0, 0), None), ((1, 1), PERIOD)])
+def test_a_point_forces_k_is_rices_weight_function_of_the_far_field(tip, period):
     """(Q18): ``K_T(P at x) = P h_T(x)``, ``h_T = (E'/K_T) du2/dl_T`` of the far field's solution
-    (one face, unit sigma), ``du2/dl_T`` by Richardson's central differences."""
+    (one face, unit sigma), ``du2/dl_T`` by Richardson's central differences; for a row, the row's
+    (its images' stresses and the remainder (Q23) against the far field's images and quadrature)."""
     index = 2 * tip[0] + tip[1]
-    k_remote = k_of(remote(ENDS))[index]
+    base = ENDS if period is None else ROUNDING
+
+    def far(ends):
+        return solve_collinear("lefm", centres=[(lo + hi) / 2 for lo, hi in ends],
+                               half_lengths=[(hi - lo) / 2 for lo, hi in ends], nu=NU, sigma=1.0, tol=1e-13,
+                               period=period)
+    k_remote = k_of(far(base))[index]
 
     def slope(x, k, h):
-        return (remote(moved(tip, h)).opening(k, np.array([x]))[0]
-                - remote(moved(tip, -h)).opening(k, np.array([x]))[0]) / (2 * h)
-    for k, x in [(0, -1.2), (1, 1.9)]:
+        return (far(moved(tip, h, base)).opening(k, np.array([x]))[0]
+                - far(moved(tip, -h, base)).opening(k, np.array([x]))[0]) / (2 * h)
+    for k, x in [(0, -1.2), (1, 1.5)]:
         du = (4 * slope(x, k, 5e-4) - slope(x, k, 1e-3)) / 3
         weight = du / (1 - NU**2) / k_remote
-        got = k_of(loaded(LineLoad(((x, 1.0),), ())))[index]
+        got = k_of(loaded(LineLoad(((x, 1.0),), ()), base, period=period))[index]
         assert got == pytest.approx(weight, rel=1e-10, abs=1e-12)
+
+
+@pytest.mark.parametrize("a, period", [(1.0, 4.0), (1.0, 2.5), (0.3, 10.0)])
+def test_a_row_of_centre_wedged_cracks_is_the_closed_form_from_the_rows_weight_function(a, period):
+    """(Q24): ``K = P / sqrt((W/2) sin(2 pi a/W))`` for a force ``P`` at each crack's centre, from Rice's
+    weight function of the row's far-field opening ``(2 sigma/E') (W/pi) arccosh(cos(pi x/W)/cos(pi a/W))``
+    at ``x = 0`` (``d u2/da = (2 sigma/E') sec(pi a/W)``, ``K = sigma sqrt(W tan(pi a/W))``)."""
+    sol = loaded(LineLoad(((0.0, 1.0),), ()), [(-a, a)], period=period)
+    want = 1.0 / math.sqrt(0.5 * period * math.sin(2.0 * math.pi * a / period))
+    np.testing.assert_allclose(k_of(sol), [want, want], rtol=1e-12)
 
 
 @pytest.mark.parametrize("x1, x2", [(-1.2, 1.9), (-2.1, -0.9)])
@@ -154,10 +178,8 @@ def test_a_force_on_no_face_loads_nothing_and_an_unloaded_crack_still_feels_its_
 
 def test_what_is_not_solved_under_a_face_load_is_refused():
     load = from_pattern(Wedge(position=0.2), CENTRES)
-    for model, gamma0 in (("lefm", 0.0), ("constant", 0.05)):
-        with pytest.raises(ValueError, match="periodic row"):
-            solve_collinear(model, centres=CENTRES, half_lengths=HALVES, period=8.0, nu=NU, sigma=0.0, gamma0=gamma0,
-                            load=load)
+    with pytest.raises(ValueError, match="residual of a face-loaded row"):
+        loaded(load, period=8.0).residual()
     with pytest.raises(ValueError, match="not two of them"):
         solve_collinear("lefm", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=1.0, load=load)
     sol = loaded(load)
@@ -198,6 +220,19 @@ def test_one_tensioned_crack_is_the_single_cracks_symmetric_hp_solve(pattern):
         assert abs(t.energy_release_rate - one.energy_release_rate) < 1e-9 * one.energy_release_rate
     x = np.array([-0.9, -0.35, 0.1, 0.6])
     np.testing.assert_allclose(sol.opening(0, x), one.opening(np.abs(x)), rtol=1e-8)
+
+
+def test_a_tensioned_row_under_a_pressure_on_every_face_is_the_far_fields_row_and_obeys_betti():
+    centres = [(lo + hi) / 2 for lo, hi in ROUNDING]
+    halves = [(hi - lo) / 2 for lo, hi in ROUNDING]
+    sol = tension(from_pattern(Patch(extent=5.0), centres), ROUNDING, period=PERIOD)
+    ref = solve_collinear("constant", centres=centres, half_lengths=halves, nu=NU, sigma=1.0, gamma0=GAMMA0,
+                          tol=1e-10, period=PERIOD)
+    np.testing.assert_allclose([t.tip_slope for t in sol.tips], [t.tip_slope for t in ref.tips], rtol=1e-13)
+    x1, x2 = -1.2, 1.5
+    at2 = tension(LineLoad(((x1, 1.0),), ()), ROUNDING, period=PERIOD).opening(1, np.array([x2]))[0]
+    at1 = tension(LineLoad(((x2, 1.0),), ()), ROUNDING, period=PERIOD).opening(0, np.array([x1]))[0]
+    assert at2 == pytest.approx(at1, rel=1e-9)
 
 
 def test_tension_obeys_betti_across_the_ligament_and_carries_each_force_by_the_strings():

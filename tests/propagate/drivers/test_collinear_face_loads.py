@@ -173,14 +173,44 @@ def test_what_several_cracks_do_not_take_under_a_face_load_is_refused_naming_the
         parse_scene(change(scene()))
 
 
-def test_a_face_loaded_row_is_refused_in_one_line_and_writes_nothing(tmp_path):
-    text = scene().replace("[cracks]\nda = 0.05", "[cracks]\nda = 0.05\nperiod = 8.0")
-    (tmp_path / "row.toml").write_text(text)
-    out = tmp_path / "row.h5"
-    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", str(tmp_path / "row.toml"), "--out", str(out)],
-                       capture_output=True, text=True, check=False, timeout=120)
-    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
-    assert "load.pattern" in p.stderr and "periodic row" in p.stderr and not out.exists()
+ROW = """
+name = "wedged_row"
+[material]
+E = 2.0
+nu = 0.25
+[crack]
+a0 = 0.6
+da = 0.05
+row = "periodic"
+period = 4.0
+[load]
+pattern = "wedge"
+position = 0.0
+start = 0.07
+stop = 0.1
+steps = 31
+[criterion]
+kind = "griffith"
+gamma_s = 0.001
+[stop]
+max_half_length = 3.0
+[output]
+profile_points = 11
+"""
+
+
+def test_a_row_of_wedged_cracks_follows_the_rows_closed_form_until_the_strip_is_cut():
+    """A periodic row (period 4) with a force at each crack's centre: ``K = F / sqrt((W/2) sin(2 pi a/W))``
+    (Q24), so every row's critical load is ``sqrt(R E/(1 - nu^2) (W/2) sin(2 pi a/W))``: it rises while
+    ``a < W/4`` (stable growth from ``a0 = 0.6``) and falls beyond, where the cracks run through the
+    ligaments and the row's cut through (``separation``)."""
+    hist = simulate(parse_scene(ROW))
+    half = np.asarray(hist.steps["crack_half_length"])[:, 0]
+    want = np.sqrt(RESISTANCE * E / (1 - NU**2) * 2.0 * np.sin(2.0 * math.pi * half / 4.0))
+    np.testing.assert_allclose(np.asarray(hist.steps["critical_load"]), want, rtol=1e-12)
+    kinds = [e.kind for e in hist.events]
+    assert "stable_growth" in kinds and "unstable_growth" in kinds
+    assert kinds[-1] == "separation"
 
 
 def test_the_field_of_a_face_loaded_pair_is_refused_not_replaced_by_the_far_fields(tmp_path):
