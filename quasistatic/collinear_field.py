@@ -32,8 +32,28 @@ import math
 
 import numpy as np
 
+from .loadpotentials import share_potentials
 from .methods.collinear_lefm import IMAGES, periodic_remainder, periodic_remainder_slope
+from .models.line_loads import LocalLoad
 from .planefield import BLOCK, _element_sums, _tip_moments
+
+
+def loaded_potentials(rep, zeta1: float, z: np.ndarray) -> tuple:
+    """``(Z, Z', W)`` of :class:`~quasistatic.methods.collinear_lefm.LoadedChebyshevCracks` at ``z``
+    (Q25): each crack's isolated part under its share (:func:`quasistatic.loadpotentials.share_potentials`
+    on the crack mapped to the unit one: ``Z(z) = Z_1((z - c)/a)``, ``Z' = Z_1'/a``, ``W = a W_1``, a
+    force over ``a``) and the correction's series (Q10)."""
+    zz = np.asarray(z, dtype=complex).ravel()
+    big_z, d_z, w = chebyshev_potentials(rep.correction, zeta1, zz)
+    for k, crack in enumerate(rep.cracks.cracks):
+        share = rep.shares[k]
+        if share.empty:
+            continue
+        a = crack.half_length
+        unit = LocalLoad(tuple((t, p / a) for t, p in share.forces), share.pieces)
+        zv, dz, wv = share_potentials(unit, (zz - crack.centre) / a)
+        big_z, d_z, w = big_z + zv, d_z + dz / a, w + a * wv
+    return big_z, d_z, w
 
 
 def chebyshev_potentials(rep, zeta1: float, z: np.ndarray) -> tuple:

@@ -186,15 +186,18 @@ class CollinearSolution:
         return worst / scale
 
     def _refuse_face_load(self, what: str) -> None:
-        if self.face_load is not None:
-            raise ValueError(f"{what} of several cracks under a face load is not built (the far field's only)")
+        """The field and J under a face load: LEFM on cracks in the infinite plane (Q25) only."""
+        if self.face_load is not None and (self.model != "lefm" or self.cracks.period is not None):
+            raise ValueError(f"{what} of several cracks under a face load is built for LEFM cracks in the infinite "
+                             f"plane (Q25), not for {'a periodic row' if self.cracks.period is not None else 'model ' + repr(self.model)}")
 
     def field(self, x, y, estimate: bool = True):
         """The displacement and stress at the points ``(x, y)`` of the plane (docs/collinear.md,
         "The field"; (F1)-(F2) with every crack's Cauchy integrals, (Q10)-(Q11)): a
         :class:`~quasistatic.planefield.PlaneField` in the units of :mod:`quasistatic.collinear`.
         ``estimate``: the error per point is the difference from the field of the next coarser
-        resolution.  A periodic row's field is periodic in ``x`` (Q12); its faces' notes are those of
+        resolution.  Under a face load (LEFM, not a row) the isolated parts' potentials join the
+        correction's (Q25); at a point force the field is NaN.  A periodic row's field is periodic in ``x`` (Q12); its faces' notes are those of
         the cell's cracks and of their images."""
         from .planefield import field_from_potentials, point_notes, with_error
         self._refuse_face_load("the field")
@@ -208,6 +211,12 @@ class CollinearSolution:
         if estimate and self.resolver is not None:
             coarser = at(self.resolver(self.resolution // 2 if self.model == "lefm" else self.resolution - 4))
         out = with_error(out, coarser)
+        if self.face_load is not None and self.face_load.forces:      # the field is singular at a force
+            at = (y == 0.0) & np.isin(x, [xf for xf, _ in self.face_load.forces])
+            if at.any():
+                nan = lambda v: None if v is None else np.where(at.reshape(at.shape + (1,) * (v.ndim - at.ndim)), np.nan, v)
+                out = out._replace(u=nan(out.u), sigma=nan(out.sigma), deformed=nan(out.deformed),
+                                   u_error=nan(out.u_error), sigma_error=nan(out.sigma_error))
         intervals = [(c.left, c.right) for c in self.cracks.cracks]
         if self.cracks.period is not None:                 # every image the points can reach
             w = self.cracks.period
@@ -218,8 +227,15 @@ class CollinearSolution:
     def _potentials(self):
         """``(rep, zeta1, z) -> (Z, Z', W)`` of this geometry: the cracks' Cauchy integrals (Q10)-(Q11),
         or for a row the cotangent kernel's (Q12)."""
-        from .collinear_field import chebyshev_potentials, hp_potentials, row_potentials
+        from .collinear_field import (
+            chebyshev_potentials,
+            hp_potentials,
+            loaded_potentials,
+            row_potentials,
+        )
         lefm = self.model == "lefm"
+        if self.face_load is not None:
+            return loaded_potentials
         if self.cracks.period is not None:
             return lambda rep, zeta1, z: row_potentials(rep, zeta1, z, lefm)
         return chebyshev_potentials if lefm else hp_potentials
@@ -237,6 +253,8 @@ class CollinearSolution:
         if not 0.0 < radius < min(2.0 * c.half_length, ahead):
             raise ValueError(f"radius must be in (0, {min(2.0 * c.half_length, ahead):g}) (inside the crack and the "
                              f"ligament ahead of the tip), got {radius!r}")
+        if self.face_load is not None:
+            self._check_free_inside(crack, side, radius)
         potentials = self._potentials()
         tip = c.right if side == 1 else c.left
 
@@ -250,6 +268,15 @@ class CollinearSolution:
         behind = tip - radius if side == 1 else tip + radius
         faces = self.gamma0 * float(self.slope(crack, np.array(behind))) ** 2 if self.gamma0 else 0.0
         return {"bulk": bulk, "faces": faces, "total": bulk + faces}
+
+    def _check_free_inside(self, crack: int, side: int, radius: float) -> None:
+        """J's contour must not reach the face load: the faces inside it are free (no traction term)."""
+        c = self.cracks.cracks[crack]
+        lo, hi = (c.right - radius, c.right) if side == 1 else (c.left, c.left + radius)
+        near = self.face_load.on(c.__class__(0.5 * (lo + hi), 0.5 * (hi - lo)))
+        if not near.empty:
+            raise ValueError(f"radius = {radius:g} reaches the face load within {radius:g} of the tip: J's faces "
+                             "inside the contour must be free (take a smaller radius)")
 
     def interpenetration(self) -> str:
         """Why an opening under tension is not physical (``u2 < 0`` somewhere), or ``""``."""

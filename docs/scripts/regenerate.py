@@ -118,6 +118,7 @@ FIGURES = {
     "row_strip.png": _collinear("row_strip.png"),
     "asymmetric_pair.png": _collinear("asymmetric_pair.png"),
     "pair_field.png": _collinear("pair_field.png"),
+    "pair_face_loads.png": _collinear("pair_face_loads.png"),
     "bench.png": _bench,
 }
 

@@ -117,12 +117,31 @@ def row_period(scene, length: float) -> float | None:
 
 
 def check_cracks_field(scene) -> None:
-    """Refuse (:class:`FieldError`) the field of several cracks under a face load: not built
-    (docs/collinear_loads.md); solving the far field in its place would be another problem's field."""
+    """Refuse (:class:`FieldError`) the field of several cracks under a face load where it is not
+    built: the constant model and rows (docs/collinear_loads.md (Q25)); solving the far field in its
+    place would be another problem's field."""
     fl = scene.face_load
-    if scene.layout is not None and fl is not None and fl.kind != "remote":
-        raise FieldError(f"the field of several cracks under load.pattern = \"{fl.kind}\" is not built (the far "
-                         "field's is; docs/collinear_loads.md)")
+    if (scene.layout is not None and fl is not None and fl.kind != "remote"
+            and (scene.model != "lefm" or scene.layout.period is not None)):
+        raise FieldError(f"the field of several cracks under load.pattern = \"{fl.kind}\" is built for LEFM cracks "
+                         "in the infinite plane (docs/collinear_loads.md (Q25)), not for "
+                         + ("a periodic row" if scene.layout.period is not None else f"model {scene.model!r}"))
+
+
+def cracks_solution(scene, ends: list, load: float, length: float):
+    """The static solution of the cracks ``ends = [(left, right), ...]`` (scene units) under the
+    scene's load at factor ``load``, lengths over ``length``: the far field ``load/E``, or the face
+    load fixed at the initial centres times ``load/E`` (:mod:`quasistatic.models.line_loads`)."""
+    from quasistatic.collinear import solve_collinear
+    from quasistatic.models.line_loads import from_pattern
+    check_cracks_field(scene)
+    fl, L = scene.face_load, length
+    face = None if fl is None or fl.kind == "remote" else from_pattern(fl, scene.layout.centres, L).scaled(load / scene.E)
+    return solve_collinear(scene.model, centres=[0.5 * (lo + hi) / L for lo, hi in ends],
+                           half_lengths=[0.5 * (hi - lo) / L for lo, hi in ends], nu=scene.nu,
+                           sigma=load / scene.E if face is None else 0.0, load=face,
+                           gamma0=scene.gamma0 / (scene.E * L), tol=scene.tol if scene.terms is None else None,
+                           resolution=scene.terms, period=row_period(scene, L))
 
 
 def evaluate_cracks(scene, ends: list, load: float, extent: float, points: int) -> dict:
@@ -130,14 +149,10 @@ def evaluate_cracks(scene, ends: list, load: float, extent: float, points: int) 
     :func:`evaluate`: ``x`` from ``extent - 1`` largest half-lengths before the first tip to as many
     after the last, graded toward every tip, ``y`` up to ``extent`` of them, graded toward the line
     (:meth:`quasistatic.collinear_solution.CollinearSolution.field`)."""
-    from quasistatic.collinear import solve_collinear
     check_cracks_field(scene)
     _check_grid(extent, points)
     L = max(0.5 * (hi - lo) for lo, hi in ends)
-    sol = solve_collinear(scene.model, centres=[0.5 * (lo + hi) / L for lo, hi in ends],
-                          half_lengths=[0.5 * (hi - lo) / L for lo, hi in ends], nu=scene.nu, sigma=load / scene.E,
-                          gamma0=scene.gamma0 / (scene.E * L), tol=scene.tol if scene.terms is None else None,
-                          resolution=scene.terms, period=row_period(scene, L))
+    sol = cracks_solution(scene, ends, load, L)
     first, last = ends[0][0] / L, ends[-1][1] / L
     grade = np.geomspace(NEAREST, extent - 1.0, max(points // (4 * len(ends)), 2))
     base = np.linspace(first - (extent - 1.0), last + (extent - 1.0), max(points - 4 * grade.size * len(ends), 2))

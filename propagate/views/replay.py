@@ -242,10 +242,8 @@ def _crack_maps(history, scene, points: int, maps: np.ndarray) -> None:
     """Several cracks (issue 27): ``sigma22`` of every step on one dimensional grid over the run's
     whole span of tips and half a largest half-length beyond, ``y`` up to that half-length; each step's
     stored cracks (and for a row, their period) solved again (:func:`propagate.views.bodyfield.evaluate_cracks`' solve)."""
-    from quasistatic.collinear import solve_collinear
-
     from ..physics.collinear_tips import cracks_of
-    from .bodyfield import check_cracks_field, row_period
+    from .bodyfield import check_cracks_field, cracks_solution
     check_cracks_field(scene)
     s = history.steps
     tips = s["tip_position"]
@@ -255,11 +253,7 @@ def _crack_maps(history, scene, points: int, maps: np.ndarray) -> None:
     L = max(scene.layout.a0s)
     for i in range(len(history)):
         ends = [(tips[i, lo], tips[i, hi]) for lo, hi in cracks_of(s["tip_active"][i])]
-        sol = solve_collinear(scene.model, centres=[0.5 * (lo + hi) / L for lo, hi in ends],
-                              half_lengths=[0.5 * (hi - lo) / L for lo, hi in ends], nu=scene.nu,
-                              sigma=float(s["load"][i]) / scene.E, gamma0=scene.gamma0 / (scene.E * L),
-                              tol=scene.tol if scene.terms is None else None, resolution=scene.terms,
-                              period=row_period(scene, L))
+        sol = cracks_solution(scene, ends, float(s["load"][i]), L)
         upper = sol.field(gx / L, gy / L, estimate=False).sigma[..., 1, 1] * scene.E
         maps[i] = np.concatenate([upper[:0:-1], upper])[::-1]
 

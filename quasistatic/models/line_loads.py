@@ -80,6 +80,12 @@ class LineLoad:
             pieces.append((t_lo, t_hi, p_lo + slope * (cut_lo - lo), p_lo + slope * (cut_hi - lo)))
         return LocalLoad(forces, tuple(pieces))
 
+    def scaled(self, factor: float) -> LineLoad:
+        """The same load times ``factor`` (every force and pressure)."""
+        return LineLoad(tuple((x, factor * p) for x, p in self.forces),
+                        tuple((lo, hi, factor * a, factor * b) for lo, hi, a, b in self.pieces),
+                        self.factor_unit, self.description)
+
     def pressure(self, x) -> np.ndarray:
         """The pressure of the pieces at ``x`` (the forces are not a function)."""
         x = np.asarray(x, dtype=float)

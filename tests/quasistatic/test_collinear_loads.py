@@ -176,17 +176,41 @@ def test_a_force_on_no_face_loads_nothing_and_an_unloaded_crack_still_feels_its_
     assert (k_of(sol)[2:] > 0).all()
 
 
+@pytest.mark.parametrize("pattern", [Wedge(position=0.3), Patch(extent=0.5)])
+def test_rices_j_about_every_tip_of_a_face_loaded_pair_is_its_g_and_the_faces_carry_the_load(pattern):
+    """(Q25): the field of the isolated parts' potentials and the correction's: J on a circle of radius
+    0.2 about each tip (inside it the faces are free) equals that tip's ``G`` (Irwin's of its ``K``),
+    and on the faces ``sigma22 = -p`` (NaN at a force); a whole-face pressure's field is the far
+    field's less its uniform ``sigma22``."""
+    load = from_pattern(pattern, CENTRES)
+    sol = loaded(load)
+    for t in sol.tips:
+        j = sol.j_integral(t.crack, 0 if t.side == "left" else 1, 0.2)
+        assert j["total"] == pytest.approx(t.energy_release_rate, rel=1e-12)
+    x = np.array([-2.3, -1.7, -1.2, -0.7, 1.0, 1.5, 2.2])
+    f = sol.field(x, np.zeros_like(x), estimate=False)
+    at_force = np.isin(x, [xf for xf, _ in load.forces])
+    np.testing.assert_allclose(f.sigma[~at_force, 1, 1], -load.pressure(x)[~at_force], atol=1e-13)
+    assert np.isnan(f.sigma[at_force, 1, 1]).all()
+    with pytest.raises(ValueError, match="reaches the face load"):
+        sol.j_integral(0, 0, 0.9)                           # the left tip at -2.5: the load starts at -2.0 or -1.8
+    whole = loaded(from_pattern(Patch(extent=5.0), CENTRES))
+    gx, gy = np.meshgrid(np.linspace(-3.0, 3.0, 7), [0.05, 0.5, 2.0])
+    diff = whole.field(gx, gy, estimate=False).sigma - remote(ENDS).field(gx, gy, estimate=False).sigma
+    diff[..., 1, 1] += 1.0
+    assert np.abs(diff).max() < 1e-12
+
+
 def test_what_is_not_solved_under_a_face_load_is_refused():
     load = from_pattern(Wedge(position=0.2), CENTRES)
     with pytest.raises(ValueError, match="residual of a face-loaded row"):
         loaded(load, period=8.0).residual()
     with pytest.raises(ValueError, match="not two of them"):
         solve_collinear("lefm", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=1.0, load=load)
-    sol = loaded(load)
-    for call in (lambda: sol.field(np.array([0.0]), np.array([1.0])), lambda: sol.j_integral(0, 1, 0.1)):
-        with pytest.raises(ValueError, match="not built"):
-            call()
-    assert math.isfinite(sol.tips[0].energy_release_rate)
+    for sol in (tension(load), loaded(load, period=8.0)):
+        for call in (lambda s=sol: s.field(np.array([0.0]), np.array([1.0])), lambda s=sol: s.j_integral(0, 1, 0.1)):
+            with pytest.raises(ValueError, match="built for LEFM cracks in the infinite plane"):
+                call()
 
 
 # ------------------------------------------------------------------ constant tension (Q20)-(Q21)

@@ -213,15 +213,36 @@ def test_a_row_of_wedged_cracks_follows_the_rows_closed_form_until_the_strip_is_
     assert kinds[-1] == "separation"
 
 
-def test_the_field_of_a_face_loaded_pair_is_refused_not_replaced_by_the_far_fields(tmp_path):
-    """`propagate field` and `replay --stress-map` re-solve a stored step: under a face load they would
-    have solved the far field in its place (another problem's field); they refuse in one line."""
+def test_the_field_of_a_face_loaded_pair_is_its_own_and_a_tensioned_ones_is_refused(tmp_path):
+    """`propagate field` re-solves a stored step under the scene's face load (it once solved the far
+    field in its place): on the free faces sigma22 is 0, and ahead of a tip it is a direct solve's
+    field; the constant model's field under a face load is not built, and the CLI says so in one line."""
+    import xarray as xr
     path = tmp_path / "pair.h5"
-    simulate(parse_scene(scene(stop=0.1, steps=3)), out=str(path))
-    for args in (["field", str(path), "--step", "1", "--netcdf", str(tmp_path / "f.nc")],
-                 ["replay", str(path), "--stress-map", "--rrd", str(tmp_path / "p.rrd")]):
-        p = subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, text=True,
-                           check=False, timeout=120)
-        assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
-        assert 'load.pattern = "wedge" is not built' in p.stderr
-    assert not (tmp_path / "f.nc").exists() and not (tmp_path / "p.rrd").exists()
+    hist = simulate(parse_scene(scene(stop=0.1, steps=3)), out=str(path))
+    nc = tmp_path / "f.nc"
+    p = subprocess.run([sys.executable, "-m", "propagate.cli", "field", str(path), "--step", "2", "--netcdf", str(nc),
+                        "--points", "40"], capture_output=True, text=True, check=False, timeout=120)
+    assert p.returncode == 0, p.stderr
+    load = float(hist.steps["load"][2])
+    forces = tuple((c / 1.2, 0.5 * load / (E * 1.2)) for c0 in (-1.3, 1.5) for c in (c0 - 0.3, c0 + 0.3))
+    sol = solve_collinear("lefm", centres=[-1.3 / 1.2, 1.5 / 1.2], half_lengths=[1.0 / 1.2, 1.0], nu=NU, sigma=0.0,
+                          load=LineLoad(forces, ()), tol=1e-10)
+    with xr.open_dataset(nc, engine="h5netcdf") as ds:
+        x, y = ds["x"].values, ds["y"].values
+        line = int(np.argmin(np.abs(y)))
+        ahead = (x > 2.5) & (x < 3.5)
+        got = ds["sigma22"].values[line, ahead]
+        want = E * sol.field(x[ahead] / 1.2, np.zeros(ahead.sum()), estimate=False).sigma[..., 1, 1]
+        assert np.abs(want).max() > 0.01                      # the points ahead of the right tip are stressed
+        np.testing.assert_allclose(got, want, rtol=1e-8, atol=1e-12 * np.abs(want).max())
+        faces = (x > -2.2) & (x < -0.4) & ~np.isclose(x, -1.6) & ~np.isclose(x, -1.0)
+        np.testing.assert_allclose(ds["sigma22"].values[line, faces], 0.0, atol=1e-12)
+    text = scene(stop=0.1, steps=3).replace("[criterion]", "[surface]\nmodel = \"constant\"\ngamma0 = 0.048\n[criterion]")
+    text = text.replace('kind = "griffith"', 'kind = "energy"\nrho_Gc = 0.0').replace("[output]", "[numerics]\ntol = 1e-4\n[output]")
+    tensioned = tmp_path / "tension.h5"
+    simulate(parse_scene(text), out=str(tensioned))
+    p = subprocess.run([sys.executable, "-m", "propagate.cli", "field", str(tensioned), "--step", "1", "--netcdf",
+                        str(tmp_path / "t.nc")], capture_output=True, text=True, check=False, timeout=120)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert "not for model 'constant'" in p.stderr and not (tmp_path / "t.nc").exists()
