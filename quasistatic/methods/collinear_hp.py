@@ -106,13 +106,14 @@ class Points:
         return Points(*(getattr(self, f)[rows] for f in ("anchor", "toward", "r", "crack", "element", "local")))
 
 
-def _collocation(meshes: list[CrackMesh], p: int) -> Points:
-    g, _ = leg.leggauss(p)
-    gl, _ = leg.leggauss(p + 1)
+def _collocation(meshes: list[CrackMesh], p: int, degrees: list | None = None) -> Points:
+    """The Gauss points of every element: as many as its degree (``p``, or ``degrees[k][e]``), one
+    more on each tip element (its enrichment)."""
     parts = []
     for k, m in enumerate(meshes):
         for e in range(m.elements):
-            s = gl if e in (0, m.elements - 1) else g
+            d = p if degrees is None else int(degrees[k][e])
+            s, _ = leg.leggauss(d + 1 if e in (0, m.elements - 1) else d)
             # x = anchor + toward dm + h s: as a distance from the anchor, r = dm + toward h s
             r = m.dm[e] + m.toward[e] * m.h[e] * s
             parts.append((np.full(s.size, m.anchor[e]), np.full(s.size, m.toward[e]), r,
@@ -138,6 +139,20 @@ def _transform_block(pts: Points, mesh: CrackMesh, shift: float, p: int) -> np.n
         q = legendre_q(y, p)                                   # (points, elements, p + 1)
         out[:, sel] = (-2.0 / math.pi) * (q @ shape)
     return out
+
+
+def scatter(a0, rows, dofs: np.ndarray, o: int, block: np.ndarray) -> None:
+    """Add ``block`` (``(rows, elements, slots)``) into ``a0``'s ``rows`` at the unknowns ``o + dofs``,
+    slot by slot (each slot's unknowns are distinct across the elements; ``-1``, a bubble above an
+    element's degree, is skipped).  Slot 1 (an element's right vertex) before slot 0 (the next one's
+    left vertex) adds to a shared vertex in element order, as an element loop would."""
+    for k in (1, 0, *range(2, dofs.shape[1])):
+        cols = dofs[:, k]
+        keep = cols >= 0
+        if keep.all():
+            a0[np.ix_(rows, cols + o)] += block[:, :, k]
+        elif keep.any():
+            a0[np.ix_(rows, cols[keep] + o)] += block[:, keep, k]
 
 
 def _enrichment_transform(pts: Points, tip: float, side: int, rho: float) -> np.ndarray:
@@ -212,37 +227,34 @@ def _own(a1, a0, mesh: CrackMesh, pts: Points, rows: np.ndarray, closure: int, o
     """Crack ``mesh``'s equations on itself: ``phi'`` at its points (``rows``), its transforms there,
     and its closure row ``closure``; its unknowns start at ``o``, and ``dofs`` maps each element's
     shape functions to them (default :func:`_dofs`: continuous at every node)."""
-    dofs = (_dofs(mesh.elements, p) if dofs is None else dofs) + o
+    dofs = _dofs(mesh.elements, p) if dofs is None else dofs
     rho = _tip_rho(mesh)
     own = pts.take(rows)
     dshape = leg.legder(_shape_coefficients(p), axis=0)
     for e in range(mesh.elements):
         sel = rows[own.element == e]
-        a1[np.ix_(sel, dofs[e])] += leg.legvander(pts.local[sel], p - 1) @ dshape / mesh.h[e]
+        keep = dofs[e] >= 0                               # -1: a bubble above the element's degree
+        a1[np.ix_(sel, dofs[e][keep] + o)] += (leg.legvander(pts.local[sel], p - 1) @ dshape)[:, keep] / mesh.h[e]
     for side, e in ((0, 0), (1, mesh.elements - 1)):
         sel = rows[own.element == e]
         _, dv = _enrichment_values(pts.r[sel], rho)
         a1[sel, o + size - 2 + side] += dv if side == 0 else -dv
-    _transforms(a0, mesh, own, rows, 0.0, o, size, p, dofs - o)
+    _transforms(a0, mesh, own, rows, 0.0, o, size, p, dofs)
     # the closure int phi = 0: hats integrate to h, the first bubble (P_2 - P_0) to -2h,
     # each enrichment to -rho^2/4
     for e in range(mesh.elements):
-        a0[closure, dofs[e][0]] += mesh.h[e]
-        a0[closure, dofs[e][1]] += mesh.h[e]
+        a0[closure, dofs[e][0] + o] += mesh.h[e]
+        a0[closure, dofs[e][1] + o] += mesh.h[e]
         if p >= 2:
-            a0[closure, dofs[e][2]] += -2.0 * mesh.h[e]
+            a0[closure, dofs[e][2] + o] += -2.0 * mesh.h[e]
     a0[closure, o + size - 2:o + size] += -0.25 * rho * rho
 
 
 def _transforms(a0, mesh: CrackMesh, pts: Points, rows: np.ndarray, shift: float, o: int, size: int, p: int,
                 dofs: np.ndarray | None = None) -> None:
     """The transforms of ``mesh`` (shifted by ``shift``) at the points ``pts`` (matrix ``rows``)."""
-    dofs = (_dofs(mesh.elements, p) if dofs is None else dofs) + o
-    block = _transform_block(pts, mesh, shift, p)
-    # slot by slot (each slot's unknowns are distinct across the elements); slot 1 (an element's right
-    # vertex) before slot 0 (the next one's left vertex) adds to a shared vertex in element order
-    for k in (1, 0, *range(2, p + 1)):
-        a0[np.ix_(rows, dofs[:, k])] += block[:, :, k]
+    dofs = _dofs(mesh.elements, p) if dofs is None else dofs
+    scatter(a0, rows, dofs, o, _transform_block(pts, mesh, shift, p))
     rho = _tip_rho(mesh)
     for side in (0, 1):
         tip = (mesh.anchor[0] if side == 0 else mesh.anchor[-1]) + shift
@@ -325,7 +337,8 @@ class HpCracks:
         self._coef, self._enr = [], []
         for k in range(len(asm.meshes)):
             mine = raw[asm.offsets[k]:asm.offsets[k + 1]]
-            self._coef.append(shape @ mine[asm.dofs[k]].T)              # (p + 1, elements)
+            dofs = asm.dofs[k]
+            self._coef.append(shape @ np.where(dofs >= 0, mine[dofs], 0.0).T)     # (p + 1, elements)
             self._enr.append(mine[-2:])
 
     def _locate(self, k: int, x: np.ndarray) -> tuple:

@@ -13,10 +13,12 @@ it, ``gamma0 [phi] = -P`` (C1), with ``(x - x_f) ln|x - x_f|`` on both sides; at
   graded geometrically toward it from half the gap to its neighbours, down to ``FORCE_DEPTH``,
   ``JUMP_DEPTH`` or ``KINK_DEPTH`` of that width;
 * at a force ``phi`` has two vertex unknowns and the jump condition (C1) is one more equation;
+* the degree falls toward a breakpoint by one per layer of its grading, down to 4, as for one crack
+  (:func:`quasistatic.methods.hpload.degrees`: the small elements there need less);
 * every node is kept as a distance from its own half's tip, so that the tip elements keep their digits.
 
-Everything else is :mod:`~quasistatic.methods.collinear_hp`'s: the degree ``p`` on every element, the
-tip enrichments, the closure ``int phi = 0`` per crack, and the transforms by Legendre functions of
+Everything else is :mod:`~quasistatic.methods.collinear_hp`'s: the degree ``p`` on the other elements,
+the tip enrichments, the closure ``int phi = 0`` per crack, and the transforms by Legendre functions of
 the second kind, now with the loaded meshes' own unknowns, and for a periodic row the images at
 ``+-W, +-2W`` and the remainder (Q3).  The far field's right side is replaced by ``-p`` at the
 collocation points.
@@ -40,10 +42,11 @@ from .collinear_hp import (
     _remainder_block,
     _transforms,
     crack_mesh,
+    scatter,
 )
 from .collinear_lefm import IMAGES
 from .hp import levels_for, tip_distances
-from .hpload import FORCE_DEPTH, JUMP_DEPTH, KINK_DEPTH, MERGE, RATIO
+from .hpload import FORCE_DEPTH, JUMP_DEPTH, KINK_DEPTH, LOWEST, MERGE, RATIO, SLOPE
 
 DEPTHS = {"force": FORCE_DEPTH, "jump": JUMP_DEPTH, "kink": KINK_DEPTH}
 
@@ -84,6 +87,18 @@ class LoadedMesh:
     left: np.ndarray
     right: np.ndarray
     forces: tuple
+    #: per element, how many layers inside a breakpoint's grading it lies (0 the outermost; ``inf``
+    #: outside every grading)
+    layers: np.ndarray = None
+
+    def degrees(self, p: int) -> np.ndarray:
+        """Each element's degree: ``p``, and ``max(LOWEST, p - SLOPE j)`` on layer ``j`` of a breakpoint's
+        grading (as for one crack, :func:`quasistatic.methods.hpload.degrees`); the tip elements ``p``."""
+        out = np.full(self.layers.size, p, dtype=int)
+        graded = np.isfinite(self.layers)
+        out[graded] = np.maximum(min(LOWEST, p), p - SLOPE * self.layers[graded].astype(int))
+        out[0] = out[-1] = p
+        return out
 
 
 def loaded_mesh(crack: Crack, levels: int, breaks: list) -> LoadedMesh:
@@ -103,11 +118,13 @@ def loaded_mesh(crack: Crack, levels: int, breaks: list) -> LoadedMesh:
         h, d = to_half(x)
         halves[h].add(d)
     base = np.array(sorted([crack.left + d for d in halves[0]] + [crack.right - d for d in halves[1] if d < a]))
+    zones = []
     for x, kind, _ in breaks:
         h, d = to_half(x)
         j = int(np.argmin(np.abs(base - (crack.left + d if h == 0 else crack.right - d))))
         for side, neighbour in ((-1.0, j - 1), (1.0, j + 1)):
             width = 0.5 * abs(base[neighbour] - x)
+            zones.append((x, side, width))
             steps = np.arange(int(np.ceil(np.log(DEPTHS[kind]) / np.log(RATIO))) + 1)
             toward_tip = side < 0.0 if h == 0 else side > 0.0               # the side nearer this half's tip
             graded = d + (-1.0 if toward_tip else 1.0) * width * RATIO**steps
@@ -124,7 +141,20 @@ def loaded_mesh(crack: Crack, levels: int, breaks: list) -> LoadedMesh:
     mesh = _mesh_of(crack, dl, dr, levels)
     nodes_x = np.concatenate([crack.left + dl, (crack.right - dr[::-1])[1:]])
     forces = tuple((int(np.argmin(np.abs(nodes_x - x))), p) for x, kind, p in breaks if kind == "force")
-    return LoadedMesh(mesh, dl, dr, forces)
+    return LoadedMesh(mesh, dl, dr, forces, _layers(nodes_x, zones))
+
+
+def _layers(nodes_x: np.ndarray, zones: list) -> np.ndarray:
+    """Each element's layer in the gradings ``zones`` ``(breakpoint, side, width)``: ``j`` where its end
+    away from the breakpoint lies ``width q^j`` from it (the smallest over the zones), else ``inf``."""
+    layer = np.full(nodes_x.size - 1, np.inf)
+    lo, hi = nodes_x[:-1], nodes_x[1:]
+    for b, side, width in zones:
+        far, near = (hi - b, lo - b) if side > 0 else (b - lo, b - hi)
+        inside = (near >= -1e-12 * width) & (far <= width * (1.0 + 1e-9)) & (far > 0.0)
+        j = np.rint(np.log(far[inside] / width) / np.log(RATIO))
+        layer[inside] = np.minimum(layer[inside], j)
+    return layer
 
 
 def _mesh_of(crack: Crack, dl: np.ndarray, dr: np.ndarray, levels: int) -> CrackMesh:
@@ -139,20 +169,23 @@ def _mesh_of(crack: Crack, dl: np.ndarray, dr: np.ndarray, levels: int) -> Crack
                      h=np.concatenate([0.5 * (dl[1:] - dl[:-1]), 0.5 * (dist[:-1] - dist[1:])]), levels=levels)
 
 
-def _dofs(elements: int, p: int, forces: tuple) -> tuple[np.ndarray, list]:
-    """Each element's shape functions -> the crack's unknowns: vertices ``0..elements``, one more
-    vertex per force (the right-hand limit at its node), the bubbles, the two tips' enrichments last;
-    and per force ``(left unknown, right unknown, P)``."""
-    out = np.empty((elements, p + 1), dtype=int)
+def _dofs(degrees: np.ndarray, p: int, forces: tuple) -> tuple[np.ndarray, list, int]:
+    """Each element's shape functions -> the crack's unknowns, ``(elements, p + 1)`` (``-1``: a bubble
+    above the element's degree): vertices ``0..elements``, one more vertex per force (the right-hand
+    limit at its node), each element's ``degree - 1`` bubbles, the two tips' enrichments last; per force
+    ``(left unknown, right unknown, P)``; and the count."""
+    elements = degrees.size
+    out = np.full((elements, p + 1), -1, dtype=int)
     out[:, 0] = np.arange(elements)
     out[:, 1] = np.arange(1, elements + 1)
     jumps = []
     for f, (node, force) in enumerate(forces):
         out[node, 0] = elements + 1 + f
         jumps.append((node, elements + 1 + f, force))
-    first = elements + 1 + len(forces)
-    out[:, 2:] = first + np.arange(elements)[:, None] * (p - 1) + np.arange(p - 1)[None, :]
-    return out, jumps
+    first = elements + 1 + len(forces) + np.concatenate([[0], np.cumsum(degrees - 1)[:-1]])
+    for e in range(elements):
+        out[e, 2:degrees[e] + 1] = first[e] + np.arange(degrees[e] - 1)
+    return out, jumps, int(elements + 1 + len(forces) + np.sum(degrees - 1) + 2)
 
 
 def assemble(cracks: Collinear, p: int, eps: float, load: LineLoad) -> tuple[Assembly, np.ndarray, list]:
@@ -163,11 +196,11 @@ def assemble(cracks: Collinear, p: int, eps: float, load: LineLoad) -> tuple[Ass
     for k, c in enumerate(cracks.cracks):
         near = min(eps, *cracks.tip_gaps(k))
         meshes.append(loaded_mesh(c, levels_for(near / c.half_length), breakpoints(c, load)))
-    dofs_of, jumps_of = zip(*(_dofs(m.mesh.elements, p, m.forces) for m in meshes), strict=True)
-    sizes = [m.mesh.elements * p + 3 + len(m.forces) for m in meshes]
+    degrees = [m.degrees(p) for m in meshes]
+    dofs_of, jumps_of, sizes = zip(*(_dofs(d, p, m.forces) for m, d in zip(meshes, degrees, strict=True)), strict=True)
     offsets = np.concatenate([[0], np.cumsum(sizes)])
     n = int(offsets[-1])
-    pts = _collocation([m.mesh for m in meshes], p)
+    pts = _collocation([m.mesh for m in meshes], p, degrees)
     nc = pts.r.size
     a1, a0 = np.zeros((n, n)), np.zeros((n, n))
     rhs = np.zeros(n)
@@ -185,8 +218,7 @@ def assemble(cracks: Collinear, p: int, eps: float, load: LineLoad) -> tuple[Ass
                 _transforms(a0, lm.mesh, pts.take(rows), rows, shift, o, size, p, dofs_of[m])
         if cracks.period is not None:
             block, enr = _remainder_block(pts, lm.mesh, cracks.period, p)
-            for k in (1, 0, *range(2, p + 1)):
-                a0[:nc, o + dofs_of[m][:, k]] += block[:, :, k]
+            scatter(a0, everywhere, dofs_of[m], o, block)
             a0[:nc, o + size - 2:o + size] += enr
         for node, right, force in jumps_of[m]:
             a1[row, o + right] += 1.0

@@ -213,10 +213,11 @@ def test_a_row_of_wedged_cracks_follows_the_rows_closed_form_until_the_strip_is_
     assert kinds[-1] == "separation"
 
 
-def test_the_field_of_a_face_loaded_pair_is_its_own_and_a_tensioned_ones_is_refused(tmp_path):
+def test_the_field_of_a_face_loaded_pair_is_its_own_and_a_face_loaded_rows_is_refused(tmp_path):
     """`propagate field` re-solves a stored step under the scene's face load (it once solved the far
     field in its place): on the free faces sigma22 is 0, and ahead of a tip it is a direct solve's
-    field; the constant model's field under a face load is not built, and the CLI says so in one line."""
+    field; a row's (and the constant model's) field under a face load is not built, and the CLI says
+    so in one line."""
     import xarray as xr
     path = tmp_path / "pair.h5"
     hist = simulate(parse_scene(scene(stop=0.1, steps=3)), out=str(path))
@@ -238,11 +239,9 @@ def test_the_field_of_a_face_loaded_pair_is_its_own_and_a_tensioned_ones_is_refu
         np.testing.assert_allclose(got, want, rtol=1e-8, atol=1e-12 * np.abs(want).max())
         faces = (x > -2.2) & (x < -0.4) & ~np.isclose(x, -1.6) & ~np.isclose(x, -1.0)
         np.testing.assert_allclose(ds["sigma22"].values[line, faces], 0.0, atol=1e-12)
-    text = scene(stop=0.1, steps=3).replace("[criterion]", "[surface]\nmodel = \"constant\"\ngamma0 = 0.048\n[criterion]")
-    text = text.replace('kind = "griffith"', 'kind = "energy"\nrho_Gc = 0.0').replace("[output]", "[numerics]\ntol = 1e-4\n[output]")
-    tensioned = tmp_path / "tension.h5"
-    simulate(parse_scene(text), out=str(tensioned))
-    p = subprocess.run([sys.executable, "-m", "propagate.cli", "field", str(tensioned), "--step", "1", "--netcdf",
-                        str(tmp_path / "t.nc")], capture_output=True, text=True, check=False, timeout=120)
+    row = tmp_path / "row.h5"
+    simulate(parse_scene(ROW.replace("stop = 0.1\nsteps = 31", "stop = 0.08\nsteps = 2")), out=str(row))
+    p = subprocess.run([sys.executable, "-m", "propagate.cli", "field", str(row), "--step", "1", "--netcdf",
+                        str(tmp_path / "r.nc")], capture_output=True, text=True, check=False, timeout=120)
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
-    assert "not for model 'constant'" in p.stderr and not (tmp_path / "t.nc").exists()
+    assert "not for a periodic row" in p.stderr and not (tmp_path / "r.nc").exists()

@@ -99,6 +99,19 @@ def test_a_point_force_is_the_limit_of_a_narrowing_pressure():
     np.testing.assert_allclose(errors[0] / errors[1], 4.0, rtol=0.05)       # second order in eps
 
 
+def test_the_stress_beyond_a_tip_is_the_openings_positive_kernel_so_no_neighbour_is_shielded():
+    """(Q26): ``sigma22(x) = (zeta1/pi) int u2(t)/(t - x)^2 dt`` off the crack, with (Q15)'s opening
+    integrated by QUADPACK; positive wherever the faces are open."""
+    load = LocalLoad(((-0.55, 0.3),), (PIECES[1],))             # an opening load off the centre
+    assert (iso.opening(load, 1.0, np.linspace(-0.99, 0.99, 41), NU) > 0.0).all()
+    zeta1 = 1.0 / (2.0 * (1.0 - NU**2))
+    for side, x in ((1, 1.3), (0, -1.05), (1, 3.0)):
+        kernel = lambda t, x=x: iso.opening(load, 1.0, np.array([t]), NU)[0] / (t - x) ** 2
+        truth = zeta1 / math.pi * _quad(kernel, -1.0, 1.0, [-0.55, PIECES[1][0]])
+        got = iso.stress_beyond(load, 1.0, np.array([abs(x) - 1.0]), side)[0]
+        assert got == pytest.approx(truth, rel=1e-9) and got > 0.0
+
+
 def test_a_line_load_acts_only_on_the_faces_it_covers():
     load = LineLoad(((0.5, 1.0), (3.0, 2.0)), ((-2.0, 0.0, 1.0, 3.0),))
     share = load.on(Crack(-0.5, 1.0))            # the faces -1.5 .. 0.5: the force at 0.5 is on the tip
