@@ -284,6 +284,7 @@ class CollinearSolution:
             if self.pressures[k] <= 0.0 and self.face_load is None:
                 continue
             x, u = self.profile(k)
+            x, u = x[np.isfinite(u)], u[np.isfinite(u)]          # LEFM's opening is infinite at a force
             scale = max(float(np.abs(u).max()), 1e-300)
             if u.min() < -1e-9 * scale:
                 return (f"faces of crack {k} interpenetrate: u2 = {u.min():.3e} < 0 at x = "

@@ -294,3 +294,12 @@ def test_a_mirror_symmetric_wedged_pair_has_mirror_symmetric_tips(model):
                                         else loaded(load, [(-2.3, -0.3), (0.3, 2.3)], tol=1e-10)).tips]
     assert g[0] == pytest.approx(g[3], rel=1e-9) and g[1] == pytest.approx(g[2], rel=1e-9)
     assert g[1] > g[0]                                  # the inner tips are amplified
+
+
+def test_faces_closed_by_a_compressive_profile_are_reported_even_with_a_force_on_the_profiles_points():
+    """The interpenetration note looks at the finite openings: a force at a profile point (where LEFM's
+    opening is infinite) once made every opening look small beside it."""
+    closing = LineLoad(((-1.5, 0.2),), ((-2.5, -0.5, -1.0, -1.0),))      # a closing pressure, a force at the centre
+    sol = loaded(closing)
+    assert "interpenetrate" in sol.interpenetration()
+    assert loaded(LineLoad(((-1.5, 0.2),), ())).interpenetration() == ""
