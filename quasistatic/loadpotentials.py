@@ -106,39 +106,48 @@ def face_load_potentials(load: FaceLoad, scale: float, z: np.ndarray) -> tuple:
     """``(Z, Z', W)`` of LEFM on the unit crack under the scaled pattern ``load`` (its
     :meth:`~quasistatic.loads.FaceLoad.pieces` on ``a = 1`` or its point forces) times ``scale``, at
     ``z`` (flattened): (F16)-(F18)."""
-    zz = np.asarray(z, dtype=complex).ravel()
-    s, zeta = joukowski(zz)
     forces = load.point_forces(1.0)
     pieces = [] if forces else load.pieces(1.0)
+    angles = [(th, p) for t, p in forces
+              for th in ((math.acos(t), math.pi - math.acos(t)) if t > 0.0 else (math.pi / 2.0,))]
+    n = 2 * np.arange(SERIES_TERMS) + 1
+    big_z, d_z, w = _potentials(z, angles, pieces, LOGS, n, lambda: _sine_moments(pieces, forces, n))
+    return scale * big_z, scale * d_z, scale * w
+
+
+def _potentials(z: np.ndarray, angles: list, pieces, logs, n: np.ndarray, moments) -> tuple:
+    """``(Z, Z', W)`` at ``z`` (flattened) of forces ``P`` at ``t = cos(theta)`` (``angles``: ``(theta, P)``,
+    (F16)) and linear ``pieces`` with the logarithms ``logs`` of (F17), near the crack; far from it
+    (``|zeta| < SERIES_BELOW``) the series (F18) over the orders ``n`` with ``moments()`` their ``P_n``."""
+    zz = np.asarray(z, dtype=complex).ravel()
+    s, zeta = joukowski(zz)
     w, wz, wzz = (np.zeros(zz.shape, complex) for _ in range(3))
     near = np.abs(zeta) >= SERIES_BELOW
     zn = zeta[near]
-    for t, p in forces:
-        for th in ((math.acos(t), math.pi - math.acos(t)) if t > 0.0 else (math.pi / 2.0,)):
-            e_m, e_p = complex(math.cos(th), -math.sin(th)), complex(math.cos(th), math.sin(th))
-            a_m, a_p = 1.0 - zn * e_m, 1.0 - zn * e_p
-            w[near] += p * 1j / math.pi * (np.log(a_m) - np.log(a_p))
-            wz[near] += p * 1j / math.pi * (-e_m / a_m + e_p / a_p)
-            wzz[near] += p * 1j / math.pi * (-(e_m / a_m) ** 2 + (e_p / a_p) ** 2)
+    for th, p in angles:
+        e_m, e_p = complex(math.cos(th), -math.sin(th)), complex(math.cos(th), math.sin(th))
+        a_m, a_p = 1.0 - zn * e_m, 1.0 - zn * e_p
+        w[near] += p * 1j / math.pi * (np.log(a_m) - np.log(a_p))
+        wz[near] += p * 1j / math.pi * (-e_m / a_m + e_p / a_p)
+        wzz[near] += p * 1j / math.pi * (-(e_m / a_m) ** 2 + (e_p / a_p) ** 2)
     for piece in pieces:
         if piece[1] > piece[0] and (piece[2] or piece[3]):
-            pw, pz, pzz = _piece_closed(zn, *piece)
+            pw, pz, pzz = _piece_closed(zn, *piece, logs=logs)
             w[near], wz[near], wzz[near] = w[near] + pw, wz[near] + pz, wzz[near] + pzz
     far = ~near
     if far.any():
-        n = 2 * np.arange(SERIES_TERMS) + 1
-        moments = _sine_moments(pieces, forces, n)
-        coef = np.zeros((3, 2 * SERIES_TERMS + 1))
-        coef[0, n] = moments / n
-        coef[1, n - 1] = moments
-        coef[2, n[1:] - 2] = (n[1:] - 1) * moments[1:]
+        m = moments()
+        coef = np.zeros((3, int(n.max()) + 2))
+        coef[0, n] = m / n
+        coef[1, n - 1] = m
+        coef[2, n[1:] - 2] = (n[1:] - 1) * m[1:]
         sums = power_sums(zeta[far], coef)
         w[far], wz[far], wzz[far] = (-(2.0 / math.pi) * v for v in sums)
     with np.errstate(divide="ignore", invalid="ignore"):
         dzeta = -zeta / s
         big_z = wz * dzeta
         d_z = wzz * dzeta * dzeta + wz / s**3
-    return scale * big_z, scale * d_z, scale * w
+    return big_z, d_z, w
 
 
 #: the piece's own logarithms in (F17), without its mirror's
@@ -151,36 +160,11 @@ def share_potentials(share, z: np.ndarray) -> tuple:
     the mirror left out (docs/collinear_loads.md (Q25)): one logarithm pair per force, the piece's own
     logarithms of (F17), and every ``n`` in the far series (F18), whose moments are
     :func:`quasistatic.methods.isolated_lefm.sine_moments` and ``P sin(n theta_f)``."""
-    zz = np.asarray(z, dtype=complex).ravel()
-    s, zeta = joukowski(zz)
-    w, wz, wzz = (np.zeros(zz.shape, complex) for _ in range(3))
-    near = np.abs(zeta) >= SERIES_BELOW
-    zn = zeta[near]
-    for t, p in share.forces:
-        th = math.acos(t)
-        e_m, e_p = complex(math.cos(th), -math.sin(th)), complex(math.cos(th), math.sin(th))
-        a_m, a_p = 1.0 - zn * e_m, 1.0 - zn * e_p
-        w[near] += p * 1j / math.pi * (np.log(a_m) - np.log(a_p))
-        wz[near] += p * 1j / math.pi * (-e_m / a_m + e_p / a_p)
-        wzz[near] += p * 1j / math.pi * (-(e_m / a_m) ** 2 + (e_p / a_p) ** 2)
-    for piece in share.pieces:
-        if piece[1] > piece[0] and (piece[2] or piece[3]):
-            pw, pz, pzz = _piece_closed(zn, *piece, logs=OWN_LOGS)
-            w[near], wz[near], wzz[near] = w[near] + pw, wz[near] + pz, wzz[near] + pzz
-    far = ~near
-    if far.any():
-        n = np.arange(1, 2 * SERIES_TERMS + 2)
-        moments = sine_moments(share, n)
+    n = np.arange(1, 2 * SERIES_TERMS + 2)
+
+    def moments():
+        out = sine_moments(share, n)
         for t, p in share.forces:
-            moments = moments + p * np.sin(n * math.acos(t))
-        coef = np.zeros((3, n.size + 1))
-        coef[0, n] = moments / n
-        coef[1, n - 1] = moments
-        coef[2, n[1:] - 2] = (n[1:] - 1) * moments[1:]
-        sums = power_sums(zeta[far], coef)
-        w[far], wz[far], wzz[far] = (-(2.0 / math.pi) * v for v in sums)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        dzeta = -zeta / s
-        big_z = wz * dzeta
-        d_z = wzz * dzeta * dzeta + wz / s**3
-    return big_z, d_z, w
+            out = out + p * np.sin(n * math.acos(t))
+        return out
+    return _potentials(z, [(math.acos(t), p) for t, p in share.forces], share.pieces, OWN_LOGS, n, moments)
