@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .models.cracks import Collinear
+from .models.cracks import Collinear, Crack
 from .models.lefm import irwin_flux
 from .residual import off_interval, principal_value
 
@@ -273,7 +273,7 @@ class CollinearSolution:
         """J's contour must not reach the face load: the faces inside it are free (no traction term)."""
         c = self.cracks.cracks[crack]
         lo, hi = (c.right - radius, c.right) if side == 1 else (c.left, c.left + radius)
-        near = self.face_load.on(c.__class__(0.5 * (lo + hi), 0.5 * (hi - lo)))
+        near = self.face_load.on(Crack(0.5 * (lo + hi), 0.5 * (hi - lo)))
         if not near.empty:
             raise ValueError(f"radius = {radius:g} reaches the face load within {radius:g} of the tip: J's faces "
                              "inside the contour must be free (take a smaller radius)")

@@ -113,12 +113,20 @@ def _collocation(meshes: list[CrackMesh], p: int, degrees: list | None = None) -
     for k, m in enumerate(meshes):
         for e in range(m.elements):
             d = p if degrees is None else int(degrees[k][e])
-            s, _ = leg.leggauss(d + 1 if e in (0, m.elements - 1) else d)
+            s = _gauss_points(d + 1 if e in (0, m.elements - 1) else d)
             # x = anchor + toward dm + h s: as a distance from the anchor, r = dm + toward h s
             r = m.dm[e] + m.toward[e] * m.h[e] * s
             parts.append((np.full(s.size, m.anchor[e]), np.full(s.size, m.toward[e]), r,
                           np.full(s.size, k), np.full(s.size, e), s))
     return Points(*(np.concatenate([q[i] for q in parts]) for i in range(6)))
+
+
+@lru_cache(maxsize=64)
+def _gauss_points(n: int) -> np.ndarray:
+    """The ``n`` Gauss-Legendre points on ``[-1, 1]`` (per degree, not per element)."""
+    s = leg.leggauss(n)[0]
+    s.flags.writeable = False
+    return s
 
 
 def _offsets(pts: Points, anchor: float, toward: float, dm) -> np.ndarray:

@@ -17,6 +17,7 @@ from propagate.scene import SceneError, parse_scene
 from quasistatic.collinear import solve_collinear
 from quasistatic.loads import Wedge
 from quasistatic.models.line_loads import LineLoad
+from tests.propagate.drivers.refused import refused_in_one_line
 from tests.propagate.drivers.resumed import cut_resume_and_compare
 
 NU, E = 0.25, 2.0
@@ -168,9 +169,10 @@ def test_a_cut_wedged_history_resumes_bit_for_bit(tmp_path):
 @pytest.mark.parametrize("change, needle", [
     (lambda s: s.replace("position = 0.3", "position = 1.0"), "below the smallest crack a0 = 1"),
 ])
-def test_what_several_cracks_do_not_take_under_a_face_load_is_refused_naming_the_key(change, needle):
+def test_what_several_cracks_do_not_take_under_a_face_load_is_refused_naming_the_key(change, needle, tmp_path):
     with pytest.raises(SceneError, match=needle.replace("(", r"\(")):
         parse_scene(change(scene()))
+    refused_in_one_line(tmp_path, change(scene()), "load.position")
 
 
 ROW = """

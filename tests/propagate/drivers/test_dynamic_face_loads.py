@@ -204,14 +204,8 @@ def test_the_command_line_refuses_a_breakpoint_on_the_path_and_a_curvature_wedge
         tmp_path, change, key):
     """The two refusals above and in docs/loads_curvature.md (K2), from ``propagate run``: exit code 2,
     one line naming the key, and no history written."""
-    import subprocess
-    import sys
+    from tests.propagate.drivers.refused import refused_in_one_line
     text = wedge_scene().replace(*change)
     if "curvature" in change[1]:
         text = text.replace('kind = "griffith"\ngamma_s = 0.001', 'kind = "energy"\nrho_Gc = 0.001\ngamma_s = 0.001')
-    scene, out = tmp_path / "s.toml", tmp_path / "h.h5"
-    scene.write_text(text)
-    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", str(scene), "--out", str(out), "--quiet"],
-                       capture_output=True, text=True, check=False, timeout=120)
-    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and key in p.stderr, p.stderr
-    assert not out.exists()
+    refused_in_one_line(tmp_path, text, key)

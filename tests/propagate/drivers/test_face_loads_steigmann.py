@@ -3,8 +3,6 @@ docs/loads_steigmann.md): both drivers against direct solves of the static probl
 of a face load without bending."""
 
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -14,6 +12,7 @@ from propagate.drivers.run import simulate
 from propagate.scene import SceneError, parse_scene
 from quasistatic.loads import Wedge
 from quasistatic.solve import solve_steigmann_ogden
+from tests.propagate.drivers.refused import refused_in_one_line
 
 NU, GAMMA0, BENDING, R = 0.25, 0.05, 0.01, 0.002
 WEDGE = f"""
@@ -79,18 +78,9 @@ def test_a_wedge_loaded_steigmann_ogden_crack_arrests_where_a_direct_solve_meets
 def test_without_bending_a_wedge_on_steigmann_ogden_faces_is_refused_naming_surface_bending(tmp_path):
     with pytest.raises(SceneError, match="surface.bending must be > 0 under load.pattern"):
         parse_scene(WEDGE.replace(f"bending = {BENDING}", "stretching = 0.1"))
-    _refused_in_one_line(tmp_path, WEDGE.replace(f"bending = {BENDING}", "stretching = 0.1"), "surface.bending")
+    refused_in_one_line(tmp_path, WEDGE.replace(f"bending = {BENDING}", "stretching = 0.1"), "surface.bending")
 
 
-def _refused_in_one_line(tmp_path, text: str, needle: str) -> None:
-    """``propagate run`` on the scene ``text`` exits 2 with one line holding ``needle``, and writes no
-    history."""
-    f, out = tmp_path / "w.toml", tmp_path / "h.h5"
-    f.write_text(text)
-    p = subprocess.run([sys.executable, "-m", "propagate.cli", "run", str(f), "--out", str(out), "--quiet"],
-                       capture_output=True, text=True, check=False, timeout=120)
-    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and needle in p.stderr, p.stderr
-    assert not out.exists()
 
 
 DYNAMIC = WEDGE.replace("da = 0.02\n", "").replace("start = 0.04\nstop = 0.1\nsteps = 4", "times = [0.0, 8.0]\nvalues = [0.1, 0.1]").replace(
@@ -121,4 +111,4 @@ def test_without_bending_a_pressure_is_taken_and_criterion_ccts_refused_naming_w
                         'gamma_s = 0.001\nstress = "face"')
     with pytest.raises(SceneError, match="without bending"):
         parse_scene(ccts)
-    _refused_in_one_line(tmp_path, ccts, "surface.bending = 0")
+    refused_in_one_line(tmp_path, ccts, "surface.bending = 0")
