@@ -29,6 +29,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..files.history import Event, History, MemoryWriter
+from ..physics.collinear_parts import CombinedCollinearTips
 from ..physics.collinear_tips import CollinearTips, cracks_of, ligaments
 from ..physics.criteria import make_criterion
 from ..physics.tipstates import reference_grid
@@ -55,6 +56,8 @@ class RowState:
     #: the smallest critical load over the tips at the previous step (an unstable growth compares)
     prev_critical: float = math.inf
     flagged: set = field(default_factory=set)
+    #: a large_strain event was recorded
+    strained: bool = False
 
 
 class CollinearSimulation:
@@ -65,7 +68,8 @@ class CollinearSimulation:
         self.writer = writer if writer is not None else MemoryWriter()
         lay = scene.layout
         self.layout = lay
-        self.tips = CollinearTips(scene)
+        #: the configurations' unit states; with ``[[load.parts]]`` each part's, combined per level (Q27)
+        self.tips = CombinedCollinearTips(scene) if scene.load_parts is not None else CollinearTips(scene)
         self.resistance = make_criterion(scene).resistance
         n = lay.count
         self.x0 = np.array([c + side * a for c, a in zip(lay.centres, lay.a0s, strict=True) for side in (-1.0, 1.0)])
@@ -89,7 +93,7 @@ class CollinearSimulation:
 
     def solved(self, st: RowState, advances=None):
         try:
-            return self.tips.state(self.ends(st, advances))
+            return self.tips.state(self.ends(st, advances), st.k)
         except ValueError as exc:
             from ..scene import SceneError
             raise SceneError(f"the solver refuses the configuration at step {st.step} ({exc}); the history "
@@ -106,7 +110,7 @@ class CollinearSimulation:
     def _admissibility(self, st: RowState, state, load: float) -> bool:
         """Events for what the solve noted at a newly reached configuration; True if the run goes on."""
         key = (st.cracks, st.advances)
-        if key in st.flagged or load == 0.0:
+        if key in st.flagged or state.is_unloaded(load):
             return True
         st.flagged.add(key)
         problems = []
@@ -151,6 +155,7 @@ class CollinearSimulation:
         row = self._row(st, state, load, g, critical, holds if grow else np.zeros_like(holds), diss, total)
         nxt = replace(st, step=st.step + 1, total=total, initiated=st.initiated or grow,
                       prev_critical=row["critical_load"])
+        self._strain(st, nxt, state, load)
         self._growth_events(st, nxt, state, load, critical, grow, holds, room)
         if grow:
             nxt.advances, nxt.grown_here = tuple(advanced), st.grown_here + 1
@@ -192,6 +197,16 @@ class CollinearSimulation:
             self._event(st, "max_half_length", load, f"the next increment would pass max_half_length = "
                         f"{sc.max_half_length:g}")
             nxt.done = True
+
+    def _strain(self, st: RowState, nxt: RowState, state, load: float) -> None:
+        """A ``large_strain`` event, once per run, where a tip's ``|u2,1|`` first passes ``stop.large_strain``."""
+        strains = state.tip_strains(load, self.scene.E)
+        worst = int(np.argmax(strains))
+        if not st.strained and strains[worst] > self.scene.large_strain:
+            self._event(st, "large_strain", load, f"tip strain {strains[worst]:.3g} at {self._tip_name(st, worst)} "
+                        f"exceeds stop.large_strain = {self.scene.large_strain:g}: outside the small-strain theory "
+                        "the static solution rests on")
+            nxt.strained = True
 
     def _tip_name(self, st: RowState, i: int) -> str:
         k, side = divmod(i, 2)
@@ -270,7 +285,8 @@ class CollinearSimulation:
         adv = tuple(int(a) for a in s["tip_advances"][-1])
         st = RowState(step=n, advances=adv, cracks=cracks_of(s["tip_active"][-1]), total=float(s["dissipation_total"][-1]),
                       initiated=bool(s["grew"].any()), done=bool(s["ended"][-1]),
-                      prev_critical=float(s["critical_load"][-1]))
+                      prev_critical=float(s["critical_load"][-1]),
+                      strained=any(e.kind == "large_strain" for e in hist.events))
         k = int(s["load_index"][-1])
         if bool(s["grew"][-1]):
             grown = s["tip_grew"][-1].astype(bool)

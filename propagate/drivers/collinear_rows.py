@@ -50,7 +50,7 @@ def profiles(state, ends: list, cracks, x: np.ndarray, count: int, load: float, 
     for i, (lo, hi) in enumerate(ends):
         c = cracks[i][0] // 2
         x1[c] = 0.5 * (lo + hi) + 0.5 * (hi - lo) * x
-        opening[c] = state.opening(i, x1[c], load, E) if load else 0.0
+        opening[c] = 0.0 if state.is_unloaded(load) else state.opening(i, x1[c], load, E)
     return {"crack_opening": opening, "crack_x1": x1}
 
 

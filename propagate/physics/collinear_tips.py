@@ -37,10 +37,20 @@ class CollinearState:
     solution: object
     length: float
 
+    def is_unloaded(self, load: float) -> bool:
+        """The load factor is 0 (nothing opens, nothing to judge)."""
+        return load == 0.0
+
     def release_rates(self, load: float, E: float) -> np.ndarray:
         """``G`` of every tip (crack by crack, left then right) at far-field ``load``."""
         s = load / E
         return s * s * self.g1 * E * self.length
+
+    def tip_strains(self, load: float, E: float) -> np.ndarray:
+        """``|u2,1|`` at every tip at ``load``: finite with surface tension, 0 in LEFM (whose tip strain
+        is infinite and not a number the small-strain check can take, as for one crack)."""
+        slopes = np.array([t.tip_slope for t in self.solution.tips])
+        return abs(load / E) * np.abs(np.nan_to_num(slopes, nan=0.0))
 
     def critical_loads(self, resistance: float, E: float) -> np.ndarray:
         """The load at which each tip's ``G`` reaches ``resistance`` (0 for no resistance)."""
@@ -102,8 +112,9 @@ class CollinearTips:
         self.solves = 0
         self._kept: dict = {}
 
-    def state(self, cracks) -> CollinearState:
-        """The unit-load state of the cracks ``[(left, right), ...]`` (scene units, left to right)."""
+    def state(self, cracks, level: int | None = None) -> CollinearState:
+        """The unit-load state of the cracks ``[(left, right), ...]`` (scene units, left to right);
+        one pattern's unit state serves every load ``level`` (it only scales)."""
         key = tuple((float(lo), float(hi)) for lo, hi in cracks)
         if key not in self._kept:
             if len(self._kept) >= KEPT:

@@ -153,8 +153,7 @@ def check_supported(lay: CrackLayout | None, v: dict, model: str, kind: str, dyn
         raise SceneError(f"surface.model {model!r} is not available for {what}: use one of {', '.join(MODELS)}")
     if kind not in CRITERIA:
         raise SceneError(f"criterion.kind {kind!r} is not available for {what}: use one of {', '.join(CRITERIA)}")
-    if pattern is not None and pattern.kind != "remote":
-        _check_face_load(lay, pattern)
+    check_face_load(lay, pattern)
     if body is not None:
         raise SceneError(f"body_force.potential is not available for {what}")
     num = v["numerics"]
@@ -167,10 +166,12 @@ def check_supported(lay: CrackLayout | None, v: dict, model: str, kind: str, dyn
         raise SceneError(f"numerics.nodes is not a resolution of {what} (numerics.terms or tol)")
 
 
-def _check_face_load(lay: CrackLayout, pattern) -> None:
+def check_face_load(lay: CrackLayout | None, pattern) -> None:
     """A face load on several cracks (docs/collinear_loads.md): LEFM or constant tension (the models
     several cracks take), both drivers, a row too (the cell's loads repeat with its cracks); a wedge's
-    forces on every crack's faces."""
+    forces on every crack's faces.  Nothing to check for one crack or the far field."""
+    if lay is None or pattern is None or pattern.kind == "remote":
+        return
     if pattern.kind == "wedge" and not pattern.position < min(lay.a0s):
         raise SceneError(f"load.position = {pattern.position:g} must lie on every crack's faces, below the "
                          f"smallest crack a0 = {min(lay.a0s):g} (the forces act at each crack's centre +- position)")

@@ -275,16 +275,18 @@ def _assemble(text: str, raw: dict, v: dict, entries: list | None = None, parts:
     layout.check_supported(cracks, v, model, kind, dynamic, pattern, body)
     combined = None
     if parts is not None:
-        if cracks is not None:
-            raise SceneError("load.parts: combinations are solved for one crack so far (not [[crack]] entries "
-                             "or a periodic row)")
-        combined = load_parts.parts(parts[0], parts[1], v, model, kind, dynamic, loads.size, sections.face_load,
+        def part_pattern(vp, m, k, d):
+            part = sections.face_load(vp, m, k, d, several=cracks is not None)
+            layout.check_face_load(cracks, part)
+            return part
+        combined = load_parts.parts(parts[0], parts[1], v, model, kind, dynamic, loads.size, part_pattern,
                                     sections.quasi_static_loads)
         if v["numerics"]["tip_states"] == "interpolated":
             raise SceneError("numerics.tip_states = \"interpolated\" is not available with load.parts; use \"direct\"")
         notes.append(f"load.parts: {len(combined)} parts; the load levels and the critical load are those of the "
                      f"lead part load.parts[{parts[1]}] ({combined[parts[1]][0].describe()}), the others at each "
-                     "level's factors (docs/loads.md (L17))")
+                     "level's factors (docs/loads.md (L17)"
+                     + (", per tip (Q27) of docs/collinear_loads.md)" if cracks is not None else ")"))
     dynamics = sections.dynamics(v["dynamics"], model, kind) if dynamic else None
     if dynamic:
         sections.time_scales(v, history)

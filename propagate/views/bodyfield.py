@@ -25,10 +25,20 @@ class FieldError(ValueError):
     """A step or a scene whose field is not available, or a grid outside the limits; names the flag."""
 
 
+def check_single_load(scene) -> None:
+    """Refuse (:class:`FieldError`) the field of a load made of parts (``[[load.parts]]``): a step's
+    stored load is its lead part's factor, and a held residual part is known on the crack's line
+    only (docs/loads.md (L17)), so the field of the lead part alone would be another problem's."""
+    if scene.load_parts is not None:
+        raise FieldError("the field of a load made of parts (load.parts) is not built: the stored load is the "
+                         "lead part's factor, and a residual part's stress off the crack's line is not given")
+
+
 def step_solution(scene, a: float, load: float):
     """The static solution (scaled) at half-length ``a`` under the load factor ``load``: what
     :class:`~propagate.physics.tipstates.StaticTips` solves, at the actual load."""
     from quasistatic import solve
+    check_single_load(scene)
     fl = scene.face_load
     remote = fl is None or fl.kind == "remote"
     if scene.layout is not None:
@@ -119,7 +129,8 @@ def row_period(scene, length: float) -> float | None:
 def check_cracks_field(scene) -> None:
     """Refuse (:class:`FieldError`) the field of several cracks under a face load where it is not
     built: the constant model and rows (docs/collinear_loads.md (Q25)); solving the far field in its
-    place would be another problem's field."""
+    place would be another problem's field; nor under a load made of parts (:func:`check_single_load`)."""
+    check_single_load(scene)
     fl = scene.face_load
     if (scene.layout is not None and fl is not None and fl.kind != "remote"
             and (scene.model != "lefm" or scene.layout.period is not None)):

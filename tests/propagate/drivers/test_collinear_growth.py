@@ -254,3 +254,22 @@ period = 4.0
     last = len(hist) - 1
     kinds = {(e.step, e.kind) for e in hist.events}
     assert (last, "separation") in kinds and bool(s["ended"][-1])
+
+
+def test_a_tensioned_pairs_tip_strain_is_reported_once_at_the_first_level_it_passes_large_strain():
+    """``large_strain`` for several cracks, as for one: at the first level where a tip's ``|u2,1| =
+    (F/E) |phi_T|`` (``phi_T`` from one static solve of the initial pair) passes ``stop.large_strain``,
+    once, naming that tip; LEFM reports none (its tip strain is not finite)."""
+    from quasistatic.collinear import solve_collinear
+    text = scene(PAIR, stop=0.03, steps=16).replace(
+        '[criterion]\nkind = "griffith"', '[surface]\nmodel = "constant"\ngamma0 = 0.1\n[criterion]\nkind = "energy"\nrho_Gc = 0.0')
+    hist = simulate(parse_scene(text))
+    strained = [e for e in hist.events if e.kind == "large_strain"]
+    sol = solve_collinear("constant", centres=[-1.2, 1.2], half_lengths=[1.0, 1.0], nu=NU, sigma=1.0, gamma0=0.1)
+    worst = max(abs(t.tip_slope) for t in sol.tips)
+    levels = np.linspace(0.0, 0.03, 16)
+    first = int(np.argmax(levels * worst > 0.05))
+    assert levels[first] * worst > 0.05 >= levels[first - 1] * worst
+    assert len(strained) == 1 and strained[0].load == pytest.approx(levels[first], rel=1e-12)
+    assert f"{levels[first] * worst:.3g}" in strained[0].message and "crack" in strained[0].message
+    assert not any(e.kind == "large_strain" for e in simulate(parse_scene(scene(PAIR, stop=0.03, steps=16))).events)

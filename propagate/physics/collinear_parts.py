@@ -1,0 +1,152 @@
+"""Several cracks under a load made of parts (``[[load.parts]]``; issues 26 and 27,
+docs/collinear_loads.md (Q27)).
+
+The static problem is linear in the face tractions, so every tip's amplitude under the parts at
+factors ``F_j`` is the sum of each part's unit-load amplitude times ``F_j / E``.  Each part is
+solved once per configuration at unit load (:class:`~propagate.physics.collinear_tips.CollinearTips`,
+its own load fixed at the cracks' initial centres), whatever the level.  A tip's release rate is the
+square of its amplitude: ``G = (1 - nu^2) K^2 / E`` for LEFM (6.4), ``G = gamma0 phi_tip^2`` for
+constant tension (E3), so with ``alpha_j`` the signed square root of part ``j``'s unit ``g1`` at that
+tip (positive where it opens the tip: ``K > 0``, or a tip slope falling toward the tip)::
+
+    G_tip = E L u_tip^2,   u_tip = sum_j (F_j / E) alpha_j,tip                    (Q27)
+
+per tip, exactly as (L17) for one crack, with ``L`` the run's length unit.  The lead part's
+critical factor at a tip, the others held at the level's factors, is the root of
+``u_tip = sqrt(R / (E L))`` on the opening branch, in closed form.  A tip whose combined amplitude
+closes it (``u_tip <= 0``: ``K < 0`` or a slope that interpenetrates) releases nothing; the state
+notes it as an interpenetration, as it notes faces whose summed opening is negative anywhere.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .collinear_tips import CollinearTips
+
+#: a summed opening below this fraction of the largest is an interpenetration (as one pattern's)
+CLOSED = 1e-9
+
+
+class CombinedCollinearState:
+    """The parts' unit states at one configuration, combined at one load level: the interface of
+    :class:`~propagate.physics.collinear_tips.CollinearState` with ``load`` the lead part's factor
+    and the other parts at the level's factors ``held`` (over ``E``, the lead's entry 0)."""
+
+    def __init__(self, units: list, held: np.ndarray, lead: int, model: str, lead_factor: float, E: float):
+        self.units, self.held, self.lead = units, held, lead
+        first = units[0]
+        self.cracks, self.gaps, self.length = first.cracks, first.gaps, first.length
+        self.condition_number = max(u.condition_number for u in units)
+        self.resolution = max(u.resolution for u in units)
+        #: (parts, tips): each part's signed unit amplitude alpha_j at every tip (Q27)
+        self.alpha = np.array([_signed_amplitudes(u, model) for u in units])
+        s = self._factors(lead_factor, E)
+        u = s @ self.alpha
+        self.g1 = np.where(u > 0.0, u * u, 0.0)
+        # dG = 2 |u| sum_j |s_j| |d alpha_j|, d alpha_j = alpha_j rel_j / 2 (rel_j: part j's relative error of G)
+        spread = np.abs(s[:, None] * self.alpha) * np.array([p.g_error for p in units])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            self.g_error = np.where(u > 0.0, spread.sum(axis=0) / np.where(u > 0.0, u, 1.0), 0.0)
+        self.notes = tuple([n for p in units for n in p.notes if "interpenetrate" not in n]
+                           + self._closures(u, s))
+
+    def _factors(self, load: float, E: float) -> np.ndarray:
+        s = self.held.copy()
+        s[self.lead] = load / E
+        return s
+
+    def is_unloaded(self, load: float) -> bool:
+        """No part carries a factor at this level (the lead's factor ``load``)."""
+        return load == 0.0 and not np.any(self.held)
+
+    def release_rates(self, load: float, E: float) -> np.ndarray:
+        """``G`` of every tip (crack by crack, left then right) with the lead part at ``load`` (Q27)."""
+        u = self._factors(load, E) @ self.alpha
+        return np.where(u > 0.0, u * u, 0.0) * E * self.length
+
+    def critical_loads(self, resistance: float, E: float) -> np.ndarray:
+        """Per tip the lead part's factor at which ``G = resistance``, the others held (Q27): ``0``
+        where the held parts alone meet it, infinite where the lead part does not open the tip."""
+        root = math.sqrt(resistance / (E * self.length))
+        held = self.held @ self.alpha
+        lead = self.alpha[self.lead]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            factor = np.where(lead > 0.0, E * (root - held) / np.where(lead > 0.0, lead, 1.0), math.inf)
+        return np.where(held >= root, 0.0, factor)
+
+    def tip_strains(self, load: float, E: float) -> np.ndarray:
+        """``|u2,1|`` at every tip: the parts' tip slopes summed with their factors."""
+        slopes = np.array([np.nan_to_num([t.tip_slope for t in unit.solution.tips], nan=0.0) for unit in self.units])
+        return np.abs(self._factors(load, E) @ slopes)
+
+    def opening(self, k: int, x: np.ndarray, load: float, E: float) -> np.ndarray:
+        """``u2`` of crack ``k`` at ``x`` (scene units): the parts' openings summed with their factors
+        (a part without a factor adds nothing, so a force of another part leaves no NaN)."""
+        total = np.zeros(np.shape(x))
+        for sj, unit in zip(self._factors(load, E), self.units, strict=True):
+            if sj:
+                total = total + unit.opening(k, x, sj * E, E)
+        return total
+
+    def volumes(self, load: float, E: float) -> np.ndarray:
+        return sum(sj * unit.volume1 for sj, unit in zip(self._factors(load, E), self.units, strict=True))
+
+    def _closures(self, u: np.ndarray, s: np.ndarray) -> list:
+        """The interpenetrations of the summed load: a tip that closes, or a crack's summed opening
+        below ``-CLOSED`` times its largest on the profile points (the finite ones)."""
+        notes = [f"faces of crack {i // 2} interpenetrate at its {('left', 'right')[i % 2]} tip: the parts' "
+                 f"summed amplitude {u[i]:.3e} closes it (G = 0 there)" for i in range(u.size) if u[i] < 0.0]
+        if not np.any(s):
+            return notes
+        sol = self.units[0].solution
+        for k in range(len(self.cracks)):
+            x, _ = sol.profile(k)
+            total = sum(sj * unit.solution.opening(k, x) for sj, unit in zip(s, self.units, strict=True) if sj)
+            finite = np.isfinite(total)
+            x, total = x[finite], total[finite]
+            scale = max(float(np.abs(total).max()), 1e-300)
+            if total.min() < -CLOSED * scale:
+                notes.append(f"faces of crack {k} interpenetrate under the parts' summed load: u2 = "
+                             f"{total.min() * self.length:.3e} < 0 at x = {x[np.argmin(total)] * self.length:+.4f}")
+        return notes
+
+
+def _signed_amplitudes(state, model: str) -> np.ndarray:
+    """``alpha_j`` of (Q27) at every tip: ``sqrt(g1)`` with the sign of an opening, ``K`` for LEFM,
+    the tip slope ``phi`` at a left tip and ``-phi`` at a right one for constant tension."""
+    tips = state.solution.tips
+    if model == "lefm":
+        sign = [math.copysign(1.0, t.stress_intensity) for t in tips]
+    else:
+        sign = [math.copysign(1.0, t.tip_slope if t.side == "left" else -t.tip_slope) for t in tips]
+    return np.array(sign) * np.sqrt(np.maximum(state.g1, 0.0))
+
+
+class CombinedCollinearTips:
+    """The parts of ``scene.load_parts`` on several cracks: each part's configurations solved at unit
+    load by its own :class:`~propagate.physics.collinear_tips.CollinearTips`, combined per level."""
+
+    def __init__(self, scene):
+        self.scene = scene
+        self.parts = [CollinearTips(dataclasses.replace(scene, face_load=pattern, load_parts=None))
+                      for pattern, _ in scene.load_parts]
+        #: (parts, levels): each part's factor at each load level
+        self.factors = np.array([f for _, f in scene.load_parts], dtype=float)
+        self.lead = scene.lead_part
+        self.length = self.parts[0].length
+
+    @property
+    def solves(self) -> int:
+        return sum(p.solves for p in self.parts)
+
+    def state(self, cracks, level: int) -> CombinedCollinearState:
+        """The combined state of the cracks ``[(left, right), ...]`` (scene units) at load ``level``."""
+        sc = self.scene
+        held = self.factors[:, level] / sc.E
+        held[self.lead] = 0.0
+        return CombinedCollinearState([p.state(cracks) for p in self.parts], held, self.lead, sc.model,
+                                      float(sc.loads[level]), sc.E)
