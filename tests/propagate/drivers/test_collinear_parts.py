@@ -259,3 +259,45 @@ def test_the_field_of_a_load_made_of_parts_is_refused_in_one_line(tmp_path, caps
     err = capsys.readouterr().err
     assert code == 2 and len(err.strip().splitlines()) == 1 and "load.parts" in err, err
     assert not (tmp_path / "f.nc").exists()
+
+
+ROW = """
+name = "row parts"
+[material]
+E = 1.0
+nu = 0.25
+[crack]
+a0 = 1.0
+da = 0.02
+row = "periodic"
+period = 4.0
+[[load.parts]]
+pattern = "wedge"
+position = 0.0
+hold = 0.01
+[[load.parts]]
+pattern = "remote"
+start = 0.0
+stop = 0.05
+steps = 26
+[criterion]
+kind = "griffith"
+gamma_s = 0.001
+[stop]
+max_half_length = 1.9
+"""
+
+
+def test_a_row_under_a_held_centre_wedge_and_the_ramped_far_field_has_the_superposed_closed_forms():
+    """A periodic row of period ``W``: ``K = F_w / sqrt((W/2) sin(2 pi a/W)) + sigma sqrt(W tan(pi a/W))``
+    ((Q24) and Irwin's width correction, docs/collinear.md), so at every row the far field's
+    critical load with the wedge held is ``(K_c - F_w k_w(a)) / k_sigma(a)``, ``K_c^2 = 2 gamma_s/(1 - nu^2)``,
+    to 1e-10 (the wedge's share ``F_w k_w`` is below ``K_c``: the row initiates on the far field and runs)."""
+    hist = simulate(parse_scene(ROW))
+    s, W = hist.steps, 4.0
+    k_c = math.sqrt(2.0 * 0.001 / (1.0 - 0.25**2))
+    for a, crit in zip(s["half_length"], s["critical_load"], strict=True):
+        k_w = 1.0 / math.sqrt(0.5 * W * math.sin(2.0 * math.pi * a / W))
+        k_s = math.sqrt(W * math.tan(math.pi * a / W))
+        assert crit == pytest.approx((k_c - 0.01 * k_w) / k_s, rel=1e-10)
+    assert [e.kind for e in hist.events][:2] == ["initiation", "unstable_growth"]
