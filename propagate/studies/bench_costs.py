@@ -403,6 +403,33 @@ def collinear_solves(counts=(1, 2, 4, 8), tol: float = 1e-8) -> list[dict]:
     return rows
 
 
+def collinear_wedged(counts=(1, 2, 4, 8), tol: float = 1e-8, repeats: int = 3) -> list[dict]:
+    """``n`` equal cracks on one line as in :func:`collinear_solves` (half-length 1, centres 3 apart,
+    ``nu = 0.3``), each wedged at its centre +- 0.3 (docs/collinear_loads.md), against one wedged crack by
+    the same method at the same ``tol``, warm medians, for LEFM and the constant model (``gamma0 =
+    0.05``): the time ratio over ``n^2`` (issue 27's target, at most about 1), and the time over the far
+    field's on the same ``n`` cracks (issue 26's 2x for a point force)."""
+    from quasistatic.collinear import solve_collinear
+    from quasistatic.loads import Wedge
+    from quasistatic.models.line_loads import from_pattern
+    rows = []
+    for model, gamma0 in (("lefm", 0.0), ("constant", 0.05)):
+        base = None
+        for n in counts:
+            kw = {"centres": [3.0 * i for i in range(n)], "half_lengths": [1.0] * n, "nu": 0.3, "gamma0": gamma0,
+                  "tol": tol}
+            load = from_pattern(Wedge(position=0.3), kw["centres"])
+            call = (lambda kw=kw, m=model, load=load: solve_collinear(m, sigma=0.0, load=load, **kw))
+            far = (lambda kw=kw, m=model: solve_collinear(m, sigma=1.0, **kw))
+            sol = call()
+            far()
+            t, t_far = _median_time(call, repeats), _median_time(far, repeats)
+            base = t if base is None else base
+            rows.append({"model": model, "cracks": n, "warm_s": t, "ratio": t / base, "over_n2": t / base / n**2,
+                         "over_far_field": t / t_far, "resolution": sol.resolution, "tol": tol})
+    return rows
+
+
 #: the fine resolutions the face-load rows' errors are measured against (terms per crack; hp degree)
 FACE_LOAD_REFERENCES = {"lefm": 1024, "constant": 28}
 
@@ -662,7 +689,7 @@ def run_costs() -> dict:
     solve_rows, small = solve_overhead(), small_surface()
     return {"solve_overhead": solve_rows, "small_surface": small, "face_loads": face_load_solves(),
             "field": field_grid(), "series_ahead": series_stress_ahead(), "collinear": collinear_solves(),
-            "collinear_face_loads": collinear_face_loads(), "collinear_dynamics": collinear_dynamics(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(), "write_scaling": history_write_scaling(),
+            "collinear_face_loads": collinear_face_loads(), "collinear_wedged": collinear_wedged(), "collinear_dynamics": collinear_dynamics(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(), "write_scaling": history_write_scaling(),
             "numba": numba_gains(),
             "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
             "cli": cli_solve_wall()}
@@ -734,6 +761,11 @@ def markdown(c: dict) -> str:
         lines.append(f"| {r['model']}, two cracks under {r['load']}, tol {r['tol']:g}: time / the far field's | "
                      f"{r['ratio']:.1f}x ({1e3 * r['warm_s']:.1f} ms, resolution {r['resolution']}; G's error "
                      f"{r['error']:.0e} against a fine solve, estimate {r['estimate']:.0e}) |")
+    for r in c.get("collinear_wedged", []):
+        lines.append(f"| {r['model']}, {r['cracks']} wedged crack{'s' if r['cracks'] != 1 else ''} on one line, tol "
+                     f"{r['tol']:g}: time / one wedged crack's by the same method | {r['ratio']:.1f}x, {r['over_n2']:.2f} "
+                     f"n^2 (target <= about 1); {r['over_far_field']:.1f}x the far field's on the same cracks "
+                     f"({1e3 * r['warm_s']:.1f} ms, resolution {r['resolution']}) |")
     for r in c.get("interpolated_growth", []):
         lines.append(f"| quasi-static run of {r['steps']} steps (runs/nano_energy.toml, {r['increments']} increments): "
                      f"tip states interpolated in a / solved at every a | {r['interpolated_s']:.2f} s / "

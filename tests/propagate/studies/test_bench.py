@@ -47,6 +47,18 @@ def test_the_collinear_face_load_rows_meet_their_tol_within_the_estimate_and_ren
     assert "| lefm, two cracks under wedge forces at c_k +- 0.3, tol 1e-06: time / the far field's |" in text
 
 
+def test_the_wedged_collinear_rows_measure_each_count_for_both_models_and_render():
+    """`propagate bench`'s rows for n wedged cracks (issues 26 and 27): one per model and count, each
+    solved to its tol, against one wedged crack and the far field (measured, not asserted)."""
+    from propagate.studies.bench_costs import collinear_wedged, markdown
+    rows = collinear_wedged(counts=(1, 2), tol=1e-6, repeats=1)
+    assert [(r["model"], r["cracks"]) for r in rows] == [("lefm", 1), ("lefm", 2), ("constant", 1), ("constant", 2)]
+    assert all(r["warm_s"] > 0 and r["resolution"] > 0 and r["over_far_field"] > 0 for r in rows)
+    assert rows[0]["ratio"] == 1.0
+    text = markdown({**_empty_costs(), "collinear_wedged": rows})
+    assert "| constant, 2 wedged cracks on one line, tol 1e-06: time / one wedged crack's by the same method |" in text
+
+
 def test_the_memory_rows_run_both_drivers_to_the_row_counts_asked_and_render():
     """`propagate bench`'s long-run memory rows (issue 29, item 2): a quasi-static and a dynamic
     run per count, each of about that many rows; the figures are measured, not asserted."""
