@@ -83,6 +83,8 @@ class TipsState:
     going: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
     #: each slot's speed (a state with a tip mass; zero where stopped or merged away)
     speed: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    #: a large_strain event was recorded
+    strained: bool = False
 
 
 #: configurations whose unit-load rates the integrator keeps (its stages, events and root finding
@@ -131,20 +133,23 @@ class CollinearDynamicSimulation:
     def _slots(self, st: TipsState) -> list[int]:
         return [s for pair in st.cracks for s in pair]
 
+    def _rates(self, st: TipsState, pos, resolution: int) -> tuple:
+        """:meth:`~propagate.physics.collinear_tips.CollinearTips.rates` at the positions ``pos``, kept."""
+        key = (tuple(self.ends(st, pos)), resolution)
+        if key not in self._kept:
+            self._kept[key] = self.tips.rates(list(key[0]), resolution)
+            if len(self._kept) > RATES_KEPT:
+                self._kept.popitem(last=False)
+        return self._kept[key]
+
     def _forces(self, st: TipsState, pos, sigma: float, resolution: int | None):
         """``(G per tip, D)`` at the positions ``pos`` (slots), load ``sigma``: ``D`` the load's work
         conjugate, the cracks' volume under the far field (``W = sigma D``)."""
-        ends = self.ends(st, pos)
         if resolution is None:
-            state = self.tips.state(ends)
+            state = self.tips.state(self.ends(st, pos))
             g1, vol1 = state.g1, state.conjugate1
         else:
-            key = (tuple(ends), resolution)
-            if key not in self._kept:
-                self._kept[key] = self.tips.rates(ends, resolution)
-                if len(self._kept) > RATES_KEPT:
-                    self._kept.popitem(last=False)
-            g1, vol1 = self._kept[key]
+            g1, vol1, _ = self._rates(st, pos, resolution)
         s = sigma / self.scene.E
         return s * s * g1 * self.scene.E * self.tips.length, s * float(vol1.sum())
 
@@ -208,6 +213,7 @@ class CollinearDynamicSimulation:
                     pos[slots] = y[:len(slots)]
                     return self._forces(st, pos, self.load(t), self._resolution)[0][i] - self.resistance
             tip.terminal, tip.direction, tip.pair, tip.slot = True, (-1.0 if st.going[slot] else 1.0), None, slot
+            tip.kind = "tip"
             out.append(tip)
         gap_tol, top = self.layout.coalescence_gap, self.scene.max_half_length
         for i, j, _ in ligaments(st.cracks, st.pos, self.layout.period):
@@ -216,14 +222,33 @@ class CollinearDynamicSimulation:
 
             def gap(t, y, *_, a=a, b=b, shift=shift):
                 return (y[index[b[0]]] + shift - y[index[a[1]]]) - gap_tol
-            gap.terminal, gap.direction, gap.pair, gap.slot = True, -1, (a, b), None
+            gap.terminal, gap.direction, gap.pair, gap.slot, gap.kind = True, -1, (a, b), None, "gap"
             out.append(gap)
 
         def length(t, y, *_):
             return max(0.5 * (y[index[hi]] - y[index[lo]]) for lo, hi in st.cracks) - top
-        length.terminal, length.direction, length.pair, length.slot = True, 1, None, None
+        length.terminal, length.direction, length.pair, length.slot, length.kind = True, 1, None, None, "length"
         out.append(length)
+        if not st.strained and self.scene.model != "lefm":
+            def strain(t, y, *_):
+                pos = st.pos.copy()
+                pos[slots] = y[:len(slots)]
+                slopes = self._rates(st, pos, self._resolution)[2]
+                return abs(self.load(t) / self.scene.E) * float(np.max(np.abs(slopes))) - self.scene.large_strain
+            strain.terminal, strain.direction, strain.pair, strain.slot, strain.kind = True, 1, None, None, "strain"
+            out.append(strain)
         return out
+
+    def _strain_event(self, st: TipsState, t: float, strains: np.ndarray) -> None:
+        """``large_strain`` at time ``t``, once per run, naming the tip of the largest ``|u2,1|``."""
+        i = int(np.argmax(strains))
+        k, side = divmod(i, 2)
+        tip = f"crack {st.cracks[k][0] // 2} {'left' if side == 0 else 'right'} tip"
+        self.writer.event(Event(st.row, "large_strain", float(largest_half(self.ends(st))), float(self.load(t)),
+                                f"tip strain {strains[i]:.3g} at {tip} exceeds stop.large_strain = "
+                                f"{self.scene.large_strain:g}: outside the small-strain theory the static "
+                                "solution rests on", time=t))
+        st.strained = True
 
     def _quiescent(self, st: TipsState, t1: float) -> bool:
         """While no tip moves: jump to the first time a tip's criterion holds (exact) or to ``t1``;
@@ -232,6 +257,11 @@ class CollinearDynamicSimulation:
         sigma_c = float(np.min(state.critical_loads(self.resistance, self.scene.E)))
         t_c = self._first_rising_to(sigma_c, st.t, t1)
         end = t1 if t_c is None else t_c
+        unit = state.tip_strains(self.scene.E, self.scene.E)          # |u2,1| per tip at the load E
+        if not st.strained and unit.max() > 0.0:
+            t_s = self.load.first_reaching(self.scene.large_strain / unit.max() * self.scene.E, st.t, end)
+            if t_s is not None and self.load(t_s) > 0.0:
+                self._strain_event(st, t_s, unit * abs(self.load(t_s)) / self.scene.E)
         s0, s1 = self.load(st.t), self.load(end)
         st.q += 0.5 * float(state.conjugate1.sum()) * (s1 * s1 - s0 * s0) / self.scene.E    # D = (s/E) D1
         st.t = float(end)
@@ -305,9 +335,13 @@ class CollinearDynamicSimulation:
                 resolution = needed
             self._unpack(st, y, t)
             st.h = h
-            if event is not None and event.slot is not None:
+            if event is None:
+                continue
+            if event.kind == "tip":
                 self._stop_or_start(st, event.slot)
-            elif event is not None:
+            elif event.kind == "strain":
+                self._strain_event(st, st.t, self._rates(st, st.pos, resolution)[2] * abs(self.load(st.t)) / self.scene.E)
+            else:
                 self._terminal(st, event)
 
     def _stop_or_start(self, st: TipsState, slot: int) -> None:
@@ -451,7 +485,7 @@ class CollinearDynamicSimulation:
                        going=np.asarray(s["tip_grew"][-1]).astype(bool),
                        speed=(np.nan_to_num(np.asarray(s["tip_speed"][-1], float)) if self.massive
                               else np.zeros(pos.size)),
-                       initiated="initiation" in kinds, done=bool(s["ended"][-1]),
+                       initiated="initiation" in kinds, done=bool(s["ended"][-1]), strained="large_strain" in kinds,
                        total=float(s["dissipation_total"][-1]), merged=float(s["coalescence_energy"][-1]))
         for k, col in zip(INTEGRALS, COLUMNS, strict=True):
             setattr(st, k, float(s[col][-1]))

@@ -144,11 +144,11 @@ class CollinearTips:
         return CollinearState(tuple(cracks), g1, err, volume1, conjugate1, gaps, sol.condition_number, sol.resolution,
                               tuple(sol.notes), sol, L)
 
-    def rates(self, cracks, resolution: int) -> tuple[np.ndarray, np.ndarray]:
-        """``(g1 per tip, conjugate1 per crack)`` of the cracks ``[(left, right), ...]`` at one fixed
-        ``resolution`` (one solve, no estimate): what the equations of motion evaluate between two
-        output times, at the resolution the full solve at the interval's start settled on (whose
-        estimate the row reports).  The geometry is not re-checked: the integrator's trial stages may
+    def rates(self, cracks, resolution: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(g1 per tip, conjugate1 per crack, tip slope per tip)`` of the cracks ``[(left, right), ...]``
+        at one fixed ``resolution`` (one solve, no estimate; the slopes 0 in LEFM): what the equations of
+        motion evaluate between two output times, at the resolution the full solve at the interval's
+        start settled on (whose estimate the row reports).  The geometry is not re-checked: the integrator's trial stages may
         bring two tips closer than any state it keeps (the coalescence event stops it first)."""
         from quasistatic.collinear_solution import (
             conjugate_displacement,
@@ -174,5 +174,6 @@ class CollinearTips:
             values = constant_tip_values(rep, gamma0)
         self.solves += 1
         g1 = np.array([values[k] for k in values if k.startswith("G[")])
+        slopes = np.array([values[k] for k in values if k.startswith("phi[")]) if sc.model != "lefm" else np.zeros(g1.size)
         conjugate1 = np.array([conjugate_displacement(rep, sc.model, load, k) * L * L for k in range(geometry.count)])
-        return g1, conjugate1
+        return g1, conjugate1, slopes

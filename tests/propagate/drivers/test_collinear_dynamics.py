@@ -255,3 +255,38 @@ a0 = 0.8
     assert kinds[-2:] == ["coalescence", "max_half_length"]
     assert run.events[-1].time == run.events[-2].time == run.steps["time"][-1]
     assert float(np.nanmax(run.steps["crack_half_length"][-1])) == run.events[-1].half_length > 3.0
+
+
+TENSIONED = DYNAMIC.replace("[criterion]\nkind = \"griffith\"\ngamma_s = 0.001",
+                            "[surface]\nmodel = \"constant\"\ngamma0 = 0.05\n[criterion]\nkind = \"energy\"\n"
+                            "rho_Gc = 0.0\ngamma_s = {gamma_s}")
+
+
+@pytest.mark.parametrize("gamma_s, moving", [(0.0005, False), (0.00005, True)], ids=["frozen", "moving"])
+def test_the_large_strain_event_of_one_listed_crack_is_the_one_crack_drivers_in_time(gamma_s, moving):
+    """``large_strain`` of several cracks in time: the first instant a tip's ``|u2,1| = (sigma/E) |phi_T|``
+    passes ``stop.large_strain``, exact in time, once; before initiation (the frozen configuration, the
+    load's linear pieces) and while the tips move (an event of the integration). One crack given as a
+    ``[[crack]]`` entry with a ``[cracks]`` table runs the several-crack driver; the one-crack driver
+    (tip-state interpolants in ``a``) is the independent truth: the same instant to 1e-9."""
+    text = lambda cracks: TENSIONED.format(name="strained", cracks=cracks, duration=30.0, top=1.6, outputs=31,
+                                           gamma_s=gamma_s)
+    single = simulate(parse_scene(text("[crack]\na0 = 1.0\n")))
+    listed = simulate(parse_scene(text("[[crack]]\ncentre = 0.0\na0 = 1.0\n[cracks]\ncoalescence_gap = 0.001\n")))
+    ours, theirs = ([e for e in h.events if e.kind == "large_strain"] for h in (listed, single))
+    assert len(ours) == len(theirs) == 1 and "crack 0" in ours[0].message
+    assert ours[0].time == pytest.approx(theirs[0].time, rel=1e-9)
+    assert (ours[0].time > listed.first_event("initiation").time) == moving
+
+
+@pytest.mark.parametrize("keep", [4, 10], ids=["before the strain event", "after it"])
+def test_a_tensioned_dynamic_history_cut_around_its_large_strain_event_resumes_bit_for_bit(tmp_path, keep):
+    """The event is recorded once: a run resumed after it does not record it again, one resumed
+    before it records it at the same instant."""
+    listed = "[[crack]]\ncentre = 0.0\na0 = 1.0\n[cracks]\ncoalescence_gap = 0.001\n"
+    text = TENSIONED.format(name="strained", cracks=listed, duration=12.0, top=3.0, outputs=13, gamma_s=0.00005)
+    path = tmp_path / "full.h5"
+    full = simulate(parse_scene(text), out=str(path))
+    assert [e.kind for e in full.events].count("large_strain") == 1
+    assert full.first_event("large_strain").step in range(4, 10)
+    cut_resume_and_compare(path, full, keep=keep)
