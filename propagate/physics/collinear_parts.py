@@ -20,12 +20,12 @@ notes it as an interpenetration, as it notes faces whose summed opening is negat
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
 
 from .collinear_tips import CollinearTips
+from .combined_tips import unit_parts
 
 #: a summed opening below this fraction of the largest is an interpenetration (as one pattern's)
 CLOSED = 1e-9
@@ -132,10 +132,8 @@ class CombinedCollinearTips:
 
     def __init__(self, scene):
         self.scene = scene
-        self.parts = [CollinearTips(dataclasses.replace(scene, face_load=pattern, load_parts=None))
-                      for pattern, _ in scene.load_parts]
-        #: (parts, levels): each part's factor at each load level
-        self.factors = np.array([f for _, f in scene.load_parts], dtype=float)
+        #: each part's CollinearTips, and (parts, levels) each part's factor at each load level
+        self.parts, self.factors = unit_parts(scene, CollinearTips)
         self.lead = scene.lead_part
         self.length = self.parts[0].length
 

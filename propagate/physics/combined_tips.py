@@ -34,15 +34,20 @@ LINEAR = ("kappa1", "strain1", "slope1", "k1", "volume1")
 ERRORS = ("kappa_error", "strain_error", "volume_error")
 
 
+def unit_parts(scene, tips) -> tuple[list, np.ndarray]:
+    """``(solvers, factors)`` of ``scene.load_parts``: ``tips(part scene)`` per part, its scene the
+    part's pattern alone at unit factor, and the ``(parts, levels)`` factors of every load level."""
+    solvers = [tips(dataclasses.replace(scene, face_load=pattern, load_parts=None)) for pattern, _ in scene.load_parts]
+    return solvers, np.array([f for _, f in scene.load_parts], dtype=float)
+
+
 class CombinedTips:
     """The parts of ``scene.load_parts``, each solved at unit load, combined per load level."""
 
     def __init__(self, scene):
         self.scene = scene
-        self.parts = [StaticTips(dataclasses.replace(scene, face_load=pattern, load_parts=None))
-                      for pattern, _ in scene.load_parts]
-        #: (parts, levels): each part's factor at each load level
-        self.factors = np.array([f for _, f in scene.load_parts], dtype=float)
+        #: each part's StaticTips, and (parts, levels) each part's factor at each load level
+        self.parts, self.factors = unit_parts(scene, StaticTips)
         self.lead = scene.lead_part
         self.x = self.parts[0].x
         self._units: dict[float, list] = {}
