@@ -186,10 +186,10 @@ class CollinearSolution:
         return worst / scale
 
     def _refuse_face_load(self, what: str) -> None:
-        """The field and J under a face load: LEFM on cracks in the infinite plane (Q25) only."""
-        if self.face_load is not None and (self.model != "lefm" or self.cracks.period is not None):
-            raise ValueError(f"{what} of several cracks under a face load is built for LEFM cracks in the infinite "
-                             f"plane (Q25), not for {'a periodic row' if self.cracks.period is not None else 'model ' + repr(self.model)}")
+        """The field and J under a face load: cracks in the infinite plane (Q25), not a row."""
+        if self.face_load is not None and self.cracks.period is not None:
+            raise ValueError(f"{what} of several cracks under a face load is built for cracks in the infinite "
+                             "plane (Q25), not for a periodic row")
 
     def field(self, x, y, estimate: bool = True):
         """The displacement and stress at the points ``(x, y)`` of the plane (docs/collinear.md,
@@ -234,7 +234,7 @@ class CollinearSolution:
             row_potentials,
         )
         lefm = self.model == "lefm"
-        if self.face_load is not None:
+        if self.face_load is not None and lefm:
             return loaded_potentials
         if self.cracks.period is not None:
             return lambda rep, zeta1, z: row_potentials(rep, zeta1, z, lefm)

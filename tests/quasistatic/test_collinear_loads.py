@@ -207,9 +207,9 @@ def test_what_is_not_solved_under_a_face_load_is_refused():
         loaded(load, period=8.0).residual()
     with pytest.raises(ValueError, match="not two of them"):
         solve_collinear("lefm", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=1.0, load=load)
-    for sol in (tension(load), loaded(load, period=8.0)):
+    for sol in (tension(load, period=8.0), loaded(load, period=8.0)):
         for call in (lambda s=sol: s.field(np.array([0.0]), np.array([1.0])), lambda s=sol: s.j_integral(0, 1, 0.1)):
-            with pytest.raises(ValueError, match="built for LEFM cracks in the infinite plane"):
+            with pytest.raises(ValueError, match="built for cracks in the infinite plane"):
                 call()
 
 
@@ -221,6 +221,35 @@ def tension(load, ends=ENDS, tol=1e-10, **kw):
     return solve_collinear("constant", centres=[(lo + hi) / 2 for lo, hi in ends],
                            half_lengths=[(hi - lo) / 2 for lo, hi in ends], nu=NU, sigma=0.0, gamma0=GAMMA0,
                            load=load, tol=tol, **kw)
+
+
+@pytest.mark.parametrize("pattern", [Wedge(position=0.3), Patch(extent=0.5)])
+def test_rices_j_about_every_tip_of_a_tensioned_face_loaded_pair_is_its_g_and_the_faces_carry_the_load(pattern):
+    """The constant model's field under a face load: every crack's hp Cauchy integrals (Q11) on the
+    meshes graded to the load (a force's jump of ``phi`` lies on an element boundary). ``J_bulk +
+    gamma0 phi(r)^2`` on a circle of radius 0.1 about each tip equals that tip's ``G = gamma0 phi_T^2``
+    (E3) to 1e-9; on the faces, off the breakpoints, ``sigma22 = -p - gamma0 u2,11`` (the jump momentum
+    balance (3.41)) to 1e-7 of the largest load; at a force the field is NaN; and a whole-face
+    pressure's field is the far field's less its uniform ``sigma22``."""
+    load = from_pattern(pattern, CENTRES)
+    sol = tension(load, tol=1e-9)
+    for t in sol.tips:
+        j = sol.j_integral(t.crack, 0 if t.side == "left" else 1, 0.1)
+        assert j["total"] == pytest.approx(t.energy_release_rate, rel=1e-9)
+    x = np.array([-2.3, -2.2, -1.9, -1.6, -1.3, -0.9, -0.7, 0.9, 1.2, 1.45, 1.7, 2.05, 2.3])
+    f = sol.field(x, np.full(x.size, 1e-12), estimate=False)
+    crack = (x > 0).astype(int)
+    curvature = np.array([float(sol.rep.curvature(k, np.array(xi))) for k, xi in zip(crack, x, strict=True)])
+    np.testing.assert_allclose(f.sigma[:, 1, 1], -load.pressure(x) - GAMMA0 * curvature, atol=1e-7 * load.largest())
+    if load.forces:
+        xf = np.array([xf for xf, _ in load.forces])
+        assert np.isnan(sol.field(xf, np.zeros_like(xf), estimate=False).sigma[:, 1, 1]).all()
+    whole = tension(from_pattern(Patch(extent=5.0), CENTRES))
+    far = solve_collinear("constant", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=1.0, gamma0=GAMMA0, tol=1e-10)
+    gx, gy = np.meshgrid(np.linspace(-3.0, 3.0, 7), [0.05, 0.5, 2.0])
+    diff = whole.field(gx, gy, estimate=False).sigma - far.field(gx, gy, estimate=False).sigma
+    diff[..., 1, 1] += 1.0
+    assert np.abs(diff).max() < 1e-10
 
 
 def test_tension_under_a_pressure_on_every_face_is_the_far_field():

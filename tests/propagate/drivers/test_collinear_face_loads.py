@@ -218,8 +218,8 @@ def test_a_row_of_wedged_cracks_follows_the_rows_closed_form_until_the_strip_is_
 def test_the_field_of_a_face_loaded_pair_is_its_own_and_a_face_loaded_rows_is_refused(tmp_path):
     """`propagate field` re-solves a stored step under the scene's face load (it once solved the far
     field in its place): on the free faces sigma22 is 0, and ahead of a tip it is a direct solve's
-    field; a row's (and the constant model's) field under a face load is not built, and the CLI says
-    so in one line."""
+    field, for LEFM and with surface tension; a row's field under a face load is not built, and the
+    CLI says so in one line."""
     import xarray as xr
     path = tmp_path / "pair.h5"
     hist = simulate(parse_scene(scene(stop=0.1, steps=3)), out=str(path))
@@ -241,6 +241,22 @@ def test_the_field_of_a_face_loaded_pair_is_its_own_and_a_face_loaded_rows_is_re
         np.testing.assert_allclose(got, want, rtol=1e-8, atol=1e-12 * np.abs(want).max())
         faces = (x > -2.2) & (x < -0.4) & ~np.isclose(x, -1.6) & ~np.isclose(x, -1.0)
         np.testing.assert_allclose(ds["sigma22"].values[line, faces], 0.0, atol=1e-12)
+    tensioned = tmp_path / "tensioned.h5"
+    text = scene(stop=0.05, steps=3).replace('[criterion]\nkind = "griffith"\ngamma_s = 0.001',
+                                            '[surface]\nmodel = "constant"\ngamma0 = 0.1\n[criterion]\nkind = "energy"\n'
+                                            'rho_Gc = 0.0\ngamma_s = 0.001')
+    load = float(simulate(parse_scene(text), out=str(tensioned)).steps["load"][2])
+    forces = tuple((c / 1.2, 0.5 * load / (E * 1.2)) for c0 in (-1.3, 1.5) for c in (c0 - 0.3, c0 + 0.3))
+    p = subprocess.run([sys.executable, "-m", "propagate.cli", "field", str(tensioned), "--step", "2", "--netcdf",
+                        str(tmp_path / "t.nc"), "--points", "16"], capture_output=True, text=True, check=False, timeout=120)
+    assert p.returncode == 0, p.stderr
+    sol = solve_collinear("constant", centres=[-1.3 / 1.2, 1.5 / 1.2], half_lengths=[1.0 / 1.2, 1.0], nu=NU, sigma=0.0,
+                          gamma0=0.1 / (E * 1.2), load=LineLoad(forces, ()), tol=1e-8)
+    with xr.open_dataset(tmp_path / "t.nc", engine="h5netcdf") as ds:
+        x, y = ds["x"].values, ds["y"].values
+        ahead = (x > 2.5) & (x < 3.5)
+        want = E * sol.field(x[ahead] / 1.2, np.zeros(ahead.sum()), estimate=False).sigma[..., 1, 1]
+        np.testing.assert_allclose(ds["sigma22"].values[int(np.argmin(np.abs(y))), ahead], want, rtol=1e-8)
     row = tmp_path / "row.h5"
     simulate(parse_scene(ROW.replace("stop = 0.1\nsteps = 31", "stop = 0.08\nsteps = 2")), out=str(row))
     p = subprocess.run([sys.executable, "-m", "propagate.cli", "field", str(row), "--step", "1", "--netcdf",
