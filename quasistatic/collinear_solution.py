@@ -186,10 +186,11 @@ class CollinearSolution:
         return worst / scale
 
     def _refuse_face_load(self, what: str) -> None:
-        """The field and J under a face load: cracks in the infinite plane (Q25), not a row."""
-        if self.face_load is not None and self.cracks.period is not None:
-            raise ValueError(f"{what} of several cracks under a face load is built for cracks in the infinite "
-                             "plane (Q25), not for a periodic row")
+        """The field and J under a face load: not for an LEFM row (its images' log-singular openings
+        at the forces would enter the remainder's quadrature, (Q12))."""
+        if self.face_load is not None and self.cracks.period is not None and self.model == "lefm":
+            raise ValueError(f"{what} of a periodic row of LEFM cracks under a face load is not built (Q25): it is "
+                             "built for cracks in the infinite plane, and for tensioned rows")
 
     def field(self, x, y, estimate: bool = True):
         """The displacement and stress at the points ``(x, y)`` of the plane (docs/collinear.md,

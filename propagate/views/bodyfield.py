@@ -128,13 +128,14 @@ def row_period(scene, length: float) -> float | None:
 
 def check_cracks_field(scene) -> None:
     """Refuse (:class:`FieldError`) the field of several cracks under a face load where it is not
-    built: a periodic row (docs/collinear_loads.md (Q25)); solving the far field in its place would
-    be another problem's field; nor under a load made of parts (:func:`check_single_load`)."""
+    built: a periodic row of LEFM cracks (docs/collinear_loads.md (Q25)); solving the far field in its
+    place would be another problem's field; nor under a load made of parts (:func:`check_single_load`)."""
     check_single_load(scene)
     fl = scene.face_load
-    if scene.layout is not None and fl is not None and fl.kind != "remote" and scene.layout.period is not None:
-        raise FieldError(f"the field of several cracks under load.pattern = \"{fl.kind}\" is built for cracks in "
-                         "the infinite plane (docs/collinear_loads.md (Q25)), not for a periodic row")
+    if (scene.layout is not None and fl is not None and fl.kind != "remote" and scene.layout.period is not None
+            and scene.model == "lefm"):
+        raise FieldError(f"the field of a periodic row of LEFM cracks under load.pattern = \"{fl.kind}\" is not built "
+                         "(docs/collinear_loads.md (Q25)): it is for cracks in the infinite plane, and for tensioned rows")
 
 
 def cracks_solution(scene, ends: list, load: float, length: float):

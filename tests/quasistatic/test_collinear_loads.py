@@ -207,10 +207,10 @@ def test_what_is_not_solved_under_a_face_load_is_refused():
         loaded(load, period=8.0).residual()
     with pytest.raises(ValueError, match="not two of them"):
         solve_collinear("lefm", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=1.0, load=load)
-    for sol in (tension(load, period=8.0), loaded(load, period=8.0)):
-        for call in (lambda s=sol: s.field(np.array([0.0]), np.array([1.0])), lambda s=sol: s.j_integral(0, 1, 0.1)):
-            with pytest.raises(ValueError, match="built for cracks in the infinite plane"):
-                call()
+    sol = loaded(load, period=8.0)
+    for call in (lambda: sol.field(np.array([0.0]), np.array([1.0])), lambda: sol.j_integral(0, 1, 0.1)):
+        with pytest.raises(ValueError, match="periodic row of LEFM cracks under a face load is not built"):
+            call()
 
 
 # ------------------------------------------------------------------ constant tension (Q20)-(Q21)
@@ -246,6 +246,33 @@ def test_rices_j_about_every_tip_of_a_tensioned_face_loaded_pair_is_its_g_and_th
         assert np.isnan(sol.field(xf, np.zeros_like(xf), estimate=False).sigma[:, 1, 1]).all()
     whole = tension(from_pattern(Patch(extent=5.0), CENTRES))
     far = solve_collinear("constant", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=1.0, gamma0=GAMMA0, tol=1e-10)
+    gx, gy = np.meshgrid(np.linspace(-3.0, 3.0, 7), [0.05, 0.5, 2.0])
+    diff = whole.field(gx, gy, estimate=False).sigma - far.field(gx, gy, estimate=False).sigma
+    diff[..., 1, 1] += 1.0
+    assert np.abs(diff).max() < 1e-10
+
+
+@pytest.mark.parametrize("pattern", [Wedge(position=0.3), Patch(extent=0.5)])
+def test_a_tensioned_face_loaded_rows_field_is_periodic_and_has_rices_j_equal_to_each_tips_g(pattern):
+    """A periodic row of tensioned cracks under a face load (the cell's loads repeat with its cracks):
+    the row's cotangent kernel (Q12) on the loaded meshes. J about every tip is its ``G`` to 1e-9, the
+    field repeats with the period, the faces carry ``-p - gamma0 u2,11``, and a whole-face pressure's
+    field is the far-field row's less its uniform ``sigma22``."""
+    load = from_pattern(pattern, CENTRES)
+    sol = tension(load, tol=1e-9, period=8.0)
+    for t in sol.tips:
+        j = sol.j_integral(t.crack, 0 if t.side == "left" else 1, 0.1)
+        assert j["total"] == pytest.approx(t.energy_release_rate, rel=1e-9)
+    x = np.array([-2.3, -1.9, -0.7, 1.2, 1.7, 2.3])
+    f = sol.field(x, np.full(x.size, 1e-12), estimate=False)
+    crack = (x > 0).astype(int)
+    curvature = np.array([float(sol.rep.curvature(k, np.array(xi))) for k, xi in zip(crack, x, strict=True)])
+    np.testing.assert_allclose(f.sigma[:, 1, 1], -load.pressure(x) - GAMMA0 * curvature, atol=1e-7 * load.largest())
+    shifted = sol.field(np.array([0.3, 8.3, -15.7]), np.array([0.7, 0.7, 0.7]), estimate=False).sigma
+    assert np.abs(shifted - shifted[0]).max() < 1e-12
+    whole = tension(from_pattern(Patch(extent=3.9), CENTRES), period=8.0)
+    far = solve_collinear("constant", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=1.0, gamma0=GAMMA0, tol=1e-10,
+                          period=8.0)
     gx, gy = np.meshgrid(np.linspace(-3.0, 3.0, 7), [0.05, 0.5, 2.0])
     diff = whole.field(gx, gy, estimate=False).sigma - far.field(gx, gy, estimate=False).sigma
     diff[..., 1, 1] += 1.0

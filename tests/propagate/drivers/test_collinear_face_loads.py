@@ -218,8 +218,8 @@ def test_a_row_of_wedged_cracks_follows_the_rows_closed_form_until_the_strip_is_
 def test_the_field_of_a_face_loaded_pair_is_its_own_and_a_face_loaded_rows_is_refused(tmp_path):
     """`propagate field` re-solves a stored step under the scene's face load (it once solved the far
     field in its place): on the free faces sigma22 is 0, and ahead of a tip it is a direct solve's
-    field, for LEFM and with surface tension; a row's field under a face load is not built, and the
-    CLI says so in one line."""
+    field, for LEFM and with surface tension; an LEFM row's field under a face load is not built, and
+    the CLI says so in one line."""
     import xarray as xr
     path = tmp_path / "pair.h5"
     hist = simulate(parse_scene(scene(stop=0.1, steps=3)), out=str(path))
@@ -262,4 +262,4 @@ def test_the_field_of_a_face_loaded_pair_is_its_own_and_a_face_loaded_rows_is_re
     p = subprocess.run([sys.executable, "-m", "propagate.cli", "field", str(row), "--step", "1", "--netcdf",
                         str(tmp_path / "r.nc")], capture_output=True, text=True, check=False, timeout=120)
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
-    assert "not for a periodic row" in p.stderr and not (tmp_path / "r.nc").exists()
+    assert "periodic row of LEFM cracks" in p.stderr and not (tmp_path / "r.nc").exists()
