@@ -139,51 +139,76 @@ class CollinearSolution:
         independent of the method's images and series (Q3).  Under a face load ``p_k`` is the load's
         pressure there, over its largest force or pressure; for LEFM it is the residual of the
         correction's equation (Q17), ``zeta1 sum_m H_m[psi_m] + sigma22`` of the neighbours' closed
-        forms, over the largest neighbour stress on the faces."""
+        forms, over the largest neighbour stress on the faces (:meth:`_correction_residual`)."""
         if self.face_load is not None and self.model == "lefm":
             return self._correction_residual(points)
         load = self.face_load
         pressure = ((lambda k, x: float(load.pressure(np.array(x)))) if load is not None
                     else (lambda k, x: self.pressures[k]))
         scale = max(max(abs(p) for p in self.pressures) if load is None else load.largest(), 1e-300)
-        period = self.cracks.period
         worst = 0.0
         for k, ck in enumerate(self.cracks.cracks):
             for frac in np.linspace(-0.9, 0.9, points) + 0.0123:
                 x = ck.centre + frac * ck.half_length
-                h = 0.0
-                for m, cm in enumerate(self.cracks.cracks):
-                    f = lambda t, m=m: float(self.slope(m, t))
-                    if m == k:
-                        h += principal_value(f, x, cm.left, cm.right)
-                    if period is None:
-                        if m != k:
-                            h += off_interval(f, x, cm.left, cm.right)
-                        continue
-                    own = 1.0 if m == k else 0.0
-                    kernel = lambda t, x=x, own=own: (math.pi / period) / math.tan(math.pi * (t - x) / period) - own / (t - x)
-                    h += _regular(lambda t, f=f, kernel=kernel: f(t) * kernel(t), cm.left, cm.right)
-                r = self.zeta1 * h / math.pi + pressure(k, x)
+                r = self.zeta1 * self._transform(self.slope, k, x) / math.pi + pressure(k, x)
                 if self.gamma0:
                     r += self.gamma0 * float(self.rep.curvature(k, x))
                 worst = max(worst, abs(r))
         return worst / scale
 
+    def _transform(self, slope, k: int, x: float) -> float:
+        """``sum_m int_m slope(m, t) K(t - x) dt`` at ``x`` on crack ``k`` by QUADPACK: ``K = 1/d`` in the
+        plane; for a row the cotangent kernel, the own crack's ``1/d`` by the Cauchy weight and the rest
+        evaluated as it stands."""
+        period, h = self.cracks.period, 0.0
+        for m, cm in enumerate(self.cracks.cracks):
+            f = lambda t, m=m: float(slope(m, t))
+            if m == k:
+                h += principal_value(f, x, cm.left, cm.right)
+            if period is None:
+                if m != k:
+                    h += off_interval(f, x, cm.left, cm.right)
+                continue
+            own = 1.0 if m == k else 0.0
+            kernel = lambda t, own=own: (math.pi / period) / math.tan(math.pi * (t - x) / period) - own / (t - x)
+            h += _regular(lambda t, f=f, kernel=kernel: f(t) * kernel(t), cm.left, cm.right)
+        return h
+
     def _correction_residual(self, points: int) -> float:
-        if self.cracks.period is not None:
-            raise ValueError("the residual of a face-loaded row is not built (its images and remainder, (Q23))")
+        """The correction's equation (Q17) at points off the collocation points: ``zeta1 sum_m H_m[psi_m]``
+        by QUADPACK (:meth:`_transform`) plus the neighbours' stresses (their closed forms (Q14), and for a
+        row their images at ``+-W, +-2W``).  For a row also the remainder (Q3) of the isolated parts,
+        ``-(zeta1/pi) sum_m int_m R'(t - x) u2_m(t) dt`` with ``u2_m`` their closed-form openings (Q15), by
+        QUADPACK with the forces as breakpoints (where ``u2`` is log-infinite): independent of the sine
+        moments (Q23) the method takes it by (:meth:`_isolated_remainder`)."""
         rep, worst, scale = self.rep, 0.0, 1e-300
         for k, ck in enumerate(self.cracks.cracks):
             xs = ck.centre + (np.linspace(-0.9, 0.9, points) + 0.0123) * ck.half_length
             stress = rep.neighbours_stress(k, xs)
             scale = max(scale, float(np.abs(stress).max()))
             for x, r0 in zip(xs, stress, strict=True):
-                h = 0.0
-                for m, cm in enumerate(self.cracks.cracks):
-                    f = lambda t, m=m: float(rep.correction.slope(m, t))
-                    h += principal_value(f, x, cm.left, cm.right) if m == k else off_interval(f, x, cm.left, cm.right)
-                worst = max(worst, abs(self.zeta1 * h / math.pi + r0))
+                r = self.zeta1 * self._transform(rep.correction.slope, k, x) / math.pi + r0
+                if self.cracks.period is not None:
+                    r += self._isolated_remainder(x)
+                worst = max(worst, abs(r))
         return worst / scale
+
+    def _isolated_remainder(self, x: float) -> float:
+        """A row's remainder (Q3) of the isolated parts at ``x``, ``-(zeta1/pi) sum_m int_m R'(t - x) u2_m(t) dt``,
+        by QUADPACK of the closed-form openings (Q15) with the forces as breakpoints."""
+        from .methods.collinear_lefm import periodic_remainder_slope
+        from .methods.isolated_lefm import opening
+        period, total = self.cracks.period, 0.0
+        for cm, share in zip(self.cracks.cracks, self.rep.shares, strict=True):
+            if share.empty:
+                continue
+
+            def integrand(t, cm=cm, share=share):
+                u2 = opening(share, cm.half_length, np.array([(t - cm.centre) / cm.half_length]), self.nu)[0]
+                return float(periodic_remainder_slope(np.array(t - x), period) * u2)
+            forces = [cm.centre + cm.half_length * t for t, _ in share.forces]
+            total -= self.zeta1 / math.pi * _regular(integrand, cm.left, cm.right, forces)
+        return total
 
     def _refuse_face_load(self, what: str) -> None:
         """The field and J under a face load: not for an LEFM row (its images' log-singular openings
@@ -300,14 +325,15 @@ class CollinearSolution:
                 f"resolution {self.resolution}, G to {worst:.1e} (relative), cond {self.condition_number:.1e}>")
 
 
-def _regular(f, lo: float, hi: float) -> float:
-    """``int_lo^hi f`` by QUADPACK (an integrable integrand)."""
+def _regular(f, lo: float, hi: float, points=()) -> float:
+    """``int_lo^hi f`` by QUADPACK (an integrable integrand; ``points`` its breakpoints inside)."""
     import warnings
 
     from scipy import integrate
+    inside = sorted(p for p in points if lo < p < hi)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", integrate.IntegrationWarning)
-        return integrate.quad(f, lo, hi, limit=400, epsabs=1e-14, epsrel=1e-12)[0]
+        return integrate.quad(f, lo, hi, points=inside or None, limit=400, epsabs=1e-14, epsrel=1e-12)[0]
 
 
 def lefm_tip_values(rep, nu: float) -> dict:

@@ -201,10 +201,20 @@ def test_rices_j_about_every_tip_of_a_face_loaded_pair_is_its_g_and_the_faces_ca
     assert np.abs(diff).max() < 1e-12
 
 
+@pytest.mark.parametrize("pattern", [Wedge(position=0.3), Patch(extent=0.5)])
+def test_the_residual_of_a_face_loaded_lefm_row_by_quadpack_is_small_and_falls_with_the_terms(pattern):
+    """A row's correction equation (Q17) with the remainder (Q3) of the isolated parts taken by QUADPACK
+    of their closed-form openings (Q15) against ``R'``, not by the method's sine moments (Q23): its
+    residual at points off the collocation points falls with the terms, to below 1e-9 of the
+    neighbours' stress at 32 (the remainder alone is about 5e-2 of it at this period)."""
+    load = from_pattern(pattern, CENTRES)
+    residuals = [solve_collinear("lefm", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=0.0, load=load,
+                                 resolution=n, period=5.2).residual(3) for n in (8, 32)]
+    assert residuals[1] < 1e-9 and residuals[1] < 1e-2 * residuals[0], residuals
+
+
 def test_what_is_not_solved_under_a_face_load_is_refused():
     load = from_pattern(Wedge(position=0.2), CENTRES)
-    with pytest.raises(ValueError, match="residual of a face-loaded row"):
-        loaded(load, period=8.0).residual()
     with pytest.raises(ValueError, match="not two of them"):
         solve_collinear("lefm", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=1.0, load=load)
     sol = loaded(load, period=8.0)
