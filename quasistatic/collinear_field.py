@@ -146,15 +146,18 @@ def _face_nodes(rep, lefm: bool) -> tuple:
     return np.concatenate(t), np.concatenate(wphi), np.concatenate(wu)
 
 
-def row_potentials(rep, zeta1: float, z: np.ndarray, lefm: bool) -> tuple:
-    """``(Z, Z', W)`` of a periodic row at ``z`` (Q12; the module docstring)."""
-    base = chebyshev_potentials if lefm else hp_potentials
+def row_potentials(rep, zeta1: float, z: np.ndarray, lefm: bool, loaded: bool = False) -> tuple:
+    """``(Z, Z', W)`` of a periodic row at ``z`` (Q12; the module docstring).  ``loaded``: an LEFM row
+    under a face load (:class:`~quasistatic.methods.collinear_lefm.LoadedChebyshevCracks`, (Q25)): the
+    images by :func:`loaded_potentials`, the correction's face data by its nodes, and the isolated
+    parts' share of the kernel by :func:`_isolated_row_terms`."""
+    base = loaded_potentials if loaded else chebyshev_potentials if lefm else hp_potentials
     period = rep.cracks.period
     cracks = rep.cracks.cracks
     middle = 0.5 * (cracks[0].left + cracks[-1].right)
     zz = np.asarray(z, dtype=complex).ravel()
     z0 = zz - np.round((zz.real - middle) / period) * period
-    t, wphi, wu = _face_nodes(rep, lefm)
+    t, wphi, wu = _face_nodes(rep.correction if loaded else rep, lefm)
     out = np.zeros((3, zz.size), dtype=complex)
     scale = zeta1 / math.pi
     near = np.abs(z0.imag) <= period
@@ -182,4 +185,30 @@ def row_potentials(rep, zeta1: float, z: np.ndarray, lefm: bool) -> tuple:
             out[0, part] = scale * (cot @ wphi)
             out[1, part] = scale * (csc2 @ wphi)
             out[2, part] = scale * (cot @ wu)
+    if loaded:
+        for mask, whole in ((near, False), (far, True)):
+            if mask.any():
+                out[:, mask] += _isolated_row_terms(rep, zeta1, z0[mask], whole)
     return out[0], out[1], out[2]
+
+
+def _isolated_row_terms(rep, zeta1: float, z: np.ndarray, whole: bool) -> np.ndarray:
+    """The isolated parts' share of a loaded LEFM row's ``(Z, Z', W)`` beyond what :func:`loaded_potentials`
+    takes at the images ``0, +-W, +-2W``: near the line the remainder ``R`` (Q3), far from it
+    (``whole``) the whole kernel ``K = (pi/W) cot(pi d/W)``, both smooth on the cracks; by parts
+    (``u2 = 0`` at the tips) against the closed-form openings, ``Z = -(zeta1/pi) int K'(t - z) u2``,
+    ``Z' = (zeta1/pi) int K''(t - z) u2``, ``W = (zeta1/pi) int K(t - z) u2``, each by the sine moments of
+    (Q23) (:func:`quasistatic.methods.collinear_lefm.against_openings`: no force's logarithm is
+    integrated)."""
+    from .methods.collinear_lefm import against_openings, periodic_remainder_curvature
+    period, scale = rep.cracks.period, zeta1 / math.pi
+    if whole:
+        c = math.pi / period
+        kernels = (lambda d: c / np.tan(c * d), lambda d: -c * c / np.sin(c * d) ** 2,
+                   lambda d: 2.0 * c**3 * np.cos(c * d) / np.sin(c * d) ** 3)
+    else:
+        kernels = (lambda d: periodic_remainder(d, period), lambda d: periodic_remainder_slope(d, period),
+                   lambda d: periodic_remainder_curvature(d, period))
+    value, slope, curvature = (
+        against_openings(rep.cracks, rep.shares, lambda t, k=k: k(t[None, :] - z[:, None]), rep.nu) for k in kernels)
+    return np.stack([-scale * slope, scale * curvature, scale * value])

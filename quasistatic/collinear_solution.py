@@ -210,23 +210,15 @@ class CollinearSolution:
             total -= self.zeta1 / math.pi * _regular(integrand, cm.left, cm.right, forces)
         return total
 
-    def _refuse_face_load(self, what: str) -> None:
-        """The field and J under a face load: not for an LEFM row (its images' log-singular openings
-        at the forces would enter the remainder's quadrature, (Q12))."""
-        if self.face_load is not None and self.cracks.period is not None and self.model == "lefm":
-            raise ValueError(f"{what} of a periodic row of LEFM cracks under a face load is not built (Q25): it is "
-                             "built for cracks in the infinite plane, and for tensioned rows")
-
     def field(self, x, y, estimate: bool = True):
         """The displacement and stress at the points ``(x, y)`` of the plane (docs/collinear.md,
         "The field"; (F1)-(F2) with every crack's Cauchy integrals, (Q10)-(Q11)): a
         :class:`~quasistatic.planefield.PlaneField` in the units of :mod:`quasistatic.collinear`.
         ``estimate``: the error per point is the difference from the field of the next coarser
-        resolution.  Under a face load (LEFM, not a row) the isolated parts' potentials join the
-        correction's (Q25); at a point force the field is NaN.  A periodic row's field is periodic in ``x`` (Q12); its faces' notes are those of
-        the cell's cracks and of their images."""
+        resolution.  Under a face load the isolated parts' potentials join the correction's (LEFM, (Q25));
+        at a point force (and its images in a row) the field is NaN.  A periodic row's field is periodic
+        in ``x`` (Q12); its faces' notes are those of the cell's cracks and of their images."""
         from .planefield import field_from_potentials, point_notes, with_error
-        self._refuse_face_load("the field")
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         potentials = self._potentials()
 
@@ -238,7 +230,12 @@ class CollinearSolution:
             coarser = at(self.resolver(self.resolution // 2 if self.model == "lefm" else self.resolution - 4))
         out = with_error(out, coarser)
         if self.face_load is not None and self.face_load.forces:      # the field is singular at a force
-            at = (y == 0.0) & np.isin(x, [xf for xf, _ in self.face_load.forces])
+            forces = np.array([xf for xf, _ in self.face_load.forces])
+            if self.cracks.period is None:
+                at = (y == 0.0) & np.isin(x, forces)
+            else:                                                       # and at its images
+                turns = (x[..., None] - forces) / self.cracks.period
+                at = (y == 0.0) & np.any(np.abs(turns - np.round(turns)) <= 1e-12 * (1.0 + np.abs(turns)), axis=-1)
             if at.any():
                 nan = lambda v: None if v is None else np.where(at.reshape(at.shape + (1,) * (v.ndim - at.ndim)), np.nan, v)
                 out = out._replace(u=nan(out.u), sigma=nan(out.sigma), deformed=nan(out.deformed),
@@ -260,10 +257,11 @@ class CollinearSolution:
             row_potentials,
         )
         lefm = self.model == "lefm"
-        if self.face_load is not None and lefm:
-            return loaded_potentials
+        loaded = self.face_load is not None and lefm
         if self.cracks.period is not None:
-            return lambda rep, zeta1, z: row_potentials(rep, zeta1, z, lefm)
+            return lambda rep, zeta1, z: row_potentials(rep, zeta1, z, lefm, loaded)
+        if loaded:
+            return loaded_potentials
         return chebyshev_potentials if lefm else hp_potentials
 
     def j_integral(self, crack: int, side: int, radius: float, points: int = 800) -> dict:
@@ -273,7 +271,6 @@ class CollinearSolution:
         A left tip is taken in the mirror image ``x -> -x`` (``Z -> conj Z(-conj z)``, ``Z' -> -conj Z'``),
         where it is a right tip.  ``radius`` must stay inside the crack and the ligament ahead."""
         from .planefield import contour_j
-        self._refuse_face_load("J")
         c = self.cracks.cracks[crack]
         ahead = self.cracks.tip_gaps(crack)[side]
         if not 0.0 < radius < min(2.0 * c.half_length, ahead):

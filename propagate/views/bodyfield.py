@@ -127,15 +127,10 @@ def row_period(scene, length: float) -> float | None:
 
 
 def check_cracks_field(scene) -> None:
-    """Refuse (:class:`FieldError`) the field of several cracks under a face load where it is not
-    built: a periodic row of LEFM cracks (docs/collinear_loads.md (Q25)); solving the far field in its
-    place would be another problem's field; nor under a load made of parts (:func:`check_single_load`)."""
+    """Refuse (:class:`FieldError`) the field of several cracks where it is not built: under a load
+    made of parts (:func:`check_single_load`).  Every face load is built, on cracks in the plane and
+    on rows (docs/collinear_loads.md (Q25))."""
     check_single_load(scene)
-    fl = scene.face_load
-    if (scene.layout is not None and fl is not None and fl.kind != "remote" and scene.layout.period is not None
-            and scene.model == "lefm"):
-        raise FieldError(f"the field of a periodic row of LEFM cracks under load.pattern = \"{fl.kind}\" is not built "
-                         "(docs/collinear_loads.md (Q25)): it is for cracks in the infinite plane, and for tensioned rows")
 
 
 def cracks_solution(scene, ends: list, load: float, length: float):

@@ -60,6 +60,14 @@ def periodic_remainder_slope(d: np.ndarray, period: float) -> np.ndarray:
     return -(2.0 / period**2) * np.polynomial.polynomial.polyval(z * z, _remainder_coefficients() * (2.0 * j + 1.0))
 
 
+def periodic_remainder_curvature(d: np.ndarray, period: float) -> np.ndarray:
+    """``R''(d)``, the second derivative of :func:`periodic_remainder`, by the same series."""
+    z = _real_or_complex(d) / period
+    j = np.arange(1, _REMAINDER_TERMS)
+    return -(2.0 / period**3) * z * np.polynomial.polynomial.polyval(
+        z * z, _remainder_coefficients()[1:] * (2.0 * j + 1.0) * (2.0 * j))
+
+
 def _real_or_complex(d) -> np.ndarray:
     d = np.asarray(d)
     return d.astype(complex if np.iscomplexobj(d) else float)
@@ -262,24 +270,32 @@ REMAINDER_MOMENTS, REMAINDER_NODES = 48, 96
 
 def _remainder_stress(cracks: Collinear, shares: tuple, x: np.ndarray, zeta1: float, nu: float) -> np.ndarray:
     """A row's remainder (Q3) of every crack's isolated part at the points ``x`` (Q23):
-    ``zeta1/pi int R(t - x) phi dt = -(zeta1/pi) int R'(t - x) u2 dt``, and by the sine series of
-    ``G`` (``2 sum sin(n alpha) sin(n beta)/n``) ``int q u2 = 2 (1 - nu^2) sum_n (q_n/n) [a^2 Pi_n + a sum_f P_f
-    sin(n beta_f)]``, ``q_n = (2/pi) int_0^pi q(c + a cos alpha) sin(n alpha) sin(alpha) d alpha`` (the
-    midpoint rule, spectrally exact for the smooth ``q = R'``) and ``Pi_n`` the load's exact moments."""
+    ``zeta1/pi int R(t - x) phi dt = -(zeta1/pi) int R'(t - x) u2 dt`` (:func:`against_openings`)."""
+    return -(zeta1 / math.pi) * against_openings(
+        cracks, shares, lambda t: periodic_remainder_slope(t[None, :] - x[:, None], cracks.period), nu)
+
+
+def against_openings(cracks: Collinear, shares: tuple, kernel, nu: float) -> np.ndarray:
+    """``sum_m int_m q(t) u2_m(t) dt`` over the isolated parts' openings (Q15) for a kernel ``q`` smooth on
+    the cracks, ``kernel(t)`` its values ``(points, nodes)`` at the nodes ``t`` of one crack (real or
+    complex): by the sine series of ``G`` (``2 sum sin(n alpha) sin(n beta)/n``), ``int q u2 = 2 (1 - nu^2)
+    sum_n (q_n/n) [a^2 Pi_n + a sum_f P_f sin(n beta_f)]``, ``q_n = (2/pi) int_0^pi q(c + a cos alpha)
+    sin(n alpha) sin(alpha) d alpha`` (the midpoint rule, spectrally exact for a smooth ``q``) and ``Pi_n``
+    the load's exact moments (Q23): no force's logarithm is integrated."""
     n = np.arange(1, REMAINDER_MOMENTS + 1)
     alpha = (np.arange(REMAINDER_NODES) + 0.5) * math.pi / REMAINDER_NODES
     basis = np.sin(np.outer(alpha, n)) * np.sin(alpha)[:, None] * (2.0 / REMAINDER_NODES)   # (nodes, n)
-    out = np.zeros(x.shape)
+    out = 0.0
     for m, cm in enumerate(cracks.cracks):
         share = shares[m]
         if share.empty:
             continue
         t = cm.centre + cm.half_length * np.cos(alpha)
-        q = periodic_remainder_slope(t[None, :] - x[:, None], cracks.period) @ basis          # (points, n)
+        q = kernel(t) @ basis                                                                  # (points, n)
         moments = cm.half_length**2 * isolated_lefm.sine_moments(share, n)
         for t_f, p in share.forces:
             moments = moments + cm.half_length * p * np.sin(n * math.acos(t_f))
-        out -= (zeta1 / math.pi) * 2.0 * (1.0 - nu * nu) * (q @ (moments / n))
+        out = out + 2.0 * (1.0 - nu * nu) * (q @ (moments / n))
     return out
 
 

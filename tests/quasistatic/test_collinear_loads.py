@@ -36,9 +36,9 @@ def loaded(load, ends=ENDS, tol=1e-12, **kw):
                            half_lengths=[(hi - lo) / 2 for lo, hi in ends], nu=NU, sigma=0.0, load=load, tol=tol, **kw)
 
 
-def remote(ends, tol=1e-13):
+def remote(ends, tol=1e-13, **kw):
     return solve_collinear("lefm", centres=[(lo + hi) / 2 for lo, hi in ends],
-                           half_lengths=[(hi - lo) / 2 for lo, hi in ends], nu=NU, sigma=1.0, tol=tol)
+                           half_lengths=[(hi - lo) / 2 for lo, hi in ends], nu=NU, sigma=1.0, tol=tol, **kw)
 
 
 def moved(tip: tuple, by: float, ends=ENDS) -> list:
@@ -213,14 +213,43 @@ def test_the_residual_of_a_face_loaded_lefm_row_by_quadpack_is_small_and_falls_w
     assert residuals[1] < 1e-9 and residuals[1] < 1e-2 * residuals[0], residuals
 
 
-def test_what_is_not_solved_under_a_face_load_is_refused():
+@pytest.mark.parametrize("pattern", [Wedge(position=0.3), Patch(extent=0.5)])
+def test_a_face_loaded_lefm_rows_field_has_rices_j_equal_to_each_tips_g_and_is_one_field_across_its_switch(pattern):
+    """(Q25) on a row: the images at ``0, +-W, +-2W`` by the isolated parts' and the correction's
+    potentials, the rest of the cotangent kernel by the correction's nodes and, for the isolated parts,
+    by the sine moments of (Q23) against ``R, R', R''`` near the line and the whole kernel beyond
+    ``|y| = W``. J about every tip is its ``G`` to 1e-12; the faces carry ``-p``; the field repeats with
+    the period and is NaN at the forces' images; the two sides of ``|y| = W`` (two different sums)
+    agree to 1e-9; and a whole-face pressure's field is the far-field row's less its uniform ``sigma22``,
+    near the line and beyond ``W``."""
+    load = from_pattern(pattern, CENTRES)
+    period = 6.0
+    sol = loaded(load, period=period)
+    for t in sol.tips:
+        j = sol.j_integral(t.crack, 0 if t.side == "left" else 1, 0.1)
+        assert j["total"] == pytest.approx(t.energy_release_rate, rel=1e-12)
+    x = np.array([-2.3, -1.9, -0.7, 1.2, 1.7, 2.3])
+    np.testing.assert_allclose(sol.field(x, np.zeros_like(x), estimate=False).sigma[:, 1, 1], -load.pressure(x),
+                               atol=1e-13)
+    shifted = sol.field(np.array([0.3, 6.3, -11.7]), np.array([0.7, 0.7, 0.7]), estimate=False).sigma
+    assert np.abs(shifted - shifted[0]).max() < 1e-13
+    if load.forces:
+        xf = np.array([xf for xf, _ in load.forces]) + period
+        assert np.isnan(sol.field(xf, np.zeros_like(xf), estimate=False).sigma[:, 1, 1]).all()
+    sides = sol.field(np.array([0.3, 0.3]), np.array([period * (1 - 1e-12), period * (1 + 1e-12)]), estimate=False)
+    assert np.abs(sides.sigma[0] - sides.sigma[1]).max() < 1e-9 and np.abs(sides.u[0] - sides.u[1]).max() < 1e-9
+    whole = loaded(from_pattern(Patch(extent=2.9), CENTRES), period=period)
+    far = remote(ENDS, period=period)
+    gx, gy = np.meshgrid(np.linspace(-3.0, 3.0, 7), [0.05, 0.5, 2.0, 7.0])
+    diff = whole.field(gx, gy, estimate=False).sigma - far.field(gx, gy, estimate=False).sigma
+    diff[..., 1, 1] += 1.0
+    assert np.abs(diff).max() < 1e-12
+
+
+def test_a_far_field_and_a_face_load_given_together_are_refused():
     load = from_pattern(Wedge(position=0.2), CENTRES)
     with pytest.raises(ValueError, match="not two of them"):
         solve_collinear("lefm", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=1.0, load=load)
-    sol = loaded(load, period=8.0)
-    for call in (lambda: sol.field(np.array([0.0]), np.array([1.0])), lambda: sol.j_integral(0, 1, 0.1)):
-        with pytest.raises(ValueError, match="periodic row of LEFM cracks under a face load is not built"):
-            call()
 
 
 # ------------------------------------------------------------------ constant tension (Q20)-(Q21)

@@ -215,11 +215,10 @@ def test_a_row_of_wedged_cracks_follows_the_rows_closed_form_until_the_strip_is_
     assert kinds[-1] == "separation"
 
 
-def test_the_field_of_a_face_loaded_pair_is_its_own_and_a_face_loaded_rows_is_refused(tmp_path):
+def test_the_field_of_face_loaded_cracks_and_of_a_face_loaded_row_is_a_direct_solves(tmp_path):
     """`propagate field` re-solves a stored step under the scene's face load (it once solved the far
     field in its place): on the free faces sigma22 is 0, and ahead of a tip it is a direct solve's
-    field, for LEFM and with surface tension; an LEFM row's field under a face load is not built, and
-    the CLI says so in one line."""
+    field, for LEFM and with surface tension, on cracks in the plane and on a row."""
     import xarray as xr
     path = tmp_path / "pair.h5"
     hist = simulate(parse_scene(scene(stop=0.1, steps=3)), out=str(path))
@@ -258,8 +257,15 @@ def test_the_field_of_a_face_loaded_pair_is_its_own_and_a_face_loaded_rows_is_re
         want = E * sol.field(x[ahead] / 1.2, np.zeros(ahead.sum()), estimate=False).sigma[..., 1, 1]
         np.testing.assert_allclose(ds["sigma22"].values[int(np.argmin(np.abs(y))), ahead], want, rtol=1e-8)
     row = tmp_path / "row.h5"
-    simulate(parse_scene(ROW.replace("stop = 0.1\nsteps = 31", "stop = 0.08\nsteps = 2")), out=str(row))
+    steps = simulate(parse_scene(ROW.replace("stop = 0.1\nsteps = 31", "stop = 0.08\nsteps = 2")), out=str(row)).steps
     p = subprocess.run([sys.executable, "-m", "propagate.cli", "field", str(row), "--step", "1", "--netcdf",
-                        str(tmp_path / "r.nc")], capture_output=True, text=True, check=False, timeout=120)
-    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1, p.stderr
-    assert "periodic row of LEFM cracks" in p.stderr and not (tmp_path / "r.nc").exists()
+                        str(tmp_path / "r.nc"), "--points", "40"], capture_output=True, text=True, check=False, timeout=120)
+    assert p.returncode == 0, p.stderr
+    a, load = float(steps["half_length"][1]), float(steps["load"][1])
+    sol = solve_collinear("lefm", centres=[0.0], half_lengths=[1.0], nu=NU, sigma=0.0, period=4.0 / a,
+                          load=LineLoad(((0.0, load / (E * a)),), ()), tol=1e-10)
+    with xr.open_dataset(tmp_path / "r.nc", engine="h5netcdf") as ds:
+        x, y = ds["x"].values, ds["y"].values
+        ahead = (x > a + 0.1) & (x < 4.0 - a - 0.1)
+        want = E * sol.field(x[ahead] / a, np.zeros(ahead.sum()), estimate=False).sigma[..., 1, 1]
+        np.testing.assert_allclose(ds["sigma22"].values[int(np.argmin(np.abs(y))), ahead], want, rtol=1e-8)
