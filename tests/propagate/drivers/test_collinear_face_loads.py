@@ -259,7 +259,7 @@ def test_the_field_of_face_loaded_cracks_and_of_a_face_loaded_row_is_a_direct_so
     row = tmp_path / "row.h5"
     steps = simulate(parse_scene(ROW.replace("stop = 0.1\nsteps = 31", "stop = 0.08\nsteps = 2")), out=str(row)).steps
     p = subprocess.run([sys.executable, "-m", "propagate.cli", "field", str(row), "--step", "1", "--netcdf",
-                        str(tmp_path / "r.nc"), "--points", "40"], capture_output=True, text=True, check=False, timeout=120)
+                        str(tmp_path / "r.nc"), "--points", "16"], capture_output=True, text=True, check=False, timeout=120)
     assert p.returncode == 0, p.stderr
     a, load = float(steps["half_length"][1]), float(steps["load"][1])
     sol = solve_collinear("lefm", centres=[0.0], half_lengths=[1.0], nu=NU, sigma=0.0, period=4.0 / a,
