@@ -109,7 +109,7 @@ class CollinearSimulation:
 
     def _admissibility(self, st: RowState, state, load: float) -> bool:
         """Events for what the solve noted at a newly reached configuration; True if the run goes on."""
-        key = (st.cracks, st.advances)
+        key = self._judged_key(st.cracks, st.advances, st.k)
         if key in st.flagged or state.is_unloaded(load):
             return True
         st.flagged.add(key)
@@ -129,6 +129,11 @@ class CollinearSimulation:
             self.stopped_by_admissibility = True
             return False
         return True
+
+    def _judged_key(self, cracks, advances, level: int) -> tuple:
+        """What admissibility is judged once for: a configuration, and with load parts its level too (the
+        summed load changes with the level, not only its size)."""
+        return (tuple(cracks), tuple(advances), level if self.scene.load_parts is not None else 0)
 
     def step(self, st: RowState) -> RowState:
         """Evaluate one step and return the next state."""
@@ -287,6 +292,11 @@ class CollinearSimulation:
                       initiated=bool(s["grew"].any()), done=bool(s["ended"][-1]),
                       prev_critical=float(s["critical_load"][-1]),
                       strained=any(e.kind == "large_strain" for e in hist.events))
+        # the configurations the run has judged: a resumed run judges none of them again
+        unloaded = (np.asarray(s["load"]) == 0.0 if self.scene.load_parts is None else
+                    ~np.any(self.tips.factors[:, np.asarray(s["load_index"], dtype=int)], axis=0))
+        st.flagged = {self._judged_key(cracks_of(s["tip_active"][i]), (int(a) for a in s["tip_advances"][i]),
+                                       int(s["load_index"][i])) for i in range(n) if not unloaded[i]}
         k = int(s["load_index"][-1])
         if bool(s["grew"][-1]):
             grown = s["tip_grew"][-1].astype(bool)

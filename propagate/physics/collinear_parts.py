@@ -29,6 +29,8 @@ from .combined_tips import unit_parts
 
 #: a summed opening below this fraction of the largest is an interpenetration (as one pattern's)
 CLOSED = 1e-9
+#: a tip's summed amplitude within this fraction of its parts' is zero (their rounding)
+ROUNDING = 1e-12
 
 
 class CombinedCollinearState:
@@ -45,14 +47,21 @@ class CombinedCollinearState:
         #: (parts, tips): each part's signed unit amplitude alpha_j at every tip (Q27)
         self.alpha = np.array([_signed_amplitudes(u, model) for u in units])
         s = self._factors(lead_factor, E)
-        u = s @ self.alpha
-        self.g1 = np.where(u > 0.0, u * u, 0.0)
+        u = self._amplitudes(s)
+        self.g1 = u * u
         # dG = 2 |u| sum_j |s_j| |d alpha_j|, d alpha_j = alpha_j rel_j / 2 (rel_j: part j's relative error of G)
         spread = np.abs(s[:, None] * self.alpha) * np.array([p.g_error for p in units])
         with np.errstate(divide="ignore", invalid="ignore"):
             self.g_error = np.where(u > 0.0, spread.sum(axis=0) / np.where(u > 0.0, u, 1.0), 0.0)
         self.notes = tuple([n for p in units for n in p.notes if "interpenetrate" not in n]
-                           + self._closures(u, s))
+                           + self._closures(s @ self.alpha, s))
+
+    def _amplitudes(self, s: np.ndarray) -> np.ndarray:
+        """``u_T`` of (Q27) where it opens the tip, else 0: a closed tip (``u_T < 0``) releases nothing,
+        and a sum within its rounding of zero (``|u_T| <= ROUNDING sum_j |s_j alpha_jT|``, the parts
+        cancelling) is zero, so that no relative error is taken of a rounding."""
+        u = s @ self.alpha
+        return np.where(u > ROUNDING * np.abs(s[:, None] * self.alpha).sum(axis=0), u, 0.0)
 
     def _factors(self, load: float, E: float) -> np.ndarray:
         s = self.held.copy()
@@ -65,8 +74,8 @@ class CombinedCollinearState:
 
     def release_rates(self, load: float, E: float) -> np.ndarray:
         """``G`` of every tip (crack by crack, left then right) with the lead part at ``load`` (Q27)."""
-        u = self._factors(load, E) @ self.alpha
-        return np.where(u > 0.0, u * u, 0.0) * E * self.length
+        u = self._amplitudes(self._factors(load, E))
+        return u * u * E * self.length
 
     def critical_loads(self, resistance: float, E: float) -> np.ndarray:
         """Per tip the lead part's factor at which ``G = resistance``, the others held (Q27): ``0``
@@ -97,18 +106,22 @@ class CombinedCollinearState:
 
     def _closures(self, u: np.ndarray, s: np.ndarray) -> list:
         """The interpenetrations of the summed load: a tip that closes, or a crack's summed opening
-        below ``-CLOSED`` times its largest on the profile points (the finite ones)."""
+        below ``-CLOSED`` times the largest of the parts' openings on the profile points (the finite ones)."""
+        scale = np.abs(s[:, None] * self.alpha).sum(axis=0)
         notes = [f"faces of crack {i // 2} interpenetrate at its {('left', 'right')[i % 2]} tip: the parts' "
-                 f"summed amplitude {u[i]:.3e} closes it (G = 0 there)" for i in range(u.size) if u[i] < 0.0]
+                 f"summed amplitude {u[i]:.3e} closes it (G = 0 there)" for i in range(u.size)
+                 if u[i] < -ROUNDING * scale[i]]
         if not np.any(s):
             return notes
         sol = self.units[0].solution
         for k in range(len(self.cracks)):
             x, _ = sol.profile(k)
-            total = sum(sj * unit.solution.opening(k, x) for sj, unit in zip(s, self.units, strict=True) if sj)
+            each = [sj * unit.solution.opening(k, x) for sj, unit in zip(s, self.units, strict=True) if sj]
+            total = sum(each)
             finite = np.isfinite(total)
             x, total = x[finite], total[finite]
-            scale = max(float(np.abs(total).max()), 1e-300)
+            # against the parts' own openings: where they cancel, the sum's sign is their rounding
+            scale = max(max(float(np.abs(e[finite]).max()) for e in each), float(np.abs(total).max()), 1e-300)
             if total.min() < -CLOSED * scale:
                 notes.append(f"faces of crack {k} interpenetrate under the parts' summed load: u2 = "
                              f"{total.min() * self.length:.3e} < 0 at x = {x[np.argmin(total)] * self.length:+.4f}")

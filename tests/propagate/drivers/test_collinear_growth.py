@@ -273,3 +273,17 @@ def test_a_tensioned_pairs_tip_strain_is_reported_once_at_the_first_level_it_pas
     assert len(strained) == 1 and strained[0].load == pytest.approx(levels[first], rel=1e-12)
     assert f"{levels[first] * worst:.3g}" in strained[0].message and "crack" in strained[0].message
     assert not any(e.kind == "large_strain" for e in simulate(parse_scene(scene(PAIR, stop=0.03, steps=16))).events)
+
+
+def test_a_run_resumed_inside_a_judged_configuration_does_not_judge_it_again(tmp_path):
+    """Admissibility is judged once per configuration (here ``tol`` beyond the hp floor: an
+    ``inaccurate`` event at the first loaded level, none at the next levels of the same cracks); a
+    history cut at such a later level resumes without a second event there, bit for bit."""
+    text = scene(PAIR, stop=0.06, steps=13).replace(
+        '[criterion]\nkind = "griffith"', '[surface]\nmodel = "constant"\ngamma0 = 0.05\n[criterion]\nkind = "energy"\n'
+        'rho_Gc = 0.0').replace("[stop]\n", '[stop]\non_inadmissible = "continue"\n') + "[numerics]\ntol = 1e-12\n"
+    path = tmp_path / "full.h5"
+    full = simulate(parse_scene(text), out=str(path))
+    first = [e.step for e in full.events if e.kind == "inaccurate"][:2]
+    assert first[0] == 1 and first[1] > 3
+    cut_resume_and_compare(path, full, keep=3)

@@ -168,13 +168,13 @@ def test_one_crack_in_a_list_is_the_single_cracks_parts_loop(model):
     assert np.allclose(a["energy_release_rate"], b["energy_release_rate"], rtol=2 * rel, atol=1e-300)
 
 
-def test_a_uniform_compressive_part_shifts_the_far_fields_critical_load_by_its_hold():
+def test_a_uniform_compressive_part_shifts_the_far_fields_critical_load_by_its_hold(tmp_path):
     """A pressure ``-P`` on every face held beside the ramped far field is the far field ``sigma - P``
     (their sum on the faces), so the lead factor's critical load is the far field's plus ``P``, tip by
     tip; below it the summed amplitude closes every tip: interpenetration events, and ``G = 0``."""
     held = 0.02
     body = PAIR[:PAIR.index("[[load.parts]]")] + "{load}" + PAIR[PAIR.index("[criterion]"):]
-    parts = parse_scene(body.format(load=f"""[[load.parts]]
+    text = body.format(load=f"""[[load.parts]]
 pattern = "profile"
 x = [0.0, 50.0]
 p = [-1.0, -1.0]
@@ -184,7 +184,8 @@ pattern = "remote"
 start = 0.0
 stop = 0.1
 steps = 41
-""").replace("max_half_length = 4.0", 'max_half_length = 4.0\non_inadmissible = "continue"'))
+""").replace("max_half_length = 4.0", 'max_half_length = 4.0\non_inadmissible = "continue"')
+    parts = parse_scene(text)
     far = parse_scene(body.format(load="[load]\nstart = 0.0\nstop = 0.1\nsteps = 41\n"))
     state = CombinedCollinearTips(parts).state(ENDS, 0)
     alone = CollinearTips(far).state(ENDS)
@@ -192,11 +193,16 @@ steps = 41
     assert np.allclose(state.critical_loads(R, 1.0), alone.critical_loads(R, 1.0) + held, rtol=1e-12, atol=0.0)
     assert np.all(state.release_rates(0.5 * held, 1.0) == 0.0)
     assert any("interpenetrate" in n and "closes it" in n for n in CombinedCollinearTips(parts).state(ENDS, 0).notes)
-    hist, ref = simulate(parts), simulate(far)
+    path = tmp_path / "parts.h5"
+    hist, ref = simulate(parts, out=str(path)), simulate(far)
     assert hist.first_event("initiation").load == pytest.approx(ref.first_event("initiation").load + held, rel=1e-12)
-    early = [e for e in hist.events if e.kind == "interpenetration"]
-    assert early and early[0].load < held
-    assert np.all(hist.steps["energy_release_rate"][hist.steps["load"] < held] == 0.0)
+    # judged at every level (the summed load changes with it), not only once per configuration; at the
+    # level where the parts cancel (the lead at the hold) nothing closes: their rounding is no event
+    closed = {e.step for e in hist.events if e.kind == "interpenetration"}
+    assert closed == set(np.flatnonzero(hist.steps["load"] < held - 1e-12))
+    assert not any(e.kind == "inaccurate" for e in hist.events)
+    assert np.all(hist.steps["energy_release_rate"][hist.steps["load"] <= held] == 0.0)
+    cut_resume_and_compare(path, hist, keep=4)                 # inside the closed levels
 
 
 def test_the_example_pair_links_up_arrests_in_the_compressive_zone_and_resumes_bit_for_bit(tmp_path):
