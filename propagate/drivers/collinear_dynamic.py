@@ -112,6 +112,8 @@ class CollinearDynamicSimulation:
         self.outward = np.tile([-1.0, 1.0], lay.count)
         self.x = reference_grid(scene.profile_points)
         self.stopped_by_admissibility = False
+        #: the admissibility kinds already recorded (each once in a run)
+        self.reported: set = set()
         self._resolution = None
         self._kept: OrderedDict = OrderedDict()
 
@@ -446,10 +448,37 @@ class CollinearDynamicSimulation:
         })
         return row, profiles(state, self.ends(st), st.cracks, self.x, self.layout.count, sigma, sc.E)
 
+    def _admissibility(self, st: TipsState, row: dict) -> None:
+        """Admissibility events at an output row, each kind once in the run: what the static solve of
+        the row's configuration notes (near-singular, interpenetration, tol not met) and a tip's
+        relative error estimate above ``tol``.  A NaN in a tip's ``G`` stops the run, and so does any
+        event with ``stop.on_inadmissible = "stop"`` (the row is the history's last)."""
+        sc, sigma = self.scene, self.load(st.t)
+        if sigma == 0.0:                                   # a zero load opens nothing
+            return
+        state = self.tips.state(self.ends(st))
+        problems = [("near_singular" if "near-singular" in note else "interpenetration" if "interpenetrate" in note
+                     else "inaccurate", note) for note in state.notes]
+        nan = bool(np.isnan(state.g1).any())
+        if nan and not any(k == "inaccurate" for k, _ in problems):
+            problems.append(("inaccurate", "NaN in a tip's G: not a solution"))
+        worst = float(np.max(state.g_error)) if state.g_error.size else 0.0
+        if sc.tol is not None and worst > sc.tol and not any(k == "inaccurate" for k, _ in problems):
+            problems.append(("inaccurate", f"relative error estimate {worst:.2e} of a tip's G is above tol {sc.tol:g}"))
+        new = [(k, m) for k, m in problems if k not in self.reported]
+        for kind, message in new:
+            self.reported.add(kind)
+            self._event(st, kind, sigma, message)
+        if (new and sc.on_inadmissible == "stop") or nan:
+            self.stopped_by_admissibility = True
+            st.done = True
+            row["ended"] = 1
+
     def _write(self, st: TipsState, last: bool) -> None:
         if last:
             st.done = True
         row, profile = self._row(st)
+        self._admissibility(st, row)
         self.writer.step(row, profile)
         st.total = row["dissipation_total"]
         st.row += 1
@@ -493,6 +522,7 @@ class CollinearDynamicSimulation:
 
     def resume_from(self, hist: History) -> None:
         self.stopped_by_admissibility = hist.stopped_by_admissibility
+        self.reported = {e.kind for e in hist.events if e.kind in ("near_singular", "interpenetration", "inaccurate")}
 
     def finish(self, hist: History, st: TipsState) -> None:
         hist.notes = list(self.scene.notes)

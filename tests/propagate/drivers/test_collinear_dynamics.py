@@ -290,3 +290,28 @@ def test_a_tensioned_dynamic_history_cut_around_its_large_strain_event_resumes_b
     assert [e.kind for e in full.events].count("large_strain") == 1
     assert full.first_event("large_strain").step in range(4, 10)
     cut_resume_and_compare(path, full, keep=keep)
+
+
+#: the pair's inner faces under a compressive profile (|x| < 0.8): the linear solution interpenetrates there
+SQUEEZED = scene(MERGING, duration=30.0, top=2.0, outputs=11).replace(
+    "[load]\n", '[load]\npattern = "profile"\nx = [0.0, 0.8, 1.0, 10.0]\np = [-3.0, -3.0, 1.0, 1.0]\n')
+
+
+@pytest.mark.parametrize("policy", ["stop", "continue"])
+def test_a_dynamic_pair_whose_faces_interpenetrate_says_so_once_and_stops_unless_told_to_go_on(tmp_path, policy):
+    """The dynamic driver of several cracks judges every output row's configuration, as the
+    quasi-static loop judges every step's (before, an inadmissible state was only a 0 in the
+    ``admissible`` column): an ``interpenetration`` event at the first loaded output, once in the run;
+    ``stop.on_inadmissible = "stop"`` ends the run there, ``"continue"`` goes on; a cut run resumes
+    bit for bit without a second event."""
+    text = SQUEEZED.replace("[stop]\n", f'[stop]\non_inadmissible = "{policy}"\n')
+    path = tmp_path / "h.h5"
+    hist = simulate(parse_scene(text), out=str(path))
+    events = [e for e in hist.events if e.kind == "interpenetration"]
+    assert len(events) == 1 and events[0].step == 1 and "crack" in events[0].message
+    assert hist.steps["admissible"][1] == 0
+    if policy == "stop":
+        assert len(hist) == 2 and hist.stopped_by_admissibility
+    else:
+        assert len(hist) > 4 and not hist.stopped_by_admissibility and hist.first_event("initiation") is not None
+        cut_resume_and_compare(path, hist, keep=3)
