@@ -201,13 +201,13 @@ def test_rices_j_about_every_tip_of_a_face_loaded_pair_is_its_g_and_the_faces_ca
     assert np.abs(diff).max() < 1e-12
 
 
-@pytest.mark.parametrize("pattern", [Wedge(position=0.3), Patch(extent=0.5)])
-def test_the_residual_of_a_face_loaded_lefm_row_by_quadpack_is_small_and_falls_with_the_terms(pattern):
+def test_the_residual_of_a_face_loaded_lefm_row_by_quadpack_is_small_and_falls_with_the_terms():
     """A row's correction equation (Q17) with the remainder (Q3) of the isolated parts taken by QUADPACK
     of their closed-form openings (Q15) against ``R'``, not by the method's sine moments (Q23): its
     residual at points off the collocation points falls with the terms, to below 1e-9 of the
-    neighbours' stress at 32 (the remainder alone is about 5e-2 of it at this period)."""
-    load = from_pattern(pattern, CENTRES)
+    neighbours' stress at 32 (the remainder alone is about 5e-2 of it at this period).  Wedges: the
+    forces' logarithms are what the quadrature must take (a patch measured the same, 1.2e-11)."""
+    load = from_pattern(Wedge(position=0.3), CENTRES)
     residuals = [solve_collinear("lefm", centres=CENTRES, half_lengths=HALVES, nu=NU, sigma=0.0, load=load,
                                  resolution=n, period=5.2).residual(3) for n in (8, 32)]
     assert residuals[1] < 1e-9 and residuals[1] < 1e-2 * residuals[0], residuals
@@ -291,16 +291,15 @@ def test_rices_j_about_every_tip_of_a_tensioned_face_loaded_pair_is_its_g_and_th
     assert np.abs(diff).max() < 1e-10
 
 
-@pytest.mark.parametrize("pattern", [Wedge(position=0.3), Patch(extent=0.5)])
-def test_a_tensioned_face_loaded_rows_field_is_periodic_and_has_rices_j_equal_to_each_tips_g(pattern):
+def test_a_tensioned_face_loaded_rows_field_is_periodic_and_has_rices_j_equal_to_each_tips_g():
     """A periodic row of tensioned cracks under a face load (the cell's loads repeat with its cracks):
-    the row's cotangent kernel (Q12) on the loaded meshes. J about every tip is its ``G`` to 1e-9, the
+    the row's cotangent kernel (Q12) on the loaded meshes. J about every tip is its ``G`` to the tol, the
     field repeats with the period, the faces carry ``-p - gamma0 u2,11``, and a whole-face pressure's
-    field is the far-field row's less its uniform ``sigma22``."""
-    load = from_pattern(pattern, CENTRES)
+    field is the far-field row's less its uniform ``sigma22`` (wedges: the plane's test takes the patch too)."""
+    load = from_pattern(Wedge(position=0.3), CENTRES)
     sol = tension(load, tol=1e-9, period=8.0)
-    for t in sol.tips:
-        j = sol.j_integral(t.crack, 0 if t.side == "left" else 1, 0.1)
+    for t in sol.tips:                  # to the solve's tol (measured 5e-11); 200 contour points give 800's J
+        j = sol.j_integral(t.crack, 0 if t.side == "left" else 1, 0.1, points=200)
         assert j["total"] == pytest.approx(t.energy_release_rate, rel=1e-9)
     x = np.array([-2.3, -1.9, -0.7, 1.2, 1.7, 2.3])
     f = sol.field(x, np.full(x.size, 1e-12), estimate=False)

@@ -293,7 +293,7 @@ def test_a_tensioned_dynamic_history_cut_around_its_large_strain_event_resumes_b
 
 
 #: the pair's inner faces under a compressive profile (|x| < 0.8): the linear solution interpenetrates there
-SQUEEZED = scene(MERGING, duration=30.0, top=2.0, outputs=11).replace(
+SQUEEZED = scene(MERGING, duration=30.0, top=1.03, outputs=11).replace(
     "[load]\n", '[load]\npattern = "profile"\nx = [0.0, 0.8, 1.0, 10.0]\np = [-3.0, -3.0, 1.0, 1.0]\n')
 
 

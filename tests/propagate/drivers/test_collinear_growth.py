@@ -279,7 +279,7 @@ def test_a_run_resumed_inside_a_judged_configuration_does_not_judge_it_again(tmp
     """Admissibility is judged once per configuration (here ``tol`` beyond the hp floor: an
     ``inaccurate`` event at the first loaded level, none at the next levels of the same cracks); a
     history cut at such a later level resumes without a second event there, bit for bit."""
-    text = scene(PAIR, stop=0.06, steps=13).replace(
+    text = scene(PAIR, stop=0.06, steps=13, top=1.1).replace(
         '[criterion]\nkind = "griffith"', '[surface]\nmodel = "constant"\ngamma0 = 0.05\n[criterion]\nkind = "energy"\n'
         'rho_Gc = 0.0').replace("[stop]\n", '[stop]\non_inadmissible = "continue"\n') + "[numerics]\ntol = 1e-12\n"
     path = tmp_path / "full.h5"
