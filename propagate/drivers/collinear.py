@@ -33,7 +33,7 @@ from ..physics.collinear_parts import CombinedCollinearTips
 from ..physics.collinear_tips import CollinearTips, cracks_of, ligaments
 from ..physics.criteria import make_criterion
 from ..physics.tipstates import reference_grid
-from .collinear_rows import largest_half, profiles, slot_columns
+from .collinear_rows import largest_half, problems, profiles, slot_columns, strain_message, tip_name
 from .stepping import step_until_done
 
 log = logging.getLogger(__name__)
@@ -113,19 +113,10 @@ class CollinearSimulation:
         if key in st.flagged or state.is_unloaded(load):
             return True
         st.flagged.add(key)
-        problems = []
-        for note in state.notes:
-            kind = ("near_singular" if "near-singular" in note else "interpenetration" if "interpenetrate" in note
-                    else "inaccurate")
-            problems.append((kind, note))
-        nan = np.isnan(state.g1).any()
-        tol = self.scene.tol
-        worst = float(np.max(state.g_error)) if state.g_error.size else 0.0
-        if tol is not None and worst > tol and not any(k == "inaccurate" for k, _ in problems):
-            problems.append(("inaccurate", f"relative error estimate {worst:.2e} of a tip's G is above tol {tol:g}"))
-        for kind, msg in problems:
+        found, nan = problems(state, self.scene.tol)
+        for kind, msg in found:
             self._event(st, kind, load, msg)
-        if problems and (self.scene.on_inadmissible == "stop" or nan):
+        if found and (self.scene.on_inadmissible == "stop" or nan):
             self.stopped_by_admissibility = True
             return False
         return True
@@ -188,7 +179,7 @@ class CollinearSimulation:
         if grow and not st.initiated:
             prev = float(sc.loads[st.k - 1]) if st.k > 0 else -math.inf
             at = sigma_c if prev < sigma_c <= load else load
-            tips = ", ".join(self._tip_name(st, i) for i in np.nonzero(holds)[0])
+            tips = ", ".join(tip_name(st.cracks, i) for i in np.nonzero(holds)[0])
             self._event(st, "initiation", at, f"criterion {sc.criterion!r} met at {tips}, critical load {sigma_c:.10g}")
         if grow and st.grown_here >= 1 and not st.unstable_here:
             prev_c = st.prev_critical
@@ -208,14 +199,9 @@ class CollinearSimulation:
         strains = state.tip_strains(load, self.scene.E)
         worst = int(np.argmax(strains))
         if not st.strained and strains[worst] > self.scene.large_strain:
-            self._event(st, "large_strain", load, f"tip strain {strains[worst]:.3g} at {self._tip_name(st, worst)} "
-                        f"exceeds stop.large_strain = {self.scene.large_strain:g}: outside the small-strain theory "
-                        "the static solution rests on")
+            self._event(st, "large_strain", load,
+                        strain_message(strains[worst], tip_name(st.cracks, worst), self.scene.large_strain))
             nxt.strained = True
-
-    def _tip_name(self, st: RowState, i: int) -> str:
-        k, side = divmod(i, 2)
-        return f"crack {st.cracks[k][0] // 2} {'left' if side == 0 else 'right'} tip"
 
     def _merges(self, cracks, pos) -> list:
         gap_tol = self.layout.coalescence_gap

@@ -50,7 +50,7 @@ from ..physics.criteria import make_criterion
 from ..physics.kinetics import TipMotion
 from ..physics.tipstates import reference_grid
 from ..physics.waves import wave_speeds
-from .collinear_rows import largest_half, profiles, slot_columns
+from .collinear_rows import largest_half, problems, profiles, slot_columns, strain_message, tip_name
 from .stepping import stepping
 
 #: the energy integrals beside the positions, and their history columns
@@ -244,12 +244,8 @@ class CollinearDynamicSimulation:
     def _strain_event(self, st: TipsState, t: float, strains: np.ndarray) -> None:
         """``large_strain`` at time ``t``, once per run, naming the tip of the largest ``|u2,1|``."""
         i = int(np.argmax(strains))
-        k, side = divmod(i, 2)
-        tip = f"crack {st.cracks[k][0] // 2} {'left' if side == 0 else 'right'} tip"
         self.writer.event(Event(st.row, "large_strain", float(largest_half(self.ends(st))), float(self.load(t)),
-                                f"tip strain {strains[i]:.3g} at {tip} exceeds stop.large_strain = "
-                                f"{self.scene.large_strain:g}: outside the small-strain theory the static "
-                                "solution rests on", time=t))
+                                strain_message(strains[i], tip_name(st.cracks, i), self.scene.large_strain), time=t))
         st.strained = True
 
     def _quiescent(self, st: TipsState, t1: float) -> bool:
@@ -456,16 +452,8 @@ class CollinearDynamicSimulation:
         sc, sigma = self.scene, self.load(st.t)
         if sigma == 0.0:                                   # a zero load opens nothing
             return
-        state = self.tips.state(self.ends(st))
-        problems = [("near_singular" if "near-singular" in note else "interpenetration" if "interpenetrate" in note
-                     else "inaccurate", note) for note in state.notes]
-        nan = bool(np.isnan(state.g1).any())
-        if nan and not any(k == "inaccurate" for k, _ in problems):
-            problems.append(("inaccurate", "NaN in a tip's G: not a solution"))
-        worst = float(np.max(state.g_error)) if state.g_error.size else 0.0
-        if sc.tol is not None and worst > sc.tol and not any(k == "inaccurate" for k, _ in problems):
-            problems.append(("inaccurate", f"relative error estimate {worst:.2e} of a tip's G is above tol {sc.tol:g}"))
-        new = [(k, m) for k, m in problems if k not in self.reported]
+        found, nan = problems(self.tips.state(self.ends(st)), sc.tol)
+        new = [(k, m) for k, m in found if k not in self.reported]
         for kind, message in new:
             self.reported.add(kind)
             self._event(st, kind, sigma, message)

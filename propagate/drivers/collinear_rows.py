@@ -54,6 +54,34 @@ def profiles(state, ends: list, cracks, x: np.ndarray, count: int, load: float, 
     return {"crack_opening": opening, "crack_x1": x1}
 
 
+def tip_name(cracks, i: int) -> str:
+    """Active tip ``i`` (crack by crack, left then right) of the cracks ``cracks`` (pairs of tip slots),
+    named by its crack's slot: ``crack 1 left tip``."""
+    k, side = divmod(i, 2)
+    return f"crack {cracks[k][0] // 2} {'left' if side == 0 else 'right'} tip"
+
+
+def strain_message(strain: float, tip: str, limit: float) -> str:
+    """The ``large_strain`` event's message of both loops."""
+    return (f"tip strain {strain:.3g} at {tip} exceeds stop.large_strain = {limit:g}: outside the small-strain "
+            "theory the static solution rests on")
+
+
+def problems(state, tol: float | None) -> tuple[list, bool]:
+    """``([(kind, message), ...], nan)``: the admissibility problems of a configuration's state, for
+    both loops: what its solve noted (near-singular, interpenetration, tol not met), a NaN in a tip's
+    ``G``, and a tip's relative error estimate above ``tol``."""
+    out = [("near_singular" if "near-singular" in note else "interpenetration" if "interpenetrate" in note
+            else "inaccurate", note) for note in state.notes]
+    nan = bool(np.isnan(state.g1).any())
+    if nan and not any(k == "inaccurate" for k, _ in out):
+        out.append(("inaccurate", "NaN in a tip's G: not a solution"))
+    worst = float(np.max(state.g_error)) if state.g_error.size else 0.0
+    if tol is not None and worst > tol and not any(k == "inaccurate" for k, _ in out):
+        out.append(("inaccurate", f"relative error estimate {worst:.2e} of a tip's G is above tol {tol:g}"))
+    return out, nan
+
+
 def largest_half(ends: list) -> float:
     """The largest half-length of the cracks ``[(left, right), ...]`` (what an event records)."""
     return max(0.5 * (hi - lo) for lo, hi in ends)

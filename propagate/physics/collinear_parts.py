@@ -20,6 +20,7 @@ notes it as an interpenetration, as it notes faces whose summed opening is negat
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -53,8 +54,14 @@ class CombinedCollinearState:
         spread = np.abs(s[:, None] * self.alpha) * np.array([p.g_error for p in units])
         with np.errstate(divide="ignore", invalid="ignore"):
             self.g_error = np.where(u > 0.0, spread.sum(axis=0) / np.where(u > 0.0, u, 1.0), 0.0)
-        self.notes = tuple([n for p in units for n in p.notes if "interpenetrate" not in n]
-                           + self._closures(s @ self.alpha, s))
+        self._level = s
+
+    @functools.cached_property
+    def notes(self) -> tuple:
+        """The parts' notes but their interpenetrations, and the summed load's (:meth:`_closures`): judged
+        only where asked (the loop asks at a step's state, not at its increment's end)."""
+        return tuple([n for p in self.units for n in p.notes if "interpenetrate" not in n]
+                     + self._closures(self._level @ self.alpha, self._level))
 
     def _amplitudes(self, s: np.ndarray) -> np.ndarray:
         """``u_T`` of (Q27) where it opens the tip, else 0: a closed tip (``u_T < 0``) releases nothing,
