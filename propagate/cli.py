@@ -552,13 +552,16 @@ def _is_sweep(path: str) -> bool:
     import os
 
     import h5py
+
+    from .files.probe import check_hdf5_survives
     if not os.path.isfile(path):
         return False
     try:
+        check_hdf5_survives(path)
         with h5py.File(path, "r") as f:
             fmt = f.attrs.get("format")
-    except OSError:
-        return False
+    except (OSError, KeyError, ValueError, TypeError, RuntimeError):
+        return False                            # not a readable sweep: the history reader says what it is
     # a crafted file's attribute can be anything (an array compared with == is no answer)
     return isinstance(fmt, (str, bytes)) and fmt in ("propagate-sweep", b"propagate-sweep")
 

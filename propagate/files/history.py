@@ -923,6 +923,26 @@ DECLARED_PER_BYTE = 64
 DECLARED_SLACK = 2**26
 
 
+def _chunk_beyond_end(d, size: int) -> bool:
+    """Whether a chunk of dataset ``d`` is said to lie (in part) beyond a file of ``size`` bytes:
+    a damaged address, which HDF5 would meet only when a resumed run writes there ("addr
+    overflow").  Reads the chunk index, not the chunks."""
+    ends = []
+    d.id.chunk_iter(lambda info: ends.append(info.byte_offset + info.size))
+    return bool(ends) and max(ends) > size
+
+
+def _stored_type_is_standard(d) -> bool:
+    """Whether dataset ``d``'s HDF5 type is the one h5py makes of its NumPy dtype: a damaged type
+    message (a float's bit offset, say) reads back as the same dtype, but HDF5's conversion of
+    the rows a resumed run writes into it runs off its buffer (a segmentation fault)."""
+    import h5py
+    try:
+        return d.id.get_type().equal(h5py.h5t.py_create(d.dtype, logical=True))
+    except (TypeError, ValueError):
+        return False
+
+
 def _validate_layout(f, path: str, version: int) -> None:
     """Accept only the layout this program writes: no external or soft links, no virtual datasets
     and no external storage anywhere (a crafted file could make ``--resume`` write into another
@@ -934,7 +954,8 @@ def _validate_layout(f, path: str, version: int) -> None:
     def bad(msg: str):
         raise HistoryError(f"{path}: not a history this program wrote ({msg}); nothing was changed")
 
-    budget = DECLARED_PER_BYTE * os.path.getsize(path) + DECLARED_SLACK
+    size = os.path.getsize(path)
+    budget = DECLARED_PER_BYTE * size + DECLARED_SLACK
 
     def walk(group, where):
         for name in group:
@@ -952,7 +973,11 @@ def _validate_layout(f, path: str, version: int) -> None:
                 bad(f"{where}{name} is a virtual dataset (it maps other files)")
             elif math.prod(obj.shape) * obj.dtype.itemsize > budget:
                 bad(f"{where}{name} declares shape {obj.shape}, implausible for a file of "
-                    f"{os.path.getsize(path)} bytes")
+                    f"{size} bytes")
+            elif obj.chunks is not None and _chunk_beyond_end(obj, size):
+                bad(f"{where}{name} has a chunk beyond the end of the file (a damaged address)")
+            elif not _stored_type_is_standard(obj):
+                bad(f"{where}{name} stores {obj.dtype} in a nonstandard layout (a damaged type message)")
     walk(f, "/")
     scene = f.attrs.get("scene")
     if not isinstance(scene, (str, bytes)):

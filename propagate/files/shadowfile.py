@@ -291,9 +291,13 @@ def read_consistent(path: str, read: Callable[[h5py.File], object], tries: int =
     that comes back as ``path`` two transactions later has a new modification time); otherwise
     it is repeated.  Nothing is copied, so a large history that grows while it is read costs one
     read per attempt, and writes come at most every ``flush_seconds``.  Raises whatever ``read``
-    or h5py raise on a file that was not being changed.
+    or h5py raise on a file that was not being changed, and ``OSError`` if the file's metadata
+    crashes the HDF5 library (:func:`propagate.files.probe.check_hdf5_survives`, before any read).
     """
     import time
+
+    from .probe import check_hdf5_survives
+    check_hdf5_survives(path)
     last = None
     for _ in range(tries):
         before = _signature(path)

@@ -269,8 +269,36 @@ def test_a_second_writer_is_refused_naming_the_live_one_and_the_history_is_uncha
     assert not os.path.exists(str(out) + ".lock")
 
 
+#: HDF5's datatype message of an IEEE little-endian double (class 1 version 1, size 8, offset 0,
+#: precision 64, exponent at 52 of 11 bits, mantissa at 0 of 52, bias 1023): the format's spec
+F64_MESSAGE = bytes([0x11, 0x20, 0x3f, 0x00, 8, 0, 0, 0, 0, 0, 64, 0, 52, 11, 0, 52, 0xff, 3, 0, 0])
+
+
+def _damage_bytes(path, how):
+    """Damage ``path`` where h5py cannot: a float type's bit offset, or a chunk's address."""
+    import struct
+
+    import h5py
+    data = bytearray(path.read_bytes())
+    if how == "damaged float types":          # found by the fuzz: HDF5's conversion of new rows crashed
+        at = [i for i in range(len(data)) if data.startswith(F64_MESSAGE, i)]
+        assert at, "no double's type message found"
+        for i in at:
+            data[i + 9] ^= 0xFF                   # the offset's high byte: 0xFF00 bits
+    else:                                         # found by the fuzz: "addr overflow" when resumed
+        with h5py.File(path, "r") as f:
+            infos = []
+            f["steps/load"].id.chunk_iter(infos.append)
+        i = data.find(struct.pack("<Q", infos[0].byte_offset))
+        data[i:i + 8] = struct.pack("<Q", len(data) + 2**20)
+    path.write_bytes(bytes(data))
+
+
 def _craft(path, how, other):
     import h5py
+    if how in ("damaged float types", "chunk beyond the end"):
+        _damage_bytes(path, how)
+        return
     with h5py.File(path, "r+") as f:
         if how == "external link":
             with h5py.File(other, "w") as g:
@@ -341,7 +369,7 @@ def _craft(path, how, other):
                                  "unchunked", "profile width", "missing scene", "scene not text",
                                  "rows not the scene's", "virtual dataset", "missing column", "format_version inf",
                                  "format_version 2.5", "wall_time_s text", "fixed-size events", "declared 1e9 rows",
-                                 "float step counter"])
+                                 "float step counter", "damaged float types", "chunk beyond the end"])
 def test_crafted_histories_are_refused_by_readers_and_resume_and_nothing_is_written(tmp_path, how):
     path = tmp_path / "h.h5"
     simulate(parse_scene(CCTS.replace("stop = 0.02\nsteps = 21", "stop = 0.02\nsteps = 61")), out=str(path))

@@ -1,0 +1,110 @@
+"""A damaged HDF5 file must get an answer, not crash the program.
+
+The HDF5 library trusts the addresses and sizes in a file's metadata: a few flipped bytes in an
+object header or an attribute's message can make it read through a wild pointer (a segmentation
+fault), which no Python handler can catch and which would end ``propagate info`` or a test
+process without a word, or loop for ever.  So before a file of unknown origin is read in this process, its
+metadata is read once in a forked child (:func:`check_hdf5_survives`): every link (no soft or
+external one followed), every attribute's value, every dataset's type, shape, creation
+properties and chunk index (the chunks' addresses), and each dataset's first element (through
+its type conversion, where a damaged type's bit fields crash, and its filters; the other chunks'
+data is gzip's to refuse, with an exception).  The child's death by a signal, or a walk that does not
+end within :data:`PROBE_SECONDS`, becomes an ``OSError`` here, which the readers report as a
+damaged file in one line.
+
+A fork costs a few milliseconds (copy on write), the walk a few more for a history of any
+length: its datasets' chunk indices are read, and one chunk of each.  Where ``os.fork`` is missing
+(Windows), nothing is probed.  h5py takes its global lock around a fork, so that the child
+never inherits it held by another thread.
+"""
+
+from __future__ import annotations
+
+import faulthandler
+import os
+import signal
+import time
+
+#: a probe that has not ended after this many seconds is stopped, and the file taken as damaged:
+#: HDF5 can loop for ever on a damaged address, and the walk of a sound history of any length
+#: takes milliseconds (its chunk indices, not its chunks)
+PROBE_SECONDS = 10.0
+
+
+def read_metadata(f) -> None:
+    """Read every piece of ``f``'s metadata that a reader of this program's files touches."""
+    import h5py
+
+    def visit(obj) -> None:
+        list(obj.attrs.values())
+        if isinstance(obj, h5py.Dataset):
+            _ = (obj.dtype, obj.shape, obj.maxshape, obj.compression, obj.external, obj.is_virtual)
+            if obj.chunks is not None:
+                obj.id.chunk_iter(lambda info: None)
+            if obj.size:
+                obj[(0,) * obj.ndim]                    # the type conversion, and one chunk's filters
+            return
+        for name in obj:
+            link = obj.get(name, getlink=True)
+            if isinstance(link, h5py.HardLink):
+                visit(obj[name])
+    visit(f)
+
+
+def _walk(path: str) -> None:
+    import h5py
+    with h5py.File(path, "r", locking=False) as f:
+        read_metadata(f)
+
+
+def check_hdf5_survives(path: str, seconds: float | None = None) -> None:
+    """Read ``path``'s metadata in a forked child; ``OSError`` if the HDF5 library crashed there
+    or did not end within ``seconds`` (:data:`PROBE_SECONDS` by default).
+
+    A Python exception in the child (a damaged structure that HDF5 reports) is not reported: the
+    caller's own read meets it and says what it is."""
+    if not hasattr(os, "fork"):
+        return
+    st = os.stat(path)
+    key = (os.path.abspath(path), st.st_ino, st.st_mtime_ns, st.st_size)
+    if key not in _VERDICTS:
+        if len(_VERDICTS) >= 256:                            # a live reader of a growing file
+            _VERDICTS.clear()
+        _VERDICTS[key] = _probe(path, PROBE_SECONDS if seconds is None else seconds)
+    if _VERDICTS[key] is not None:
+        raise OSError(_VERDICTS[key])
+
+
+#: each probed file's verdict (``None``, or why it is damaged), by path, inode, modification time
+#: and size: a file is walked once however many readers ask
+_VERDICTS: dict[tuple, str | None] = {}
+
+
+def _probe(path: str, seconds: float) -> str | None:
+    pid = os.fork()
+    if pid == 0:                                             # the child: walk, then leave at once
+        code = 1                                             # an exception: the caller's read meets it
+        try:
+            faulthandler.disable()                           # a crash report is not the user's
+            os.dup2(os.open(os.devnull, os.O_WRONLY), 2)
+            _walk(path)
+            code = 0
+        finally:
+            os._exit(code)
+    deadline = time.monotonic() + seconds
+    delay = 0.0005
+    while True:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            break
+        if time.monotonic() > deadline:
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+            return (f"the HDF5 library did not end reading its metadata in {seconds:g} s: the file is "
+                    "damaged (or its storage very slow)")
+        time.sleep(delay)
+        delay = min(2 * delay, 0.05)
+    if os.WIFSIGNALED(status):
+        name = signal.Signals(os.WTERMSIG(status)).name
+        return f"the HDF5 library crashed ({name}) reading its metadata: the file is damaged"
+    return None
