@@ -8,6 +8,7 @@ import pytest
 
 from quasistatic import solve
 from quasistatic.numerics import linalg
+from tests.propagate import forked_cli
 
 JSON_KEYS = {"model", "formulation", "method", "resolution", "nu", "sigma", "gamma0", "gamma1",
              "tip_slope", "tip_curvature", "tip_stress", "opening_center", "min_opening",
@@ -17,8 +18,7 @@ JSON_KEYS = {"model", "formulation", "method", "resolution", "nu", "sigma", "gam
 
 
 def run(*args):
-    return subprocess.run([sys.executable, "-m", "propagate.cli", *args],
-                          capture_output=True, check=False, text=True, timeout=120)
+    return forked_cli.run(*args)
 
 
 def test_solve_json_has_exactly_the_contract_keys_and_matches_api():
@@ -113,8 +113,6 @@ def test_a_closed_pipe_is_exit_141_not_an_internal_error(monkeypatch, capsys):
     (["--model", "lefm", "--phi0", "0.1"], "--phi0"),
 ])
 def test_new_models_bad_input_exits_2_with_one_line_naming_it(args, key):
-    import subprocess
-    import sys
     p = subprocess.run([sys.executable, "-m", "propagate.cli", "solve", "--nu", "0.3", "--sigma", "0.01", *args],
                        capture_output=True, text=True, check=False)
     assert p.returncode == 2 and key in p.stderr and len(p.stderr.strip().splitlines()) == 1

@@ -60,7 +60,10 @@ def _set(text: str, section: str, key: str, value: str) -> str:
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(where=st.sampled_from(SCENE_KEYS), value=BAD_VALUES)
 def test_fuzzed_scene_values_get_a_run_or_one_line_exit_2(capsys, where, value):
-    text = _set(CCTS.replace("steps = 21", "steps = 3"), *where, _toml(value))
+    # a valid value may ask for much work (load.steps = 900000, da = 1e-6): max_steps bounds every
+    # run but the one whose max_steps is fuzzed, where the three load levels and da bound it
+    base = _set(CCTS.replace("steps = 21", "steps = 3"), "stop", "max_steps", "40")
+    text = _set(base, *where, _toml(value))
     with tempfile.TemporaryDirectory() as tmp:
         scene = os.path.join(tmp, "s.toml")
         with open(scene, "w") as fh:

@@ -18,28 +18,38 @@ import pytest
 
 from propagate.files import outputs, shadowfile
 from propagate.files.history import STEP_FIELDS, _truncate, load
+from tests.propagate import forked_cli
 from tests.propagate.files.conftest import mount_tmpfs
 from tests.propagate.scenes import LONG, SWEEP_SMALL
 
 SWEEP = SWEEP_SMALL
 
-#: the CLI, with the space check optionally off (the reservation and HDF5 then meet the full disk)
+def _patches() -> None:
+    """In the CLI's process: the space check off with ``NOCHECK`` (the reservation and HDF5 then
+    meet the full disk), and rerun's start room with ``LIVE_START_ROOM``."""
+    if os.environ.get("NOCHECK"):
+        shadowfile.ShadowedFile._check_space = lambda self, reserve: None
+    if os.environ.get("LIVE_START_ROOM"):
+        import propagate.views.replay as rp
+        rp.LIVE_START_ROOM = int(os.environ["LIVE_START_ROOM"])
+
+
+#: the CLI in a new interpreter, with the same patches: for the rerun commands, whose Rust logger
+#: a process that has used rerun already would hand on to a forked child
 WRAP = """
-import os, sys
-if os.environ.get("NOCHECK"):
-    import propagate.files.shadowfile as sf
-    sf.ShadowedFile._check_space = lambda self, reserve: None
-if os.environ.get("LIVE_START_ROOM"):
-    import propagate.views.replay as rp
-    rp.LIVE_START_ROOM = int(os.environ["LIVE_START_ROOM"])
+import sys
+from tests.propagate.files.test_full_disk import _patches
+_patches()
 from propagate.cli import main
 sys.exit(main(sys.argv[1:]))
 """
 
 
 def run_cli(*args, env=None, timeout=300):
-    return subprocess.run([sys.executable, "-c", WRAP, *args], capture_output=True, text=True, check=False,
-                          timeout=timeout, env={**os.environ, **(env or {})})
+    if args[0] == "replay" or "--rerun" in args:
+        return subprocess.run([sys.executable, "-c", WRAP, *args], capture_output=True, text=True, check=False,
+                              timeout=timeout, env={**os.environ, **(env or {})})
+    return forked_cli.run(*args, env=env, setup=_patches, timeout=timeout)
 
 
 @pytest.fixture(scope="module")

@@ -1,6 +1,7 @@
 """HDF5 histories: SIGKILL at random moments, resume bit for bit, bad files, --force."""
 
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -13,12 +14,12 @@ import pytest
 from propagate.drivers.run import resume, simulate
 from propagate.files.history import FORMAT_VERSION, PROFILE_FIELDS, STEP_FIELDS, HistoryError, load
 from propagate.scene import parse_scene
+from tests.propagate import forked_cli
 from tests.propagate.scenes import CCTS, LONG
 
 
 def cli(*args, timeout=300):
-    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, check=False,
-                          text=True, timeout=timeout)
+    return forked_cli.run(*args, timeout=timeout)
 
 
 @pytest.fixture(scope="module")
@@ -365,16 +366,12 @@ def _craft(path, how, other):
                              maxshape=(None,), chunks=(256,), dtype="f8")
 
 
-@pytest.mark.parametrize("how", ["external link", "soft link", "external storage", "2-D step array", "string data",
-                                 "unchunked", "profile width", "missing scene", "scene not text",
-                                 "rows not the scene's", "virtual dataset", "missing column", "format_version inf",
-                                 "format_version 2.5", "wall_time_s text", "fixed-size events", "declared 1e9 rows",
-                                 "float step counter", "damaged float types", "chunk beyond the end"])
-def test_crafted_histories_are_refused_by_readers_and_resume_and_nothing_is_written(tmp_path, how):
-    path = tmp_path / "h.h5"
+@pytest.fixture(scope="module")
+def resumable(tmp_path_factory):
+    """A history of the first 5 of 61 steps, as a killed run leaves it."""
+    path = tmp_path_factory.mktemp("resumable") / "h.h5"
     simulate(parse_scene(CCTS.replace("stop = 0.02\nsteps = 21", "stop = 0.02\nsteps = 61")), out=str(path))
-    import h5py
-    with h5py.File(path, "r+") as f:                  # make it resumable: drop the last steps
+    with h5py.File(path, "r+") as f:
         for d in f["steps"].values():
             d.resize((5,))
         for k in PROFILE_FIELDS:
@@ -382,6 +379,17 @@ def test_crafted_histories_are_refused_by_readers_and_resume_and_nothing_is_writ
         f["profiles/step"].resize((5,))
         ev = f["events"][...]
         f["events"].resize((int(np.count_nonzero(ev["step"] < 5)),))
+    return path
+
+
+@pytest.mark.parametrize("how", ["external link", "soft link", "external storage", "2-D step array", "string data",
+                                 "unchunked", "profile width", "missing scene", "scene not text",
+                                 "rows not the scene's", "virtual dataset", "missing column", "format_version inf",
+                                 "format_version 2.5", "wall_time_s text", "fixed-size events", "declared 1e9 rows",
+                                 "float step counter", "damaged float types", "chunk beyond the end"])
+def test_crafted_histories_are_refused_by_readers_and_resume_and_nothing_is_written(tmp_path, resumable, how):
+    path = tmp_path / "h.h5"
+    shutil.copy(resumable, path)
     other = tmp_path / "other.h5"
     _craft(path, how, other)
     before = path.read_bytes()

@@ -5,8 +5,6 @@ and a journal that does not match its file, or a planted link, is refused in one
 
 import os
 import shutil
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -15,12 +13,12 @@ from propagate.drivers.run import simulate
 from propagate.files import journal
 from propagate.files.history import _batch, load
 from propagate.scene import parse_scene
+from tests.propagate import forked_cli
 from tests.propagate.scenes import CCTS
 
 
 def cli(*args):
-    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, text=True,
-                          check=False, timeout=300)
+    return forked_cli.run(*args)
 
 
 def batch(n0: int, rows: int, tips: int = 0) -> dict:

@@ -14,6 +14,7 @@ import pytest
 from propagate.files.locking import FileLocked, WriterLock
 from propagate.files.shadowfile import ShadowedFile
 from propagate.files.sidefiles import SideFileError
+from tests.propagate import forked_cli
 
 ROLE = r'''
 import fcntl, os, sys, time
@@ -125,8 +126,7 @@ def test_a_fifo_beside_the_history_is_refused(tmp_path):
 
 
 def cli(*args, timeout=300):
-    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, check=False,
-                          text=True, timeout=timeout)
+    return forked_cli.run(*args, timeout=timeout)
 
 
 def test_rerun_output_is_not_replaced_without_force(tmp_path):
@@ -179,12 +179,11 @@ def test_resumes_started_around_the_end_of_a_live_run_corrupt_no_history(tmp_pat
     outcomes = []
     for i in range(20):
         out = tmp_path / f"r{i}.h5"
-        run = subprocess.Popen([sys.executable, "-m", "propagate.cli", "run", str(scene), "--out", str(out),
-                                "--quiet", "--flush-steps", "1"], stderr=subprocess.PIPE, text=True)
+        run = forked_cli.start("run", str(scene), "--out", str(out), "--quiet", "--flush-steps", "1")
         time.sleep(rng.uniform(0.0, duration))
         again = cli("run", "--resume", str(out), "--quiet")
-        run.wait(timeout=300)
-        assert run.returncode == 0, run.stderr.read()
+        done = run.wait(timeout=300)
+        assert done.returncode == 0, done.stderr
         assert again.returncode in (0, 2), again.stderr
         outcomes.append(again.returncode)
         _assert_same(load(str(out)), ref)

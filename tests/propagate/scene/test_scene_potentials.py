@@ -1,8 +1,6 @@
 """Scenes that start from a pair potential (issue 16): derived parameters, body force, bad input."""
 
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -12,6 +10,7 @@ from propagate.scene import SceneError, parse_scene
 from quasistatic import solve
 from quasistatic.models import bodyforce as bf
 from quasistatic.potentials import excess_properties, make_potential
+from tests.propagate import forked_cli
 from tests.propagate.scenes import CCTS
 
 EXPO = '{kind = "exponential", epsilon = 1e-3, length = 0.05, density = 30.0}'
@@ -19,8 +18,7 @@ FROM_POTENTIAL = CCTS.replace("gamma0 = 0.1\ngamma1 = 1.0", f"potential = {EXPO}
 
 
 def cli(*args):
-    return subprocess.run([sys.executable, "-m", "propagate.cli", *args], capture_output=True, check=False,
-                          text=True, timeout=300)
+    return forked_cli.run(*args)
 
 
 def test_surface_potential_gives_the_closed_form_gamma0_and_gamma1():
