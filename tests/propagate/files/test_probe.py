@@ -121,3 +121,24 @@ def test_a_file_is_walked_once_until_it_changes(tmp_path, monkeypatch):
         f.attrs["b"] = np.arange(100)
     probe.check_hdf5_survives(str(path))
     assert len(walks) == 2
+
+
+def test_a_process_that_ran_numbas_parallel_loops_still_probes_a_sound_file_as_sound(tmp_path, monkeypatch):
+    # GNU OpenMP terminates a forked child that runs parallel work after its parent did (the
+    # command-line field does): the probe's child runs none, so its verdict stays the file's
+    from numba import njit, prange
+
+    @njit(parallel=True)
+    def total(x):
+        s = 0.0
+        for i in prange(x.size):
+            s += x[i]
+        return s
+    assert total(np.ones(10_000)) == 10_000.0
+    path = tmp_path / "h.h5"
+    with h5py.File(path, "w") as f:
+        f.attrs["format"] = "propagate-history"
+        f.create_dataset("x", data=np.arange(300.0), chunks=(256,), maxshape=(None,))
+    monkeypatch.setattr(probe, "_VERDICTS", {})
+    probe.check_hdf5_survives(str(path))
+    assert list(probe._VERDICTS.values()) == [None]
