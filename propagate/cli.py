@@ -49,10 +49,15 @@ def _write_failed(message: str) -> None:
 
 def _write_failed_of(command: str, what: str, exc: BaseException, path: str, resume: str) -> None:
     """:func:`_write_failed` for a history or results file: how to go on depends on whether
-    ``path`` holds anything yet (continue with ``resume``) or not (run it again)."""
+    ``path`` holds anything yet (continue with ``resume``) or not (run it again), and on whether
+    the disk was full (free space first) or not (a failing storage, or a damaged file that the
+    layout check passed: the failure says which part of the file)."""
     import os
     then = f"continue with: {resume}" if os.path.exists(path) else "run it again"
-    _write_failed(f"propagate {command}: could not write {what}: {exc} (free space, then {then})")
+    text = str(exc)
+    full = _no_room(exc) or "no space left" in text.lower() or "bytes free beside" in text
+    first = "free space" if full else f"the disk was not full: check the storage and the file (propagate info {path})"
+    _write_failed(f"propagate {command}: could not write {what}: {exc} ({first}, then {then})")
 
 
 def _no_room(exc: BaseException) -> bool:

@@ -252,3 +252,26 @@ def test_a_no_room_failure_is_recognised_through_its_causes_and_its_cleanup_repo
     finally:
         sys.unraisablehook = saved
     assert "No space" not in capsys.readouterr().err
+
+
+def _failing_storage() -> None:
+    """Every transaction's write fails as a failing disk's would (EIO), with room to spare."""
+    shadowfile._apply = lambda path, change, verify: "Input/output error (simulated)"
+
+
+def test_a_write_that_fails_with_room_on_the_disk_says_so_instead_of_asking_for_space(inputs, tmp_path):
+    out = tmp_path / "h.h5"
+    p = forked_cli.run("run", str(inputs / "long.toml"), "--out", str(out), "--quiet", "--flush-steps", "4",
+                       setup=_failing_storage)
+    lines = p.stderr.strip().splitlines()
+    assert p.returncode == 4 and len(lines) == 1, p.stderr
+    assert "Input/output error" in lines[0] and "the disk was not full: check the storage and the file" in lines[0]
+    assert "(free space, then" not in lines[0], lines[0]
+    assert f"continue with: propagate run --resume {out}" in lines[0]
+    again = forked_cli.run("run", "--resume", str(out), "--quiet")       # the storage mended: nothing lost
+    assert again.returncode == 0, again.stderr
+    ref = load(str(inputs / "src.h5"))
+    hist = load(str(out))
+    assert len(hist) == len(ref)
+    for k in STEP_FIELDS:
+        assert np.array_equal(hist.steps[k], ref.steps[k]), k
