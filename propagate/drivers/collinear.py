@@ -113,7 +113,7 @@ class CollinearSimulation:
         if key in st.flagged or state.is_unloaded(load):
             return True
         st.flagged.add(key)
-        found, nan = problems(state, self.scene.tol)
+        found, nan = problems(state, self.scene.tol, st.cracks)
         for kind, msg in found:
             self._event(st, kind, load, msg)
         if found and (self.scene.on_inadmissible == "stop" or nan):

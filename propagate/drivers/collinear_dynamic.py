@@ -452,7 +452,7 @@ class CollinearDynamicSimulation:
         sc, sigma = self.scene, self.load(st.t)
         if sigma == 0.0:                                   # a zero load opens nothing
             return
-        found, nan = problems(self.tips.state(self.ends(st)), sc.tol)
+        found, nan = problems(self.tips.state(self.ends(st)), sc.tol, st.cracks)
         new = [(k, m) for k, m in found if k not in self.reported]
         for kind, message in new:
             self.reported.add(kind)

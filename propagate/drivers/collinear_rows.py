@@ -4,6 +4,7 @@ slot's and each crack slot's quantities at one configuration, and every crack's 
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 
@@ -67,12 +68,23 @@ def strain_message(strain: float, tip: str, limit: float) -> str:
             "theory the static solution rests on")
 
 
-def problems(state, tol: float | None) -> tuple[list, bool]:
+def slot_named(note: str, cracks) -> str:
+    """A solve's note with its cracks named by slot: the solver numbers the cracks of the
+    configuration it was given (``crack 0`` is the leftmost one now), the history by the slot each
+    has kept from the initial layout (the same naming as :func:`tip_name`)."""
+    return re.sub(r"\bcrack (\d+)\b(?!\.\d)",
+                  lambda m: f"crack {cracks[int(m.group(1))][0] // 2}" if int(m.group(1)) < len(cracks)
+                  else m.group(0), note)
+
+
+def problems(state, tol: float | None, cracks=None) -> tuple[list, bool]:
     """``([(kind, message), ...], nan)``: the admissibility problems of a configuration's state, for
-    both loops: what its solve noted (near-singular, interpenetration, tol not met), a NaN in a tip's
-    ``G``, and a tip's relative error estimate above ``tol``."""
+    both loops: what its solve noted (near-singular, interpenetration, tol not met; its cracks named
+    by slot where the slot pairs ``cracks`` are given), a NaN in a tip's ``G``, and a tip's relative
+    error estimate above ``tol``."""
+    notes = [note if cracks is None else slot_named(note, cracks) for note in state.notes]
     out = [("near_singular" if "near-singular" in note else "interpenetration" if "interpenetrate" in note
-            else "inaccurate", note) for note in state.notes]
+            else "inaccurate", note) for note in notes]
     nan = bool(np.isnan(state.g1).any())
     if nan and not any(k == "inaccurate" for k, _ in out):
         out.append(("inaccurate", "NaN in a tip's G: not a solution"))
