@@ -923,62 +923,22 @@ DECLARED_PER_BYTE = 64
 DECLARED_SLACK = 2**26
 
 
-def _chunk_beyond_end(d, size: int) -> bool:
-    """Whether a chunk of dataset ``d`` is said to lie (in part) beyond a file of ``size`` bytes:
-    a damaged address, which HDF5 would meet only when a resumed run writes there ("addr
-    overflow").  Reads the chunk index, not the chunks."""
-    ends = []
-    d.id.chunk_iter(lambda info: ends.append(info.byte_offset + info.size))
-    return bool(ends) and max(ends) > size
-
-
-def _stored_type_is_standard(d) -> bool:
-    """Whether dataset ``d``'s HDF5 type is the one h5py makes of its NumPy dtype: a damaged type
-    message (a float's bit offset, say) reads back as the same dtype, but HDF5's conversion of
-    the rows a resumed run writes into it runs off its buffer (a segmentation fault)."""
-    import h5py
-    try:
-        return d.id.get_type().equal(h5py.h5t.py_create(d.dtype, logical=True))
-    except (TypeError, ValueError):
-        return False
-
-
 def _validate_layout(f, path: str, version: int) -> None:
-    """Accept only the layout this program writes: no external or soft links, no virtual datasets
-    and no external storage anywhere (a crafted file could make ``--resume`` write into another
-    file, or a reader read one), 1-D numeric chunked step arrays with every required column, 2-D
-    chunked profiles as wide as their axis, a resizable event table, a text ``scene``, and no
-    dataset declaring far more than the file holds (:data:`DECLARED_PER_BYTE`)."""
+    """Accept only the layout this program writes: no object that
+    :func:`propagate.files.probe.unsafe_object` refuses (links out, virtual or external storage, a
+    dataset declaring far more than the file holds (:data:`DECLARED_PER_BYTE`), a damaged chunk
+    address or stored type), 1-D numeric chunked step arrays with every required column, 2-D
+    chunked profiles as wide as their axis, a resizable event table and a text ``scene``."""
     import h5py
 
     def bad(msg: str):
         raise HistoryError(f"{path}: not a history this program wrote ({msg}); nothing was changed")
 
+    from .probe import unsafe_object
     size = os.path.getsize(path)
-    budget = DECLARED_PER_BYTE * size + DECLARED_SLACK
-
-    def walk(group, where):
-        for name in group:
-            link = group.get(name, getlink=True)
-            if isinstance(link, (h5py.ExternalLink, h5py.SoftLink)):
-                bad(f"{where}{name} is a {type(link).__name__}")
-            obj = group[name]
-            if isinstance(obj, h5py.Group):
-                walk(obj, f"{where}{name}/")
-            elif not isinstance(obj, h5py.Dataset):
-                bad(f"{where}{name} is not a dataset")
-            elif obj.external:
-                bad(f"{where}{name} keeps its data in external files")
-            elif obj.is_virtual:
-                bad(f"{where}{name} is a virtual dataset (it maps other files)")
-            elif math.prod(obj.shape) * obj.dtype.itemsize > budget:
-                bad(f"{where}{name} declares shape {obj.shape}, implausible for a file of "
-                    f"{size} bytes")
-            elif obj.chunks is not None and _chunk_beyond_end(obj, size):
-                bad(f"{where}{name} has a chunk beyond the end of the file (a damaged address)")
-            elif not _stored_type_is_standard(obj):
-                bad(f"{where}{name} stores {obj.dtype} in a nonstandard layout (a damaged type message)")
-    walk(f, "/")
+    problem = unsafe_object(f, size, DECLARED_PER_BYTE * size + DECLARED_SLACK)
+    if problem is not None:
+        bad(problem)
     scene = f.attrs.get("scene")
     if not isinstance(scene, (str, bytes)):
         bad("the root attribute scene is missing or not text")

@@ -130,3 +130,62 @@ def _wait(pid: int, seconds: float) -> int | None:
         os.waitpid(pid, 0)
         return None
     return os.waitpid(pid, 0)[1]
+
+
+def unsafe_object(f, size: int, budget: int) -> str | None:
+    """The first object of the open file ``f`` (of ``size`` bytes) that this program never writes
+    and must not follow or write into, said in words; ``None`` if there is none.
+
+    Refused: external and soft links, virtual datasets and external storage (a crafted file could
+    make a resume write into another file, or a reader read one); a dataset declaring more than
+    ``budget`` bytes (its reading would allocate what the file never held); a chunk said to lie
+    beyond the end of the file (a damaged address, which HDF5 meets only when a resume writes
+    there: "addr overflow"); and a stored type that is not the one h5py makes of its NumPy dtype
+    (a damaged type message reads back as the same dtype, but HDF5's conversion of new rows into
+    it runs off its buffer).  Reads the chunk indices, not the chunks."""
+    import math
+
+    import h5py
+
+    def walk(group, where):
+        for name in group:
+            link = group.get(name, getlink=True)
+            if isinstance(link, (h5py.ExternalLink, h5py.SoftLink)):
+                return f"{where}{name} is a {type(link).__name__}"
+            obj = group[name]
+            if isinstance(obj, h5py.Group):
+                found = walk(obj, f"{where}{name}/")
+                if found:
+                    return found
+            elif not isinstance(obj, h5py.Dataset):
+                return f"{where}{name} is not a dataset"
+            elif obj.external:
+                return f"{where}{name} keeps its data in external files"
+            elif obj.is_virtual:
+                return f"{where}{name} is a virtual dataset (it maps other files)"
+            elif math.prod(obj.shape) * obj.dtype.itemsize > budget:
+                return f"{where}{name} declares shape {obj.shape}, implausible for a file of {size} bytes"
+            elif _data_beyond_end(obj, size):
+                return f"{where}{name} has a chunk beyond the end of the file (a damaged address)"
+            elif not _stored_type_is_standard(obj):
+                return f"{where}{name} stores {obj.dtype} in a nonstandard layout (a damaged type message)"
+        return None
+    return walk(f, "/")
+
+
+def _data_beyond_end(d, size: int) -> bool:
+    """Whether a chunk of ``d`` is said to end past ``size`` bytes (HDF5 itself refuses to open a
+    contiguous dataset whose data would: "invalid dataset size, likely file corruption")."""
+    if d.chunks is None:
+        return False
+    ends = []
+    d.id.chunk_iter(lambda info: ends.append(info.byte_offset + info.size))
+    return bool(ends) and max(ends) > size
+
+
+def _stored_type_is_standard(d) -> bool:
+    import h5py
+    try:
+        return d.id.get_type().equal(h5py.h5t.py_create(d.dtype, logical=True))
+    except (TypeError, ValueError):
+        return False

@@ -439,6 +439,10 @@ def load_results(path: str) -> dict:
             raise SweepError(f"{path}: not a propagate sweep (format = {fmt!r})")
         if int(f.attrs.get("format_version", -1)) > FORMAT_VERSION:
             raise SweepError(f"{path}: sweep format_version is newer than this program reads")
+        size = os.path.getsize(path)
+        problem = unsafe_object(f, size, DECLARED_PER_BYTE * size + DECLARED_SLACK)
+        if problem is not None:
+            raise SweepError(f"{path}: not a sweep results file this program wrote ({problem}); nothing was changed")
         inputs = {}
         order = json.loads(f.attrs.get("varied", "[]")) or sorted(f["inputs"])
         for k in order:
@@ -458,6 +462,8 @@ def load_results(path: str) -> dict:
                 "kind": f.attrs["kind"], "sweep": f.attrs["sweep"], "runs": runs,
                 "format_version": int(f.attrs.get("format_version", -1))}
 
+    from ..files.history import DECLARED_PER_BYTE, DECLARED_SLACK
+    from ..files.probe import unsafe_object
     from ..files.shadowfile import read_consistent
     try:
         return read_consistent(path, read)

@@ -5,8 +5,9 @@ new interpreter spends importing NumPy, SciPy, h5py and the package.
 ``run(*args)`` answers as ``subprocess.run([python, "-m", "propagate.cli", *args],
 capture_output=True, text=True)`` does; ``setup`` runs in the child first (what a wrapper script
 would patch before ``main``); ``start`` is ``subprocess.Popen``'s counterpart.  Tests that need a
-new interpreter keep ``subprocess``: the entry point, an import's side effects, and every command
-that runs numba's parallel loops (``field``, ``replay`` with stress maps), since GNU OpenMP
+new interpreter keep ``subprocess``: the entry point, an import's side effects, sweeps (a Dask
+cluster hangs in a fork of a process that ran one before), the rerun commands (rerun's Rust
+logger is inherited), and every command that runs numba's parallel loops (``field``, ``replay`` with stress maps), since GNU OpenMP
 terminates a forked child of a process that has used it ("fork() called from a process already
 using GNU OpenMP, this is unsafe")."""
 

@@ -35,7 +35,8 @@ def _patches() -> None:
 
 
 #: the CLI in a new interpreter, with the same patches: for the rerun commands, whose Rust logger
-#: a process that has used rerun already would hand on to a forked child
+#: a process that has used rerun already would hand on to a forked child, and for sweeps, whose
+#: Dask cluster hung in a fork of a test process that had run a cluster before (seen here)
 WRAP = """
 import sys
 from tests.propagate.files.test_full_disk import _patches
@@ -46,7 +47,7 @@ sys.exit(main(sys.argv[1:]))
 
 
 def run_cli(*args, env=None, timeout=300):
-    if args[0] == "replay" or "--rerun" in args:
+    if args[0] in ("replay", "sweep") or "--rerun" in args:
         return subprocess.run([sys.executable, "-c", WRAP, *args], capture_output=True, text=True, check=False,
                               timeout=timeout, env={**os.environ, **(env or {})})
     return forked_cli.run(*args, env=env, setup=_patches, timeout=timeout)

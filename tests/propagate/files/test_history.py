@@ -275,8 +275,9 @@ def test_a_second_writer_is_refused_naming_the_live_one_and_the_history_is_uncha
 F64_MESSAGE = bytes([0x11, 0x20, 0x3f, 0x00, 8, 0, 0, 0, 0, 0, 64, 0, 52, 11, 0, 52, 0xff, 3, 0, 0])
 
 
-def _damage_bytes(path, how):
-    """Damage ``path`` where h5py cannot: a float type's bit offset, or a chunk's address."""
+def _damage_bytes(path, how, dataset="steps/load"):
+    """Damage ``path`` where h5py cannot: every double's type (its bit offset), or the address of
+    the first chunk of ``dataset`` (of its data, if contiguous)."""
     import struct
 
     import h5py
@@ -286,11 +287,16 @@ def _damage_bytes(path, how):
         assert at, "no double's type message found"
         for i in at:
             data[i + 9] ^= 0xFF                   # the offset's high byte: 0xFF00 bits
-    else:                                         # found by the fuzz: "addr overflow" when resumed
+    else:                                         # found by the fuzz: "addr overflow" when resumed (chunked)
         with h5py.File(path, "r") as f:
+            d = f[dataset]
             infos = []
-            f["steps/load"].id.chunk_iter(infos.append)
-        i = data.find(struct.pack("<Q", infos[0].byte_offset))
+            if d.chunks is None:
+                address = d.id.get_offset()
+            else:
+                d.id.chunk_iter(infos.append)
+                address = infos[0].byte_offset
+        i = data.find(struct.pack("<Q", address))
         data[i:i + 8] = struct.pack("<Q", len(data) + 2**20)
     path.write_bytes(bytes(data))
 

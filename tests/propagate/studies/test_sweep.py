@@ -12,7 +12,7 @@ import h5py
 import numpy as np
 import pytest
 
-from propagate.studies.sweep import SOLVE_OUTPUTS, Sweep, load_results, run_sweep
+from propagate.studies.sweep import SOLVE_OUTPUTS, Sweep, load_results, load_sweep, run_sweep
 from quasistatic import solve
 from tests.propagate.scenes import CCTS, SWEEP_SMALL
 
@@ -388,3 +388,29 @@ def test_export_grid_of_a_history_is_refused_in_one_line_naming_the_flag(tmp_pat
     p = cli("export", str(h5), "--netcdf", str(out), "--grid", "--force")
     assert p.returncode == 2 and "--grid" in p.stderr and len(p.stderr.strip().splitlines()) == 1
     assert out.read_text() == "keep"
+
+
+@pytest.mark.parametrize("how", ["damaged float types", "data address beyond the end"])
+def test_a_damaged_results_file_is_refused_by_resume_and_export_and_left_as_it_was(tmp_path, capsys, how):
+    # a resumed sweep writes into the file: a damaged type or chunk address would crash HDF5 there
+    # or fail mid-write, as the fuzz found for histories (tests/propagate/files/test_history.py)
+    from propagate.cli import main
+    from tests.propagate.files.test_history import _damage_bytes
+    sweep = tmp_path / "w.toml"
+    sweep.write_text('kind = "solve"\n[base]\nmodel = "lefm"\nnu = 0.3\n[vary]\nsigma = [0.01, 0.02, 0.03]\n')
+    out = tmp_path / "r.h5"
+    run_sweep(load_sweep(str(sweep)), str(out), workers=1, progress=False)
+    with h5py.File(out, "r+") as f:                      # one point not done: --resume has work to do
+        f["outputs/done"][2] = False
+        name = "outputs/energy_release_rate"
+    _damage_bytes(out, how, name)
+    before = out.read_bytes()
+    capsys.readouterr()
+    for args in (["sweep", str(sweep), "--out", str(out), "--resume", "--quiet", "--workers", "1"],
+                 ["export", str(out), "--csv", str(tmp_path / "r.csv")]):
+        code = main(args)
+        err = capsys.readouterr().err
+        assert code == 2 and len(err.strip().splitlines()) == 1, (args, err)
+        # a contiguous dataset's address past the end: HDF5 itself refuses to open it
+        assert ("nonstandard layout" if how == "damaged float types" else "likely file corruption") in err, err
+    assert out.read_bytes() == before and not (tmp_path / "r.csv").exists()
