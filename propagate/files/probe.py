@@ -2,22 +2,21 @@
 
 The HDF5 library trusts the addresses and sizes in a file's metadata: a few flipped bytes in an
 object header or an attribute's message can make it read through a wild pointer (a segmentation
-fault), which no Python handler can catch and which would end ``propagate info`` or a test
-process without a word, or loop for ever.  So before a file of unknown origin is read in this process, its
-metadata is read once in a forked child (:func:`check_hdf5_survives`): every link (no soft or
+fault) or loop for ever; no Python handler catches either, and ``propagate info`` or a test
+process would end without a word.  So before a file of unknown origin is read in this process,
+its metadata is read once in a forked child (:func:`check_hdf5_survives`): every link (no soft or
 external one followed), every attribute's value, every dataset's type, shape, creation
 properties and chunk index (the chunks' addresses), and each dataset's first element (through
 its type conversion, where a damaged type's bit fields crash, and its filters; the other chunks'
-data is gzip's to refuse, with an exception).  The child's death by a signal, or a walk that does not
-end within :data:`PROBE_SECONDS`, becomes an ``OSError`` here, which the readers report as a
-damaged file in one line.
+data is gzip's to refuse, with an exception).  The child's death by a signal, or a walk that
+does not end within :data:`PROBE_SECONDS`, becomes an ``OSError`` here, which the readers
+report as a damaged file in one line.
 
 The probe costs some 40 ms (measured on a small history: 28 ms of walk, most of it h5py's
 reading of attributes, and the fork), and about as much for a history of any length: its
 datasets' chunk indices are read, and one chunk of each.  A file is probed once per process
-while it is unchanged.  Where ``os.fork`` is missing
-(Windows), nothing is probed.  h5py takes its global lock around a fork, so that the child
-never inherits it held by another thread.
+while it is unchanged.  Where ``os.fork`` is missing (Windows), nothing is probed.  h5py takes
+its global lock around a fork, so that the child never inherits it held by another thread.
 """
 
 from __future__ import annotations
@@ -34,11 +33,28 @@ import time
 PROBE_SECONDS = 10.0
 
 
+def objects(f):
+    """Every object of the open file ``f`` reached through hard links, as ``(path, link, obj)``; a
+    soft or external link is yielded with ``obj = None`` and not followed."""
+    import h5py
+
+    def walk(group, where):
+        for name in group:
+            link = group.get(name, getlink=True)
+            if not isinstance(link, h5py.HardLink):
+                yield f"{where}{name}", link, None
+                continue
+            obj = group[name]
+            yield f"{where}{name}", link, obj
+            if isinstance(obj, h5py.Group):
+                yield from walk(obj, f"{where}{name}/")
+    yield from walk(f, "/")
+
+
 def read_metadata(f) -> None:
     """Read every piece of ``f``'s metadata that a reader of this program's files touches."""
     import h5py
-
-    def visit(obj) -> None:
+    for obj in [f, *(obj for _, _, obj in objects(f) if obj is not None)]:
         list(obj.attrs.values())
         if isinstance(obj, h5py.Dataset):
             _ = (obj.dtype, obj.shape, obj.maxshape, obj.compression, obj.external, obj.is_virtual)
@@ -46,12 +62,6 @@ def read_metadata(f) -> None:
                 obj.id.chunk_iter(lambda info: None)
             if obj.size:
                 obj[(0,) * obj.ndim]                    # the type conversion, and one chunk's filters
-            return
-        for name in obj:
-            link = obj.get(name, getlink=True)
-            if isinstance(link, h5py.HardLink):
-                visit(obj[name])
-    visit(f)
 
 
 def _walk(path: str) -> None:
@@ -146,34 +156,27 @@ def unsafe_object(f, size: int, budget: int) -> str | None:
     import math
 
     import h5py
-
-    def walk(group, where):
-        for name in group:
-            link = group.get(name, getlink=True)
-            if isinstance(link, (h5py.ExternalLink, h5py.SoftLink)):
-                return f"{where}{name} is a {type(link).__name__}"
-            obj = group[name]
-            if isinstance(obj, h5py.Group):
-                found = walk(obj, f"{where}{name}/")
-                if found:
-                    return found
-            elif not isinstance(obj, h5py.Dataset):
-                return f"{where}{name} is not a dataset"
-            elif obj.external:
-                return f"{where}{name} keeps its data in external files"
-            elif obj.is_virtual:
-                return f"{where}{name} is a virtual dataset (it maps other files)"
-            elif math.prod(obj.shape) * obj.dtype.itemsize > budget:
-                return f"{where}{name} declares shape {obj.shape}, implausible for a file of {size} bytes"
-            elif _data_beyond_end(obj, size):
-                return f"{where}{name} has a chunk beyond the end of the file (a damaged address)"
-            elif not _stored_type_is_standard(obj):
-                return f"{where}{name} stores {obj.dtype} in a nonstandard layout (a damaged type message)"
-        return None
-    return walk(f, "/")
+    for where, link, obj in objects(f):
+        if obj is None:
+            return f"{where} is a {type(link).__name__}"
+        if isinstance(obj, h5py.Group):
+            continue
+        if not isinstance(obj, h5py.Dataset):
+            return f"{where} is not a dataset"
+        if obj.external:
+            return f"{where} keeps its data in external files"
+        if obj.is_virtual:
+            return f"{where} is a virtual dataset (it maps other files)"
+        if math.prod(obj.shape) * obj.dtype.itemsize > budget:
+            return f"{where} declares shape {obj.shape}, implausible for a file of {size} bytes"
+        if _chunk_beyond_end(obj, size):
+            return f"{where} has a chunk beyond the end of the file (a damaged address)"
+        if not _stored_type_is_standard(obj):
+            return f"{where} stores {obj.dtype} in a nonstandard layout (a damaged type message)"
+    return None
 
 
-def _data_beyond_end(d, size: int) -> bool:
+def _chunk_beyond_end(d, size: int) -> bool:
     """Whether a chunk of ``d`` is said to end past ``size`` bytes (HDF5 itself refuses to open a
     contiguous dataset whose data would: "invalid dataset size, likely file corruption")."""
     if d.chunks is None:
