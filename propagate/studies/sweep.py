@@ -35,6 +35,7 @@ resumes (``--resume``) and skips the points already stored.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import json
 import logging
@@ -264,18 +265,38 @@ def warm_worker() -> None:
     solve("constant", nu=0.3, sigma=0.01, gamma0=1e-3, terms=4, method="hp")
 
 
+@functools.cache
+def code_digest() -> str:
+    """A digest of the sources that compute a point (``quasistatic``, ``propagate``) and of the numpy
+    version: a worker with another digest could store other numbers for the same point."""
+    from pathlib import Path
+
+    from quasistatic.numerics.partscache import source_digest, tree_digest
+    return tree_digest(Path(__file__).resolve().parent.parent, source_digest())
+
+
 def _start_workers(client, timeout: float) -> None:
-    """Wait for a worker and warm every one (:func:`warm_worker`); a worker that does not come,
-    or fails as it starts, is :class:`SweepError`: nothing is evaluated, and the sweep says so."""
+    """Wait for a worker and warm every one (:func:`warm_worker`), and every one that joins later
+    (:class:`~propagate.studies.latejoin.WarmOnJoin`); a worker that does not come, fails as it
+    starts, or runs other sources (:func:`code_digest`) is :class:`SweepError`: nothing is
+    evaluated, and the sweep says so."""
     try:
         client.wait_for_workers(1, timeout=timeout)
     except TimeoutError:
         raise SweepError(f"no worker started within {timeout:g} s; nothing was evaluated") from None
+    here = code_digest()
+    for address, there in client.run(code_digest).items():
+        if there != here:
+            raise SweepError(f"the worker at {address} runs other sources than this process (digest {there}, "
+                             f"here {here}): every host needs the same nanofracture and numpy; nothing was "
+                             "evaluated")
     failures = [why for why in client.run(_failure_of, warm_worker).values() if why]
     if failures:
         n = len(failures)
         raise SweepError(f"{n} worker{'s' if n > 1 else ''} failed as {'they' if n > 1 else 'it'} started "
                          f"({failures[0]}); nothing was evaluated")
+    from .latejoin import WarmOnJoin
+    client.register_plugin(WarmOnJoin(warm_worker))     # and every worker that joins later
 
 
 def _failure_of(start) -> str | None:
@@ -304,8 +325,15 @@ def guided_batches(todo: list, size: int, workers: int) -> list[list]:
     return out
 
 
-def evaluate_batch(sweep_kind: str, payload, batch: list) -> list:
-    """Evaluate a batch of points on a worker (BLAS pinned there too, :mod:`quasistatic.numerics.blas`)."""
+def evaluate_batch(sweep_kind: str, payload, batch: list, digest: str | None = None) -> list:
+    """Evaluate a batch of points on a worker (BLAS pinned there too, :mod:`quasistatic.numerics.blas`).
+
+    ``digest``: the client's :func:`code_digest`; a worker whose sources differ (one that joined a
+    cluster after the sweep's start check) raises :class:`SweepError` and evaluates nothing."""
+    if digest is not None and code_digest() != digest:
+        raise SweepError(f"a worker that joined during the sweep runs other sources (digest {code_digest()}, "
+                         f"the sweep's {digest}): every host needs the same nanofracture and numpy; the "
+                         "finished points are stored (continue with --resume)")
     from quasistatic.numerics.blas import pin_blas_threads
     pin_blas_threads()
     return _evaluate(sweep_kind, payload, batch)
@@ -586,7 +614,7 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
         with client:
             # one graph update for every task (a submit each cost the scheduler an update_graph)
             futures = client.map(evaluate_batch, [sweep.kind] * len(batches), [payload] * len(batches), batches,
-                                 pure=False)
+                                 [code_digest()] * len(batches), pure=False)
             # finished batches are stored together, every FLUSH_SECONDS (and at the end): the
             # client's writes then take a small share of a core the workers also need
             pending, last = [], time.monotonic()

@@ -61,13 +61,17 @@ def source_digest() -> str:
     version (part of every key)."""
     global _digest
     if _digest is None:
-        h = hashlib.sha256(np.__version__.encode())
-        package = Path(__file__).resolve().parent.parent
-        for path in sorted(package.rglob("*.py")):
-            h.update(path.relative_to(package).as_posix().encode())
-            h.update(path.read_bytes())
-        _digest = h.hexdigest()[:20]
+        _digest = tree_digest(Path(__file__).resolve().parent.parent, np.__version__)
     return _digest
+
+
+def tree_digest(package: Path, seed: str) -> str:
+    """A digest of ``seed`` and of every ``*.py`` file under ``package`` (names and bytes)."""
+    h = hashlib.sha256(seed.encode())
+    for path in sorted(package.rglob("*.py")):
+        h.update(path.relative_to(package).as_posix().encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:20]
 
 
 def _flatten(value, prefix: str, out: dict):

@@ -333,6 +333,40 @@ def test_a_sweep_whose_workers_fail_to_start_says_so_and_writes_nothing(tmp_path
     assert sorted(os.listdir(tmp_path)) == ["s.toml"]
 
 
+_OTHER_SOURCES = """
+import os
+import sys
+import propagate.studies.sweep as sw
+
+sw.code_digest = lambda: f"process {os.getpid()}"     # pickled by value: each worker differs from here
+from propagate.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+@pytest.mark.slow
+def test_a_sweep_whose_workers_run_other_sources_says_so_and_writes_nothing(tmp_path):
+    (tmp_path / "s.toml").write_text(SMALL)
+    out = tmp_path / "s.h5"
+    p = subprocess.run([sys.executable, "-c", _OTHER_SOURCES, "sweep", str(tmp_path / "s.toml"), "--out", str(out),
+                        "--workers", "1", "--quiet"], capture_output=True, text=True, check=False, timeout=300)
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "runs other sources" in lines[0] and "nothing was evaluated" in lines[0], p.stderr
+    assert sorted(os.listdir(tmp_path)) == ["s.toml"]
+
+
+def test_a_batch_handed_to_a_worker_of_other_sources_is_refused_and_one_of_the_same_is_evaluated():
+    from propagate.studies.sweep import SweepError, code_digest, evaluate_batch
+    sweep = Sweep(SMALL)
+    batch = [(0, sweep.points[0])]
+    with pytest.raises(SweepError, match="other sources.*--resume"):
+        evaluate_batch("solve", sweep.base, batch, "0" * 20)
+    (index, result, error), = evaluate_batch("solve", sweep.base, batch, code_digest())
+    assert index == 0 and error == "" and result["outputs"]["tip_curvature"] == \
+        float(solve("curvature", nu=0.33, sigma=0.02, tol=1e-6, **sweep.points[0]).tip_curvature)
+
+
 def test_a_sweep_file_opens_in_xarray_on_one_point_dimension_with_units_and_exports(tmp_path):
     """Issue 30: the raw file's inputs and outputs share `point` (HDF5 dimension scales), every
     dataset has long_name (and units where it has a unit), and `propagate export` writes the points
@@ -414,3 +448,103 @@ def test_a_damaged_results_file_is_refused_by_resume_and_export_and_left_as_it_w
         # a contiguous dataset's address past the end: HDF5 itself refuses to open it
         assert ("nonstandard layout" if how == "damaged float types" else "likely file corruption") in err, err
     assert out.read_bytes() == before and not (tmp_path / "r.csv").exists()
+
+
+def _workers_on(address):
+    from dask.distributed import Client
+    with Client(address, timeout="20s") as c:
+        return len(c.scheduler_info()["workers"])
+
+
+def _warmed_on(address):
+    """Whether each worker of the cluster has the sweep's warm-up plugin (WarmOnJoin)."""
+    from dask.distributed import Client
+    with Client(address, timeout="20s") as c:
+        return sorted(c.run(lambda dask_worker: "nanofracture-warm" in dask_worker.plugins).values())
+
+
+def _stored(out):
+    """Points stored so far in a results file being written (0 while it is replaced or absent)."""
+    try:
+        return int(load_results(str(out))["done"].sum())
+    except Exception:                                   # noqa: BLE001 - absent or being replaced
+        return 0
+
+
+@pytest.mark.slow
+def test_a_cluster_started_by_hand_takes_late_workers_survives_a_killed_one_and_resumes(tmp_path):
+    """Issue 29 item 6: a scheduler and workers started by hand, as on a cluster.  The sweep is
+    started before any worker; one worker joins, a second joins mid-sweep, the first is killed
+    (its nanny too, as a lost host) while it holds tasks; the sweep ends with every point equal to
+    a local run's.  A second sweep's client is interrupted and resumed against the same cluster."""
+    big = SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.01, 1.0, 40] }").replace(
+        "{ linear = [0.5, 2.0, 3] }", "{ linear = [0.5, 2.0, 30] }").replace(
+        "batch = 4", "batch = 10\nflush_seconds = 0.05")
+    (tmp_path / "big.toml").write_text(big)
+    ref = tmp_path / "ref.h5"
+    run_sweep(Sweep(big), str(ref), workers=1, progress=False)
+    n = len(Sweep(big).points)
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    dask = shutil.which("dask") or pytest.skip("dask command not installed")
+    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL, "env": env, "start_new_session": True}
+    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+                              **quiet)]
+
+    def worker():
+        procs.append(subprocess.Popen([dask, "worker", address, "--nworkers", "1", "--nthreads", "1",
+                                       "--no-dashboard"], **quiet))
+        return procs[-1]
+
+    def sweep(out, *flags):
+        return subprocess.Popen([sys.executable, "-m", "propagate.cli", "sweep", str(tmp_path / "big.toml"),
+                                 "--out", str(out), "--scheduler", address, "--connect-timeout", "60",
+                                 "--quiet", *flags], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                text=True)
+
+    def wait_until(condition, what, seconds=120):
+        deadline = time.time() + seconds
+        while not condition():
+            assert time.time() < deadline, what
+            time.sleep(0.05)
+
+    try:
+        out = tmp_path / "cluster.h5"
+        client = sweep(out)                             # no worker yet: the sweep waits for one
+        time.sleep(1.0)
+        assert client.poll() is None and not out.exists()
+        first = worker()
+        wait_until(lambda: _stored(out) > 0, "the first worker stored nothing")
+        worker()                                        # joins mid-sweep
+        wait_until(lambda: _workers_on(address) == 2, "the second worker did not join")
+        wait_until(lambda: _warmed_on(address) == [True, True], "the late worker was not warmed")
+        at_kill = _stored(out)
+        os.killpg(first.pid, signal.SIGKILL)            # the host is lost: nanny and worker
+        first.wait(30)
+        _, err = client.communicate(timeout=300)
+        assert client.returncode == 0, err
+        assert 0 < at_kill < n                          # the kill came mid-sweep
+        _same_file(ref, out)
+
+        resumed = tmp_path / "resumed.h5"
+        client = sweep(resumed)
+        wait_until(lambda: _stored(resumed) > 0, "the second sweep stored nothing")
+        client.send_signal(signal.SIGTERM)
+        _, err = client.communicate(timeout=120)
+        assert client.returncode == 130, err
+        assert 0 < _stored(resumed) < n
+        client = sweep(resumed, "--resume")
+        _, err = client.communicate(timeout=300)
+        assert client.returncode == 0, err
+        _same_file(ref, resumed)
+    finally:
+        for proc in reversed(procs):
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGTERM)
+        for proc in procs:
+            try:
+                proc.wait(30)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait(30)
