@@ -78,14 +78,27 @@ def check_hdf5_survives(path: str, seconds: float | None = None) -> None:
     caller's own read meets it and says what it is."""
     if not hasattr(os, "fork"):
         return
-    st = os.stat(path)
-    key = (os.path.abspath(path), st.st_ino, st.st_mtime_ns, st.st_size)
+    key = _key(path)
     if key not in _VERDICTS:
         if len(_VERDICTS) >= 256:                            # a live reader of a growing file
             _VERDICTS.clear()
         _VERDICTS[key] = _probe(path, PROBE_SECONDS if seconds is None else seconds)
     if _VERDICTS[key] is not None:
         raise OSError(_VERDICTS[key])
+
+
+def vouch(path: str) -> None:
+    """The file at ``path``, as it is now, was written by this process through h5py
+    (:class:`~propagate.files.shadowfile.ShadowedFile`: a new file's image, or a transaction's
+    copy once it was read back): it needs no probe while it is unchanged.
+    A run that writes a history and then reads it back (``simulate(scene, out=...)``) is spared
+    the probe of its own file (a tenth of the read-back of a 20,000-row history)."""
+    _VERDICTS[_key(path)] = None
+
+
+def _key(path: str) -> tuple:
+    st = os.stat(path)
+    return os.path.abspath(path), st.st_ino, st.st_mtime_ns, st.st_size
 
 
 #: each probed file's verdict (``None``, or why it is damaged), by path, inode, modification time

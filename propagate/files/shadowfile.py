@@ -39,6 +39,7 @@ from collections.abc import Callable
 import h5py
 
 from .outputs import write_new
+from .probe import vouch
 from .sidefiles import check_side_files
 
 
@@ -190,6 +191,7 @@ class ShadowedFile:
             write_new(self.shadow, [data])
             write_new(self.path + ".new", [data])
             os.replace(self.path + ".new", self.path)
+            vouch(self.path)
         except OSError as exc:
             self._discard(self.shadow)
             self._discard(self.path + ".new")
@@ -239,6 +241,7 @@ class ShadowedFile:
                                  f"left); {self.path} keeps everything written before")
             os.link(self.path, self.prev)
             os.replace(self.shadow, self.path)
+            vouch(self.path)                    # written here and read back: no probe of it
             failure = _apply(self.prev, change, None)
             _release(self.prev, reserve)
             if failure is not None:

@@ -588,7 +588,9 @@ def history_write_scaling(rows: int = 20000) -> list[dict]:
     from propagate.files import journal, shadowfile
     out = []
     for mode, make in _long_scenes():
-        simulate(make(50))                                   # warm
+        simulate(make(50))                                   # warm: both paths, so that the first
+        with tempfile.TemporaryDirectory() as tmp:           # timed file run pays no imports
+            simulate(make(50), out=os.path.join(tmp, "h.h5"))
         scene = make(rows)
         t = time.perf_counter()
         n = len(simulate(scene))

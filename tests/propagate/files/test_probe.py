@@ -142,3 +142,24 @@ def test_a_process_that_ran_numbas_parallel_loops_still_probes_a_sound_file_as_s
     monkeypatch.setattr(probe, "_VERDICTS", {})
     probe.check_hdf5_survives(str(path))
     assert list(probe._VERDICTS.values()) == [None]
+
+
+def test_a_history_this_process_wrote_is_read_back_unprobed_and_probed_once_another_changed_it(tmp_path,
+                                                                                                monkeypatch):
+    """simulate(out=...) reads its own file back: written here through h5py and read back by the
+    transaction, it is vouched for (probe.vouch) and not walked; once another writer touched it,
+    it is probed again."""
+    from propagate.drivers.run import simulate
+    from propagate.files.history import load
+    from propagate.scene import parse_scene
+    from tests.propagate.scenes import CCTS
+    walks = []
+    monkeypatch.setattr(probe, "_VERDICTS", {})
+    monkeypatch.setattr(probe, "_probe", lambda p, s: walks.append(p))
+    out = tmp_path / "h.h5"
+    hist = simulate(parse_scene(CCTS), out=str(out))
+    assert walks == [] and len(hist) > 1
+    with h5py.File(out, "a") as f:
+        f.attrs["note"] = "touched by another writer"
+    load(str(out))
+    assert walks == [str(out)]
