@@ -14,6 +14,8 @@ import json
 import math
 import sys
 
+from .files.writefailure import no_room
+
 EXAMPLES = {
     "solve": "example:\n  propagate solve --model curvature --nu 0.33 --sigma 0.02 --gamma0 0.1 --gamma1 1 --json",
     "run": "examples:\n  propagate run runs/nano_ccts.toml --out runs/nano_ccts.h5\n"
@@ -54,21 +56,10 @@ def _write_failed_of(command: str, what: str, exc: BaseException, path: str, res
     layout check passed: the failure says which part of the file)."""
     import os
     then = f"continue with: {resume}" if os.path.exists(path) else "run it again"
-    text = str(exc)
-    full = _no_room(exc) or "no space left" in text.lower() or "bytes free beside" in text
-    first = "free space" if full else f"the disk was not full: check the storage and the file (propagate info {path})"
+    first = "free space" if no_room(exc) else f"the disk was not full: check the storage and the file (propagate info {path})"
     _write_failed(f"propagate {command}: could not write {what}: {exc} ({first}, then {then})")
 
 
-def _no_room(exc: BaseException) -> bool:
-    """Whether ``exc`` (or what it was raised from) is a write that found no room."""
-    import errno
-    codes = {errno.ENOSPC, errno.EFBIG, getattr(errno, "EDQUOT", 122)}
-    while exc is not None:
-        if isinstance(exc, OSError) and exc.errno in codes or "No space left" in str(exc):
-            return True
-        exc = exc.__cause__ or exc.__context__
-    return False
 
 
 def _quiet_unraisable() -> None:
@@ -80,7 +71,7 @@ def _quiet_unraisable() -> None:
     default = sys.unraisablehook
 
     def hook(unraisable):
-        if unraisable.exc_value is not None and _no_room(unraisable.exc_value):
+        if unraisable.exc_value is not None and no_room(unraisable.exc_value):
             return
         if isinstance(unraisable.exc_value, KeyboardInterrupt):
             SWALLOWED_INTERRUPTS.append(unraisable.exc_value)      # main() ends the command with 130
@@ -389,8 +380,8 @@ def cmd_sweep(args) -> int:
     import os
 
     from .files.locking import FileLocked
-    from .files.shadowfile import WriteError
     from .files.sidefiles import SideFileError
+    from .files.writefailure import WriteError
     from .studies.sweep import SweepError, load_sweep, run_sweep
 
     if args.workers is not None and not 1 <= args.workers <= 256:
@@ -478,8 +469,8 @@ def cmd_run(args) -> int:
     from .drivers.run import resume, simulate
     from .files.history import HistoryError
     from .files.locking import FileLocked
-    from .files.shadowfile import WriteError
     from .files.sidefiles import SideFileError
+    from .files.writefailure import WriteError
     from .scene import SceneError, load_scene
 
     progress = not (args.quiet or args.json)
@@ -521,7 +512,7 @@ def cmd_run(args) -> int:
         _write_failed_of("run", "the history", exc, where, f"propagate run --resume {where}")
     except OSError as exc:
         where = args.resume or args.out
-        if not (args.rerun and exc.filename == args.rerun and _no_room(exc)):
+        if not (args.rerun and exc.filename == args.rerun and no_room(exc)):
             raise
         if where and os.path.exists(where):
             _write_failed(f"propagate run: could not write the recording {args.rerun}: no space left on the "
@@ -931,7 +922,7 @@ def main(argv=None) -> int:
             pass
         return 141
     except Exception as exc:                                # noqa: BLE001 - the top-level guard
-        if _no_room(exc):
+        if no_room(exc):
             what = getattr(exc, "filename", None) or "its output"
             _write_failed(f"propagate {args.command}: could not write {what}: no space left on the device; "
                           "nothing partial was left behind: free space and run it again")

@@ -621,7 +621,7 @@ class HDF5Writer:
         :data:`FOLD_ROWS` rows."""
         import time
 
-        from .shadowfile import WriteError
+        from .writefailure import WriteError
         if not self._rows or self.failed:
             return
         rows, profiles = self._rows, self._profiles
@@ -634,9 +634,9 @@ class HDF5Writer:
             self._journal.append(self.n, batch)
         except OSError as exc:
             self.failed = True
-            from .shadowfile import _reason
+            from .shadowfile import _reason, no_room
             raise WriteError(f"writing {self._journal.path} failed ({_reason(exc)}); {self.path} and its journal "
-                             "keep everything written before") from None
+                             "keep everything written before", full=no_room(exc)) from None
         self._journaled.append(batch)
         self._encode(batch)
         self._journaled_rows += len(rows)

@@ -88,9 +88,9 @@ class WriterLock:
             with contextlib.suppress(OSError):
                 os.unlink(self.lock_path)
             os.close(fd)
-            from .shadowfile import WriteError
+            from .writefailure import WriteError, no_room
             raise WriteError(f"cannot write the lock file {self.lock_path} ({exc.strerror}); "
-                             "nothing was changed") from None
+                             "nothing was changed", full=no_room(exc)) from None
         self._fd = fd
 
     def _still_named(self, fd: int) -> bool:

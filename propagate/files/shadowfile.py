@@ -41,6 +41,7 @@ import h5py
 from .outputs import write_new
 from .probe import vouch
 from .sidefiles import check_side_files
+from .writefailure import WriteError, no_room
 
 
 @contextlib.contextmanager
@@ -55,10 +56,6 @@ def _interrupts_deferred():
         yield
     finally:
         signal.pthread_sigmask(signal.SIG_SETMASK, old)
-
-
-class WriteError(OSError):
-    """A transaction that could not be written (full disk, I/O error); the file is unchanged."""
 
 
 #: ``fallocate`` mode bits (linux/falloc.h)
@@ -196,7 +193,7 @@ class ShadowedFile:
             self._discard(self.shadow)
             self._discard(self.path + ".new")
             raise WriteError(f"creating {self.path} failed ({_reason(exc)}; {self._free()} bytes of free "
-                             "space left); nothing was written") from None
+                             "space left); nothing was written", full=no_room(exc)) from None
 
     def reopen(self, repair: Callable[[h5py.File], None] | None = None) -> None:
         """Continue an existing file; ``repair(f)`` may first drop incomplete records.  A failure to
@@ -213,7 +210,7 @@ class ShadowedFile:
         except OSError as exc:
             self._discard(self.shadow)
             raise WriteError(f"preparing {self.path} to continue failed ({_reason(exc)}; {self._free()} "
-                             f"bytes of free space left); {self.path} keeps everything written before") from None
+                             f"bytes of free space left); {self.path} keeps everything written before", full=no_room(exc)) from None
 
     def transaction(self, change: Callable[[h5py.File], None],
                     verify: Callable[[h5py.File], None] | None = None, reserve: int = 2**20) -> None:
@@ -238,7 +235,7 @@ class ShadowedFile:
                 _release(self.path, reserve)
                 self._discard(self.shadow)
                 raise WriteError(f"writing {self.shadow} failed ({failure}; {self._free()} bytes of free space "
-                                 f"left); {self.path} keeps everything written before")
+                                 f"left); {self.path} keeps everything written before", full=no_room(OSError(failure)))
             os.link(self.path, self.prev)
             os.replace(self.shadow, self.path)
             vouch(self.path)                    # written here and read back: no probe of it
@@ -247,7 +244,8 @@ class ShadowedFile:
             if failure is not None:
                 self._discard(self.prev)
                 raise WriteError(f"updating the spare copy {self.prev} failed ({failure}; {self._free()} bytes "
-                                 f"of free space left); {self.path} holds everything including the last batch")
+                                 f"of free space left); {self.path} holds everything including the last batch",
+                                 full=no_room(OSError(failure)))
             os.replace(self.prev, self.shadow)
 
     def _reserve_or_refuse(self, path: str, nbytes: int) -> int:
@@ -257,7 +255,7 @@ class ShadowedFile:
         except OSError as exc:
             raise WriteError(f"cannot reserve {nbytes} bytes beside {self.path} ({_reason(exc)}; "
                              f"{self._free()} bytes of free space left); {self.path} keeps everything "
-                             "written before") from None
+                             "written before", full=no_room(exc)) from None
 
     def _check_space(self, reserve: int) -> None:
         """Refuse a transaction that could fill the disk: ``2 reserve`` bytes must be free."""
@@ -265,7 +263,7 @@ class ShadowedFile:
         free = shutil.disk_usage(os.path.dirname(os.path.abspath(self.path))).free
         if free < need:
             raise WriteError(f"only {free} bytes free beside {self.path} (a write needs about {need}): "
-                             f"{self.path} keeps everything written before")
+                             f"{self.path} keeps everything written before", full=True)
 
     def _free(self) -> int:
         return shutil.disk_usage(os.path.dirname(os.path.abspath(self.path))).free

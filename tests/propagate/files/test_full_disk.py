@@ -235,14 +235,19 @@ def test_figures_of_a_failed_plot_are_removed_and_those_there_before_kept(tmp_pa
 
 def test_a_no_room_failure_is_recognised_through_its_causes_and_its_cleanup_report_dropped(capsys):
     from propagate import cli
+    from propagate.files.writefailure import WriteError, no_room
     try:
         try:
             raise OSError(errno.ENOSPC, "No space left on device")
         except OSError as inner:
             raise RuntimeError("HDF5 close failed") from inner
     except RuntimeError as exc:
-        assert cli._no_room(exc)
-    assert not cli._no_room(ValueError("bad"))
+        assert no_room(exc)
+    assert not no_room(ValueError("bad"))
+    assert no_room(OSError(errno.EDQUOT, "Disk quota exceeded")) and no_room(OSError(errno.EFBIG, "File too large"))
+    # a WriteError carries the judgement of the place that saw the failure, whatever its text
+    assert no_room(WriteError("only 10 bytes free beside h.h5", full=True))
+    assert not no_room(WriteError("writing h.h5.shadow failed (Input/output error)", full=False))
     saved = sys.unraisablehook
     try:
         cli._quiet_unraisable()
