@@ -622,6 +622,31 @@ def history_write_scaling(rows: int = 20000) -> list[dict]:
     return out
 
 
+def history_read_probe(rows: tuple = (1000, 20000), repeats: int = 5) -> list[dict]:
+    """The probe of a history of unknown origin (propagate/files/probe.py: its metadata walked in
+    a forked child before this process reads it) against the read itself, for histories of
+    ``rows`` rows of :func:`_long_scenes`' quasi-static run: medians, the verdict cleared before
+    each probe and kept for each load."""
+    from propagate.drivers.run import simulate
+    from propagate.files import probe
+    from propagate.files.history import load
+    make = _long_scenes()[0][1]
+    out = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in rows:
+            path = os.path.join(tmp, f"h{n}.h5")
+            simulate(make(n), out=path)
+
+            def probed(path=path):
+                probe._VERDICTS.clear()
+                probe.check_hdf5_survives(path)
+            probed()
+            t_probe = _median_time(probed, repeats)
+            t_load = _median_time(lambda path=path: load(path), repeats)
+            out.append({"rows": n, "probe_s": t_probe, "load_s": t_load, "ratio": t_probe / t_load})
+    return out
+
+
 def _peak_rss(scene) -> dict:
     """Run ``scene`` to a history file in a temporary folder, sampling the RSS every 20 ms until the
     run asks to read the finished file back."""
@@ -691,7 +716,7 @@ def run_costs() -> dict:
     solve_rows, small = solve_overhead(), small_surface()
     return {"solve_overhead": solve_rows, "small_surface": small, "face_loads": face_load_solves(),
             "field": field_grid(), "series_ahead": series_stress_ahead(), "collinear": collinear_solves(),
-            "collinear_face_loads": collinear_face_loads(), "collinear_wedged": collinear_wedged(), "collinear_dynamics": collinear_dynamics(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(), "write_scaling": history_write_scaling(),
+            "collinear_face_loads": collinear_face_loads(), "collinear_wedged": collinear_wedged(), "collinear_dynamics": collinear_dynamics(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(), "write_scaling": history_write_scaling(), "read_probe": history_read_probe(),
             "numba": numba_gains(),
             "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
             "cli": cli_solve_wall()}
@@ -781,6 +806,11 @@ def markdown(c: dict) -> str:
                      f"in memory (target 1.2x) | {r['ratio']:.2f}x ({r['with_file_s']:.2f} s / {r['in_memory_s']:.2f} s); "
                      f"{r['appends']} journal appends of {r['first_quarter_ms']:.3f} ms in the first quarter, "
                      f"{r['last_quarter_ms']:.3f} ms in the last; {r['folds']} folds into the file, {r['folds_s']:.2f} s |")
+    for r in c.get("read_probe", []):
+        lines.append(f"| reading a history of {r['rows']} rows: the damaged-file probe (a forked child walks its "
+                     f"metadata) / the read | {r['ratio']:.2f}x ({1e3 * r['probe_s']:.0f} ms / "
+                     f"{1e3 * r['load_s']:.0f} ms); once per process and file version, none for a file the "
+                     "process wrote |")
     for r in c.get("memory", []):
         lines.append(f"| {r.get('mode', 'quasi-static')} run of {r['rows']} rows to a history file: peak RSS while it writes | "
                      f"{r['peak_rss_mib']:.0f} MiB (+{r['growth_mib']:.0f} MiB over the start), {r['wall_s']:.1f} s |")
