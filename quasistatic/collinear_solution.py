@@ -354,6 +354,24 @@ def constant_tip_values(rep, gamma0: float) -> dict:
     return out
 
 
+def slope_limits(rep, points) -> np.ndarray:
+    """``phi = u2,1`` just left and just right of each of ``points`` (scaled body coordinates), on
+    the crack whose faces hold it, as ``(points, 2)``; 0 for a point on no crack (a load there acts
+    on no face).  Constant tension: ``phi`` jumps at a point force ``P`` by ``-P / gamma0`` (C1), so
+    the two limits are the faces' slopes on either side of the kink (docs/collinear_loads.md (Q28)).
+    ``rep`` is a :class:`~quasistatic.methods.collinear_hp.HpCracks` (continuous ``phi``: a part
+    without forces in a combined load) or a
+    :class:`~quasistatic.methods.collinear_hpload.LoadedHpCracks`, whose meshes have a node at every
+    force of its own load."""
+    pts = np.asarray(points, dtype=float).ravel()
+    out = np.zeros((pts.size, 2))
+    for i, x in enumerate(pts):
+        for k, c in enumerate(rep.cracks.cracks):
+            if c.left < x < c.right:
+                out[i] = rep.slope_sides(k, x)
+    return out
+
+
 def conjugate_displacement(rep, model: str, load, crack: int) -> float:
     """:meth:`CollinearSolution.conjugate_displacement` of the representation ``rep`` (also at one
     fixed resolution, without a solution around it)."""

@@ -195,12 +195,12 @@ class CollinearSimulation:
             nxt.done = True
 
     def _strain(self, st: RowState, nxt: RowState, state, load: float) -> None:
-        """A ``large_strain`` event, once per run, where a tip's ``|u2,1|`` first passes ``stop.large_strain``."""
-        strains = state.tip_strains(load, self.scene.E)
-        worst = int(np.argmax(strains))
-        if not st.strained and strains[worst] > self.scene.large_strain:
+        """A ``large_strain`` event, once per run, where a tip's ``|u2,1|``, or the faces' slope at a
+        wedge force (their kink, (C1)), first passes ``stop.large_strain``."""
+        strains = state.strains(load, self.scene.E)
+        if not st.strained and strains.max() > self.scene.large_strain:
             self._event(st, "large_strain", load,
-                        strain_message(strains[worst], tip_name(st.cracks, worst), self.scene.large_strain))
+                        strain_message(strains, st.cracks, self.tips.kink_points, self.scene.large_strain))
             nxt.strained = True
 
     def _merges(self, cracks, pos) -> list:

@@ -50,7 +50,7 @@ from ..physics.criteria import make_criterion
 from ..physics.kinetics import TipMotion
 from ..physics.tipstates import reference_grid
 from ..physics.waves import wave_speeds
-from .collinear_rows import largest_half, problems, profiles, slot_columns, strain_message, tip_name
+from .collinear_rows import largest_half, problems, profiles, slot_columns, strain_message
 from .stepping import stepping
 
 #: the energy integrals beside the positions, and their history columns
@@ -235,17 +235,18 @@ class CollinearDynamicSimulation:
             def strain(t, y, *_):
                 pos = st.pos.copy()
                 pos[slots] = y[:len(slots)]
-                slopes = self._rates(st, pos, self._resolution)[2]
-                return abs(self.load(t) / self.scene.E) * float(np.max(np.abs(slopes))) - self.scene.large_strain
+                strains = self._rates(st, pos, self._resolution)[2]
+                return abs(self.load(t) / self.scene.E) * float(np.max(strains)) - self.scene.large_strain
             strain.terminal, strain.direction, strain.pair, strain.slot, strain.kind = True, 1, None, None, "strain"
             out.append(strain)
         return out
 
     def _strain_event(self, st: TipsState, t: float, strains: np.ndarray) -> None:
-        """``large_strain`` at time ``t``, once per run, naming the tip of the largest ``|u2,1|``."""
-        i = int(np.argmax(strains))
+        """``large_strain`` at time ``t``, once per run, naming the tip or the wedge force of the largest
+        ``|u2,1|`` (``strains`` as :meth:`~propagate.physics.collinear_tips.CollinearState.strains`)."""
         self.writer.event(Event(st.row, "large_strain", float(largest_half(self.ends(st))), float(self.load(t)),
-                                strain_message(strains[i], tip_name(st.cracks, i), self.scene.large_strain), time=t))
+                                strain_message(strains, st.cracks, self.tips.kink_points, self.scene.large_strain),
+                                time=t))
         st.strained = True
 
     def _quiescent(self, st: TipsState, t1: float) -> bool:
@@ -255,7 +256,7 @@ class CollinearDynamicSimulation:
         sigma_c = float(np.min(state.critical_loads(self.resistance, self.scene.E)))
         t_c = self._first_rising_to(sigma_c, st.t, t1)
         end = t1 if t_c is None else t_c
-        unit = state.tip_strains(self.scene.E, self.scene.E)          # |u2,1| per tip at the load E
+        unit = state.strains(self.scene.E, self.scene.E)      # |u2,1| per tip and per force at the load E
         if not st.strained and unit.max() > 0.0:
             t_s = self.load.first_reaching(self.scene.large_strain / unit.max() * self.scene.E, st.t, end)
             if t_s is not None and self.load(t_s) > 0.0:

@@ -62,10 +62,17 @@ def tip_name(cracks, i: int) -> str:
     return f"crack {cracks[k][0] // 2} {'left' if side == 0 else 'right'} tip"
 
 
-def strain_message(strain: float, tip: str, limit: float) -> str:
-    """The ``large_strain`` event's message of both loops."""
-    return (f"tip strain {strain:.3g} at {tip} exceeds stop.large_strain = {limit:g}: outside the small-strain "
-            "theory the static solution rests on")
+def strain_message(strains: np.ndarray, cracks, kink_points, limit: float) -> str:
+    """The ``large_strain`` event's message of both loops: the largest of ``strains`` (each tip's
+    ``|u2,1|``, then each point force's kink at ``kink_points``, as ``CollinearState.strains``
+    orders them), named."""
+    i = int(np.argmax(strains))
+    tips = 2 * len(cracks)
+    what = (f"tip strain {strains[i]:.3g} at {tip_name(cracks, i)}" if i < tips else
+            f"face slope {strains[i]:.3g} at the wedge force at x = {kink_points[i - tips]:g} (the faces' kink, "
+            "docs/loads_constant.md (C1))")
+    return (f"{what} exceeds stop.large_strain = {limit:g}: outside the small-strain theory the static solution "
+            "rests on")
 
 
 def slot_named(note: str, cracks) -> str:

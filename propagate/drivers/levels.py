@@ -269,13 +269,10 @@ class QuasiStaticSimulation:
                    "stress_ahead": s * sc.E * prof["ahead"],
                    # 0 at zero load, also where u2,11 is infinite (the tips of the constant model)
                    "curvature": s * prof["curv"] / a if s else np.zeros_like(prof["curv"])}
-        kink = crit.face_slope(ts, sigma)
-        strained = max(row["tip_strain"], kink) > sc.large_strain
+        strained = crit.strain(ts, sigma) > sc.large_strain
         if not st.strained and strained:
-            what = (f"tip strain {row['tip_strain']:.3g}" if row["tip_strain"] >= kink else
-                    f"face slope {kink:.3g} at the wedge forces (the faces' kink, docs/loads_constant.md (C1))")
             self._event(st, "large_strain", a, load, (
-                f"{what} exceeds stop.large_strain = {sc.large_strain:g}: "
+                f"{crit.strain_named(ts, sigma)} exceeds stop.large_strain = {sc.large_strain:g}: "
                 "outside the small-strain theory the static solution rests on"))
         if grow and not st.initiated:
             prev = float(sc.loads[st.k - 1]) if st.k > 0 else -math.inf

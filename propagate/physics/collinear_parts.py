@@ -99,6 +99,17 @@ class CombinedCollinearState:
         slopes = np.array([np.nan_to_num([t.tip_slope for t in unit.solution.tips], nan=0.0) for unit in self.units])
         return np.abs(self._factors(load, E) @ slopes)
 
+    def face_kinks(self, load: float, E: float) -> np.ndarray:
+        """The larger ``|u2,1|`` of the faces' slopes on either side of every part's point forces: the
+        parts' one-sided slopes there summed with their factors (each part evaluates them at all the
+        parts' forces, :attr:`CombinedCollinearTips.kink_points`)."""
+        limits = np.tensordot(self._factors(load, E), np.array([u.force_limits1 for u in self.units]), axes=1)
+        return np.abs(limits).max(axis=1, initial=0.0)
+
+    def strains(self, load: float, E: float) -> np.ndarray:
+        """Each tip's ``|u2,1|``, then each point force's kink (as one pattern's ``strains``)."""
+        return np.concatenate([self.tip_strains(load, E), self.face_kinks(load, E)])
+
     def opening(self, k: int, x: np.ndarray, load: float, E: float) -> np.ndarray:
         """``u2`` of crack ``k`` at ``x`` (scene units): the parts' openings summed with their factors
         (a part without a factor adds nothing, so a force of another part leaves no NaN)."""
@@ -156,6 +167,10 @@ class CombinedCollinearTips:
         self.parts, self.factors = unit_parts(scene, CollinearTips)
         self.lead = scene.lead_part
         self.length = self.parts[0].length
+        #: every part's point forces: each part's slopes there are summed (a force kinks the sum)
+        self.kink_points = np.unique(np.concatenate([p.kink_points for p in self.parts]))
+        for p in self.parts:
+            p.kink_points = self.kink_points
 
     @property
     def solves(self) -> int:

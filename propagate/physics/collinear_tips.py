@@ -36,6 +36,10 @@ class CollinearState:
     notes: tuple
     solution: object
     length: float
+    #: (points, 2): ``u2,1`` just left and right of each point force of the run's load (scene units
+    #: :attr:`CollinearTips.kink_points`) at unit load, 0 where no face holds it; constant tension only
+    #: (its faces kink there by ``F / (2 gamma0)``, docs/loads_constant.md (C1)); empty otherwise
+    force_limits1: np.ndarray
 
     def is_unloaded(self, load: float) -> bool:
         """The load factor is 0 (nothing opens, nothing to judge)."""
@@ -51,6 +55,16 @@ class CollinearState:
         is infinite and not a number the small-strain check can take, as for one crack)."""
         slopes = np.array([t.tip_slope for t in self.solution.tips])
         return abs(load / E) * np.abs(np.nan_to_num(slopes, nan=0.0))
+
+    def face_kinks(self, load: float, E: float) -> np.ndarray:
+        """The larger ``|u2,1|`` of the two faces' slopes at each point force at ``load`` (the faces'
+        kink there, (C1)); empty without point forces or surface tension."""
+        return abs(load / E) * np.abs(self.force_limits1).max(axis=1, initial=0.0)
+
+    def strains(self, load: float, E: float) -> np.ndarray:
+        """What ``stop.large_strain`` judges: :meth:`tip_strains` of every tip, then :meth:`face_kinks`
+        of every point force (named by :func:`propagate.drivers.collinear_rows.strain_message`)."""
+        return np.concatenate([self.tip_strains(load, E), self.face_kinks(load, E)])
 
     def critical_loads(self, resistance: float, E: float) -> np.ndarray:
         """The load at which each tip's ``G`` reaches ``resistance`` (0 for no resistance)."""
@@ -109,6 +123,10 @@ class CollinearTips:
         #: cracks' initial centres; None for the far field
         self.face_load = (None if pattern is None or pattern.kind == "remote"
                           else from_pattern(pattern, lay.centres, self.length))
+        #: the point forces whose kinks stop.large_strain judges (scene units): the run's own; the parts
+        #: of a combined load (CombinedCollinearTips) set every part's forces here
+        self.kink_points = (np.array([x * self.length for x, _ in self.face_load.forces])
+                            if self.face_load is not None and scene.model == "constant" else np.zeros(0))
         self.solves = 0
         self._kept: dict = {}
 
@@ -142,11 +160,20 @@ class CollinearTips:
         conjugate1 = (volume1 if self.face_load is None else
                       np.array([sol.conjugate_displacement(k) * L * L for k in range(len(cracks))]))
         return CollinearState(tuple(cracks), g1, err, volume1, conjugate1, gaps, sol.condition_number, sol.resolution,
-                              tuple(sol.notes), sol, L)
+                              tuple(sol.notes), sol, L, self._force_limits(sol.rep))
+
+    def _force_limits(self, rep) -> np.ndarray:
+        """:attr:`CollinearState.force_limits1` of the representation ``rep`` (scaled by ``L``)."""
+        from quasistatic.collinear_solution import slope_limits
+        if self.scene.model != "constant" or not self.kink_points.size:
+            return np.zeros((0, 2))
+        return slope_limits(rep, self.kink_points / self.length)
 
     def rates(self, cracks, resolution: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(g1 per tip, conjugate1 per crack, tip slope per tip)`` of the cracks ``[(left, right), ...]``
-        at one fixed ``resolution`` (one solve, no estimate; the slopes 0 in LEFM): what the equations of
+        """``(g1 per tip, conjugate1 per crack, strains)`` of the cracks ``[(left, right), ...]``
+        at one fixed ``resolution`` (one solve, no estimate): ``strains`` at unit load as
+        :meth:`CollinearState.strains` orders them, each tip's ``|u2,1|`` (0 in LEFM) then each point
+        force's kink (``|u2,1|`` on its steeper side).  What the equations of
         motion evaluate between two output times, at the resolution the full solve at the interval's
         start settled on (whose estimate the row reports).  The geometry is not re-checked: the integrator's trial stages may
         bring two tips closer than any state it keeps (the coalescence event stops it first)."""
@@ -176,4 +203,5 @@ class CollinearTips:
         g1 = np.array([values[k] for k in values if k.startswith("G[")])
         slopes = np.array([values[k] for k in values if k.startswith("phi[")]) if sc.model != "lefm" else np.zeros(g1.size)
         conjugate1 = np.array([conjugate_displacement(rep, sc.model, load, k) * L * L for k in range(geometry.count)])
-        return g1, conjugate1, slopes
+        kinks = np.abs(self._force_limits(rep)).max(axis=1, initial=0.0)
+        return g1, conjugate1, np.concatenate([np.abs(np.nan_to_num(slopes, nan=0.0)), kinks])

@@ -211,6 +211,16 @@ class Criterion:
         s = abs(sigma / self.scene.E)
         return float(s * max(abs(ts.strain1), abs(ts.slope1)))
 
+    def strain(self, ts: TipState, sigma: float) -> float:
+        """What ``stop.large_strain`` judges: the larger of :meth:`tip_strain` and :meth:`face_slope`."""
+        return max(self.tip_strain(ts, sigma), self.face_slope(ts, sigma))
+
+    def strain_named(self, ts: TipState, sigma: float) -> str:
+        """:meth:`strain` with what it is, for the ``large_strain`` event's message."""
+        tip, kink = self.tip_strain(ts, sigma), self.face_slope(ts, sigma)
+        return (f"tip strain {tip:.3g}" if tip >= kink else
+                f"face slope {kink:.3g} at the wedge forces (the faces' kink, docs/loads_constant.md (C1))")
+
 
 class CriticalTipStress(Criterion):
     kind = "ccts"

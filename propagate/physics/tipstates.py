@@ -38,7 +38,7 @@ TRACK_TERMS = 128          # resolution of the determinant-sign tracking (printe
 #: TipState fields interpolated in a, each with the error field it adds to
 INTERPOLATED = {"t1": "t_error", "kappa1": "kappa_error", "strain1": "strain_error", "slope1": None, "k1": None,
                 "g1": "g_error", "f1": "f_error", "mean1": "mean_error", "volume1": "volume_error",
-                "work1": "work_error"}
+                "work1": "work_error", "face_slope1": None}
 
 
 class StaticTips:

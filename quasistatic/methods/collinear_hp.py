@@ -410,6 +410,12 @@ class HpCracks:
         u = poly + self._enr[k][0] * left_part + self._enr[k][1] * right_part
         return np.where((flat > c.left) & (flat < c.right), u, 0.0).reshape(x.shape)
 
+    def slope_sides(self, k: int, x: float) -> tuple[float, float]:
+        """``phi`` on crack ``k`` just left and just right of ``x``: one value, ``phi`` is continuous
+        under the far field (a point force's jump is :class:`~quasistatic.methods.collinear_hpload.LoadedHpCracks`')."""
+        here = float(self.slope(k, np.array([float(x)]))[0])
+        return here, here
+
     def tip_slope(self, k: int, side: int) -> float:
         """``phi`` at the tip: the first (left) or last (right) nodal value."""
         end = np.array([-1.0 if side == 0 else 1.0])

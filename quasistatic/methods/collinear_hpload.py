@@ -29,6 +29,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.polynomial import legendre as leg
 
 from ..models.cracks import Collinear, Crack
 from ..models.line_loads import LineLoad
@@ -247,6 +248,26 @@ class LoadedHpCracks(HpCracks):
         e = np.where(right, mesh.elements - 1 - jr, jl)
         s = (x - mesh.middle[e]) / mesh.h[e]
         return e, s, r, right
+
+    def slope_sides(self, k: int, x: float) -> tuple[float, float]:
+        """``phi`` on crack ``k`` just left and just right of ``x``: at a node of its mesh (a point
+        force's, where ``phi`` jumps by ``-P / gamma0``, (C1)) the end values of the two elements that
+        meet there; elsewhere the value at ``x`` twice.  The tip enrichment, which is continuous, is
+        the same on both sides."""
+        mesh = self._meshes[k]
+        e, s, _, _ = self._locate(k, np.array([float(x)]))
+        e, s = int(e[0]), float(np.clip(s[0], -1.0, 1.0))
+        here = float(self.slope(k, np.array([float(x)]))[0])
+        end = mesh.middle[e] + (mesh.h[e] if s > 0.0 else -mesh.h[e])          # the element's nearer end
+        lo, hi = (e, e + 1) if s > 0.0 else (e - 1, e)
+        # a force within MERGE a of a tip grading's node acts at that node (loaded_mesh); the elements
+        # graded toward a force are as small as 1e-12 a, so the node is judged in x, not in s
+        if abs(x - end) > 2.0 * MERGE * self.cracks.cracks[k].half_length or lo < 0 or hi >= mesh.elements:
+            return here, here
+        coef = self._coef[k]
+        enrichment = here - float(leg.legval(s, coef[:, e]))
+        return (float(coef[:, lo].sum()) + enrichment,                                   # P_n(+1) = 1
+                float(coef[:, hi] @ (-1.0) ** np.arange(self.p + 1)) + enrichment)       # P_n(-1) = (-1)^n
 
 
 def solve(cracks: Collinear, p: int, gamma0: float, zeta1: float,

@@ -340,6 +340,41 @@ def test_one_tensioned_crack_is_the_single_cracks_symmetric_hp_solve(pattern):
     np.testing.assert_allclose(sol.opening(0, x), one.opening(np.abs(x)), rtol=1e-8)
 
 
+@pytest.mark.parametrize("b", [0.0, 0.3, 0.97])
+def test_the_faces_slopes_either_side_of_a_force_jump_by_p_over_gamma0_and_are_the_symmetric_solves(b):
+    """(Q28) ``slope_limits``: on one crack, the two faces' slopes just left and right of each wedge
+    force are the single crack's symmetric hp solve's (its own mesh: the force on the half crack), and
+    ``-phi(-x)`` at the mirrored force (``phi`` odd); across each force they jump by ``-P / gamma0``
+    (C1); a centre force's are ``-+P / (2 gamma0)`` (C3).  A force 0.03 from the tip sits on the tip
+    grading's node (merged within 1e-13): the limits are taken there."""
+    from quasistatic import solve
+    from quasistatic.collinear_solution import slope_limits
+    pattern = Wedge(position=b)
+    load = from_pattern(pattern, [0.0])
+    sol = tension(load, [(-1.0, 1.0)])
+    one = solve("constant", nu=NU, sigma=1.0, gamma0=GAMMA0, load=pattern, tol=1e-10)
+    points = [x for x, _ in load.forces]
+    limits = slope_limits(sol.rep, points)
+    for (x, p), (left, right) in zip(load.forces, limits, strict=True):
+        side = [float(one.slope(np.array(np.nextafter(abs(x), d)))) for d in (-np.inf, np.inf)]
+        want = side if x > 0 else [-side[1], -side[0]]
+        np.testing.assert_allclose([left, right], want, rtol=1e-9)
+        assert GAMMA0 * (right - left) == pytest.approx(-p, rel=1e-12)
+    if b == 0.0:
+        np.testing.assert_allclose(limits[0], [1.0 / (2 * GAMMA0), -1.0 / (2 * GAMMA0)], rtol=1e-12)
+
+
+def test_the_slope_limits_of_a_wedged_pair_jump_at_each_force_and_are_one_value_elsewhere():
+    from quasistatic.collinear_solution import slope_limits
+    load = from_pattern(Wedge(position=0.3), CENTRES)
+    sol = tension(load)
+    limits = slope_limits(sol.rep, [x for x, _ in load.forces])
+    np.testing.assert_allclose(GAMMA0 * (limits[:, 1] - limits[:, 0]), [-p for _, p in load.forces], rtol=1e-12)
+    inside, between = slope_limits(sol.rep, [-1.0, 0.0])        # on crack 0 off its forces; the ligament
+    assert inside[0] == inside[1] == pytest.approx(float(sol.slope(0, np.array([-1.0]))[0]), rel=1e-14)
+    assert list(between) == [0.0, 0.0]
+
+
 def test_a_tensioned_row_under_a_pressure_on_every_face_is_the_far_fields_row_and_obeys_betti():
     centres = [(lo + hi) / 2 for lo, hi in ROUNDING]
     halves = [(hi - lo) / 2 for lo, hi in ROUNDING]

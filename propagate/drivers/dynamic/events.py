@@ -38,8 +38,7 @@ class TipEvents:
         self.sim.writer.event(Event(st.row, kind, float(a), float(self.sim.load(t)), message, float(t)))
 
     def strain_message(self, ts, sigma: float) -> str:
-        e = self.sim.criterion.tip_strain(ts, sigma)
-        return (f"tip strain {e:.3g} exceeds stop.large_strain = {self.sim.scene.large_strain:g}: outside the "
+        return (f"{self.sim.criterion.strain_named(ts, sigma)} exceeds stop.large_strain = {self.sim.scene.large_strain:g}: outside the "
                 "small-strain theory the static solution rests on")
 
     # ------------------------------------------------------------ arrested pieces
@@ -48,7 +47,7 @@ class TipEvents:
         sim = self.sim
         crit, sc, load = sim.criterion, sim.scene, sim.load
         if not st.strained:
-            unit = crit.tip_strain(ts, sc.E)
+            unit = crit.strain(ts, sc.E)
             if unit > 0:
                 hit = load.first_reaching(sc.large_strain / unit * sc.E, t0, t1)
                 if hit is not None and load(hit) > 0:
@@ -103,7 +102,7 @@ class TipEvents:
             kinds.append("fast_crack")
         if not st.strained:
             def strain(t, y):
-                return crit.tip_strain(it.tip_state(y[0]), load(t)) - sc.large_strain
+                return crit.strain(it.tip_state(y[0]), load(t)) - sc.large_strain
             strain.terminal, strain.direction = False, 1.0
             events.append(strain)
             kinds.append("large_strain")

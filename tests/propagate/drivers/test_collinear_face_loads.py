@@ -269,3 +269,51 @@ def test_the_field_of_face_loaded_cracks_and_of_a_face_loaded_row_is_a_direct_so
         ahead = (x > a + 0.1) & (x < 4.0 - a - 0.1)
         want = E * sol.field(x[ahead] / a, np.zeros(ahead.sum()), estimate=False).sigma[..., 1, 1]
         np.testing.assert_allclose(ds["sigma22"].values[int(np.argmin(np.abs(y))), ahead], want, rtol=1e-8)
+
+
+#: one tensioned crack under a wedge, either given as [crack] (the one-crack loop) or as a [[crack]]
+#: entry (the several-crack loop); gamma0 = 0.01, so that the faces' kink F/(2 gamma0) passes
+#: stop.large_strain = 0.05 long before the tips' strain does
+KINKED = """
+[material]
+E = 1.0
+nu = 0.25
+[surface]
+model = "constant"
+gamma0 = 0.01
+{cracks}
+[load]
+pattern = "wedge"
+position = {position}
+start = 0.0
+stop = 0.004
+steps = 8
+[criterion]
+kind = "energy"
+rho_Gc = 0.0
+gamma_s = 0.001
+[stop]
+max_half_length = 3.0
+large_strain = 0.05
+"""
+ONE = "[crack]\na0 = 1.0\nda = 0.01"
+LISTED = "[[crack]]\ncentre = 0.0\na0 = 1.0\n[cracks]\nda = 0.01\ncoalescence_gap = 0.001"
+
+
+@pytest.mark.parametrize("position", [0.0, 0.4])
+def test_the_faces_kink_at_a_wedge_is_a_large_strain_at_the_level_the_one_crack_loop_finds_it(position):
+    """The several-crack loops judge the faces' slopes at the wedge forces, as the one-crack loop does
+    (docs/loads_constant.md (C1), (Q28)): one crack given as a ``[[crack]]`` entry reports
+    ``large_strain`` at the same level with the same face slope, naming the force's position; at the
+    centre the slope is ``F / (2 gamma0)`` (C3), first above 0.05 at the third level, F = 0.004 * 2/7."""
+    listed, single = (simulate(parse_scene(KINKED.format(cracks=c, position=position))) for c in (LISTED, ONE))
+    ours, theirs = ([e for e in h.events if e.kind == "large_strain"] for h in (listed, single))
+    assert len(ours) == len(theirs) == 1 and ours[0].load == theirs[0].load
+    assert "at the wedge force at x = " in ours[0].message and "the faces' kink" in ours[0].message
+    slope = lambda e: float(e.message.split("face slope ")[1].split()[0])
+    assert slope(ours[0]) == slope(theirs[0])
+    if position == 0.0:
+        from propagate.physics.collinear_tips import CollinearTips
+        assert ours[0].load == pytest.approx(0.004 * 2 / 7, rel=1e-15)
+        kink = CollinearTips(parse_scene(KINKED.format(cracks=LISTED, position=0.0))).state([(-1.0, 1.0)]).face_kinks
+        assert kink(ours[0].load, 1.0) == pytest.approx([ours[0].load / 0.02], rel=1e-12)

@@ -77,3 +77,49 @@ def test_the_budget_of_two_wedged_cracks_closes_through_their_coalescence():
     work = np.asarray(hist.steps["work"])
     residual = np.abs(np.asarray(hist.steps["budget_residual"]))
     assert np.all(residual <= np.asarray(hist.steps["budget_error"])) and residual.max() < 1e-8 * work.max()
+
+
+KINKED = """
+[material]
+E = 1.0
+nu = 0.25
+[surface]
+model = "constant"
+gamma0 = 0.01
+{cracks}
+[load]
+pattern = "wedge"
+position = {position}
+times = [0.0, 10.0]
+values = [0.0, 0.004]
+[criterion]
+kind = "energy"
+rho_Gc = 0.0
+gamma_s = 0.001
+[stop]
+max_half_length = 3.0
+large_strain = 0.05
+[numerics]
+tol = 1e-10
+[dynamics]
+mode = "dynamic"
+density = 1.0
+mobility = 10.0
+outputs = 11
+"""
+
+
+@pytest.mark.parametrize("position", [0.0, 0.4])
+def test_the_faces_kink_at_a_wedge_is_a_large_strain_at_the_instant_the_one_crack_driver_finds_it(position):
+    """In time, as in load levels (Q28): the first instant the faces' slope at a wedge force passes
+    ``stop.large_strain``, exact in time on the frozen configuration's linear load piece, the same to
+    1e-9 for one crack given as a ``[[crack]]`` entry and for the one-crack driver (its tip states
+    interpolated in ``a``); at the centre ``F / (2 gamma0) = 0.05`` at ``F = 0.001``, ``t = 2.5``."""
+    cracks = ("[[crack]]\ncentre = 0.0\na0 = 1.0\n[cracks]\ncoalescence_gap = 0.001", "[crack]\na0 = 1.0")
+    listed, single = (simulate(parse_scene(KINKED.format(cracks=c, position=position))) for c in cracks)
+    ours, theirs = ([e for e in h.events if e.kind == "large_strain"] for h in (listed, single))
+    assert len(ours) == len(theirs) == 1 and "at the wedge force at x = " in ours[0].message
+    assert "initiation" not in [e.kind for e in listed.events]          # frozen: the load alone moves
+    assert ours[0].time == pytest.approx(theirs[0].time, rel=1e-9)
+    if position == 0.0:
+        assert ours[0].time == pytest.approx(2.5, rel=1e-12)
