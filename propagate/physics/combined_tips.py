@@ -48,6 +48,10 @@ class CombinedTips:
         self.scene = scene
         #: each part's StaticTips, and (parts, levels) each part's factor at each load level
         self.parts, self.factors = unit_parts(scene, StaticTips)
+        #: every part's point forces: each part's one-sided slopes there are summed (a force kinks the sum)
+        kinks = tuple(sorted({b for p in self.parts for b in p.kink_positions}))
+        for p in self.parts:
+            p.kink_positions = kinks
         self.lead = scene.lead_part
         self.x = self.parts[0].x
         self._units: dict[float, list] = {}
@@ -106,8 +110,17 @@ class CombinedTips:
                       admissible=admissible, reason=reason, near_singular=any(t.near_singular for t, _ in states),
                       g1=u * u, g_error=g_err, f1=flux, f_error=g_err if flux else 0.0, work1=math.nan,
                       min_opening1=float(u2[i_min]), min_opening_x=float(self.x[i_min]),
-                      face_slope1=float(sum(abs(sj) * t.face_slope1 for sj, (t, _) in zip(s, states, strict=True))))
+                      face_slope1=self._kink(s, states))
         return ts, prof
+
+    @staticmethod
+    def _kink(s: np.ndarray, states: list) -> float:
+        """The faces' largest ``|u2,1|`` either side of the parts' point forces at the factors ``s``:
+        each part's one-sided slopes there (``face_sides1``, at every part's forces) summed with the
+        factors (docs/collinear_loads.md (Q28)); 0 without forces."""
+        sides = [np.asarray(ts.face_sides1, dtype=float).reshape(-1, 2) for ts, _ in states]
+        total = sum(sj * side for sj, side in zip(s, sides, strict=True))
+        return float(np.abs(total).max(initial=0.0))
 
     @staticmethod
     def _profiles(s: np.ndarray, states: list, slope: float) -> dict:

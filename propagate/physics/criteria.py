@@ -97,6 +97,10 @@ class TipState:
     #: the largest ``|u2,1|`` on the faces away from the tip at unit load: the kink of the faces at a
     #: wedge force of the constant model (``F / (2 gamma0)`` at the centre, (C3)); 0 where the tip's is the largest
     face_slope1: float = 0.0
+    #: ``(phi(x_f-), phi(x_f+))`` at unit load at each of the run's point-force positions on the faces
+    #: (:attr:`~propagate.physics.tipstates.StaticTips.kink_positions`), constant tension only: what a
+    #: load of parts sums with its factors (the kink of the sum is not the sum of the kinks)
+    face_sides1: tuple = ()
 
     def inadmissibility(self, sigma: float, E: float, shown: float | None = None) -> str:
         """Why the state is not physical *at the far-field load* ``sigma`` (dimensional), or ``""``:

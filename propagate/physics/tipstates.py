@@ -51,6 +51,12 @@ class StaticTips:
         #: derive the work of the load (``TipState.work1``) where it costs quadratures (LEFM under a
         #: pressure, (L14)): the dynamic driver's energy budget needs it, the quasi-static loop does not
         self.work = work
+        #: body positions ``b >= 0`` of the point forces (at ``+-b``) whose kinks the loops judge,
+        #: constant tension only: the scene's own wedge; a load of parts sets every part's
+        #: (:class:`~propagate.physics.combined_tips.CombinedTips`)
+        fl = scene.face_load
+        self.kink_positions = ((float(fl.position),) if scene.model == "constant" and fl is not None
+                               and fl.kind == "wedge" else ())
 
     def scaled(self, a: float) -> dict:
         sc = self.scene
@@ -175,12 +181,12 @@ class StaticTips:
                       mean1=mean, mean_error=mean_err,
                       volume1=sol.crack_volume, volume_error=est.get("crack_volume", 0.0),
                       work1=sol.crack_volume, work_error=est.get("crack_volume", 0.0),
-                      min_opening1=sol.min_opening, min_opening_x=self._min_opening_x(sol))
+                      min_opening1=sol.min_opening, min_opening_x=self._min_opening_x(sol),
+                      face_sides1=self._sides(sol, a) if sc.model == "constant" else ())
         _, x1, u2, _ = sol.faces(sc.profile_points)
         ahead = np.full(AHEAD_R.shape, np.nan) if body else sol.stress_ahead(1.0 + AHEAD_R)
         curv = sol.curvature(self.x) if sol.model != "lefm" else np.full(self.x.shape, np.nan)
         return ts, {"u2": u2, "u1": x1 - self.x, "ahead": ahead, "curv": curv}
-
 
     def under_face_load(self, a: float) -> tuple[TipState, dict]:
         """:meth:`state` for LEFM under a face load fixed in the body (``scene.face_load``, issue 26),
@@ -213,18 +219,35 @@ class StaticTips:
         return ts, profiles
 
 
-    @staticmethod
-    def _kink(sol, unit) -> float:
-        """The largest ``|phi|`` at the point forces of ``unit`` (both one-sided limits), or 0."""
-        rep, out = sol.representation, 0.0
-        for t, _ in unit.point_forces(1.0):
-            j = int(np.argmin(np.abs(rep.dist - (1.0 - t))))
-            e_left, e_right = max(j - 1, 0), min(j, rep.dist.size - 2)
-            limits = [rep.coef[:, e_right] @ ((-1.0) ** np.arange(rep.p + 1))]          # s = -1: x = t+
-            if j > 0:
-                limits.append(rep.coef[:, e_left].sum())                                  # s = +1: x = t-
-            out = max(out, *(abs(float(v)) for v in limits))
-        return out
+    def _sides(self, sol, a: float, unit=None) -> tuple:
+        """``(phi(t-), phi(t+))`` at ``t = b/a`` for each of :attr:`kink_positions` on the faces
+        (``b < a``), on the half crack's hp series: at a point force of ``unit`` the end values of the
+        two elements that meet at its node (the elements run from the centre, ``dist = 1``, to the
+        tip; ``phi`` is odd, so at the centre ``phi(0-) = -phi(0+)``); elsewhere ``phi`` is
+        continuous and taken there."""
+        forces = {t for t, _ in unit.point_forces(1.0)} if unit is not None else set()
+        rep, out = sol.representation, []
+        for b in self.kink_positions:
+            t = b / a
+            if t >= 1.0:
+                continue                                  # beyond the tip: on no face
+            if t in forces:
+                j = int(np.argmin(np.abs(rep.dist - (1.0 - t))))
+                right = float(rep.coef[:, min(j, rep.dist.size - 2)] @ ((-1.0) ** np.arange(rep.p + 1)))  # s = -1
+                left = float(rep.coef[:, j - 1].sum()) if j > 0 else -right                       # s = +1
+            else:
+                left = right = float(sol.slope(np.array(t)))
+            out.append((left, right))
+        return tuple(out)
+
+    def _kink(self, sol, a: float, unit) -> tuple[float, tuple]:
+        """``(face_slope1, face_sides1)``: the largest ``|phi|`` either side of ``unit``'s own point
+        forces (0 without), and :meth:`_sides`."""
+        sides = self._sides(sol, a, unit)
+        own = {t for t, _ in unit.point_forces(1.0)}
+        kinks = [max(abs(lo), abs(hi)) for b, (lo, hi) in zip(self.kink_positions, sides, strict=False)
+                 if b / a in own]
+        return max(kinks, default=0.0), sides
 
     def surface_under_face_load(self, a: float) -> tuple[TipState, dict]:
         """:meth:`state` for the constant-tension model under a face load fixed in the body, per unit
@@ -250,7 +273,7 @@ class StaticTips:
                       volume1=sol.crack_volume, volume_error=est.get("crack_volume", 0.0),
                       work1=sol.load_work, work_error=est.get("load_work", 0.0),
                       min_opening1=sol.min_opening, min_opening_x=self._min_opening_x(sol),
-                      face_slope1=self._kink(sol, unit))
+                      **dict(zip(("face_slope1", "face_sides1"), self._kink(sol, a, unit), strict=True)))
         centre = sum(force for t, force in unit.point_forces(1.0) if t == 0.0) * scale
         phi0 = -centre / (2.0 * gamma0)                                      # (C3)
         ax = np.abs(self.x)

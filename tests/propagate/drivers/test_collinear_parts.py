@@ -185,6 +185,44 @@ def test_one_crack_in_a_list_is_the_single_cracks_parts_loop(model):
     assert np.allclose(a["energy_release_rate"], b["energy_release_rate"], rtol=2 * rel, atol=1e-300)
 
 
+#: two wedges on faces of small tension: one held at +-0.4, one ramped at the centre
+KINKED_PARTS = SINGLE.replace("gamma0 = 0.05", "gamma0 = 0.01").replace("""pattern = "profile"
+x = [0.0, 1.2, 1.5, 4.0]
+p = [0.0, 0.0, -1.0, -1.0]
+hold = 0.05""", """pattern = "wedge"
+position = 0.4
+hold = 0.004""").replace("""pattern = "remote"
+start = 0.0
+stop = 0.1
+steps = 21""", """pattern = "wedge"
+position = 0.0
+start = 0.0
+stop = 0.01
+steps = 21""").replace("[stop]\n", "[stop]\nlarge_strain = 0.21\n")
+
+
+def test_the_kink_of_parts_is_the_sum_of_their_one_sided_slopes_for_one_crack_as_for_a_listed_one():
+    """(Q28) for one crack under parts: each part's one-sided slopes at every part's forces, summed
+    with the factors.  The single crack's loop (``face_sides1`` on the half crack's hp series) and one
+    crack as a ``[[crack]]`` entry (``slope_limits`` on the whole crack's meshes) agree to 1e-7 at every
+    level, and report ``large_strain`` at the same level: the first where the centre's kink ``F/(2
+    gamma0)`` (C3) passes 0.21, F = 0.0045.  (The single crack summed the parts' kink magnitudes
+    before: 0.227 at F = 0.0025, four levels early here, and blind to a part without forces, whose
+    slope at another part's force adds to the kink there.)"""
+    scene = parse_scene(KINKED_PARTS)
+    single, listed = simulate(scene), simulate(parse_scene(one_crack(KINKED_PARTS)))
+    ours, theirs = ([e for e in h.events if e.kind == "large_strain"] for h in (listed, single))
+    assert len(ours) == len(theirs) == 1 and ours[0].step == theirs[0].step
+    assert ours[0].load == theirs[0].load == pytest.approx(0.0045, rel=1e-12)
+    assert "at the wedge force at x = 0 " in ours[0].message
+    from propagate.physics.combined_tips import CombinedTips
+    tips, listed_tips = CombinedTips(scene), CombinedCollinearTips(parse_scene(one_crack(KINKED_PARTS)))
+    for k in (0, 4, 9, 20):
+        kink = listed_tips.state([(-1.0, 1.0)], k).face_kinks(float(scene.loads[k]), scene.E).max()
+        assert tips.state(1.0, k)[0].face_slope1 == pytest.approx(float(kink), rel=1e-7), k
+    assert tips.state(1.0, 9)[0].face_slope1 == pytest.approx(0.0045 / 0.02, rel=1e-9)
+
+
 def test_a_uniform_compressive_part_shifts_the_far_fields_critical_load_by_its_hold(tmp_path):
     """A pressure ``-P`` on every face held beside the ramped far field is the far field ``sigma - P``
     (their sum on the faces), so the lead factor's critical load is the far field's plus ``P``, tip by
