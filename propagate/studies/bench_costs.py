@@ -579,43 +579,50 @@ def _long_scenes():
     return (("quasi-static", quasi_static), ("dynamic", in_time))
 
 
-def history_write_scaling(rows: int = 20000) -> list[dict]:
+def history_write_scaling(rows: int = 20000, pairs: int = 3) -> list[dict]:
     """Issue 29, item 1: each long run of :func:`_long_scenes` to a history file, with
-    ``--flush-steps 8`` and with the defaults, against the same run in memory (one sitting); the
-    journal appends timed one by one (their mean in the first and the last quarter of the run) and
-    the folds into the HDF5 file counted and timed (propagate/files/journal.py)."""
+    ``--flush-steps 8`` and with the defaults, against the same run in memory: ``pairs`` alternating
+    pairs (in memory, then to a file; each pair's ratio, so that the host's drift cancels), their
+    median ratio and range; in the last file run the journal appends timed one by one (their mean
+    in the first and the last quarter) and the folds into the HDF5 file counted and timed
+    (propagate/files/journal.py).  Both paths are warmed first, so no timed run pays imports."""
     from propagate.drivers.run import simulate
     from propagate.files import journal, shadowfile
     out = []
+
+    def timed(log, func):
+        def wrapper(self, *args, **kw):
+            t0 = time.perf_counter()
+            result = func(self, *args, **kw)
+            log.append(time.perf_counter() - t0)
+            return result
+        return wrapper
     for mode, make in _long_scenes():
-        simulate(make(50))                                   # warm: both paths, so that the first
-        with tempfile.TemporaryDirectory() as tmp:           # timed file run pays no imports
+        simulate(make(50))
+        with tempfile.TemporaryDirectory() as tmp:
             simulate(make(50), out=os.path.join(tmp, "h.h5"))
         scene = make(rows)
-        t = time.perf_counter()
-        n = len(simulate(scene))
-        memory = time.perf_counter() - t
         for flush in (8, None):
             run = scene.replace({"output.flush_steps": flush}) if flush else scene
-            appends, folds = [], []
-            append, transaction = journal.Journal.append, shadowfile.ShadowedFile.transaction
-
-            def timed(log, func):
-                def wrapper(self, *args, **kw):
-                    t0 = time.perf_counter()
-                    result = func(self, *args, **kw)
-                    log.append(time.perf_counter() - t0)
-                    return result
-                return wrapper
-            with tempfile.TemporaryDirectory() as tmp, \
-                    mock.patch.object(journal.Journal, "append", timed(appends, append)), \
-                    mock.patch.object(shadowfile.ShadowedFile, "transaction", timed(folds, transaction)):
+            memory, wall, n = [], [], 0
+            for _ in range(pairs):
+                appends, folds = [], []
                 t = time.perf_counter()
-                simulate(run, out=os.path.join(tmp, "h.h5"))
-                wall = time.perf_counter() - t
+                n = len(simulate(scene))
+                memory.append(time.perf_counter() - t)
+                with tempfile.TemporaryDirectory() as tmp, \
+                        mock.patch.object(journal.Journal, "append", timed(appends, journal.Journal.append)), \
+                        mock.patch.object(shadowfile.ShadowedFile, "transaction",
+                                          timed(folds, shadowfile.ShadowedFile.transaction)):
+                    t = time.perf_counter()
+                    simulate(run, out=os.path.join(tmp, "h.h5"))
+                    wall.append(time.perf_counter() - t)
+            ratios = [w / m for w, m in zip(wall, memory, strict=True)]
             q = max(len(appends) // 4, 1)
-            out.append({"mode": mode, "rows": n, "flush_steps": flush or "default", "in_memory_s": memory,
-                        "with_file_s": wall, "ratio": wall / memory, "appends": len(appends),
+            out.append({"mode": mode, "rows": n, "flush_steps": flush or "default",
+                        "in_memory_s": statistics.median(memory), "with_file_s": statistics.median(wall),
+                        "ratio": statistics.median(ratios), "ratio_range": (min(ratios), max(ratios)),
+                        "pairs": pairs, "appends": len(appends),
                         "first_quarter_ms": 1e3 * statistics.fmean(appends[:q]),
                         "last_quarter_ms": 1e3 * statistics.fmean(appends[-q:]),
                         "folds": len(folds), "folds_s": sum(folds)})
@@ -802,8 +809,10 @@ def markdown(c: dict) -> str:
         lines.append(f"| dynamic run of {r['cracks']} LEFM crack(s) 20 apart, {r['outputs']} outputs: time / one crack's | "
                      f"{r['ratio']:.1f}x ({r['warm_s']:.2f} s; {r['over_n2']:.2f}x n^2) |")
     for r in c.get("write_scaling", []):
+        lo, hi = r.get("ratio_range", (r["ratio"], r["ratio"]))
         lines.append(f"| {r['mode']} run of {r['rows']} rows, flush_steps {r['flush_steps']}: time to a history file / "
-                     f"in memory (target 1.2x) | {r['ratio']:.2f}x ({r['with_file_s']:.2f} s / {r['in_memory_s']:.2f} s); "
+                     f"in memory (target 1.2x), median of {r.get('pairs', 1)} alternating pairs (range) | "
+                     f"{r['ratio']:.2f}x ({lo:.2f}-{hi:.2f}; {r['with_file_s']:.2f} s / {r['in_memory_s']:.2f} s); "
                      f"{r['appends']} journal appends of {r['first_quarter_ms']:.3f} ms in the first quarter, "
                      f"{r['last_quarter_ms']:.3f} ms in the last; {r['folds']} folds into the file, {r['folds_s']:.2f} s |")
     for r in c.get("read_probe", []):
