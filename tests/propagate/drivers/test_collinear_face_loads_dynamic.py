@@ -11,6 +11,7 @@ import pytest
 
 from propagate import simulate
 from propagate.scene import parse_scene
+from tests.propagate.drivers.test_collinear_face_loads import KINKED as QUASI_STATIC_KINKED
 
 SCENE = """
 name = "wedged_pair_in_time"
@@ -79,34 +80,9 @@ def test_the_budget_of_two_wedged_cracks_closes_through_their_coalescence():
     assert np.all(residual <= np.asarray(hist.steps["budget_error"])) and residual.max() < 1e-8 * work.max()
 
 
-KINKED = """
-[material]
-E = 1.0
-nu = 0.25
-[surface]
-model = "constant"
-gamma0 = 0.01
-{cracks}
-[load]
-pattern = "wedge"
-position = {position}
-times = [0.0, 10.0]
-values = [0.0, 0.004]
-[criterion]
-kind = "energy"
-rho_Gc = 0.0
-gamma_s = 0.001
-[stop]
-max_half_length = 3.0
-large_strain = 0.05
-[numerics]
-tol = 1e-10
-[dynamics]
-mode = "dynamic"
-density = 1.0
-mobility = 10.0
-outputs = 11
-"""
+#: the quasi-static loop's kinked wedge (test_collinear_face_loads.KINKED) ramped in time
+KINKED = QUASI_STATIC_KINKED.replace("start = 0.0\nstop = 0.004\nsteps = 8", "times = [0.0, 10.0]\nvalues = [0.0, 0.004]") \
+    + '[numerics]\ntol = 1e-10\n[dynamics]\nmode = "dynamic"\ndensity = 1.0\nmobility = 10.0\noutputs = 11\n'
 
 
 @pytest.mark.parametrize("position", [0.0, 0.4])

@@ -320,19 +320,6 @@ sys.exit(main(sys.argv[1:]))
 """
 
 
-@pytest.mark.slow
-def test_a_sweep_whose_workers_fail_to_start_says_so_and_writes_nothing(tmp_path):
-    (tmp_path / "s.toml").write_text(SMALL)
-    out = tmp_path / "s.h5"
-    p = subprocess.run([sys.executable, "-c", _BROKEN_WORKERS, "sweep", str(tmp_path / "s.toml"), "--out", str(out),
-                        "--workers", "1", "--quiet"], capture_output=True, text=True, check=False, timeout=300)
-    assert p.returncode == 2, p.stderr
-    lines = p.stderr.strip().splitlines()
-    assert len(lines) == 1 and "1 worker failed as it started" in lines[0] and "numba" in lines[0], p.stderr
-    assert "0 failed" not in p.stdout + p.stderr
-    assert sorted(os.listdir(tmp_path)) == ["s.toml"]
-
-
 _OTHER_SOURCES = """
 import os
 import sys
@@ -345,14 +332,19 @@ sys.exit(main(sys.argv[1:]))
 
 
 @pytest.mark.slow
-def test_a_sweep_whose_workers_run_other_sources_says_so_and_writes_nothing(tmp_path):
+@pytest.mark.parametrize("script, needles", [
+    (_BROKEN_WORKERS, ("1 worker failed as it started", "numba")),
+    (_OTHER_SOURCES, ("runs other sources", "nothing was evaluated")),
+], ids=["failing to start", "other sources"])
+def test_a_sweep_whose_workers_cannot_serve_it_says_so_in_one_line_and_writes_nothing(tmp_path, script, needles):
     (tmp_path / "s.toml").write_text(SMALL)
     out = tmp_path / "s.h5"
-    p = subprocess.run([sys.executable, "-c", _OTHER_SOURCES, "sweep", str(tmp_path / "s.toml"), "--out", str(out),
+    p = subprocess.run([sys.executable, "-c", script, "sweep", str(tmp_path / "s.toml"), "--out", str(out),
                         "--workers", "1", "--quiet"], capture_output=True, text=True, check=False, timeout=300)
     assert p.returncode == 2, p.stderr
     lines = p.stderr.strip().splitlines()
-    assert len(lines) == 1 and "runs other sources" in lines[0] and "nothing was evaluated" in lines[0], p.stderr
+    assert len(lines) == 1 and all(n in lines[0] for n in needles), p.stderr
+    assert "0 failed" not in p.stdout + p.stderr
     assert sorted(os.listdir(tmp_path)) == ["s.toml"]
 
 
