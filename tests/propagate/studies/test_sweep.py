@@ -463,19 +463,62 @@ def _stored(out):
         return 0
 
 
+#: a worker preload (``dask worker --preload FILE``): while the file ``hold`` exists, a worker evaluates
+#: at most ``limit`` points after the file was made (each new file counts afresh), 10 ms apart, and then
+#: waits for its removal before the next, so that a test knows a worker is busy with a task and the
+#: sweep is not done; the points' values are untouched.  (The client stores finished tasks as the next
+#: one finishes once flush_seconds have passed: warm points finishing within 50 ms would wait.)
+_HOLD_PRELOAD = """
+import os
+import time
+
+import propagate.studies.sweep as sweep
+
+HOLD, LIMIT = {hold!r}, {limit}
+# the worker may import a preload twice: the patch is made once, on the sweep's own function
+_solve = getattr(sweep.evaluate_solve, "unheld", sweep.evaluate_solve)
+_state = {{"key": None, "count": 0}}
+
+
+def held(payload, point):
+    try:
+        st = os.stat(HOLD)
+    except FileNotFoundError:
+        st = None
+    if st is not None:
+        key = (st.st_ino, st.st_mtime_ns)
+        if key != _state["key"]:
+            _state["key"], _state["count"] = key, 0
+        _state["count"] += 1
+        time.sleep(0.01)            # the first points' batches finish over more than flush_seconds
+        while _state["count"] > LIMIT and os.path.exists(HOLD):
+            time.sleep(0.01)
+    return _solve(payload, point)
+
+
+held.unheld = _solve
+sweep.evaluate_solve = held
+"""
+
+
 @pytest.mark.slow
 def test_a_cluster_started_by_hand_takes_late_workers_survives_a_killed_one_and_resumes(tmp_path):
     """Issue 29 item 6: a scheduler and workers started by hand, as on a cluster.  The sweep is
     started before any worker; one worker joins, a second joins mid-sweep, the first is killed
-    (its nanny too, as a lost host) while it holds tasks; the sweep ends with every point equal to
-    a local run's.  A second sweep's client is interrupted and resumed against the same cluster."""
-    big = SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.01, 1.0, 40] }").replace(
-        "{ linear = [0.5, 2.0, 3] }", "{ linear = [0.5, 2.0, 30] }").replace(
+    (its nanny too, as a lost host) while it holds a task; the sweep ends with every point equal to
+    a local run's.  A second sweep's client is interrupted and resumed against the same cluster.
+    The workers hold after 30 points while a ``hold`` file exists (:data:`_HOLD_PRELOAD`), so that
+    the kill and the interrupt come mid-sweep however fast or loaded the machine is."""
+    big = SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.01, 1.0, 20] }").replace(
+        "{ linear = [0.5, 2.0, 3] }", "{ linear = [0.5, 2.0, 15] }").replace(
         "batch = 4", "batch = 10\nflush_seconds = 0.05")
     (tmp_path / "big.toml").write_text(big)
     ref = tmp_path / "ref.h5"
     run_sweep(Sweep(big), str(ref), workers=1, progress=False)
     n = len(Sweep(big).points)
+    hold = tmp_path / "hold"
+    preload = tmp_path / "hold_preload.py"
+    preload.write_text(_HOLD_PRELOAD.format(hold=str(hold), limit=30))
     port = _free_port()
     address = f"tcp://127.0.0.1:{port}"
     dask = shutil.which("dask") or pytest.skip("dask command not installed")
@@ -486,46 +529,50 @@ def test_a_cluster_started_by_hand_takes_late_workers_survives_a_killed_one_and_
 
     def worker():
         procs.append(subprocess.Popen([dask, "worker", address, "--nworkers", "1", "--nthreads", "1",
-                                       "--no-dashboard"], **quiet))
+                                       "--no-dashboard", "--preload", str(preload)], **quiet))
         return procs[-1]
 
     def sweep(out, *flags):
         return subprocess.Popen([sys.executable, "-m", "propagate.cli", "sweep", str(tmp_path / "big.toml"),
-                                 "--out", str(out), "--scheduler", address, "--connect-timeout", "60",
+                                 "--out", str(out), "--scheduler", address, "--connect-timeout", "120",
                                  "--quiet", *flags], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                 text=True)
 
-    def wait_until(condition, what, seconds=120):
+    def wait_until(condition, what, seconds=180):
         deadline = time.time() + seconds
         while not condition():
             assert time.time() < deadline, what
             time.sleep(0.05)
 
     try:
+        hold.write_text("")
         out = tmp_path / "cluster.h5"
         client = sweep(out)                             # no worker yet: the sweep waits for one
         time.sleep(1.0)
         assert client.poll() is None and not out.exists()
         first = worker()
+        # a finished task is stored at the next one's end once flush_seconds have passed: some of the
+        # first 30 points are stored before the worker holds
         wait_until(lambda: _stored(out) > 0, "the first worker stored nothing")
         worker()                                        # joins mid-sweep
         wait_until(lambda: _workers_on(address) == 2, "the second worker did not join")
         wait_until(lambda: _warmed_on(address) == [True, True], "the late worker was not warmed")
-        at_kill = _stored(out)
-        os.killpg(first.pid, signal.SIGKILL)            # the host is lost: nanny and worker
+        os.killpg(first.pid, signal.SIGKILL)            # the host is lost, nanny and worker, mid-task
         first.wait(30)
+        hold.unlink()
         _, err = client.communicate(timeout=300)
         assert client.returncode == 0, err
-        assert 0 < at_kill < n                          # the kill came mid-sweep
         _same_file(ref, out)
 
+        hold.write_text("again")                        # a new file: the survivor holds after 30 more
         resumed = tmp_path / "resumed.h5"
         client = sweep(resumed)
         wait_until(lambda: _stored(resumed) > 0, "the second sweep stored nothing")
         client.send_signal(signal.SIGTERM)
         _, err = client.communicate(timeout=120)
         assert client.returncode == 130, err
-        assert 0 < _stored(resumed) < n
+        assert 0 < _stored(resumed) <= 30 < n
+        hold.unlink()
         client = sweep(resumed, "--resume")
         _, err = client.communicate(timeout=300)
         assert client.returncode == 0, err
