@@ -620,12 +620,19 @@ def _run_sweep(sweep, out, scheduler, workers, resume, force, progress, connect_
             pending, last = [], time.monotonic()
             try:
                 # (results gathered by the event loop as the tasks finish: no synchronous
-                # round trip into it per task)
-                for _, done in as_completed(futures, with_results=True):
-                    pending += done
-                    if bar is not None:
-                        bar.update(len(done))
-                    if time.monotonic() - last >= sweep.flush_seconds:
+                # round trip into it per task).  The finished ones are stored once flush_seconds
+                # have passed, whether or not another task finishes meanwhile: a point that waited
+                # for the next task's end (minutes, in a growth sweep) was lost to a kill
+                finished = as_completed(futures, with_results=True)
+                while not finished.is_empty():
+                    if finished.has_ready():
+                        _, done = next(finished)        # raises a task's error, as iteration did
+                        pending += done
+                        if bar is not None:
+                            bar.update(len(done))
+                    else:
+                        time.sleep(POLL_SECONDS)
+                    if pending and time.monotonic() - last >= sweep.flush_seconds:
                         batch, pending = pending, []   # a store that fails is not tried again
                         _store(file, sweep, batch)
                         last = time.monotonic()
@@ -661,6 +668,10 @@ def load_sweep(path: str, max_points: int = MAX_POINTS) -> Sweep:
         raise SweepError(str(exc)) from None
     return Sweep(text, source=path, base_dir=os.path.dirname(os.path.abspath(path)), max_points=max_points)
 
+
+#: how often the client looks for finished tasks while none is ready (seconds): the stores keep
+#: to flush_seconds within this
+POLL_SECONDS = 0.02
 
 #: what a sweep pays before its first point: the local cluster's start and each worker's imports
 #: (measured with propagate bench: 2-4 s here)

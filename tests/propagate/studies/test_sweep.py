@@ -464,10 +464,9 @@ def _stored(out):
 
 
 #: a worker preload (``dask worker --preload FILE``): while the file ``hold`` exists, a worker evaluates
-#: at most ``limit`` points after the file was made (each new file counts afresh), 10 ms apart, and then
-#: waits for its removal before the next, so that a test knows a worker is busy with a task and the
-#: sweep is not done; the points' values are untouched.  (The client stores finished tasks as the next
-#: one finishes once flush_seconds have passed: warm points finishing within 50 ms would wait.)
+#: at most ``limit`` points after the file was made (each new file counts afresh) and then waits for
+#: its removal before the next, so that a test knows a worker is busy with a task and the sweep is not
+#: done; the points' values are untouched
 _HOLD_PRELOAD = """
 import os
 import time
@@ -490,7 +489,6 @@ def held(payload, point):
         if key != _state["key"]:
             _state["key"], _state["count"] = key, 0
         _state["count"] += 1
-        time.sleep(0.01)            # the first points' batches finish over more than flush_seconds
         while _state["count"] > LIMIT and os.path.exists(HOLD):
             time.sleep(0.01)
     return _solve(payload, point)
@@ -551,9 +549,8 @@ def test_a_cluster_started_by_hand_takes_late_workers_survives_a_killed_one_and_
         time.sleep(1.0)
         assert client.poll() is None and not out.exists()
         first = worker()
-        # a finished task is stored at the next one's end once flush_seconds have passed: some of the
-        # first 30 points are stored before the worker holds
-        wait_until(lambda: _stored(out) > 0, "the first worker stored nothing")
+        # finished tasks are stored within flush_seconds although no other task finishes
+        wait_until(lambda: _stored(out) == 30, "the first worker's 30 points were not stored")
         worker()                                        # joins mid-sweep
         wait_until(lambda: _workers_on(address) == 2, "the second worker did not join")
         wait_until(lambda: _warmed_on(address) == [True, True], "the late worker was not warmed")
@@ -567,11 +564,11 @@ def test_a_cluster_started_by_hand_takes_late_workers_survives_a_killed_one_and_
         hold.write_text("again")                        # a new file: the survivor holds after 30 more
         resumed = tmp_path / "resumed.h5"
         client = sweep(resumed)
-        wait_until(lambda: _stored(resumed) > 0, "the second sweep stored nothing")
+        wait_until(lambda: _stored(resumed) == 30, "the survivor's 30 points were not stored")
         client.send_signal(signal.SIGTERM)
         _, err = client.communicate(timeout=120)
         assert client.returncode == 130, err
-        assert 0 < _stored(resumed) <= 30 < n
+        assert _stored(resumed) == 30 < n
         hold.unlink()
         client = sweep(resumed, "--resume")
         _, err = client.communicate(timeout=300)
