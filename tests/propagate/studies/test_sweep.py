@@ -499,6 +499,60 @@ sweep.evaluate_solve = held
 """
 
 
+class HandCluster:
+    """A ``dask scheduler`` and ``dask worker`` processes started by hand on this host, as on a
+    cluster, each worker with the hold preload (:data:`_HOLD_PRELOAD`) and any other; and the sweep
+    client as ``propagate sweep --scheduler``.  ``close`` stops them all."""
+
+    def __init__(self, tmp_path, sweep_text: str):
+        self.tmp = tmp_path
+        (tmp_path / "big.toml").write_text(sweep_text)
+        self.hold = tmp_path / "hold"
+        self.preload = tmp_path / "hold_preload.py"
+        self.preload.write_text(_HOLD_PRELOAD.format(hold=str(self.hold), limit=30))
+        self.dask = shutil.which("dask") or pytest.skip("dask command not installed")
+        port = _free_port()
+        self.address = f"tcp://127.0.0.1:{port}"
+        env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
+        self.quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL, "env": env, "start_new_session": True}
+        self.procs = [subprocess.Popen([self.dask, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                                        "--no-dashboard"], **self.quiet)]
+
+    def worker(self, *preloads):
+        flags = [f for p in (self.preload, *preloads) for f in ("--preload", str(p))]
+        self.procs.append(subprocess.Popen([self.dask, "worker", self.address, "--nworkers", "1", "--nthreads", "1",
+                                            "--no-dashboard", *flags], **self.quiet))
+        return self.procs[-1]
+
+    def sweep(self, out, *flags):
+        return subprocess.Popen([sys.executable, "-m", "propagate.cli", "sweep", str(self.tmp / "big.toml"),
+                                 "--out", str(out), "--scheduler", self.address, "--connect-timeout", "120",
+                                 "--quiet", *flags], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+    @staticmethod
+    def wait_until(condition, what, seconds=180):
+        deadline = time.time() + seconds
+        while not condition():
+            assert time.time() < deadline, what
+            time.sleep(0.05)
+
+    def close(self):
+        for proc in reversed(self.procs):
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGTERM)
+        for proc in self.procs:
+            try:
+                proc.wait(30)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait(30)
+
+
+#: 600 points, ten to a task, stored every 0.05 s
+HAND_SWEEP = SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.01, 1.0, 20] }").replace(
+    "{ linear = [0.5, 2.0, 3] }", "{ linear = [0.5, 2.0, 15] }").replace("batch = 4", "batch = 10\nflush_seconds = 0.05")
+
+
 @pytest.mark.slow
 def test_a_cluster_started_by_hand_takes_late_workers_survives_a_killed_one_and_resumes(tmp_path):
     """Issue 29 item 6: a scheduler and workers started by hand, as on a cluster.  The sweep is
@@ -506,54 +560,24 @@ def test_a_cluster_started_by_hand_takes_late_workers_survives_a_killed_one_and_
     (its nanny too, as a lost host) while it holds a task; the sweep ends with every point equal to
     a local run's.  A second sweep's client is interrupted and resumed against the same cluster.
     The workers hold after 30 points while a ``hold`` file exists (:data:`_HOLD_PRELOAD`), so that
-    the kill and the interrupt come mid-sweep however fast or loaded the machine is."""
-    big = SMALL.replace("{ log = [0.01, 1.0, 4] }", "{ log = [0.01, 1.0, 20] }").replace(
-        "{ linear = [0.5, 2.0, 3] }", "{ linear = [0.5, 2.0, 15] }").replace(
-        "batch = 4", "batch = 10\nflush_seconds = 0.05")
-    (tmp_path / "big.toml").write_text(big)
+    the kill and the interrupt come mid-sweep however fast or loaded the machine is; meanwhile the
+    30 finished points are stored (within flush_seconds, although no other task finishes)."""
     ref = tmp_path / "ref.h5"
-    run_sweep(Sweep(big), str(ref), workers=1, progress=False)
-    n = len(Sweep(big).points)
-    hold = tmp_path / "hold"
-    preload = tmp_path / "hold_preload.py"
-    preload.write_text(_HOLD_PRELOAD.format(hold=str(hold), limit=30))
-    port = _free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    dask = shutil.which("dask") or pytest.skip("dask command not installed")
-    env = {**os.environ, "DASK_DISTRIBUTED__WORKER__DAEMON": "False"}
-    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL, "env": env, "start_new_session": True}
-    procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
-                              **quiet)]
-
-    def worker():
-        procs.append(subprocess.Popen([dask, "worker", address, "--nworkers", "1", "--nthreads", "1",
-                                       "--no-dashboard", "--preload", str(preload)], **quiet))
-        return procs[-1]
-
-    def sweep(out, *flags):
-        return subprocess.Popen([sys.executable, "-m", "propagate.cli", "sweep", str(tmp_path / "big.toml"),
-                                 "--out", str(out), "--scheduler", address, "--connect-timeout", "120",
-                                 "--quiet", *flags], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                                text=True)
-
-    def wait_until(condition, what, seconds=180):
-        deadline = time.time() + seconds
-        while not condition():
-            assert time.time() < deadline, what
-            time.sleep(0.05)
-
+    run_sweep(Sweep(HAND_SWEEP), str(ref), workers=1, progress=False)
+    n = len(Sweep(HAND_SWEEP).points)
+    cluster = HandCluster(tmp_path, HAND_SWEEP)
+    wait_until, hold = cluster.wait_until, cluster.hold
     try:
         hold.write_text("")
         out = tmp_path / "cluster.h5"
-        client = sweep(out)                             # no worker yet: the sweep waits for one
+        client = cluster.sweep(out)                     # no worker yet: the sweep waits for one
         time.sleep(1.0)
         assert client.poll() is None and not out.exists()
-        first = worker()
-        # finished tasks are stored within flush_seconds although no other task finishes
+        first = cluster.worker()
         wait_until(lambda: _stored(out) == 30, "the first worker's 30 points were not stored")
-        worker()                                        # joins mid-sweep
-        wait_until(lambda: _workers_on(address) == 2, "the second worker did not join")
-        wait_until(lambda: _warmed_on(address) == [True, True], "the late worker was not warmed")
+        cluster.worker()                                # joins mid-sweep
+        wait_until(lambda: _workers_on(cluster.address) == 2, "the second worker did not join")
+        wait_until(lambda: _warmed_on(cluster.address) == [True, True], "the late worker was not warmed")
         os.killpg(first.pid, signal.SIGKILL)            # the host is lost, nanny and worker, mid-task
         first.wait(30)
         hold.unlink()
@@ -563,24 +587,51 @@ def test_a_cluster_started_by_hand_takes_late_workers_survives_a_killed_one_and_
 
         hold.write_text("again")                        # a new file: the survivor holds after 30 more
         resumed = tmp_path / "resumed.h5"
-        client = sweep(resumed)
+        client = cluster.sweep(resumed)
         wait_until(lambda: _stored(resumed) == 30, "the survivor's 30 points were not stored")
         client.send_signal(signal.SIGTERM)
         _, err = client.communicate(timeout=120)
         assert client.returncode == 130, err
         assert _stored(resumed) == 30 < n
         hold.unlink()
-        client = sweep(resumed, "--resume")
+        client = cluster.sweep(resumed, "--resume")
         _, err = client.communicate(timeout=300)
         assert client.returncode == 0, err
         _same_file(ref, resumed)
     finally:
-        for proc in reversed(procs):
-            if proc.poll() is None:
-                os.killpg(proc.pid, signal.SIGTERM)
-        for proc in procs:
-            try:
-                proc.wait(30)
-            except subprocess.TimeoutExpired:
-                os.killpg(proc.pid, signal.SIGKILL)
-                proc.wait(30)
+        cluster.close()
+
+
+@pytest.mark.slow
+def test_a_worker_of_other_sources_joining_mid_sweep_stops_it_in_one_line_and_a_resume_finishes_it(tmp_path):
+    """A worker whose sources differ (a preload changes its digest: :func:`code_digest`) joins after
+    the start check: its first task refuses, the sweep stops with exit 2 and one line naming the
+    cause and the resume, the finished points are kept; without it, ``--resume`` finishes the sweep
+    equal to a local run."""
+    ref = tmp_path / "ref.h5"
+    run_sweep(Sweep(HAND_SWEEP), str(ref), workers=1, progress=False)
+    other = tmp_path / "other_sources.py"
+    other.write_text("import propagate.studies.sweep as sweep\nsweep.code_digest = lambda: 'another checkout'\n")
+    cluster = HandCluster(tmp_path, HAND_SWEEP)
+    try:
+        cluster.hold.write_text("")
+        out = tmp_path / "cluster.h5"
+        client = cluster.sweep(out)
+        sound = cluster.worker()
+        cluster.wait_until(lambda: _stored(out) == 30, "the first worker's 30 points were not stored")
+        cluster.worker(other)                           # joins: takes the next task and refuses it
+        _, err = client.communicate(timeout=300)
+        lines = err.strip().splitlines()
+        assert client.returncode == 2 and len(lines) == 1, err
+        assert "runs other sources" in lines[0] and "another checkout" in lines[0] and "--resume" in lines[0]
+        assert 30 <= _stored(out) < len(Sweep(HAND_SWEEP).points)
+        os.killpg(cluster.procs[-1].pid, signal.SIGKILL)
+        cluster.procs[-1].wait(30)
+        cluster.hold.unlink()
+        client = cluster.sweep(out, "--resume")
+        _, err = client.communicate(timeout=300)
+        assert client.returncode == 0, err
+        _same_file(ref, out)
+        assert sound.poll() is None
+    finally:
+        cluster.close()
