@@ -60,8 +60,6 @@ def _write_failed_of(command: str, what: str, exc: BaseException, path: str, res
     _write_failed(f"propagate {command}: could not write {what}: {exc} ({first}, then {then})")
 
 
-
-
 def _quiet_unraisable() -> None:
     """HDF5 objects that h5py releases after a write found no room report it by printing
     "Exception ignored in ..." (the write itself has failed and is reported as one line): those

@@ -634,7 +634,8 @@ class HDF5Writer:
             self._journal.append(self.n, batch)
         except OSError as exc:
             self.failed = True
-            from .shadowfile import _reason, no_room
+            from .shadowfile import _reason
+            from .writefailure import no_room
             raise WriteError(f"writing {self._journal.path} failed ({_reason(exc)}); {self.path} and its journal "
                              "keep everything written before", full=no_room(exc)) from None
         self._journaled.append(batch)

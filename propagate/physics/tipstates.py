@@ -219,25 +219,22 @@ class StaticTips:
         return ts, profiles
 
 
+    def _on_faces(self, a: float) -> list[float]:
+        """:attr:`kink_positions` at half-length ``a`` in the scaled ``t = b/a``, those on the faces."""
+        return [b / a for b in self.kink_positions if b / a < 1.0]
+
     def _sides(self, sol, a: float, unit=None) -> tuple:
-        """``(phi(t-), phi(t+))`` at ``t = b/a`` for each of :attr:`kink_positions` on the faces
-        (``b < a``), on the half crack's hp series: at a point force of ``unit`` the end values of the
-        two elements that meet at its node (the elements run from the centre, ``dist = 1``, to the
-        tip; ``phi`` is odd, so at the centre ``phi(0-) = -phi(0+)``); elsewhere ``phi`` is
-        continuous and taken there."""
+        """``(phi(t-), phi(t+))`` at each of :meth:`_on_faces`: at a point force of ``unit`` the half
+        crack's hp series' one-sided values (:meth:`quasistatic.methods.hp.HpSeries.slope_sides`),
+        elsewhere ``phi`` is continuous and taken there (by any method)."""
         forces = {t for t, _ in unit.point_forces(1.0)} if unit is not None else set()
-        rep, out = sol.representation, []
-        for b in self.kink_positions:
-            t = b / a
-            if t >= 1.0:
-                continue                                  # beyond the tip: on no face
+        out = []
+        for t in self._on_faces(a):
             if t in forces:
-                j = int(np.argmin(np.abs(rep.dist - (1.0 - t))))
-                right = float(rep.coef[:, min(j, rep.dist.size - 2)] @ ((-1.0) ** np.arange(rep.p + 1)))  # s = -1
-                left = float(rep.coef[:, j - 1].sum()) if j > 0 else -right                       # s = +1
+                out.append(sol.representation.slope_sides(t))
             else:
-                left = right = float(sol.slope(np.array(t)))
-            out.append((left, right))
+                here = float(sol.slope(np.array(t)))
+                out.append((here, here))
         return tuple(out)
 
     def _kink(self, sol, a: float, unit) -> tuple[float, tuple]:
@@ -245,8 +242,7 @@ class StaticTips:
         forces (0 without), and :meth:`_sides`."""
         sides = self._sides(sol, a, unit)
         own = {t for t, _ in unit.point_forces(1.0)}
-        kinks = [max(abs(lo), abs(hi)) for b, (lo, hi) in zip(self.kink_positions, sides, strict=False)
-                 if b / a in own]
+        kinks = [max(abs(lo), abs(hi)) for t, (lo, hi) in zip(self._on_faces(a), sides, strict=True) if t in own]
         return max(kinks, default=0.0), sides
 
     def surface_under_face_load(self, a: float) -> tuple[TipState, dict]:

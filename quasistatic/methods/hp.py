@@ -46,6 +46,10 @@ from ..numerics.partscache import persistent
 #: enrichment the error of phi(1) falls like (q^L / eps)^(5/2) (about 1e-11 at q^L = 1e-3 eps,
 #: measured at gamma0 = 1e-2 and 1e-4; without it, only like 1.5e-3 q^L / eps), docs/hp.md
 RATIO = 0.15
+#: breakpoints of a face load closer than this (in x, on the scaled crack) to another node are
+#: merged with it (:mod:`quasistatic.methods.hpload`), so a point force may act up to this far
+#: from where it was asked
+MERGE = 1e-13
 DEPTH = 1e-3
 
 
@@ -345,6 +349,21 @@ class HpSeries:
         with np.errstate(divide="ignore", invalid="ignore"):
             f = np.where(s > 0.0, 0.5 * s * s * np.log(s / self.rho) - 0.25 * s * s, 0.0)
         return np.where(np.abs(x) <= 1.0, (-(tail[e] - partial) - self.c_tip * f).reshape(x.shape), 0.0)
+
+    def slope_sides(self, t: float) -> tuple[float, float]:
+        """``phi`` just left and just right of ``x = t`` (``0 <= t < 1``) on the half crack: at a node
+        of the mesh (a point force's, where ``phi`` jumps by ``-P / gamma0``, (C1); within ``2 MERGE``)
+        the end values of the two elements that meet there, which run from the centre (``dist = 1``)
+        to the tip; at the centre ``phi(0-) = -phi(0+)`` (``phi`` is odd).  Elsewhere ``phi(t)``
+        twice.  The tip enrichment, continuous, is the same on both sides."""
+        j = int(np.argmin(np.abs(self.dist - (1.0 - t))))
+        if abs(self.dist[j] - (1.0 - t)) > 2.0 * MERGE or j == self.dist.size - 1:
+            here = float(self.slope(np.array(t)))
+            return here, here
+        tip = float(self._tip_part(np.array([t]), 0)[0])
+        right = float(self.coef[:, j] @ (-1.0) ** np.arange(self.p + 1)) + tip          # s = -1: x = t+
+        left = float(self.coef[:, j - 1].sum()) + tip if j > 0 else -right                # s = +1: x = t-
+        return left, right
 
     @property
     def tip_slope(self) -> float:

@@ -38,6 +38,7 @@ from numpy.polynomial import legendre as leg
 from ..loads import FaceLoad
 from ..numerics.linalg import FactoredSystem, equilibrated, solve_equilibrated
 from .hp import (
+    MERGE,
     RATIO,
     HpSeries,
     TipMesh,
@@ -58,8 +59,6 @@ KINK_DEPTH = 1e-2
 #: in docs/loads_constant.md: the tip slope's error is unchanged, the unknowns fall by a third)
 SLOPE = 1
 LOWEST = 4
-#: breakpoints closer than this (in x) to another node are merged with it
-MERGE = 1e-13
 
 
 def _graded(centre: float, width: float, depth: float, direction: float) -> np.ndarray:

@@ -38,8 +38,8 @@ class TipEvents:
         self.sim.writer.event(Event(st.row, kind, float(a), float(self.sim.load(t)), message, float(t)))
 
     def strain_message(self, ts, sigma: float) -> str:
-        return (f"{self.sim.criterion.strain_named(ts, sigma)} exceeds stop.large_strain = {self.sim.scene.large_strain:g}: outside the "
-                "small-strain theory the static solution rests on")
+        return (f"{self.sim.criterion.strain_named(ts, sigma)} exceeds stop.large_strain = "
+                f"{self.sim.scene.large_strain:g}: outside the small-strain theory the static solution rests on")
 
     # ------------------------------------------------------------ arrested pieces
     def strain_while_arrested(self, st: DynState, ts, t0: float, t1: float) -> None:

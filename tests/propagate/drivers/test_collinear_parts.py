@@ -117,17 +117,18 @@ def test_each_tips_g_and_critical_factor_are_a_direct_solve_of_the_summed_load(t
 def test_the_faces_kinks_of_the_parts_are_one_solve_of_the_summed_load():
     """(Q28) for parts: the faces' slopes either side of every wedge force, each part's taken at all
     the parts' forces (the profile's and the far field's are continuous there) and summed with the
-    factors, are those of one solve of the summed line load (at tol 1e-10) to 1e-7, as the G of the
-    test above: the parts are solved at the scene's tol 1e-8 (measured: 5e-8)."""
+    factors, are those of one solve of the summed line load (at tol 1e-10).  Their difference follows
+    the parts' tol (measured: 5e-8 at the scene's 1e-8, 1.1e-9 at 1e-10), so the parts are solved at
+    1e-10 here and agree to 1e-8."""
     from quasistatic.collinear_solution import slope_limits
-    scene = parse_scene(TENSION)
+    scene = parse_scene(TENSION.replace("tol = 1e-8", "tol = 1e-10"))
     tips = CombinedCollinearTips(scene)
     k, lead = 30, 0.05
     assert tips.kink_points.size == 4 and all(p.kink_points is tips.kink_points for p in tips.parts)
     kinks = tips.state(ENDS, k).face_kinks(lead, scene.E)
     sol, _ = direct(scene, ENDS, summed(scene, k, lead))
     want = np.abs(slope_limits(sol.rep, tips.kink_points)).max(axis=1)
-    np.testing.assert_allclose(kinks, want, rtol=1e-7)
+    np.testing.assert_allclose(kinks, want, rtol=1e-8)
     assert np.all(kinks > 0.0)
 
 

@@ -188,3 +188,22 @@ def test_the_size_effect_table_of_the_docs_is_what_its_script_computes():
     assert row
     for quoted, number in zip(row.groups(), (0.0, 0.01, 0.05, 0.2), strict=True):
         assert f"{script.arrest_length(5.0, number):.4f}" == quoted
+
+
+@pytest.mark.parametrize("b", [0.0, 0.3])
+def test_the_series_slopes_either_side_of_a_force_jump_by_p_over_gamma0_and_are_one_value_elsewhere(b):
+    """``HpSeries.slope_sides``: across a wedge force ``P`` (per face) ``gamma0 [phi] = -P`` (C1), each
+    side the limit of ``phi`` there (one ulp away: the grading's smallest element is 1e-12); at the
+    centre ``phi(0-) = -phi(0+) = P / (2 gamma0)`` (C3); off the forces ``phi`` twice."""
+    sol = solve("constant", nu=NU, sigma=1.0, gamma0=GAMMA, load=Wedge(position=b), tol=1e-10)
+    rep = sol.representation
+    (_, p), = Wedge(position=b).point_forces(1.0)
+    left, right = rep.slope_sides(b)
+    assert GAMMA * (right - left) == pytest.approx(-p, rel=1e-12)
+    if b == 0.0:
+        assert left == pytest.approx(-right, rel=1e-15) and right == pytest.approx(-p / (2 * GAMMA), rel=1e-12)
+    else:
+        beside = [float(sol.slope(np.array(np.nextafter(b, d)))) for d in (-np.inf, np.inf)]
+        np.testing.assert_allclose([left, right], beside, rtol=1e-12)
+    here = float(sol.slope(np.array(0.55)))
+    assert rep.slope_sides(0.55) == (here, here)
