@@ -345,6 +345,15 @@ class StaticTips:
         return ts, profiles
 
 
+def _sides_of(states: list) -> np.ndarray:
+    """The states' ``face_sides1`` as rows ``(phi-, phi+, ...)``; no columns where they hold none,
+    or where their number differs along the path (a force leaving the faces: taken from the nearest node)."""
+    rows = [np.ravel(np.asarray(ts.face_sides1, dtype=float)) for ts in states]
+    if len({r.size for r in rows}) != 1:
+        return np.zeros((len(rows), 0))
+    return np.array(rows)
+
+
 def lobatto(n: int) -> np.ndarray:
     """Chebyshev-Lobatto points ``cos(pi j / (n - 1))``, ``j = 0..n-1`` (descending from 1)."""
     return np.cos(np.pi * np.arange(n) / (n - 1))
@@ -402,7 +411,9 @@ class TipStateInterpolant:
             self.values = np.array([[getattr(ts, k) for k in INTERPOLATED]])
             self._finite_values = np.isfinite(self.values[0])
             self.profiles = {k: v[None, :] for k, v in prof.items()}
+            self.sides = _sides_of([ts])
             self.errors = dict.fromkeys(INTERPOLATED, 0.0)
+            self.sides_error = 0.0
             self.converged = True
             self._finish()
             return
@@ -420,16 +431,19 @@ class TipStateInterpolant:
             err, scale = np.zeros(fin.size), np.zeros(fin.size)
             err[fin] = np.max(np.abs(exact[:, fin] - approx[:, fin]), axis=0)
             scale[fin] = np.max(np.abs(both[:, fin]), axis=0)
+            sides_err, sides_scale = self._sides_error(new, samples)
             if self.check_profiles:
                 self.profile_errors = self._profile_errors(new, samples)
             self._set(fine)
             noise = self._solver_errors(self._states_desc, scale)
-            ok = np.all(err <= np.maximum(self.tol * scale, 10.0 * noise))
+            ok = np.all(err <= np.maximum(self.tol * scale, 10.0 * noise)) and sides_err <= max(
+                self.tol * sides_scale, 10.0 * (self.static.scene.tol or 0.0) * sides_scale)
             if self.check_profiles:
                 floor = max(self.tol, 10.0 * (self.static.scene.tol or 0.0))
                 ok = ok and all(e <= floor for e in self.profile_errors.values())
             if ok or 2 * fine - 1 > max_points:
                 self.errors = {k: float(e) for k, e in zip(INTERPOLATED, err)}
+                self.sides_error = sides_err
                 self.converged = bool(ok)
                 break
             n = fine
@@ -450,6 +464,16 @@ class TipStateInterpolant:
             scale = float(np.max(np.abs(exact[fin]))) if fin.any() else 0.0
             out[k] = float(np.max(np.abs(exact[fin] - approx[fin])) / scale) if scale > 0 else 0.0
         return out
+
+    def _sides_error(self, new: np.ndarray, samples: list) -> tuple[float, float]:
+        """The largest interpolation error of the one-sided face slopes at the point forces
+        (``TipState.face_sides1``) at the points ``new`` against their fresh solves, and their
+        largest magnitude; ``(0, 0)`` without forces on the faces."""
+        exact = _sides_of([ts for ts, _ in samples])
+        if exact.shape[1] == 0 or exact.shape[1] != self.sides.shape[1]:
+            return 0.0, 0.0
+        approx = np.array([self._row(a) @ self.sides for a in new])
+        return float(np.max(np.abs(exact - approx))), float(max(np.abs(exact).max(), np.abs(self.sides).max()))
 
     def _solver_errors(self, states: list, scale: np.ndarray) -> np.ndarray:
         """Largest solver error estimate per field over ``states``; a field without its own
@@ -486,6 +510,7 @@ class TipStateInterpolant:
         samples = self._sample(a)
         self.values = np.array([[getattr(ts, k) for k in INTERPOLATED] for ts, _ in samples])
         self.profiles = {k: np.array([p[k] for _, p in samples]) for k in samples[0][1]}
+        self.sides = _sides_of([ts for ts, _ in samples])
         self._states_desc = [ts for ts, _ in samples]
         self._finite_values = np.all(np.isfinite(self.values), axis=0)
 
@@ -544,6 +569,8 @@ class TipStateInterpolant:
         for k, e in INTERPOLATED.items():
             if e:
                 upd[e] = self.error(k)
+        if self.sides.shape[1]:
+            upd["face_sides1"] = tuple(map(tuple, (self._row(a) @ self.sides).reshape(-1, 2).tolist()))
         return replace(near, a=float(a), **upd)
 
     def profile(self, a: float) -> dict:
