@@ -33,6 +33,7 @@ import re
 
 import numpy as np
 
+from .loading import LoadHistory
 from .schema import SCHEMA, SceneError, check_value
 
 #: the keys of a [[load.parts]] entry: those of [load] and the held factor
@@ -71,14 +72,14 @@ def named(message: str, index: int) -> str:
     return re.sub(r"\bload\.(?!parts\b)", f"load.parts[{index}].", message)
 
 
-def parts(entries: list, lead: int, v: dict, model: str, kind: str, dynamic: bool, levels: int, check_pattern,
-          quasi_static_loads) -> tuple:
-    """The checked parts as ``((FaceLoad, factors), ...)``, factors one per load level.
-    ``check_pattern(v, model, kind, dynamic)`` and ``quasi_static_loads(table)`` are the one-pattern
-    scene's checks (:mod:`propagate.scene.sections`), applied to each part with its keys named."""
-    if dynamic:
-        raise SceneError("load.parts: combinations run in the quasi-static loop so far; dynamics.mode = "
-                         "\"dynamic\" takes one load.pattern and its history in time")
+def parts(entries: list, lead: int, v: dict, model: str, kind: str, history, levels: int, check_pattern,
+          factors_of) -> tuple:
+    """The checked parts as ``((FaceLoad, factors), ...)``: in the quasi-static loop the factors one
+    per load level (an array), in a dynamic run each part's factor history in time (a
+    :class:`~propagate.scene.loading.LoadHistory` over the lead part's span, ``history``; None in the
+    quasi-static loop).  ``check_pattern(v, model, kind, dynamic)`` and ``factors_of(table)`` are the
+    one-pattern scene's checks (:mod:`propagate.scene.sections`), applied to each part with its keys named."""
+    dynamic = history is not None
     if model not in ("lefm", "constant", "steigmann-ogden"):
         raise SceneError(f"load.parts: combinations are solved for surface.model = \"lefm\", \"constant\" or "
                          "\"steigmann-ogden\" so far (their G is the square of one amplitude, docs/loads.md (L17)); "
@@ -101,12 +102,18 @@ def parts(entries: list, lead: int, v: dict, model: str, kind: str, dynamic: boo
                 for k in ("values", "start", "stop", "steps", "times", "rate", "duration"):
                     if table[k] is not None:
                         raise SceneError(f"load.{k}: a part holds its factor (load.hold) or has a history, not both")
-                factors = np.full(levels, held)
+                factors = (np.full(levels, held) if not dynamic else
+                           LoadHistory(history.times[[0, -1]].copy(), np.array([held, held])))
             else:
-                factors = quasi_static_loads(table)
-                if factors.size != levels:
+                factors = factors_of(table)
+                if not dynamic and factors.size != levels:
                     raise SceneError(f"load.values: {factors.size} levels, but the lead part load.parts[{lead}] "
                                      f"has {levels} (every part with a history has the run's levels)")
+                if dynamic and (factors.start, factors.end) != (history.start, history.end):
+                    key = "times" if table["times"] is not None else "duration"
+                    raise SceneError(f"load.{key}: the history spans [{factors.start:g}, {factors.end:g}], but "
+                                     f"the lead part load.parts[{lead}] spans [{history.start:g}, {history.end:g}] "
+                                     "(every part with a history spans the run's time)")
         except SceneError as exc:
             raise SceneError(named(str(exc), i)) from None
         out.append((pattern, factors))

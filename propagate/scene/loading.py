@@ -62,3 +62,64 @@ class LoadHistory:
             if s_hi >= level:
                 return float(lo + (level - s_lo) / (s_hi - s_lo) * (hi - lo))
         return None
+
+
+@dataclass(frozen=True, eq=False)
+class PartsHistory:
+    """The factor histories ``F_j(t)`` of a load made of parts (``[[load.parts]]`` in a dynamic run),
+    each a :class:`LoadHistory` over the same span; ``lead`` the part whose factor is the run's load.
+
+    Between the union of the parts' points every ``F_j`` is linear, so any fixed linear combination
+    ``w . F(t)`` is too, and the first time it reaches a level is exact (:meth:`first_reaching`)."""
+
+    parts: tuple
+    lead: int = 0
+
+    @property
+    def start(self) -> float:
+        return self.parts[self.lead].start
+
+    @property
+    def end(self) -> float:
+        return self.parts[self.lead].end
+
+    @property
+    def times(self) -> np.ndarray:
+        """Every part's points, merged."""
+        return np.unique(np.concatenate([p.times for p in self.parts]))
+
+    def __call__(self, t: float) -> np.ndarray:
+        """``F(t)``, one factor per part."""
+        return np.array([p(t) for p in self.parts])
+
+    def rate(self, t: float) -> np.ndarray:
+        """``dF/dt`` on the piece of the merged points holding ``t``."""
+        times = self.times
+        i = int(min(max(np.searchsorted(times, t, side="right") - 1, 0), times.size - 2))
+        lo, hi = float(times[i]), float(times[i + 1])
+        return (self(hi) - self(lo)) / (hi - lo)
+
+    def breakpoints(self, t0: float, t1: float) -> np.ndarray:
+        """``t0``, every part's points strictly inside ``(t0, t1)``, and ``t1``."""
+        times = self.times
+        return np.concatenate([[t0], times[(times > t0) & (times < t1)], [t1]])
+
+    def largest(self) -> float:
+        """The largest ``sum_j |F_j|`` over the points (a scale of the load)."""
+        return float(max(np.abs(self(t)).sum() for t in self.times))
+
+    def first_reaching(self, weights: np.ndarray, level: float, t0: float, t1: float) -> float | None:
+        """The first ``t`` in ``[t0, t1]`` where ``max_i weights_i . F(t) >= level`` (``weights`` of shape
+        ``(m, parts)``), exact on the linear pieces, or None."""
+        w = np.atleast_2d(np.asarray(weights, dtype=float))
+        if w.shape[0] == 0:
+            return None
+        for lo, hi in itertools.pairwise(self.breakpoints(t0, t1)):
+            c_lo, c_hi = w @ self(lo), w @ self(hi)
+            if np.any(c_lo >= level):
+                return float(lo)
+            up = c_hi >= level
+            if np.any(up):
+                frac = (level - c_lo[up]) / (c_hi[up] - c_lo[up])
+                return float(lo + float(np.min(frac)) * (hi - lo))
+        return None

@@ -195,6 +195,13 @@ def _both_nan(a, b) -> bool:
     return isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b)
 
 
+def _factor_list(factors) -> list:
+    """A part's factors as a comparable list: per level, or a history's times and values."""
+    if isinstance(factors, LoadHistory):
+        return [factors.times.tolist(), factors.values.tolist()]
+    return list(factors)
+
+
 def check_text(scene: Scene) -> None:
     """Refuse a scene whose fields are not those of its text (``dataclasses.replace`` changes the
     fields only; a history would store the old text and ``--resume`` continue with it)."""
@@ -204,7 +211,7 @@ def check_text(scene: Scene) -> None:
             continue
         a, b = getattr(scene, f.name), getattr(parsed, f.name)
         if f.name == "load_parts" and a is not None and b is not None:
-            a, b = [(p, list(f)) for p, f in a], [(p, list(f)) for p, f in b]
+            a, b = [(p, _factor_list(f)) for p, f in a], [(p, _factor_list(f)) for p, f in b]
         same = (np.array_equal(a, b) if isinstance(a, np.ndarray) else
                 (a.times.tolist(), a.values.tolist()) == (b.times.tolist(), b.values.tolist())
                 if isinstance(a, LoadHistory) else a == b or _both_nan(a, b))
@@ -279,14 +286,22 @@ def _assemble(text: str, raw: dict, v: dict, entries: list | None = None, parts:
             part = sections.face_load(vp, m, k, d, several=cracks is not None)
             layout.check_face_load(cracks, part)
             return part
-        combined = load_parts.parts(parts[0], parts[1], v, model, kind, dynamic, loads.size, part_pattern,
-                                    sections.quasi_static_loads)
+        if dynamic and cracks is not None:
+            raise SceneError("load.parts: a dynamic run of several cracks takes one load.pattern and its history "
+                             "in time so far (one crack runs [[load.parts]] in time)")
+        combined = load_parts.parts(parts[0], parts[1], v, model, kind, history, loads.size, part_pattern,
+                                    sections.dynamic_load if dynamic else sections.quasi_static_loads)
         if v["numerics"]["tip_states"] == "interpolated":
             raise SceneError("numerics.tip_states = \"interpolated\" is not available with load.parts; use \"direct\"")
-        notes.append(f"load.parts: {len(combined)} parts; the load levels and the critical load are those of the "
-                     f"lead part load.parts[{parts[1]}] ({combined[parts[1]][0].describe()}), the others at each "
-                     "level's factors (docs/loads.md (L17)"
-                     + (", per tip (Q27) of docs/collinear_loads.md)" if cracks is not None else ")"))
+        if dynamic:
+            notes.append(f"load.parts: {len(combined)} parts; the load column and the critical load are those of the "
+                         f"lead part load.parts[{parts[1]}] ({combined[parts[1]][0].describe()}), the others at each "
+                         "time's factors (docs/loads.md (L17), docs/dynamics.md (D15))")
+        else:
+            notes.append(f"load.parts: {len(combined)} parts; the load levels and the critical load are those of the "
+                         f"lead part load.parts[{parts[1]}] ({combined[parts[1]][0].describe()}), the others at each "
+                         "level's factors (docs/loads.md (L17)"
+                         + (", per tip (Q27) of docs/collinear_loads.md)" if cracks is not None else ")"))
     dynamics = sections.dynamics(v["dynamics"], model, kind) if dynamic else None
     if dynamic:
         sections.time_scales(v, history)

@@ -72,7 +72,7 @@ def _load_values(vals: list, where: str) -> np.ndarray:
     return np.array(vals, dtype=float)
 
 
-def _dynamic_load(load: dict) -> LoadHistory:
+def dynamic_load(load: dict) -> LoadHistory:
     for k in ("stop", "steps"):
         if load[k] is not None:
             raise SceneError(f"load.{k} is a key of the quasi-static ramp; dynamics.mode = \"dynamic\" "
@@ -128,7 +128,7 @@ def mode_and_loads(v: dict, raw: dict) -> tuple[bool, np.ndarray, LoadHistory | 
             if k in raw.get("stop", {}):
                 raise SceneError(f"stop.{k} is a key of the quasi-static loop (dynamic runs write "
                                  "dynamics.outputs rows and have no load levels)")
-        history = _dynamic_load(load)
+        history = dynamic_load(load)
         loads = history.values
     return dynamic, loads, history
 

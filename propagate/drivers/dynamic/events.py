@@ -35,24 +35,21 @@ class TipEvents:
 
     def emit(self, st: DynState, kind: str, t: float, a: float, message: str) -> None:
         """Record one event at time ``t`` and half-length ``a``."""
-        self.sim.writer.event(Event(st.row, kind, float(a), float(self.sim.load(t)), message, float(t)))
+        self.sim.writer.event(Event(st.row, kind, float(a), float(self.sim.drive.factor(t)), message, float(t)))
 
     def strain_message(self, ts, sigma: float) -> str:
         return (f"{self.sim.criterion.strain_named(ts, sigma)} exceeds stop.large_strain = "
                 f"{self.sim.scene.large_strain:g}: outside the small-strain theory the static solution rests on")
 
     # ------------------------------------------------------------ arrested pieces
-    def strain_while_arrested(self, st: DynState, ts, t0: float, t1: float) -> None:
+    def strain_while_arrested(self, st: DynState, t0: float, t1: float) -> None:
         """``large_strain`` on an arrested piece ``[t0, t1]``: where the load first reaches it."""
         sim = self.sim
-        crit, sc, load = sim.criterion, sim.scene, sim.load
         if not st.strained:
-            unit = crit.strain(ts, sc.E)
-            if unit > 0:
-                hit = load.first_reaching(sc.large_strain / unit * sc.E, t0, t1)
-                if hit is not None and load(hit) > 0:
-                    st.strained = True
-                    self.emit(st, "large_strain", hit, st.a, self.strain_message(ts, load(hit)))
+            hit = sim.drive.first_strain(st.a, t0, t1, sim.scene.large_strain)
+            if hit is not None:
+                st.strained = True
+                self.emit(st, "large_strain", hit, st.a, self.strain_message(*sim.drive.at(st.a, hit)))
 
     def growth_starts(self, st: DynState, start: float, sigma_c: float) -> None:
         """``initiation`` (the first time) or ``restart`` at ``start``, where the load reached the
@@ -68,12 +65,12 @@ class TipEvents:
     def detectors(self, st: DynState) -> Detectors:
         """The event functions ``g(t, y)`` for ``solve_ivp`` from the state ``st``."""
         sim = self.sim
-        sc, mo, crit, it, load = sim.scene, sim.motion, sim.criterion, sim.interp, sim.load
+        sc, mo, crit, at = sim.scene, sim.motion, sim.criterion, sim.drive.at
         events, kinds = [], []
 
         def arrest(t, y):
             if mo.massless:
-                return crit.driving_force(it.tip_state(y[0]), load(t)) - mo.resistance
+                return crit.driving_force(*at(y[0], t)) - mo.resistance
             return y[1]
         arrest.terminal, arrest.direction = True, -1.0
         events.append(arrest)
@@ -95,14 +92,14 @@ class TipEvents:
             kinds.append("barrier")
         if not st.fast:
             def fast(t, y):
-                v = mo.speed(crit.driving_force(it.tip_state(y[0]), load(t))) if mo.massless else y[1]
+                v = mo.speed(crit.driving_force(*at(y[0], t))) if mo.massless else y[1]
                 return v / sim.speeds.c_R - sim.dyn.speed_threshold
             fast.terminal, fast.direction = False, 1.0
             events.append(fast)
             kinds.append("fast_crack")
         if not st.strained:
             def strain(t, y):
-                return crit.strain(it.tip_state(y[0]), load(t)) - sc.large_strain
+                return crit.strain(*at(y[0], t)) - sc.large_strain
             strain.terminal, strain.direction = False, 1.0
             events.append(strain)
             kinds.append("large_strain")
@@ -111,23 +108,23 @@ class TipEvents:
     def record(self, st: DynState, watch: Detectors, t_events, y_events, end_t: float) -> None:
         """Record the events an integration found up to ``end_t``, in time order, and update ``st``."""
         sim = self.sim
-        sc, mo, crit, it, load = sim.scene, sim.motion, sim.criterion, sim.interp, sim.load
+        sc, mo, crit = sim.scene, sim.motion, sim.criterion
         hits = sorted((float(te[0]), i) for i, te in enumerate(t_events) if te.size)
         for te, i in hits:
             if te > end_t:
                 continue
             kind, ye = watch.kinds[i], y_events[i][0]
-            ts = it.tip_state(float(ye[0]))
+            ts, sigma = sim.drive.at(float(ye[0]), te)
             if kind == "fast_crack":
                 st.fast = True
-                v = mo.speed(crit.driving_force(ts, load(te))) if mo.massless else float(ye[1])
+                v = mo.speed(crit.driving_force(ts, sigma)) if mo.massless else float(ye[1])
                 why = ("Freund's 1 - v/c_R is an approximation of the exact g(v) (docs/dynamics.md (D10))"
                        if mo.freund else "the static bulk (no inertia) is a poor approximation from here")
                 self.emit(st, kind, te, ye[0], f"v / c_R = {v / sim.speeds.c_R:.4g} passed "
                           f"dynamics.speed_threshold = {sim.dyn.speed_threshold:g}: {why}")
             elif kind == "large_strain":
                 st.strained = True
-                self.emit(st, kind, te, ye[0], self.strain_message(ts, load(te)))
+                self.emit(st, kind, te, ye[0], self.strain_message(ts, sigma))
             elif kind == "barrier":
                 self.emit(st, watch.ahead[0][1], te, ye[0], watch.ahead[0][2])
                 if sc.on_inadmissible == "stop" or watch.ahead[0][1] == "singular_crossing":

@@ -11,7 +11,6 @@ is arrested the integrals are updated exactly and no integration runs.
 from __future__ import annotations
 
 import itertools
-import math
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -28,16 +27,13 @@ class Integrator:
         self.sim, self.events = sim, events
 
     def conjugate(self, ts, sigma: float) -> float:
-        """The load's conjugate displacement ``D`` at the load factor ``sigma`` (dimensional), with
-        ``W = sigma D`` the work of the load (docs/loads.md (L14)-(L15)): the crack volume ``Delta V``
-        under the far field (a length^2), the opening at the forces ``2 u2(b)`` under wedge forces."""
-        return sigma / self.sim.scene.E * ts.a * ts.a * ts.work1
+        """The drive's conjugate displacement (:meth:`~propagate.drivers.dynamic.drive.PatternDrive.conjugate`)."""
+        return self.sim.drive.conjugate(ts, sigma)
 
     def rhs(self, t: float, y: np.ndarray, rate: float) -> np.ndarray:
         sim = self.sim
-        it, crit, mo = sim.interp, sim.criterion, sim.motion
-        ts = it.tip_state(y[0])
-        sigma = sim.load(t)
+        crit, mo = sim.criterion, sim.motion
+        ts, sigma = sim.drive.at(y[0], t)
         f = crit.driving_force(ts, sigma)
         massless = mo.massless
         v = mo.speed(f, continued=True) if massless else max(y[1], 0.0)
@@ -63,7 +59,7 @@ class Integrator:
     def atol(self) -> np.ndarray:
         sim = self.sim
         sc, d = sim.scene, sim.dyn
-        smax = float(np.max(sim.load.values))
+        smax = sim.drive.scale()
         energy = 2.0 * sim.criterion.resistance * sc.a0 + smax * smax / sc.E * sc.a0 * sc.a0
         head = [d.atol] if sim.motion.massless else [d.atol, d.atol * sim.speeds.c_R / sc.a0]
         return np.array(head + [d.atol / sc.a0 * energy] * len(INTEGRALS))
@@ -71,20 +67,11 @@ class Integrator:
     def stuck(self, st: DynState, t0: float, t1: float) -> float:
         """Arrested on ``[t0, t1]`` (one linear load piece): update the integrals exactly and
         return the time growth starts (``t1`` if it does not)."""
-        sim = self.sim
-        it, crit, sc, load = sim.interp, sim.criterion, sim.scene, sim.load
-        ts = it.tip_state(st.a)
-        self.events.strain_while_arrested(st, ts, t0, t1)
-        sigma_c = crit.critical_load(ts)
-        start = None
-        hit = load.first_reaching(sigma_c, t0, t1) if math.isfinite(sigma_c) else None
-        if hit is not None and (hit > t0 or load.rate(t0) > 0 or not st.initiated):
-            # at an arrest the load equals the critical load and is falling or held: growth
-            # restarts only where the load rises through it (or at the start of the run)
-            start = hit
+        drive = self.sim.drive
+        self.events.strain_while_arrested(st, t0, t1)
+        start, sigma_c = drive.first_growth(st.a, t0, t1, st.initiated)
         end = t1 if start is None else start
-        s0, s1 = load(t0), load(end)
-        st.q += st.a * st.a * ts.work1 / sc.E * 0.5 * (s1 * s1 - s0 * s0)
+        st.q += drive.complementary(st.a, t0, end)
         st.t = end
         if start is not None:
             self.events.growth_starts(st, start, sigma_c)
@@ -96,7 +83,8 @@ class Integrator:
         sim = self.sim
         if t1 <= t0:
             return
-        rate = sim.load.rate(0.5 * (t0 + t1))
+        # the factor's rate in the complementary work's integrand (D ds/dt; none under load parts)
+        rate = 0.0 if sim.drive.parts else sim.load.rate(0.5 * (t0 + t1))
         watch = self.events.detectors(st)
         first = min(st.h, t1 - t0) if st.h > 0 else None
         sol = solve_ivp(lambda t, y: self.rhs(t, y, rate), (t0, t1), self.pack(st), method=sim.dyn.integrator,

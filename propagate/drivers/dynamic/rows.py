@@ -31,6 +31,8 @@ class Rows:
         self.sim, self.events, self.conjugate = sim, events, conjugate
         self.inaccurate = False          # an inaccurate event was recorded (once per run)
         self.start_judged = False        # the start was judged at the first output with a load
+        self.faces_judged = False        # load parts: an interpenetration of the summed faces was recorded
+        self.state = None                # the last row's tip state
 
     def budget(self, st: DynState, ts, sigma: float) -> dict:
         """The energy budget (D11)-(D13) at ``st`` and its error estimate."""
@@ -38,7 +40,8 @@ class Rows:
         sc, mo = sim.scene, sim.motion
         s = sigma / sc.E
         dv = self.conjugate(ts, sigma)
-        work = sigma * dv - st.q
+        # under load parts no work of the loads is derived (D15)
+        work = sigma * dv - st.q if not sim.drive.parts else math.nan
         stored = 0.5 * sigma * dv if sim.stores_energy else math.nan
         surface = 2.0 * mo.resistance * (st.a - sc.a0)
         kinetic = mo.tip_mass * st.v * st.v
@@ -47,47 +50,54 @@ class Rows:
         # the driving force's relative error (G's where the model stores energy; (5.25)'s otherwise,
         # where the compliance G is not the driving force, or not derived under a face load)
         rel_g = sim.criterion.relative_error(ts, sigma)
-        err = (10.0 * sim.dyn.rtol * (abs(work) + abs(supplied) + spent)
-               + abs(st.released) * rel_g + 1.5 * abs(sigma * s) * st.a * st.a * ts.work_error)
+        err = (10.0 * sim.dyn.rtol * ((0.0 if sim.drive.parts else abs(work)) + abs(supplied) + spent)
+               + abs(st.released) * rel_g + (0.0 if sim.drive.parts else
+                                             1.5 * abs(sigma * s) * st.a * st.a * ts.work_error))
         return {"work": work, "stored": stored, "surface_energy": surface, "kinetic_energy": kinetic,
                 "budget_residual": supplied - spent, "budget_error": err}
 
     def row(self, st: DynState) -> tuple[dict, dict]:
         """The output row at ``st`` and its profiles."""
         sim = self.sim
-        sc, crit, mo, it = sim.scene, sim.criterion, sim.motion, sim.interp
-        ts = it.tip_state(st.a)
-        sigma = sim.load(st.t)
-        s = sigma / sc.E
+        crit, mo, drive = sim.criterion, sim.motion, sim.drive
+        ts, sigma, prof, s = drive.row_state(st.a, st.t)
+        load = drive.factor(st.t)
         f = crit.driving_force(ts, sigma)
         if mo.massless:
             st.v = mo.speed(f) if st.moving else 0.0
         budget = self.budget(st, ts, sigma)
         total = 0.5 * st.dissipated          # per tip, the (5.10) dissipation: never decreases
         row = {
-            "step": st.row, "load_index": st.row, "load": sigma, "half_length": st.a, "advances": 0,
-            "tip_stress": crit.tip_stress(ts, sigma), "critical_load": crit.critical_load(ts),
+            "step": st.row, "load_index": st.row, "load": load, "half_length": st.a, "advances": 0,
+            "tip_stress": crit.tip_stress(ts, sigma), "critical_load": drive.critical(ts, st.t),
             "driving_force": f, "dissipation": total - st.total, "dissipation_total": total,
             "dissipation_body_total": 2.0 * total, "tip_energy_flux": crit.energy_flux(ts, sigma),
             "energy_release_rate": crit.release_rate(ts, sigma), "tip_strain": crit.tip_strain(ts, sigma),
-            "stress_intensity_ratio": crit.intensity_ratio(ts),
+            "stress_intensity_ratio": self.intensity_ratio(ts, load),
             "tip_curvature": s * ts.kappa1 / st.a, "grew": int(st.moving), "admissible": int(ts.admissible),
             "relative_error_estimate": crit.relative_error(ts, sigma), "condition_number": ts.condition_number,
             "resolution": ts.resolution, "ended": int(st.done),
             "time": st.t, "speed": st.v, "moving": int(st.moving), "complementary_work": st.q,
             "released": st.released, "radiated": st.radiated, "kinetic_surface": st.kinetic_surface,
-            "dissipated": st.dissipated, "next_step": st.h, "load_rate": sim.load.rate(st.t),
+            "dissipated": st.dissipated, "next_step": st.h, "load_rate": drive.load_rate(st.t),
             "speed_ratio": st.v / sim.speeds.c_R, "work": budget["work"], "stored": budget["stored"],
             "surface_energy": budget["surface_energy"], "kinetic_energy": budget["kinetic_energy"],
             "dissipation_rate": 2.0 * mo.dissipation(st.v), "budget_residual": budget["budget_residual"],
             "budget_error": budget["budget_error"],
         }
-        return row, self.profile(st, s)
+        self.state = ts
+        return row, self.profile(st, prof, s)
 
-    def profile(self, st: DynState, s: float) -> dict:
-        """The faces and the stress ahead at ``st``, at the scaled load ``s = sigma / E``."""
+    def intensity_ratio(self, ts, load: float) -> float:
+        """``K / (load sqrt(pi a))``; under load parts against the lead factor (NaN where it is 0)."""
+        if not self.sim.drive.parts:
+            return self.sim.criterion.intensity_ratio(ts)
+        return float(self.sim.scene.E * ts.k1 / (load * math.sqrt(math.pi))) if load else math.nan
+
+    def profile(self, st: DynState, prof: dict, s: float) -> dict:
+        """The faces and the stress ahead at ``st`` from the profiles ``prof`` at the factor ``s``
+        (``sigma / E`` times unit-load profiles, or summed profiles and 1)."""
         sim = self.sim
-        prof = sim.profile_at(st.a)
         a = st.a
         return {"opening": a * s * prof["u2"], "face_x1": a * (sim.x + s * prof["u1"]),
                 "stress_ahead": s * sim.scene.E * prof["ahead"],
@@ -99,16 +109,21 @@ class Rows:
         sim = self.sim
         sc = sim.scene
         problems = []
-        sigma = sim.load(st.t)
-        if not self.start_judged and sigma > 0.0:
+        drive = sim.drive
+        loaded = bool(np.any(drive.history(st.t) != 0.0)) if drive.parts else sim.load(st.t) > 0.0
+        if not self.start_judged and loaded:
             # the start is judged at the first output with a load (a zero load opens nothing)
             self.start_judged = True
             for a, kind, msg in sim.barriers:
                 if a <= sc.a0 and kind == "interpenetration":
-                    msg = sim.interp.tip_state(sc.a0).inadmissibility(sigma, sc.E) or msg
+                    msg = sim.interp.tip_state(sc.a0).inadmissibility(sim.load(st.t), sc.E) or msg
                 if a <= sc.a0:
                     problems.append((kind, msg))
-        if st.row == 0 and not sim.interp.converged:
+        if drive.parts and loaded and not self.state.admissible and not self.faces_judged:
+            # under load parts the faces are judged on the summed opening of each row (D15)
+            self.faces_judged = True
+            problems.append(("interpenetration", self.state.inadmissibility(sc.E, sc.E, shown=row["load"])))
+        if st.row == 0 and not all(it.converged for it in sim.interps):
             problems.append(("inaccurate", ("the tip-state interpolants did not reach "
                              f"dynamics.interpolation_tol = {sim.dyn.interpolation_tol:g}")))
         nan = not_a_number({"critical load": row["critical_load"], "driving force": row["driving_force"],

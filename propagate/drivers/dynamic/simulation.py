@@ -21,11 +21,14 @@ import logging
 import numpy as np
 
 from ...files.history import History, MemoryWriter
+from ...physics.combined_tips import share_kinks, unit_parts
 from ...physics.criteria import make_criterion
 from ...physics.kinetics import TipMotion
 from ...physics.tipstates import AHEAD_R, StaticTips, TipStateInterpolant
 from ...physics.waves import wave_speeds
+from ...scene.loading import PartsHistory
 from ..stepping import stepping
+from .drive import PartsDrive, PatternDrive
 from .events import TipEvents
 from .integration import Integrator
 from .rows import Rows
@@ -46,26 +49,40 @@ class DynamicSimulation:
         self.writer = writer if writer is not None else MemoryWriter()
         self.static = StaticTips(scene, work=True)
         self.x = self.static.x
+        #: ``[[load.parts]]``: each part's unit-load tips, solved and interpolated on their own
+        self.part_tips = None
+        if scene.load_parts is not None:
+            # each part without the work of its load, which no budget under parts reads (D15)
+            self.part_tips, histories = unit_parts(scene, StaticTips)
+            share_kinks(self.part_tips)
+            self.load = PartsHistory(tuple(histories), scene.lead_part)
+        else:
+            self.load = scene.load_history
         self.speeds = wave_speeds(scene.E, scene.nu, self.dyn.density)
         self.motion = TipMotion(resistance=self.criterion.resistance, tip_mass=self.dyn.tip_mass,
                                 surface_density=self.dyn.surface_density, mobility=self.dyn.mobility,
                                 c_R=self.speeds.c_R, freund=self.dyn.bulk_inertia == "freund")
-        self.load = scene.load_history
         self.times = np.linspace(self.load.start, self.load.end, self.dyn.outputs)
         # Clapeyron's stored = F D / 2 holds where the load factor is the only load: LEFM and constant
         # tension.  Steigmann-Ogden also stores energy, but the far field stretches its faces (a second
         # load, docs/steigmann_ogden.md (S10)), so under it the budget uses the released energy
         # int 2 G v dt; under a face load (no far field) Clapeyron holds (docs/loads_steigmann.md (O5))
+        # under load parts no conjugate displacement is derived (it needs the parts' cross works):
+        # the budget is the released energy's (docs/dynamics.md (D15))
         face = scene.face_load is not None and scene.face_load.kind != "remote"
-        self.stores_energy = scene.model in ("lefm", "constant") or (scene.model == "steigmann-ogden" and face)
+        self.stores_energy = self.part_tips is None and (
+            scene.model in ("lefm", "constant") or (scene.model == "steigmann-ogden" and face))
         self.stopped_by_admissibility = False
         self.interp: TipStateInterpolant | None = None
         # a breakpoint of a face load fixed in the body on the crack (a wedge force off the centre,
         # the end of a patch) moves along the scaled faces: profiles at fixed scaled points have a
         # moving kink and are solved at each output instead of interpolated (the tip states stay
         # smooth in a: the scene keeps every breakpoint off the tips' path)
-        fl = scene.face_load
-        self.direct_profiles = fl is not None and any(0.0 < e < scene.max_half_length for e in fl.body_breakpoints())
+        patterns = [p for p, _ in scene.load_parts] if scene.load_parts is not None else [scene.face_load]
+        self.direct_profiles = any(fl is not None and any(0.0 < e < scene.max_half_length for e in fl.body_breakpoints())
+                                   for fl in patterns)
+        self.drive: PatternDrive | PartsDrive | None = None
+        self.interps: list[TipStateInterpolant] = []
         self.events = TipEvents(self)
         self.integrator = Integrator(self, self.events)
         self.rows = Rows(self, self.events, self.integrator.conjugate)
@@ -87,8 +104,15 @@ class DynamicSimulation:
             # no integration passes it, so the interpolants end there (and so does the run)
             self.crossing = self.static.first_crossing(sc.a0, sc.max_half_length)
             a_end = self.crossing if self.crossing is not None else sc.max_half_length
-            self.interp = TipStateInterpolant(self.static, sc.a0, a_end, self.dyn.interpolation_tol)
-            self.barriers = [b for b in self.interp.barriers() if b[1] != "singular_crossing"]
+            tips = self.part_tips or [self.static]
+            self.interps = [TipStateInterpolant(t, sc.a0, a_end, self.dyn.interpolation_tol) for t in tips]
+            self.interp = self.interps[0]
+            # a part alone may interpenetrate where the sum does not: under parts the faces are judged
+            # on the summed opening at each row (Rows.admissibility)
+            self.barriers = sorted(b for it in self.interps for b in it.barriers() if b[1] != "singular_crossing"
+                                   and not (self.part_tips and b[1] == "interpenetration"))
+            self.drive = (PartsDrive(self, self.interps, self.load) if self.part_tips
+                          else PatternDrive(self, self.interp))
             if self.crossing is not None:
                 self.barriers.append((self.crossing, "singular_crossing",
                                       self.static.crossing_message(self.crossing)))
@@ -96,28 +120,41 @@ class DynamicSimulation:
                 log.info(note)
         return self.interp
 
-    def profile_at(self, a: float) -> dict:
+    def unit_profile(self, a: float) -> dict:
         """The unit-load profiles at ``a``: interpolated, or solved (:attr:`direct_profiles`)."""
         if self.direct_profiles:
             return self.static.state(a)[1]
         return self.build().profile(a)
 
+    def unit_profiles(self, a: float) -> list[dict]:
+        """Each part's unit-load profiles at ``a`` (:meth:`unit_profile` per part)."""
+        self.build()
+        if self.direct_profiles:
+            return [t.state(a)[1] for t in self.part_tips]
+        return [it.profile(a) for it in self.interps]
+
     def axes(self) -> dict:
         return {"x": self.x, "ahead_r": AHEAD_R}
 
     def notes(self) -> list[str]:
-        it, sp = self.build(), self.speeds
-        rel = {k: it.relative_error(k) for k in it.errors}
+        self.build()
+        sp = self.speeds
+        rel = {k: max(it.relative_error(k) for it in self.interps) for k in self.interp.errors}
         worst = max(rel, key=rel.get)
+        points, converged = sum(it.points for it in self.interps), all(it.converged for it in self.interps)
+        per = f" ({len(self.interps)} load parts)" if self.part_tips else ""
         u = self.scene.units
         speed = f"{u['length']}/{u['time']}" if u["length"] != "1" or u["time"] != "1" else "length/time"
         out = [(f"wave speeds: c_d = {sp.c_d:.6g}, c_s = {sp.c_s:.6g}, c_R = {sp.c_R:.6g} {speed} "
                 f"(c_R/c_s = {sp.rayleigh_ratio:.6f})"),
-               f"tip-state interpolants: {it.points} static solves on [{self.scene.a0:g}, "
+               f"tip-state interpolants: {points} static solves{per} on [{self.scene.a0:g}, "
                f"{self.scene.max_half_length:g}], largest relative error estimate {rel[worst]:.2e} "
-               f"({worst})" + ("" if it.converged else "; NOT converged to dynamics.interpolation_tol")]
+               f"({worst})" + ("" if converged else "; NOT converged to dynamics.interpolation_tol")]
+        if self.part_tips:
+            out.append("load.parts: the energy budget's supply is the released energy int 2 G v dt (no stored "
+                       "energy is derived for several loads, docs/dynamics.md (D15))")
         fl = self.scene.face_load
-        if fl is not None and self.scene.model == "lefm" and fl.point_forces(self.scene.a0):
+        if fl is not None and not self.part_tips and self.scene.model == "lefm" and fl.point_forces(self.scene.a0):
             out.append("work and stored of the point forces are regularised: their log-infinite opening less its "
                        "part independent of a, in units.length (docs/loads.md (L15)); work - stored is unaffected")
         return out
@@ -135,11 +172,13 @@ class DynamicSimulation:
         """The state after ``hist``'s last row, once that row is what this scene gives there."""
         from ...files.history import check_last_row
         if len(hist):
-            s, crit, mo = hist.steps, self.criterion, self.motion
-            ts = self.build().tip_state(float(s["half_length"][-1]))
+            s, mo = hist.steps, self.motion
+            self.build()
+            t = float(s["time"][-1])
+            ts, _ = self.drive.at(float(s["half_length"][-1]), t)
             v = float(s["speed"][-1])
             check_last_row(hist.path, {k: float(s[k][-1]) for k in ("critical_load", "speed_ratio", "dissipation_rate")},
-                           {"critical_load": crit.critical_load(ts), "speed_ratio": v / self.speeds.c_R,
+                           {"critical_load": self.drive.critical(ts, t), "speed_ratio": v / self.speeds.c_R,
                             "dissipation_rate": 2.0 * mo.dissipation(v)},
                            "a key of [material], [surface], [criterion], [numerics] or [dynamics]")
         return state_from_history(hist, self)
@@ -147,6 +186,7 @@ class DynamicSimulation:
     def resume_from(self, hist: History) -> None:
         self.stopped_by_admissibility = hist.stopped_by_admissibility
         self.rows.inaccurate = any(e.kind == "inaccurate" for e in hist.events)
+        self.rows.faces_judged = any(e.kind == "interpenetration" for e in hist.events)
         self.rows.start_judged = bool(np.any(hist.steps["load"] > 0))
 
     def finish(self, hist: History, st: DynState) -> None:
@@ -156,8 +196,9 @@ class DynamicSimulation:
 
     def initial_state(self) -> DynState:
         """At the first load time, as if loaded from zero at ``a0`` (so ``work = stored`` then)."""
-        s0 = self.load(self.load.start)
-        q0 = 0.5 * s0 * self.integrator.conjugate(self.build().tip_state(self.scene.a0), s0)
+        self.build()
+        ts, s0 = self.drive.at(self.scene.a0, self.load.start)
+        q0 = 0.5 * s0 * self.drive.conjugate(ts, s0)
         return DynState(row=0, t=self.load.start, a=self.scene.a0, q=q0)
 
     def run(self, state: DynState | None = None, progress: bool = False) -> DynState:

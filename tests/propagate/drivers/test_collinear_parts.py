@@ -295,7 +295,7 @@ BAD = [
     ("a dynamic pair", [("[stop]", '[dynamics]\nmode = "dynamic"\ndensity = 1.0\nmobility = 1.0\nkinetics = "linear"\n[stop]'),
                         ("da = 0.02\n", ""),
                         ("start = 0.0\nstop = 0.1\nsteps = 41", "times = [0.0, 1.0]\nvalues = [0.0, 0.1]")],
-     "load.parts: combinations run in the quasi-static loop"),
+     "load.parts: a dynamic run of several cracks"),
 ]
 
 

@@ -136,10 +136,10 @@ def test_a_run_with_parts_resumes_bit_for_bit(tmp_path):
 
 
 BAD = [
-    ("a dynamic run", [("[stop]", '[dynamics]\nmode = "dynamic"\ndensity = 1.0\nmobility = 1.0\nkinetics = "linear"\n[stop]'),
-                       ("da = 0.01\n", ""),
-                       ("start = 0.0\nstop = 0.1\nsteps = 21", "times = [0.0, 1.0]\nvalues = [0.0, 0.1]")],
-     "load.parts: combinations run in the quasi-static loop"),
+    ("a dynamic run over a part's breakpoint",
+     [("[stop]", '[dynamics]\nmode = "dynamic"\ndensity = 1.0\nmobility = 1.0\nkinetics = "linear"\n[stop]'),
+      ("da = 0.01\n", ""), ("start = 0.0\nstop = 0.1\nsteps = 21", "times = [0.0, 1.0]\nvalues = [0.0, 0.1]")],
+     "load.parts[0].x: a breakpoint at x = 1.2 lies between crack.a0"),
     ("a history in time", ("start = 0.0\nstop = 0.1\nsteps = 21", "times = [0.0, 1.0]\nvalues = [0.0, 0.1]"),
      "load.parts[1].times"),
     ("levels that differ", ("hold = 0.05", "values = [0.0, 0.05]"), "load.parts[1].values"),

@@ -1,0 +1,202 @@
+"""Loads made of parts in time (``[[load.parts]]`` with ``dynamics.mode = "dynamic"``, issue 26;
+docs/dynamics.md (D15)): a held residual stress and a ramped far field against an independent
+integration of LEFM's superposed closed form; parts that sum to one pattern against that pattern's
+run; the faces' kink of summed wedge parts; resume; refusals."""
+
+import math
+import shutil
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from propagate.drivers.run import simulate
+from propagate.scene import SceneError, parse_scene
+from quasistatic.loads import Profile
+
+from .refused import refused_in_one_line
+from .resumed import cut_resume_and_compare
+from .test_collinear_face_loads_dynamic import KINKED
+
+NU, GAMMA_S, HELD, MOBILITY = 0.25, 0.001, 0.2, 100.0
+#: the residual stress of the uncracked body, compressive and growing with |x| (no breakpoint on the path)
+RESIDUAL = Profile(x=(0.0, 5.0), p=(0.0, -1.0))
+#: the far field ramped from 0.04 to 0.06, then unloaded to 0.03
+TIMES, VALUES = (0.0, 1.0, 2.0), (0.04, 0.06, 0.03)
+
+PARTS = f"""
+name = "dynamic_parts"
+[material]
+E = 1.0
+nu = {NU}
+[crack]
+a0 = 1.0
+[[load.parts]]
+pattern = "profile"
+x = [0.0, 5.0]
+p = [0.0, -1.0]
+hold = {HELD}
+[[load.parts]]
+pattern = "remote"
+times = {list(TIMES)}
+values = {list(VALUES)}
+[criterion]
+kind = "griffith"
+gamma_s = {GAMMA_S}
+[dynamics]
+mode = "dynamic"
+density = 1.0
+kinetics = "linear"
+mobility = {MOBILITY}
+outputs = 41
+[stop]
+max_half_length = 3.0
+"""
+
+
+def _far_field(t: float) -> float:
+    return float(np.interp(t, TIMES, VALUES))
+
+
+def _release_rate(a: float, t: float) -> float:
+    """LEFM's ``G = (1 - nu^2) K^2 / E`` per tip with ``K = F sqrt(pi a) + HELD k1_res(a) sqrt(a)`` ((6.2), (L4), (L17))."""
+    k = _far_field(t) * math.sqrt(math.pi * a) + HELD * RESIDUAL.k1(a) * math.sqrt(a)
+    return (1.0 - NU * NU) * k * k
+
+
+def test_a_held_residual_and_a_ramped_far_field_grow_and_arrest_as_the_superposed_closed_form_integrates():
+    """Massless tip, linear kinetics: ``da/dt = M (G(a, t) - R)`` per tip while ``G > R`` (D7), with LEFM's
+    superposed ``G`` in closed form, integrated here by ``solve_ivp`` at rtol 1e-12 from the initiation
+    instant (the far field's ``F_c = (K_c - HELD k1_res sqrt(a0)) / sqrt(pi a0)`` on its linear piece).
+    The run's initiation and arrest instants and ``a(t)`` at every output agree to 1e-7; the arrest is
+    where ``G`` falls to ``R`` during the unloading; the budget's residual is within its estimate."""
+    hist = simulate(parse_scene(PARTS))
+    s = hist.steps
+    resistance = 2.0 * GAMMA_S
+    k_c = math.sqrt(resistance / (1.0 - NU * NU))
+    f_c = (k_c - HELD * RESIDUAL.k1(1.0)) / math.sqrt(math.pi)
+    t_init = TIMES[0] + (f_c - VALUES[0]) / (VALUES[1] - VALUES[0]) * (TIMES[1] - TIMES[0])
+    kinds = [e.kind for e in hist.events]
+    assert kinds == ["initiation", "arrest"], kinds
+    init, arrest = hist.events
+    assert init.time == pytest.approx(t_init, rel=1e-12) and init.load == pytest.approx(f_c, rel=1e-12)
+
+    def rhs(t, y):
+        return [MOBILITY * (_release_rate(y[0], t) - resistance)]
+
+    def falls_to_r(t, y):
+        return _release_rate(y[0], t) - resistance
+    falls_to_r.terminal, falls_to_r.direction = True, -1.0
+    ref = solve_ivp(rhs, (t_init, TIMES[-1]), [1.0], method="DOP853", rtol=1e-12, atol=1e-14, events=falls_to_r,
+                    dense_output=True, first_step=1e-6)
+    t_arrest = float(ref.t_events[0][0])
+    a_arrest = float(ref.y_events[0][0][0])
+    assert arrest.time == pytest.approx(t_arrest, rel=1e-7)
+    assert arrest.half_length == pytest.approx(a_arrest, rel=1e-8)
+    for t, a in zip(s["time"], s["half_length"], strict=True):
+        expected = 1.0 if t <= t_init else a_arrest if t >= t_arrest else float(ref.sol(t)[0])
+        assert a == pytest.approx(expected, rel=1e-7), t
+    # the row's G is the closed form's; the critical load the far field's at which G = R, the residual held
+    for t, a, g, crit in zip(s["time"], s["half_length"], s["energy_release_rate"], s["critical_load"], strict=True):
+        assert g == pytest.approx(_release_rate(a, t), rel=1e-9)
+        assert crit == pytest.approx((k_c - HELD * RESIDUAL.k1(a) * math.sqrt(a)) / math.sqrt(math.pi * a), rel=1e-9)
+    # the supply is the released energy (D15): no stored energy is derived for several loads
+    assert np.all(np.isnan(s["stored"])) and np.all(np.isnan(s["work"]))
+    residual = np.abs(np.asarray(s["budget_residual"]))
+    assert np.all(residual <= np.asarray(s["budget_error"]))
+
+
+def test_two_far_field_parts_summing_to_one_history_run_as_that_history_does():
+    """Linearity (L17): parts ``0.25 F(t)`` held-and-ramped and ``0.75 F(t)`` give the one-pattern run of
+    ``F(t)``: the same events, half-lengths, speeds and driving forces to 1e-9 (the one pattern's
+    budget is Clapeyron's, the parts' the released energy's: both close)."""
+    one = PARTS.split("[[load.parts]]")[0] + f"[load]\npattern = \"remote\"\ntimes = {list(TIMES)}\nvalues = {list(VALUES)}\n" \
+        + "[criterion]" + PARTS.split("[criterion]")[1]
+    split = one.replace(f'[load]\npattern = "remote"\ntimes = {list(TIMES)}\nvalues = {list(VALUES)}\n',
+                        f'[[load.parts]]\npattern = "remote"\ntimes = {list(TIMES)}\nvalues = {[0.25 * v for v in VALUES]}\n'
+                        f'[[load.parts]]\npattern = "remote"\ntimes = {list(TIMES)}\nvalues = {[0.75 * v for v in VALUES]}\n')
+    a, b = simulate(parse_scene(one)), simulate(parse_scene(split))
+    assert [e.kind for e in a.events] == [e.kind for e in b.events] and len(a.events) >= 1
+    for ea, eb in zip(a.events, b.events, strict=True):
+        assert eb.time == pytest.approx(ea.time, rel=1e-9) and eb.half_length == pytest.approx(ea.half_length, rel=1e-9)
+    for k in ("half_length", "speed", "driving_force", "dissipated"):
+        assert np.allclose(b.steps[k], a.steps[k], rtol=1e-9, atol=1e-15), k
+    # the lead part carries a quarter of the load
+    assert np.allclose(b.steps["load"], 0.25 * np.asarray(a.steps["load"]), rtol=1e-15)
+    for h in (a, b):
+        residual = np.abs(np.asarray(h.steps["budget_residual"]))
+        assert np.all(residual <= np.asarray(h.steps["budget_error"]))
+
+
+@pytest.mark.parametrize("position", [0.0, 0.4])
+def test_the_kink_of_two_wedge_parts_at_one_force_is_the_large_strain_of_their_sum(position):
+    """Constant tension (Q28): two wedge parts at the same position, ``F/4`` and ``3F/4`` of one ramp,
+    kink the faces as the one wedge does; the ``large_strain`` instant on the frozen configuration is
+    exact in time, the same to 1e-9, and at the centre ``F / (2 gamma0) = 0.05`` at ``F = 0.001``, ``t = 2.5``."""
+    single = KINKED.format(cracks="[crack]\na0 = 1.0", position=position)
+    ramp = "times = [0.0, 10.0]\nvalues = [0.0, 0.004]"
+    assert ramp in single
+    parts = single.replace(f'[load]\npattern = "wedge"\nposition = {position}\n{ramp}',
+                           f'[[load.parts]]\npattern = "wedge"\nposition = {position}\ntimes = [0.0, 10.0]\nvalues = [0.0, 0.001]\n'
+                           f'[[load.parts]]\npattern = "wedge"\nposition = {position}\ntimes = [0.0, 10.0]\nvalues = [0.0, 0.003]')
+    assert parts != single
+    ours, theirs = ([e for e in simulate(parse_scene(t)).events if e.kind == "large_strain"] for t in (parts, single))
+    assert len(ours) == len(theirs) == 1
+    assert ours[0].time == pytest.approx(theirs[0].time, rel=1e-9)
+    if position == 0.0:
+        assert ours[0].time == pytest.approx(2.5, rel=1e-12)
+
+
+def test_a_dynamic_run_with_parts_resumes_bit_for_bit(tmp_path):
+    path = tmp_path / "full.h5"
+    full = simulate(parse_scene(PARTS), out=str(path))
+    part = tmp_path / "part.h5"
+    shutil.copy(path, part)
+    cut_resume_and_compare(part, full, keep=len(full) // 2, profiles=("opening", "stress_ahead"))
+
+
+def test_a_residual_that_closes_the_faces_alone_is_an_interpenetration_at_the_first_row():
+    """The faces are judged on the summed opening at each row: a residual compressive on the initial
+    crack with no far field yet closes them (the event names the lead factor, 0)."""
+    text = PARTS.replace(f"values = {list(VALUES)}", "values = [0.0, 0.06, 0.03]")
+    hist = simulate(parse_scene(text))
+    first = hist.events[0]
+    assert first.kind == "interpenetration" and first.time == 0.0 and "faces interpenetrate at load 0" in first.message
+    assert hist.stopped_by_admissibility
+
+
+BAD = [
+    ("a quasi-static ramp in time", ("hold = 0.2", "start = 0.0\nstop = 0.1\nsteps = 3"), "load.parts[0].stop"),
+    ("a history of another span", ("hold = 0.2", "times = [0.0, 1.0]\nvalues = [0.2, 0.2]"),
+     "load.parts[1].times: the history spans [0, 2], but the lead part load.parts[0] spans [0, 1]"),
+    ("several cracks", ("[crack]\na0 = 1.0", "[[crack]]\ncentre = 0.0\na0 = 1.0\n[[crack]]\ncentre = 4.0\na0 = 1.0"),
+     "load.parts: a dynamic run of several cracks"),
+]
+
+
+@pytest.mark.parametrize("name,edit,needle", BAD, ids=[b[0] for b in BAD])
+def test_bad_dynamic_parts_exit_2_in_one_line_naming_the_key(tmp_path, name, edit, needle):
+    old, new = edit
+    assert old in PARTS
+    text = PARTS.replace(old, new, 1)
+    with pytest.raises(SceneError, match=needle.replace("[", r"\[").replace("]", r"\]")):
+        parse_scene(text)
+    refused_in_one_line(tmp_path, text, needle)
+
+
+def test_the_interpolated_one_sided_slopes_at_the_forces_equal_fresh_solves_within_their_estimate():
+    """What the parts' kink sums (``TipState.face_sides1``, at every part's forces) is interpolated in
+    ``a`` with the tip states, and checked in their convergence loop: at lengths between the nodes it
+    equals a fresh solve within the measured interpolation error and the solves' floor (10 tol, as
+    the loop's acceptance)."""
+    from propagate.physics.tipstates import StaticTips, TipStateInterpolant
+    sc = parse_scene(KINKED.format(cracks="[crack]\na0 = 1.0", position=0.4))
+    static = StaticTips(sc)
+    static.kink_positions = (0.1, 0.4)          # as two wedge parts share them (CombinedTips)
+    it = TipStateInterpolant(static, sc.a0, 2.0, 1e-9)
+    assert it.converged and it.sides.shape[1] == 4
+    scale = float(np.abs(it.sides).max())
+    for a in np.random.default_rng(3).uniform(sc.a0, 2.0, 4):
+        exact = np.ravel(static.state(float(a))[0].face_sides1)
+        got = np.ravel(it.tip_state(float(a)).face_sides1)
+        assert np.max(np.abs(got - exact)) <= it.sides_error + 10.0 * sc.tol * scale, a
