@@ -138,6 +138,19 @@ def test_the_load_parts_example_initiates_and_arrests_where_the_guide_says():
     _initiates_and_arrests_as_quoted("residual_remote", m.group(1), m.group(2))
 
 
+def test_the_load_parts_example_in_time_starts_and_arrests_where_the_guide_says():
+    # docs/guide/loads.md: runs/residual_dynamic.toml's initiation and arrest, each to the digits quoted
+    from propagate.drivers.run import simulate
+    from propagate.scene import load_scene
+    m = re.search(r"starts at `t = ([\d.]+)` \(far field `([\d.]+)`\),.*?arrests during the unloading at "
+                  r"`a = ([\d.]+)`, `t = ([\d.]+)`, where\nthe far field `([\d.]+)`", GUIDE["loads"], re.DOTALL)
+    assert m
+    hist = simulate(load_scene(str(ROOT / "runs" / "residual_dynamic.toml")))
+    init, arrest = hist.first_event("initiation"), hist.first_event("arrest")
+    got = (init.time, init.load, arrest.half_length, arrest.time, arrest.load)
+    assert [_fmt_like(q, v) for q, v in zip(m.groups(), got, strict=True)] == list(m.groups())
+
+
 def _initiates_and_arrests_as_quoted(scene: str, load: str, lengths: str) -> None:
     """``runs/<scene>.toml`` initiates at the quoted ``load`` and arrests at the quoted ``lengths``
     (a comma-separated list), each to the digits quoted."""
