@@ -8,6 +8,10 @@ root of ``g(v) G - R - v/M - rho_s v^2 = 0``; with a tip mass ``m`` (``dynamics.
 state, ``m dv_i/dt = g(v_i) G_i - R - v_i/M - rho_s v_i^2``.  Beside the tip positions (and speeds) the
 integrator carries the energy integrals of docs/dynamics.md, summed over the tips.
 
+Under ``[[load.parts]]`` each part has its own factor history and ``G_i`` is the square of the parts'
+summed amplitude at the instant's factors (Q29); the drive (:mod:`propagate.drivers.collinear_drive`)
+answers every question that depends on the load.
+
 Between two output times ``solve_ivp`` integrates each linear piece of the load history.  The
 configuration is solved with ``numerics.tol`` at the interval's start (its estimate is the row's),
 and at that resolution, one solve per evaluation, inside the interval.  While no tip moves the
@@ -38,6 +42,7 @@ kinetic energy of the two tips that meet, which the impact takes.
 from __future__ import annotations
 
 import itertools
+import math
 from collections import OrderedDict
 from dataclasses import dataclass, field
 
@@ -45,11 +50,12 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..files.history import Event, History, MemoryWriter
-from ..physics.collinear_tips import CollinearTips, cracks_of, ligaments
+from ..physics.collinear_tips import cracks_of, ligaments
 from ..physics.criteria import make_criterion
 from ..physics.kinetics import TipMotion
 from ..physics.tipstates import reference_grid
 from ..physics.waves import wave_speeds
+from .collinear_drive import make_drive
 from .collinear_rows import largest_half, problems, profiles, slot_columns, strain_message
 from .stepping import stepping
 
@@ -99,14 +105,16 @@ class CollinearDynamicSimulation:
         self.scene, self.dyn = scene, scene.dynamics
         self.writer = writer if writer is not None else MemoryWriter()
         self.layout = lay = scene.layout
-        self.tips = CollinearTips(scene)
+        #: what drives the tips: one pattern, or the load's parts (:mod:`~propagate.drivers.collinear_drive`)
+        self.drive = make_drive(scene)
+        self.tips = self.drive.tips
         self.resistance = make_criterion(scene).resistance
         self.speeds_of = wave_speeds(scene.E, scene.nu, self.dyn.density)
         self.motion = TipMotion(resistance=self.resistance, tip_mass=self.dyn.tip_mass,
                                 surface_density=self.dyn.surface_density, mobility=self.dyn.mobility,
                                 c_R=self.speeds_of.c_R, freund=self.dyn.bulk_inertia == "freund")
         self.massive = not self.motion.massless
-        self.load = scene.load_history
+        self.load = self.drive.load
         self.times = np.linspace(self.load.start, self.load.end, self.dyn.outputs)
         self.x0 = np.array([c + side * a for c, a in zip(lay.centres, lay.a0s, strict=True) for side in (-1.0, 1.0)])
         self.outward = np.tile([-1.0, 1.0], lay.count)
@@ -123,9 +131,10 @@ class CollinearDynamicSimulation:
         st = TipsState(row=0, t=self.load.start, pos=self.x0.copy(), travel=np.zeros(2 * n),
                        cracks=tuple((2 * k, 2 * k + 1) for k in range(n)), going=np.zeros(2 * n, dtype=bool),
                        speed=np.zeros(2 * n))
-        s0 = self.load(st.t)
-        state = self.tips.state(self.ends(st))
-        st.q = 0.5 * (s0 / self.scene.E) * s0 * float(state.conjugate1.sum())     # as if loaded from zero
+        if not self.drive.parts:
+            s0 = self.load(st.t)
+            state = self.tips.state(self.ends(st))
+            st.q = 0.5 * (s0 / self.scene.E) * s0 * float(state.conjugate1.sum())     # as if loaded from zero
         return st
 
     def ends(self, st: TipsState, pos=None) -> list[tuple[float, float]]:
@@ -139,29 +148,26 @@ class CollinearDynamicSimulation:
         """:meth:`~propagate.physics.collinear_tips.CollinearTips.rates` at the positions ``pos``, kept."""
         key = (tuple(self.ends(st, pos)), resolution)
         if key not in self._kept:
-            self._kept[key] = self.tips.rates(list(key[0]), resolution)
+            self._kept[key] = self.drive.rates(list(key[0]), resolution)
             if len(self._kept) > RATES_KEPT:
                 self._kept.popitem(last=False)
         return self._kept[key]
 
-    def _forces(self, st: TipsState, pos, sigma: float, resolution: int | None):
-        """``(G per tip, D)`` at the positions ``pos`` (slots), load ``sigma``: ``D`` the load's work
-        conjugate, the cracks' volume under the far field (``W = sigma D``)."""
+    def _forces(self, st: TipsState, pos, t: float, resolution: int | None):
+        """``(G per tip, D)`` at the positions ``pos`` (slots) at time ``t``: ``D`` the load's work
+        conjugate, the cracks' volume under the far field (``W = sigma D``); 0 under load parts."""
         if resolution is None:
             state = self.tips.state(self.ends(st, pos))
-            g1, vol1 = state.g1, state.conjugate1
-        else:
-            g1, vol1, _ = self._rates(st, pos, resolution)
-        s = sigma / self.scene.E
-        return s * s * g1 * self.scene.E * self.tips.length, s * float(vol1.sum())
+            s = self.load(t) / self.scene.E
+            return s * s * state.g1 * self.scene.E * self.tips.length, s * float(state.conjugate1.sum())
+        return self.drive.forces(self._rates(st, pos, resolution), t)
 
     # ------------------------------------------------------------ integration
     def rhs(self, t: float, y: np.ndarray, st: TipsState, rate: float) -> np.ndarray:
         slots = self._slots(st)
         pos = st.pos.copy()
         pos[slots] = y[:len(slots)]
-        sigma = self.load(t)
-        g, volume = self._forces(st, pos, sigma, self._resolution)
+        g, volume = self._forces(st, pos, t, self._resolution)
         mo, n = self.motion, len(slots)
         going = st.going[slots]
         if self.massive:
@@ -213,7 +219,7 @@ class CollinearDynamicSimulation:
                 def tip(t, y, *_, i=index[slot]):
                     pos = st.pos.copy()
                     pos[slots] = y[:len(slots)]
-                    return self._forces(st, pos, self.load(t), self._resolution)[0][i] - self.resistance
+                    return self._forces(st, pos, t, self._resolution)[0][i] - self.resistance
             tip.terminal, tip.direction, tip.pair, tip.slot = True, (-1.0 if st.going[slot] else 1.0), None, slot
             tip.kind = "tip"
             out.append(tip)
@@ -235,8 +241,7 @@ class CollinearDynamicSimulation:
             def strain(t, y, *_):
                 pos = st.pos.copy()
                 pos[slots] = y[:len(slots)]
-                strains = self._rates(st, pos, self._resolution)[2]
-                return abs(self.load(t) / self.scene.E) * float(np.max(strains)) - self.scene.large_strain
+                return self.drive.strain(self._rates(st, pos, self._resolution), t) - self.scene.large_strain
             strain.terminal, strain.direction, strain.pair, strain.slot, strain.kind = True, 1, None, None, "strain"
             out.append(strain)
         return out
@@ -244,7 +249,7 @@ class CollinearDynamicSimulation:
     def _strain_event(self, st: TipsState, t: float, strains: np.ndarray) -> None:
         """``large_strain`` at time ``t``, once per run, naming the tip or the wedge force of the largest
         ``|u2,1|`` (``strains`` as :meth:`~propagate.physics.collinear_tips.CollinearState.strains`)."""
-        self.writer.event(Event(st.row, "large_strain", float(largest_half(self.ends(st))), float(self.load(t)),
+        self.writer.event(Event(st.row, "large_strain", float(largest_half(self.ends(st))), float(self.drive.factor(t)),
                                 strain_message(strains, st.cracks, self.tips.kink_points, self.scene.large_strain),
                                 time=t))
         st.strained = True
@@ -252,44 +257,27 @@ class CollinearDynamicSimulation:
     def _quiescent(self, st: TipsState, t1: float) -> bool:
         """While no tip moves: jump to the first time a tip's criterion holds (exact) or to ``t1``;
         True if the interval ends quiescent."""
-        state = self.tips.state(self.ends(st))
-        sigma_c = float(np.min(state.critical_loads(self.resistance, self.scene.E)))
-        t_c = self._first_rising_to(sigma_c, st.t, t1)
+        drive = self.drive
+        state = drive.state(self.ends(st), st.t)
+        # the first time a tip starts: the load rising through its critical value (exact, linear
+        # pieces), or on a held or falling piece standing above it by more than the solves' own error
+        # (1e-6); right after an arrest the load stands at it, and unloading on from there starts nothing
+        t_c, sigma_c = drive.first_start(state, self.resistance, st.t, t1)
         end = t1 if t_c is None else t_c
-        unit = state.strains(self.scene.E, self.scene.E)      # |u2,1| per tip and per force at the load E
-        if not st.strained and unit.max() > 0.0:
-            t_s = self.load.first_reaching(self.scene.large_strain / unit.max() * self.scene.E, st.t, end)
-            if t_s is not None and self.load(t_s) > 0.0:
-                self._strain_event(st, t_s, unit * abs(self.load(t_s)) / self.scene.E)
-        s0, s1 = self.load(st.t), self.load(end)
-        st.q += 0.5 * float(state.conjugate1.sum()) * (s1 * s1 - s0 * s0) / self.scene.E    # D = (s/E) D1
+        if not st.strained:
+            t_s = drive.first_strain(state, self.scene.large_strain, st.t, end)
+            if t_s is not None:
+                self._strain_event(st, t_s, drive.state_strains(state, t_s))
+        st.q += drive.complementary(state, st.t, end)
         st.t = float(end)
         if t_c is None:
             return True
-        self._event(st, "restart" if st.initiated else "initiation", self.load(end),
+        self._event(st, "restart" if st.initiated else "initiation", drive.factor(end),
                     f"a tip's criterion holds at load {sigma_c:.10g}: the tips start to move")
-        critical = state.critical_loads(self.resistance, self.scene.E)
         st.going = np.zeros(st.pos.size, dtype=bool)
-        # the tips whose G is R now, and under a load held above it (from the start) every tip past it:
-        # a stopped tip's start event fires only as its G rises through R
-        st.going[self._slots(st)] = critical <= max(sigma_c, self.load(end)) * (1.0 + 1e-12)
+        st.going[self._slots(st)] = drive.starting(state, self.resistance, sigma_c, end)
         st.initiated, st.moving = True, True
         return False
-
-    def _first_rising_to(self, level: float, t0: float, t1: float) -> float | None:
-        """The first time in ``[t0, t1]`` at which a tip of the frozen configuration starts: the load
-        rising through ``level`` (exact, linear pieces), or on a held or falling piece a load already
-        above it by more than the solves' own error (``1e-6``).  Right after an ``arrest`` the load
-        stands at ``level``; unloading on from there starts nothing."""
-        for lo, hi in itertools.pairwise(self.load.breakpoints(t0, t1)):
-            if self.load(hi) <= self.load(lo):
-                if self.load(lo) > level * (1.0 + 1e-6):
-                    return float(lo)
-                continue
-            found = self.load.first_reaching(level, lo, hi)
-            if found is not None:
-                return found
-        return None
 
     def _pieces(self, st: TipsState, t1: float, resolution: int) -> tuple:
         """Integrate the pieces of the load history from ``st.t`` to ``t1`` at one ``resolution``,
@@ -304,7 +292,7 @@ class CollinearDynamicSimulation:
             # an event can leave less of the piece than the last step (the step is no longer than it)
             first = min(h, hi - lo) if h else None
             sol = solve_ivp(self.rhs, (lo, hi), y, method=self.dyn.integrator, rtol=self.dyn.rtol,
-                            atol=self.dyn.atol, args=(st, self.load.rate(lo)), events=events, first_step=first)
+                            atol=self.dyn.atol, args=(st, self.drive.rate(lo)), events=events, first_step=first)
             if not sol.success:
                 raise RuntimeError(f"the tips' integration failed at t = {lo:g}: {sol.message}")
             if sol.t.size > 1:
@@ -323,12 +311,12 @@ class CollinearDynamicSimulation:
         while st.t < t1 and not st.done:
             if not st.moving and self._quiescent(st, t1):
                 return
-            resolution = self.tips.state(self.ends(st)).resolution
+            resolution = self.drive.state(self.ends(st), st.t).resolution
             for _ in range(4):
                 y, t, event, h = self._pieces(st, t1, resolution)
                 trial = TipsState(st.row, t, st.pos.copy(), st.travel.copy(), st.cracks, going=st.going, speed=st.speed)
                 self._unpack(trial, y, t)
-                needed = self.tips.state(self.ends(trial)).resolution
+                needed = self.drive.state(self.ends(trial), t).resolution
                 if needed <= resolution:
                     break
                 resolution = needed
@@ -339,7 +327,7 @@ class CollinearDynamicSimulation:
             if event.kind == "tip":
                 self._stop_or_start(st, event.slot)
             elif event.kind == "strain":
-                self._strain_event(st, st.t, self._rates(st, st.pos, resolution)[2] * abs(self.load(st.t)) / self.scene.E)
+                self._strain_event(st, st.t, self.drive.strains(self._rates(st, st.pos, resolution), st.t))
             else:
                 self._terminal(st, event)
 
@@ -354,7 +342,7 @@ class CollinearDynamicSimulation:
             return
         st.moving = False
         where = ", ".join(f"{st.pos[s]:.12g}" for s in self._slots(st))
-        self._event(st, "arrest", self.load(st.t), f"every tip's driving force is below the resistance: the "
+        self._event(st, "arrest", self.drive.factor(st.t), f"every tip's driving force is below the resistance: the "
                     f"last moving tip stopped at t = {st.t:.12g}; tips at {where}")
 
     def _terminal(self, st: TipsState, ev) -> None:
@@ -362,7 +350,7 @@ class CollinearDynamicSimulation:
         ligament at the gap then merges, not only the event's: two can close together (the two sides
         of a crack in a row of two per cell are the same pair), and the integration restarts with
         none at or below it, unless the merged crack is already past ``stop.max_half_length``."""
-        sigma = self.load(st.t)
+        sigma = self.drive.factor(st.t)
         if ev.pair is None:
             self._event(st, "max_half_length", sigma, f"a crack reached max_half_length = {self.scene.max_half_length:g}")
             st.done = True
@@ -373,15 +361,18 @@ class CollinearDynamicSimulation:
                     if gap <= closing]
             if not shut:
                 break
-            self._merge(st, *shut[0], sigma)
+            self._merge(st, *shut[0])
         top = self.scene.max_half_length
         if not st.done and largest_half(self.ends(st)) >= top:
             # the merged crack can be longer than the stop at once: its event would never cross
             self._event(st, "max_half_length", sigma, f"the merged crack is longer than max_half_length = {top:g}")
             st.done = True
 
-    def _merge(self, st: TipsState, a, b, sigma: float) -> None:
-        """Crack ``a`` and the crack ``b`` to its right become one (a row's cut through ends the run)."""
+    def _merge(self, st: TipsState, a, b) -> None:
+        """Crack ``a`` and the crack ``b`` to its right become one (a row's cut through ends the run).
+        Under load parts what cutting the ligament releases is not derived (their cross works): the
+        budget, the released energy's there, counts the meeting tips' kinetic energy only."""
+        sigma = self.drive.factor(st.t)
         cracks = list(st.cracks)
         i, j = cracks.index(a), cracks.index(b)
         if j <= i:
@@ -389,16 +380,19 @@ class CollinearDynamicSimulation:
                         "through along the line")
             st.done = True
             return
-        before = self._forces(st, st.pos, sigma, None)[1]
         merged = tuple(cracks[:i] + [(a[0], b[1])] + cracks[j + 1:])
-        after_state = TipsState(st.row, st.t, st.pos, st.travel, merged)
-        after = self._forces(after_state, st.pos, sigma, None)[1]
-        released = 0.5 * sigma * (after - before)
         impact = 0.5 * self.motion.tip_mass * float(st.speed[a[1]] ** 2 + st.speed[b[0]] ** 2)
-        st.merged += released + impact
+        if self.drive.parts:
+            released = math.nan
+            said = "cutting the ligament released an energy not derived under load parts"
+        else:
+            before = self._forces(st, st.pos, st.t, None)[1]
+            after = self._forces(TipsState(st.row, st.t, st.pos, st.travel, merged), st.pos, st.t, None)[1]
+            released = 0.5 * sigma * (after - before)
+            said = f"cutting the ligament released (sigma/2) d(Delta V) = {released:.6g}"
+        st.merged += impact + (0.0 if self.drive.parts else released)
         self._event(st, "coalescence", sigma, f"crack {a[0] // 2} and crack {b[0] // 2} met at t = {st.t:.10g}: "
-                    f"one crack from {st.pos[a[0]]:.12g} to {st.pos[b[1]]:.12g}; cutting the ligament released "
-                    f"(sigma/2) d(Delta V) = {released:.6g}"
+                    f"one crack from {st.pos[a[0]]:.12g} to {st.pos[b[1]]:.12g}; {said}"
                     + (f" and the meeting tips' kinetic energy {impact:.6g}" if self.massive else "")
                     + " (coalescence_energy)")
         st.pos[[a[1], b[0]]] = np.nan
@@ -414,32 +408,38 @@ class CollinearDynamicSimulation:
     # -------------------------------------------------------------------- rows
     def _row(self, st: TipsState) -> tuple[dict, dict]:
         sc, mo = self.scene, self.motion
-        sigma = self.load(st.t)
-        state = self.tips.state(self.ends(st))
+        sigma = self.drive.factor(st.t)
+        state = self.drive.state(self.ends(st), st.t)
         g = state.release_rates(sigma, sc.E)
         critical = state.critical_loads(self.resistance, sc.E)
         slots = self._slots(st)
         v = st.speed[slots] if self.massive else np.where(st.going[slots], [mo.speed(gi) for gi in g], 0.0)
         n = 2 * self.layout.count
         row = slot_columns(state, st.cracks, st.pos, g, critical, v, state.volumes(sigma, sc.E), self.layout.count)
-        dv = (float(np.nansum(row["crack_volume"])) if self.tips.face_load is None
-              else (sigma / sc.E) * float(state.conjugate1.sum()))
-        work, stored = sigma * dv - st.q, 0.5 * sigma * dv
+        if self.drive.parts:          # no work of the loads is derived under parts: the supply is released (Q29)
+            work = stored = math.nan
+            supplied = st.released
+        else:
+            dv = (float(np.nansum(row["crack_volume"])) if self.tips.face_load is None
+                  else (sigma / sc.E) * float(state.conjugate1.sum()))
+            work, stored = sigma * dv - st.q, 0.5 * sigma * dv
+            supplied = work - stored
         surface = self.resistance * float(st.travel.sum())
         kinetic = 0.5 * mo.tip_mass * float(np.sum(v * v))
         spent = surface + kinetic + st.kinetic_surface + st.radiated + st.dissipated + st.merged
         total = st.dissipated
-        err = 10.0 * self.dyn.rtol * (abs(work) + abs(stored) + spent) + abs(st.released) * float(state.g_error.max())
+        err = (10.0 * self.dyn.rtol * (abs(supplied) + (0.0 if self.drive.parts else abs(stored)) + spent)
+               + abs(st.released) * float(state.g_error.max()))
         row.update({
             "step": st.row, "load_index": st.row, "load": sigma, "advances": 0,
             "dissipation": total - st.total, "dissipation_total": total, "dissipation_body_total": total,
             "grew": int(st.moving), "admissible": int(not state.notes), "ended": int(st.done),
-            "time": st.t, "speed_ratio": float(v.max()) / self.speeds_of.c_R, "load_rate": self.load.rate(st.t),
+            "time": st.t, "speed_ratio": float(v.max()) / self.speeds_of.c_R, "load_rate": self.drive.load_rate(st.t),
             "complementary_work": st.q, "released": st.released, "radiated": st.radiated,
             "kinetic_surface": st.kinetic_surface, "dissipated": st.dissipated, "next_step": st.h,
             "work": work, "stored": stored, "surface_energy": surface, "kinetic_energy": kinetic,
             "coalescence_energy": st.merged,
-            "budget_residual": (work - stored) - spent, "budget_error": err,
+            "budget_residual": supplied - spent, "budget_error": err,
             "tip_advances": np.zeros(n, dtype=np.int64), "tip_travel": st.travel.copy(),
             "tip_grew": st.going.astype(np.int8),
         })
@@ -450,10 +450,10 @@ class CollinearDynamicSimulation:
         the row's configuration notes (near-singular, interpenetration, tol not met) and a tip's
         relative error estimate above ``tol``.  A NaN in a tip's ``G`` stops the run, and so does any
         event with ``stop.on_inadmissible = "stop"`` (the row is the history's last)."""
-        sc, sigma = self.scene, self.load(st.t)
-        if sigma == 0.0:                                   # a zero load opens nothing
+        sc, sigma = self.scene, self.drive.factor(st.t)
+        if not self.drive.loaded(st.t):                    # a zero load opens nothing
             return
-        found, nan = problems(self.tips.state(self.ends(st)), sc.tol, st.cracks)
+        found, nan = problems(self.drive.state(self.ends(st), st.t), sc.tol, st.cracks)
         new = [(k, m) for k, m in found if k not in self.reported]
         for kind, message in new:
             self.reported.add(kind)
@@ -473,7 +473,8 @@ class CollinearDynamicSimulation:
         st.row += 1
 
     def check(self) -> None:
-        self.tips.state(self.ends(self.initial_state()))
+        st = self.initial_state()
+        self.drive.state(self.ends(st), st.t)
 
     def run(self, state: TipsState | None = None, progress: bool = False) -> TipsState:
         st = state or self.initial_state()

@@ -183,3 +183,19 @@ class CombinedCollinearTips:
         held[self.lead] = 0.0
         return CombinedCollinearState([p.state(cracks) for p in self.parts], held, self.lead, sc.model,
                                       float(sc.loads[level]), sc.E)
+
+    def state_at(self, cracks, factors: np.ndarray) -> CombinedCollinearState:
+        """The combined state of the cracks at the parts' ``factors`` (one per part, scene units: a
+        dynamic run's at one instant), its ``load`` the lead part's factor."""
+        sc = self.scene
+        held = np.asarray(factors, dtype=float) / sc.E
+        held[self.lead] = 0.0
+        return CombinedCollinearState([p.state(cracks) for p in self.parts], held, self.lead, sc.model,
+                                      float(factors[self.lead]), sc.E)
+
+    def signed_rates(self, cracks, resolution: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Each part's :meth:`~propagate.physics.collinear_tips.CollinearTips.signed_rates` at one
+        fixed ``resolution``, stacked: ``(alpha (parts, tips), slopes (parts, tips), limits (parts,
+        points, 2))``, what the equations of motion sum with the factors (Q27)."""
+        each = [p.signed_rates(cracks, resolution) for p in self.parts]
+        return tuple(np.array([e[i] for e in each]) for i in range(3))

@@ -286,9 +286,6 @@ def _assemble(text: str, raw: dict, v: dict, entries: list | None = None, parts:
             part = sections.face_load(vp, m, k, d, several=cracks is not None)
             layout.check_face_load(cracks, part)
             return part
-        if dynamic and cracks is not None:
-            raise SceneError("load.parts: a dynamic run of several cracks takes one load.pattern and its history "
-                             "in time so far (one crack runs [[load.parts]] in time)")
         combined = load_parts.parts(parts[0], parts[1], v, model, kind, history, loads.size, part_pattern,
                                     sections.dynamic_load if dynamic else sections.quasi_static_loads)
         if v["numerics"]["tip_states"] == "interpolated":

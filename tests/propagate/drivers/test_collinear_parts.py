@@ -292,10 +292,11 @@ def test_the_example_pair_links_up_arrests_in_the_compressive_zone_and_resumes_b
 
 BAD = [
     ("a wedge off a crack", ("position = 0.2", "position = 1.0"), "load.parts[1].position"),
-    ("a dynamic pair", [("[stop]", '[dynamics]\nmode = "dynamic"\ndensity = 1.0\nmobility = 1.0\nkinetics = "linear"\n[stop]'),
-                        ("da = 0.02\n", ""),
-                        ("start = 0.0\nstop = 0.1\nsteps = 41", "times = [0.0, 1.0]\nvalues = [0.0, 0.1]")],
-     "load.parts: a dynamic run of several cracks"),
+    ("a dynamic pair's part with a quasi-static ramp",
+     [("[stop]", '[dynamics]\nmode = "dynamic"\ndensity = 1.0\nmobility = 1.0\nkinetics = "linear"\n[stop]'),
+      ("da = 0.02\n", ""), ("start = 0.0\nstop = 0.1\nsteps = 41", "times = [0.0, 1.0]\nvalues = [0.0, 0.1]"),
+      ("hold = 0.01", "start = 0.0\nstop = 0.01\nsteps = 3")],
+     "load.parts[1].stop is a key of the quasi-static ramp"),
 ]
 
 

@@ -169,8 +169,6 @@ BAD = [
     ("a quasi-static ramp in time", ("hold = 0.2", "start = 0.0\nstop = 0.1\nsteps = 3"), "load.parts[0].stop"),
     ("a history of another span", ("hold = 0.2", "times = [0.0, 1.0]\nvalues = [0.2, 0.2]"),
      "load.parts[1].times: the history spans [0, 2], but the lead part load.parts[0] spans [0, 1]"),
-    ("several cracks", ("[crack]\na0 = 1.0", "[[crack]]\ncentre = 0.0\na0 = 1.0\n[[crack]]\ncentre = 4.0\na0 = 1.0"),
-     "load.parts: a dynamic run of several cracks"),
 ]
 
 
@@ -200,3 +198,76 @@ def test_the_interpolated_one_sided_slopes_at_the_forces_equal_fresh_solves_with
         exact = np.ravel(static.state(float(a))[0].face_sides1)
         got = np.ravel(it.tip_state(float(a)).face_sides1)
         assert np.max(np.abs(got - exact)) <= it.sides_error + 10.0 * sc.tol * scale, a
+
+
+#: the scene's crack given as a [[crack]] entry: the several-crack driver, solved at every evaluation
+LISTED = "[[crack]]\ncentre = 0.0\na0 = 1.0\n[cracks]\ncoalescence_gap = 0.001"
+
+
+def test_one_crack_listed_under_parts_in_time_runs_as_the_one_crack_driver():
+    """Several cracks in time under parts (docs/collinear_loads.md (Q29)): one crack as a ``[[crack]]``
+    entry solves its configuration at every evaluation; the one-crack driver (tip-state interpolants
+    in ``a``, itself checked against the closed form above) is the independent route.  The same
+    initiation and arrest instants and arrest length, and ``a(t)``, to 1e-7; the budget closes."""
+    single = simulate(parse_scene(PARTS))
+    listed = simulate(parse_scene(PARTS.replace("[crack]\na0 = 1.0", LISTED)))
+    assert [e.kind for e in listed.events] == [e.kind for e in single.events] == ["initiation", "arrest"]
+    for ours, theirs in zip(listed.events, single.events, strict=True):
+        assert ours.time == pytest.approx(theirs.time, rel=1e-7) and ours.load == pytest.approx(theirs.load, rel=1e-7)
+    assert listed.first_event("arrest").half_length == pytest.approx(single.first_event("arrest").half_length, rel=1e-8)
+    a_listed = np.asarray(listed.steps["crack_half_length"])[:, 0]
+    assert np.allclose(a_listed, single.steps["half_length"], rtol=1e-7, atol=0.0)
+    assert np.allclose(listed.steps["critical_load"], single.steps["critical_load"], rtol=1e-7)
+    assert np.all(np.isnan(listed.steps["work"])) and np.array_equal(listed.steps["load"], single.steps["load"])
+    residual = np.abs(np.asarray(listed.steps["budget_residual"]))
+    assert np.all(residual <= np.asarray(listed.steps["budget_error"]))
+
+
+def _pair_in_parts() -> tuple[str, str]:
+    """The merging pair of the several-crack dynamic tests, its far-field ramp ``0.001 t`` as one
+    pattern and as two parts ``0.00025 t`` and ``0.00075 t``."""
+    from .test_collinear_dynamics import MERGING, scene
+    one = scene(MERGING)
+    ramp = "[load]\nrate = 0.001\nduration = 60.0"
+    assert ramp in one
+    parts = one.replace(ramp, "[[load.parts]]\npattern = \"remote\"\nrate = 0.00025\nduration = 60.0\n"
+                              "[[load.parts]]\npattern = \"remote\"\nrate = 0.00075\nduration = 60.0")
+    return one, parts
+
+
+def test_a_pair_under_two_parts_of_one_history_grows_and_merges_as_that_history_does(tmp_path):
+    """Linearity (Q27) in time: a pair that grows into each other and merges under the far field
+    runs alike as two far-field parts of the same history: the same events at the same instants and
+    every tip's position to 1e-9, before and after the merge.  The parts' budget (the released
+    energy, (Q29)) closes; what cutting the ligament released is not derived under parts, and the
+    coalescence message says so.  A cut history resumes bit for bit."""
+    one, parts = _pair_in_parts()
+    path = tmp_path / "parts.h5"
+    a, b = simulate(parse_scene(one)), simulate(parse_scene(parts), out=str(path))
+    assert [e.kind for e in b.events] == [e.kind for e in a.events] and "coalescence" in [e.kind for e in b.events]
+    for ea, eb in zip(a.events, b.events, strict=True):
+        assert eb.time == pytest.approx(ea.time, rel=1e-9)
+    assert np.allclose(b.steps["tip_position"], a.steps["tip_position"], rtol=1e-9, atol=0.0, equal_nan=True)
+    assert np.allclose(b.steps["load"], 0.25 * np.asarray(a.steps["load"]), rtol=1e-15)
+    assert "not derived under load parts" in b.first_event("coalescence").message
+    residual = np.abs(np.asarray(b.steps["budget_residual"]))
+    assert np.all(residual <= np.asarray(b.steps["budget_error"]))
+    cut_resume_and_compare(path, b, keep=len(b) // 2)
+
+
+@pytest.mark.parametrize("position", [0.0, 0.4])
+def test_the_kink_of_two_wedge_parts_on_a_listed_crack_is_the_large_strain_of_their_sum(position):
+    """(Q28) in the several-crack driver under parts: two wedge parts at one position, ``F/4`` and
+    ``3F/4`` of one ramp, give the one wedge's ``large_strain`` instant (exact on the frozen
+    configuration's linear pieces) to 1e-9; at the centre ``t = 2.5`` to 1e-12."""
+    single = KINKED.format(cracks=LISTED, position=position)
+    ramp = "times = [0.0, 10.0]\nvalues = [0.0, 0.004]"
+    parts = single.replace(f'[load]\npattern = "wedge"\nposition = {position}\n{ramp}',
+                           f'[[load.parts]]\npattern = "wedge"\nposition = {position}\ntimes = [0.0, 10.0]\nvalues = [0.0, 0.001]\n'
+                           f'[[load.parts]]\npattern = "wedge"\nposition = {position}\ntimes = [0.0, 10.0]\nvalues = [0.0, 0.003]')
+    assert parts != single
+    ours, theirs = ([e for e in simulate(parse_scene(t)).events if e.kind == "large_strain"] for t in (parts, single))
+    assert len(ours) == len(theirs) == 1 and "at the wedge force at x = " in ours[0].message
+    assert ours[0].time == pytest.approx(theirs[0].time, rel=1e-9)
+    if position == 0.0:
+        assert ours[0].time == pytest.approx(2.5, rel=1e-12)
