@@ -372,6 +372,43 @@ def slope_limits(rep, points) -> np.ndarray:
     return out
 
 
+def cross_conjugate(rep, model: str, own, load, crack: int) -> float:
+    """The work conjugate of ``load`` on crack ``crack``'s opening in the representation ``rep``,
+    solved under its own load ``own`` (None: the far field), per unit factor of each: the cross work
+    ``C = int p [u2] dx + sum_f P_f [u2](x_f)`` of (Q30), ``load``'s traction on ``own``'s opening.
+    Betti's theorem makes it symmetric in the two loads (tested).  ``load is own`` is
+    :func:`conjugate_displacement`; ``load`` None the far field's, the crack volume.  At a force of
+    ``load`` where ``own`` has one too, LEFM's log-infinite opening is taken regularised as in (Q22)
+    (``rep.force_openings``), which cancels from ``work - stored``; the pressures are integrated as
+    there, with ``own``'s forces and breakpoints among the cuts (its opening has a logarithm or a
+    kink there)."""
+    if load is own:
+        return conjugate_displacement(rep, model, load, crack)
+    if load is None:
+        return rep.crack_volume(crack)
+    c = rep.cracks.cracks[crack]
+    share = load.on(c)
+    total = 0.0
+    if share.forces:
+        mine = [t for t, _ in own.on(c).forces] if own is not None else []
+        regular = rep.force_openings(crack) if model == "lefm" and mine else []
+        for t, p in share.forces:
+            near = [i for i, tm in enumerate(mine) if abs(tm - t) <= 1e-13]
+            u = (regular[near[0]] if near and model == "lefm" else
+                 float(rep.opening(crack, np.array([c.centre + c.half_length * t]))[0]))
+            total += 2.0 * p * u
+    if share.pieces:
+        g, w = np.polynomial.legendre.leggauss(WORK_POINTS)
+        phi = 0.5 * math.pi * (g + 1.0)
+        inside = set(load.breakpoints()) | (set(own.breakpoints()) if own is not None else set())
+        cuts = sorted({c.left, c.right} | {b for b in inside if c.left < b < c.right})
+        for lo, hi in itertools.pairwise(cuts):
+            x = lo + (hi - lo) * 0.5 * (1.0 - np.cos(phi))
+            total += 2.0 * float(np.sum(w * (hi - lo) * 0.25 * math.pi * np.sin(phi) * load.pressure(x)
+                                        * rep.opening(crack, x)))
+    return total
+
+
 def conjugate_displacement(rep, model: str, load, crack: int) -> float:
     """:meth:`CollinearSolution.conjugate_displacement` of the representation ``rep`` (also at one
     fixed resolution, without a solution around it)."""

@@ -260,15 +260,17 @@ def load_work(rep: HpSeries, load: FaceLoad) -> float:
     for forces ``P`` per face at ``+-b`` (or at the centre), ``u2`` continuous there (C1); for a
     pressure ``4 int_0^1 p u2 dt = -4 int_0^1 Pi phi dt`` by parts (``u2' = phi``, ``u2(1) = 0``,
     ``Pi(t) = int_0^t p``, piecewise quadratic), by Gauss-Legendre on each element (exact for the
-    polynomial part: the mesh has a node at each breakpoint) and on geometric sub-intervals of the
-    tip's element for its enrichment."""
+    polynomial part: the mesh of ``rep``'s own load has a node at each breakpoint; another load's
+    breakpoints are cut at too, so that the cross work of two loads (Q30) is as exact) and on
+    geometric sub-intervals of the tip's element for its enrichment."""
     forces = load.point_forces(1.0)
     if forces:
         return float(sum((4.0 if b > 0.0 else 2.0) * force * float(rep.opening(np.array(b))) for b, force in forces))
     g, w = leg.leggauss(rep.p + 4)
     nodes = np.sort(rep.nodes[rep.nodes < 1.0])
     tip = nodes[-1]
-    cuts = np.unique(np.concatenate([nodes, 1.0 - (1.0 - tip) * TIP_CUTS, [1.0]]))
+    breaks = [v for lo, hi, _, _ in load.pieces(1.0) for v in (lo, hi) if 0.0 < v < 1.0]
+    cuts = np.unique(np.concatenate([nodes, breaks, 1.0 - (1.0 - tip) * TIP_CUTS, [1.0]]))
     lo, hi = cuts[:-1, None], cuts[1:, None]
     t = 0.5 * (lo + hi) + 0.5 * (hi - lo) * g
     vals = load.pressure_integral(1.0, t.ravel()) * rep.slope(t.ravel())

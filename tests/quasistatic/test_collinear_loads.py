@@ -432,3 +432,49 @@ def test_faces_closed_by_a_compressive_profile_are_reported_even_with_a_force_on
     sol = loaded(closing)
     assert "interpenetrate" in sol.interpenetration()
     assert loaded(LineLoad(((-1.5, 0.2),), ())).interpenetration() == ""
+
+
+#: the loads of the cross-work tests on a pair at -+1.3: the far field, wedges at two positions, a
+#: patch and a profile reaching the outer faces
+CROSS_CENTRES = (-1.3, 1.3)
+CROSS_LOADS = {"remote": None, "wedge": from_pattern(Wedge(position=0.2), CROSS_CENTRES),
+               "wedge2": from_pattern(Wedge(position=0.5), CROSS_CENTRES),
+               "patch": from_pattern(Patch(extent=0.5), CROSS_CENTRES),
+               "profile": from_pattern(Profile(x=(0.0, 1.5, 2.0, 10.0), p=(0.0, 0.0, -1.0, -1.0)), CROSS_CENTRES)}
+
+
+def _cross(model: str, a: str, b: str, sols: dict) -> tuple[float, float]:
+    """``(C_ab, C_ba)``: load ``a`` on ``b``'s opening and ``b`` on ``a``'s, over both cracks (Q30)."""
+    from quasistatic.collinear_solution import cross_conjugate
+    la, lb = CROSS_LOADS[a], CROSS_LOADS[b]
+    c_ab = sum(cross_conjugate(sols[b].rep, model, lb, la, k) for k in range(2))
+    c_ba = sum(cross_conjugate(sols[a].rep, model, la, lb, k) for k in range(2))
+    return c_ab, c_ba
+
+
+@pytest.mark.parametrize("model", ["lefm", "constant"])
+def test_the_cross_works_of_two_loads_are_symmetric_as_bettis_theorem_says(model, monkeypatch):
+    """(Q30): ``int p_a [u_b] + sum P_a [u_b](x_f)`` equals the same with ``a`` and ``b`` exchanged.
+    Constant tension (solves at tol 1e-10): every pair within 1e-9.  LEFM: exactly where no pressure
+    is integrated against a force's log-infinite opening (to 1e-13); where one is, the integral
+    converges to the point evaluation with the Gauss points (``WORK_POINTS`` 96: within 5e-8;
+    400: within 2e-10), which is why the parts' cross works take the point evaluation there."""
+    import quasistatic.collinear_solution as cs
+    kw = {"gamma0": 0.05} if model == "constant" else {}
+    sols = {k: solve_collinear(model, centres=list(CROSS_CENTRES), half_lengths=[1.0, 1.0], nu=0.33,
+                               sigma=1.0 if v is None else 0.0, load=v, tol=1e-10, **kw) for k, v in CROSS_LOADS.items()}
+    singular = {(a, b) for a in ("wedge", "wedge2") for b in ("patch", "profile")}
+    for a, b in itertools.combinations(CROSS_LOADS, 2):
+        c_ab, c_ba = _cross(model, a, b, sols)
+        asym = abs(c_ab - c_ba) / max(abs(c_ab), abs(c_ba))
+        if model == "constant":
+            assert asym <= 1e-9, (a, b, asym)
+        elif (a, b) not in singular:
+            assert asym <= 1e-13, (a, b, asym)
+        else:
+            assert asym <= 5e-8, (a, b, asym)
+    if model == "lefm":
+        monkeypatch.setattr(cs, "WORK_POINTS", 400)
+        for a, b in sorted(singular):
+            c_ab, c_ba = _cross(model, a, b, sols)
+            assert abs(c_ab - c_ba) <= 2e-10 * abs(c_ab), (a, b)

@@ -207,3 +207,29 @@ def test_the_series_slopes_either_side_of_a_force_jump_by_p_over_gamma0_and_are_
         np.testing.assert_allclose([left, right], beside, rtol=1e-12)
     here = float(sol.slope(np.array(0.55)))
     assert rep.slope_sides(0.55) == (here, here)
+
+
+#: loads on a crack of half-length 1.5 (body units), for the cross works of (Q30)/(D16)
+CROSS = {"remote": Remote(), "wedge": Wedge(position=0.4), "centre": Wedge(position=0.0),
+         "patch": Patch(extent=0.5), "linear": Profile(x=(0.0, 5.0), p=(0.0, -1.0)),
+         "profile": Profile(x=(0.0, 1.0, 2.0), p=(1.0, 0.0, -1.0))}
+
+
+def test_the_cross_works_of_two_loads_by_load_work_are_symmetric_as_bettis_theorem_says():
+    """(D16): ``s_j W(rep_k, unit_j) = s_k W(rep_j, unit_k)`` for every pair, each part solved on its
+    own mesh (graded to its own breakpoints), to 1e-10; the work of a load on its own opening is
+    its ``load_work``.  ``load_work`` cuts at the other load's breakpoints: without them a patch's
+    pressure step inside another mesh's element was off by 3e-5."""
+    a = 1.5
+    sols = {}
+    for name, pattern in CROSS.items():
+        unit, scale = pattern.scaled(a)
+        sols[name] = (unit, scale, solve("constant", nu=0.25, sigma=scale, gamma0=0.05 / a, load=unit, tol=1e-10))
+    for name in ("wedge", "patch", "profile"):
+        unit, scale, sol = sols[name]
+        assert scale * hpload.load_work(sol.representation, unit) == pytest.approx(sol.load_work, rel=1e-14)
+    for j, k in itertools.combinations(CROSS, 2):
+        (uj, sj, solj), (uk, sk, solk) = sols[j], sols[k]
+        c_jk = sj * hpload.load_work(solk.representation, uj)
+        c_kj = sk * hpload.load_work(solj.representation, uk)
+        assert c_jk == pytest.approx(c_kj, rel=1e-10), (j, k)
