@@ -10,8 +10,8 @@ keeps, the strain ``stop.large_strain`` judges, and, while no tip moves, the ins
   the tip, else 0.  Between the merged points of the parts' histories every ``F_j`` is linear in
   ``t``, so on a frozen configuration each ``u_i`` is too, and the instant a tip starts is exact; so
   is ``large_strain`` (the tips' slopes and the one-sided slopes at the forces are linear in ``F``).
-  No conjugate displacement is derived for several loads (their cross works): the budget's supply is
-  the released energy, and cutting a ligament at a merge releases an energy not derived here.
+  Each part's work conjugate is ``D_j = sum_k C_jk F_k / E`` with ``C`` the parts' cross works (Q30):
+  the budget is Clapeyron's, ``work = F . D - int D . dF`` and ``stored = F . D / 2``, as for one pattern.
 """
 
 from __future__ import annotations
@@ -84,6 +84,11 @@ class PatternDrive:
         s0, s1 = self.load(t0), self.load(t1)
         return 0.5 * float(state.conjugate1.sum()) * (s1 * s1 - s0 * s0) / self.E
 
+    def stored(self, state, t: float) -> float:
+        """``sigma D / 2`` at ``t`` on the configuration ``state`` (as if loaded from zero)."""
+        s = self.load(t)
+        return 0.5 * (s / self.E) * s * float(state.conjugate1.sum())
+
     def first_start(self, state, resistance: float, t0: float, t1: float) -> tuple[float | None, float]:
         """``(t_c, critical)`` on a frozen configuration: the first time a tip's criterion holds (or
         None) and the load there."""
@@ -140,29 +145,38 @@ class PartsDrive:
     def rates(self, ends, resolution: int) -> tuple:
         return self.tips.signed_rates(ends, resolution)
 
-    def forces(self, rates: tuple, t: float) -> tuple[np.ndarray, float]:
-        """``(G per tip, 0)``: ``G = E L u^2`` where ``u`` opens the tip (Q27); no ``D`` under parts."""
-        u = (self.load(t) / self.E) @ rates[0]
-        u = np.maximum(u, 0.0)
-        return u * u * self.E * self.tips.length, 0.0
+    def forces(self, rates: tuple, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """``(G per tip, D per part)``: ``G = E L u^2`` where ``u`` opens the tip (Q27), ``D = C F / E`` (Q30)."""
+        s = self.load(t) / self.E
+        u = np.maximum(s @ rates[0], 0.0)
+        return u * u * self.E * self.tips.length, rates[3] @ s
 
     def strains(self, rates: tuple, t: float) -> np.ndarray:
         s = self.load(t) / self.E
-        _, slopes, limits = rates
+        _, slopes, limits, _ = rates
         kinks = np.abs(np.tensordot(s, limits, axes=1)).max(axis=1, initial=0.0) if limits.shape[1] else np.zeros(0)
         return np.concatenate([np.abs(s @ slopes), kinks])
 
     def strain(self, rates: tuple, t: float) -> float:
         return float(np.max(self.strains(rates, t)))
 
-    def rate(self, t: float) -> float:
-        return 0.0
+    def rate(self, t: float) -> np.ndarray:
+        """``dF/dt``: the complementary work's integrand is ``D . dF/dt``."""
+        return self.load.rate(t)
 
     def load_rate(self, t: float) -> float:
         return self.load.parts[self.lead].rate(t)
 
     def complementary(self, state, t0: float, t1: float) -> float:
-        return 0.0
+        """``int D . dF`` over ``[t0, t1]`` on a frozen configuration: ``C`` symmetric makes it
+        ``(F1 C F1 - F0 C F0) / (2 E)`` (Q30)."""
+        f0, f1 = self.load(t0), self.load(t1)
+        return 0.5 * float(f1 @ state.works @ f1 - f0 @ state.works @ f0) / self.E
+
+    def stored(self, state, t: float) -> float:
+        """``F . D / 2 = F C F / (2 E)`` at ``t`` (Q30)."""
+        f = self.load(t)
+        return 0.5 * float(f @ state.works @ f) / self.E
 
     def first_start(self, state, resistance: float, t0: float, t1: float) -> tuple[float | None, float]:
         """As :meth:`PatternDrive.first_start`: the first time a tip's ``u_i`` reaches ``sqrt(R/(E L))``

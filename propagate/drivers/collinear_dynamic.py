@@ -9,8 +9,9 @@ state, ``m dv_i/dt = g(v_i) G_i - R - v_i/M - rho_s v_i^2``.  Beside the tip pos
 integrator carries the energy integrals of docs/dynamics.md, summed over the tips.
 
 Under ``[[load.parts]]`` each part has its own factor history and ``G_i`` is the square of the parts'
-summed amplitude at the instant's factors (Q29); the drive (:mod:`propagate.drivers.collinear_drive`)
-answers every question that depends on the load.
+summed amplitude at the instant's factors (Q29), and the load's work conjugate is each part's
+through the parts' cross works (Q30); the drive (:mod:`propagate.drivers.collinear_drive`) answers
+every question that depends on the load.
 
 Between two output times ``solve_ivp`` integrates each linear piece of the load history.  The
 configuration is solved with ``numerics.tol`` at the interval's start (its estimate is the row's),
@@ -42,7 +43,6 @@ kinetic energy of the two tips that meet, which the impact takes.
 from __future__ import annotations
 
 import itertools
-import math
 from collections import OrderedDict
 from dataclasses import dataclass, field
 
@@ -131,10 +131,7 @@ class CollinearDynamicSimulation:
         st = TipsState(row=0, t=self.load.start, pos=self.x0.copy(), travel=np.zeros(2 * n),
                        cracks=tuple((2 * k, 2 * k + 1) for k in range(n)), going=np.zeros(2 * n, dtype=bool),
                        speed=np.zeros(2 * n))
-        if not self.drive.parts:
-            s0 = self.load(st.t)
-            state = self.tips.state(self.ends(st))
-            st.q = 0.5 * (s0 / self.scene.E) * s0 * float(state.conjugate1.sum())     # as if loaded from zero
+        st.q = self.drive.stored(self.drive.state(self.ends(st), st.t), st.t)     # as if loaded from zero
         return st
 
     def ends(self, st: TipsState, pos=None) -> list[tuple[float, float]]:
@@ -181,7 +178,7 @@ class CollinearDynamicSimulation:
         if self.massive:
             out[n:2 * n] = np.where(going, [mo.net_force(gi, vi) / mo.tip_mass for gi, vi in zip(g, v, strict=True)], 0.0)
             head = 2 * n
-        out[head:] = [volume * rate, float(np.sum(g * v)), float(np.sum((1.0 - bulk) * g * v)),
+        out[head:] = [float(np.dot(volume, rate)), float(np.sum(g * v)), float(np.sum((1.0 - bulk) * g * v)),
                       float(np.sum(mo.surface_density * v**3)), float(sum(mo.dissipation(vi) for vi in v))]
         return out
 
@@ -370,8 +367,7 @@ class CollinearDynamicSimulation:
 
     def _merge(self, st: TipsState, a, b) -> None:
         """Crack ``a`` and the crack ``b`` to its right become one (a row's cut through ends the run).
-        Under load parts what cutting the ligament releases is not derived (their cross works): the
-        budget, the released energy's there, counts the meeting tips' kinetic energy only."""
+        Under load parts cutting the ligament releases ``F C F / (2E)`` after less before (Q30)."""
         sigma = self.drive.factor(st.t)
         cracks = list(st.cracks)
         i, j = cracks.index(a), cracks.index(b)
@@ -382,15 +378,17 @@ class CollinearDynamicSimulation:
             return
         merged = tuple(cracks[:i] + [(a[0], b[1])] + cracks[j + 1:])
         impact = 0.5 * self.motion.tip_mass * float(st.speed[a[1]] ** 2 + st.speed[b[0]] ** 2)
-        if self.drive.parts:
-            released = math.nan
-            said = "cutting the ligament released an energy not derived under load parts"
+        if self.drive.parts:          # (F/2) . dD at fixed factors: F C F / (2 E) after less before (Q30)
+            before = self.drive.stored(self.drive.state(self.ends(st), st.t), st.t)
+            after_state = TipsState(st.row, st.t, st.pos, st.travel, merged)
+            released = self.drive.stored(self.drive.state(self.ends(after_state), st.t), st.t) - before
+            said = f"cutting the ligament released (F/2) . dD = {released:.6g}"
         else:
             before = self._forces(st, st.pos, st.t, None)[1]
             after = self._forces(TipsState(st.row, st.t, st.pos, st.travel, merged), st.pos, st.t, None)[1]
             released = 0.5 * sigma * (after - before)
             said = f"cutting the ligament released (sigma/2) d(Delta V) = {released:.6g}"
-        st.merged += impact + (0.0 if self.drive.parts else released)
+        st.merged += impact + released
         self._event(st, "coalescence", sigma, f"crack {a[0] // 2} and crack {b[0] // 2} met at t = {st.t:.10g}: "
                     f"one crack from {st.pos[a[0]]:.12g} to {st.pos[b[1]]:.12g}; {said}"
                     + (f" and the meeting tips' kinetic energy {impact:.6g}" if self.massive else "")
@@ -416,20 +414,20 @@ class CollinearDynamicSimulation:
         v = st.speed[slots] if self.massive else np.where(st.going[slots], [mo.speed(gi) for gi in g], 0.0)
         n = 2 * self.layout.count
         row = slot_columns(state, st.cracks, st.pos, g, critical, v, state.volumes(sigma, sc.E), self.layout.count)
-        if self.drive.parts:          # no work of the loads is derived under parts: the supply is released (Q29)
-            work = stored = math.nan
-            supplied = st.released
+        if self.drive.parts:          # the parts' factors and work conjugates D = C F / E (Q30)
+            stored = self.drive.stored(state, st.t)
+            work = 2.0 * stored - st.q
         else:
             dv = (float(np.nansum(row["crack_volume"])) if self.tips.face_load is None
                   else (sigma / sc.E) * float(state.conjugate1.sum()))
             work, stored = sigma * dv - st.q, 0.5 * sigma * dv
-            supplied = work - stored
+        supplied = work - stored
         surface = self.resistance * float(st.travel.sum())
         kinetic = 0.5 * mo.tip_mass * float(np.sum(v * v))
         spent = surface + kinetic + st.kinetic_surface + st.radiated + st.dissipated + st.merged
         total = st.dissipated
-        err = (10.0 * self.dyn.rtol * (abs(supplied) + (0.0 if self.drive.parts else abs(stored)) + spent)
-               + abs(st.released) * float(state.g_error.max()))
+        err = (10.0 * self.dyn.rtol * (abs(work) + abs(stored) + spent) + abs(st.released) * float(state.g_error.max())
+               + (self._works_error(state, st.t) if self.drive.parts else 0.0))
         row.update({
             "step": st.row, "load_index": st.row, "load": sigma, "advances": 0,
             "dissipation": total - st.total, "dissipation_total": total, "dissipation_body_total": total,
@@ -444,6 +442,12 @@ class CollinearDynamicSimulation:
             "tip_grew": st.going.astype(np.int8),
         })
         return row, profiles(state, self.ends(st), st.cracks, self.x, self.layout.count, sigma, sc.E)
+
+    def _works_error(self, state, t: float) -> float:
+        """An estimate of the parts' ``stored`` and ``work`` error from their cross works: Betti's
+        asymmetry, ``|F| |C - C^T| |F| / E`` (Q30)."""
+        f = np.abs(self.load(t))
+        return float(f @ state.works_asymmetry @ f) / self.scene.E
 
     def _admissibility(self, st: TipsState, row: dict) -> None:
         """Admissibility events at an output row, each kind once in the run: what the static solve of

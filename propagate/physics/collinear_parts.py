@@ -40,7 +40,7 @@ class CombinedCollinearState:
     and the other parts at the level's factors ``held`` (over ``E``, the lead's entry 0)."""
 
     def __init__(self, units: list, held: np.ndarray, lead: int, model: str, lead_factor: float, E: float):
-        self.units, self.held, self.lead = units, held, lead
+        self.units, self.held, self.lead, self.model = units, held, lead, model
         first = units[0]
         self.cracks, self.gaps, self.length = first.cracks, first.gaps, first.length
         self.condition_number = max(u.condition_number for u in units)
@@ -55,6 +55,24 @@ class CombinedCollinearState:
         with np.errstate(divide="ignore", invalid="ignore"):
             self.g_error = np.where(u > 0.0, spread.sum(axis=0) / np.where(u > 0.0, u, 1.0), 0.0)
         self._level = s
+
+    @functools.cached_property
+    def raw_works(self) -> np.ndarray:
+        """The parts' cross works of this configuration on each part's solve (:func:`cross_works`)."""
+        sols = [u.solution for u in self.units]
+        return cross_works(self.model, [s.rep for s in sols], [s.face_load for s in sols], len(self.cracks),
+                           self.length)
+
+    @property
+    def works(self) -> np.ndarray:
+        """``C (parts, parts)`` (Q30), symmetrised: ``C[j, k]`` part ``j``'s work conjugate on part ``k``'s
+        opening per unit factor of each, scene units."""
+        return 0.5 * (self.raw_works + self.raw_works.T)
+
+    @property
+    def works_asymmetry(self) -> np.ndarray:
+        """``|C - C^T|`` of :attr:`raw_works`: Betti's theorem makes it 0, so it measures their error."""
+        return np.abs(self.raw_works - self.raw_works.T)
 
     @functools.cached_property
     def notes(self) -> tuple:
@@ -146,6 +164,23 @@ class CombinedCollinearState:
         return notes
 
 
+def cross_works(model: str, reps: list, loads: list, count: int, length: float) -> np.ndarray:
+    """``C[j, k]``: the work conjugate of part ``j``'s load on part ``k``'s opening (``reps[k]``, solved
+    under ``loads[k]``), per unit factor of each, summed over the ``count`` cracks, scene units
+    (``L^2``, :func:`quasistatic.collinear_solution.cross_conjugate`); symmetric by Betti's theorem."""
+    from quasistatic.collinear_solution import cross_conjugate
+    n = len(reps)
+
+    def entry(j: int, k: int) -> float:
+        # LEFM's opening is log-infinite at part k's forces: a pressure of part j is not integrated
+        # against it (96 Gauss points miss 1e-8) but Betti's C[k, j] taken, the forces on j's opening
+        if model == "lefm" and loads[k] is not None and loads[k].forces and loads[j] is not None \
+                and loads[j].pieces and not loads[j].forces:
+            j, k = k, j
+        return sum(cross_conjugate(reps[k], model, loads[k], loads[j], m) for m in range(count))
+    return np.array([[entry(j, k) for k in range(n)] for j in range(n)]) * length * length
+
+
 def _signed_amplitudes(state, model: str) -> np.ndarray:
     """``alpha_j`` of (Q27) at every tip: ``sqrt(g1)`` with the sign of an opening, ``K`` for LEFM,
     the tip slope ``phi`` at a left tip and ``-phi`` at a right one for constant tension."""
@@ -193,9 +228,16 @@ class CombinedCollinearTips:
         return CombinedCollinearState([p.state(cracks) for p in self.parts], held, self.lead, sc.model,
                                       float(factors[self.lead]), sc.E)
 
-    def signed_rates(self, cracks, resolution: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def signed_rates(self, cracks, resolution: int) -> tuple:
         """Each part's :meth:`~propagate.physics.collinear_tips.CollinearTips.signed_rates` at one
         fixed ``resolution``, stacked: ``(alpha (parts, tips), slopes (parts, tips), limits (parts,
-        points, 2))``, what the equations of motion sum with the factors (Q27)."""
+        points, 2), works (parts, parts))``, what the equations of motion sum with the factors (Q27),
+        and the parts' cross works (Q30) on the same solves."""
         each = [p.signed_rates(cracks, resolution) for p in self.parts]
-        return tuple(np.array([e[i] for e in each]) for i in range(3))
+        stacked = tuple(np.array([e[i] for e in each]) for i in range(3))
+        return (*stacked, self.works([e[3] for e in each], len(cracks)))
+
+    def works(self, reps: list, count: int) -> np.ndarray:
+        """:func:`cross_works` of the parts' representations ``reps``, symmetrised (Q30)."""
+        c = cross_works(self.scene.model, reps, [p.face_load for p in self.parts], count, self.length)
+        return 0.5 * (c + c.T)

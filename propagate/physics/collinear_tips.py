@@ -177,18 +177,19 @@ class CollinearTips:
         motion evaluate between two output times, at the resolution the full solve at the interval's
         start settled on (whose estimate the row reports).  The geometry is not re-checked: the integrator's trial stages may
         bring two tips closer than any state it keeps (the coalescence event stops it first)."""
-        values, conjugate1, limits = self._fixed(cracks, resolution)
+        values, conjugate1, limits, _ = self._fixed(cracks, resolution)
         g1 = np.array([values[k] for k in values if k.startswith("G[")])
         slopes = np.array([values[k] for k in values if k.startswith("phi[")]) if self.scene.model != "lefm" else np.zeros(g1.size)
         kinks = np.abs(limits).max(axis=1, initial=0.0)
         return g1, conjugate1, np.concatenate([np.abs(np.nan_to_num(slopes, nan=0.0)), kinks])
 
-    def signed_rates(self, cracks, resolution: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """:meth:`rates` with signs, what a load of parts sums (Q27): ``(alpha, slopes, limits)``, each
-        tip's signed amplitude ``sqrt(g1)`` (positive where it opens: ``K > 0``, or ``phi`` at a left tip
-        and ``-phi`` at a right one), each tip's ``u2,1`` (0 in LEFM) and the one-sided slopes at the
-        point forces ``(points, 2)``, all at unit load."""
-        values, _, limits = self._fixed(cracks, resolution)
+    def signed_rates(self, cracks, resolution: int) -> tuple:
+        """:meth:`rates` with signs, what a load of parts sums (Q27): ``(alpha, slopes, limits, rep)``,
+        each tip's signed amplitude ``sqrt(g1)`` (positive where it opens: ``K > 0``, or ``phi`` at a
+        left tip and ``-phi`` at a right one), each tip's ``u2,1`` (0 in LEFM), the one-sided slopes at
+        the point forces ``(points, 2)``, all at unit load, and the solve's representation (the parts'
+        cross works are taken on it)."""
+        values, _, limits, rep = self._fixed(cracks, resolution)
         g1 = np.array([values[k] for k in values if k.startswith("G[")])
         if self.scene.model == "lefm":
             sign = np.sign([values[k] for k in values if k.startswith("K[")])
@@ -196,11 +197,11 @@ class CollinearTips:
         else:
             slopes = np.nan_to_num([values[k] for k in values if k.startswith("phi[")], nan=0.0)
             sign = np.sign(slopes * np.tile([1.0, -1.0], g1.size // 2))
-        return np.where(sign < 0.0, -1.0, 1.0) * np.sqrt(np.maximum(g1, 0.0)), slopes, limits
+        return np.where(sign < 0.0, -1.0, 1.0) * np.sqrt(np.maximum(g1, 0.0)), slopes, limits, rep
 
-    def _fixed(self, cracks, resolution: int) -> tuple[dict, np.ndarray, np.ndarray]:
+    def _fixed(self, cracks, resolution: int) -> tuple:
         """One solve of the cracks at ``resolution``: its tip values (``K``/``phi`` and ``G`` per tip),
-        each crack's ``conjugate1`` and the one-sided slopes at the point forces."""
+        each crack's ``conjugate1``, the one-sided slopes at the point forces, and the representation."""
         from quasistatic.collinear_solution import (
             conjugate_displacement,
             constant_tip_values,
@@ -225,4 +226,4 @@ class CollinearTips:
             values = constant_tip_values(rep, gamma0)
         self.solves += 1
         conjugate1 = np.array([conjugate_displacement(rep, sc.model, load, k) * L * L for k in range(geometry.count)])
-        return values, conjugate1, self._force_limits(rep)
+        return values, conjugate1, self._force_limits(rep), rep

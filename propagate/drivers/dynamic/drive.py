@@ -14,7 +14,8 @@ the tip-state interpolants in ``a`` and the load history in ``t``.
 
 Both give the row's load (:meth:`factor`: ``sigma``, or the lead part's factor), its critical load
 (with the other parts at their factors at ``t``), the instant the criterion or ``stop.large_strain``
-is first met on an arrested piece, and the complementary work ``int D dsigma`` of that piece.
+is first met on an arrested piece, and the energies of the budget: under parts each part's work
+conjugate ``D_j = sum_k C_jk(a) F_k / E`` from the parts' cross works (D16).
 """
 
 from __future__ import annotations
@@ -92,6 +93,22 @@ class PatternDrive:
         under the far field (a length^2), the opening at the forces ``2 u2(b)`` under wedge forces."""
         return sigma / self.sim.scene.E * ts.a * ts.a * ts.work1
 
+    def complementary_rate(self, ts, sigma: float, t: float, rate) -> float:
+        """``D dsigma/dt``, the integrand of the complementary work (``rate`` the factor's rate)."""
+        return self.conjugate(ts, sigma) * rate
+
+    def stored(self, ts, sigma: float, t: float) -> float:
+        """``sigma D / 2`` (Clapeyron; as if loaded from zero at the run's start)."""
+        return 0.5 * sigma * self.conjugate(ts, sigma)
+
+    def energies(self, ts, sigma: float, t: float, q: float) -> tuple[float, float, float]:
+        """``(work, stored, error)`` of the budget (D11)-(D12): ``sigma D - Q``, ``sigma D / 2`` (NaN where
+        the model stores none) and the error the conjugate's estimate adds."""
+        dv = self.conjugate(ts, sigma)
+        stored = 0.5 * sigma * dv if self.sim.stores_energy else math.nan
+        s = sigma / self.sim.scene.E
+        return sigma * dv - q, stored, 1.5 * abs(sigma * s) * ts.a * ts.a * ts.work_error
+
     def complementary(self, a: float, t0: float, t1: float) -> float:
         """``int D dsigma`` over ``[t0, t1]`` at the fixed length ``a`` (``D`` linear in ``sigma``)."""
         ts = self.interp.tip_state(a)
@@ -105,9 +122,12 @@ class PartsDrive:
 
     parts = True
 
-    def __init__(self, sim, interps: list, history):
+    def __init__(self, sim, interps: list, history, works=None):
         self.sim, self.interps, self.history = sim, interps, history
         self.model, self.E, self.lead = sim.scene.model, sim.scene.E, history.lead
+        #: the parts' cross works C(a) (:class:`~propagate.physics.part_works.PartWorks`); None where the
+        #: several-crack solver that takes them has not the model (Steigmann-Ogden)
+        self.works = works
 
     def units(self, a: float) -> list:
         return [it.tip_state(a) for it in self.interps]
@@ -166,10 +186,32 @@ class PartsDrive:
         hit = self.history.first_reaching(np.vstack([w, -w]), limit, t0, t1)
         return hit if hit is not None and np.any(self.history(hit) != 0.0) else None
 
-    def conjugate(self, ts, sigma: float) -> float:
-        """No conjugate displacement is derived for several loads (their cross works): the budget
-        is the released energy's (docs/dynamics.md (D15))."""
-        return 0.0
+    def conjugates(self, a: float, t: float) -> np.ndarray:
+        """Each part's work conjugate ``D_j = sum_k C_jk(a) F_k(t) / E`` (D16); zero without ``C``."""
+        if self.works is None:
+            return np.zeros(len(self.interps))
+        return self.works.at(a) @ (self.history(t) / self.E)
+
+    def complementary_rate(self, ts, sigma: float, t: float, rate) -> float:
+        """``D . dF/dt`` (D16)."""
+        return float(self.conjugates(ts.a, t) @ rate)
+
+    def stored(self, ts, sigma: float, t: float) -> float:
+        """``F . D / 2 = F C F / (2 E)`` (D16)."""
+        return 0.5 * float(self.history(t) @ self.conjugates(ts.a, t))
+
+    def energies(self, ts, sigma: float, t: float, q: float) -> tuple[float, float, float]:
+        """``(F . D - Q, F . D / 2, error)`` with the cross works (D16), the error from their estimate
+        (``|F| dC |F| / E`` in each); NaN without ``C``: the budget is then the released energy's."""
+        if self.works is None:
+            return math.nan, math.nan, 0.0
+        f = self.history(t)
+        fd = float(f @ self.conjugates(ts.a, t))
+        return fd - q, 0.5 * fd, 1.5 * self.works.error * float(np.abs(f).sum()) ** 2 / self.E
 
     def complementary(self, a: float, t0: float, t1: float) -> float:
-        return 0.0
+        """``int D . dF`` over ``[t0, t1]`` at the fixed length ``a``: ``(F1 C F1 - F0 C F0) / (2 E)`` (D16)."""
+        if self.works is None:
+            return 0.0
+        c, f0, f1 = self.works.at(a), self.history(t0), self.history(t1)
+        return 0.5 * float(f1 @ c @ f1 - f0 @ c @ f0) / self.E

@@ -26,10 +26,6 @@ class Integrator:
     def __init__(self, sim, events: TipEvents):
         self.sim, self.events = sim, events
 
-    def conjugate(self, ts, sigma: float) -> float:
-        """The drive's conjugate displacement (:meth:`~propagate.drivers.dynamic.drive.PatternDrive.conjugate`)."""
-        return self.sim.drive.conjugate(ts, sigma)
-
     def rhs(self, t: float, y: np.ndarray, rate: float) -> np.ndarray:
         sim = self.sim
         crit, mo = sim.criterion, sim.motion
@@ -39,7 +35,7 @@ class Integrator:
         v = mo.speed(f, continued=True) if massless else max(y[1], 0.0)
         g = mo.bulk_factor(v)
         out = [v] if massless else [v, mo.net_force(f, v) / mo.tip_mass]
-        out += [self.conjugate(ts, sigma) * rate, 2.0 * f * v, 2.0 * (1.0 - g) * f * v,
+        out += [sim.drive.complementary_rate(ts, sigma, t, rate), 2.0 * f * v, 2.0 * (1.0 - g) * f * v,
                 2.0 * mo.surface_density * v ** 3, 2.0 * mo.dissipation(v)]
         return np.array(out)
 
@@ -83,8 +79,8 @@ class Integrator:
         sim = self.sim
         if t1 <= t0:
             return
-        # the factor's rate in the complementary work's integrand (D ds/dt; none under load parts)
-        rate = 0.0 if sim.drive.parts else sim.load.rate(0.5 * (t0 + t1))
+        # the factor's rate in the complementary work's integrand (D ds/dt; D . dF/dt under load parts)
+        rate = sim.load.rate(0.5 * (t0 + t1))
         watch = self.events.detectors(st)
         first = min(st.h, t1 - t0) if st.h > 0 else None
         sol = solve_ivp(lambda t, y: self.rhs(t, y, rate), (t0, t1), self.pack(st), method=sim.dyn.integrator,

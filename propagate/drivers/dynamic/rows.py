@@ -27,8 +27,8 @@ from .state import DynState
 class Rows:
     """The rows of one dynamic run; ``sim`` is its :class:`~propagate.drivers.dynamic.DynamicSimulation`."""
 
-    def __init__(self, sim, events: TipEvents, conjugate):
-        self.sim, self.events, self.conjugate = sim, events, conjugate
+    def __init__(self, sim, events: TipEvents):
+        self.sim, self.events = sim, events
         self.inaccurate = False          # an inaccurate event was recorded (once per run)
         self.start_judged = False        # the start was judged at the first output with a load
         self.faces_judged = False        # load parts: an interpenetration of the summed faces was recorded
@@ -38,11 +38,7 @@ class Rows:
         """The energy budget (D11)-(D13) at ``st`` and its error estimate."""
         sim = self.sim
         sc, mo = sim.scene, sim.motion
-        s = sigma / sc.E
-        dv = self.conjugate(ts, sigma)
-        # under load parts no work of the loads is derived (D15)
-        work = sigma * dv - st.q if not sim.drive.parts else math.nan
-        stored = 0.5 * sigma * dv if sim.stores_energy else math.nan
+        work, stored, work_err = sim.drive.energies(ts, sigma, st.t, st.q)
         surface = 2.0 * mo.resistance * (st.a - sc.a0)
         kinetic = mo.tip_mass * st.v * st.v
         spent = surface + kinetic + st.kinetic_surface + st.radiated + st.dissipated
@@ -50,9 +46,8 @@ class Rows:
         # the driving force's relative error (G's where the model stores energy; (5.25)'s otherwise,
         # where the compliance G is not the driving force, or not derived under a face load)
         rel_g = sim.criterion.relative_error(ts, sigma)
-        err = (10.0 * sim.dyn.rtol * ((0.0 if sim.drive.parts else abs(work)) + abs(supplied) + spent)
-               + abs(st.released) * rel_g + (0.0 if sim.drive.parts else
-                                             1.5 * abs(sigma * s) * st.a * st.a * ts.work_error))
+        err = (10.0 * sim.dyn.rtol * ((abs(work) if math.isfinite(work) else 0.0) + abs(supplied) + spent)
+               + abs(st.released) * rel_g + work_err)
         return {"work": work, "stored": stored, "surface_energy": surface, "kinetic_energy": kinetic,
                 "budget_residual": supplied - spent, "budget_error": err}
 

@@ -52,7 +52,7 @@ class DynamicSimulation:
         #: ``[[load.parts]]``: each part's unit-load tips, solved and interpolated on their own
         self.part_tips = None
         if scene.load_parts is not None:
-            # each part without the work of its load, which no budget under parts reads (D15)
+            # each part without the work of its own load: the budget under parts takes the cross works (D16)
             self.part_tips, histories = unit_parts(scene, StaticTips)
             share_kinks(self.part_tips)
             self.load = PartsHistory(tuple(histories), scene.lead_part)
@@ -67,11 +67,11 @@ class DynamicSimulation:
         # tension.  Steigmann-Ogden also stores energy, but the far field stretches its faces (a second
         # load, docs/steigmann_ogden.md (S10)), so under it the budget uses the released energy
         # int 2 G v dt; under a face load (no far field) Clapeyron holds (docs/loads_steigmann.md (O5))
-        # under load parts no conjugate displacement is derived (it needs the parts' cross works):
-        # the budget is the released energy's (docs/dynamics.md (D15))
+        # under load parts the conjugates come from the parts' cross works, which the several-crack solver
+        # takes for LEFM and constant tension (D16); elsewhere the budget is the released energy's
         face = scene.face_load is not None and scene.face_load.kind != "remote"
-        self.stores_energy = self.part_tips is None and (
-            scene.model in ("lefm", "constant") or (scene.model == "steigmann-ogden" and face))
+        self.stores_energy = scene.model in ("lefm", "constant") or (
+            scene.model == "steigmann-ogden" and face and self.part_tips is None)
         self.stopped_by_admissibility = False
         self.interp: TipStateInterpolant | None = None
         # a breakpoint of a face load fixed in the body on the crack (a wedge force off the centre,
@@ -85,7 +85,7 @@ class DynamicSimulation:
         self.interps: list[TipStateInterpolant] = []
         self.events = TipEvents(self)
         self.integrator = Integrator(self, self.events)
-        self.rows = Rows(self, self.events, self.integrator.conjugate)
+        self.rows = Rows(self, self.events)
 
     # ------------------------------------------------------------ static part
     def check(self) -> None:
@@ -111,8 +111,12 @@ class DynamicSimulation:
             # on the summed opening at each row (Rows.admissibility)
             self.barriers = sorted(b for it in self.interps for b in it.barriers() if b[1] != "singular_crossing"
                                    and not (self.part_tips and b[1] == "interpenetration"))
-            self.drive = (PartsDrive(self, self.interps, self.load) if self.part_tips
-                          else PatternDrive(self, self.interp))
+            if self.part_tips:
+                from ...physics.part_works import PartWorks
+                works = (PartWorks(sc, sc.a0, a_end, self.dyn.interpolation_tol) if self.stores_energy else None)
+                self.drive = PartsDrive(self, self.interps, self.load, works)
+            else:
+                self.drive = PatternDrive(self, self.interp)
             if self.crossing is not None:
                 self.barriers.append((self.crossing, "singular_crossing",
                                       self.static.crossing_message(self.crossing)))
@@ -150,9 +154,13 @@ class DynamicSimulation:
                f"tip-state interpolants: {points} static solves{per} on [{self.scene.a0:g}, "
                f"{self.scene.max_half_length:g}], largest relative error estimate {rel[worst]:.2e} "
                f"({worst})" + ("" if converged else "; NOT converged to dynamics.interpolation_tol")]
-        if self.part_tips:
-            out.append("load.parts: the energy budget's supply is the released energy int 2 G v dt (no stored "
-                       "energy is derived for several loads, docs/dynamics.md (D15))")
+        if self.part_tips and self.drive.works is not None:
+            w = self.drive.works
+            out.append(f"load.parts: work and stored from the parts' cross works C(a), {w.solves} one-crack solves "
+                       f"of the several-crack solver, error estimate {w.error:.1e} (docs/dynamics.md (D16))")
+        elif self.part_tips:
+            out.append("load.parts: the energy budget's supply is the released energy int 2 G v dt (no cross works "
+                       "for model 'steigmann-ogden', docs/dynamics.md (D16))")
         fl = self.scene.face_load
         if fl is not None and not self.part_tips and self.scene.model == "lefm" and fl.point_forces(self.scene.a0):
             out.append("work and stored of the point forces are regularised: their log-infinite opening less its "
@@ -198,7 +206,7 @@ class DynamicSimulation:
         """At the first load time, as if loaded from zero at ``a0`` (so ``work = stored`` then)."""
         self.build()
         ts, s0 = self.drive.at(self.scene.a0, self.load.start)
-        q0 = 0.5 * s0 * self.drive.conjugate(ts, s0)
+        q0 = self.drive.stored(ts, s0, self.load.start)
         return DynState(row=0, t=self.load.start, a=self.scene.a0, q=q0)
 
     def run(self, state: DynState | None = None, progress: bool = False) -> DynState:

@@ -100,8 +100,16 @@ def test_a_held_residual_and_a_ramped_far_field_grow_and_arrest_as_the_superpose
     for t, a, g, crit in zip(s["time"], s["half_length"], s["energy_release_rate"], s["critical_load"], strict=True):
         assert g == pytest.approx(_release_rate(a, t), rel=1e-9)
         assert crit == pytest.approx((k_c - HELD * RESIDUAL.k1(a) * math.sqrt(a)) / math.sqrt(math.pi * a), rel=1e-9)
-    # the supply is the released energy (D15): no stored energy is derived for several loads
-    assert np.all(np.isnan(s["stored"])) and np.all(np.isnan(s["work"]))
+    # Clapeyron's stored energy F C F / (2E) from the parts' cross works (D16), taken by the several-crack
+    # solver, against LEFM's single-crack closed forms: C_rr = 2 pi (1 - nu^2) a^2 (L10), C_rp the
+    # residual's crack volume, C_pp its work (L14), each times a^2
+    for i in (0, len(hist) // 2, len(hist) - 1):
+        a, t = float(s["half_length"][i]), float(s["time"][i])
+        f = _far_field(t)
+        c_rr, c_rp, c_pp = (2.0 * math.pi * (1.0 - NU * NU), RESIDUAL.volume(a, NU), RESIDUAL.work(a, NU))
+        stored = 0.5 * a * a * (f * f * c_rr + 2.0 * f * HELD * c_rp + HELD * HELD * c_pp)
+        assert s["stored"][i] == pytest.approx(stored, rel=1e-8)
+    # work - stored from the compliance checks G from the amplitudes, within its estimate
     residual = np.abs(np.asarray(s["budget_residual"]))
     assert np.all(residual <= np.asarray(s["budget_error"]))
 
@@ -218,9 +226,13 @@ def test_one_crack_listed_under_parts_in_time_runs_as_the_one_crack_driver():
     a_listed = np.asarray(listed.steps["crack_half_length"])[:, 0]
     assert np.allclose(a_listed, single.steps["half_length"], rtol=1e-7, atol=0.0)
     assert np.allclose(listed.steps["critical_load"], single.steps["critical_load"], rtol=1e-7)
-    assert np.all(np.isnan(listed.steps["work"])) and np.array_equal(listed.steps["load"], single.steps["load"])
+    assert np.array_equal(listed.steps["load"], single.steps["load"])
+    # both close Clapeyron's budget with the parts' cross works ((Q30); one crack's interpolated in a, (D16))
+    for k in ("work", "stored", "complementary_work"):
+        assert np.allclose(listed.steps[k], single.steps[k], rtol=1e-7, atol=0.0), k
     residual = np.abs(np.asarray(listed.steps["budget_residual"]))
     assert np.all(residual <= np.asarray(listed.steps["budget_error"]))
+    assert residual.max() <= 1e-9 * np.abs(listed.steps["work"]).max()
 
 
 def _pair_in_parts() -> tuple[str, str]:
@@ -238,9 +250,9 @@ def _pair_in_parts() -> tuple[str, str]:
 def test_a_pair_under_two_parts_of_one_history_grows_and_merges_as_that_history_does(tmp_path):
     """Linearity (Q27) in time: a pair that grows into each other and merges under the far field
     runs alike as two far-field parts of the same history: the same events at the same instants and
-    every tip's position to 1e-9, before and after the merge.  The parts' budget (the released
-    energy, (Q29)) closes; what cutting the ligament released is not derived under parts, and the
-    coalescence message says so.  A cut history resumes bit for bit."""
+    every tip's position to 1e-9, before and after the merge; the parts' work, stored energy (their
+    cross works, (Q30)) and the energy cutting the ligament released equal the one pattern's to 1e-9.
+    A cut history resumes bit for bit."""
     one, parts = _pair_in_parts()
     path = tmp_path / "parts.h5"
     a, b = simulate(parse_scene(one)), simulate(parse_scene(parts), out=str(path))
@@ -249,10 +261,31 @@ def test_a_pair_under_two_parts_of_one_history_grows_and_merges_as_that_history_
         assert eb.time == pytest.approx(ea.time, rel=1e-9)
     assert np.allclose(b.steps["tip_position"], a.steps["tip_position"], rtol=1e-9, atol=0.0, equal_nan=True)
     assert np.allclose(b.steps["load"], 0.25 * np.asarray(a.steps["load"]), rtol=1e-15)
-    assert "not derived under load parts" in b.first_event("coalescence").message
+    for k in ("work", "stored", "coalescence_energy", "complementary_work"):
+        assert np.allclose(b.steps[k], a.steps[k], rtol=1e-9, atol=1e-15), k
     residual = np.abs(np.asarray(b.steps["budget_residual"]))
     assert np.all(residual <= np.asarray(b.steps["budget_error"]))
     cut_resume_and_compare(path, b, keep=len(b) // 2)
+
+
+def test_a_pair_in_a_held_residual_field_closes_clapeyrons_budget_through_its_merge_with_the_cross_works():
+    """(Q30): a merging pair in a residual field held at 0.05 (compressive beyond ``|x| = 2``, where the
+    outer tips run after the merge) while the far field is ramped from 0.003.  The budget
+    ``work - stored`` from the parts' cross works ``C_jk`` (Clapeyron) against the tips' motion and
+    their ``G`` (the amplitudes (Q27)) closes within its estimate at every output, through the merge,
+    whose energy ``F C F / (2E)`` after less before is positive."""
+    from .test_collinear_dynamics import MERGING, scene
+    one = scene(MERGING)
+    text = one.replace("[load]\nrate = 0.001\nduration = 60.0",
+                       "[[load.parts]]\npattern = \"profile\"\nx = [0.0, 2.0, 3.0, 10.0]\np = [0.0, 0.0, -1.0, -1.0]\n"
+                       "hold = 0.05\n[[load.parts]]\npattern = \"remote\"\nstart = 0.003\nrate = 0.001\nduration = 60.0")
+    assert text != one
+    hist = simulate(parse_scene(text))
+    s = hist.steps
+    assert "coalescence" in [e.kind for e in hist.events] and s["coalescence_energy"][-1] > 0.0
+    assert "(F/2) . dD" in hist.first_event("coalescence").message
+    residual = np.abs(np.asarray(s["budget_residual"]))
+    assert np.all(residual <= np.asarray(s["budget_error"])) and residual.max() > 0.0
 
 
 @pytest.mark.parametrize("position", [0.0, 0.4])
