@@ -123,13 +123,16 @@ def test_killed_sweep_resumes_to_same_file_contents(tmp_path):
                             stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.time() + 120
     while time.time() < deadline:                       # kill once some, not all, points are stored
-        time.sleep(0.2)
+        time.sleep(0.05)
         if out.exists():
             try:
                 done = load_results(str(out))["done"]
             except Exception:                            # noqa: BLE001, S112 - file being replaced
                 continue
-            if 0 < done.sum() < done.size // 2:
+            if done.sum() > 0:
+                # freeze the sweep where it is (its stores are crash-safe, so the file reads consistent),
+                # then kill it: however fast the machine stores, the kill lands mid-sweep
+                os.killpg(proc.pid, signal.SIGSTOP)
                 break
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
