@@ -156,8 +156,9 @@ class DynamicSimulation:
                f"({worst})" + ("" if converged else "; NOT converged to dynamics.interpolation_tol")]
         if self.part_tips and self.drive.works is not None:
             w = self.drive.works
-            out.append(f"load.parts: work and stored from the parts' cross works C(a), {w.solves} one-crack solves "
-                       f"of the several-crack solver, error estimate {w.error:.1e} (docs/dynamics.md (D16))")
+            how = "the several-crack solver on the one crack" if self.scene.model == "lefm" else "one-crack hp"
+            out.append(f"load.parts: work and stored from the parts' cross works C(a), {w.solves} solves ({how}), "
+                       f"error estimate {w.error:.1e} (docs/dynamics.md (D16))")
         elif self.part_tips:
             out.append("load.parts: the energy budget's supply is the released energy int 2 G v dt (no cross works "
                        "for model 'steigmann-ogden', docs/dynamics.md (D16))")

@@ -4,6 +4,7 @@ integration of LEFM's superposed closed form; parts that sum to one pattern agai
 run; the faces' kink of summed wedge parts; resume; refusals."""
 
 import math
+import re
 import shutil
 
 import numpy as np
@@ -304,3 +305,27 @@ def test_the_kink_of_two_wedge_parts_on_a_listed_crack_is_the_large_strain_of_th
     assert ours[0].time == pytest.approx(theirs[0].time, rel=1e-9)
     if position == 0.0:
         assert ours[0].time == pytest.approx(2.5, rel=1e-12)
+
+
+#: the residual example with constant surface tension (its parts' cross works by the one-crack hp solves)
+TENSIONED_PARTS = PARTS.replace("[crack]", '[surface]\nmodel = "constant"\ngamma0 = 0.05\n[crack]').replace(
+    'kind = "griffith"\ngamma_s', 'kind = "energy"\nrho_Gc = 0.0\ngamma_s').replace("max_half_length = 3.0",
+                                                                                  "max_half_length = 1.5")
+
+
+def test_tensioned_parts_in_time_close_clapeyrons_budget_and_match_the_several_crack_drivers_works():
+    """(D16) for constant tension: the one-crack driver's cross works ``C(a)`` (each part's one-crack hp
+    solve, interpolated in ``a``) close the budget within its estimate while the tip grows and
+    arrests, and one crack listed as ``[[crack]]`` (the several-crack driver: collinear hp solves of
+    every configuration, (Q30)) has the same work, stored energy and half-lengths to 1e-6."""
+    single = simulate(parse_scene(TENSIONED_PARTS))
+    listed = simulate(parse_scene(TENSIONED_PARTS.replace("[crack]\na0 = 1.0", LISTED)))
+    # the held residual's tip slope is a large strain from the start (reported, not stopping)
+    assert [e.kind for e in single.events if e.kind != "large_strain"] == ["initiation", "arrest"]
+    assert any(re.search(r"C\(a\), \d+ solves \(one-crack hp\)", n) for n in single.notes)
+    for h in (single, listed):
+        residual = np.abs(np.asarray(h.steps["budget_residual"]))
+        assert np.all(residual <= np.asarray(h.steps["budget_error"]))
+    assert np.allclose(np.asarray(listed.steps["crack_half_length"])[:, 0], single.steps["half_length"], rtol=1e-6)
+    for k in ("work", "stored"):
+        assert np.allclose(listed.steps[k], single.steps[k], rtol=1e-6, atol=0.0), k
