@@ -511,6 +511,41 @@ def collinear_dynamics(counts=(1, 2, 4), repeats: int = 3) -> list[dict]:
     return rows
 
 
+def dynamic_parts(repeats: int = 3, models: tuple = ("lefm", "constant")) -> list[dict]:
+    """Load parts in time (docs/dynamics.md (D15)-(D16)): runs/residual_dynamic.toml (a held residual
+    and a far field raised then unloaded), LEFM and with constant tension, against the far field
+    alone with the same history (one pattern): warm medians, their ratio, and the static solves of
+    each (the parts' tip-state interpolants, and the solves of their cross works C(a))."""
+    import re
+
+    from propagate.drivers.dynamic import DynamicSimulation
+    from propagate.scene import load_scene, parse_scene
+    base = load_scene(os.path.join(RUNS, "residual_dynamic.toml"))
+    history = "\n".join(re.search(rf"^{k} = \[.*\]$", base.text, re.MULTILINE).group(0) for k in ("times", "values"))
+    alone_text = re.sub(r"^\[\[load\.parts\]\].*?(?=^\[criterion\])", f"[load]\npattern = \"remote\"\n{history}\n\n",
+                        base.text, flags=re.DOTALL | re.MULTILINE)
+    rows = []
+    for model in models:
+        edit = {} if model == "lefm" else {"surface.model": "constant", "surface.gamma0": 0.05,
+                                           "criterion.kind": "energy", "criterion.rho_Gc": 0.0}
+        parts, alone = base, parse_scene(alone_text)
+        if edit:
+            parts, alone = parts.replace(edit), alone.replace(edit)
+
+        def run(scene):
+            sim = DynamicSimulation(scene)
+            sim.run()
+            works = getattr(sim.drive, "works", None)
+            return sim, sum(it.points for it in sim.interps), works.solves if works is not None else 0
+        _, solves, cross = run(parts)
+        _, alone_solves, _ = run(alone)
+        t_parts = _median_time(lambda sc=parts: run(sc), repeats)
+        t_alone = _median_time(lambda sc=alone: run(sc), repeats)
+        rows.append({"model": model, "parts_s": t_parts, "alone_s": t_alone, "ratio": t_parts / t_alone,
+                     "tip_state_solves": solves, "cross_work_solves": cross, "alone_solves": alone_solves})
+    return rows
+
+
 def interpolated_growth(increments=(100, 1000, 10000)) -> list[dict]:
     """A quasi-static growth run (runs/nano_energy.toml, the constant model) with its tip states
     solved at every half-length (``numerics.tip_states = "direct"``) and interpolated in ``a``
@@ -723,7 +758,7 @@ def run_costs() -> dict:
     solve_rows, small = solve_overhead(), small_surface()
     return {"solve_overhead": solve_rows, "small_surface": small, "face_loads": face_load_solves(),
             "field": field_grid(), "series_ahead": series_stress_ahead(), "collinear": collinear_solves(),
-            "collinear_face_loads": collinear_face_loads(), "collinear_wedged": collinear_wedged(), "collinear_dynamics": collinear_dynamics(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(), "write_scaling": history_write_scaling(), "read_probe": history_read_probe(),
+            "collinear_face_loads": collinear_face_loads(), "collinear_wedged": collinear_wedged(), "collinear_dynamics": collinear_dynamics(), "dynamic_parts": dynamic_parts(), "interpolated_growth": interpolated_growth(), "memory": long_run_memory(), "write_scaling": history_write_scaling(), "read_probe": history_read_probe(),
             "numba": numba_gains(),
             "history_writes": history_writes(), "sweep": sweep_scaling(), "blas": blas_threads(),
             "cli": cli_solve_wall()}
@@ -808,6 +843,11 @@ def markdown(c: dict) -> str:
     for r in c.get("collinear_dynamics", []):
         lines.append(f"| dynamic run of {r['cracks']} LEFM crack(s) 20 apart, {r['outputs']} outputs: time / one crack's | "
                      f"{r['ratio']:.1f}x ({r['warm_s']:.2f} s; {r['over_n2']:.2f}x n^2) |")
+    for r in c.get("dynamic_parts", []):
+        lines.append(f"| dynamic run under two load parts (runs/residual_dynamic.toml, {r['model']}): time / the far "
+                     f"field alone with the same history | {r['ratio']:.1f}x ({r['parts_s']:.2f} s / {r['alone_s']:.2f} s); "
+                     f"static solves {r['tip_state_solves']} (tip states) + {r['cross_work_solves']} (cross works) / "
+                     f"{r['alone_solves']} |")
     for r in c.get("write_scaling", []):
         lo, hi = r.get("ratio_range", (r["ratio"], r["ratio"]))
         lines.append(f"| {r['mode']} run of {r['rows']} rows, flush_steps {r['flush_steps']}: time to a history file / "

@@ -92,3 +92,15 @@ def test_the_series_stress_ahead_rows_time_both_transforms_and_render():
     assert all(r["difference"] < 1e-7 for r in rows)
     text = markdown({**_empty_costs(), "series_ahead": rows})
     assert "| stress ahead of the enriched series, K = 64, 40 points:" in text
+
+
+def test_the_load_parts_in_time_row_counts_both_kinds_of_static_solves_and_renders():
+    """`propagate bench`'s row for load parts in time (docs/dynamics.md (D15)-(D16)): the parts' run
+    solves each part's tip states and the cross works, the far field alone its tip states only
+    (measured; the times are reported, not tested)."""
+    from propagate.studies.bench_costs import dynamic_parts, markdown
+    (row,) = dynamic_parts(repeats=1, models=("lefm",))
+    assert row["tip_state_solves"] > row["alone_solves"] > 0 and row["cross_work_solves"] > 0
+    assert row["parts_s"] > 0 and row["alone_s"] > 0
+    text = markdown({**_empty_costs(), "dynamic_parts": [row]})
+    assert "| dynamic run under two load parts (runs/residual_dynamic.toml, lefm): time / the far field alone" in text
