@@ -214,5 +214,5 @@ class PartsDrive:
         slopes = np.array([np.nan_to_num([t.tip_slope for t in u.solution.tips], nan=0.0) for u in state.units])
         limits = np.array([np.asarray(u.force_limits1, dtype=float).ravel() for u in state.units])
         w = np.hstack([slopes, limits]).T / self.E
-        t_s = self.load.first_reaching(np.vstack([w, -w]), limit, t0, t1)
+        t_s = self.load.first_magnitude_reaching(w, limit, t0, t1)
         return t_s if t_s is not None and self.loaded(t_s) else None

@@ -30,7 +30,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..files.history import Event, History, MemoryWriter
-from ..physics.combined_tips import CombinedTips
+from ..physics.combined_tips import CombinedTips, parts_intensity_ratio
 from ..physics.criteria import TipState, make_criterion, not_a_number
 from ..physics.tipstates import AHEAD_R, StaticTips
 from ..scene.sections import reachable_lengths
@@ -107,7 +107,7 @@ class QuasiStaticSimulation:
         """``K / (load sqrt(pi a))``; with load parts against the lead factor (NaN where it is 0)."""
         if self.parts is None:
             return self.criterion.intensity_ratio(ts)
-        return float(self.scene.E * ts.k1 / (load * math.sqrt(math.pi))) if load else math.nan
+        return parts_intensity_ratio(ts, load, self.scene.E)
 
     def _tip_uncached(self, advances: int, k: int):
         a = self.half_length(advances)

@@ -120,6 +120,12 @@ def admissible_faces(ts: TipState, x: np.ndarray, prof: dict) -> TipState:
                                min_opening_x=float(x[i_min]))
 
 
+def parts_intensity_ratio(ts: TipState, lead_factor: float, E: float) -> float:
+    """``K / (F sqrt(pi a))`` of a state of parts in units of ``E`` (:func:`combined_tip`), against the
+    lead part's factor ``F`` (NaN where it is 0)."""
+    return float(E * ts.k1 / (lead_factor * math.sqrt(math.pi))) if lead_factor else math.nan
+
+
 def critical_factor(alpha: np.ndarray, s: np.ndarray, lead: int, E: float, a: float, resistance: float) -> float:
     """The lead part's factor at which ``G = resistance`` (per tip) with the other parts at the
     factors ``s = F / E`` (L17): ``E (sqrt(R / (E a)) - u_held) / alpha_lead``; 0 where the held parts

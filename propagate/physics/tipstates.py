@@ -531,10 +531,10 @@ class TipStateInterpolant:
             return np.ones(1)
         return barycentric_row(self._s, self._w, self._a_to_s(min(max(a, self.a_lo), self.a_hi)))
 
-    def _values_at(self, a: float) -> np.ndarray:
+    def _values_at(self, a: float, row: np.ndarray | None = None) -> np.ndarray:
         fin = self._finite_values
         out = self.values[0].copy()
-        out[fin] = self._row(a) @ self.values[:, fin]
+        out[fin] = (self._row(a) if row is None else row) @ self.values[:, fin]
         return out
 
     # ---------------------------------------------------------------- use
@@ -563,14 +563,15 @@ class TipStateInterpolant:
     def tip_state(self, a: float) -> TipState:
         """The interpolated :class:`TipState` at ``a`` (error fields include the interpolation
         error; admissibility and conditioning from the nearest sampled point)."""
-        v = self._values_at(a)
+        row = self._row(a)
+        v = self._values_at(a, row)
         near = self.states[int(np.argmin(np.abs(self.nodes - a)))]
         upd = {k: float(x) for k, x in zip(INTERPOLATED, v)}
         for k, e in INTERPOLATED.items():
             if e:
                 upd[e] = self.error(k)
         if self.sides.shape[1]:
-            upd["face_sides1"] = tuple(map(tuple, (self._row(a) @ self.sides).reshape(-1, 2).tolist()))
+            upd["face_sides1"] = tuple(map(tuple, (row @ self.sides).reshape(-1, 2).tolist()))
         return replace(near, a=float(a), **upd)
 
     def profile(self, a: float) -> dict:

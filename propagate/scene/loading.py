@@ -123,3 +123,9 @@ class PartsHistory:
                 frac = (level - c_lo[up]) / (c_hi[up] - c_lo[up])
                 return float(lo + float(np.min(frac)) * (hi - lo))
         return None
+
+    def first_magnitude_reaching(self, weights: np.ndarray, level: float, t0: float, t1: float) -> float | None:
+        """The first ``t`` in ``[t0, t1]`` where ``max_i |weights_i . F(t)| >= level``, exact on the
+        linear pieces (:meth:`first_reaching` of ``+-weights``), or None."""
+        w = np.atleast_2d(np.asarray(weights, dtype=float))
+        return self.first_reaching(np.vstack([w, -w]), level, t0, t1)

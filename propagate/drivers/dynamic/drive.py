@@ -183,7 +183,7 @@ class PartsDrive:
         sides = [np.ravel(np.asarray(ts.face_sides1, dtype=float)) for ts in units]
         rows += np.array(sides).T.tolist()
         w = np.array(rows) / self.E
-        hit = self.history.first_reaching(np.vstack([w, -w]), limit, t0, t1)
+        hit = self.history.first_magnitude_reaching(w, limit, t0, t1)
         return hit if hit is not None and np.any(self.history(hit) != 0.0) else None
 
     def conjugates(self, a: float, t: float) -> np.ndarray:

@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from ...physics.combined_tips import parts_intensity_ratio
 from ...physics.criteria import not_a_number
 from .events import TipEvents
 from .state import DynState
@@ -87,7 +88,7 @@ class Rows:
         """``K / (load sqrt(pi a))``; under load parts against the lead factor (NaN where it is 0)."""
         if not self.sim.drive.parts:
             return self.sim.criterion.intensity_ratio(ts)
-        return float(self.sim.scene.E * ts.k1 / (load * math.sqrt(math.pi))) if load else math.nan
+        return parts_intensity_ratio(ts, load, self.sim.scene.E)
 
     def profile(self, st: DynState, prof: dict, s: float) -> dict:
         """The faces and the stress ahead at ``st`` from the profiles ``prof`` at the factor ``s``

@@ -274,7 +274,9 @@ def test_a_pair_in_a_held_residual_field_closes_clapeyrons_budget_through_its_me
     outer tips run after the merge) while the far field is ramped from 0.003.  The budget
     ``work - stored`` from the parts' cross works ``C_jk`` (Clapeyron) against the tips' motion and
     their ``G`` (the amplitudes (Q27)) closes within its estimate at every output, through the merge,
-    whose energy ``F C F / (2E)`` after less before is positive."""
+    whose energy ``F C F / (2E)`` after less before is positive.  Its largest residual, 3.5e-9 of the
+    work, follows the integrator's ``dynamics.rtol`` (4.7e-11 at rtol 1e-10) and not the solves' tol
+    (the same at ``numerics.tol`` 1e-10): the estimate's ``10 rtol`` is what bounds it."""
     from .test_collinear_dynamics import MERGING, scene
     one = scene(MERGING)
     text = one.replace("[load]\nrate = 0.001\nduration = 60.0",
